@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(imbrt VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(IMBRT_BUILD_HOST "Build host tools (imb CLI), targets and tests" ON)
+option(IMBRT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(IMBRT_BUILD_BENCH "Build Google Benchmark programs" ON)
+option(IMBRT_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(IMBRT_SANITIZED "Sanitizer build (tests that count allocations adapt)" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# core/ is header-only templates; the include root is the repository root so
+# that every include names its layer: "core/...", "hal/...".
+add_library(imbrt_core INTERFACE)
+target_include_directories(imbrt_core INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(imbrt_core INTERFACE Eigen3::Eigen)
+target_compile_definitions(imbrt_core INTERFACE EIGEN_NO_IO)
+
+add_library(imbrt_hal INTERFACE)
+target_link_libraries(imbrt_hal INTERFACE imbrt_core)
+
+set(IMBRT_WARNINGS -Wall -Wextra -Wpedantic)
+
+if(IMBRT_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
+if(IMBRT_BUILD_HOST)
+  find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+  add_subdirectory(tools)
+  add_subdirectory(targets)
+  if(IMBRT_BUILD_TESTS)
+    enable_testing()
+    find_package(GTest REQUIRED)
+    add_subdirectory(tests)
+  endif()
+  if(IMBRT_BUILD_BENCH)
+    find_package(benchmark REQUIRED)
+    add_subdirectory(bench)
+  endif()
+endif()

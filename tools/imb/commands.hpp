@@ -1,0 +1,11 @@
+#pragma once
+// Each tool area registers its subcommands on the root `imb` app.
+// A registration returns nothing; the subcommand's callback does the work and
+// sets the process exit code through the int it is handed.
+#include <CLI/CLI.hpp>
+
+namespace imb {
+void register_blob_commands(CLI::App& app, int& exit_code);      // imb blob …, imb infer
+void register_train_commands(CLI::App& app, int& exit_code);     // imb train, eval, sweep, report
+void register_campaign_commands(CLI::App& app, int& exit_code);  // imb campaign
+}  // namespace imb
