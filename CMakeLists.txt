@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(imbrt VERSION 0.1.0 LANGUAGES CXX)
+project(imbrt VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -26,6 +26,14 @@ add_library(imbrt_hal INTERFACE)
 target_link_libraries(imbrt_hal INTERFACE imbrt_core)
 
 set(IMBRT_WARNINGS -Wall -Wextra -Wpedantic)
+
+# Bare-metal cross build (toolchains/arm-none-eabi-*.cmake): only core/ and the
+# firmware images that run it under QEMU.
+if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  enable_testing()
+  add_subdirectory(targets/mps2)
+  return()
+endif()
 
 if(IMBRT_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -1,0 +1,37 @@
+/* Memory map of QEMU's mps2-an385/an386 boards. The lengths are a realistic
+ * microcontroller budget (512 KiB flash, 128 KiB RAM), not the boards' 4 MiB:
+ * the link fails if the firmware outgrows a real part. */
+MEMORY
+{
+  FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 512K
+  RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
+}
+
+ENTRY(reset_handler)
+_stack_top = ORIGIN(RAM) + LENGTH(RAM);
+
+SECTIONS
+{
+  .vectors : { KEEP(*(.vectors)) } > FLASH
+
+  .text : {
+    *(.text*)
+    KEEP(*(.init)) KEEP(*(.fini))
+    *(.rodata*)
+    . = ALIGN(4);
+  } > FLASH
+
+  .ARM.exidx : { *(.ARM.exidx* .gnu.linkonce.armexidx.*) } > FLASH
+
+  .preinit_array : { PROVIDE_HIDDEN(__preinit_array_start = .); KEEP(*(.preinit_array*)) PROVIDE_HIDDEN(__preinit_array_end = .); } > FLASH
+  .init_array : { PROVIDE_HIDDEN(__init_array_start = .); KEEP(*(SORT(.init_array.*))) KEEP(*(.init_array*)) PROVIDE_HIDDEN(__init_array_end = .); } > FLASH
+  .fini_array : { PROVIDE_HIDDEN(__fini_array_start = .); KEEP(*(.fini_array*)) PROVIDE_HIDDEN(__fini_array_end = .); } > FLASH
+
+  _data_load = LOADADDR(.data);
+  .data : { . = ALIGN(4); _data_start = .; *(.data*) . = ALIGN(4); _data_end = .; } > RAM AT > FLASH
+
+  .bss (NOLOAD) : { . = ALIGN(4); _bss_start = .; *(.bss*) *(COMMON) . = ALIGN(4); _bss_end = .; } > RAM
+
+  /* At least 8 KiB must remain for the stack. */
+  ASSERT(_bss_end + 8K <= _stack_top, "RAM overflow: less than 8 KiB left for the stack")
+}
