@@ -1,0 +1,16 @@
+# Trainer-area tests: plant, LQR, networks/optimiser, IMB-DDPG components,
+# export round trip and a short training run.
+file(GLOB IMB_TRAIN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_executable(train_tests ${IMB_TRAIN_TEST_SOURCES})
+target_compile_options(train_tests PRIVATE ${IMBRT_WARNINGS})
+target_link_libraries(train_tests PRIVATE imbrt_core GTest::gtest_main)
+if(TARGET imb_train)
+  target_link_libraries(train_tests PRIVATE imb_train)
+  target_compile_definitions(train_tests PRIVATE IMB_HAVE_TRAIN_LIB=1)
+endif()
+gtest_discover_tests(train_tests DISCOVERY_TIMEOUT 60)
+
+# The report helper's tests live in their own sub-folder.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/report/CMakeLists.txt)
+  add_subdirectory(report)
+endif()

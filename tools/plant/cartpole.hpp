@@ -1,0 +1,118 @@
+#pragma once
+// Cart-pole plant of the IMB-DDPG paper (eqs. 9-10) in Gym's formulation.
+// With friction == 0 it reproduces Gymnasium's CartPole-v1 step for step:
+// same constants, same explicit-Euler order (positions advance with the OLD
+// velocities), double precision, reset uniform in [-0.05, 0.05).
+// The continuous action a in [-1, 1] maps to force = force_mag * a.
+// Header-only so that the trainer, the fault-injection target and tests can
+// all use it without another library.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+namespace imb::plant {
+
+struct CartPoleParams {
+  double gravity = 9.8;
+  double mass_cart = 1.0;
+  double mass_pole = 0.1;
+  double half_length = 0.5;  // Gym's "length": half the pole
+  double force_mag = 10.0;   // N per unit action
+  double tau = 0.02;         // s per step
+  double friction = 0.0;     // viscous cart friction b (N per m/s), eq. 9
+  double theta_limit = 12.0 * 2.0 * std::numbers::pi / 360.0;
+  double x_limit = 2.4;
+  int max_steps = 2000;        // time limit (truncation, not a terminal state)
+  double reset_range = 0.05;  // reset: each state uniform in [-r, r)
+};
+
+struct CartPoleState {
+  double x = 0, x_dot = 0, theta = 0, theta_dot = 0;
+};
+
+struct StepResult {
+  double reward;    // +1 for every step taken, including the terminating one (Gym)
+  bool terminated;  // |theta| or |x| left its limit: a true terminal state
+  bool truncated;   // max_steps reached without termination: NOT terminal
+};
+
+// One explicit-Euler step of the dynamics, without episode bookkeeping.
+// Friction enters Gym's model as an extra cart force -b*x_dot (eq. 9).
+inline CartPoleState cartpole_dynamics(const CartPoleParams& p, const CartPoleState& s,
+                                       double force) {
+  const double total_mass = p.mass_cart + p.mass_pole;
+  const double polemass_length = p.mass_pole * p.half_length;
+  const double cos_t = std::cos(s.theta);
+  const double sin_t = std::sin(s.theta);
+  const double temp =
+      (force - p.friction * s.x_dot + polemass_length * s.theta_dot * s.theta_dot * sin_t) /
+      total_mass;
+  const double theta_acc =
+      (p.gravity * sin_t - cos_t * temp) /
+      (p.half_length * (4.0 / 3.0 - p.mass_pole * cos_t * cos_t / total_mass));
+  const double x_acc = temp - polemass_length * theta_acc * cos_t / total_mass;
+  CartPoleState n;
+  n.x = s.x + p.tau * s.x_dot;
+  n.x_dot = s.x_dot + p.tau * x_acc;
+  n.theta = s.theta + p.tau * s.theta_dot;
+  n.theta_dot = s.theta_dot + p.tau * theta_acc;
+  return n;
+}
+
+inline bool cartpole_out_of_bounds(const CartPoleParams& p, const CartPoleState& s) {
+  return s.x < -p.x_limit || s.x > p.x_limit || s.theta < -p.theta_limit ||
+         s.theta > p.theta_limit;
+}
+
+// Maps an actor output to the admissible range; a non-finite action (a
+// faulty controller) is treated as zero force so the plant stays well defined.
+inline double clamp_action(double action) {
+  if (!std::isfinite(action)) return 0.0;
+  return std::clamp(action, -1.0, 1.0);
+}
+
+class CartPole {
+ public:
+  explicit CartPole(const CartPoleParams& params = {}) : params_(params) {}
+
+  const CartPoleState& reset(std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> u(-params_.reset_range, params_.reset_range);
+    // Fixed evaluation order (x, x_dot, theta, theta_dot) for determinism.
+    CartPoleState s;
+    s.x = u(rng);
+    s.x_dot = u(rng);
+    s.theta = u(rng);
+    s.theta_dot = u(rng);
+    return reset(s);
+  }
+
+  const CartPoleState& reset(const CartPoleState& s) {
+    state_ = s;
+    steps_ = 0;
+    done_ = false;
+    return state_;
+  }
+
+  StepResult step(double action) {
+    state_ = cartpole_dynamics(params_, state_, params_.force_mag * clamp_action(action));
+    ++steps_;
+    const bool terminated = cartpole_out_of_bounds(params_, state_);
+    const bool truncated = !terminated && steps_ >= params_.max_steps;
+    done_ = terminated || truncated;
+    return {1.0, terminated, truncated};
+  }
+
+  const CartPoleState& state() const { return state_; }
+  const CartPoleParams& params() const { return params_; }
+  int steps() const { return steps_; }  // steps since the last reset
+  bool done() const { return done_; }
+
+ private:
+  CartPoleParams params_;
+  CartPoleState state_{};
+  int steps_ = 0;
+  bool done_ = false;
+};
+
+}  // namespace imb::plant
