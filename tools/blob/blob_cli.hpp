@@ -1,0 +1,45 @@
+#pragma once
+// The `imb blob …` and `imb infer` command bodies, one file each; the
+// registration in blob_commands.cpp only wires CLI11 options to these.
+// Each returns the process exit code; errors escape as exceptions and are
+// reported by the registration wrapper as "imb <cmd>: error: <what>".
+#include <cstdint>
+#include <string>
+
+namespace imb {
+
+struct InspectOptions {
+  std::string file;
+  bool json = false;
+};
+int run_inspect(const InspectOptions& opt);
+
+struct QuantizeOptions {
+  std::string in, out;
+  std::string calibration_csv;  // empty: uniform samples in the normalisation range
+  int samples = 10000;
+  std::uint64_t seed = 1;
+};
+int run_quantize(const QuantizeOptions& opt);
+
+struct ToCOptions {
+  std::string file;
+  std::string name;      // empty: derived from the file name
+  std::string out_path;  // empty: stdout (source only)
+};
+int run_to_c(const ToCOptions& opt);
+
+struct InferOptions {
+  std::string blob;
+  std::string input = "-";  // CSV path or "-" for stdin
+  std::string network = "actor";
+};
+int run_infer(const InferOptions& opt);
+
+struct ExampleOptions {
+  std::string out;
+  std::uint64_t seed = 1;
+};
+int run_example(const ExampleOptions& opt);
+
+}  // namespace imb

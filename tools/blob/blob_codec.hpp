@@ -1,0 +1,42 @@
+#pragma once
+// Host blob codec: HostBlob <-> bytes per docs/blob-format.md, plus file I/O.
+// Decoding is done by core's reader (imbrt::parse_blob) so that the host tools
+// and the runtime share one definition of a valid blob.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/status.hpp"
+#include "tools/blob/host_blob.hpp"
+
+namespace imb {
+
+// Serialises `blob` (float32: HostLayer::weight/bias; fixed16: weight_q/bias_q
+// and the frac-bit fields), header, metadata and CRC-32 included. Throws
+// std::invalid_argument naming the field when the HostBlob is inconsistent
+// (vector sizes, layer chain, counts, text lengths, Q-format range) — that is
+// a programming error in the producer, not a property of a file.
+std::vector<std::uint8_t> encode_blob(const HostBlob& blob);
+
+// Validates `bytes` with imbrt::parse_blob and fills `out`. For fixed16 blobs
+// both weight_q/bias_q and the dequantised float weight/bias are filled (the
+// floats are what `inspect` reports statistics on). On failure `out` is left
+// unchanged and the core Status says which check failed.
+imbrt::Status decode_blob(std::span<const std::uint8_t> bytes, HostBlob& out);
+
+// Whole-file helpers; throw std::runtime_error "cannot open/read/write PATH: reason".
+std::vector<std::uint8_t> read_file(const std::string& path);
+void write_file(const std::string& path, std::span<const std::uint8_t> bytes);
+
+// Sizes fixed by format v1 (docs/blob-format.md).
+inline constexpr std::size_t kHeaderSize = 32;
+inline constexpr std::size_t kMetadataSize = 128;
+inline constexpr std::size_t kPlantIdSize = 16;
+inline constexpr std::size_t kProvenanceSize = 96;
+inline constexpr std::size_t kCrcSize = 4;
+inline constexpr int kMaxNetworks = 8;
+inline constexpr int kMaxLayers = 8;
+inline constexpr int kMaxDim = 256;
+
+}  // namespace imb
