@@ -1,0 +1,213 @@
+#pragma once
+// parse_blob: validates a whole weight blob (format v1, docs/blob-format.md)
+// in the order the spec gives and fills a BlobView of spans into the buffer.
+// Nothing is copied and nothing is allocated; a failed parse leaves `out` in
+// an unspecified state (callers keep using their previously loaded models).
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "core/blob/blob_view.hpp"
+#include "core/blob/byte_io.hpp"
+#include "core/blob/crc32.hpp"
+#include "core/status.hpp"
+
+namespace imbrt {
+
+namespace blob {
+inline constexpr std::size_t kHeaderSize = 32;
+inline constexpr std::size_t kMetadataSize = 128;
+inline constexpr std::size_t kCrcSize = 4;
+inline constexpr std::size_t kFirstRecord = kHeaderSize + kMetadataSize;
+inline constexpr std::size_t kMinSize = kFirstRecord + kCrcSize;  // 164
+inline constexpr std::size_t kNetworkHeaderSize = 16;
+inline constexpr std::size_t kLayerDescriptorSize = 8;
+inline constexpr std::uint16_t kFormatVersion = 1;
+inline constexpr std::int64_t kAccumulatorLimit = std::int64_t{1} << 31;
+
+constexpr std::size_t weight_bytes(NumberType t) { return t == NumberType::float32 ? 4 : 2; }
+
+// The record size the spec computes from the dimensions.
+constexpr std::uint64_t record_size(NumberType t, int input_dim, int output_dim, const LayerView* layers, int count) {
+  std::uint64_t size = kNetworkHeaderSize + kLayerDescriptorSize * static_cast<std::uint64_t>(count) +
+                       4u * (2u * static_cast<std::uint64_t>(input_dim) + 2u * static_cast<std::uint64_t>(output_dim));
+  for (int k = 0; k < count; ++k)
+    size += static_cast<std::uint64_t>(layers[k].in) * layers[k].out * weight_bytes(t) + 4u * layers[k].out;
+  return size;
+}
+
+inline bool all_finite(std::span<const std::byte> f32s) {
+  for (std::size_t i = 0; i < f32s.size() / 4; ++i)
+    if (!std::isfinite(le::f32_at(f32s, i))) return false;
+  return true;
+}
+
+inline bool all_finite_nonzero(std::span<const std::byte> f32s) {
+  for (std::size_t i = 0; i < f32s.size() / 4; ++i) {
+    const float v = le::f32_at(f32s, i);
+    if (!std::isfinite(v) || v == 0.0f) return false;
+  }
+  return true;
+}
+
+// Normalisation values finite, scales non-zero.
+inline bool normalisation_ok(const NetworkView& n) {
+  return all_finite(n.input_offset) && all_finite_nonzero(n.input_scale) && all_finite_nonzero(n.output_scale) &&
+         all_finite(n.output_offset);
+}
+
+// |bias| + sum |w| · 32767 < 2^31 for every output row of an int16 layer.
+inline bool accumulator_headroom_ok(const LayerView& l) {
+  for (int o = 0; o < l.out; ++o) {
+    std::int64_t worst = le::i32_at(l.bias, o);
+    if (worst < 0) worst = -worst;
+    for (int i = 0; i < l.in; ++i) {
+      const std::int64_t w = le::i16_at(l.weight, static_cast<std::size_t>(o) * l.in + i);
+      worst += (w < 0 ? -w : w) * 32767;
+    }
+    if (worst >= kAccumulatorLimit) return false;
+  }
+  return true;
+}
+
+constexpr bool frac_ok(int frac_bits) { return frac_bits >= 0 && frac_bits <= 15; }
+
+inline Status parse_network_header(std::span<const std::byte> b, std::size_t at, unsigned& seen_roles, NetworkView& n, std::uint32_t& declared_size) {
+  const std::uint8_t role = le::u8(b, at + 0);
+  if (role < 1 || role > 4) return Status::bad_role;
+  if (seen_roles & (1u << role)) return Status::duplicate_role;
+  seen_roles |= 1u << role;
+  const std::uint8_t flags = le::u8(b, at + 2);
+  if ((flags & ~1u) != 0 || le::u32(b, at + 12) != 0) return Status::bad_header;
+  n.role = static_cast<Role>(role);
+  n.layer_count = le::u8(b, at + 1);
+  n.residual = (flags & 1u) != 0;
+  n.input_frac_bits = le::i8(b, at + 3);
+  n.input_dim = le::u16(b, at + 4);
+  n.output_dim = le::u16(b, at + 6);
+  declared_size = le::u32(b, at + 8);
+  if (n.layer_count < 1 || n.layer_count > kMaxLayers) return Status::shape_mismatch;
+  if (n.input_dim < 1 || n.input_dim > kMaxDim || n.output_dim < 1 || n.output_dim > kMaxDim)
+    return Status::shape_mismatch;
+  if (n.residual && n.output_dim > n.input_dim) return Status::shape_mismatch;
+  return Status::ok;
+}
+
+// Layer descriptors: dimensions and chain, then activations, then Q-formats.
+inline Status parse_layer_descriptors(std::span<const std::byte> b, std::size_t at, NumberType type, NetworkView& n) {
+  for (int k = 0; k < n.layer_count; ++k) {
+    const std::size_t d = at + kLayerDescriptorSize * k;
+    LayerView& l = n.layers[k];
+    l.in = le::u16(b, d + 0);
+    l.out = le::u16(b, d + 2);
+    l.weight_frac_bits = le::i8(b, d + 5);
+    l.output_frac_bits = le::i8(b, d + 6);
+    if (le::u8(b, d + 7) != 0) return Status::bad_header;
+    const int expected_in = k == 0 ? n.input_dim : n.layers[k - 1].out;
+    if (l.in != expected_in || l.out < 1 || l.out > kMaxDim) return Status::shape_mismatch;
+  }
+  if (n.layers[n.layer_count - 1].out != n.output_dim) return Status::shape_mismatch;
+  for (int k = 0; k < n.layer_count; ++k) {
+    const std::uint8_t code = le::u8(b, at + kLayerDescriptorSize * k + 4);
+    if (!is_valid_activation(code)) return Status::bad_activation;
+    n.layers[k].activation = static_cast<Activation>(code);
+  }
+  const bool fixed = type == NumberType::fixed16;
+  auto q_ok = [fixed](int f) { return fixed ? frac_ok(f) : f == 0; };
+  if (!q_ok(n.input_frac_bits)) return Status::bad_q_format;
+  for (int k = 0; k < n.layer_count; ++k)
+    if (!q_ok(n.layers[k].weight_frac_bits) || !q_ok(n.layers[k].output_frac_bits)) return Status::bad_q_format;
+  return Status::ok;
+}
+
+// Assigns the normalisation and payload spans of a record of known size.
+inline void assign_payload_spans(std::span<const std::byte> record, NumberType type, NetworkView& n) {
+  std::size_t at = kNetworkHeaderSize + kLayerDescriptorSize * n.layer_count;
+  auto take = [&](std::size_t bytes) {
+    auto s = record.subspan(at, bytes);
+    at += bytes;
+    return s;
+  };
+  n.input_offset = take(4u * n.input_dim);
+  n.input_scale = take(4u * n.input_dim);
+  n.output_scale = take(4u * n.output_dim);
+  n.output_offset = take(4u * n.output_dim);
+  for (int k = 0; k < n.layer_count; ++k) {
+    LayerView& l = n.layers[k];
+    l.weight = take(static_cast<std::size_t>(l.in) * l.out * weight_bytes(type));
+    l.bias = take(4u * l.out);
+  }
+}
+
+// Step 7's value checks, after every record's structure is known to be sound.
+inline Status check_values(const BlobView& v) {
+  if (!std::isfinite(v.metadata.action_scale)) return Status::non_finite;
+  for (int i = 0; i < v.network_count; ++i) {
+    const NetworkView& n = v.networks[i];
+    if (!normalisation_ok(n)) return Status::non_finite;
+    if (v.number_type == NumberType::float32) {
+      for (int k = 0; k < n.layer_count; ++k)
+        if (!all_finite(n.layers[k].weight) || !all_finite(n.layers[k].bias)) return Status::non_finite;
+    }
+  }
+  if (v.number_type == NumberType::fixed16) {
+    for (int i = 0; i < v.network_count; ++i)
+      for (int k = 0; k < v.networks[i].layer_count; ++k)
+        if (!accumulator_headroom_ok(v.networks[i].layers[k])) return Status::bad_q_format;
+  }
+  return Status::ok;
+}
+
+}  // namespace blob
+
+inline Status parse_blob(std::span<const std::byte> b, BlobView& out) {
+  using namespace blob;
+  // 1-5: framing and integrity.
+  if (b.size() < kMinSize) return Status::truncated;
+  if (le::u8(b, 0) != 0x49 || le::u8(b, 1) != 0x4D || le::u8(b, 2) != 0x42 || le::u8(b, 3) != 0x52)
+    return Status::bad_magic;
+  if (le::u16(b, 4) != kFormatVersion) return Status::unsupported_version;
+  const std::uint32_t total = le::u32(b, 8);
+  if (total > b.size()) return Status::truncated;
+  if (total < b.size()) return Status::size_mismatch;
+  const std::size_t crc_at = total - kCrcSize;
+  if (crc32(b.first(crc_at)) != le::u32(b, crc_at)) return Status::crc_mismatch;
+
+  // 6: header and metadata fields.
+  const std::uint8_t number_type = le::u8(b, 12);
+  const std::uint8_t network_count = le::u8(b, 13);
+  if (le::u16(b, 6) != kHeaderSize || le::u32(b, 16) != kMetadataSize || number_type > 1 || network_count < 1 ||
+      network_count > kMaxNetworks || le::u16(b, 14) != 0 || le::u32(b, 20) != 0 || le::u32(b, 24) != 0 ||
+      le::u32(b, 28) != 0 || le::u16(b, kHeaderSize + 22) != 0 || le::u32(b, kHeaderSize + 28) != 0)
+    return Status::bad_header;
+  out.number_type = static_cast<NumberType>(number_type);
+  out.network_count = network_count;
+  BlobMetadata& m = out.metadata;
+  for (std::size_t i = 0; i < m.plant_id.size(); ++i) m.plant_id[i] = static_cast<char>(b[kHeaderSize + i]);
+  m.control_period_us = le::u32(b, kHeaderSize + 16);
+  m.bridge_horizon_steps = le::u16(b, kHeaderSize + 20);
+  m.action_scale = le::f32(b, kHeaderSize + 24);
+  for (std::size_t i = 0; i < m.provenance.size(); ++i) m.provenance[i] = static_cast<char>(b[kHeaderSize + 32 + i]);
+
+  // 7: network records, structure first.
+  std::size_t at = kFirstRecord;
+  unsigned seen_roles = 0;
+  for (int i = 0; i < network_count; ++i) {
+    NetworkView& n = out.networks[i];
+    n = NetworkView{};
+    if (crc_at - at < kNetworkHeaderSize) return Status::truncated;
+    std::uint32_t declared = 0;
+    if (Status s = parse_network_header(b, at, seen_roles, n, declared); s != Status::ok) return s;
+    if (crc_at - at < kNetworkHeaderSize + kLayerDescriptorSize * n.layer_count) return Status::truncated;
+    if (Status s = parse_layer_descriptors(b, at + kNetworkHeaderSize, out.number_type, n); s != Status::ok) return s;
+    const std::uint64_t expected = record_size(out.number_type, n.input_dim, n.output_dim, n.layers.data(), n.layer_count);
+    if (declared != expected || expected > crc_at - at) return Status::truncated;
+    assign_payload_spans(b.subspan(at, declared), out.number_type, n);
+    at += declared;
+  }
+  if (at != crc_at) return Status::size_mismatch;
+  return check_values(out);
+}
+
+}  // namespace imbrt

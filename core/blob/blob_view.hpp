@@ -1,0 +1,65 @@
+#pragma once
+// What parse_blob yields: decoded header/metadata fields and views (spans)
+// into the caller's buffer. The buffer must outlive the view.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "core/nn/activation.hpp"
+
+namespace imbrt {
+
+enum class Role : std::uint8_t { actor = 1, ve = 2, fallback = 3, critic = 4 };
+enum class NumberType : std::uint8_t { float32 = 0, fixed16 = 1 };
+
+inline constexpr int kMaxNetworks = 8;
+inline constexpr int kMaxLayers = 8;
+inline constexpr int kMaxDim = 256;
+
+struct LayerView {
+  int in = 0;
+  int out = 0;
+  Activation activation = Activation::identity;
+  int weight_frac_bits = 0;  // fixed point only
+  int output_frac_bits = 0;  // fixed point only
+  std::span<const std::byte> weight;  // [out][in], f32 or i16
+  std::span<const std::byte> bias;    // [out], f32 or i32
+};
+
+struct NetworkView {
+  Role role = Role::actor;
+  bool residual = false;
+  int input_frac_bits = 0;  // fixed point only
+  int input_dim = 0;
+  int output_dim = 0;
+  int layer_count = 0;
+  std::array<LayerView, kMaxLayers> layers{};
+  std::span<const std::byte> input_offset;   // f32[input_dim]
+  std::span<const std::byte> input_scale;    // f32[input_dim]
+  std::span<const std::byte> output_scale;   // f32[output_dim]
+  std::span<const std::byte> output_offset;  // f32[output_dim]
+};
+
+struct BlobMetadata {
+  std::array<char, 16> plant_id{};  // NUL-padded, may be full
+  std::uint32_t control_period_us = 0;
+  std::uint16_t bridge_horizon_steps = 0;
+  float action_scale = 0.0f;
+  std::array<char, 96> provenance{};  // NUL-padded, may be full
+};
+
+struct BlobView {
+  NumberType number_type = NumberType::float32;
+  int network_count = 0;
+  BlobMetadata metadata{};
+  std::array<NetworkView, kMaxNetworks> networks{};
+
+  const NetworkView* find(Role role) const {
+    for (int i = 0; i < network_count; ++i)
+      if (networks[i].role == role) return &networks[i];
+    return nullptr;
+  }
+};
+
+}  // namespace imbrt

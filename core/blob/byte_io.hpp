@@ -1,0 +1,35 @@
+#pragma once
+// Little-endian field reads from an unaligned byte buffer. The blob gives no
+// alignment guarantee, so values are assembled from bytes, never cast.
+#include <bit>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+namespace imbrt::le {
+
+inline std::uint8_t u8(std::span<const std::byte> b, std::size_t at) { return static_cast<std::uint8_t>(b[at]); }
+
+inline std::int8_t i8(std::span<const std::byte> b, std::size_t at) { return static_cast<std::int8_t>(u8(b, at)); }
+
+inline std::uint16_t u16(std::span<const std::byte> b, std::size_t at) {
+  return static_cast<std::uint16_t>(u8(b, at) | (u8(b, at + 1) << 8));
+}
+
+inline std::uint32_t u32(std::span<const std::byte> b, std::size_t at) {
+  return std::uint32_t{u8(b, at)} | (std::uint32_t{u8(b, at + 1)} << 8) | (std::uint32_t{u8(b, at + 2)} << 16) |
+         (std::uint32_t{u8(b, at + 3)} << 24);
+}
+
+inline std::int16_t i16(std::span<const std::byte> b, std::size_t at) { return static_cast<std::int16_t>(u16(b, at)); }
+
+inline std::int32_t i32(std::span<const std::byte> b, std::size_t at) { return static_cast<std::int32_t>(u32(b, at)); }
+
+inline float f32(std::span<const std::byte> b, std::size_t at) { return std::bit_cast<float>(u32(b, at)); }
+
+// Element i of a packed array of 2- or 4-byte values.
+inline float f32_at(std::span<const std::byte> b, std::size_t i) { return f32(b, 4 * i); }
+inline std::int16_t i16_at(std::span<const std::byte> b, std::size_t i) { return i16(b, 2 * i); }
+inline std::int32_t i32_at(std::span<const std::byte> b, std::size_t i) { return i32(b, 4 * i); }
+
+}  // namespace imbrt::le

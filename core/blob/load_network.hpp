@@ -1,0 +1,179 @@
+#pragma once
+// Loading a parsed blob into compiled models (the Prepare half of a
+// Prepare/Eval split): everything is validated first, then copied, so a
+// failed load changes nothing and the model already loaded stays usable.
+//
+//   BlobView view;                               // views into `bytes`
+//   if (parse_blob(bytes, view) != Status::ok) ...
+//   CartpoleActor<float> actor;  CartpoleVe<float> ve;  CartpoleFallback<float> fb;
+//   Status s = load_network(view, Role::actor, actor);                   // one network
+//   Status t = load_networks(view, LoadTarget{Role::actor, actor},       // several, all or nothing
+//                            LoadTarget{Role::ve, ve}, LoadTarget{Role::fallback, fb});
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+#include <utility>
+
+#include "core/blob/blob_reader.hpp"
+#include "core/blob/blob_view.hpp"
+#include "core/blob/byte_io.hpp"
+#include "core/nn/fixed16.hpp"
+#include "core/nn/mlp.hpp"
+#include "core/status.hpp"
+
+namespace imbrt {
+
+namespace detail {
+
+template <class Model>
+constexpr NumberType number_type_of() {
+  return std::is_same_v<typename Model::ScalarType, float> ? NumberType::float32 : NumberType::fixed16;
+}
+
+template <class Layer>
+Status check_layer(const LayerView& l, NumberType type) {
+  if (l.in != Layer::kIn || l.out != Layer::kOut || l.activation != Layer::kActivation) return Status::shape_mismatch;
+  const std::size_t w = blob::weight_bytes(type);
+  if (l.weight.size() != w * Layer::kIn * Layer::kOut || l.bias.size() != 4u * Layer::kOut) return Status::truncated;
+  if (type == NumberType::float32) {
+    if (!blob::all_finite(l.weight) || !blob::all_finite(l.bias)) return Status::non_finite;
+  } else {
+    if (!blob::frac_ok(l.weight_frac_bits) || !blob::frac_ok(l.output_frac_bits)) return Status::bad_q_format;
+    if (!blob::accumulator_headroom_ok(l)) return Status::bad_q_format;
+  }
+  return Status::ok;
+}
+
+template <class Model, std::size_t... I>
+Status check_layers(const NetworkView& n, NumberType type, std::index_sequence<I...>) {
+  Status s = Status::ok;
+  ((s = (s == Status::ok ? check_layer<typename Model::template Layer<I>>(n.layers[I], type) : s)), ...);
+  return s;
+}
+
+// Integer normalisation parameters of a fixed-point network; false when a
+// scale or offset does not fit the Q16.16 / int16 ranges.
+template <int In, int Out>
+bool make_fixed_normalisation(const NetworkView& n, NormalisationT<Fixed16, In, Out>& q) {
+  q.input_frac_bits = n.input_frac_bits;
+  const int last_frac = n.layers[n.layer_count - 1].output_frac_bits;
+  for (int i = 0; i < In; ++i) {
+    const double scale = le::f32_at(n.input_scale, i);
+    if (!fx::make_q16(le::f32_at(n.input_offset, i), q.input_offset_q16[i])) return false;
+    if (!fx::make_multiplier(scale * std::ldexp(1.0, n.input_frac_bits - fx::kPhysicalFracBits), q.input_multiplier[i]))
+      return false;
+  }
+  for (int j = 0; j < Out; ++j) {
+    const double scale = le::f32_at(n.output_scale, j);
+    if (!fx::make_q16(le::f32_at(n.output_offset, j), q.output_offset_q16[j])) return false;
+    if (!fx::make_multiplier(scale * std::ldexp(1.0, fx::kPhysicalFracBits - last_frac), q.output_multiplier[j]))
+      return false;
+  }
+  return true;
+}
+
+template <class Layer>
+void commit_layer(const LayerView& l, int in_frac, Layer& layer) {
+  for (int o = 0; o < Layer::kOut; ++o) {
+    for (int i = 0; i < Layer::kIn; ++i) {
+      const std::size_t at = static_cast<std::size_t>(o) * Layer::kIn + i;
+      if constexpr (std::is_same_v<typename Layer::Scalar, float>) {
+        layer.weight(o, i) = le::f32_at(l.weight, at);
+      } else {
+        layer.weight[at] = le::i16_at(l.weight, at);
+      }
+    }
+    if constexpr (std::is_same_v<typename Layer::Scalar, float>) {
+      layer.bias[o] = le::f32_at(l.bias, o);
+    } else {
+      layer.bias[o] = le::i32_at(l.bias, o);
+    }
+  }
+  if constexpr (!std::is_same_v<typename Layer::Scalar, float>) {
+    layer.set_formats(in_frac, l.weight_frac_bits, l.output_frac_bits);
+  }
+}
+
+template <class Model, std::size_t... I>
+void commit_layers(const NetworkView& n, Model& model, std::index_sequence<I...>) {
+  (commit_layer(n.layers[I], I == 0 ? n.input_frac_bits : n.layers[I == 0 ? 0 : I - 1].output_frac_bits,
+                std::get<I>(model.layers)),
+   ...);
+}
+
+}  // namespace detail
+
+// Validates network `role` of `blob` against Model's compiled shape without
+// touching any model. On success `*found` points at the network's view.
+template <class Model>
+Status check_network(const BlobView& blob, Role role, const NetworkView** found = nullptr) {
+  const NetworkView* n = blob.find(role);
+  if (n == nullptr) return Status::missing_network;
+  if (blob.number_type != detail::number_type_of<Model>()) return Status::number_type_mismatch;
+  if (n->layer_count != Model::kLayers || n->input_dim != Model::kIn || n->output_dim != Model::kOut ||
+      n->residual != Model::kResidual)
+    return Status::shape_mismatch;
+  if (Status s = detail::check_layers<Model>(*n, blob.number_type, std::make_index_sequence<Model::kLayers>{});
+      s != Status::ok)
+    return s;
+  if (n->input_offset.size() != 4u * Model::kIn || n->input_scale.size() != 4u * Model::kIn ||
+      n->output_scale.size() != 4u * Model::kOut || n->output_offset.size() != 4u * Model::kOut)
+    return Status::truncated;
+  if (!blob::normalisation_ok(*n)) return Status::non_finite;
+  if constexpr (detail::number_type_of<Model>() == NumberType::fixed16) {
+    if (!blob::frac_ok(n->input_frac_bits)) return Status::bad_q_format;
+    NormalisationT<Fixed16, Model::kIn, Model::kOut> probe;
+    if (!detail::make_fixed_normalisation(*n, probe)) return Status::bad_q_format;
+  }
+  if (found != nullptr) *found = n;
+  return Status::ok;
+}
+
+// Copies a network that check_network accepted into `model`. Cannot fail.
+template <class Model>
+void commit_network(const NetworkView& n, Model& model) {
+  detail::commit_layers(n, model, std::make_index_sequence<Model::kLayers>{});
+  if constexpr (detail::number_type_of<Model>() == NumberType::float32) {
+    for (int i = 0; i < Model::kIn; ++i) {
+      model.norm.input_offset[i] = le::f32_at(n.input_offset, i);
+      model.norm.input_scale[i] = le::f32_at(n.input_scale, i);
+    }
+    for (int j = 0; j < Model::kOut; ++j) {
+      model.norm.output_scale[j] = le::f32_at(n.output_scale, j);
+      model.norm.output_offset[j] = le::f32_at(n.output_offset, j);
+    }
+  } else {
+    detail::make_fixed_normalisation(n, model.norm);
+  }
+}
+
+template <class Model>
+Status load_network(const BlobView& blob, Role role, Model& model) {
+  const NetworkView* n = nullptr;
+  if (Status s = check_network<Model>(blob, role, &n); s != Status::ok) return s;
+  commit_network(*n, model);
+  return Status::ok;
+}
+
+// One model to fill from a blob, for load_networks.
+template <class Model>
+struct LoadTarget {
+  Role role;
+  Model& model;
+};
+template <class Model>
+LoadTarget(Role, Model&) -> LoadTarget<Model>;
+
+// Loads several networks of one blob all-or-nothing: every target is checked
+// before any is written; the first failure is returned and nothing changes.
+template <class... Models>
+Status load_networks(const BlobView& blob, LoadTarget<Models>... targets) {
+  Status s = Status::ok;
+  ((s = (s == Status::ok ? check_network<Models>(blob, targets.role) : s)), ...);
+  if (s != Status::ok) return s;
+  (commit_network(*blob.find(targets.role), targets.model), ...);
+  return Status::ok;
+}
+
+}  // namespace imbrt

@@ -1,0 +1,54 @@
+#pragma once
+// A fully connected layer y = act(W·x + b) with compile-time shapes, templated
+// on the number type. This file holds the primary template and the float
+// kernel (Eigen fixed-size, weights inside the object, no heap); the Fixed16
+// integer kernel is in dense_fixed16.hpp.
+#include <Eigen/Core>
+
+#include "core/nn/activation.hpp"
+
+namespace imbrt {
+
+template <class Scalar, int In, int Out, Activation Act>
+struct DenseT;
+
+// Storage order of float weights. Row-major was faster on Cortex-M4 and, for
+// these shapes, on x86 too (bench/results/inference.md); the option exists so
+// the benchmark can compare.
+inline constexpr int kDefaultDenseStorage = Eigen::RowMajor;
+
+template <int In, int Out, Activation Act, int Storage = kDefaultDenseStorage>
+struct DenseF32 {
+  static_assert(In >= 1 && In <= 256 && Out >= 1 && Out <= 256, "blob format limits dims to 1..256");
+  using Scalar = float;
+  static constexpr int kIn = In;
+  static constexpr int kOut = Out;
+  static constexpr Activation kActivation = Act;
+  // Eigen requires vectors to have their natural storage order.
+  static constexpr int kStorage = (In == 1 && Out != 1)   ? Eigen::ColMajor
+                                  : (Out == 1 && In != 1) ? Eigen::RowMajor
+                                                          : Storage;
+  using InVec = Eigen::Matrix<float, In, 1>;
+  using OutVec = Eigen::Matrix<float, Out, 1>;
+  using WeightMatrix = Eigen::Matrix<float, Out, In, kStorage>;
+
+  WeightMatrix weight = WeightMatrix::Zero();  // weight(o, i)
+  OutVec bias = OutVec::Zero();
+
+  void forward(const InVec& x, OutVec& y) const {
+    y.noalias() = weight * x;
+    y += bias;
+    if constexpr (Act == Activation::relu) {
+      y = y.cwiseMax(0.0f);
+    } else if constexpr (Act == Activation::tanh) {
+      y = y.array().tanh().matrix();
+    }
+  }
+};
+
+template <int In, int Out, Activation Act>
+struct DenseT<float, In, Out, Act> : DenseF32<In, Out, Act> {};
+
+}  // namespace imbrt
+
+#include "core/nn/dense_fixed16.hpp"

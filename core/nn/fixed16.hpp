@@ -1,0 +1,79 @@
+#pragma once
+// The fixed-point number type: int16 values in a per-tensor power-of-two
+// Q-format (value = int16 / 2^frac_bits), int32 accumulation. `Fixed16` is only
+// a tag that selects the integer kernels; the helpers below are the integer
+// building blocks they share. Everything here is integer-only so that the
+// inference path runs on a microcontroller without an FPU.
+#include <cstdint>
+#include <limits>
+
+namespace imbrt {
+
+struct Fixed16 {};
+
+namespace fx {
+
+inline constexpr int kMaxFracBits = 15;
+// Physical values on the integer-only entry points are Q16.16.
+inline constexpr int kPhysicalFracBits = 16;
+
+// Activations saturate symmetrically to [-32767, 32767]: with -32768 excluded,
+// |x| <= 32767 holds for every layer input, which is exactly what the load-time
+// overflow rule |bias| + sum|w|·32767 < 2^31 assumes (docs/blob-format.md).
+inline constexpr std::int16_t kQ16Max = 32767;
+
+constexpr std::int16_t saturate16(std::int64_t v) {
+  if (v > kQ16Max) return kQ16Max;
+  if (v < -kQ16Max) return -kQ16Max;
+  return static_cast<std::int16_t>(v);
+}
+
+constexpr std::int32_t saturate32(std::int64_t v) {
+  if (v > std::numeric_limits<std::int32_t>::max()) return std::numeric_limits<std::int32_t>::max();
+  if (v < std::numeric_limits<std::int32_t>::min()) return std::numeric_limits<std::int32_t>::min();
+  return static_cast<std::int32_t>(v);
+}
+
+// v / 2^shift rounded to nearest (add half, then arithmetic shift: ties go
+// towards +infinity); a negative shift multiplies by 2^-shift. Done in 64 bits
+// so the rounding addend can never overflow. |shift| must be <= 62.
+constexpr std::int64_t rounding_shift(std::int64_t v, int shift) {
+  if (shift > 0) return (v + (std::int64_t{1} << (shift - 1))) >> shift;
+  return v * (std::int64_t{1} << -shift);
+}
+
+// Rescales an int32 accumulator to an int16 with rounding and saturation.
+constexpr std::int16_t rescale_to_16(std::int32_t acc, int shift) {
+  return saturate16(rounding_shift(acc, shift));
+}
+
+// A real multiplier r represented as mantissa · 2^-shift, mantissa in
+// [2^30, 2^31) in magnitude: applying it is one 32×32→64 multiply and a
+// rounding shift (the usual integer requantisation trick, cf. TFLM/CMSIS-NN).
+struct QMultiplier {
+  std::int32_t mantissa = 0;
+  int shift = 0;  // all-zero default keeps never-loaded models in .bss
+  constexpr std::int64_t apply(std::int32_t x) const {
+    return rounding_shift(static_cast<std::int64_t>(x) * mantissa, shift);
+  }
+};
+
+}  // namespace fx
+}  // namespace imbrt
+
+namespace imbrt::fx {
+
+// Float <-> Q16.16 conversion for the float entry point of a fixed-point
+// model. Boundary only: the integer path itself never touches floats.
+constexpr std::int32_t q16_from_float(float v) {
+  if (!(v == v)) return 0;  // NaN
+  constexpr float kLimit = 32767.99998f;
+  if (v >= kLimit) return std::numeric_limits<std::int32_t>::max();
+  if (v <= -kLimit) return -std::numeric_limits<std::int32_t>::max();
+  const float scaled = v * 65536.0f;
+  return static_cast<std::int32_t>(scaled >= 0 ? scaled + 0.5f : scaled - 0.5f);
+}
+
+constexpr float q16_to_float(std::int32_t v) { return static_cast<float>(v) * (1.0f / 65536.0f); }
+
+}  // namespace imbrt::fx
