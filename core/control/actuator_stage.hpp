@@ -1,0 +1,41 @@
+#pragma once
+// The last stage before the actuator: whatever the controller produced, what
+// leaves here is finite, within the actuator range and rate-limited. A
+// non-finite request is replaced by the previous command (held, not jumped
+// to zero) and counted, so no NaN or Inf ever reaches the actuator.
+#include <cmath>
+#include <cstdint>
+
+namespace imbrt {
+
+struct ActuatorConfig {
+  float limit = 1.0f;       // |command| ≤ limit (actor units; force = action_scale · command)
+  float max_delta = 0.5f;   // |command_k − command_{k−1}| ≤ max_delta per period
+};
+
+struct ActuatorOutput {
+  float command = 0;
+  bool sanitised = false;   // the request was NaN/Inf
+  bool clamped = false;     // the request was beyond the range
+  bool rate_limited = false;
+};
+
+constexpr float clamp_to(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
+
+inline ActuatorOutput shape_command(const ActuatorConfig& cfg, float request, float previous) {
+  ActuatorOutput out;
+  float v = request;
+  if (!std::isfinite(v)) {
+    out.sanitised = true;
+    v = std::isfinite(previous) ? previous : 0.0f;
+  }
+  const float ranged = clamp_to(v, -cfg.limit, cfg.limit);
+  out.clamped = ranged != v;
+  const float prev = std::isfinite(previous) ? previous : 0.0f;
+  const float limited = clamp_to(ranged, prev - cfg.max_delta, prev + cfg.max_delta);
+  out.rate_limited = limited != ranged;
+  out.command = clamp_to(limited, -cfg.limit, cfg.limit);
+  return out;
+}
+
+}  // namespace imbrt

@@ -1,0 +1,191 @@
+#pragma once
+// One control period: sensor sample in, actuator command out.
+//
+//   predict  (VE on the last estimate and the last APPLIED action; every cycle)
+//   validate (finite, range, fresh, frozen, rate, VE residual)
+//   estimate (the measurement, or per MissingPolicy the prediction / last good)
+//   failsafe (pure state machine, time passed in)
+//   control  (actor, fallback and brake all evaluated every cycle; the mode selects)
+//   shape    (sanitise, clamp, rate-limit)
+//
+// Every cycle does the same bounded work whatever the mode: no heap, no
+// exceptions, no data-dependent loops. The networks are held by reference and
+// only need `forward(const std::array<float, kIn>&, std::array<float, kOut>&) const`
+// in physical units, so the step is the same for float and fixed-point models.
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "core/control/actuator_stage.hpp"
+#include "core/control/control_config.hpp"
+#include "core/control/failsafe.hpp"
+#include "core/control/health.hpp"
+#include "core/control/sample.hpp"
+#include "core/control/tick.hpp"
+#include "core/control/validator.hpp"
+
+namespace imbrt {
+
+struct StepOutput {
+  float command = 0;  // what to write to the actuator (finite, shaped)
+  Mode mode = Mode::nominal;
+  Verdict verdict = Verdict::missing;
+  StateVector estimate{};
+  StateVector prediction{};
+};
+
+template <class Actor, class Ve, class Fallback>
+class ControlStep {
+  static_assert(Actor::kIn == kStateDim && Actor::kOut == 1, "actor: state → action");
+  static_assert(Ve::kIn == kStateDim + 1 && Ve::kOut == kStateDim, "VE: (state, action) → state");
+  static_assert(Fallback::kIn == kStateDim && Fallback::kOut == 1, "fallback: state → action");
+
+ public:
+  ControlStep(const Actor& actor, const Ve& ve, const Fallback& fallback, const ControlConfig& cfg)
+      : actor_(actor), ve_(ve), fallback_(fallback), cfg_(cfg) {}
+
+  // Starts a new run at `now`; the first good sample initialises the estimate.
+  void reset(Tick now) {
+    validator_.reset();
+    failsafe_ = failsafe_initial(now);
+    estimate_ = {};
+    have_estimate_ = false;
+    applied_ = 0;
+    applied_before_ = 0;
+    health_ = {};
+  }
+
+  StepOutput step(const SensorSample& sample, Tick now) {
+    StepOutput out;
+    out.prediction = predict();
+
+    const std::uint32_t since_good = elapsed_ticks(now, failsafe_.last_good_tick);
+    const std::uint32_t periods =
+        (since_good + cfg_.period_ticks / 2) / (cfg_.period_ticks == 0 ? 1 : cfg_.period_ticks);
+    const auto checked =
+        validator_.check(cfg_.validator, sample, out.prediction, periods < 1 ? 1 : periods, now);
+    out.verdict = checked.verdict;
+    const bool good = checked.verdict == Verdict::good;
+    if (sample.present) health_.last_residual = checked.residual_max;
+
+    update_estimate(good, sample.value, out.prediction);
+    out.estimate = estimate_;
+
+    const Mode before = failsafe_.mode;
+    failsafe_ = failsafe_update(cfg_.failsafe, failsafe_, envelope_inputs(good), now);
+    out.mode = cfg_.failsafe_enabled ? failsafe_.mode : Mode::nominal;
+    if (cfg_.failsafe_enabled && out.mode != before) {
+      if (out.mode == Mode::fallback) count_up(health_.fallback_activations);
+      if (out.mode == Mode::safe_stop) count_up(health_.safe_stop_activations);
+    }
+
+    const float request = select_request(out.mode, good);
+    const ActuatorOutput shaped = shape_command(cfg_.actuator, request, applied_);
+    if (shaped.sanitised) count_up(health_.commands_sanitised);
+    out.command = shaped.command;
+    applied_before_ = applied_;
+    applied_ = shaped.command;
+
+    record(out);
+    return out;
+  }
+
+  // The actuator port's answer to the last command: when it was not
+  // acknowledged the actuator still applies the previous one, and that is
+  // what the VE must predict with.
+  void acknowledge(bool acknowledged) {
+    if (acknowledged) return;
+    applied_ = applied_before_;
+    count_up(health_.commands_unacknowledged);
+  }
+
+  // Link-level counters from the frame receiver, so one record holds everything.
+  void count_frame_bad() { count_up(health_.frames_bad); }
+  void count_frame_out_of_order() { count_up(health_.frames_out_of_order); }
+
+  const HealthRecord& health() const { return health_; }
+  const FailsafeState& failsafe_state() const { return failsafe_; }
+  const StateVector& estimate() const { return estimate_; }
+  float applied_action() const { return applied_; }
+  const ControlConfig& config() const { return cfg_; }
+
+ private:
+  StateVector predict() const {
+    std::array<float, kStateDim + 1> in{};
+    for (int i = 0; i < kStateDim; ++i) in[i] = estimate_[i];
+    in[kStateDim] = applied_;
+    StateVector next{};
+    ve_.forward(in, next);
+    return next;
+  }
+
+  void update_estimate(bool good, const StateVector& measured, StateVector prediction) {
+    bool prediction_finite = true;
+    for (float v : prediction) prediction_finite = prediction_finite && std::isfinite(v);
+    if (!prediction_finite) {
+      count_up(health_.predictions_invalid);
+      prediction = estimate_;
+    }
+    if (good) {
+      estimate_ = measured;
+      have_estimate_ = true;
+      return;
+    }
+    if (!have_estimate_) return;  // nothing trustworthy yet: keep the initial state
+    estimate_ = cfg_.missing == MissingPolicy::predict ? prediction : validator_.last_good();
+  }
+
+  FailsafeInputs envelope_inputs(bool good) const {
+    const EnvelopeConfig& e = cfg_.envelope;
+    FailsafeInputs in;
+    in.sample_good = good;
+    bool outside = false, beyond = false, inside = true;
+    for (int i = 0; i < kStateDim; ++i) {
+      const float a = std::fabs(estimate_[i]);
+      outside = outside || !(a <= e.guard_abs[i]);  // NaN counts as outside
+      beyond = beyond || !(a <= e.limit_abs[i]);
+      inside = inside && a < e.recovery_abs[i];
+    }
+    in.outside_envelope = have_estimate_ && outside;
+    in.beyond_limits = have_estimate_ && beyond;
+    in.inside_recovery = have_estimate_ && inside;
+    return in;
+  }
+
+  float select_request(Mode mode, bool good) const {
+    std::array<float, 1> actor_out{}, fallback_out{};
+    actor_.forward(estimate_, actor_out);
+    fallback_.forward(estimate_, fallback_out);
+    const float brake = -cfg_.brake_gain * estimate_[1];
+    if (!good && cfg_.missing == MissingPolicy::zero_action) return 0.0f;
+    switch (mode) {
+      case Mode::nominal:
+      case Mode::bridging: return actor_out[0];
+      case Mode::fallback: return fallback_out[0];
+      case Mode::safe_stop: return brake;
+    }
+    return 0.0f;
+  }
+
+  void record(const StepOutput& out) {
+    health_.mode = out.mode;
+    health_.last_verdict = out.verdict;
+    count_up(health_.steps);
+    count_up(health_.verdicts[static_cast<int>(out.verdict)]);
+    count_up(health_.steps_in_mode[static_cast<int>(out.mode)]);
+  }
+
+  const Actor& actor_;
+  const Ve& ve_;
+  const Fallback& fallback_;
+  ControlConfig cfg_;
+  SampleValidator validator_{};
+  FailsafeState failsafe_{};
+  StateVector estimate_{};
+  bool have_estimate_ = false;
+  float applied_ = 0;
+  float applied_before_ = 0;
+  HealthRecord health_{};
+};
+
+}  // namespace imbrt

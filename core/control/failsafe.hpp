@@ -1,0 +1,131 @@
+#pragma once
+// Failsafe state machine, in the spirit of PX4's commander failsafe framework:
+// modes ordered by severity, one clear condition per escalation, debounces and
+// trust restoration as explicit counters, and time passed in as an argument.
+// failsafe_update is a pure function (state, inputs, now) -> state, so every
+// transition can be tested by stepping simulated time.
+//
+//   nominal   — the actor runs on validated measurements
+//   bridging  — samples are missing/rejected: the actor runs on the VE's
+//               dead-reckoned state, for at most bridge_horizon_ticks
+//   fallback  — bridging ran out, or the state left the safety envelope
+//               (runtime performance guard): a linear state-feedback
+//               controller takes over (Simplex)
+//   safe_stop — no good data for stop_horizon_ticks, or the state is beyond
+//               the plant's limits: brake the cart
+#include <cstdint>
+
+#include "core/control/tick.hpp"
+
+namespace imbrt {
+
+enum class Mode : std::uint8_t { nominal = 0, bridging = 1, fallback = 2, safe_stop = 3 };
+inline constexpr int kModeCount = 4;
+
+constexpr const char* to_string(Mode m) {
+  switch (m) {
+    case Mode::nominal: return "nominal";
+    case Mode::bridging: return "bridging";
+    case Mode::fallback: return "fallback";
+    case Mode::safe_stop: return "safe_stop";
+  }
+  return "unknown";
+}
+
+struct FailsafeConfig {
+  std::uint32_t bridge_horizon_ticks = 50u * 20000u;  // longest dead reckoning without a good sample
+  std::uint32_t stop_horizon_ticks = 150u * 20000u;   // no good sample for this long: safe stop
+  std::uint16_t bridge_debounce = 1;    // consecutive bad samples before leaving nominal
+  std::uint16_t envelope_debounce = 2;  // consecutive steps outside the safety envelope
+  std::uint16_t limit_debounce = 1;     // consecutive steps beyond the plant's limits
+  std::uint16_t trust_samples = 5;      // consecutive good samples to restore trust
+  std::uint16_t settle_steps = 25;      // steps inside the recovery envelope before fallback → nominal
+};
+
+struct FailsafeInputs {
+  bool sample_good = false;        // this period's sample passed validation
+  bool outside_envelope = false;   // the estimate left the safety envelope
+  bool inside_recovery = false;    // the estimate is well inside (tighter recovery envelope)
+  bool beyond_limits = false;      // the estimate is beyond the plant's hard limits
+};
+
+struct FailsafeState {
+  Mode mode = Mode::nominal;
+  Tick last_good_tick = 0;
+  bool had_good = false;            // until the first good sample, "since good" counts from start
+  std::uint16_t bad_streak = 0;
+  std::uint16_t good_streak = 0;
+  std::uint16_t envelope_streak = 0;
+  std::uint16_t limit_streak = 0;
+  std::uint16_t settle_streak = 0;
+  bool stop_latched = false;        // safe stop entered because of the plant's limits
+};
+
+namespace failsafe_detail {
+constexpr std::uint16_t bump(std::uint16_t v, bool condition) {
+  if (!condition) return 0;
+  return v == 0xFFFFu ? v : static_cast<std::uint16_t>(v + 1);
+}
+constexpr Mode more_severe(Mode a, Mode b) {
+  return static_cast<std::uint8_t>(a) >= static_cast<std::uint8_t>(b) ? a : b;
+}
+}  // namespace failsafe_detail
+
+// `start_tick` seeds last_good_tick so that a runtime that never sees a good
+// sample still escalates on time.
+constexpr FailsafeState failsafe_initial(Tick start_tick) {
+  FailsafeState s;
+  s.last_good_tick = start_tick;
+  return s;
+}
+
+constexpr FailsafeState failsafe_update(const FailsafeConfig& cfg, const FailsafeState& prev,
+                                        const FailsafeInputs& in, Tick now) {
+  using failsafe_detail::bump;
+  using failsafe_detail::more_severe;
+  FailsafeState s = prev;
+  s.good_streak = bump(prev.good_streak, in.sample_good);
+  s.bad_streak = bump(prev.bad_streak, !in.sample_good);
+  s.envelope_streak = bump(prev.envelope_streak, in.outside_envelope);
+  s.limit_streak = bump(prev.limit_streak, in.beyond_limits);
+  s.settle_streak = bump(prev.settle_streak, in.inside_recovery && in.sample_good);
+  if (in.sample_good) {
+    s.last_good_tick = now;
+    s.had_good = true;
+  }
+  const std::uint32_t since_good = elapsed_ticks(now, s.last_good_tick);
+  const bool trusted = s.good_streak >= cfg.trust_samples;
+
+  // Escalation: the most severe condition that holds wins; a mode is never
+  // lowered by escalation, only by the explicit recovery rules below.
+  Mode target = Mode::nominal;
+  if (s.bad_streak >= cfg.bridge_debounce) target = Mode::bridging;
+  if (since_good > cfg.bridge_horizon_ticks || s.envelope_streak >= cfg.envelope_debounce)
+    target = Mode::fallback;
+  if (s.limit_streak >= cfg.limit_debounce) s.stop_latched = true;
+  if (since_good > cfg.stop_horizon_ticks || s.stop_latched) target = Mode::safe_stop;
+  Mode next = more_severe(prev.mode, target);
+
+  // Recovery: trust is restored slowly, one level of evidence per mode.
+  if (next == prev.mode && target < prev.mode) {
+    switch (prev.mode) {
+      case Mode::bridging:
+        if (trusted) next = Mode::nominal;
+        break;
+      case Mode::fallback:
+        if (trusted && s.settle_streak >= cfg.settle_steps) next = Mode::nominal;
+        break;
+      case Mode::safe_stop:
+        // A stop caused by the limits is latched; one caused by lost data
+        // hands back to the simple controller once the data is trusted again.
+        if (trusted) next = Mode::fallback;
+        break;
+      case Mode::nominal:
+        break;
+    }
+  }
+  s.mode = next;
+  return s;
+}
+
+}  // namespace imbrt

@@ -1,0 +1,33 @@
+#pragma once
+// The health record the control step keeps: what a telemetry link reports and
+// what the fault campaign reads to count detections. Counters saturate
+// instead of wrapping.
+#include <array>
+#include <cstdint>
+
+#include "core/control/failsafe.hpp"
+#include "core/control/validator.hpp"
+
+namespace imbrt {
+
+struct HealthRecord {
+  Mode mode = Mode::nominal;
+  Verdict last_verdict = Verdict::missing;
+  float last_residual = 0;         // max |z − prediction| / bound of the last checked sample
+  std::uint32_t steps = 0;
+  std::array<std::uint32_t, kVerdictCount> verdicts{};  // samples by verdict (good, missing, each rejection)
+  std::array<std::uint32_t, kModeCount> steps_in_mode{};
+  std::uint32_t frames_bad = 0;          // CRC failures on the link (reported by the receiver)
+  std::uint32_t frames_out_of_order = 0; // duplicates and reordered frames dropped
+  std::uint32_t fallback_activations = 0;
+  std::uint32_t safe_stop_activations = 0;
+  std::uint32_t commands_sanitised = 0;  // non-finite requests stopped at the actuator stage
+  std::uint32_t commands_unacknowledged = 0;
+  std::uint32_t predictions_invalid = 0; // the VE produced a non-finite state
+};
+
+constexpr void count_up(std::uint32_t& c) {
+  if (c != 0xFFFFFFFFu) ++c;
+}
+
+}  // namespace imbrt

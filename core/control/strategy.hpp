@@ -1,0 +1,73 @@
+#pragma once
+// The four strategies the fault campaign compares, as presets of one
+// ControlConfig: ours and three baselines.
+#include <cstdint>
+#include <cstring>
+
+#include "core/control/control_config.hpp"
+
+namespace imbrt {
+
+enum class Strategy : std::uint8_t {
+  ve_bridging = 0,  // full validation + VE dead reckoning + failsafe (ours)
+  hold_last,        // classic checks; a bad sample is replaced by the last good one
+  zero_action,      // classic checks; command 0 while the sample is bad
+  no_detection,     // whatever arrives goes to the actor; only the actuator stage sanitises
+};
+inline constexpr int kStrategyCount = 4;
+
+constexpr const char* to_string(Strategy s) {
+  switch (s) {
+    case Strategy::ve_bridging: return "ve-bridging";
+    case Strategy::hold_last: return "hold-last";
+    case Strategy::zero_action: return "zero-action";
+    case Strategy::no_detection: return "no-detection";
+  }
+  return "unknown";
+}
+
+// Parses the names above; false if unknown.
+inline bool strategy_from_string(const char* name, Strategy& out) {
+  for (int i = 0; i < kStrategyCount; ++i) {
+    const auto s = static_cast<Strategy>(i);
+    if (std::strcmp(name, to_string(s)) == 0) {
+      out = s;
+      return true;
+    }
+  }
+  return false;
+}
+
+// `base` carries the tuned thresholds and horizons; the strategy switches the
+// mechanisms on and off.
+constexpr ControlConfig apply_strategy(ControlConfig base, Strategy s) {
+  switch (s) {
+    case Strategy::ve_bridging:
+      base.validator.enabled = true;
+      base.validator.check_residual = true;
+      base.missing = MissingPolicy::predict;
+      base.failsafe_enabled = true;
+      break;
+    case Strategy::hold_last:
+      base.validator.enabled = true;
+      base.validator.check_residual = false;  // no model to compare against
+      base.missing = MissingPolicy::hold_last;
+      base.failsafe_enabled = false;
+      break;
+    case Strategy::zero_action:
+      base.validator.enabled = true;
+      base.validator.check_residual = false;
+      base.missing = MissingPolicy::zero_action;
+      base.failsafe_enabled = false;
+      break;
+    case Strategy::no_detection:
+      base.validator.enabled = false;
+      base.validator.check_residual = false;
+      base.missing = MissingPolicy::hold_last;
+      base.failsafe_enabled = false;
+      break;
+  }
+  return base;
+}
+
+}  // namespace imbrt

@@ -1,0 +1,136 @@
+#pragma once
+// Sample validation: decides whether a sensor sample may be trusted as the
+// state. Checks run in a fixed order and all of them run in bounded time
+// (a fixed number of components, no data-dependent loops). The first failing
+// check names the verdict, so the health record can count rejections by cause.
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#include "core/control/sample.hpp"
+#include "core/control/tick.hpp"
+
+namespace imbrt {
+
+enum class Verdict : std::uint8_t {
+  good = 0,
+  missing,      // nothing arrived
+  stale,        // arrived, but older than max_age (a late sample)
+  non_finite,   // NaN or Inf in some component
+  out_of_range, // beyond what the physical sensor can report
+  frozen,       // bit-identical to the previous samples for too long (stuck sensor)
+  rate,         // moved faster than the plant can move since the last good sample
+  residual,     // inconsistent with the VE's prediction
+};
+inline constexpr int kVerdictCount = 8;
+
+constexpr const char* to_string(Verdict v) {
+  switch (v) {
+    case Verdict::good: return "good";
+    case Verdict::missing: return "missing";
+    case Verdict::stale: return "stale";
+    case Verdict::non_finite: return "non_finite";
+    case Verdict::out_of_range: return "out_of_range";
+    case Verdict::frozen: return "frozen";
+    case Verdict::rate: return "rate";
+    case Verdict::residual: return "residual";
+  }
+  return "unknown";
+}
+
+struct ValidatorConfig {
+  bool enabled = true;          // false: every sample that arrives is "good" (no detection)
+  bool check_residual = true;   // needs a VE prediction
+  std::uint32_t max_age_ticks = 30000;           // > one period of transport delay is late
+  StateVector range_abs{4.8f, 20.0f, 1.6f, 30.0f};  // sensor's physical measuring range
+  StateVector max_step{0.3f, 0.6f, 0.15f, 1.0f};    // plausible change per period
+  StateVector residual_abs{0.02f, 0.08f, 0.02f, 0.08f};  // one-step VE residual bound
+  float residual_growth = 0.5f;  // bound widens by this fraction per period without a good sample
+  std::uint16_t frozen_samples = 4;  // this many bit-identical samples in a row = stuck
+};
+
+// Remembers the last good sample and the run of identical samples; the
+// checks themselves are pure given that memory.
+class SampleValidator {
+ public:
+  struct Result {
+    Verdict verdict = Verdict::missing;
+    float residual_max = 0;  // max over components of |z - prediction| / bound (0 if not computed)
+  };
+
+  // `prediction` is the VE's one-step prediction of the state at this
+  // sample; `periods_since_good` is how many control periods ago the last
+  // good sample was taken (1 in steady state).
+  Result check(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& prediction,
+               std::uint32_t periods_since_good, Tick now) {
+    Result r;
+    if (!s.present) {
+      r.verdict = Verdict::missing;
+      return r;
+    }
+    const bool same_as_previous = have_previous_ && bit_equal(s.value, previous_);
+    identical_run_ = same_as_previous ? saturating_inc(identical_run_) : 1;
+    previous_ = s.value;
+    have_previous_ = true;
+    if (!cfg.enabled) {
+      r.verdict = Verdict::good;
+      accept(s.value);
+      return r;
+    }
+    r.verdict = classify(cfg, s, prediction, periods_since_good, now, r.residual_max);
+    if (r.verdict == Verdict::good) accept(s.value);
+    return r;
+  }
+
+  bool has_good() const { return have_good_; }
+  const StateVector& last_good() const { return last_good_; }
+  void reset() { *this = SampleValidator{}; }
+
+ private:
+  Verdict classify(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& prediction,
+                   std::uint32_t periods_since_good, Tick now, float& residual_max) const {
+    if (elapsed_ticks(now, s.stamp) > cfg.max_age_ticks) return Verdict::stale;
+    bool finite = true, in_range = true, rate_ok = true, residual_ok = true;
+    // Clamp the gap so that the widening factor stays bounded.
+    const float gap = static_cast<float>(periods_since_good < 1000u ? periods_since_good : 1000u);
+    const float widen = 1.0f + cfg.residual_growth * (gap > 1.0f ? gap - 1.0f : 0.0f);
+    for (int i = 0; i < kStateDim; ++i) {
+      const float z = s.value[i];
+      finite = finite && std::isfinite(z);
+      in_range = in_range && std::fabs(z) <= cfg.range_abs[i];
+      if (have_good_) rate_ok = rate_ok && std::fabs(z - last_good_[i]) <= cfg.max_step[i] * gap;
+      const float bound = cfg.residual_abs[i] * widen;
+      const float ratio = std::fabs(z - prediction[i]) / bound;
+      // NaN compares false: an unusable prediction does not reject a sample.
+      if (ratio > residual_max) residual_max = ratio;
+      residual_ok = residual_ok && !(ratio > 1.0f);
+    }
+    if (!finite) {
+      residual_max = 0;
+      return Verdict::non_finite;
+    }
+    if (!in_range) return Verdict::out_of_range;
+    if (identical_run_ >= cfg.frozen_samples) return Verdict::frozen;
+    if (!rate_ok) return Verdict::rate;
+    if (cfg.check_residual && have_good_ && !residual_ok) return Verdict::residual;
+    return Verdict::good;
+  }
+
+  void accept(const StateVector& z) {
+    last_good_ = z;
+    have_good_ = true;
+  }
+  static bool bit_equal(const StateVector& a, const StateVector& b) {
+    return std::memcmp(a.data(), b.data(), sizeof(float) * kStateDim) == 0;
+  }
+  static std::uint16_t saturating_inc(std::uint16_t v) { return v == 0xFFFFu ? v : static_cast<std::uint16_t>(v + 1); }
+
+  StateVector last_good_{};
+  StateVector previous_{};
+  bool have_good_ = false;
+  bool have_previous_ = false;
+  std::uint16_t identical_run_ = 0;
+};
+
+}  // namespace imbrt

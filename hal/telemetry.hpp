@@ -1,0 +1,16 @@
+#pragma once
+// Telemetry: the runtime publishes its health record and the step's output
+// once per period; a target may send, log or drop it, but must not block.
+#include <concepts>
+
+#include "core/control/control_step.hpp"
+#include "core/control/health.hpp"
+
+namespace imbrt::hal {
+
+template <class T>
+concept Telemetry = requires(T& t, const HealthRecord& h, const StepOutput& o) {
+  { t.publish(h, o) } -> std::same_as<void>;
+};
+
+}  // namespace imbrt::hal

@@ -1,0 +1,20 @@
+# Control-step tests: ticks, validator, failsafe state machine, actuator
+# stage, estimator/step, and a separate executable counting heap allocations.
+add_executable(test_control
+  test_tick.cpp
+  test_validator.cpp
+  test_failsafe.cpp
+  test_actuator_stage.cpp
+  test_control_step.cpp)
+target_compile_options(test_control PRIVATE ${IMBRT_WARNINGS})
+target_link_libraries(test_control PRIVATE imbrt_hal GTest::gtest_main)
+gtest_discover_tests(test_control)
+
+# Replaces the global operator new, so it lives in its own executable.
+add_executable(test_control_no_alloc test_no_allocation.cpp)
+target_compile_options(test_control_no_alloc PRIVATE ${IMBRT_WARNINGS})
+target_link_libraries(test_control_no_alloc PRIVATE imbrt_hal GTest::gtest_main)
+if(IMBRT_SANITIZED)
+  target_compile_definitions(test_control_no_alloc PRIVATE IMBRT_SANITIZED=1)
+endif()
+gtest_discover_tests(test_control_no_alloc)

@@ -1,0 +1,162 @@
+// The control step with stand-in models: estimation while samples are
+// missing, the strategies as configurations, the actuator never seeing NaN,
+// acknowledgement handling, and the mode switches reaching the command.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "core/control/control_step.hpp"
+#include "core/control/strategy.hpp"
+#include "tests/control/stand_in_models.hpp"
+#include "tools/plant/cartpole.hpp"
+
+namespace imbrt {
+namespace {
+
+using test::EulerVe;
+using test::LinearPolicy;
+using Step = ControlStep<LinearPolicy, EulerVe, LinearPolicy>;
+
+StateVector state_of(const imb::plant::CartPoleState& s) {
+  return {static_cast<float>(s.x), static_cast<float>(s.x_dot), static_cast<float>(s.theta),
+          static_cast<float>(s.theta_dot)};
+}
+
+// Plant and step in lockstep; `deliver(k)` decides whether step k's sample arrives.
+struct Loop {
+  explicit Loop(Strategy s, ControlConfig base = {}) : step(actor, ve, fallback, apply_strategy(base, s)) {
+    plant.reset(imb::plant::CartPoleState{0.05, 0.0, 0.03, 0.0});
+    step.reset(now);
+  }
+  LinearPolicy actor = LinearPolicy::lqr();
+  LinearPolicy fallback = LinearPolicy::lqr();
+  EulerVe ve;
+  imb::plant::CartPole plant;
+  Step step;
+  Tick now = 0;
+  std::uint32_t seq = 0;
+  StepOutput last{};
+  StateVector sampled_truth{};  // the plant's state when the last sample was taken
+
+  template <class Deliver>
+  bool run(int steps, Deliver deliver) {
+    for (int k = 0; k < steps; ++k) {
+      SensorSample s;
+      s.value = state_of(plant.state());  // `deliver` may corrupt it
+      sampled_truth = s.value;
+      s.present = deliver(k, s);
+      s.sequence = seq++;
+      s.stamp = now;
+      last = step.step(s, now);
+      if (!std::isfinite(last.command)) return false;
+      if (plant.step(last.command).terminated) return false;
+      now += 20000;
+    }
+    return true;
+  }
+};
+
+bool always(int, SensorSample&) { return true; }
+
+TEST(ControlStep, NominalEpisodeBalances) {
+  Loop loop(Strategy::ve_bridging);
+  EXPECT_TRUE(loop.run(500, always));
+  EXPECT_EQ(loop.last.mode, Mode::nominal);
+  EXPECT_EQ(loop.step.health().verdicts[static_cast<int>(Verdict::good)], 500u);
+}
+
+TEST(ControlStep, MissingSamplesAreBridgedByThePrediction) {
+  Loop loop(Strategy::ve_bridging);
+  ASSERT_TRUE(loop.run(100, always));
+  ASSERT_TRUE(loop.run(20, [](int, SensorSample&) { return false; }));
+  EXPECT_EQ(loop.last.mode, Mode::bridging);
+  // The stand-in VE is the plant's own dynamics: dead reckoning tracks the truth.
+  for (int i = 0; i < kStateDim; ++i)
+    EXPECT_NEAR(loop.last.estimate[i], loop.sampled_truth[i], 1e-3f) << i;
+  ASSERT_TRUE(loop.run(10, always));
+  EXPECT_EQ(loop.last.mode, Mode::nominal);
+}
+
+TEST(ControlStep, HoldLastKeepsTheLastGoodMeasurement) {
+  Loop loop(Strategy::hold_last);
+  ASSERT_TRUE(loop.run(50, always));
+  const StateVector held = loop.last.estimate;
+  loop.run(5, [](int, SensorSample&) { return false; });
+  EXPECT_EQ(loop.last.estimate, held);
+  EXPECT_EQ(loop.last.mode, Mode::nominal);  // no failsafe in this baseline
+}
+
+TEST(ControlStep, ZeroActionRampsToZeroWhileTheSampleIsMissing) {
+  ControlConfig base;
+  base.actuator.max_delta = 2.0f;
+  Loop loop(Strategy::zero_action, base);
+  ASSERT_TRUE(loop.run(50, always));
+  loop.run(1, [](int, SensorSample&) { return false; });
+  EXPECT_EQ(loop.last.command, 0.0f);
+}
+
+TEST(ControlStep, LongBlackoutHandsOverToTheFallback) {
+  ControlConfig base;
+  base.failsafe.bridge_horizon_ticks = 10 * 20000;
+  Loop loop(Strategy::ve_bridging, base);
+  ASSERT_TRUE(loop.run(50, always));
+  loop.run(12, [](int, SensorSample&) { return false; });
+  EXPECT_EQ(loop.last.mode, Mode::fallback);
+  EXPECT_EQ(loop.step.health().fallback_activations, 1u);
+}
+
+TEST(ControlStep, NanSensorNeverProducesANanCommand) {
+  for (Strategy s : {Strategy::ve_bridging, Strategy::hold_last, Strategy::zero_action,
+                     Strategy::no_detection}) {
+    Loop loop(s);
+    ASSERT_TRUE(loop.run(50, always));
+    const bool finite = loop.run(30, [](int k, SensorSample& smp) {
+      smp.value.fill(k % 2 ? std::numeric_limits<float>::quiet_NaN()
+                           : std::numeric_limits<float>::infinity());
+      return true;
+    });
+    EXPECT_TRUE(finite || loop.plant.done()) << to_string(s);
+    EXPECT_TRUE(std::isfinite(loop.last.command)) << to_string(s);
+  }
+}
+
+TEST(ControlStep, NoDetectionCountsTheSanitisedCommands) {
+  Loop loop(Strategy::no_detection);
+  ASSERT_TRUE(loop.run(50, always));
+  loop.run(3, [](int, SensorSample& smp) {
+    smp.value.fill(std::numeric_limits<float>::quiet_NaN());
+    return true;
+  });
+  EXPECT_GE(loop.step.health().commands_sanitised, 3u);
+}
+
+TEST(ControlStep, UnacknowledgedCommandIsNotWhatTheVePredictsWith) {
+  Loop loop(Strategy::ve_bridging);
+  ASSERT_TRUE(loop.run(20, always));
+  const float before = loop.step.applied_action();
+  SensorSample s;
+  s.present = true;
+  s.stamp = loop.now;
+  s.value = state_of(loop.plant.state());
+  loop.step.step(s, loop.now);
+  loop.step.acknowledge(false);
+  EXPECT_EQ(loop.step.applied_action(), before);
+  EXPECT_EQ(loop.step.health().commands_unacknowledged, 1u);
+}
+
+TEST(ControlStep, SameInputsGiveBitIdenticalOutputs) {
+  auto trace = [] {
+    Loop loop(Strategy::ve_bridging);
+    std::vector<float> out;
+    loop.run(300, [&](int k, SensorSample&) {
+      out.push_back(loop.last.command);
+      return k % 7 != 3;
+    });
+    return out;
+  };
+  EXPECT_EQ(trace(), trace());
+}
+
+}  // namespace
+}  // namespace imbrt

@@ -1,0 +1,184 @@
+// Scenario tests of the failsafe state machine on simulated time: every
+// transition, each debounce, recovery, and timing across the tick wrap.
+#include <gtest/gtest.h>
+
+#include "core/control/failsafe.hpp"
+
+namespace imbrt {
+namespace {
+
+constexpr std::uint32_t kPeriod = 20000;
+
+FailsafeConfig small_config() {
+  FailsafeConfig c;
+  c.bridge_horizon_ticks = 10 * kPeriod;
+  c.stop_horizon_ticks = 30 * kPeriod;
+  c.bridge_debounce = 2;
+  c.envelope_debounce = 3;
+  c.limit_debounce = 2;
+  c.trust_samples = 5;
+  c.settle_steps = 4;
+  return c;
+}
+
+// Steps simulated time one period per call.
+struct Sim {
+  explicit Sim(Tick start = 1000) : now(start), state(failsafe_initial(start)) {}
+  FailsafeConfig cfg = small_config();
+  Tick now;
+  FailsafeState state;
+  Mode step(bool good, bool outside = false, bool inside = true, bool beyond = false) {
+    now += kPeriod;
+    FailsafeInputs in;
+    in.sample_good = good;
+    in.outside_envelope = outside;
+    in.inside_recovery = inside;
+    in.beyond_limits = beyond;
+    state = failsafe_update(cfg, state, in, now);
+    return state.mode;
+  }
+  Mode steps(int n, bool good) {
+    for (int i = 0; i < n; ++i) step(good);
+    return state.mode;
+  }
+};
+
+TEST(Failsafe, GoodSamplesStayNominal) {
+  Sim sim;
+  EXPECT_EQ(sim.steps(100, true), Mode::nominal);
+}
+
+TEST(Failsafe, BadSamplesEnterBridgingAfterTheDebounce) {
+  Sim sim;
+  sim.steps(3, true);
+  EXPECT_EQ(sim.step(false), Mode::nominal);  // debounce 2: one bad sample is tolerated
+  EXPECT_EQ(sim.step(false), Mode::bridging);
+}
+
+TEST(Failsafe, AnIsolatedBadSampleDoesNotLeaveNominal) {
+  Sim sim;
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_EQ(sim.step(false), Mode::nominal);
+    EXPECT_EQ(sim.step(true), Mode::nominal);
+  }
+}
+
+TEST(Failsafe, TrustIsRestoredOnlyAfterConsecutiveGoodSamples) {
+  Sim sim;
+  sim.steps(2, false);
+  ASSERT_EQ(sim.state.mode, Mode::bridging);
+  EXPECT_EQ(sim.steps(4, true), Mode::bridging);
+  EXPECT_EQ(sim.step(true), Mode::nominal);  // the 5th
+}
+
+TEST(Failsafe, ABadSampleDuringRecoveryRestartsTheCount) {
+  Sim sim;
+  sim.steps(2, false);
+  sim.steps(4, true);
+  sim.step(false);
+  EXPECT_EQ(sim.steps(4, true), Mode::bridging);
+  EXPECT_EQ(sim.step(true), Mode::nominal);
+}
+
+TEST(Failsafe, BridgingBeyondTheHorizonFallsBack) {
+  Sim sim;
+  sim.step(true);
+  // 10 periods without a good sample are within the horizon, the 11th is not.
+  EXPECT_EQ(sim.steps(10, false), Mode::bridging);
+  EXPECT_EQ(sim.step(false), Mode::fallback);
+}
+
+TEST(Failsafe, LeavingTheEnvelopeFallsBackAfterTheDebounce) {
+  Sim sim;
+  sim.steps(5, true);
+  EXPECT_EQ(sim.step(true, /*outside=*/true, false), Mode::nominal);
+  EXPECT_EQ(sim.step(true, true, false), Mode::nominal);
+  EXPECT_EQ(sim.step(true, true, false), Mode::fallback);
+}
+
+TEST(Failsafe, ABriefEnvelopeExcursionIsDebounced) {
+  Sim sim;
+  for (int i = 0; i < 10; ++i) {
+    sim.step(true, true, false);
+    sim.step(true, true, false);
+    EXPECT_EQ(sim.step(true, false, false), Mode::nominal);
+  }
+}
+
+TEST(Failsafe, FallbackReturnsToNominalOnlyWhenTrustedAndSettled) {
+  Sim sim;
+  sim.step(true);
+  sim.steps(11, false);
+  ASSERT_EQ(sim.state.mode, Mode::fallback);
+  // Good data but outside the recovery envelope: stays in fallback.
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(sim.step(true, false, /*inside=*/false), Mode::fallback);
+  // Inside: needs both 5 good samples (already) and 4 settled steps.
+  EXPECT_EQ(sim.step(true), Mode::fallback);
+  EXPECT_EQ(sim.step(true), Mode::fallback);
+  EXPECT_EQ(sim.step(true), Mode::fallback);
+  EXPECT_EQ(sim.step(true), Mode::nominal);
+}
+
+TEST(Failsafe, FallbackDoesNotDropToBridgingOnABadSample) {
+  Sim sim;
+  sim.step(true);
+  sim.steps(11, false);
+  ASSERT_EQ(sim.state.mode, Mode::fallback);
+  sim.steps(3, true);
+  EXPECT_EQ(sim.step(false), Mode::fallback);
+}
+
+TEST(Failsafe, NoGoodDataBeyondTheStopHorizonStops) {
+  Sim sim;
+  sim.step(true);
+  EXPECT_EQ(sim.steps(30, false), Mode::fallback);
+  EXPECT_EQ(sim.step(false), Mode::safe_stop);
+}
+
+TEST(Failsafe, NeverAGoodSampleStillEscalatesOnTime) {
+  Sim sim;
+  EXPECT_EQ(sim.steps(11, false), Mode::fallback);
+  EXPECT_EQ(sim.steps(20, false), Mode::safe_stop);
+}
+
+TEST(Failsafe, SafeStopFromLostDataHandsBackToFallbackOnceTrusted) {
+  Sim sim;
+  sim.steps(31, false);
+  ASSERT_EQ(sim.state.mode, Mode::safe_stop);
+  EXPECT_EQ(sim.steps(4, true), Mode::safe_stop);
+  EXPECT_EQ(sim.step(true), Mode::fallback);
+}
+
+TEST(Failsafe, SafeStopAtThePlantLimitsIsLatched) {
+  Sim sim;
+  sim.steps(5, true);
+  EXPECT_EQ(sim.step(true, true, false, /*beyond=*/true), Mode::nominal);  // debounce 2
+  EXPECT_EQ(sim.step(true, true, false, true), Mode::safe_stop);
+  EXPECT_EQ(sim.steps(50, true), Mode::safe_stop);
+}
+
+TEST(Failsafe, HorizonTimingHoldsAcrossTheTickWrap) {
+  // Start so that the counter wraps in the middle of the blackout.
+  Sim sim(0xFFFFFFFFu - 5 * kPeriod);
+  sim.step(true);
+  EXPECT_EQ(sim.steps(10, false), Mode::bridging);
+  EXPECT_LT(sim.now, 0x10000000u);  // the counter did wrap
+  EXPECT_EQ(sim.step(false), Mode::fallback);
+}
+
+TEST(Failsafe, IsAPureFunctionOfItsInputs) {
+  const FailsafeConfig cfg = small_config();
+  FailsafeState s = failsafe_initial(0);
+  s.bad_streak = 1;
+  s.mode = Mode::nominal;
+  FailsafeInputs in;
+  const FailsafeState a = failsafe_update(cfg, s, in, 5 * kPeriod);
+  const FailsafeState b = failsafe_update(cfg, s, in, 5 * kPeriod);
+  EXPECT_EQ(a.mode, b.mode);
+  EXPECT_EQ(a.bad_streak, b.bad_streak);
+  EXPECT_EQ(a.mode, Mode::bridging);
+  static_assert(failsafe_update(FailsafeConfig{}, failsafe_initial(0), FailsafeInputs{}, 0).bad_streak == 1);
+}
+
+}  // namespace
+}  // namespace imbrt
