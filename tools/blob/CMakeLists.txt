@@ -2,10 +2,24 @@
 add_library(imb_blob STATIC
   crc32.cpp
   blob_encode.cpp
+  blob_decode.cpp
   file_io.cpp
+  csv_input.cpp
+  host_forward.cpp
+  quantizer.cpp
+  core_inference.cpp
+  quantize_error.cpp
+  c_array_writer.cpp
   example_blob.cpp
+  cmd_inspect.cpp
+  cmd_quantize.cpp
+  cmd_to_c.cpp
+  cmd_infer.cpp
   cmd_example.cpp
   blob_commands.cpp
 )
 target_compile_options(imb_blob PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(imb_blob PUBLIC imbrt_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+# GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics when
+# Eigen is inlined with -march=native: noise from system headers, not our code.
+set_source_files_properties(core_inference.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

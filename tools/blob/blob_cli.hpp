@@ -19,6 +19,7 @@ struct QuantizeOptions {
   std::string calibration_csv;  // empty: uniform samples in the normalisation range
   int samples = 10000;
   std::uint64_t seed = 1;
+  int headroom_bits = 1;
 };
 int run_quantize(const QuantizeOptions& opt);
 

@@ -1,0 +1,75 @@
+// imb blob quantize IN OUT [--calibration CSV] [--samples N] [--seed N]:
+// float32 blob -> fixed16 twin, then the measured output error per network.
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+#include "tools/blob/blob_cli.hpp"
+#include "tools/blob/blob_codec.hpp"
+#include "tools/blob/quantize_error.hpp"
+#include "tools/blob/quantizer.hpp"
+
+namespace imb {
+namespace {
+
+const char* role_label(NetworkRole r) {
+  switch (r) {
+    case NetworkRole::actor: return "actor";
+    case NetworkRole::ve: return "ve";
+    case NetworkRole::fallback: return "fallback";
+    case NetworkRole::critic: return "critic";
+  }
+  return "?";
+}
+
+}  // namespace
+
+int run_quantize(const QuantizeOptions& opt) {
+  const auto in_bytes = read_file(opt.in);
+  HostBlob src;
+  if (const imbrt::Status st = decode_blob(in_bytes, src); st != imbrt::Status::ok)
+    throw std::runtime_error(opt.in + ": invalid blob: check failed: " + imbrt::to_string(st));
+  if (src.number_type != NumberType::float32)
+    throw std::runtime_error(opt.in + " is already fixed point (fixed16); quantize needs a float32 blob");
+  if (opt.calibration_csv.empty() && opt.samples < 1) throw std::runtime_error("--samples must be >= 1");
+
+  std::unique_ptr<CsvTable> csv;
+  if (!opt.calibration_csv.empty()) {
+    csv = std::make_unique<CsvTable>(read_csv_file(opt.calibration_csv));
+    if (csv->rows.empty()) throw std::runtime_error(opt.calibration_csv + ": no calibration rows");
+  }
+  std::vector<InputRows> calibration;
+  for (std::size_t i = 0; i < src.networks.size(); ++i)
+    calibration.push_back(calibration_inputs(src.networks[i], csv.get(), opt.samples, opt.seed + i));
+
+  HostBlob fixed = quantize_blob(src, calibration, opt.headroom_bits);
+  if (!fixed.provenance.empty() && fixed.provenance.size() + 12 <= kProvenanceSize)
+    fixed.provenance += " +quantized";
+  const auto out_bytes = encode_blob(fixed);
+  HostBlob check;
+  if (const imbrt::Status st = decode_blob(out_bytes, check); st != imbrt::Status::ok)
+    throw std::runtime_error(std::string("quantized blob fails core validation: ") + imbrt::to_string(st));
+  write_file(opt.out, out_bytes);
+
+  std::printf("wrote %s (%zu bytes, fixed16); headroom %d bit(s); calibration: %s\n", opt.out.c_str(),
+              out_bytes.size(), opt.headroom_bits,
+              csv ? (opt.calibration_csv + ", " + std::to_string(csv->rows.size()) + " rows").c_str()
+                  : (std::to_string(opt.samples) + " uniform samples in the normalisation range").c_str());
+  for (std::size_t i = 0; i < fixed.networks.size(); ++i) {
+    const HostNetwork& n = fixed.networks[i];
+    std::printf("\n%s: input Q%d, layers", role_label(n.role), n.input_frac_bits);
+    for (const HostLayer& l : n.layers) std::printf(" [w Q%d, out Q%d]", l.weight_frac_bits, l.output_frac_bits);
+    std::printf("\n");
+    if (n.role == NetworkRole::critic) {
+      std::printf("  error not measured: core has no compiled critic model\n");
+      continue;
+    }
+    const auto errors = measure_quantization_error(in_bytes, out_bytes, n.role, n.residual, calibration[i]);
+    for (std::size_t j = 0; j < errors.size(); ++j)
+      std::printf("  output %zu: worst |error| %.3g, mean %.3g (physical units); worst %.3g%% of range %.3g\n", j,
+                  errors[j].worst_abs, errors[j].mean_abs, errors[j].worst_pct_of_range(), errors[j].range);
+  }
+  return 0;
+}
+
+}  // namespace imb

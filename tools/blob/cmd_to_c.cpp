@@ -1,0 +1,48 @@
+// imb blob to-c FILE [--name NAME] [--out FILE.c]: embeds a validated blob
+// as a const byte array (source + header) for firmware without a filesystem.
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string_view>
+
+#include "tools/blob/blob_cli.hpp"
+#include "tools/blob/blob_codec.hpp"
+#include "tools/blob/c_array_writer.hpp"
+
+namespace imb {
+
+int run_to_c(const ToCOptions& opt) {
+  const auto bytes = read_file(opt.file);
+  HostBlob parsed;
+  const imbrt::Status st = decode_blob(bytes, parsed);
+  if (st != imbrt::Status::ok)
+    throw std::runtime_error(opt.file + ": invalid blob (" + imbrt::to_string(st) +
+                             "); refusing to embed it");
+  const std::string name = opt.name.empty() ? c_identifier_from_path(opt.file) : opt.name;
+  if (!is_c_identifier(name)) throw std::runtime_error("--name '" + name + "' is not a C identifier");
+  const std::string origin = std::filesystem::path(opt.file).filename().string();
+
+  if (opt.out_path.empty()) {  // stdout: the source with its declarations inline
+    const CArraySources c = render_c_array(bytes, name, name + ".h", origin);
+    std::fwrite(c.header.data(), 1, c.header.size(), stdout);
+    const std::string_view src = c.source;
+    const auto body = src.find('\n', src.find("#include")) + 1;  // drop the #include line
+    std::fwrite(src.data() + body, 1, src.size() - body, stdout);
+    return 0;
+  }
+  std::filesystem::path header_path(opt.out_path);
+  header_path.replace_extension(".h");
+  if (header_path == std::filesystem::path(opt.out_path))
+    throw std::runtime_error("--out must not end in .h (the header is written next to it)");
+  const CArraySources c = render_c_array(bytes, name, header_path.filename().string(), origin);
+  auto as_bytes = [](const std::string& s) {
+    return std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(s.data()), s.size());
+  };
+  write_file(opt.out_path, as_bytes(c.source));
+  write_file(header_path.string(), as_bytes(c.header));
+  std::printf("wrote %s and %s (%s, %zu bytes)\n", opt.out_path.c_str(),
+              header_path.string().c_str(), name.c_str(), bytes.size());
+  return 0;
+}
+
+}  // namespace imb

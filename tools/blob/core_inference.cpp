@@ -1,0 +1,57 @@
+#include "tools/blob/core_inference.hpp"
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "core/blob/blob_reader.hpp"
+#include "core/blob/load_network.hpp"
+#include "core/models/cartpole.hpp"
+
+namespace imb {
+namespace {
+
+template <class Model>
+InputRows run_model(const imbrt::BlobView& view, imbrt::Role role, const InputRows& rows) {
+  auto model = std::make_unique<Model>();  // ~17 KB of weights: keep it off the stack
+  const imbrt::Status st = imbrt::load_network(view, role, *model);
+  if (st != imbrt::Status::ok)
+    throw std::runtime_error(std::string("core load_network failed: ") + imbrt::to_string(st));
+  InputRows out;
+  out.reserve(rows.size());
+  std::array<float, Model::kIn> in{};
+  std::array<float, Model::kOut> y{};
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    if (rows[r].size() != static_cast<std::size_t>(Model::kIn))
+      throw std::invalid_argument("row " + std::to_string(r + 1) + " has " + std::to_string(rows[r].size()) +
+                                  " values, the network takes " + std::to_string(Model::kIn));
+    std::copy(rows[r].begin(), rows[r].end(), in.begin());
+    model->forward(in, y);
+    out.emplace_back(y.begin(), y.end());
+  }
+  return out;
+}
+
+template <class S>
+InputRows run_typed(const imbrt::BlobView& view, NetworkRole role, const InputRows& rows) {
+  switch (role) {
+    case NetworkRole::actor: return run_model<imbrt::CartpoleActor<S>>(view, imbrt::Role::actor, rows);
+    case NetworkRole::ve: return run_model<imbrt::CartpoleVe<S>>(view, imbrt::Role::ve, rows);
+    case NetworkRole::fallback: return run_model<imbrt::CartpoleFallback<S>>(view, imbrt::Role::fallback, rows);
+    case NetworkRole::critic: break;
+  }
+  throw std::invalid_argument("core has no compiled model for the critic role");
+}
+
+}  // namespace
+
+InputRows run_core_network(std::span<const std::uint8_t> bytes, NetworkRole role, const InputRows& rows) {
+  imbrt::BlobView view;
+  const imbrt::Status st = imbrt::parse_blob(std::as_bytes(bytes), view);
+  if (st != imbrt::Status::ok)
+    throw std::runtime_error(std::string("invalid blob: check failed: ") + imbrt::to_string(st));
+  if (view.number_type == imbrt::NumberType::fixed16) return run_typed<imbrt::Fixed16>(view, role, rows);
+  return run_typed<float>(view, role, rows);
+}
+
+}  // namespace imb
