@@ -19,9 +19,9 @@ enum class Verdict : std::uint8_t {
   stale,        // arrived, but older than max_age (a late sample)
   non_finite,   // NaN or Inf in some component
   out_of_range, // beyond what the physical sensor can report
-  frozen,       // bit-identical to the previous samples for too long (stuck sensor)
   rate,         // moved faster than the plant can move since the last good sample
-  residual,     // inconsistent with the VE's prediction
+  residual,     // inconsistent with the VE's prediction (one step, or summed over steps)
+  frozen,       // bit-identical to the previous samples for too long (stuck sensor)
 };
 inline constexpr int kVerdictCount = 8;
 
@@ -32,9 +32,9 @@ constexpr const char* to_string(Verdict v) {
     case Verdict::stale: return "stale";
     case Verdict::non_finite: return "non_finite";
     case Verdict::out_of_range: return "out_of_range";
-    case Verdict::frozen: return "frozen";
     case Verdict::rate: return "rate";
     case Verdict::residual: return "residual";
+    case Verdict::frozen: return "frozen";
   }
   return "unknown";
 }
@@ -47,6 +47,11 @@ struct ValidatorConfig {
   StateVector max_step{0.3f, 0.6f, 0.15f, 1.0f};    // plausible change per period
   StateVector residual_abs{0.02f, 0.08f, 0.02f, 0.08f};  // one-step VE residual bound
   float residual_growth = 0.5f;  // bound widens by this fraction per period without a good sample
+  // Leaky sum of the signed one-step residuals of accepted samples: a sensor
+  // stuck on one channel, or drifting, leaves a small residual of constant
+  // sign every step, which the one-step bound misses and the sum does not.
+  float drift_decay = 0.9f;
+  StateVector drift_abs{0.06f, 0.25f, 0.03f, 0.25f};
   std::uint16_t frozen_samples = 4;  // this many bit-identical samples in a row = stuck
 };
 
@@ -78,8 +83,14 @@ class SampleValidator {
       accept(s.value);
       return r;
     }
-    r.verdict = classify(cfg, s, prediction, periods_since_good, now, r.residual_max);
-    if (r.verdict == Verdict::good) accept(s.value);
+    StateVector drift = drift_;
+    r.verdict = classify(cfg, s, prediction, periods_since_good, now, r.residual_max, drift);
+    if (r.verdict == Verdict::good) {
+      accept(s.value);
+      drift_ = drift;
+    } else {
+      drift_ = {};  // restart the sum from the next accepted sample
+    }
     return r;
   }
 
@@ -89,7 +100,8 @@ class SampleValidator {
 
  private:
   Verdict classify(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& prediction,
-                   std::uint32_t periods_since_good, Tick now, float& residual_max) const {
+                   std::uint32_t periods_since_good, Tick now, float& residual_max,
+                   StateVector& drift) const {
     if (elapsed_ticks(now, s.stamp) > cfg.max_age_ticks) return Verdict::stale;
     bool finite = true, in_range = true, rate_ok = true, residual_ok = true;
     // Clamp the gap so that the widening factor stays bounded.
@@ -105,15 +117,18 @@ class SampleValidator {
       // NaN compares false: an unusable prediction does not reject a sample.
       if (ratio > residual_max) residual_max = ratio;
       residual_ok = residual_ok && !(ratio > 1.0f);
+      const float d = have_good_ ? cfg.drift_decay * drift[i] + (z - prediction[i]) : 0.0f;
+      drift[i] = std::isfinite(d) ? d : 0.0f;
+      residual_ok = residual_ok && !(std::fabs(drift[i]) > cfg.drift_abs[i]);
     }
     if (!finite) {
       residual_max = 0;
       return Verdict::non_finite;
     }
     if (!in_range) return Verdict::out_of_range;
-    if (identical_run_ >= cfg.frozen_samples) return Verdict::frozen;
     if (!rate_ok) return Verdict::rate;
     if (cfg.check_residual && have_good_ && !residual_ok) return Verdict::residual;
+    if (identical_run_ >= cfg.frozen_samples) return Verdict::frozen;
     return Verdict::good;
   }
 
@@ -128,6 +143,7 @@ class SampleValidator {
 
   StateVector last_good_{};
   StateVector previous_{};
+  StateVector drift_{};
   bool have_good_ = false;
   bool have_previous_ = false;
   std::uint16_t identical_run_ = 0;

@@ -103,6 +103,31 @@ TEST_F(ValidatorTest, ResidualBoundWidensWithTheGap) {
   EXPECT_EQ(check(z, prediction, 3), Verdict::good);
 }
 
+TEST_F(ValidatorTest, SmallResidualsOfConstantSignAddUpToAResidualRejection) {
+  // Each step disagrees by 40 % of the one-step bound, always the same way:
+  // a stuck or drifting channel. The leaky sum catches it within a few steps.
+  const float offset = 0.4f * cfg.residual_abs[2];
+  int rejected_at = -1;
+  for (int k = 0; k < 30 && rejected_at < 0; ++k) {
+    StateVector z{0.1f + 0.001f * k, 0.2f, 0.01f, -0.05f};
+    StateVector prediction = z;
+    prediction[2] += offset;
+    if (check(z, prediction) == Verdict::residual) rejected_at = k;
+  }
+  EXPECT_GT(rejected_at, 0);
+  EXPECT_LT(rejected_at, 15);
+}
+
+TEST_F(ValidatorTest, SmallResidualsOfAlternatingSignDoNotAddUp) {
+  const float offset = 0.4f * cfg.residual_abs[2];
+  for (int k = 0; k < 200; ++k) {
+    StateVector z{0.1f + 0.001f * k, 0.2f, 0.01f, -0.05f};
+    StateVector prediction = z;
+    prediction[2] += k % 2 ? offset : -offset;
+    EXPECT_EQ(check(z, prediction), Verdict::good) << k;
+  }
+}
+
 TEST_F(ValidatorTest, RepeatedIdenticalSamplesAreFrozen) {
   StateVector z{0.101f, 0.2f, 0.01f, -0.05f};
   // The first identical run is counted from the first occurrence.

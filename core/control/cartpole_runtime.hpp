@@ -1,0 +1,55 @@
+#pragma once
+// The cart-pole product: the three compiled networks, loaded from one blob,
+// and the control step over them. S is float or Fixed16 and must match the
+// blob's number type.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "core/blob/blob_reader.hpp"
+#include "core/blob/load_network.hpp"
+#include "core/control/control_config.hpp"
+#include "core/control/control_step.hpp"
+#include "core/models/cartpole.hpp"
+#include "core/status.hpp"
+
+namespace imbrt {
+
+template <class S>
+struct CartpoleNetworks {
+  CartpoleActor<S> actor;
+  CartpoleVe<S> ve;
+  CartpoleFallback<S> fallback;
+  BlobMetadata metadata{};
+};
+
+template <class S>
+using CartpoleControlStep = ControlStep<CartpoleActor<S>, CartpoleVe<S>, CartpoleFallback<S>>;
+
+// Parses and loads actor, VE and fallback all-or-nothing.
+template <class S>
+Status load_cartpole_networks(std::span<const std::byte> blob, CartpoleNetworks<S>& out) {
+  BlobView view;
+  if (Status s = parse_blob(blob, view); s != Status::ok) return s;
+  if (Status s = load_networks(view, LoadTarget{Role::actor, out.actor}, LoadTarget{Role::ve, out.ve},
+                               LoadTarget{Role::fallback, out.fallback});
+      s != Status::ok)
+    return s;
+  out.metadata = view.metadata;
+  return Status::ok;
+}
+
+// The blob decides the control period and the bridging horizon; 0 steps
+// means no bridging (a missing sample hands straight to the fallback).
+// The stop horizon keeps its distance beyond the bridging horizon.
+constexpr ControlConfig configure_from_blob(ControlConfig cfg, const BlobMetadata& m) {
+  if (m.control_period_us != 0) cfg.period_ticks = m.control_period_us;
+  const std::uint32_t extra = cfg.failsafe.stop_horizon_ticks > cfg.failsafe.bridge_horizon_ticks
+                                  ? cfg.failsafe.stop_horizon_ticks - cfg.failsafe.bridge_horizon_ticks
+                                  : 0u;
+  cfg.failsafe.bridge_horizon_ticks = static_cast<std::uint32_t>(m.bridge_horizon_steps) * cfg.period_ticks;
+  cfg.failsafe.stop_horizon_ticks = cfg.failsafe.bridge_horizon_ticks + extra;
+  return cfg;
+}
+
+}  // namespace imbrt

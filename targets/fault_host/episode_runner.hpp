@@ -1,0 +1,107 @@
+#pragma once
+// The lockstep loop behind run_episode (episode.hpp). A template over the
+// model types, so tests can run it with stand-in models as well.
+#include <cmath>
+#include <optional>
+#include <random>
+
+#include "core/control/control_step.hpp"
+#include "core/control/frame.hpp"
+#include "hal/run_cycle.hpp"
+#include "targets/fault_host/fault_flags.hpp"
+#include "targets/fault_host/host_ports.hpp"
+#include "targets/fault_host/link_injector.hpp"
+#include "targets/fault_host/sensor_injector.hpp"
+#include "tools/plant/cartpole.hpp"
+
+namespace imb::fault {
+
+inline imbrt::StateVector to_sample(const plant::CartPoleState& s) {
+  return {static_cast<float>(s.x), static_cast<float>(s.x_dot), static_cast<float>(s.theta),
+          static_cast<float>(s.theta_dot)};
+}
+
+template <class Actor, class Ve, class Fallback>
+EpisodeResult run_episode_with(const Actor& actor, const Ve& ve, const Fallback& fallback,
+                               const imbrt::ControlConfig& cfg, const Scenario& scenario,
+                               const EpisodeOptions& opt, std::vector<TracePoint>* trace = nullptr) {
+  plant::CartPoleParams params;
+  params.max_steps = opt.steps;
+  plant::CartPole cartpole(params);
+  std::mt19937_64 reset_rng(derive_seed(opt.seed, 0));
+  cartpole.reset(reset_rng);
+
+  SensorInjector sensor(scenario.sensor, derive_seed(opt.seed, 1));
+  LinkInjector link(scenario.link, derive_seed(opt.seed, 2));
+  LossyActuatorPort actuator(scenario.actuator.loss_probability, derive_seed(opt.seed, 3));
+  LinkSensorPort port;
+  LastRecordTelemetry telemetry;
+  SimClock clock(opt.start_tick);
+
+  imbrt::ControlStep<Actor, Ve, Fallback> step(actor, ve, fallback, cfg);
+  step.reset(clock.now());
+
+  EpisodeResult r;
+  std::uint32_t sequence = 0;
+  if (trace) trace->clear();
+  for (int k = 0; k < opt.steps; ++k) {
+    const plant::CartPoleState truth = cartpole.state();
+    const SensorEmission e = sensor.emit(k, to_sample(truth), clock.now());
+    std::optional<imbrt::SensorFrameBytes> frame;
+    if (e.sent) frame = imbrt::encode_sensor_frame(sequence++, e.stamp, e.value);
+    LinkDelivery d = link.transmit(frame);
+    port.deliver(std::move(d.frames));
+
+    const std::uint32_t unacked_before = step.health().commands_unacknowledged;
+    const imbrt::StepOutput out = imbrt::hal::run_cycle(clock, port, step, actuator, telemetry);
+    for (int i = 0; i < port.frames_bad(); ++i) step.count_frame_bad();
+    for (int i = 0; i < port.frames_out_of_order(); ++i) step.count_frame_out_of_order();
+
+    if (!std::isfinite(out.command)) ++r.nonfinite_commands;
+    const std::uint32_t sample_faults = e.faults | d.faults;
+    const bool flagged = out.verdict != imbrt::Verdict::good || port.frames_bad() > 0 ||
+                         port.frames_out_of_order() > 0;
+    if (sample_faults != 0) {
+      ++r.faults_injected;
+      if (flagged) ++r.faults_detected;
+    } else if (flagged) {
+      ++r.false_alarms;
+    }
+    if (actuator.last_lost()) {
+      ++r.faults_injected;
+      if (step.health().commands_unacknowledged != unacked_before) ++r.faults_detected;
+    }
+    if (trace) {
+      TracePoint p;
+      p.step = k;
+      p.x = truth.x;
+      p.theta = truth.theta;
+      p.estimate_x = out.estimate[0];
+      p.estimate_theta = out.estimate[2];
+      p.faults = sample_faults | (actuator.last_lost() ? kActuatorLost : 0u);
+      p.mode = out.mode;
+      p.verdict = out.verdict;
+      p.command = out.command;
+      trace->push_back(p);
+    }
+
+    const plant::StepResult sr = cartpole.step(actuator.applied());
+    clock.advance(cfg.period_ticks);
+    r.worst_theta = std::max(r.worst_theta, std::fabs(cartpole.state().theta));
+    r.worst_x = std::max(r.worst_x, std::fabs(cartpole.state().x));
+    r.steps = k + 1;
+    if (sr.terminated) break;
+  }
+  r.survived = r.steps == opt.steps && !plant::cartpole_out_of_bounds(params, cartpole.state());
+  r.health = step.health();
+  return r;
+}
+
+template <class S>
+EpisodeResult run_episode(const imbrt::CartpoleNetworks<S>& nets, const imbrt::ControlConfig& cfg,
+                          const Scenario& scenario, const EpisodeOptions& opt,
+                          std::vector<TracePoint>* trace) {
+  return run_episode_with(nets.actor, nets.ve, nets.fallback, cfg, scenario, opt, trace);
+}
+
+}  // namespace imb::fault

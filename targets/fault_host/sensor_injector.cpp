@@ -1,0 +1,75 @@
+#include "targets/fault_host/sensor_injector.hpp"
+
+#include <limits>
+
+#include "targets/fault_host/fault_flags.hpp"
+
+namespace imb::fault {
+
+SensorInjector::SensorInjector(const SensorFaults& cfg, std::uint64_t seed) : cfg_(cfg), rng_(seed) {}
+
+SensorEmission SensorInjector::emit(std::int64_t k, const imbrt::StateVector& truth, imbrt::Tick now) {
+  // Fixed draw order: dropout, burst start, 4 noise values.
+  const double u_drop = uniform_(rng_);
+  const double u_burst = uniform_(rng_);
+  std::array<double, 4> noise{};
+  for (double& n : noise) n = normal_(rng_);
+
+  const int slot = static_cast<int>(k % kHistory);
+  history_[slot] = truth;
+  history_stamp_[slot] = now;
+
+  SensorEmission e;
+  e.stamp = now;
+  e.value = truth;
+
+  if (cfg_.late.active(k) && cfg_.late_delay > 0 && k >= cfg_.late_delay) {
+    const int old = static_cast<int>((k - cfg_.late_delay) % kHistory);
+    e.value = history_[old];
+    e.stamp = history_stamp_[old];
+    e.faults |= kLate;
+  }
+
+  const bool stuck_active = cfg_.stuck.active(k);
+  if (stuck_active && !stuck_was_active_) stuck_value_ = e.value;
+  stuck_was_active_ = stuck_active;
+  if (stuck_active) {
+    for (int i = 0; i < 4; ++i)
+      if (cfg_.stuck_channels[i]) e.value[i] = stuck_value_[i];
+    e.faults |= kStuck;
+  }
+  if (cfg_.bias.active(k)) {
+    for (int i = 0; i < 4; ++i) e.value[i] += static_cast<float>(cfg_.bias_value[i]);
+    e.faults |= kBias;
+  }
+  if (cfg_.noise.active(k)) {
+    for (int i = 0; i < 4; ++i) e.value[i] += static_cast<float>(cfg_.noise_sigma[i] * noise[i]);
+    e.faults |= kNoise;
+  }
+  if (cfg_.non_finite.active(k)) {
+    const float bad = cfg_.non_finite_inf ? std::numeric_limits<float>::infinity()
+                                          : std::numeric_limits<float>::quiet_NaN();
+    for (int i = 0; i < 4; ++i)
+      if (cfg_.non_finite_channels[i]) e.value[i] = bad;
+    e.faults |= kNonFinite;
+  }
+
+  // Dropouts last: a dropped sample carries no other fault to the runtime.
+  if (burst_left_ == 0 && cfg_.burst_length > 0 && u_burst < cfg_.burst_rate) burst_left_ = cfg_.burst_length;
+  std::uint32_t dropped = 0;
+  if (u_drop < cfg_.dropout_probability) dropped |= kDropout;
+  if (burst_left_ > 0) {
+    dropped |= kBurst;
+    --burst_left_;
+  }
+  if (cfg_.blackout.active(k)) dropped |= kBlackout;
+  if (dropped != 0) {
+    e.faults = dropped;
+    e.sent = false;
+    return e;
+  }
+  e.sent = true;
+  return e;
+}
+
+}  // namespace imb::fault
