@@ -39,7 +39,9 @@ struct DenseF32 {
     y.noalias() = weight * x;
     y += bias;
     if constexpr (Act == Activation::relu) {
-      y = y.cwiseMax(0.0f);
+      // A plain loop (vectorised by the compiler): Eigen's cwiseMax trips a
+      // GCC 12 -Wmaybe-uninitialized false positive in the AVX-512 intrinsics.
+      for (int o = 0; o < Out; ++o) y[o] = y[o] > 0.0f ? y[o] : 0.0f;
     } else if constexpr (Act == Activation::tanh) {
       y = y.array().tanh().matrix();
     }

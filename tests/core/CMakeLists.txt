@@ -1,0 +1,21 @@
+# core/ tests: networks against a double-precision reference, fixed point,
+# blob reader/loader, and (own executable) zero heap use.
+add_library(core_test_support STATIC test_blob_builder.cpp)
+target_compile_options(core_test_support PRIVATE ${IMBRT_WARNINGS})
+target_link_libraries(core_test_support PUBLIC imbrt_core)
+
+foreach(name test_nn_forward test_fixed_point test_blob_reader test_load_network)
+  add_executable(${name} ${name}.cpp)
+  target_compile_options(${name} PRIVATE ${IMBRT_WARNINGS})
+  target_link_libraries(${name} PRIVATE core_test_support imbrt_core GTest::gtest_main)
+  gtest_discover_tests(${name})
+endforeach()
+
+# Replaces the global operator new/delete, so it lives in its own executable.
+add_executable(test_core_no_heap test_no_heap.cpp)
+target_compile_options(test_core_no_heap PRIVATE ${IMBRT_WARNINGS})
+target_link_libraries(test_core_no_heap PRIVATE core_test_support imbrt_core GTest::gtest_main)
+if(IMBRT_SANITIZED)
+  target_compile_definitions(test_core_no_heap PRIVATE IMBRT_SANITIZED=1)
+endif()
+gtest_discover_tests(test_core_no_heap)

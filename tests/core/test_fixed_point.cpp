@@ -1,0 +1,305 @@
+// Fixed-point path: integer helpers, tanh approximation bound, the int16
+// dense kernel's exact semantics, fixed vs float accuracy, and saturation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+
+#include "core/blob/blob_reader.hpp"
+#include "core/blob/load_network.hpp"
+#include "core/models/cartpole.hpp"
+#include "core/nn/dense.hpp"
+#include "core/nn/fixed16.hpp"
+#include "core/nn/tanh_q15.hpp"
+#include "tests/core/test_blob_builder.hpp"
+
+namespace imbrt {
+namespace {
+
+using test::TestBlob;
+using test::TestNetwork;
+
+TEST(FixedHelpers, RoundingShiftIsRoundToNearestHalfUp) {
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<std::int32_t> value(std::numeric_limits<std::int32_t>::min(),
+                                                    std::numeric_limits<std::int32_t>::max());
+  for (int n = 0; n < 20000; ++n) {
+    const std::int32_t v = value(rng);
+    const int shift = 1 + n % 30;
+    const double expected = std::floor(static_cast<double>(v) / std::ldexp(1.0, shift) + 0.5);
+    ASSERT_EQ(fx::rounding_shift(v, shift), static_cast<std::int64_t>(expected)) << v << " >> " << shift;
+  }
+  EXPECT_EQ(fx::rounding_shift(5, 1), 3);    // 2.5 -> 3
+  EXPECT_EQ(fx::rounding_shift(-5, 1), -2);  // -2.5 -> -2 (half up)
+  EXPECT_EQ(fx::rounding_shift(-7, 2), -2);  // -1.75 -> -2
+  EXPECT_EQ(fx::rounding_shift(3, -4), 48);  // negative shift multiplies
+}
+
+TEST(FixedHelpers, SaturationIsSymmetricAndNeverWraps) {
+  EXPECT_EQ(fx::rescale_to_16(std::numeric_limits<std::int32_t>::max(), 0), 32767);
+  EXPECT_EQ(fx::rescale_to_16(std::numeric_limits<std::int32_t>::min(), 0), -32767);
+  EXPECT_EQ(fx::rescale_to_16(40000, 0), 32767);
+  EXPECT_EQ(fx::rescale_to_16(-40000 * 8, 3), -32767);
+  EXPECT_EQ(fx::rescale_to_16(1000, -10), 32767);  // left shift saturates too
+  EXPECT_EQ(fx::rescale_to_16(-1000, -4), -16000);
+  EXPECT_EQ(fx::saturate32(std::int64_t{1} << 40), std::numeric_limits<std::int32_t>::max());
+  EXPECT_EQ(fx::saturate32(-(std::int64_t{1} << 40)), std::numeric_limits<std::int32_t>::min());
+}
+
+TEST(TanhQ15, ErrorBoundHoldsForEveryInput) {
+  double worst = 0;
+  for (int v = -32768; v <= 32767; ++v) {
+    const double approx = fx::tanh_q15(static_cast<std::int16_t>(v)) / 32768.0;
+    worst = std::max(worst, std::abs(approx - std::tanh(v / 4096.0)));
+  }
+  std::printf("tanh_q15 worst error over all Q12 inputs: %.3g (%.2f LSB of Q15)\n", worst, worst * 32768);
+  EXPECT_LE(worst, 2.0 / 32768.0);  // the bound documented in core/nn/tanh_q15.hpp
+}
+
+TEST(TanhQ15, OddMonotoneAndBounded) {
+  std::int16_t previous = fx::tanh_q15(-32768);
+  for (int v = -32767; v <= 32767; ++v) {
+    const std::int16_t y = fx::tanh_q15(static_cast<std::int16_t>(v));
+    ASSERT_GE(y, previous) << v;
+    ASSERT_EQ(y, -fx::tanh_q15(static_cast<std::int16_t>(-v))) << v;
+    ASSERT_LE(std::abs(int{y}), 32767);
+    previous = y;
+  }
+  EXPECT_EQ(fx::tanh_q15(0), 0);
+  EXPECT_EQ(fx::tanh_q15(32767), 32767);  // tanh(8) rounds to full scale
+}
+
+// Independent statement of the documented kernel semantics, in int64.
+template <class Layer>
+std::int16_t reference_output(const Layer& l, const typename Layer::InVec& x, int o, int in_frac, int w_frac,
+                              int out_frac) {
+  std::int64_t acc = l.bias[o];
+  for (int i = 0; i < Layer::kIn; ++i) acc += std::int64_t{l.weight[o * Layer::kIn + i]} * x[i];
+  const int pre_frac = Layer::kActivation == Activation::tanh ? 12 : out_frac;
+  const int shift = in_frac + w_frac - pre_frac;
+  const double scaled = std::floor(static_cast<double>(acc) * std::ldexp(1.0, -shift) + 0.5);
+  const std::int64_t pre = static_cast<std::int64_t>(std::clamp(scaled, -32767.0, 32767.0));
+  if (Layer::kActivation == Activation::relu) return static_cast<std::int16_t>(pre > 0 ? pre : 0);
+  if (Layer::kActivation == Activation::identity) return static_cast<std::int16_t>(pre);
+  const double t = fx::tanh_q15(static_cast<std::int16_t>(pre));
+  return static_cast<std::int16_t>(std::floor(t * std::ldexp(1.0, out_frac - 15) + 0.5));
+}
+
+template <Activation Act>
+void check_kernel_is_bit_exact(std::uint64_t seed) {
+  using Layer = DenseT<Fixed16, 7, 5, Act>;
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> q(-32767, 32767), frac(0, 15), small(-1200, 1200), bias(-2000000, 2000000);
+  for (int trial = 0; trial < 300; ++trial) {
+    Layer l;
+    for (auto& w : l.weight) w = static_cast<std::int16_t>(trial % 3 == 0 ? q(rng) : small(rng));
+    for (auto& b : l.bias) b = bias(rng);
+    const int in_frac = frac(rng), w_frac = frac(rng), out_frac = frac(rng);
+    l.set_formats(in_frac, w_frac, out_frac);
+    typename Layer::InVec x;
+    for (auto& v : x) v = static_cast<std::int16_t>(q(rng));
+    if (trial % 3 == 0) {  // respect the headroom rule the loader enforces
+      for (auto& b : l.bias) b /= 64;
+      for (auto& w : l.weight) w = static_cast<std::int16_t>(w / 8);
+    }
+    typename Layer::OutVec y;
+    l.forward(x, y);
+    for (int o = 0; o < 5; ++o) ASSERT_EQ(y[o], reference_output(l, x, o, in_frac, w_frac, out_frac)) << trial;
+  }
+}
+
+TEST(DenseFixed16, KernelMatchesDocumentedSemanticsBitForBit) {
+  check_kernel_is_bit_exact<Activation::identity>(21);
+  check_kernel_is_bit_exact<Activation::relu>(22);
+  check_kernel_is_bit_exact<Activation::tanh>(23);
+}
+
+// Worst-case first-order error bound of a quantised network relative to its
+// float original, by interval propagation (every activation is 1-Lipschitz):
+//   e_0,i  = 2^-(f_in+1) + 2^-17·|s_i| + 2^-30·X_0,i        input rounding
+//   e_k,o  = sum_i |w_oi| e_k-1,i + sum_i |dw_oi| X_k-1,i + |db_o| + 2^-(f_pre+1)
+//            (+ 2/32768 + 2^-(f_out+1) for tanh layers)
+//   e_phys = |output_scale_j| · e_L,j + 2^-16                 output rounding
+// dw, db are the actual rounding errors of the quantised weights; X bounds the
+// magnitude of each float activation over the test inputs. It assumes no
+// saturation inside the network, which the quantizer's 25 % margin provides.
+std::vector<double> derived_error_bound(const TestNetwork& f, const TestNetwork& q,
+                                        const std::vector<std::vector<double>>& x_max) {
+  std::vector<double> e(f.input_dim());
+  for (int i = 0; i < f.input_dim(); ++i)
+    e[i] = std::ldexp(1.0, -(q.input_frac_bits + 1)) + std::ldexp(std::abs(f.input_scale[i]), -17) +
+           std::ldexp(x_max[0][i], -30);
+  int in_frac = q.input_frac_bits;
+  for (std::size_t k = 0; k < f.layers.size(); ++k) {
+    const auto& lf = f.layers[k];
+    const auto& lq = q.layers[k];
+    const int pre_frac = lf.activation == Activation::tanh ? 12 : lq.output_frac_bits;
+    std::vector<double> next(lf.out);
+    for (int o = 0; o < lf.out; ++o) {
+      double b = std::abs(lf.bias[o] - std::ldexp(static_cast<double>(lq.bias_q[o]), -(in_frac + lq.weight_frac_bits)));
+      for (int i = 0; i < lf.in; ++i) {
+        const double w = lf.weight[o * lf.in + i];
+        b += std::abs(w) * e[i] +
+             std::abs(w - std::ldexp(static_cast<double>(lq.weight_q[o * lf.in + i]), -lq.weight_frac_bits)) * x_max[k][i];
+      }
+      b += std::ldexp(1.0, -(pre_frac + 1));
+      if (lf.activation == Activation::tanh)
+        b += 2.0 / 32768.0 + (lq.output_frac_bits < 15 ? std::ldexp(1.0, -(lq.output_frac_bits + 1)) : 0.0);
+      next[o] = b;
+    }
+    e = next;
+    in_frac = lq.output_frac_bits;
+  }
+  for (int j = 0; j < f.output_dim(); ++j) e[j] = std::abs(f.output_scale[j]) * e[j] + std::ldexp(1.0, -16);
+  return e;
+}
+
+template <class FloatModel, class FixedModel>
+void compare_fixed_with_float(Role role, std::uint64_t seed, double criterion_fraction) {
+  const TestBlob fb = test::cartpole_float_blob(seed);
+  const TestBlob qb = test::cartpole_fixed_blob(seed);
+  const auto fbytes = test::encode(fb), qbytes = test::encode(qb);
+  BlobView fview, qview;
+  ASSERT_EQ(parse_blob(test::as_span(fbytes), fview), Status::ok);
+  ASSERT_EQ(parse_blob(test::as_span(qbytes), qview), Status::ok);
+  static FloatModel fm;
+  static FixedModel qm;
+  ASSERT_EQ(load_network(fview, role, fm), Status::ok);
+  ASSERT_EQ(load_network(qview, role, qm), Status::ok);
+  const int net_index = role == Role::actor ? 0 : role == Role::ve ? 1 : 2;
+  const TestNetwork& fnet = fb.networks[net_index];
+  const TestNetwork& qnet = qb.networks[net_index];
+
+  std::mt19937_64 rng(seed + 100);
+  std::vector<std::vector<float>> inputs;
+  for (int n = 0; n < 10000; ++n) inputs.push_back(test::random_physical_input(fnet, rng));
+  std::vector<std::vector<double>> x_max(fnet.layers.size() + 1);
+  for (std::size_t k = 0; k < x_max.size(); ++k)
+    x_max[k].assign(k == 0 ? fnet.input_dim() : fnet.layers[k - 1].out, 0.0);
+  std::vector<double> worst(FloatModel::kOut, 0.0), out_min(FloatModel::kOut, 1e30), out_max(FloatModel::kOut, -1e30);
+  for (const auto& p : inputs) {
+    const auto trace = test::reference_trace(fnet, p);
+    for (std::size_t k = 0; k < trace.size(); ++k)
+      for (std::size_t i = 0; i < trace[k].size(); ++i) x_max[k][i] = std::max(x_max[k][i], std::abs(trace[k][i]));
+    std::array<float, FloatModel::kIn> in{};
+    std::copy(p.begin(), p.end(), in.begin());
+    std::array<float, FloatModel::kOut> yf{}, yq{};
+    fm.forward(in, yf);
+    qm.forward(in, yq);
+    for (int j = 0; j < FloatModel::kOut; ++j) {
+      worst[j] = std::max(worst[j], double{std::abs(yf[j] - yq[j])});
+      out_min[j] = std::min(out_min[j], double{yf[j]} - (fnet.residual ? p[j] : 0.0f));
+      out_max[j] = std::max(out_max[j], double{yf[j]} - (fnet.residual ? p[j] : 0.0f));
+    }
+  }
+  const auto bound = derived_error_bound(fnet, qnet, x_max);
+  for (int j = 0; j < FloatModel::kOut; ++j) {
+    // Actor: the action range is [-1, 1]. VE: the range of the predicted change.
+    const double range = role == Role::actor ? 2.0 : out_max[j] - out_min[j];
+    std::printf("role %d output %d: worst |fixed - float| = %.3g, derived bound %.3g, range %.3g (%.3f %%)\n",
+                static_cast<int>(role), j, worst[j], bound[j], range, 100.0 * worst[j] / range);
+    EXPECT_LE(worst[j], bound[j]) << "the error model is violated";
+    EXPECT_LT(worst[j], criterion_fraction * range);
+  }
+}
+
+TEST(FixedVsFloat, ActorWorstActionErrorBelowOnePercentOfRange) {
+  compare_fixed_with_float<CartpoleActor<float>, CartpoleActor<Fixed16>>(Role::actor, 31, 0.01);
+}
+
+TEST(FixedVsFloat, VeWorstErrorBelowOnePercentOfDeltaRange) {
+  compare_fixed_with_float<CartpoleVe<float>, CartpoleVe<Fixed16>>(Role::ve, 32, 0.01);
+}
+
+TEST(FixedVsFloat, FallbackWorstErrorBelowOnePercentOfRange) {
+  compare_fixed_with_float<CartpoleFallback<float>, CartpoleFallback<Fixed16>>(Role::fallback, 33, 0.01);
+}
+
+TEST(FixedSaturation, ExtremeInputsGiveBoundedActions) {
+  const auto bytes = test::encode(test::cartpole_fixed_blob(41));
+  BlobView view;
+  ASSERT_EQ(parse_blob(test::as_span(bytes), view), Status::ok);
+  static CartpoleActor<Fixed16> actor;
+  ASSERT_EQ(load_network(view, Role::actor, actor), Status::ok);
+  const float inf = std::numeric_limits<float>::infinity();
+  const float extremes[] = {0.0f, 1e3f, -1e3f, 3.3e4f, -3.3e4f, 1e30f, -1e30f, inf, -inf, std::nanf("")};
+  for (float a : extremes)
+    for (float b : extremes) {
+      std::array<float, 4> in{a, b, -a, b};
+      std::array<float, 1> out{};
+      actor.forward(in, out);
+      EXPECT_TRUE(std::isfinite(out[0]));
+      EXPECT_LE(std::abs(out[0]), 1.0f);
+    }
+  const std::int32_t big = std::numeric_limits<std::int32_t>::max(), small = std::numeric_limits<std::int32_t>::min();
+  std::array<std::int32_t, 1> out{};
+  actor.forward_q16({big, small, big, small}, out);
+  EXPECT_LE(std::abs(out[0]), 65536);
+}
+
+// A positive-gain linear network must stay monotone all the way to its
+// saturated maximum: wrap-around would show as a jump to negative values.
+TEST(FixedSaturation, PositiveGainIsMonotoneUpToSaturation) {
+  TestBlob blob;
+  blob.number_type = NumberType::fixed16;
+  TestNetwork n;
+  n.role = Role::fallback;
+  n.input_frac_bits = 12;
+  n.input_offset = {0, 0, 0, 0}, n.input_scale = {1, 1, 1, 1};
+  n.output_scale = {4.0f}, n.output_offset = {0.5f};
+  test::TestLayer l;
+  l.in = 4, l.out = 1, l.weight_frac_bits = 14, l.output_frac_bits = 12;  // range ±8 < 15
+  l.weight_q = {16384, 8192, 4096, 2048};  // 1, 0.5, 0.25, 0.125
+  l.bias_q = {1 << 20};
+  n.layers = {l};
+  blob.networks = {n};
+  const auto bytes = test::encode(blob);
+  BlobView view;
+  ASSERT_EQ(parse_blob(test::as_span(bytes), view), Status::ok);
+  CartpoleFallback<Fixed16> fb;
+  ASSERT_EQ(load_network(view, Role::fallback, fb), Status::ok);
+  std::int32_t previous = std::numeric_limits<std::int32_t>::min();
+  for (double x = -40000; x <= 40000; x += 7.3) {
+    const std::int32_t xq = fx::saturate32(static_cast<std::int64_t>(x * 65536));
+    std::array<std::int32_t, 1> y{};
+    fb.forward_q16({xq, xq, xq, xq}, y);
+    ASSERT_GE(y[0], previous) << x;
+    previous = y[0];
+  }
+  // The layer saturates at +32767 in Q12; physical = y · 4 + 0.5, in Q16.16.
+  EXPECT_EQ(previous, static_cast<std::int32_t>(32767LL * 4 * 16 + 32768));
+}
+
+TEST(FixedSaturation, ResidualAddSaturatesInsteadOfWrapping) {
+  TestBlob blob;
+  blob.number_type = NumberType::fixed16;
+  TestNetwork n;
+  n.role = Role::ve;
+  n.residual = true;
+  n.input_frac_bits = 8;
+  n.input_offset = {0}, n.input_scale = {1};
+  n.output_scale = {1}, n.output_offset = {100.0f};
+  test::TestLayer l;
+  l.in = 1, l.out = 1, l.weight_frac_bits = 8, l.output_frac_bits = 8;
+  l.weight_q = {256};
+  l.bias_q = {0};
+  n.layers = {l};
+  blob.networks = {n};
+  const auto bytes = test::encode(blob);
+  BlobView view;
+  ASSERT_EQ(parse_blob(test::as_span(bytes), view), Status::ok);
+  ResidualMlpT<Fixed16, DenseT<Fixed16, 1, 1, Activation::identity>> ve;
+  ASSERT_EQ(load_network(view, Role::ve, ve), Status::ok);
+  std::array<std::int32_t, 1> y{};
+  ve.forward_q16({std::numeric_limits<std::int32_t>::max() - 5}, y);
+  EXPECT_EQ(y[0], std::numeric_limits<std::int32_t>::max());
+  ve.forward_q16({std::numeric_limits<std::int32_t>::min()}, y);
+  EXPECT_LT(y[0], -(std::int64_t{1} << 30));  // x + 128·... + 100, still very negative
+  ve.forward_q16({3 << 16}, y);                 // 3 + 3 + 100
+  EXPECT_EQ(y[0], 106 << 16);
+}
+
+}  // namespace
+}  // namespace imbrt

@@ -1,0 +1,218 @@
+// load_network / load_networks: compiled-shape checks, every load status,
+// bit-exact round trip, and all-or-nothing behaviour of refused loads.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "core/blob/blob_reader.hpp"
+#include "core/blob/load_network.hpp"
+#include "core/models/cartpole.hpp"
+#include "tests/core/test_blob_builder.hpp"
+
+namespace imbrt {
+namespace {
+
+using test::Bytes;
+using test::TestBlob;
+
+struct Parsed {
+  Bytes bytes;  // the view points into these
+  BlobView view;
+  Status status;
+  explicit Parsed(const TestBlob& t) : bytes(test::encode(t)), view{}, status(parse_blob(test::as_span(bytes), view)) {}
+};
+
+template <class S>
+TestBlob cartpole_blob(std::uint64_t seed) {
+  return std::is_same_v<S, float> ? test::cartpole_float_blob(seed) : test::cartpole_fixed_blob(seed);
+}
+
+TEST(LoadNetwork, LoadsEveryCartpoleRoleForBothNumberTypes) {
+  Parsed f(test::cartpole_float_blob(1)), q(test::cartpole_fixed_blob(1));
+  ASSERT_EQ(f.status, Status::ok);
+  ASSERT_EQ(q.status, Status::ok);
+  static CartpoleActor<float> a;
+  static CartpoleVe<float> v;
+  static CartpoleFallback<float> b;
+  EXPECT_EQ(load_networks(f.view, LoadTarget{Role::actor, a}, LoadTarget{Role::ve, v}, LoadTarget{Role::fallback, b}),
+            Status::ok);
+  static CartpoleActor<Fixed16> aq;
+  static CartpoleVe<Fixed16> vq;
+  static CartpoleFallback<Fixed16> bq;
+  EXPECT_EQ(load_networks(q.view, LoadTarget{Role::actor, aq}, LoadTarget{Role::ve, vq}, LoadTarget{Role::fallback, bq}),
+            Status::ok);
+}
+
+TEST(LoadNetwork, EveryLoadStatusFromACraftedBlob) {
+  Parsed f(test::cartpole_float_blob(2)), q(test::cartpole_fixed_blob(2));
+  static CartpoleActor<float> actor;
+  static CartpoleVe<float> ve;
+  static CartpoleActor<Fixed16> actor_q;
+  TestBlob no_ve = test::cartpole_float_blob(2);
+  no_ve.networks.erase(no_ve.networks.begin() + 1);
+  Parsed missing(no_ve);
+  EXPECT_EQ(load_network(missing.view, Role::ve, ve), Status::missing_network);
+  EXPECT_EQ(load_network(f.view, Role::critic, actor), Status::missing_network);
+  EXPECT_EQ(load_network(q.view, Role::actor, actor), Status::number_type_mismatch);
+  EXPECT_EQ(load_network(f.view, Role::actor, actor_q), Status::number_type_mismatch);
+  // Compiled shape differs from the blob's.
+  static MlpT<float, DenseT<float, 4, 32, Activation::relu>, DenseT<float, 32, 64, Activation::relu>,
+              DenseT<float, 64, 1, Activation::tanh>>
+      narrow;
+  EXPECT_EQ(load_network(f.view, Role::actor, narrow), Status::shape_mismatch);
+  static MlpT<float, DenseT<float, 4, 64, Activation::relu>, DenseT<float, 64, 64, Activation::relu>,
+              DenseT<float, 64, 1, Activation::identity>>
+      wrong_activation;
+  EXPECT_EQ(load_network(f.view, Role::actor, wrong_activation), Status::shape_mismatch);
+  static MlpT<float, DenseT<float, 4, 64, Activation::relu>, DenseT<float, 64, 1, Activation::tanh>> two_layers;
+  EXPECT_EQ(load_network(f.view, Role::actor, two_layers), Status::shape_mismatch);
+  static MlpT<float, DenseT<float, 5, 64, Activation::relu>, DenseT<float, 64, 64, Activation::relu>,
+              DenseT<float, 64, 4, Activation::identity>>
+      ve_without_residual;
+  EXPECT_EQ(load_network(f.view, Role::ve, ve_without_residual), Status::shape_mismatch);
+  CartpoleFallback<float> fallback;
+  EXPECT_EQ(load_network(f.view, Role::actor, fallback), Status::shape_mismatch);
+}
+
+TEST(LoadNetwork, FixedNormalisationMustFitQ16_16) {
+  CartpoleFallback<Fixed16> fb;
+  TestBlob t = test::cartpole_fixed_blob(3);
+  t.networks[2].input_offset[0] = 40000.0f;  // finite, but outside Q16.16
+  Parsed far_offset(t);
+  ASSERT_EQ(far_offset.status, Status::ok);
+  EXPECT_EQ(load_network(far_offset.view, Role::fallback, fb), Status::bad_q_format);
+  t = test::cartpole_fixed_blob(3);
+  t.networks[2].output_scale[0] = 1e12f;  // no int32 result could hold it
+  Parsed huge_scale(t);
+  ASSERT_EQ(huge_scale.status, Status::ok);
+  EXPECT_EQ(load_network(huge_scale.view, Role::fallback, fb), Status::bad_q_format);
+}
+
+// Loading a blob gives exactly (bit for bit) the network that was written:
+// compared with a model whose weights are assigned directly from the source.
+TEST(LoadNetwork, FloatRoundTripIsBitExact) {
+  const TestBlob t = test::cartpole_float_blob(4);
+  Parsed p(t);
+  static CartpoleVe<float> loaded, direct;
+  ASSERT_EQ(load_network(p.view, Role::ve, loaded), Status::ok);
+  const auto& src = t.networks[1];
+  auto assign = [&](auto& layer, const test::TestLayer& l) {
+    for (int o = 0; o < l.out; ++o) {
+      for (int i = 0; i < l.in; ++i) layer.weight(o, i) = l.weight[o * l.in + i];
+      layer.bias[o] = l.bias[o];
+    }
+  };
+  assign(std::get<0>(direct.layers), src.layers[0]);
+  assign(std::get<1>(direct.layers), src.layers[1]);
+  assign(std::get<2>(direct.layers), src.layers[2]);
+  std::copy(src.input_offset.begin(), src.input_offset.end(), direct.norm.input_offset.begin());
+  std::copy(src.input_scale.begin(), src.input_scale.end(), direct.norm.input_scale.begin());
+  std::copy(src.output_scale.begin(), src.output_scale.end(), direct.norm.output_scale.begin());
+  std::copy(src.output_offset.begin(), src.output_offset.end(), direct.norm.output_offset.begin());
+  std::mt19937_64 rng(5);
+  for (int n = 0; n < 1000; ++n) {
+    const auto x = test::random_physical_input(src, rng);
+    std::array<float, 5> in{};
+    std::copy(x.begin(), x.end(), in.begin());
+    std::array<float, 4> a{}, b{};
+    loaded.forward(in, a);
+    direct.forward(in, b);
+    ASSERT_EQ(std::memcmp(a.data(), b.data(), sizeof a), 0) << n;
+  }
+}
+
+TEST(LoadNetwork, FixedRoundTripIsBitExactAndDeterministic) {
+  const TestBlob t = test::cartpole_fixed_blob(6);
+  Parsed p1(t), p2(t);
+  ASSERT_EQ(p1.bytes, p2.bytes);
+  static CartpoleActor<Fixed16> a1, a2;
+  ASSERT_EQ(load_network(p1.view, Role::actor, a1), Status::ok);
+  ASSERT_EQ(load_network(p2.view, Role::actor, a2), Status::ok);
+  const auto& l = t.networks[0].layers[1];
+  const auto& k = std::get<1>(a1.layers);
+  for (std::size_t i = 0; i < l.weight_q.size(); ++i) ASSERT_EQ(k.weight[i], l.weight_q[i]);
+  for (std::size_t i = 0; i < l.bias_q.size(); ++i) ASSERT_EQ(k.bias[i], l.bias_q[i]);
+  std::mt19937_64 rng(7);
+  for (int n = 0; n < 1000; ++n) {
+    std::array<std::int32_t, 4> in{};
+    for (auto& v : in) v = static_cast<std::int32_t>(rng() % 400000) - 200000;
+    std::array<std::int32_t, 1> y1{}, y2{};
+    a1.forward_q16(in, y1);
+    a2.forward_q16(in, y2);
+    ASSERT_EQ(y1[0], y2[0]);
+  }
+}
+
+// ---- a refused load leaves the previous model in place --------------------
+
+template <class S>
+struct Models {
+  CartpoleActor<S> actor;
+  CartpoleVe<S> ve;
+  CartpoleFallback<S> fallback;
+  Status load(const BlobView& v) {
+    return load_networks(v, LoadTarget{Role::actor, actor}, LoadTarget{Role::ve, ve},
+                         LoadTarget{Role::fallback, fallback});
+  }
+  // Outputs of all three networks on fixed inputs, as raw bytes.
+  std::vector<float> outputs() const {
+    std::vector<float> all;
+    std::mt19937_64 rng(99);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    for (int n = 0; n < 50; ++n) {
+      std::array<float, 4> s{u(rng), u(rng), u(rng), u(rng)};
+      std::array<float, 5> sa{s[0], s[1], s[2], s[3], u(rng)};
+      std::array<float, 1> a{}, f{};
+      std::array<float, 4> d{};
+      actor.forward(s, a), ve.forward(sa, d), fallback.forward(s, f);
+      all.insert(all.end(), {a[0], f[0], d[0], d[1], d[2], d[3]});
+    }
+    return all;
+  }
+};
+
+template <class S>
+void refused_loads_change_nothing() {
+  static Models<S> m;
+  Parsed first(cartpole_blob<S>(20));
+  ASSERT_EQ(m.load(first.view), Status::ok);
+  const std::vector<float> before = m.outputs();
+
+  // The actor and VE of this blob are fine and different; only the fallback is wrong.
+  TestBlob wrong_fallback = cartpole_blob<S>(21);
+  std::mt19937_64 rng(3);
+  auto fb = test::random_network(Role::fallback, 4, {{2, Activation::identity}, {1, Activation::identity}}, false, rng);
+  if constexpr (!std::is_same_v<S, float>) fb = test::quantize(fb, {{0.1f, 0.2f, 0.3f, 0.4f}});
+  wrong_fallback.networks[2] = fb;
+  Parsed p1(wrong_fallback);
+  ASSERT_EQ(p1.status, Status::ok);
+  EXPECT_EQ(m.load(p1.view), Status::shape_mismatch);
+
+  TestBlob no_fallback = cartpole_blob<S>(22);
+  no_fallback.networks.pop_back();
+  Parsed p2(no_fallback);
+  EXPECT_EQ(m.load(p2.view), Status::missing_network);
+
+  Parsed other_type(cartpole_blob<std::conditional_t<std::is_same_v<S, float>, Fixed16, float>>(23));
+  EXPECT_EQ(m.load(other_type.view), Status::number_type_mismatch);
+  EXPECT_EQ(load_network(other_type.view, Role::actor, m.actor), Status::number_type_mismatch);
+
+  // A corrupted blob never gets to load: the documented pattern parses into a
+  // fresh view and keeps the old models when parsing fails.
+  Parsed good(cartpole_blob<S>(24));
+  Bytes corrupted = good.bytes;
+  corrupted[corrupted.size() / 3] ^= 0x04;
+  BlobView scratch;
+  EXPECT_EQ(parse_blob(test::as_span(corrupted), scratch), Status::crc_mismatch);
+
+  EXPECT_EQ(m.outputs(), before) << "a refused load changed a model";
+  ASSERT_EQ(m.load(good.view), Status::ok);
+  EXPECT_NE(m.outputs(), before) << "a successful load must replace the models";
+}
+
+TEST(LoadAllOrNothing, RefusedFloatLoadsLeaveTheOldModelsInPlace) { refused_loads_change_nothing<float>(); }
+TEST(LoadAllOrNothing, RefusedFixedLoadsLeaveTheOldModelsInPlace) { refused_loads_change_nothing<Fixed16>(); }
+
+}  // namespace
+}  // namespace imbrt
