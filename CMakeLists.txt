@@ -30,6 +30,9 @@ set(IMBRT_WARNINGS -Wall -Wextra -Wpedantic)
 # Bare-metal cross build (toolchains/arm-none-eabi-*.cmake): only core/ and the
 # firmware images that run it under QEMU.
 if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  if(NOT CMAKE_BUILD_TYPE)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)  # NDEBUG: no assert() on the target
+  endif()
   enable_testing()
   add_subdirectory(targets/mps2)
   return()
