@@ -1,0 +1,44 @@
+#pragma once
+// Adam (Kingma & Ba 2015) over a flat parameter buffer, with bias correction:
+//   m <- b1 m + (1-b1) g;  v <- b2 v + (1-b2) g^2
+//   p <- p - lr * (m / (1-b1^t)) / (sqrt(v / (1-b2^t)) + eps)
+#include <Eigen/Core>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+namespace imb::train {
+
+struct AdamParams {
+  float lr = 1e-3f;
+  float beta1 = 0.9f;
+  float beta2 = 0.999f;
+  float eps = 1e-8f;
+};
+
+class Adam {
+ public:
+  Adam(std::size_t n, AdamParams p) : p_(p), m_(n, 0.0f), v_(n, 0.0f) {}
+
+  void step(float* params, const float* grads) {
+    ++t_;
+    const float c1 = 1.0f - static_cast<float>(std::pow(p_.beta1, t_));
+    const float c2 = 1.0f - static_cast<float>(std::pow(p_.beta2, t_));
+    const auto n = static_cast<Eigen::Index>(m_.size());
+    Eigen::Map<Eigen::ArrayXf> p(params, n), m(m_.data(), n), v(v_.data(), n);
+    Eigen::Map<const Eigen::ArrayXf> g(grads, n);
+    m = p_.beta1 * m + (1.0f - p_.beta1) * g;
+    v = p_.beta2 * v + (1.0f - p_.beta2) * g.square();
+    p -= (p_.lr / c1) * m / ((v / c2).sqrt() + p_.eps);
+  }
+
+  long steps() const { return t_; }
+  const AdamParams& params() const { return p_; }
+
+ private:
+  AdamParams p_;
+  std::vector<float> m_, v_;
+  long t_ = 0;
+};
+
+}  // namespace imb::train

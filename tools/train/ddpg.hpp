@@ -1,0 +1,55 @@
+#pragma once
+// DDPG (Lillicrap et al. 2016): deterministic actor, Q critic, target copies
+// of both with Polyak (soft) updates, Adam. One update() is one critic step
+// and one actor step on the same mini-batch, then both soft updates.
+#include <random>
+#include <vector>
+
+#include "tools/train/adam.hpp"
+#include "tools/train/mlp.hpp"
+#include "tools/train/replay_buffer.hpp"
+
+namespace imb::train {
+
+struct DdpgParams {
+  std::vector<int> actor_hidden{64, 64};
+  std::vector<int> critic_hidden{64, 64};
+  float actor_lr = 1e-3f;
+  float critic_lr = 1e-3f;
+  float gamma = 0.99f;
+  float tau = 0.005f;
+  float final_init = 3e-3f;  // output-layer init range (actor and critic)
+};
+
+struct UpdateStats {
+  float critic_loss = 0;
+  float mean_q = 0;
+};
+
+class Ddpg {
+ public:
+  Ddpg(const DdpgParams& p, std::mt19937_64& init_rng);
+
+  // Deterministic action for one NORMALISED observation, in [-1, 1].
+  float act(const float* obs_norm) const;
+  UpdateStats update(const Batch& b);
+
+  Mlp& actor() { return actor_; }
+  const Mlp& actor() const { return actor_; }
+  Mlp& critic() { return critic_; }
+  const Mlp& critic() const { return critic_; }
+  const Mlp& actor_target() const { return actor_t_; }
+  const Mlp& critic_target() const { return critic_t_; }
+  const DdpgParams& params() const { return p_; }
+  // MACs of one update() per batch sample, counting forward and backward
+  // matmuls (backward = 2x forward when weight and input gradients are needed).
+  std::int64_t update_macs_per_sample() const;
+
+ private:
+  DdpgParams p_;
+  Mlp actor_, critic_, actor_t_, critic_t_;
+  Adam actor_opt_, critic_opt_;
+  Matrix critic_in_, target_in_, y_, d_q_, d_a_;
+};
+
+}  // namespace imb::train

@@ -1,0 +1,108 @@
+#include "tools/train/export_blob.hpp"
+
+#include <stdexcept>
+
+namespace imb::train {
+
+namespace {
+
+LayerActivation to_layer_activation(Act a) {
+  switch (a) {
+    case Act::identity: return LayerActivation::identity;
+    case Act::relu: return LayerActivation::relu;
+    case Act::tanh: return LayerActivation::tanh;
+  }
+  return LayerActivation::identity;
+}
+
+std::string describe(const std::vector<LayerSpec>& l) {
+  std::string s = std::to_string(l.front().in);
+  for (const auto& x : l) s += "->" + std::to_string(x.out);
+  return s;
+}
+
+void require_shape(const Mlp& net, const std::vector<LayerSpec>& want, const char* what) {
+  const auto& got = net.layers();
+  bool same = got.size() == want.size();
+  for (std::size_t i = 0; same && i < got.size(); ++i)
+    same = got[i].in == want[i].in && got[i].out == want[i].out && got[i].act == want[i].act;
+  if (!same)
+    throw std::invalid_argument(std::string("cannot export the ") + what + ": trained shape " +
+                                describe(got) + " is not the product shape " + describe(want) +
+                                " that core/models/cartpole.hpp is compiled for");
+}
+
+}  // namespace
+
+HostNetwork to_host_network(const Mlp& net, NetworkRole role) {
+  HostNetwork h;
+  h.role = role;
+  for (int l = 0; l < static_cast<int>(net.layers().size()); ++l) {
+    const auto& spec = net.layers()[l];
+    HostLayer hl;
+    hl.in = spec.in;
+    hl.out = spec.out;
+    hl.activation = to_layer_activation(spec.act);
+    const auto w = net.weight(l);
+    hl.weight.resize(static_cast<std::size_t>(spec.in) * spec.out);
+    for (int o = 0; o < spec.out; ++o)
+      for (int i = 0; i < spec.in; ++i) hl.weight[static_cast<std::size_t>(o) * spec.in + i] = w(o, i);
+    const auto b = net.bias(l);
+    hl.bias.assign(b.data(), b.data() + spec.out);
+    h.layers.push_back(std::move(hl));
+  }
+  h.input_offset.assign(net.in_dim(), 0.0f);
+  h.input_scale.assign(net.in_dim(), 1.0f);
+  h.output_scale.assign(net.out_dim(), 1.0f);
+  h.output_offset.assign(net.out_dim(), 0.0f);
+  return h;
+}
+
+HostBlob make_cartpole_blob(const ExportInputs& in) {
+  if (in.actor == nullptr) throw std::invalid_argument("cannot export: no actor");
+  require_shape(*in.actor, mlp_shape(4, {64, 64}, 1, Act::tanh), "actor");
+  HostBlob blob;
+  blob.number_type = NumberType::float32;
+  blob.plant_id = "cartpole";
+  blob.control_period_us = 20000;
+  blob.bridge_horizon_steps = static_cast<std::uint16_t>(in.bridge_horizon_steps);
+  blob.action_scale = in.action_scale;
+  blob.provenance = in.provenance.substr(0, 96);
+
+  HostNetwork actor = to_host_network(*in.actor, NetworkRole::actor);
+  for (int k = 0; k < kObsDim; ++k) {
+    actor.input_offset[k] = in.obs_norm.offset[k];
+    actor.input_scale[k] = in.obs_norm.scale[k];
+  }
+  blob.networks.push_back(std::move(actor));
+
+  if (in.ve != nullptr) {
+    require_shape(*in.ve, mlp_shape(5, {64, 64}, 4, Act::identity), "VE");
+    HostNetwork ve = to_host_network(*in.ve, NetworkRole::ve);
+    ve.residual = true;
+    for (int k = 0; k < kObsDim; ++k) {
+      ve.input_offset[k] = in.obs_norm.offset[k];
+      ve.input_scale[k] = in.obs_norm.scale[k];
+      ve.output_scale[k] = 1.0f / in.ve_params.delta_scale[k];  // network predicts delta * delta_scale
+    }
+    blob.networks.push_back(std::move(ve));
+  }
+
+  HostNetwork fb;
+  fb.role = NetworkRole::fallback;
+  HostLayer l;
+  l.in = 4;
+  l.out = 1;
+  l.activation = LayerActivation::identity;
+  for (int k = 0; k < 4; ++k) l.weight.push_back(static_cast<float>(-in.lqr_gains[k]));
+  l.bias = {0.0f};
+  fb.layers.push_back(std::move(l));
+  fb.input_offset.assign(4, 0.0f);
+  fb.input_scale.assign(4, 1.0f);
+  fb.output_scale = {1.0f};
+  fb.output_offset = {0.0f};
+  blob.networks.push_back(std::move(fb));
+  return blob;
+}
+
+}  // namespace imb::train

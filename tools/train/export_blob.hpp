@@ -1,0 +1,34 @@
+#pragma once
+// Trainer networks -> HostBlob (docs/blob-format.md) for core/: the actor
+// (role actor), the VE (role ve, residual, normalisation in physical units)
+// and the LQR fallback (role fallback, 4 -> 1 identity, weights -K).
+// The runtime is compiled for the cart-pole shapes of core/models/cartpole.hpp,
+// so any other trained shape is refused here with a clear message.
+#include <array>
+#include <string>
+
+#include "tools/blob/host_blob.hpp"
+#include "tools/train/mlp.hpp"
+#include "tools/train/replay_buffer.hpp"
+#include "tools/train/virtual_env.hpp"
+
+namespace imb::train {
+
+struct ExportInputs {
+  const Mlp* actor = nullptr;  // required
+  const Mlp* ve = nullptr;     // optional (ddpg has none)
+  ObsNormaliser obs_norm;
+  VeParams ve_params;           // delta_scale
+  std::array<double, 4> lqr_gains{};
+  int bridge_horizon_steps = 50;
+  float action_scale = 10.0f;
+  std::string provenance;
+};
+
+// Throws std::invalid_argument when a network does not have the product shape.
+HostBlob make_cartpole_blob(const ExportInputs& in);
+
+// HostNetwork of one trained Mlp (weights transposed to row-major out x in).
+HostNetwork to_host_network(const Mlp& net, NetworkRole role);
+
+}  // namespace imb::train

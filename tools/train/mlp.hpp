@@ -1,0 +1,87 @@
+#pragma once
+// Batched multilayer perceptron for training on the host (Eigen, float).
+// Layout: activations are (features x batch) column-major, so a layer is one
+// GEMM  Z = W X  with W (out x in). All parameters live in ONE contiguous
+// buffer (per layer: W column-major, then b) and so do the gradients: Adam,
+// soft target updates and gradient checks run over flat arrays.
+// Every work matrix is allocated once per batch size and then reused.
+#include <Eigen/Core>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+namespace imb::train {
+
+enum class Act : std::uint8_t { identity = 0, relu = 1, tanh = 2 };
+
+struct LayerSpec {
+  int in = 0;
+  int out = 0;
+  Act act = Act::identity;
+};
+
+using Matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic>;  // column-major
+using Vector = Eigen::Matrix<float, Eigen::Dynamic, 1>;
+using MatrixMap = Eigen::Map<Matrix>;
+using VectorMap = Eigen::Map<Vector>;
+
+// Hidden layers ReLU, output activation given: in -> h1 -> ... -> out.
+std::vector<LayerSpec> mlp_shape(int in, const std::vector<int>& hidden, int out, Act out_act);
+
+class Mlp {
+ public:
+  explicit Mlp(std::vector<LayerSpec> layers);
+  Mlp(const Mlp& other);
+  Mlp& operator=(const Mlp& other);
+
+  // Fan-in uniform init U(-1/sqrt(in), 1/sqrt(in)) for hidden layers, and a
+  // small uniform U(-final_range, final_range) for the output layer (Lillicrap
+  // et al.: outputs start near zero, so early actions and Q-values are small).
+  void init(std::mt19937_64& rng, float final_range);
+
+  int in_dim() const { return layers_.front().in; }
+  int out_dim() const { return layers_.back().out; }
+  const std::vector<LayerSpec>& layers() const { return layers_; }
+  std::size_t param_count() const { return params_.size(); }
+  float* params() { return params_.data(); }
+  const float* params() const { return params_.data(); }
+  float* grads() { return grads_.data(); }
+  const float* grads() const { return grads_.data(); }
+  void zero_grads();
+
+  // Weight (out x in, column-major) and bias views of layer l.
+  MatrixMap weight(int l);
+  VectorMap bias(int l);
+  Eigen::Map<const Matrix> weight(int l) const;
+  Eigen::Map<const Vector> bias(int l) const;
+
+  // Batched forward; keeps the activations for backward(). Returns the output
+  // (out x batch); valid until the next forward().
+  const Matrix& forward(const Matrix& x);
+  // Backward from d(loss)/d(output) of the last forward(); ACCUMULATES the
+  // parameter gradients into grads() when want_param_grads, and returns
+  // d(loss)/d(input) (in x batch) when want_input_grad (else an empty ref).
+  // d_out is consumed (used as scratch).
+  const Matrix& backward(Matrix& d_out, bool want_param_grads, bool want_input_grad);
+
+  // One sample, no state kept (acting, simulated rollouts).
+  void forward_one(const float* in, float* out) const;
+
+  // Number of multiply-accumulates of one forward pass per sample.
+  std::int64_t macs_per_sample() const;
+
+ private:
+  void bind_views();
+  std::vector<LayerSpec> layers_;
+  std::vector<std::size_t> offsets_;  // start of each layer's W in params_
+  std::vector<float> params_, grads_;
+  const Matrix* input_ = nullptr;     // input of the last forward()
+  std::vector<Matrix> act_;           // post-activation output of each layer
+  std::vector<Matrix> delta_;         // d(loss)/d(pre-activation input) of each layer
+  mutable Vector one_a_, one_b_;      // single-sample scratch
+};
+
+// target <- (1 - tau) target + tau source  (Polyak averaging), same shapes.
+void soft_update(Mlp& target, const Mlp& source, float tau);
+
+}  // namespace imb::train

@@ -1,0 +1,66 @@
+#include "tools/train/replay_buffer.hpp"
+
+#include <stdexcept>
+
+namespace imb::train {
+
+ReplayBuffer::ReplayBuffer(std::size_t capacity)
+    : capacity_(capacity),
+      obs_(capacity * kObsDim),
+      next_obs_(capacity * kObsDim),
+      action_(capacity),
+      reward_(capacity),
+      terminal_(capacity),
+      simulated_(capacity) {
+  if (capacity == 0) throw std::invalid_argument("ReplayBuffer: capacity must be > 0");
+}
+
+void ReplayBuffer::add(const Transition& t) {
+  const std::size_t i = next_;
+  for (int k = 0; k < kObsDim; ++k) {
+    obs_[i * kObsDim + k] = t.obs[k];
+    next_obs_[i * kObsDim + k] = t.next_obs[k];
+  }
+  action_[i] = t.action;
+  reward_[i] = t.reward;
+  terminal_[i] = t.terminal ? 1 : 0;
+  simulated_[i] = t.simulated ? 1 : 0;
+  next_ = (next_ + 1) % capacity_;
+  if (size_ < capacity_) ++size_;
+}
+
+std::int64_t ReplayBuffer::simulated_count() const {
+  std::int64_t n = 0;
+  for (std::size_t i = 0; i < size_; ++i) n += simulated_[i];
+  return n;
+}
+
+void Batch::resize(int b) {
+  obs.resize(kObsDim, b);
+  action.resize(1, b);
+  reward.resize(1, b);
+  next_obs.resize(kObsDim, b);
+  not_done.resize(1, b);
+}
+
+void sample_into(const ReplayBuffer& buf, const ObsNormaliser& norm, std::mt19937_64& rng,
+                 int first, int count, Batch& out) {
+  if (count <= 0) return;
+  if (buf.size() == 0) throw std::logic_error("sample_into: empty buffer");
+  std::uniform_int_distribution<std::size_t> pick(0, buf.size() - 1);
+  for (int c = first; c < first + count; ++c) {
+    const std::size_t i = pick(rng);
+    const float* s = buf.obs(i);
+    const float* s2 = buf.next_obs(i);
+    for (int k = 0; k < kObsDim; ++k) {
+      out.obs(k, c) = (s[k] - norm.offset[k]) * norm.scale[k];
+      out.next_obs(k, c) = (s2[k] - norm.offset[k]) * norm.scale[k];
+    }
+    out.action(0, c) = buf.action(i);
+    out.reward(0, c) = buf.reward(i);
+    out.not_done(0, c) = buf.terminal(i) ? 0.0f : 1.0f;
+    out.simulated += buf.simulated(i) ? 1 : 0;
+  }
+}
+
+}  // namespace imb::train

@@ -1,0 +1,68 @@
+#pragma once
+// Fixed-capacity ring buffer of transitions (s, a, r, s', terminal) in
+// structure-of-arrays form, plus the mini-batch it fills. Each transition
+// records whether it was simulated, so that consumers can prove which data
+// they trained on (the SEB isolation test counts simulated samples).
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "tools/train/mlp.hpp"
+
+namespace imb::train {
+
+inline constexpr int kObsDim = 4;
+
+struct Transition {
+  float obs[kObsDim];       // physical units
+  float action;             // [-1, 1]
+  float reward;
+  float next_obs[kObsDim];  // physical units
+  bool terminal;            // true terminal state (no bootstrap); never a time limit
+  bool simulated;           // produced by the VE
+};
+
+class ReplayBuffer {
+ public:
+  explicit ReplayBuffer(std::size_t capacity);
+  void add(const Transition& t);
+  std::size_t size() const { return size_; }
+  std::size_t capacity() const { return capacity_; }
+  std::int64_t simulated_count() const;  // simulated transitions currently stored
+  const float* obs(std::size_t i) const { return &obs_[i * kObsDim]; }
+  const float* next_obs(std::size_t i) const { return &next_obs_[i * kObsDim]; }
+  float action(std::size_t i) const { return action_[i]; }
+  float reward(std::size_t i) const { return reward_[i]; }
+  bool terminal(std::size_t i) const { return terminal_[i] != 0; }
+  bool simulated(std::size_t i) const { return simulated_[i] != 0; }
+
+ private:
+  std::size_t capacity_, size_ = 0, next_ = 0;
+  std::vector<float> obs_, next_obs_, action_, reward_;
+  std::vector<std::uint8_t> terminal_, simulated_;
+};
+
+// Observation normalisation with fixed, known ranges: n = (s - offset) * scale.
+struct ObsNormaliser {
+  float offset[kObsDim] = {0, 0, 0, 0};
+  float scale[kObsDim] = {1, 1, 1, 1};
+};
+
+// A mini-batch, normalised, as network inputs (features x batch).
+struct Batch {
+  Matrix obs;       // kObsDim x B, normalised
+  Matrix action;    // 1 x B
+  Matrix reward;    // 1 x B
+  Matrix next_obs;  // kObsDim x B, normalised
+  Matrix not_done;  // 1 x B: 0 for terminal transitions, else 1
+  int simulated = 0;  // how many of the B columns came from simulated transitions
+  void resize(int b);
+  int size() const { return static_cast<int>(obs.cols()); }
+};
+
+// Fills columns [first, first + count) of `out` with uniform draws (with
+// replacement) from `buf`. `buf` must be non-empty when count > 0.
+void sample_into(const ReplayBuffer& buf, const ObsNormaliser& norm, std::mt19937_64& rng,
+                 int first, int count, Batch& out);
+
+}  // namespace imb::train

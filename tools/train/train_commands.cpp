@@ -1,0 +1,88 @@
+// `imb train` (and, when the report helper's files are present, eval, sweep
+// and report): command-line front end of the trainer.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tools/imb/commands.hpp"
+#include "tools/train/train_config.hpp"
+#include "tools/train/train_run.hpp"
+
+#if __has_include("tools/train/report_commands.hpp")
+#include "tools/train/report_commands.hpp"
+#define IMB_HAVE_REPORT_COMMANDS 1
+#endif
+
+namespace imb {
+
+namespace {
+
+struct TrainArgs {
+  std::string variant, out, config;
+  std::int64_t seed = 0;
+  int episodes = 0;
+  double max_minutes = 0;
+  std::vector<std::string> sets;
+  bool quiet = false;
+};
+
+int run_train(CLI::App& cmd, const TrainArgs& a) {
+  train::TrainConfig cfg;
+  try {
+    if (!a.config.empty()) train::load_config_file(cfg, a.config);
+    for (const auto& s : a.sets) {
+      const auto eq = s.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw std::invalid_argument("--set expects key=value, got '" + s + "'");
+      train::set_config_value(cfg, s.substr(0, eq), s.substr(eq + 1));
+    }
+    if (cmd.count("--variant")) cfg.variant = a.variant;
+    if (cmd.count("--seed")) cfg.seed = a.seed;
+    if (cmd.count("--episodes")) cfg.episodes = a.episodes;
+    if (cmd.count("--max-minutes")) cfg.max_minutes = a.max_minutes;
+    train::validate_config(cfg);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "imb train: error: %s\n", e.what());
+    return 2;
+  }
+  train::RunOptions opt;
+  opt.out_dir = a.out.empty() ? "runs/" + cfg.variant + "-s" + std::to_string(cfg.seed) : a.out;
+  opt.config_file = a.config;
+  opt.progress = !a.quiet;
+  try {
+    const auto s = train::run_training(cfg, opt);
+    std::fprintf(stderr,
+                 "imb train: %s seed %lld: %d real + %d simulated episodes, final avg40 %.1f, best "
+                 "%.1f, %.1f s -> %s\n",
+                 cfg.variant.c_str(), static_cast<long long>(cfg.seed), s.real_episodes,
+                 s.sim_episodes, s.final_avg40, s.best_avg40, s.wall_s, opt.out_dir.string().c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "imb train: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void register_train_commands(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<TrainArgs>();
+  CLI::App* cmd = app.add_subcommand("train", "train a cart-pole controller (DDPG / IMB-DDPG variants)");
+  cmd->add_option("--variant", args->variant, "ddpg | mb-const | mb-var | mb-var-seb | imb (default imb)");
+  cmd->add_option("--seed", args->seed, "random seed (default 10)");
+  cmd->add_option("--episodes", args->episodes, "real episodes (default 500)");
+  cmd->add_option("--out", args->out, "run folder (default runs/<variant>-s<seed>)");
+  cmd->add_option("--config", args->config, "TOML configuration file");
+  cmd->add_option("--set", args->sets, "override a config key: --set ddpg.batch=128 (repeatable)");
+  cmd->add_flag("--quiet", args->quiet, "no live progress");
+  cmd->add_option("--max-minutes", args->max_minutes, "stop after this many minutes of training");
+  cmd->callback([cmd, args, &exit_code] { exit_code = run_train(*cmd, *args); });
+#ifdef IMB_HAVE_REPORT_COMMANDS
+  register_eval_command(app, exit_code);
+  register_sweep_command(app, exit_code);
+  register_report_command(app, exit_code);
+#endif
+}
+
+}  // namespace imb

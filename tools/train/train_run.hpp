@@ -1,0 +1,29 @@
+#pragma once
+// One complete `imb train` run into a run folder: train, write every file.
+#include <filesystem>
+#include <string>
+
+#include "tools/train/train_config.hpp"
+
+namespace imb::train {
+
+struct RunOptions {
+  std::filesystem::path out_dir;
+  std::string config_file;  // as given on the command line ("" = none)
+  bool progress = true;     // live progress on stderr
+};
+
+struct RunSummary {
+  double final_avg40 = 0;
+  double best_avg40 = 0;
+  int real_episodes = 0;
+  int sim_episodes = 0;
+  double wall_s = 0;
+};
+
+// Build id baked in at configure time (git short hash, or "unknown").
+const char* build_commit();
+
+RunSummary run_training(const TrainConfig& cfg, const RunOptions& opt);
+
+}  // namespace imb::train

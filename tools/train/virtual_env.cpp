@@ -1,0 +1,50 @@
+#include "tools/train/virtual_env.hpp"
+
+namespace imb::train {
+
+VirtualEnv::VirtualEnv(const VeParams& p, const ObsNormaliser& norm, std::mt19937_64& init_rng)
+    : p_(p),
+      norm_(norm),
+      net_(mlp_shape(kObsDim + 1, p.hidden, kObsDim, Act::identity)),
+      opt_(net_.param_count(), AdamParams{p.lr}) {
+  // Full fan-in range for the output too: the VE is a regression net, not a policy.
+  net_.init(init_rng, 1.0f / std::sqrt(static_cast<float>(p.hidden.empty() ? 5 : p.hidden.back())));
+}
+
+float VirtualEnv::train_step(const Batch& b) {
+  const int n = b.size();
+  in_.resize(kObsDim + 1, n);
+  in_.topRows(kObsDim) = b.obs;
+  in_.row(kObsDim) = b.action;
+  const Matrix& out = net_.forward(in_);
+  d_out_.resize(kObsDim, n);
+  for (int k = 0; k < kObsDim; ++k) {
+    // Normalised obs differ by (s' - s) * obs_scale; convert to delta units.
+    const float to_delta = p_.delta_scale[k] / norm_.scale[k];
+    d_out_.row(k) = out.row(k) - (b.next_obs.row(k) - b.obs.row(k)) * to_delta;
+  }
+  const float inv = 1.0f / static_cast<float>(n * kObsDim);
+  const float loss = d_out_.squaredNorm() * inv;
+  d_out_ *= 2.0f * inv;
+  net_.zero_grads();
+  net_.backward(d_out_, true, false);
+  opt_.step(net_.params(), net_.grads());
+  trained_samples_ += n;
+  trained_simulated_ += b.simulated;
+  return loss;
+}
+
+plant::CartPoleState VirtualEnv::predict(const plant::CartPoleState& s, double action) const {
+  const double phys[kObsDim] = {s.x, s.x_dot, s.theta, s.theta_dot};
+  float in[kObsDim + 1];
+  for (int k = 0; k < kObsDim; ++k)
+    in[k] = (static_cast<float>(phys[k]) - norm_.offset[k]) * norm_.scale[k];
+  in[kObsDim] = static_cast<float>(plant::clamp_action(action));
+  float delta[kObsDim];
+  net_.forward_one(in, delta);
+  double next[kObsDim];
+  for (int k = 0; k < kObsDim; ++k) next[k] = phys[k] + delta[k] / p_.delta_scale[k];
+  return {next[0], next[1], next[2], next[3]};
+}
+
+}  // namespace imb::train

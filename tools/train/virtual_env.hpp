@@ -1,0 +1,52 @@
+#pragma once
+// The virtual environment (VE) of the paper, section 3-1: a network
+// phi(s, a) -> s' trained with loss (7), E[(s' - phi(s, a))^2], on transitions
+// drawn from the buffer it is given. Here phi predicts the CHANGE of state in
+// normalised units (residual: s' = s + delta / delta_scale), which is the
+// same loss with per-dimension weights delta_scale^2: the physical state
+// changes of the four dimensions differ by an order of magnitude.
+// It counts every simulated transition it was trained on: with the SEB that
+// count must stay zero (paper section 3-3).
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "tools/plant/cartpole.hpp"
+#include "tools/train/adam.hpp"
+#include "tools/train/mlp.hpp"
+#include "tools/train/replay_buffer.hpp"
+
+namespace imb::train {
+
+struct VeParams {
+  std::vector<int> hidden{64, 64};
+  float lr = 1e-3f;
+  // Normalised target = (s' - s) * delta_scale; defaults ~ 1 / typical |delta|.
+  float delta_scale[kObsDim] = {20.0f, 5.0f, 20.0f, 3.0f};
+};
+
+class VirtualEnv {
+ public:
+  VirtualEnv(const VeParams& p, const ObsNormaliser& norm, std::mt19937_64& init_rng);
+
+  // One Adam step on a batch; returns the loss (mean over batch and dims).
+  float train_step(const Batch& b);
+  // s' for one physical state and action.
+  plant::CartPoleState predict(const plant::CartPoleState& s, double action) const;
+
+  const Mlp& net() const { return net_; }
+  const VeParams& params() const { return p_; }
+  const ObsNormaliser& normaliser() const { return norm_; }
+  std::int64_t trained_samples() const { return trained_samples_; }
+  std::int64_t trained_simulated_samples() const { return trained_simulated_; }
+
+ private:
+  VeParams p_;
+  ObsNormaliser norm_;
+  Mlp net_;
+  Adam opt_;
+  Matrix in_, d_out_;
+  std::int64_t trained_samples_ = 0, trained_simulated_ = 0;
+};
+
+}  // namespace imb::train
