@@ -44,7 +44,8 @@ struct NormalisationT<Fixed16, In, Out> {
 namespace fx {
 
 // Load time only (uses floating point): r ≈ mantissa · 2^-shift. Returns
-// false when |r| >= 2^30, which no Q16.16 or int16 result could represent.
+// false when |r| >= 2^30, which no Q16.16 or int16 result could represent, or
+// when |r| < 2^-63, which would round to a zero multiplier.
 inline bool make_multiplier(double r, QMultiplier& out) {
   if (!std::isfinite(r) || r == 0.0) return false;
   int exponent = 0;
@@ -56,9 +57,10 @@ inline bool make_multiplier(double r, QMultiplier& out) {
   }
   int shift = 31 - exponent;
   if (shift < 1) return false;
-  if (shift > 62) {
-    mantissa = rounding_shift(mantissa, shift - 62);
+  if (shift > 62) {  // tiny multiplier: give up mantissa bits; refuse if none remain
+    mantissa = shift - 62 >= 32 ? 0 : rounding_shift(mantissa, shift - 62);
     shift = 62;
+    if (mantissa == 0) return false;
   }
   out.mantissa = static_cast<std::int32_t>(mantissa);
   out.shift = shift;

@@ -87,6 +87,15 @@ TEST(LoadNetwork, FixedNormalisationMustFitQ16_16) {
   Parsed huge_scale(t);
   ASSERT_EQ(huge_scale.status, Status::ok);
   EXPECT_EQ(load_network(huge_scale.view, Role::fallback, fb), Status::bad_q_format);
+  t = test::cartpole_fixed_blob(3);
+  t.networks[2].input_scale[1] = 1e-38f;  // found by the fuzzer: would round to a zero multiplier
+  Parsed tiny_scale(t);
+  ASSERT_EQ(tiny_scale.status, Status::ok);
+  EXPECT_EQ(load_network(tiny_scale.view, Role::fallback, fb), Status::bad_q_format);
+  t = test::cartpole_fixed_blob(3);
+  t.networks[2].input_scale[1] = 1e-12f;  // small but representable
+  Parsed small_scale(t);
+  EXPECT_EQ(load_network(small_scale.view, Role::fallback, fb), Status::ok);
 }
 
 // Loading a blob gives exactly (bit for bit) the network that was written:

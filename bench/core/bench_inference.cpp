@@ -1,0 +1,106 @@
+// ns per forward pass of the cart-pole actor (4 -> 64 -> 64 -> 1, tanh) and
+// VE (5 -> 64 -> 64 -> 4, residual), float and Fixed16, single thread.
+// Results and the command line: bench/results/inference.md.
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <cstdint>
+#include <random>
+#include <tuple>
+
+#include "core/models/cartpole.hpp"
+
+namespace {
+
+using namespace imbrt;
+
+// Random weights of a plausible magnitude; timing does not depend on values
+// except through ReLU sparsity and tanh, which these keep realistic.
+template <class Model>
+void randomise(Model& m, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::apply(
+      [&](auto&... layer) {
+        auto fill = [&](auto& l) {
+          using L = std::remove_reference_t<decltype(l)>;
+          if constexpr (std::is_same_v<typename L::Scalar, float>) {
+            for (int o = 0; o < L::kOut; ++o) {
+              for (int i = 0; i < L::kIn; ++i) l.weight(o, i) = u(rng) * 0.3f;
+              l.bias[o] = 0.1f * u(rng);
+            }
+          } else {
+            for (auto& w : l.weight) w = static_cast<std::int16_t>(900 * u(rng));  // within the headroom rule
+            for (auto& b : l.bias) b = static_cast<std::int32_t>(100000 * u(rng));
+            l.set_formats(12, 12, L::kActivation == Activation::tanh ? 15 : 11);
+          }
+        };
+        (fill(layer), ...);
+      },
+      m.layers);
+  if constexpr (std::is_same_v<typename Model::ScalarType, Fixed16>) {
+    for (auto& q : m.norm.input_multiplier) q = {1 << 30, 35};  // 2^-5: Q16.16 -> Q11, scale 1
+    for (auto& q : m.norm.output_multiplier) q = {1 << 30, 25};  // 2^5: Q11 -> Q16.16
+  }
+}
+
+template <class Model>
+constexpr long macs() {
+  return [&]<std::size_t... I>(std::index_sequence<I...>) {
+    return ((long{Model::template Layer<I>::kIn} * Model::template Layer<I>::kOut) + ...);
+  }(std::make_index_sequence<Model::kLayers>{});
+}
+
+// Two FLOPs (multiply + add) per MAC; reported as FLOP/s by the counter.
+template <class Model>
+void add_flops_counter(benchmark::State& state) {
+  state.counters["FLOP/s"] = benchmark::Counter(2.0 * macs<Model>(), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+template <class Model>
+void BM_Forward(benchmark::State& state) {
+  static Model model;
+  randomise(model, 7);
+  std::array<float, Model::kIn> in{};
+  for (int i = 0; i < Model::kIn; ++i) in[i] = 0.1f * (i + 1);
+  std::array<float, Model::kOut> out{};
+  for (auto _ : state) {
+    model.forward(in, out);
+    benchmark::DoNotOptimize(out);
+    in[0] = 0.001f - in[0];  // defeat hoisting without costing anything measurable
+  }
+  add_flops_counter<Model>(state);
+}
+
+template <class Model>
+void BM_ForwardQ16(benchmark::State& state) {
+  static Model model;
+  randomise(model, 7);
+  std::array<std::int32_t, Model::kIn> in{};
+  for (int i = 0; i < Model::kIn; ++i) in[i] = 6554 * (i + 1);
+  std::array<std::int32_t, Model::kOut> out{};
+  for (auto _ : state) {
+    model.forward_q16(in, out);
+    benchmark::DoNotOptimize(out);
+    in[0] ^= 1;
+  }
+  add_flops_counter<Model>(state);
+}
+
+template <int Storage>
+using ActorF32 = MlpT<float, DenseF32<4, 64, Activation::relu, Storage>, DenseF32<64, 64, Activation::relu, Storage>,
+                      DenseF32<64, 1, Activation::tanh, Storage>>;
+template <int Storage>
+using VeF32 = ResidualMlpT<float, DenseF32<5, 64, Activation::relu, Storage>, DenseF32<64, 64, Activation::relu, Storage>,
+                           DenseF32<64, 4, Activation::identity, Storage>>;
+
+BENCHMARK(BM_Forward<CartpoleActor<float>>)->Name("actor/float");
+BENCHMARK(BM_Forward<CartpoleVe<float>>)->Name("ve/float");
+BENCHMARK(BM_Forward<CartpoleActor<Fixed16>>)->Name("actor/fixed16_float_io");
+BENCHMARK(BM_Forward<CartpoleVe<Fixed16>>)->Name("ve/fixed16_float_io");
+BENCHMARK(BM_ForwardQ16<CartpoleActor<Fixed16>>)->Name("actor/fixed16_q16_io");
+BENCHMARK(BM_ForwardQ16<CartpoleVe<Fixed16>>)->Name("ve/fixed16_q16_io");
+BENCHMARK(BM_Forward<ActorF32<Eigen::ColMajor>>)->Name("actor/float_colmajor");
+BENCHMARK(BM_Forward<VeF32<Eigen::ColMajor>>)->Name("ve/float_colmajor");
+
+}  // namespace
