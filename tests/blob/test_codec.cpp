@@ -1,0 +1,191 @@
+// encode_blob → core parse_blob round trips, decode_blob, framing and errors.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <string_view>
+
+#include "blob_test_util.hpp"
+#include "core/blob/blob_reader.hpp"
+#include "core/blob/byte_io.hpp"
+#include "tools/blob/blob_codec.hpp"
+#include "tools/blob/crc32.hpp"
+#include "tools/blob/example_blob.hpp"
+
+namespace {
+
+using imb::HostBlob;
+using imb::NumberType;
+
+imbrt::Status parse(const std::vector<std::uint8_t>& bytes, imbrt::BlobView& view) {
+  return imbrt::parse_blob(std::as_bytes(std::span(bytes)), view);
+}
+
+std::string text(const std::array<char, 16>& a) { return std::string(a.data(), strnlen(a.data(), a.size())); }
+std::string text(const std::array<char, 96>& a) { return std::string(a.data(), strnlen(a.data(), a.size())); }
+
+void expect_floats(std::span<const std::byte> got, const std::vector<float>& want) {
+  ASSERT_EQ(got.size(), want.size() * 4);
+  for (std::size_t i = 0; i < want.size(); ++i) EXPECT_EQ(imbrt::le::f32_at(got, i), want[i]) << "index " << i;
+}
+
+void expect_view_matches(const imbrt::BlobView& v, const HostBlob& b) {
+  const bool fixed = b.number_type == NumberType::fixed16;
+  EXPECT_EQ(v.number_type, fixed ? imbrt::NumberType::fixed16 : imbrt::NumberType::float32);
+  EXPECT_EQ(text(v.metadata.plant_id), b.plant_id);
+  EXPECT_EQ(text(v.metadata.provenance), b.provenance);
+  EXPECT_EQ(v.metadata.control_period_us, b.control_period_us);
+  EXPECT_EQ(v.metadata.bridge_horizon_steps, b.bridge_horizon_steps);
+  EXPECT_EQ(v.metadata.action_scale, b.action_scale);
+  ASSERT_EQ(v.network_count, static_cast<int>(b.networks.size()));
+  for (std::size_t n = 0; n < b.networks.size(); ++n) {
+    const auto& hn = b.networks[n];
+    const auto& vn = v.networks[n];
+    SCOPED_TRACE("network " + std::to_string(n));
+    EXPECT_EQ(static_cast<int>(vn.role), static_cast<int>(hn.role));
+    EXPECT_EQ(vn.residual, hn.residual);
+    EXPECT_EQ(vn.input_frac_bits, fixed ? hn.input_frac_bits : 0);
+    EXPECT_EQ(vn.input_dim, hn.input_dim());
+    EXPECT_EQ(vn.output_dim, hn.output_dim());
+    ASSERT_EQ(vn.layer_count, static_cast<int>(hn.layers.size()));
+    expect_floats(vn.input_offset, hn.input_offset);
+    expect_floats(vn.input_scale, hn.input_scale);
+    expect_floats(vn.output_scale, hn.output_scale);
+    expect_floats(vn.output_offset, hn.output_offset);
+    for (std::size_t k = 0; k < hn.layers.size(); ++k) {
+      const auto& hl = hn.layers[k];
+      const auto& vl = vn.layers[k];
+      SCOPED_TRACE("layer " + std::to_string(k));
+      EXPECT_EQ(vl.in, hl.in);
+      EXPECT_EQ(vl.out, hl.out);
+      EXPECT_EQ(static_cast<int>(vl.activation), static_cast<int>(hl.activation));
+      if (!fixed) {
+        expect_floats(vl.weight, hl.weight);
+        expect_floats(vl.bias, hl.bias);
+        continue;
+      }
+      EXPECT_EQ(vl.weight_frac_bits, hl.weight_frac_bits);
+      EXPECT_EQ(vl.output_frac_bits, hl.output_frac_bits);
+      ASSERT_EQ(vl.weight.size(), hl.weight_q.size() * 2);
+      for (std::size_t i = 0; i < hl.weight_q.size(); ++i) EXPECT_EQ(imbrt::le::i16_at(vl.weight, i), hl.weight_q[i]);
+      ASSERT_EQ(vl.bias.size(), hl.bias_q.size() * 4);
+      for (std::size_t i = 0; i < hl.bias_q.size(); ++i) EXPECT_EQ(imbrt::le::i32_at(vl.bias, i), hl.bias_q[i]);
+    }
+  }
+}
+
+TEST(Crc32, MatchesTheIeeeCheckValue) {
+  const std::string_view s = "123456789";
+  EXPECT_EQ(imb::crc32_ieee({reinterpret_cast<const std::uint8_t*>(s.data()), s.size()}), 0xCBF43926u);
+}
+
+TEST(EncodeBlob, FloatBlobParsesInCoreWithEveryField) {
+  const HostBlob b = blobtest::make_small_blob(NumberType::float32);
+  const auto bytes = imb::encode_blob(b);
+  imbrt::BlobView view;
+  ASSERT_EQ(parse(bytes, view), imbrt::Status::ok);
+  expect_view_matches(view, b);
+}
+
+TEST(EncodeBlob, FixedBlobParsesInCoreWithEveryField) {
+  const HostBlob b = blobtest::make_small_blob(NumberType::fixed16);
+  const auto bytes = imb::encode_blob(b);
+  imbrt::BlobView view;
+  ASSERT_EQ(parse(bytes, view), imbrt::Status::ok);
+  expect_view_matches(view, b);
+}
+
+TEST(EncodeBlob, HeaderFramingAndSizeFormula) {
+  const HostBlob b = blobtest::make_small_blob(NumberType::float32);
+  const auto bytes = imb::encode_blob(b);
+  const auto span = std::as_bytes(std::span(bytes));
+  EXPECT_EQ(std::memcmp(bytes.data(), "IMBR", 4), 0);
+  EXPECT_EQ(imbrt::le::u16(span, 4), 1);
+  EXPECT_EQ(imbrt::le::u32(span, 8), bytes.size());
+  // Record sizes from the spec's formula: 16 + 8L + 4(2in + 2out) + Σ(in·out·4 + out·4).
+  const std::size_t actor = 16 + 8 * 2 + 4 * (2 * 3 + 2 * 2) + (3 * 5 * 4 + 5 * 4) + (5 * 2 * 4 + 2 * 4);
+  const std::size_t ve = 16 + 8 * 1 + 4 * (2 * 4 + 2 * 3) + (4 * 3 * 4 + 3 * 4);
+  EXPECT_EQ(bytes.size(), 32 + 128 + actor + ve + 4);
+  EXPECT_EQ(imbrt::le::u32(span, 160 + 8), actor);
+  EXPECT_EQ(imbrt::le::u32(span, bytes.size() - 4), imb::crc32_ieee({bytes.data(), bytes.size() - 4}));
+}
+
+TEST(DecodeBlob, RoundTripsToIdenticalBytes) {
+  for (NumberType type : {NumberType::float32, NumberType::fixed16}) {
+    const auto bytes = imb::encode_blob(blobtest::make_small_blob(type));
+    HostBlob decoded;
+    ASSERT_EQ(imb::decode_blob(bytes, decoded), imbrt::Status::ok);
+    EXPECT_EQ(imb::encode_blob(decoded), bytes);
+  }
+}
+
+TEST(DecodeBlob, FixedBlobGetsDequantisedFloats) {
+  const HostBlob b = blobtest::make_small_blob(NumberType::fixed16);
+  HostBlob decoded;
+  ASSERT_EQ(imb::decode_blob(imb::encode_blob(b), decoded), imbrt::Status::ok);
+  const auto& l0 = decoded.networks[0].layers[0];
+  EXPECT_FLOAT_EQ(l0.weight[3], std::ldexp(static_cast<float>(l0.weight_q[3]), -l0.weight_frac_bits));
+  const int acc_frac = decoded.networks[0].input_frac_bits + l0.weight_frac_bits;
+  EXPECT_FLOAT_EQ(l0.bias[1], std::ldexp(static_cast<float>(l0.bias_q[1]), -acc_frac));
+}
+
+TEST(DecodeBlob, ReportsCoreStatusAndLeavesOutputUntouched) {
+  const auto bytes = imb::encode_blob(blobtest::make_small_blob(NumberType::float32));
+  HostBlob out;
+  out.provenance = "unchanged";
+  EXPECT_EQ(imb::decode_blob(blobtest::with_byte_flipped(bytes, 200), out), imbrt::Status::crc_mismatch);
+  EXPECT_EQ(imb::decode_blob(std::span(bytes).first(bytes.size() - 1), out), imbrt::Status::truncated);
+  auto bad_magic = bytes;
+  bad_magic[0] = 'X';
+  EXPECT_EQ(imb::decode_blob(bad_magic, out), imbrt::Status::bad_magic);
+  EXPECT_EQ(out.provenance, "unchanged");
+}
+
+TEST(EncodeBlob, RefusesInconsistentHostBlobs) {
+  auto b = blobtest::make_small_blob(NumberType::float32);
+  b.networks[0].layers[0].weight.pop_back();
+  EXPECT_THROW(imb::encode_blob(b), std::invalid_argument);
+  b = blobtest::make_small_blob(NumberType::float32);
+  b.networks[0].layers[1].in = 4;  // breaks the layer chain
+  EXPECT_THROW(imb::encode_blob(b), std::invalid_argument);
+  b = blobtest::make_small_blob(NumberType::float32);
+  b.plant_id = std::string(17, 'x');
+  EXPECT_THROW(imb::encode_blob(b), std::invalid_argument);
+  b = blobtest::make_small_blob(NumberType::fixed16);
+  b.networks[1].layers[0].output_frac_bits = 16;
+  EXPECT_THROW(imb::encode_blob(b), std::invalid_argument);
+  b.networks.clear();
+  EXPECT_THROW(imb::encode_blob(b), std::invalid_argument);
+}
+
+TEST(FileIo, WritesReadsAndNamesThePathOnError) {
+  const auto dir = blobtest::temp_dir("FileIo");
+  const std::vector<std::uint8_t> bytes = {1, 2, 3, 0, 255};
+  imb::write_file(dir + "/x.bin", bytes);
+  EXPECT_EQ(imb::read_file(dir + "/x.bin"), bytes);
+  try {
+    imb::read_file(dir + "/missing.imb");
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.imb"), std::string::npos);
+  }
+  EXPECT_THROW(imb::write_file(dir + "/no/such/dir/x.bin", bytes), std::runtime_error);
+}
+
+TEST(ExampleData, CommittedBlobsAreValidAndTheFloatOneIsSeedOne) {
+  // tests/data/README.md: `imb blob example tests/data/example_actor_float.imb --seed 1`
+  // (the CLI tests regenerate both files with the real commands and compare).
+  const auto committed = imb::read_file(std::string(IMB_TEST_DATA_DIR) + "/example_actor_float.imb");
+  EXPECT_EQ(committed, imb::encode_blob(imb::make_example_blob(1)));
+  EXPECT_NE(committed, imb::encode_blob(imb::make_example_blob(2)));
+  HostBlob decoded;
+  ASSERT_EQ(imb::decode_blob(committed, decoded), imbrt::Status::ok);
+  ASSERT_EQ(decoded.networks.size(), 3u);
+  const auto fixed = imb::read_file(std::string(IMB_TEST_DATA_DIR) + "/example_actor_fixed.imb");
+  HostBlob fixed_decoded;
+  ASSERT_EQ(imb::decode_blob(fixed, fixed_decoded), imbrt::Status::ok);
+  EXPECT_EQ(fixed_decoded.number_type, NumberType::fixed16);
+}
+
+}  // namespace
