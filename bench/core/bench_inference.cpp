@@ -100,6 +100,10 @@ BENCHMARK(BM_Forward<CartpoleActor<Fixed16>>)->Name("actor/fixed16_float_io");
 BENCHMARK(BM_Forward<CartpoleVe<Fixed16>>)->Name("ve/fixed16_float_io");
 BENCHMARK(BM_ForwardQ16<CartpoleActor<Fixed16>>)->Name("actor/fixed16_q16_io");
 BENCHMARK(BM_ForwardQ16<CartpoleVe<Fixed16>>)->Name("ve/fixed16_q16_io");
+// The default float storage order is kDefaultDenseStorage; both orders are
+// measured explicitly so the choice can be checked on any machine.
+BENCHMARK(BM_Forward<ActorF32<Eigen::RowMajor>>)->Name("actor/float_rowmajor");
+BENCHMARK(BM_Forward<VeF32<Eigen::RowMajor>>)->Name("ve/float_rowmajor");
 BENCHMARK(BM_Forward<ActorF32<Eigen::ColMajor>>)->Name("actor/float_colmajor");
 BENCHMARK(BM_Forward<VeF32<Eigen::ColMajor>>)->Name("ve/float_colmajor");
 

@@ -12,10 +12,15 @@ namespace imbrt {
 template <class Scalar, int In, int Out, Activation Act>
 struct DenseT;
 
-// Storage order of float weights. Row-major was faster on Cortex-M4 and, for
-// these shapes, on x86 too (bench/results/inference.md); the option exists so
-// the benchmark can compare.
+// Storage order of float weights, chosen by measurement: row-major was faster
+// on Cortex-M4 (shared/notes/embedded-toolchain.md), column-major is about 2x
+// faster on x86 with AVX-512 for these shapes (bench/results/inference.md).
+// The template parameter lets the benchmark compare both.
+#if defined(__arm__) || defined(__aarch64__)
 inline constexpr int kDefaultDenseStorage = Eigen::RowMajor;
+#else
+inline constexpr int kDefaultDenseStorage = Eigen::ColMajor;
+#endif
 
 template <int In, int Out, Activation Act, int Storage = kDefaultDenseStorage>
 struct DenseF32 {
