@@ -100,7 +100,7 @@ EpisodeResult run_episode_with(const Actor& actor, const Ve& ve, const Fallback&
 template <class S>
 EpisodeResult run_episode(const imbrt::CartpoleNetworks<S>& nets, const imbrt::ControlConfig& cfg,
                           const Scenario& scenario, const EpisodeOptions& opt,
-                          std::vector<TracePoint>* trace) {
+                          std::vector<TracePoint>* trace = nullptr) {
   return run_episode_with(nets.actor, nets.ve, nets.fallback, cfg, scenario, opt, trace);
 }
 

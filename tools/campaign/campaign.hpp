@@ -1,0 +1,89 @@
+#pragma once
+// `imb campaign`: scenarios × episodes × strategies on the fault-injection
+// host target, plus a blackout-length sweep and one traced blackout.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/control/control_config.hpp"
+#include "core/control/strategy.hpp"
+#include "targets/fault_host/episode.hpp"
+#include "targets/fault_host/scenario.hpp"
+
+namespace imb::campaign {
+
+struct CampaignOptions {
+  std::string blob_path;
+  std::string runtime_path;                 // optional TOML overrides of the control config
+  std::vector<std::string> scenario_files;  // empty: the default set
+  int episodes = 100;
+  int steps = 2000;
+  std::uint64_t seed = 1;
+  std::vector<imbrt::Strategy> strategies{imbrt::Strategy::ve_bridging, imbrt::Strategy::hold_last,
+                                          imbrt::Strategy::zero_action, imbrt::Strategy::no_detection};
+  std::vector<int> sweep_lengths{10, 25, 50, 75, 100, 125, 150, 175, 200, 250, 300, 400};
+  int sweep_episodes = 0;  // 0: same as episodes
+  std::string out_dir;
+  std::string command_line;  // recorded in campaign.md
+};
+
+// One (scenario, strategy) cell of the table.
+struct CellStats {
+  std::string scenario;
+  std::string strategy;
+  int episodes = 0;
+  int survived = 0;
+  double steps_to_failure_sum = 0;  // over failed episodes
+  double worst_theta = 0;
+  double worst_x = 0;
+  std::int64_t injected = 0;
+  std::int64_t detected = 0;
+  std::int64_t false_alarms = 0;
+  std::int64_t fallback_activations = 0;
+  std::int64_t safe_stops = 0;
+  std::int64_t sanitised = 0;
+  std::int64_t nonfinite_commands = 0;
+  double survival() const { return episodes ? static_cast<double>(survived) / episodes : 0.0; }
+  bool any_failed() const { return survived < episodes; }
+  double mean_steps_to_failure() const {
+    return any_failed() ? steps_to_failure_sum / (episodes - survived) : 0.0;
+  }
+  void add(const fault::EpisodeResult& r);
+};
+
+// One point of the blackout sweep: a single blackout of `length` steps.
+struct SweepPoint {
+  int length = 0;
+  std::string variant;  // "bridge-only", "ve-bridging", "hold-last"
+  CellStats stats;
+};
+
+struct BlobSummary {
+  std::string number_type;
+  std::string provenance;
+  int bridge_horizon_steps = 0;
+  std::uint32_t control_period_us = 0;
+};
+
+struct CampaignResult {
+  BlobSummary blob;
+  imbrt::ControlConfig base_config{};
+  std::vector<fault::Scenario> scenarios;
+  std::vector<CellStats> cells;
+  std::vector<SweepPoint> sweep;
+  int longest_bridged = 0;  // longest sweep length with ≥ 95 % bridge-only survival (0: none)
+  std::string plot_scenario;
+  int plot_blackout_first = 0, plot_blackout_length = 0;
+  std::vector<fault::TracePoint> plot_trace;
+};
+
+// Runs everything; throws std::runtime_error with a clear message on bad input.
+CampaignResult run_campaign(const CampaignOptions& opt);
+
+// campaign.md, campaign.csv, sweep.csv, blackout.dat/.gp/.png in opt.out_dir.
+void write_campaign_outputs(const CampaignOptions& opt, const CampaignResult& r);
+
+// Applies a TOML file of runtime overrides (docs/runtime.md) to `cfg`.
+imbrt::ControlConfig load_runtime_overrides(const std::string& path, imbrt::ControlConfig cfg);
+
+}  // namespace imb::campaign

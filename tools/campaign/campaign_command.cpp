@@ -1,0 +1,72 @@
+// imb campaign --blob FILE [--scenario FILE]... --episodes N --out DIR
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "tools/campaign/campaign.hpp"
+#include "tools/imb/commands.hpp"
+
+namespace imb {
+
+void register_campaign_commands(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<campaign::CampaignOptions>();
+  auto strategies = std::make_shared<std::vector<std::string>>();
+  CLI::App* cmd = app.add_subcommand(
+      "campaign", "Fault-injection campaign: scenarios x episodes x strategies on the host target");
+  cmd->add_option("--blob", opt->blob_path, "Blob with actor, VE and fallback networks")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--scenario", opt->scenario_files,
+                  "Scenario TOML file(s), or a *_set.toml listing them (default: the default set)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--episodes", opt->episodes, "Episodes per scenario and strategy")->capture_default_str();
+  cmd->add_option("--steps", opt->steps, "Steps per episode (survival = reaching them)")->capture_default_str();
+  cmd->add_option("--seed", opt->seed, "Base seed")->capture_default_str();
+  cmd->add_option("--strategy", *strategies,
+                  "Strategies to compare (ve-bridging, hold-last, zero-action, no-detection; default all)");
+  cmd->add_option("--sweep-lengths", opt->sweep_lengths, "Blackout lengths (steps) for the sweep");
+  cmd->add_option("--sweep-episodes", opt->sweep_episodes, "Episodes per sweep point (default: --episodes)");
+  cmd->add_option("--runtime", opt->runtime_path, "TOML overrides of the runtime thresholds (docs/runtime.md)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", opt->out_dir, "Output directory")->required();
+  cmd->callback([opt, strategies, &exit_code, &app]() {
+    try {
+      if (!strategies->empty()) {
+        opt->strategies.clear();
+        for (const auto& s : *strategies) {
+          imbrt::Strategy st;
+          if (!imbrt::strategy_from_string(s.c_str(), st)) throw std::runtime_error("unknown strategy '" + s + "'");
+          opt->strategies.push_back(st);
+        }
+      }
+      if (opt->steps < 1) throw std::runtime_error("--steps must be at least 1");
+      std::ostringstream line;
+      line << "imb campaign --blob " << opt->blob_path;
+      for (const auto& s : opt->scenario_files) line << " --scenario " << s;
+      line << " --episodes " << opt->episodes << " --steps " << opt->steps << " --seed " << opt->seed;
+      if (!opt->runtime_path.empty()) line << " --runtime " << opt->runtime_path;
+      for (const auto& s : *strategies) line << " --strategy " << s;
+      if (opt->sweep_episodes > 0) line << " --sweep-episodes " << opt->sweep_episodes;
+      line << " --out " << opt->out_dir;
+      opt->command_line = line.str();
+      (void)app;
+      const campaign::CampaignResult r = campaign::run_campaign(*opt);
+      campaign::write_campaign_outputs(*opt, r);
+      std::int64_t nonfinite = 0;
+      for (const auto& c : r.cells) nonfinite += c.nonfinite_commands;
+      for (const auto& p : r.sweep) nonfinite += p.stats.nonfinite_commands;
+      std::fprintf(stderr, "imb campaign: wrote %s/campaign.md, campaign.csv, sweep.csv, blackout.png\n",
+                   opt->out_dir.c_str());
+      if (nonfinite != 0) {
+        std::fprintf(stderr, "imb campaign: error: %lld non-finite commands reached the actuator\n",
+                     static_cast<long long>(nonfinite));
+        exit_code = 2;
+        return;
+      }
+      exit_code = 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "imb campaign: error: %s\n", e.what());
+      exit_code = 1;
+    }
+  });
+}
+
+}  // namespace imb

@@ -1,0 +1,177 @@
+// campaign.md / campaign.csv / sweep.csv from a CampaignResult.
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "tools/campaign/campaign.hpp"
+#include "tools/campaign/campaign_plot.hpp"
+
+namespace imb::campaign {
+namespace {
+
+std::string shell_line(const char* cmd) {
+  std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd, "r"), pclose);
+  if (!p) return "unknown";
+  std::array<char, 256> buf{};
+  std::string out;
+  while (fgets(buf.data(), buf.size(), p.get())) out += buf.data();
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out.empty() ? "unknown" : out;
+}
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+std::string pct(double v) { return fmt("%.1f %%", 100.0 * v); }
+
+const CellStats* find(const CampaignResult& r, const std::string& scenario, const std::string& strategy) {
+  for (const auto& c : r.cells)
+    if (c.scenario == scenario && c.strategy == strategy) return &c;
+  return nullptr;
+}
+
+void write_csv(const std::filesystem::path& path, const CampaignResult& r) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("cannot write " + path.string());
+  f << "scenario,strategy,episodes,survived,survival,mean_steps_to_failure,worst_abs_theta,worst_abs_x,"
+       "faults_injected,faults_detected,false_alarms,fallback_activations,safe_stops,commands_sanitised,"
+       "nonfinite_commands\n";
+  for (const auto& c : r.cells) {
+    f << c.scenario << ',' << c.strategy << ',' << c.episodes << ',' << c.survived << ','
+      << fmt("%.4f", c.survival()) << ',' << (c.any_failed() ? fmt("%.1f", c.mean_steps_to_failure()) : "")
+      << ',' << fmt("%.4f", c.worst_theta) << ',' << fmt("%.4f", c.worst_x) << ',' << c.injected << ','
+      << c.detected << ',' << c.false_alarms << ',' << c.fallback_activations << ',' << c.safe_stops << ','
+      << c.sanitised << ',' << c.nonfinite_commands << '\n';
+  }
+}
+
+void write_sweep_csv(const std::filesystem::path& path, const CampaignResult& r) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("cannot write " + path.string());
+  f << "blackout_steps,variant,episodes,survived,survival,mean_steps_to_failure,worst_abs_theta,worst_abs_x,"
+       "fallback_activations,safe_stops\n";
+  for (const auto& p : r.sweep) {
+    const CellStats& c = p.stats;
+    f << p.length << ',' << p.variant << ',' << c.episodes << ',' << c.survived << ','
+      << fmt("%.4f", c.survival()) << ',' << (c.any_failed() ? fmt("%.1f", c.mean_steps_to_failure()) : "")
+      << ',' << fmt("%.4f", c.worst_theta) << ',' << fmt("%.4f", c.worst_x) << ',' << c.fallback_activations
+      << ',' << c.safe_stops << '\n';
+  }
+}
+
+// Ours against the two simple baselines, per fault scenario.
+std::string comparison(const CampaignResult& r, const std::string& scenario) {
+  const CellStats* ours = find(r, scenario, "ve-bridging");
+  const CellStats* hold = find(r, scenario, "hold-last");
+  const CellStats* zero = find(r, scenario, "zero-action");
+  if (!ours || !hold || !zero) return "n/a";
+  const double o = ours->survival(), h = hold->survival(), z = zero->survival();
+  if (o > h && o > z) return "better";
+  if (o >= h && o >= z) {
+    if (o == 1.0) {
+      const bool smaller = ours->worst_theta < std::min(hold->worst_theta, zero->worst_theta);
+      return smaller ? "tie at 100 %, smaller worst |θ|" : "tie at 100 %";
+    }
+    return "tie";
+  }
+  return "**worse**";
+}
+
+}  // namespace
+
+void write_campaign_outputs(const CampaignOptions& opt, const CampaignResult& r) {
+  namespace fs = std::filesystem;
+  const fs::path dir(opt.out_dir);
+  fs::create_directories(dir);
+  write_csv(dir / "campaign.csv", r);
+  write_sweep_csv(dir / "sweep.csv", r);
+  write_blackout_plot(dir, r);
+
+  std::int64_t nonfinite = 0;
+  for (const auto& c : r.cells) nonfinite += c.nonfinite_commands;
+  for (const auto& p : r.sweep) nonfinite += p.stats.nonfinite_commands;
+
+  std::ofstream md(dir / "campaign.md");
+  if (!md) throw std::runtime_error("cannot write " + (dir / "campaign.md").string());
+  md << "# Fault campaign\n\n";
+  md << "Command:\n\n```\n" << opt.command_line << "\n```\n\n";
+  md << "- commit: `" << shell_line("git rev-parse --short HEAD 2>/dev/null") << "`\n";
+  md << "- CPU: " << shell_line("lscpu 2>/dev/null | grep 'Model name' | sed 's/Model name: *//'") << "\n";
+  md << "- blob: `" << opt.blob_path << "` (" << r.blob.number_type << ", bridge horizon "
+     << r.blob.bridge_horizon_steps << " steps, period " << r.blob.control_period_us << " µs)";
+  if (!r.blob.provenance.empty()) md << ", provenance: `" << r.blob.provenance << "`";
+  md << "\n";
+  if (!opt.runtime_path.empty()) md << "- runtime overrides: `" << opt.runtime_path << "`\n";
+  md << "- " << opt.episodes << " episodes × " << opt.steps << " steps per (scenario, strategy); seeds "
+     << opt.seed << "·1000003 + episode, identical for every strategy\n";
+  md << "- survival = the episode reaches " << opt.steps << " steps with |θ| ≤ 0.2095 rad and |x| ≤ 2.4 m\n\n";
+
+  md << "## Goals, measured\n\n";
+  auto survival_of = [&](const std::string& s) {
+    const CellStats* c = find(r, s, "ve-bridging");
+    return c ? pct(c->survival()) + (c->survival() >= 0.99 ? " (met)" : " (**not met**)") : std::string("not run");
+  };
+  md << "- ≥ 99 % survival with 20 % independent sensor loss: " << survival_of("sensor_loss_20") << "\n";
+  md << "- ≥ 99 % survival with 25-step blackouts every 4 s: " << survival_of("blackout_025") << "\n";
+  md << "- longest single blackout the VE bridges (bridge-only, ≥ 95 % survival, every shorter swept length too): "
+     << r.longest_bridged << " steps (" << fmt("%.2f", r.longest_bridged * 0.02) << " s)\n";
+  md << "- NaN/Inf commands reaching the actuator, all runs and strategies: " << nonfinite
+     << (nonfinite == 0 ? " (asserted)" : " (**ASSERTION FAILED**)") << "\n";
+  md << "- ours vs hold-last and zero-action, per fault scenario (survival; ties broken by worst |θ|):\n\n";
+  md << "| scenario | ve-bridging | hold-last | zero-action | no-detection | verdict |\n|---|---|---|---|---|---|\n";
+  for (const auto& sc : r.scenarios) {
+    if (sc.name == "nominal") continue;
+    md << "| " << sc.name;
+    for (const char* s : {"ve-bridging", "hold-last", "zero-action", "no-detection"}) {
+      const CellStats* c = find(r, sc.name, s);
+      md << " | " << (c ? pct(c->survival()) : "—");
+    }
+    md << " | " << comparison(r, sc.name) << " |\n";
+  }
+
+  md << "\n## All results\n\n";
+  md << "Faults are counted per step (a step whose sample path carried any injected fault counts once; each lost "
+        "actuator command counts once); *detected* = the runtime flagged that step (sample missing or rejected, "
+        "frame CRC failure, duplicate/reordered frame, unacknowledged command). *False alarms* = clean steps "
+        "flagged. Bias and noise are counted as injected on every affected step, though only large deviations are "
+        "detectable.\n\n";
+  md << "| scenario | strategy | survival | mean steps to failure | worst \\|θ\\| | worst \\|x\\| | faults injected | "
+        "detected | false alarms | fallback activations | safe stops |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& c : r.cells) {
+    md << "| " << c.scenario << " | " << c.strategy << " | " << pct(c.survival()) << " | "
+       << (c.any_failed() ? fmt("%.0f", c.mean_steps_to_failure()) : "—") << " | " << fmt("%.3f", c.worst_theta)
+       << " | " << fmt("%.2f", c.worst_x) << " | " << c.injected << " | " << c.detected << " | " << c.false_alarms
+       << " | " << c.fallback_activations << " | " << c.safe_stops << " |\n";
+  }
+
+  md << "\n## Blackout sweep (one blackout per episode, at step 200)\n\n";
+  md << "*bridge-only*: the VE dead-reckons through the whole blackout (horizon set beyond it). *ve-bridging*: the "
+        "runtime as configured (horizon "
+     << r.base_config.failsafe.bridge_horizon_ticks / std::max<std::uint32_t>(1, r.base_config.period_ticks)
+     << " steps, then the LQR fallback, then safe stop). *hold-last*: baseline.\n\n";
+  md << "| blackout steps | bridge-only | ve-bridging | ve-bridging fallback activations | hold-last |\n|---|---|---|---|---|\n";
+  std::map<int, std::map<std::string, const CellStats*>> by_len;
+  for (const auto& p : r.sweep) by_len[p.length][p.variant] = &p.stats;
+  for (const auto& [len, m] : by_len) {
+    auto get = [&](const char* v) { return m.count(v) ? pct(m.at(v)->survival()) : std::string("—"); };
+    md << "| " << len << " | " << get("bridge-only") << " | " << get("ve-bridging") << " | "
+       << (m.count("ve-bridging") ? std::to_string(m.at("ve-bridging")->fallback_activations) : "—") << " | "
+       << get("hold-last") << " |\n";
+  }
+  md << "\n## One bridged blackout\n\n";
+  md << "Scenario `" << r.plot_scenario << "`, strategy ve-bridging: true θ and x against the runtime's estimate "
+        "(the VE's dead reckoning while the sensor is dark; shaded).\n\n![blackout](blackout.png)\n\n";
+  md << "Data: `blackout.dat`, script: `blackout.gp`; per-cell numbers: `campaign.csv`, sweep: `sweep.csv`.\n";
+}
+
+}  // namespace imb::campaign

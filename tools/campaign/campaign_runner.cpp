@@ -1,0 +1,176 @@
+// The campaign matrix, the blackout sweep and the traced blackout. Episodes
+// of one (scenario, strategy) cell use seeds seed·1e6 + episode, the same for
+// every strategy: the strategies face identical fault patterns and resets.
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+#include "core/blob/blob_reader.hpp"
+#include "core/control/cartpole_runtime.hpp"
+#include "core/nn/fixed16.hpp"
+#include "tools/blob/blob_codec.hpp"
+#include "tools/campaign/campaign.hpp"
+
+namespace imb::campaign {
+
+void CellStats::add(const fault::EpisodeResult& r) {
+  ++episodes;
+  if (r.survived) {
+    ++survived;
+  } else {
+    steps_to_failure_sum += r.steps;
+  }
+  worst_theta = std::max(worst_theta, r.worst_theta);
+  worst_x = std::max(worst_x, r.worst_x);
+  injected += r.faults_injected;
+  detected += r.faults_detected;
+  false_alarms += r.false_alarms;
+  fallback_activations += r.health.fallback_activations;
+  safe_stops += r.health.safe_stop_activations;
+  sanitised += r.health.commands_sanitised;
+  nonfinite_commands += r.nonfinite_commands;
+}
+
+namespace {
+
+std::uint64_t episode_seed(std::uint64_t seed, int episode) {
+  return seed * 1000003ull + static_cast<std::uint64_t>(episode);
+}
+
+fault::Scenario single_blackout(int length) {
+  fault::Scenario s;
+  s.name = "single_blackout_" + std::to_string(length);
+  s.sensor.blackout = {200, length, 0};
+  return s;
+}
+
+template <class S>
+CellStats run_cell(const imbrt::CartpoleNetworks<S>& nets, const imbrt::ControlConfig& cfg,
+                   const fault::Scenario& sc, const std::string& label, int episodes, const CampaignOptions& opt) {
+  CellStats c;
+  c.scenario = sc.name;
+  c.strategy = label;
+  for (int e = 0; e < episodes; ++e) {
+    fault::EpisodeOptions eo;
+    eo.seed = episode_seed(opt.seed, e);
+    eo.steps = opt.steps;
+    c.add(fault::run_episode(nets, cfg, sc, eo));
+  }
+  return c;
+}
+
+template <class S>
+void run_all(const std::vector<std::uint8_t>& bytes, const CampaignOptions& opt, CampaignResult& r) {
+  auto nets = std::make_unique<imbrt::CartpoleNetworks<S>>();
+  const imbrt::Status st = imbrt::load_cartpole_networks<S>(std::as_bytes(std::span(bytes)), *nets);
+  if (st != imbrt::Status::ok)
+    throw std::runtime_error("cannot load actor + VE + fallback from " + opt.blob_path + ": " + imbrt::to_string(st));
+  r.blob.bridge_horizon_steps = nets->metadata.bridge_horizon_steps;
+  r.blob.control_period_us = nets->metadata.control_period_us;
+  r.blob.provenance.assign(nets->metadata.provenance.data(),
+                           strnlen(nets->metadata.provenance.data(), nets->metadata.provenance.size()));
+
+  imbrt::ControlConfig base = imbrt::configure_from_blob(imbrt::ControlConfig{}, nets->metadata);
+  if (!opt.runtime_path.empty()) base = load_runtime_overrides(opt.runtime_path, base);
+  r.base_config = base;
+
+  const std::size_t total = r.scenarios.size() * opt.strategies.size();
+  std::size_t done = 0;
+  for (const auto& sc : r.scenarios) {
+    for (imbrt::Strategy strategy : opt.strategies) {
+      CellStats c = run_cell(*nets, imbrt::apply_strategy(base, strategy), sc, imbrt::to_string(strategy),
+                             opt.episodes, opt);
+      ++done;
+      std::fprintf(stderr, "imb campaign: [%zu/%zu] %-20s %-13s survival %5.1f %%\n", done, total,
+                   sc.name.c_str(), c.strategy.c_str(), 100.0 * c.survival());
+      r.cells.push_back(std::move(c));
+    }
+  }
+
+  // Sweep: one blackout per episode. "bridge-only" lets the VE dead-reckon
+  // through the whole blackout (horizon beyond it); "ve-bridging" is the
+  // runtime as configured (blob horizon, then fallback, then safe stop).
+  const int sweep_episodes = opt.sweep_episodes > 0 ? opt.sweep_episodes : opt.episodes;
+  for (int length : opt.sweep_lengths) {
+    const fault::Scenario sc = single_blackout(length);
+    imbrt::ControlConfig bridge_only = imbrt::apply_strategy(base, imbrt::Strategy::ve_bridging);
+    bridge_only.failsafe.bridge_horizon_ticks = static_cast<std::uint32_t>(length + 1) * base.period_ticks;
+    bridge_only.failsafe.stop_horizon_ticks = static_cast<std::uint32_t>(length + 2) * base.period_ticks;
+    const std::pair<std::string, imbrt::ControlConfig> variants[] = {
+        {"bridge-only", bridge_only},
+        {"ve-bridging", imbrt::apply_strategy(base, imbrt::Strategy::ve_bridging)},
+        {"hold-last", imbrt::apply_strategy(base, imbrt::Strategy::hold_last)}};
+    for (const auto& [name, cfg] : variants) {
+      SweepPoint p;
+      p.length = length;
+      p.variant = name;
+      p.stats = run_cell(*nets, cfg, sc, name, sweep_episodes, opt);
+      std::fprintf(stderr, "imb campaign: sweep blackout %3d steps %-12s survival %5.1f %%\n", length,
+                   name.c_str(), 100.0 * p.stats.survival());
+      r.sweep.push_back(std::move(p));
+    }
+  }
+  // Longest length such that it and every shorter swept length are bridged at ≥ 95 %.
+  r.longest_bridged = 0;
+  for (int length : opt.sweep_lengths) {
+    const auto it = std::find_if(r.sweep.begin(), r.sweep.end(), [&](const SweepPoint& p) {
+      return p.length == length && p.variant == "bridge-only";
+    });
+    if (it == r.sweep.end() || it->stats.survival() < 0.95) break;
+    r.longest_bridged = length;
+  }
+
+  // The traced blackout: the 25-step blackout scenario (or a generated one),
+  // the first episode that survives, else episode 0.
+  fault::Scenario plot_sc;
+  plot_sc.name = "blackout_025";
+  plot_sc.sensor.blackout = {100, 25, 200};
+  for (const auto& sc : r.scenarios)
+    if (sc.name == "blackout_025") plot_sc = sc;
+  r.plot_scenario = plot_sc.name;
+  r.plot_blackout_first = static_cast<int>(plot_sc.sensor.blackout.first);
+  r.plot_blackout_length = static_cast<int>(plot_sc.sensor.blackout.length);
+  const imbrt::ControlConfig ours = imbrt::apply_strategy(base, imbrt::Strategy::ve_bridging);
+  for (int e = 0; e < std::max(1, opt.episodes); ++e) {
+    fault::EpisodeOptions eo;
+    eo.seed = episode_seed(opt.seed, e);
+    eo.steps = opt.steps;
+    const fault::EpisodeResult res = fault::run_episode(*nets, ours, plot_sc, eo, &r.plot_trace);
+    if (res.survived) break;
+  }
+}
+
+}  // namespace
+
+CampaignResult run_campaign(const CampaignOptions& opt) {
+  if (opt.episodes < 1) throw std::runtime_error("--episodes must be at least 1");
+  if (opt.strategies.empty()) throw std::runtime_error("no strategies selected");
+  CampaignResult r;
+  std::vector<std::string> files = opt.scenario_files;
+  if (files.empty()) files = fault::load_scenario_set(std::string(IMBRT_SCENARIO_DIR) + "/default_set.toml");
+  for (const auto& f : files) {
+    // A set file lists scenarios; anything else is one scenario.
+    if (f.size() >= 9 && f.compare(f.size() - 9, 9, "_set.toml") == 0) {
+      for (const auto& g : fault::load_scenario_set(f)) r.scenarios.push_back(fault::load_scenario(g));
+    } else {
+      r.scenarios.push_back(fault::load_scenario(f));
+    }
+  }
+  for (auto& s : r.scenarios) s.steps = opt.steps;
+
+  const std::vector<std::uint8_t> bytes = read_file(opt.blob_path);
+  imbrt::BlobView view;
+  const imbrt::Status st = imbrt::parse_blob(std::as_bytes(std::span(bytes)), view);
+  if (st != imbrt::Status::ok) throw std::runtime_error(opt.blob_path + ": invalid blob: " + imbrt::to_string(st));
+  if (view.number_type == imbrt::NumberType::float32) {
+    r.blob.number_type = "float32";
+    run_all<float>(bytes, opt, r);
+  } else {
+    r.blob.number_type = "fixed16";
+    run_all<imbrt::Fixed16>(bytes, opt, r);
+  }
+  return r;
+}
+
+}  // namespace imb::campaign
