@@ -1,0 +1,46 @@
+// `imb sweep` on a tiny workload of the real `imb train`: parallel children,
+// logs, resume, failure reporting, and the report at the end.
+#include <gtest/gtest.h>
+
+#include "tests/train/report/run_imb.hpp"
+#include "tests/train/report/synthetic_run.hpp"
+#include "tools/train/run_folder.hpp"
+
+namespace imb {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(SweepCli, RunsEverySeedLogsResumesAndReports) {
+  const fs::path out = test::fresh_dir("sweep") / "sweep";
+  const std::string args = "sweep --episodes 3 --variants ddpg --seeds 1,2 --jobs 2 --out " + out.string();
+  auto r = test::run_imb(args);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* run : {"ddpg-s1", "ddpg-s2"}) {
+    const RunFolder f = read_run_folder(out / run);
+    EXPECT_EQ(f.summary.variant, "ddpg");
+    EXPECT_EQ(f.summary.episodes, 3);
+    EXPECT_TRUE(fs::exists(out / run / "train.log"));
+  }
+  EXPECT_EQ(read_run_folder(out / "ddpg-s2").summary.seed, 2);
+  EXPECT_NE(r.output.find("2/2 done"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(out / "report.md"));
+  EXPECT_TRUE(fs::exists(out / "learning_curves.png"));
+
+  const auto before = fs::last_write_time(out / "ddpg-s1" / "summary.json");
+  r = test::run_imb(args + " --resume");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("0 runs"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("2 skipped"), std::string::npos) << r.output;
+  EXPECT_EQ(fs::last_write_time(out / "ddpg-s1" / "summary.json"), before);
+}
+
+TEST(SweepCli, AFailedRunMakesTheSweepFailAndIsNamed) {
+  const fs::path out = test::fresh_dir("sweep_fail") / "sweep";
+  const auto r = test::run_imb("sweep --episodes 1 --variants no-such-variant --seeds 7 --out " + out.string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("run no-such-variant-s7 failed"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(out / "no-such-variant-s7" / "train.log"));
+}
+
+}  // namespace
+}  // namespace imb

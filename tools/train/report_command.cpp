@@ -1,0 +1,362 @@
+// `imb report DIR...`: run folders → report.md, report.csv and the Fig. 8-style
+// learning curves (gnuplot, pngcairo). Aggregation is separate from writing so
+// the tests can check the numbers without a plot.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "tools/train/report_commands.hpp"
+
+namespace imb {
+namespace fs = std::filesystem;
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Mean and sample standard deviation (n − 1); the deviation of one value is 0.
+std::pair<double, double> mean_std(const std::vector<double>& v) {
+  if (v.empty()) return {0, 0};
+  double sum = 0;
+  for (double x : v) sum += x;
+  const double mean = sum / static_cast<double>(v.size());
+  if (v.size() < 2) return {mean, 0};
+  double sq = 0;
+  for (double x : v) sq += (x - mean) * (x - mean);
+  return {mean, std::sqrt(sq / static_cast<double>(v.size() - 1))};
+}
+
+CurvePoint curve_point(double x, const std::vector<double>& values) {
+  const auto [m, s] = mean_std(values);
+  return {x, m, s, static_cast<int>(values.size())};
+}
+
+int variant_rank(const std::string& v) {
+  const auto it = std::find(kAllVariants.begin(), kAllVariants.end(), v);
+  return static_cast<int>(it - kAllVariants.begin());  // unknown variants rank last
+}
+
+std::vector<const EpisodeRow*> real_rows(const RunFolder& run) {
+  std::vector<const EpisodeRow*> rows;
+  for (const EpisodeRow& r : run.episodes)
+    if (r.kind == EpisodeKind::real) rows.push_back(&r);
+  return rows;
+}
+
+// avg40 against the real-episode index: every seed that has episode i counts.
+std::vector<CurvePoint> curve_by_episode(const std::vector<const RunFolder*>& runs) {
+  std::vector<std::vector<double>> at;  // at[i-1]: values of real episode i
+  for (const RunFolder* run : runs)
+    for (const EpisodeRow* r : real_rows(*run)) {
+      if (static_cast<int>(at.size()) < r->real_index) at.resize(r->real_index);
+      at[r->real_index - 1].push_back(r->avg40_real);
+    }
+  std::vector<CurvePoint> curve;
+  for (std::size_t i = 0; i < at.size(); ++i) curve.push_back(curve_point(static_cast<double>(i + 1), at[i]));
+  return curve;
+}
+
+// avg40 against cumulative real steps on a uniform grid up to the end of the
+// variant's SHORTEST run, so every point averages all seeds (a tail carried by
+// the few longest runs would be biased towards them). A run's value at x is
+// the avg40 of its last real episode finished by x, 0 before its first one.
+std::vector<CurvePoint> curve_by_steps(const std::vector<const RunFolder*>& runs, int grid) {
+  std::int64_t shortest = -1;
+  for (const RunFolder* run : runs) {
+    const auto rows = real_rows(*run);
+    const std::int64_t total = rows.empty() ? 0 : rows.back()->real_steps_total;
+    shortest = shortest < 0 ? total : std::min(shortest, total);
+  }
+  std::vector<CurvePoint> curve;
+  if (shortest <= 0 || grid < 1) return curve;
+  for (int k = 1; k <= grid; ++k) {
+    const double x = static_cast<double>(shortest) * k / grid;
+    std::vector<double> values;
+    for (const RunFolder* run : runs) {
+      double value = 0;
+      for (const EpisodeRow* r : real_rows(*run)) {
+        if (static_cast<double>(r->real_steps_total) > x) break;
+        value = r->avg40_real;
+      }
+      values.push_back(value);
+    }
+    curve.push_back(curve_point(x, values));
+  }
+  return curve;
+}
+
+std::string fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+std::string fmt_opt(const std::optional<double>& v) { return v ? fmt("%.6g", *v) : ""; }
+
+std::string read_first_line(const std::string& shell_command) {
+  std::string out;
+  if (FILE* p = popen(shell_command.c_str(), "r")) {
+    char buf[256];
+    if (std::fgets(buf, sizeof buf, p)) out = buf;
+    pclose(p);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      return colon == std::string::npos ? line : line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  return "unknown";
+}
+
+// The commit of the checkout the binary was built in (build dirs live inside it).
+std::string git_commit() {
+  std::error_code ec;
+  const fs::path exe_dir = fs::read_symlink("/proc/self/exe", ec).parent_path();
+  const std::string c = read_first_line("git -C " + shell_quote(exe_dir.string()) +
+                                        " rev-parse --short HEAD 2>/dev/null");
+  return c.empty() ? "unknown" : c;
+}
+
+std::ofstream open_out(const fs::path& file) {
+  std::ofstream out(file);
+  if (!out) throw std::runtime_error(file.string() + ": cannot write");
+  return out;
+}
+
+void write_csv(const fs::path& file, const std::vector<VariantStats>& stats) {
+  auto out = open_out(file);
+  out << "variant,seeds,final_avg40_mean,final_avg40_std";
+  for (int level : kReachLevels)
+    out << ",reach" << level << "_seeds,reach" << level << "_median_episodes,reach" << level
+        << "_median_real_steps";
+  out << '\n';
+  for (const VariantStats& v : stats) {
+    out << v.variant << ',' << v.seeds.size() << ',' << fmt("%.6g", v.final_mean) << ','
+        << fmt("%.6g", v.final_std);
+    for (const LevelStats& l : v.levels)
+      out << ',' << l.seeds_reaching << ',' << fmt_opt(l.median_episodes) << ','
+          << fmt_opt(l.median_real_steps);
+    out << '\n';
+  }
+}
+
+void write_markdown(const fs::path& file, const ReportOptions& o, const std::vector<VariantStats>& stats,
+                    const std::vector<RunFolder>& runs) {
+  auto out = open_out(file);
+  out << "# " << o.title << "\n\n";
+  out << runs.size() << " runs. Each level column: seeds whose last-40 average of real episodes "
+         "reached it / median real episodes to get there / median real environment steps "
+         "(medians over the seeds that reach it; — when none does).\n\n";
+  out << "| variant | seeds | final avg40 (mean ± std) |";
+  for (int level : kReachLevels) out << " ≥" << level << " seeds | ≥" << level << " episodes | ≥" << level << " real steps |";
+  out << "\n|---|---|---|";
+  for (std::size_t i = 0; i < kReachLevels.size(); ++i) out << "---|---|---|";
+  out << '\n';
+  for (const VariantStats& v : stats) {
+    out << "| " << v.variant << " | " << v.seeds.size() << " | " << fmt("%.1f", v.final_mean) << " ± "
+        << fmt("%.1f", v.final_std) << " |";
+    for (const LevelStats& l : v.levels)
+      out << ' ' << l.seeds_reaching << '/' << v.seeds.size() << " | "
+          << (l.median_episodes ? fmt("%.1f", *l.median_episodes) : "—") << " | "
+          << (l.median_real_steps ? fmt("%.0f", *l.median_real_steps) : "—") << " |";
+    out << '\n';
+  }
+  out << "\nPaper's reference (IMB-DDPG paper, cart-pole, Fig. 8): IMB-DDPG reaches a last-40 "
+         "average of 1500 at ~310 real episodes; plain DDPG stays below 1000 after 500 episodes.\n\n";
+  out << "Against real steps, each variant's curve ends where its shortest run ends, so every point "
+         "averages all of its seeds.\n\n";
+  out << "![learning curves](learning_curves.png)\n\n![against real steps](real_steps.png)\n\n";
+  out << "## Runs\n\n| run | variant | seed | real episodes | final avg40 | best avg40 |";
+  for (int level : kReachLevels) out << " ep. to " << level << " |";
+  out << " sim episodes | wall s |\n|---|---|---|---|---|---|";
+  for (std::size_t i = 0; i < kReachLevels.size(); ++i) out << "---|";
+  out << "---|---|\n";
+  for (const RunFolder& r : runs) {
+    const auto reals = real_rows(r);
+    out << "| " << r.dir.filename().string() << " | " << r.summary.variant << " | " << r.summary.seed
+        << " | " << (reals.empty() ? 0 : reals.back()->real_index) << " | "
+        << fmt("%.1f", final_avg40(r.episodes)) << " | " << fmt("%.1f", r.summary.best_avg40) << " |";
+    for (int level : kReachLevels) {
+      const ReachPoint p = first_reach(r.episodes, level);
+      out << ' ' << (p.episode ? std::to_string(*p.episode) : "—") << " |";
+    }
+    out << ' ' << r.summary.sim_episodes << " | " << fmt("%.1f", r.summary.wall_s) << " |\n";
+  }
+  out << "\nProduced by `" << o.command << "` at commit `" << git_commit() << "` on " << cpu_model()
+      << ".\n";
+}
+
+std::string variant_colour(const std::string& v, std::size_t index) {
+  static const std::map<std::string, std::string> fixed{{"ddpg", "#d62728"},   {"mb-const", "#ff7f0e"},
+                                                        {"mb-var", "#2ca02c"}, {"mb-var-seb", "#9467bd"},
+                                                        {"imb", "#1f77b4"}};
+  static const char* others[] = {"#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+  const auto it = fixed.find(v);
+  return it != fixed.end() ? it->second : others[index % 5];
+}
+
+void write_curve(const fs::path& file, const std::vector<CurvePoint>& curve) {
+  auto out = open_out(file);
+  out << "# x mean std n\n";
+  for (const CurvePoint& p : curve)
+    out << fmt("%.10g", p.x) << ' ' << fmt("%.10g", p.mean) << ' ' << fmt("%.10g", p.stddev) << ' ' << p.n << '\n';
+}
+
+std::string gp_escape(const std::string& s) {
+  std::string e;
+  for (char c : s) e += c == '\'' ? std::string("''") : std::string(1, c);
+  return e;
+}
+
+// Data files and script are written next to the PNGs, with relative names,
+// so `gnuplot learning_curves.gp` in the out dir re-renders them.
+void write_plots(const fs::path& dir, const ReportOptions& o, const std::vector<VariantStats>& stats) {
+  auto gp = open_out(dir / "learning_curves.gp");
+  gp << "# Re-render with: cd " << dir.string() << " && gnuplot learning_curves.gp\n"
+     << "set terminal pngcairo size 1100,650 enhanced font 'DejaVu Sans,11'\n"
+     << "set key left top\nset grid\nset yrange [0:2100]\nset ylabel 'last-40 average of real episodes (steps)'\n"
+     << "set style fill transparent solid 0.18 noborder\n";
+  for (const char* axis : {"episode", "steps"}) {
+    const bool by_episode = std::string(axis) == "episode";
+    gp << "\nset output '" << (by_episode ? "learning_curves.png" : "real_steps.png") << "'\n"
+       << "set title '" << gp_escape(o.title) << "'\n"
+       << "set xlabel '" << (by_episode ? "real episode" : "real environment steps") << "'\n";
+    if (by_episode)
+      gp << "set label 1 'paper: IMB-DDPG 1500 at ~310' at 310,1500 point pt 7 ps 1.2 offset 1,-1\n";
+    else
+      gp << "unset label 1\nset format x '%.0s%c'\n";
+    gp << "plot ";
+    for (std::size_t i = 0; i < stats.size(); ++i) {
+      const std::string data = "curve_" + std::string(axis) + "_" + stats[i].variant + ".dat";
+      write_curve(dir / data, by_episode ? stats[i].by_episode : stats[i].by_real_steps);
+      const std::string colour = variant_colour(stats[i].variant, i);
+      gp << (i ? ", \\\n     " : "") << "'" << gp_escape(data) << "' using 1:($2-$3):($2+$3) with filledcurves lc rgb '"
+         << colour << "' notitle, '' using 1:2 with lines lw 2 lc rgb '" << colour << "' title '"
+         << gp_escape(stats[i].variant) << " (" << stats[i].seeds.size() << " seeds)'";
+    }
+    gp << "\nset format x '%g'\n";
+  }
+}
+
+}  // namespace
+
+std::vector<VariantStats> aggregate_runs(const std::vector<RunFolder>& runs, int step_grid) {
+  std::map<std::string, std::vector<const RunFolder*>> groups;
+  for (const RunFolder& r : runs) groups[r.summary.variant].push_back(&r);
+  std::vector<std::string> order;
+  for (const auto& g : groups) order.push_back(g.first);
+  std::stable_sort(order.begin(), order.end(),
+                   [](const std::string& a, const std::string& b) { return variant_rank(a) < variant_rank(b); });
+  std::vector<VariantStats> out;
+  for (const std::string& name : order) {
+    const auto& members = groups[name];
+    VariantStats v;
+    v.variant = name;
+    std::vector<double> finals;
+    for (const RunFolder* r : members) {
+      v.seeds.push_back(r->summary.seed);
+      finals.push_back(final_avg40(r->episodes));
+    }
+    std::tie(v.final_mean, v.final_std) = mean_std(finals);
+    for (int level : kReachLevels) {
+      LevelStats l;
+      l.level = level;
+      std::vector<double> episodes, steps;
+      for (const RunFolder* r : members) {
+        const ReachPoint p = first_reach(r->episodes, level);
+        if (!p.episode) continue;
+        episodes.push_back(*p.episode);
+        steps.push_back(static_cast<double>(*p.real_steps));
+      }
+      l.seeds_reaching = static_cast<int>(episodes.size());
+      if (!episodes.empty()) {
+        l.median_episodes = median(episodes);
+        l.median_real_steps = median(steps);
+      }
+      v.levels.push_back(l);
+    }
+    v.by_episode = curve_by_episode(members);
+    v.by_real_steps = curve_by_steps(members, step_grid);
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
+void write_report(const ReportOptions& o) {
+  if (o.dirs.empty()) throw std::runtime_error("no run folders given");
+  std::vector<fs::path> skipped;
+  const std::vector<fs::path> folders = find_run_folders(o.dirs, skipped);
+  for (const fs::path& s : skipped)
+    std::fprintf(stderr, "imb report: skipping %s (no summary.json: unfinished or failed run)\n", s.c_str());
+  std::vector<RunFolder> runs;
+  for (const fs::path& f : folders) runs.push_back(read_run_folder(f));
+  const std::vector<VariantStats> stats = aggregate_runs(runs);
+  const fs::path out = o.out.empty() ? o.dirs.front() : o.out;
+  fs::create_directories(out);
+  write_csv(out / "report.csv", stats);
+  write_markdown(out / "report.md", o, stats, runs);
+  write_plots(out, o, stats);
+  if (o.render) {
+    const int rc = std::system(("cd " + shell_quote(out.string()) + " && gnuplot learning_curves.gp").c_str());
+    if (rc != 0)
+      throw std::runtime_error("gnuplot failed (status " + std::to_string(rc) + "); data and learning_curves.gp are in " +
+                               out.string());
+  }
+  std::fprintf(stderr, "imb report: %zu runs, %zu variants -> %s/report.md\n", runs.size(), stats.size(),
+               out.c_str());
+}
+
+std::string current_command_line() {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string line;
+  std::size_t start = 0;
+  bool first = true;
+  while (start < all.size()) {
+    std::size_t end = all.find('\0', start);
+    if (end == std::string::npos) end = all.size();
+    const std::string arg = all.substr(start, end - start);
+    const bool plain = arg.find_first_of(" \t'\"$\\") == std::string::npos && !arg.empty();
+    line += (first ? "imb" : (line.empty() ? "" : " ") + (plain ? arg : shell_quote(arg)));
+    first = false;
+    start = end + 1;
+  }
+  return line;
+}
+
+void register_report_command(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<ReportOptions>();
+  CLI::App* cmd = app.add_subcommand("report", "Turn run folders into report.md/.csv and learning-curve PNGs");
+  cmd->add_option("dirs", options->dirs, "Run folders, or folders containing them (one level)")->required();
+  cmd->add_option("--out", options->out, "Output folder (default: the first DIR)");
+  cmd->add_option("--title", options->title, "Plot and report title");
+  cmd->callback([options, &exit_code] {
+    options->command = current_command_line();
+    try {
+      write_report(*options);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "imb report: error: %s\n", e.what());
+      exit_code = 1;
+    }
+  });
+}
+
+}  // namespace imb

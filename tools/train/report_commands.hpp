@@ -1,0 +1,103 @@
+#pragma once
+// `imb eval`, `imb sweep` and `imb report`: registration (called from
+// train_commands.cpp) and the functions behind them, exposed for the tests.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "tools/train/run_folder.hpp"
+
+namespace imb {
+
+void register_eval_command(CLI::App& app, int& exit_code);
+void register_sweep_command(CLI::App& app, int& exit_code);
+void register_report_command(CLI::App& app, int& exit_code);
+
+// ---- imb eval -------------------------------------------------------------
+struct EvalOptions {
+  int episodes = 10;
+  std::uint64_t seed = 0;   // seeds the plant's reset distribution
+  bool fixed = false;       // require a fixed-point blob and run CartpoleActor<Fixed16>
+  double friction = 0;      // cart friction b of the plant
+  bool record_trace = false;
+};
+// One control step: the state before it and the force the plant applied.
+struct TraceRow {
+  int episode = 0;  // 1-based
+  int step = 0;     // 0-based within the episode
+  double x = 0, x_dot = 0, theta = 0, theta_dot = 0;
+  double force_n = 0;
+};
+struct EvalResult {
+  std::vector<int> lengths;  // steps survived, per episode
+  std::vector<TraceRow> trace;
+  bool fixed_point = false;
+  float action_scale = 0;
+};
+// Runs the blob's actor without exploration noise. Throws std::runtime_error
+// whose message starts with the Status name when the blob is refused.
+EvalResult evaluate_blob(const std::vector<std::uint8_t>& blob, const EvalOptions& options);
+// Header "episode,step,x,x_dot,theta,theta_dot,force_n", doubles as %.17g.
+void write_trace_csv(const std::filesystem::path& file, const std::vector<TraceRow>& trace);
+
+// ---- imb sweep ------------------------------------------------------------
+inline const std::vector<std::string> kAllVariants{"ddpg", "mb-const", "mb-var", "mb-var-seb", "imb"};
+
+struct SweepOptions {
+  std::vector<std::string> variants = kAllVariants;
+  std::vector<int> seeds{10, 20, 30, 40, 50, 60};
+  int episodes = 500;
+  std::filesystem::path out = "runs/sweep";
+  int jobs = 0;  // 0: one per online core
+  std::string config_file;
+  std::vector<std::string> sets;  // forwarded as --set k=v
+  bool resume = false;
+  bool report = true;  // run the report on `out` when done
+};
+// Runs every variant × seed as a child `imb train`; returns the exit code.
+int run_sweep(const SweepOptions& options, const std::filesystem::path& imb_exe);
+
+// ---- imb report -----------------------------------------------------------
+struct CurvePoint {
+  double x = 0;     // real-episode index, or cumulative real environment steps
+  double mean = 0;  // of avg40_real over the seeds that have this point
+  double stddev = 0;  // sample standard deviation (n − 1), 0 for one seed
+  int n = 0;
+};
+struct LevelStats {
+  int level = 0;
+  int seeds_reaching = 0;
+  std::optional<double> median_episodes;    // over the seeds that reach it
+  std::optional<double> median_real_steps;
+};
+struct VariantStats {
+  std::string variant;
+  std::vector<int> seeds;
+  double final_mean = 0, final_std = 0;  // avg40 of the last real episode
+  std::vector<LevelStats> levels;        // one per kReachLevels entry, same order
+  std::vector<CurvePoint> by_episode;
+  std::vector<CurvePoint> by_real_steps;  // up to the end of the shortest run
+};
+// Groups runs by variant in the order ddpg, mb-const, mb-var, mb-var-seb, imb,
+// then any others alphabetically; `step_grid` points on the real-steps axis.
+std::vector<VariantStats> aggregate_runs(const std::vector<RunFolder>& runs, int step_grid = 200);
+
+struct ReportOptions {
+  std::vector<std::filesystem::path> dirs;
+  std::filesystem::path out;  // empty: the first of dirs
+  std::string title = "Cart-pole: last-40 average of real episodes (mean ± std over seeds)";
+  std::string command;        // recorded in report.md
+  bool render = true;         // run gnuplot for the PNGs
+};
+// Writes report.md, report.csv, the plot data, learning_curves.gp and the PNGs.
+// Throws std::runtime_error (RunFolderError for bad folders).
+void write_report(const ReportOptions& options);
+
+// The current process's command line ("imb ..."), for provenance.
+std::string current_command_line();
+
+}  // namespace imb

@@ -1,0 +1,243 @@
+#include "tools/train/run_folder.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace imb {
+namespace fs = std::filesystem;
+
+namespace {
+
+[[noreturn]] void fail(const fs::path& file, std::size_t line, const std::string& what) {
+  std::ostringstream os;
+  os << file.string();
+  if (line > 0) os << ':' << line;
+  os << ": " << what;
+  throw RunFolderError(os.str());
+}
+
+std::vector<std::string> split_commas(const std::string& line) {
+  std::vector<std::string> fields;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    fields.push_back(line.substr(start, comma - start));
+    if (comma == std::string::npos) return fields;
+    start = comma + 1;
+  }
+}
+
+// Parses a whole field as an integer or reports which column is wrong.
+template <typename Int>
+Int parse_int(const std::string& text, const char* column, const fs::path& file, std::size_t line) {
+  Int value{};
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size() || text.empty())
+    fail(file, line, std::string("column ") + column + ": not an integer: '" + text + "'");
+  return value;
+}
+
+double parse_double(const std::string& text, const char* column, const fs::path& file,
+                    std::size_t line, bool empty_is_nan = false) {
+  if (empty_is_nan && (text.empty() || text == "nan" || text == "NaN" || text == "-nan"))
+    return std::numeric_limits<double>::quiet_NaN();
+  // strtod, not from_chars: it accepts every spelling a printf("%g") writer produces.
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size())
+    fail(file, line, std::string("column ") + column + ": not a number: '" + text + "'");
+  return value;
+}
+
+EpisodeRow parse_row(const std::vector<std::string>& f, const fs::path& file, std::size_t line) {
+  EpisodeRow r;
+  r.episode = parse_int<int>(f[0], "episode", file, line);
+  if (f[1] == "real") r.kind = EpisodeKind::real;
+  else if (f[1] == "sim") r.kind = EpisodeKind::sim;
+  else fail(file, line, "column kind: expected 'real' or 'sim', got '" + f[1] + "'");
+  r.real_index = parse_int<int>(f[2], "real_index", file, line);
+  r.steps = parse_int<int>(f[3], "steps", file, line);
+  r.reward = parse_double(f[4], "reward", file, line);
+  r.avg40_real = parse_double(f[5], "avg40_real", file, line);
+  r.sr = parse_double(f[6], "sr", file, line);
+  if (f[7] == "off") r.pt_mode = PtMode::off;
+  else if (f[7] == "armed") r.pt_mode = PtMode::armed;
+  else if (f[7] == "ve_training") r.pt_mode = PtMode::ve_training;
+  else fail(file, line, "column pt_mode: expected off, armed or ve_training, got '" + f[7] + "'");
+  r.ve_loss = parse_double(f[8], "ve_loss", file, line, /*empty_is_nan=*/true);
+  r.real_steps_total = parse_int<std::int64_t>(f[9], "real_steps_total", file, line);
+  r.wall_s = parse_double(f[10], "wall_s", file, line);
+  return r;
+}
+
+// The invariants the report relies on; a file that breaks them was not written
+// by a finished `imb train`, and silently plotting it would mislead.
+void check_sequence(const EpisodeRow& r, const EpisodeRow* prev, const fs::path& file, std::size_t line) {
+  if (!prev && r.episode != 0 && r.episode != 1)
+    fail(file, line, "first episode is " + std::to_string(r.episode) + " (expected 0 or 1)");
+  const int want_episode = prev ? prev->episode + 1 : r.episode;
+  if (r.episode != want_episode)
+    fail(file, line, "episode " + std::to_string(r.episode) + " out of order (expected " +
+                         std::to_string(want_episode) + ")");
+  const int prev_real = prev ? prev->real_index : 0;
+  const int want_real = prev_real + (r.kind == EpisodeKind::real ? 1 : 0);
+  if (r.real_index != want_real)
+    fail(file, line, "real_index " + std::to_string(r.real_index) + " (expected " +
+                         std::to_string(want_real) + ")");
+  if (r.steps < 0) fail(file, line, "negative steps");
+  const std::int64_t prev_steps = prev ? prev->real_steps_total : 0;
+  const std::int64_t want_steps = prev_steps + (r.kind == EpisodeKind::real ? r.steps : 0);
+  if (r.real_steps_total != want_steps)
+    fail(file, line, "real_steps_total " + std::to_string(r.real_steps_total) + " (expected " +
+                         std::to_string(want_steps) + ")");
+  if (r.kind == EpisodeKind::real && !std::isfinite(r.avg40_real))
+    fail(file, line, "avg40_real of a real episode is not finite");
+}
+
+std::optional<std::int64_t> optional_int(const nlohmann::json& j) {
+  if (j.is_null()) return std::nullopt;
+  return j.get<std::int64_t>();
+}
+
+}  // namespace
+
+std::vector<EpisodeRow> read_episodes_csv(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) fail(file, 0, "cannot open");
+  std::vector<EpisodeRow> rows;
+  std::string text;
+  std::size_t line = 0;
+  while (std::getline(in, text)) {
+    ++line;
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    if (line == 1) {
+      if (text != kEpisodesCsvHeader)
+        fail(file, 1, std::string("unexpected header '") + text + "' (expected '" + kEpisodesCsvHeader + "')");
+      continue;
+    }
+    if (text.empty()) continue;
+    const auto fields = split_commas(text);
+    if (fields.size() != 11)
+      fail(file, line, "expected 11 fields, got " + std::to_string(fields.size()));
+    EpisodeRow row = parse_row(fields, file, line);
+    check_sequence(row, rows.empty() ? nullptr : &rows.back(), file, line);
+    rows.push_back(row);
+  }
+  if (line == 0) fail(file, 0, "empty file (no header)");
+  return rows;
+}
+
+RunSummary read_summary_json(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) fail(file, 0, "cannot open");
+  nlohmann::json j;
+  try {
+    in >> j;  // nlohmann's message names the line and column of a syntax error
+  } catch (const nlohmann::json::exception& e) {
+    fail(file, 0, e.what());
+  }
+  RunSummary s;
+  const char* key = "";
+  try {
+    if (!j.is_object()) fail(file, 0, "top level is not a JSON object");
+    auto field = [&](const char* k) -> const nlohmann::json& {
+      key = k;
+      if (!j.contains(k)) fail(file, 0, std::string("missing key '") + k + "'");
+      return j.at(k);
+    };
+    s.variant = field("variant").get<std::string>();
+    s.seed = field("seed").get<int>();
+    s.episodes = field("episodes").get<int>();
+    s.final_avg40 = field("final_avg40").get<double>();
+    s.best_avg40 = field("best_avg40").get<double>();
+    s.real_steps_total = field("real_steps_total").get<std::int64_t>();
+    s.sim_episodes = field("sim_episodes").get<int>();
+    s.wall_s = field("wall_s").get<double>();
+    s.steps_per_s = field("steps_per_s").get<double>();
+    s.config_file = field("config_file").get<std::string>();
+    const nlohmann::json& reach = field("reach");
+    for (const int level : kReachLevels) {
+      const std::string name = std::to_string(level);
+      key = "reach";
+      if (!reach.contains(name)) fail(file, 0, "reach: missing level '" + name + "'");
+      const nlohmann::json& point = reach.at(name);
+      if (!point.contains("episode") || !point.contains("real_steps"))
+        fail(file, 0, "reach." + name + ": needs 'episode' and 'real_steps'");
+      ReachPoint& p = s.reach[level];
+      if (const auto episode = optional_int(point.at("episode"))) p.episode = static_cast<int>(*episode);
+      p.real_steps = optional_int(point.at("real_steps"));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    fail(file, 0, std::string("key '") + key + "': " + e.what());
+  }
+  if (s.variant.empty()) fail(file, 0, "key 'variant' is empty");
+  return s;
+}
+
+RunFolder read_run_folder(const fs::path& dir) {
+  RunFolder run;
+  run.dir = dir;
+  run.episodes = read_episodes_csv(dir / "episodes.csv");
+  run.summary = read_summary_json(dir / "summary.json");
+  return run;
+}
+
+bool is_run_folder(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_regular_file(dir / "episodes.csv", ec);
+}
+
+std::vector<fs::path> find_run_folders(const std::vector<fs::path>& args, std::vector<fs::path>& skipped) {
+  std::vector<fs::path> found;
+  for (const fs::path& arg : args) {
+    std::error_code ec;
+    if (!fs::is_directory(arg, ec)) throw RunFolderError(arg.string() + ": not a directory");
+    if (is_run_folder(arg)) {
+      found.push_back(arg);  // named explicitly: a missing summary.json is the reader's error
+      continue;
+    }
+    std::vector<fs::path> inside;
+    for (const auto& entry : fs::directory_iterator(arg)) {
+      if (!entry.is_directory() || !is_run_folder(entry.path())) continue;
+      if (fs::exists(entry.path() / "summary.json")) inside.push_back(entry.path());
+      else skipped.push_back(entry.path());
+    }
+    if (inside.empty())
+      throw RunFolderError(arg.string() + ": no finished run folder (episodes.csv + summary.json) in it");
+    std::sort(inside.begin(), inside.end());
+    found.insert(found.end(), inside.begin(), inside.end());
+  }
+  return found;
+}
+
+ReachPoint first_reach(const std::vector<EpisodeRow>& episodes, double level) {
+  for (const EpisodeRow& r : episodes)
+    if (r.kind == EpisodeKind::real && r.avg40_real >= level) return {r.real_index, r.real_steps_total};
+  return {};
+}
+
+double final_avg40(const std::vector<EpisodeRow>& episodes) {
+  for (auto it = episodes.rbegin(); it != episodes.rend(); ++it)
+    if (it->kind == EpisodeKind::real) return it->avg40_real;
+  return 0;
+}
+
+const char* to_string(EpisodeKind k) { return k == EpisodeKind::real ? "real" : "sim"; }
+
+const char* to_string(PtMode m) {
+  switch (m) {
+    case PtMode::off: return "off";
+    case PtMode::armed: return "armed";
+    case PtMode::ve_training: return "ve_training";
+  }
+  return "?";
+}
+
+}  // namespace imb

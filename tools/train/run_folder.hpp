@@ -1,0 +1,99 @@
+#pragma once
+// The one reader of the run folder that `imb train` writes (docs/trainer.md):
+//   episodes.csv   one row per episode, real or simulated
+//   summary.json   the run's totals and the episodes at which it reached levels
+// plus config.toml, final.imb and best.imb, which the report does not read.
+// Every parse error names the file and the line, so a damaged run is easy to find.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace imb {
+
+// The header episodes.csv must start with, exactly.
+inline constexpr const char* kEpisodesCsvHeader =
+    "episode,kind,real_index,steps,reward,avg40_real,sr,pt_mode,ve_loss,real_steps_total,wall_s";
+
+// The last-40 averages the report tracks (the paper's Fig. 8 levels, and 1900 ≈ solved).
+inline constexpr std::array<int, 4> kReachLevels{500, 1000, 1500, 1900};
+
+// Thrown for any unreadable or malformed run-folder file; what() is
+// "<file>:<line>: <problem>" (line omitted when the problem is not on one line).
+class RunFolderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class EpisodeKind { real, sim };
+enum class PtMode { off, armed, ve_training };
+
+struct EpisodeRow {
+  int episode = 0;              // count over all episodes, real and simulated (consecutive)
+  EpisodeKind kind = EpisodeKind::real;
+  int real_index = 0;           // real episodes so far, this one included if real
+  int steps = 0;
+  double reward = 0;
+  double avg40_real = 0;        // mean length of the last ≤40 real episodes
+  double sr = 0;                // simulation rate in force
+  PtMode pt_mode = PtMode::off;
+  double ve_loss = 0;           // NaN when the file has it empty or "nan"
+  std::int64_t real_steps_total = 0;
+  double wall_s = 0;
+};
+
+// When a run's last-40 average first reached a level; both empty if it never did.
+struct ReachPoint {
+  std::optional<int> episode;             // real-episode index (real_index)
+  std::optional<std::int64_t> real_steps; // real environment steps by then
+};
+
+struct RunSummary {
+  std::string variant;
+  int seed = 0;
+  int episodes = 0;
+  double final_avg40 = 0;
+  double best_avg40 = 0;
+  std::int64_t real_steps_total = 0;
+  int sim_episodes = 0;
+  double wall_s = 0;
+  double steps_per_s = 0;
+  std::string config_file;
+  std::map<int, ReachPoint> reach;  // keyed by level, for every kReachLevels entry
+};
+
+struct RunFolder {
+  std::filesystem::path dir;
+  RunSummary summary;
+  std::vector<EpisodeRow> episodes;
+};
+
+std::vector<EpisodeRow> read_episodes_csv(const std::filesystem::path& file);
+RunSummary read_summary_json(const std::filesystem::path& file);
+// Reads episodes.csv and summary.json of `dir`.
+RunFolder read_run_folder(const std::filesystem::path& dir);
+
+// A run folder is a directory holding an episodes.csv.
+bool is_run_folder(const std::filesystem::path& dir);
+
+// Each argument that is a run folder, else the run folders directly inside it
+// (one level), sorted by name. Sub-folders without summary.json (unfinished or
+// failed runs) are skipped with their path in `skipped`; an argument that is not
+// a directory, or holds no run folder at all, is an error.
+std::vector<std::filesystem::path> find_run_folders(const std::vector<std::filesystem::path>& args,
+                                                    std::vector<std::filesystem::path>& skipped);
+
+// Derived from episodes.csv: the first real episode whose last-40 average is
+// ≥ level, or an empty point if none is.
+ReachPoint first_reach(const std::vector<EpisodeRow>& episodes, double level);
+// avg40_real of the last real episode, 0 if there is none.
+double final_avg40(const std::vector<EpisodeRow>& episodes);
+
+const char* to_string(EpisodeKind k);
+const char* to_string(PtMode m);
+
+}  // namespace imb
