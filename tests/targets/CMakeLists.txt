@@ -4,9 +4,10 @@ add_executable(test_targets
   test_frame.cpp
   test_injectors.cpp
   test_scenarios.cpp
-  test_episode.cpp)
+  test_episode.cpp
+  test_campaign.cpp)
 target_compile_options(test_targets PRIVATE ${IMBRT_WARNINGS} -Wno-maybe-uninitialized)
-target_link_libraries(test_targets PRIVATE imbrt_fault_host imb_blob GTest::gtest_main)
+target_link_libraries(test_targets PRIVATE imbrt_fault_host imb_campaign imb_blob GTest::gtest_main)
 target_compile_definitions(test_targets PRIVATE
   IMBRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(test_targets)
