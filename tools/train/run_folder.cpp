@@ -101,6 +101,11 @@ void check_sequence(const EpisodeRow& r, const EpisodeRow* prev, const fs::path&
     fail(file, line, "avg40_real of a real episode is not finite");
 }
 
+// nlohmann writes a NaN as null; read it back as NaN rather than refuse the run.
+double number_or_nan(const nlohmann::json& j) {
+  return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>();
+}
+
 std::optional<std::int64_t> optional_int(const nlohmann::json& j) {
   if (j.is_null()) return std::nullopt;
   return j.get<std::int64_t>();
@@ -155,12 +160,12 @@ RunSummary read_summary_json(const fs::path& file) {
     s.variant = field("variant").get<std::string>();
     s.seed = field("seed").get<int>();
     s.episodes = field("episodes").get<int>();
-    s.final_avg40 = field("final_avg40").get<double>();
-    s.best_avg40 = field("best_avg40").get<double>();
+    s.final_avg40 = number_or_nan(field("final_avg40"));
+    s.best_avg40 = number_or_nan(field("best_avg40"));
     s.real_steps_total = field("real_steps_total").get<std::int64_t>();
     s.sim_episodes = field("sim_episodes").get<int>();
-    s.wall_s = field("wall_s").get<double>();
-    s.steps_per_s = field("steps_per_s").get<double>();
+    s.wall_s = number_or_nan(field("wall_s"));
+    s.steps_per_s = number_or_nan(field("steps_per_s"));
     s.config_file = field("config_file").get<std::string>();
     const nlohmann::json& reach = field("reach");
     for (const int level : kReachLevels) {

@@ -136,6 +136,15 @@ TEST(RunFolder, SummaryErrorsNameTheFileAndTheProblem) {
   EXPECT_NE(json_error("level", no_level).find("reach: missing level '1900'"), std::string::npos);
 }
 
+TEST(RunFolder, NullNumbersInTheSummaryReadAsNan) {
+  // nlohmann_json writes a NaN double as null.
+  std::string json = test::synthetic_summary_json({"imb", 1, {10}, 0});
+  json.replace(json.find("\"final_avg40\": 1.0"), 18, "\"final_avg40\": null");
+  const fs::path dir = test::fresh_dir("null");
+  test::write_text_file(dir / "summary.json", json);
+  EXPECT_TRUE(std::isnan(read_summary_json(dir / "summary.json").final_avg40));
+}
+
 TEST(RunFolder, MissingSummaryIsAnErrorForAnExplicitFolder) {
   const fs::path dir = test::fresh_dir("nosummary");
   test::write_text_file(dir / "episodes.csv", test::synthetic_episodes_csv({"imb", 1, {10, 20}, 0}));
