@@ -240,9 +240,10 @@ void write_plots(const fs::path& dir, const ReportOptions& o, const std::vector<
        << "set title '" << gp_escape(o.title) << "'\n"
        << "set xlabel '" << (by_episode ? "real episode" : "real environment steps") << "'\n";
     if (by_episode)
-      gp << "set label 1 'paper: IMB-DDPG 1500 at ~310' at 310,1500 point pt 7 ps 1.2 offset 1,-1\n";
+      gp << "set label 1 'paper: IMB-DDPG 1500 at ~310' at 310,1500 point pt 7 ps 1.2 offset 1,-1\n"
+         << "set label 2 'paper: DDPG < 1000 at 500' at 500,1000 point pt 6 ps 1.2 right offset -1,-1\n";
     else
-      gp << "unset label 1\nset format x '%.0s%c'\n";
+      gp << "unset label 1\nunset label 2\nset format x '%.0s%c'\n";
     gp << "plot ";
     for (std::size_t i = 0; i < stats.size(); ++i) {
       const std::string data = "curve_" + std::string(axis) + "_" + stats[i].variant + ".dat";
@@ -326,18 +327,12 @@ void write_report(const ReportOptions& o) {
 
 std::string current_command_line() {
   std::ifstream in("/proc/self/cmdline", std::ios::binary);
-  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::string line;
-  std::size_t start = 0;
-  bool first = true;
-  while (start < all.size()) {
-    std::size_t end = all.find('\0', start);
-    if (end == std::string::npos) end = all.size();
-    const std::string arg = all.substr(start, end - start);
-    const bool plain = arg.find_first_of(" \t'\"$\\") == std::string::npos && !arg.empty();
-    line += (first ? "imb" : (line.empty() ? "" : " ") + (plain ? arg : shell_quote(arg)));
-    first = false;
-    start = end + 1;
+  std::vector<std::string> args;
+  for (std::string arg; std::getline(in, arg, '\0');) args.push_back(arg);
+  std::string line = "imb";  // argv[0] is wherever the binary happened to be
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    const bool plain = !args[i].empty() && args[i].find_first_of(" \t'\"$\\*?;&|<>()") == std::string::npos;
+    line += " " + (plain ? args[i] : shell_quote(args[i]));
   }
   return line;
 }

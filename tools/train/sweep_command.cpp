@@ -1,11 +1,13 @@
 // `imb sweep`: variants × seeds of `imb train`, as child processes of this same
 // binary, at most J at once; then `imb report` on the output folder.
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -69,12 +71,19 @@ std::string clock_text(double seconds) {
   return buf;
 }
 
+// Like nproc: the cores this process may run on, which honours taskset/cgroups.
+int usable_cores() {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
 }  // namespace
 
 int run_sweep(const SweepOptions& o, const fs::path& imb_exe) {
   if (o.variants.empty() || o.seeds.empty()) throw std::runtime_error("nothing to run: empty --variants or --seeds");
   if (o.episodes < 1) throw std::runtime_error("--episodes must be ≥ 1");
-  const int jobs = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int jobs = o.jobs > 0 ? o.jobs : usable_cores();
 
   // Seed-major order: an early look at a half-finished sweep already compares every variant.
   std::vector<SweepRun> pending;
@@ -106,13 +115,16 @@ int run_sweep(const SweepOptions& o, const fs::path& imb_exe) {
     last_progress = t;
   };
 
-  while (next < total || !running.empty()) {
+  auto fill = [&] {
     while (next < total && static_cast<int>(running.size()) < jobs) {
       SweepRun& r = pending[next++];
       fs::create_directories(r.dir);
       const pid_t pid = spawn_train(train_args(o, r, imb_exe), r.dir / "train.log");
       running.emplace(pid, r);
     }
+  };
+  while (next < total || !running.empty()) {
+    fill();
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
     if (pid > 0 && running.count(pid)) {
@@ -120,6 +132,7 @@ int run_sweep(const SweepOptions& o, const fs::path& imb_exe) {
       running.erase(pid);
       ++done;
       const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(r.dir / "summary.json");
+      fill();  // start the next run before reporting, so "running" is current
       if (!ok) {
         failures.push_back(r.name() + " failed: " + describe_status(status) + ", see " + (r.dir / "train.log").string());
         progress(" FAILED", &r);
