@@ -1,6 +1,7 @@
 // `imb eval BLOB`: runs a blob's actor on the cart-pole plant, without
 // exploration noise, through core's reader, loader and compiled model — the
 // same code path the firmware uses — and reports episode lengths.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -107,17 +108,21 @@ void register_eval_command(CLI::App& app, int& exit_code) {
       a->options.record_trace = !a->trace.empty();
       const EvalResult r = evaluate_blob(read_file(a->blob), a->options);
       if (!a->trace.empty()) write_trace_csv(a->trace, r.trace);
+      const int limit = plant::CartPoleParams{}.max_steps;
       long sum = 0;
-      int lo = r.lengths.front(), hi = r.lengths.front();
+      int lo = r.lengths.front(), hi = r.lengths.front(), full = 0;
       for (std::size_t i = 0; i < r.lengths.size(); ++i) {
         std::printf("episode %zu: %d steps\n", i + 1, r.lengths[i]);
         sum += r.lengths[i];
         lo = std::min(lo, r.lengths[i]);
         hi = std::max(hi, r.lengths[i]);
+        full += r.lengths[i] >= limit ? 1 : 0;
       }
-      std::printf("%zu episodes: mean %.1f, min %d, max %d steps (%s actor, action_scale %g N, friction %g, seed %llu)\n",
-                  r.lengths.size(), static_cast<double>(sum) / static_cast<double>(r.lengths.size()), lo, hi,
-                  r.fixed_point ? "fixed16" : "float32", static_cast<double>(r.action_scale), a->options.friction,
+      std::printf("%zu episodes: mean %.1f, min %d, max %d steps, %d/%zu reached the %d-step limit "
+                  "(%s actor, action_scale %g N, friction %g, seed %llu)\n",
+                  r.lengths.size(), static_cast<double>(sum) / static_cast<double>(r.lengths.size()), lo, hi, full,
+                  r.lengths.size(), limit, r.fixed_point ? "fixed16" : "float32",
+                  static_cast<double>(r.action_scale), a->options.friction,
                   static_cast<unsigned long long>(a->options.seed));
     } catch (const std::exception& e) {
       std::fprintf(stderr, "imb eval: error: %s\n", e.what());

@@ -4,6 +4,7 @@
 add_executable(report_tests run_folder_test.cpp report_test.cpp eval_test.cpp)
 target_compile_options(report_tests PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(report_tests PRIVATE imb_train GTest::gtest_main)
+target_compile_definitions(report_tests PRIVATE IMB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(report_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(report_cli_tests cli_test.cpp sweep_test.cpp)

@@ -152,6 +152,30 @@ TEST(Eval, SameSeedSameLengthsOtherSeedOtherStarts) {
   EXPECT_FALSE(same_bits(a.trace.front().x, c.trace.front().x));
 }
 
+TEST(Eval, FixedPointTwinRunsTheFixed16ActorCloseToTheFloatOne) {
+  // The committed example blob and its quantised twin (tests/data/README.md).
+  const fs::path data = IMB_TEST_DATA_DIR;
+  EvalOptions o;
+  o.episodes = 5;
+  o.record_trace = true;
+  const EvalResult f = evaluate_blob(read_file((data / "example_actor_float.imb").string()), o);
+  o.fixed = true;
+  const EvalResult q = evaluate_blob(read_file((data / "example_actor_fixed.imb").string()), o);
+  EXPECT_FALSE(f.fixed_point);
+  EXPECT_TRUE(q.fixed_point);
+  // Same seed, same reset states: the first force of every episode differs only
+  // by quantisation error (well under 1 % of the 20 N range).
+  int compared = 0;
+  for (const TraceRow& a : f.trace)
+    for (const TraceRow& b : q.trace)
+      if (a.step == 0 && b.step == 0 && a.episode == b.episode) {
+        EXPECT_EQ(a.x, b.x);
+        EXPECT_NEAR(a.force_n, b.force_n, 0.2) << "episode " << a.episode;
+        ++compared;
+      }
+  EXPECT_EQ(compared, 5);
+}
+
 std::string error_of(const std::vector<std::uint8_t>& blob, const EvalOptions& o) {
   try {
     evaluate_blob(blob, o);
