@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -78,11 +79,25 @@ inline std::vector<int> ramp(int slope, int episodes) {
   return v;
 }
 
+// Test directories are removed when the test process exits, unless
+// IMB_KEEP_TEST_DIRS is set (to look at what a failing test wrote).
+struct TempDirs {
+  std::vector<std::filesystem::path> dirs;
+  ~TempDirs() {
+    if (std::getenv("IMB_KEEP_TEST_DIRS")) return;
+    std::error_code ec;
+    for (const auto& d : dirs) std::filesystem::remove_all(d, ec);
+  }
+};
+
 // A fresh, empty directory under the system temp dir, unique per test and process.
 inline std::filesystem::path fresh_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("imb_report_test_" + name + "_" + std::to_string(::getpid()));
+  static TempDirs created;
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("imb_report_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
+  created.dirs.push_back(dir);
   return dir;
 }
 
