@@ -2,6 +2,7 @@
 // learning curves (gnuplot, pngcairo). Aggregation is separate from writing so
 // the tests can check the numbers without a plot.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -220,6 +221,13 @@ void write_curve(const fs::path& file, const std::vector<CurvePoint>& curve) {
     out << fmt("%.10g", p.x) << ' ' << fmt("%.10g", p.mean) << ' ' << fmt("%.10g", p.stddev) << ' ' << p.n << '\n';
 }
 
+// Variant names come from summary.json: keep data file names to a safe alphabet.
+std::string file_safe(const std::string& s) {
+  std::string f;
+  for (char c : s) f += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' ? c : '_';
+  return f;
+}
+
 std::string gp_escape(const std::string& s) {
   std::string e;
   for (char c : s) e += c == '\'' ? std::string("''") : std::string(1, c);
@@ -231,7 +239,7 @@ std::string gp_escape(const std::string& s) {
 void write_plots(const fs::path& dir, const ReportOptions& o, const std::vector<VariantStats>& stats) {
   auto gp = open_out(dir / "learning_curves.gp");
   gp << "# Re-render with: cd " << dir.string() << " && gnuplot learning_curves.gp\n"
-     << "set terminal pngcairo size 1100,650 enhanced font 'DejaVu Sans,11'\n"
+     << "set terminal pngcairo size 1100,650 noenhanced font 'DejaVu Sans,11'\n"
      << "set key left top\nset grid\nset yrange [0:2100]\nset ylabel 'last-40 average of real episodes (steps)'\n"
      << "set style fill transparent solid 0.18 noborder\n";
   for (const char* axis : {"episode", "steps"}) {
@@ -246,7 +254,7 @@ void write_plots(const fs::path& dir, const ReportOptions& o, const std::vector<
       gp << "unset label 1\nunset label 2\nset format x '%.0s%c'\n";
     gp << "plot ";
     for (std::size_t i = 0; i < stats.size(); ++i) {
-      const std::string data = "curve_" + std::string(axis) + "_" + stats[i].variant + ".dat";
+      const std::string data = "curve_" + std::string(axis) + "_" + file_safe(stats[i].variant) + ".dat";
       write_curve(dir / data, by_episode ? stats[i].by_episode : stats[i].by_real_steps);
       const std::string colour = variant_colour(stats[i].variant, i);
       gp << (i ? ", \\\n     " : "") << "'" << gp_escape(data) << "' using 1:($2-$3):($2+$3) with filledcurves lc rgb '"
