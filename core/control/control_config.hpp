@@ -35,6 +35,10 @@ struct ControlConfig {
   EnvelopeConfig envelope{};
   ActuatorConfig actuator{};
   float brake_gain = 0.5f;  // safe stop: command = −brake_gain · estimated cart velocity
+  // Bumpless transfer: switching between actor and fallback blends the two
+  // commands over this many periods (both run every cycle anyway), so a
+  // handover on a dead-reckoned state does not kick the plant. 1 = switch at once.
+  std::uint16_t handover_steps = 10;
 };
 
 }  // namespace imbrt

@@ -52,6 +52,7 @@ class ControlStep {
     have_estimate_ = false;
     applied_ = 0;
     applied_before_ = 0;
+    blend_ = 0;
     health_ = {};
   }
 
@@ -152,19 +153,19 @@ class ControlStep {
     return in;
   }
 
-  float select_request(Mode mode, bool good) const {
+  float select_request(Mode mode, bool good) {
     std::array<float, 1> actor_out{}, fallback_out{};
     actor_.forward(estimate_, actor_out);
     fallback_.forward(estimate_, fallback_out);
     const float brake = -cfg_.brake_gain * estimate_[1];
+    // Weight of the fallback, moved one step towards the active controller.
+    const float target = mode == Mode::fallback || mode == Mode::safe_stop ? 1.0f : 0.0f;
+    const float rate = 1.0f / static_cast<float>(cfg_.handover_steps < 1 ? 1 : cfg_.handover_steps);
+    blend_ = target > blend_ ? (blend_ + rate < target ? blend_ + rate : target)
+                             : (blend_ - rate > target ? blend_ - rate : target);
+    const float blended = (1.0f - blend_) * actor_out[0] + blend_ * fallback_out[0];
     if (!good && cfg_.missing == MissingPolicy::zero_action) return 0.0f;
-    switch (mode) {
-      case Mode::nominal:
-      case Mode::bridging: return actor_out[0];
-      case Mode::fallback: return fallback_out[0];
-      case Mode::safe_stop: return brake;
-    }
-    return 0.0f;
+    return mode == Mode::safe_stop ? brake : blended;
   }
 
   void record(const StepOutput& out) {
@@ -185,6 +186,7 @@ class ControlStep {
   bool have_estimate_ = false;
   float applied_ = 0;
   float applied_before_ = 0;
+  float blend_ = 0;  // 0 = actor, 1 = fallback
   HealthRecord health_{};
 };
 

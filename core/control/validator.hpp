@@ -107,6 +107,7 @@ class SampleValidator {
     // Clamp the gap so that the widening factor stays bounded.
     const float gap = static_cast<float>(periods_since_good < 1000u ? periods_since_good : 1000u);
     const float widen = 1.0f + cfg.residual_growth * (gap > 1.0f ? gap - 1.0f : 0.0f);
+    const bool consecutive = periods_since_good <= 1;
     for (int i = 0; i < kStateDim; ++i) {
       const float z = s.value[i];
       finite = finite && std::isfinite(z);
@@ -117,7 +118,9 @@ class SampleValidator {
       // NaN compares false: an unusable prediction does not reject a sample.
       if (ratio > residual_max) residual_max = ratio;
       residual_ok = residual_ok && !(ratio > 1.0f);
-      const float d = have_good_ ? cfg.drift_decay * drift[i] + (z - prediction[i]) : 0.0f;
+      // The sum only runs over consecutive samples: after a gap the
+      // prediction has been dead-reckoned and its error is not the sensor's.
+      const float d = have_good_ && consecutive ? cfg.drift_decay * drift[i] + (z - prediction[i]) : 0.0f;
       drift[i] = std::isfinite(d) ? d : 0.0f;
       residual_ok = residual_ok && !(std::fabs(drift[i]) > cfg.drift_abs[i]);
     }
