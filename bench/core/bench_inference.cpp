@@ -30,7 +30,8 @@ void randomise(Model& m, std::uint64_t seed) {
               l.bias[o] = 0.1f * u(rng);
             }
           } else {
-            for (auto& w : l.weight) w = static_cast<std::int16_t>(900 * u(rng));  // within the headroom rule
+            for (int o = 0; o < L::kOut; ++o)  // within the headroom rule
+              for (int i = 0; i < L::kIn; ++i) l.set_weight(o, i, static_cast<std::int16_t>(900 * u(rng)));
             for (auto& b : l.bias) b = static_cast<std::int32_t>(100000 * u(rng));
             l.set_formats(12, 12, L::kActivation == Activation::tanh ? 15 : 11);
           }

@@ -81,7 +81,7 @@ void commit_layer(const LayerView& l, int in_frac, Layer& layer) {
       if constexpr (std::is_same_v<typename Layer::Scalar, float>) {
         layer.weight(o, i) = le::f32_at(l.weight, at);
       } else {
-        layer.weight[at] = le::i16_at(l.weight, at);
+        layer.set_weight(o, i, le::i16_at(l.weight, at));
       }
     }
     if constexpr (std::is_same_v<typename Layer::Scalar, float>) {

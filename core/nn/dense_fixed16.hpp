@@ -55,10 +55,17 @@ struct DenseT<Fixed16, In, Out, Act> {
     return Act == Activation::tanh ? fx::kTanhInFracBits : out_frac;
   }
 
-  alignas(64) std::array<std::int16_t, In * Out> weight{};  // [out][in]
+  // Rows are padded to a multiple of 4 inputs with zero weights: short odd
+  // rows (the VE's 5 inputs) otherwise vectorise badly (measured 5x slower).
+  static constexpr int kStride = (In + 3) / 4 * 4;
+
+  alignas(64) std::array<std::int16_t, kStride * Out> weight{};  // [out][kStride], padding stays 0
   std::array<std::int32_t, Out> bias{};
   int acc_shift = 0;  // Q(in_frac + w_frac) -> pre-activation Q
   int act_shift = 0;  // tanh only: Q15 -> Q(out_frac)
+
+  std::int16_t weight_at(int o, int i) const { return weight[o * kStride + i]; }
+  void set_weight(int o, int i, std::int16_t w) { weight[o * kStride + i] = w; }
 
   // Formats must be in 0..15 (checked by the loader).
   void set_formats(int in_frac, int weight_frac, int out_frac) {
@@ -67,15 +74,32 @@ struct DenseT<Fixed16, In, Out, Act> {
   }
 
   void forward(const InVec& x, OutVec& y) const {
-    for (int o = 0; o < Out; ++o) {
-      const std::int16_t* row = weight.data() + o * In;
-      std::int32_t acc = bias[o];
-      for (int i = 0; i < In; ++i) acc += std::int32_t{row[i]} * std::int32_t{x[i]};
-      y[o] = activate(fx::rescale_to_16(acc, acc_shift));
+    if constexpr (kStride == In) {
+      rows(x.data(), y);
+    } else {
+      std::array<std::int16_t, kStride> padded{};
+      for (int i = 0; i < In; ++i) padded[i] = x[i];
+      rows(padded.data(), y);
     }
   }
 
  private:
+  void rows(const std::int16_t* x, OutVec& y) const {
+    // Results go to a local first: stores into y could alias x (both int16),
+    // which would force x to be reloaded after every row.
+    // Two passes, MACs then requantisation, so each loop vectorises on its own.
+    std::array<std::int32_t, Out> acc;
+    for (int o = 0; o < Out; ++o) {
+      const std::int16_t* row = weight.data() + o * kStride;
+      std::int32_t a = bias[o];
+      for (int i = 0; i < kStride; ++i) a += std::int32_t{row[i]} * std::int32_t{x[i]};
+      acc[o] = a;
+    }
+    OutVec result;
+    for (int o = 0; o < Out; ++o) result[o] = activate(fx::rescale_to_16(acc[o], acc_shift));
+    y = result;
+  }
+
   std::int16_t activate(std::int16_t pre) const {
     if constexpr (Act == Activation::relu) {
       return pre > 0 ? pre : std::int16_t{0};

@@ -76,7 +76,7 @@ template <class Layer>
 std::int16_t reference_output(const Layer& l, const typename Layer::InVec& x, int o, int in_frac, int w_frac,
                               int out_frac) {
   std::int64_t acc = l.bias[o];
-  for (int i = 0; i < Layer::kIn; ++i) acc += std::int64_t{l.weight[o * Layer::kIn + i]} * x[i];
+  for (int i = 0; i < Layer::kIn; ++i) acc += std::int64_t{l.weight_at(o, i)} * x[i];
   const int pre_frac = Layer::kActivation == Activation::tanh ? 12 : out_frac;
   const int shift = in_frac + w_frac - pre_frac;
   const double scaled = std::floor(static_cast<double>(acc) * std::ldexp(1.0, -shift) + 0.5);
@@ -94,7 +94,8 @@ void check_kernel_is_bit_exact(std::uint64_t seed) {
   std::uniform_int_distribution<int> q(-32767, 32767), frac(0, 15), small(-1200, 1200), bias(-2000000, 2000000);
   for (int trial = 0; trial < 300; ++trial) {
     Layer l;
-    for (auto& w : l.weight) w = static_cast<std::int16_t>(trial % 3 == 0 ? q(rng) : small(rng));
+    for (int o = 0; o < 5; ++o)
+      for (int i = 0; i < 7; ++i) l.set_weight(o, i, static_cast<std::int16_t>(trial % 3 == 0 ? q(rng) : small(rng)));
     for (auto& b : l.bias) b = bias(rng);
     const int in_frac = frac(rng), w_frac = frac(rng), out_frac = frac(rng);
     l.set_formats(in_frac, w_frac, out_frac);
@@ -102,7 +103,8 @@ void check_kernel_is_bit_exact(std::uint64_t seed) {
     for (auto& v : x) v = static_cast<std::int16_t>(q(rng));
     if (trial % 3 == 0) {  // respect the headroom rule the loader enforces
       for (auto& b : l.bias) b /= 64;
-      for (auto& w : l.weight) w = static_cast<std::int16_t>(w / 8);
+      for (int o = 0; o < 5; ++o)
+        for (int i = 0; i < 7; ++i) l.set_weight(o, i, static_cast<std::int16_t>(l.weight_at(o, i) / 8));
     }
     typename Layer::OutVec y;
     l.forward(x, y);

@@ -140,7 +140,17 @@ TEST(LoadNetwork, FixedRoundTripIsBitExactAndDeterministic) {
   ASSERT_EQ(load_network(p2.view, Role::actor, a2), Status::ok);
   const auto& l = t.networks[0].layers[1];
   const auto& k = std::get<1>(a1.layers);
-  for (std::size_t i = 0; i < l.weight_q.size(); ++i) ASSERT_EQ(k.weight[i], l.weight_q[i]);
+  for (int o = 0; o < l.out; ++o)
+    for (int i = 0; i < l.in; ++i) ASSERT_EQ(k.weight_at(o, i), l.weight_q[o * l.in + i]);
+  const auto& first = std::get<0>(a1.layers);  // 4 inputs: no padding; check the VE's 5 below
+  EXPECT_EQ(first.weight_at(63, 3), t.networks[0].layers[0].weight_q[63 * 4 + 3]);
+  static CartpoleVe<Fixed16> ve;
+  ASSERT_EQ(load_network(p1.view, Role::ve, ve), Status::ok);
+  const auto& ve_first = std::get<0>(ve.layers);
+  for (int o = 0; o < 64; ++o) {
+    for (int i = 0; i < 5; ++i) ASSERT_EQ(ve_first.weight_at(o, i), t.networks[1].layers[0].weight_q[o * 5 + i]);
+    for (int i = 5; i < ve_first.kStride; ++i) ASSERT_EQ(ve_first.weight_at(o, i), 0) << "padding must stay zero";
+  }
   for (std::size_t i = 0; i < l.bias_q.size(); ++i) ASSERT_EQ(k.bias[i], l.bias_q[i]);
   std::mt19937_64 rng(7);
   for (int n = 0; n < 1000; ++n) {
