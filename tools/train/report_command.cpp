@@ -265,6 +265,19 @@ void write_plots(const fs::path& dir, const ReportOptions& o, const std::vector<
   }
 }
 
+// The report derives reach points from episodes.csv; the trainer's own copy in
+// summary.json should agree, and a mismatch points at a bug on one side.
+void warn_if_reach_disagrees(const RunFolder& r) {
+  for (const auto& [level, claimed] : r.summary.reach) {
+    const ReachPoint derived = first_reach(r.episodes, level);
+    if (derived.episode != claimed.episode || derived.real_steps != claimed.real_steps)
+      std::fprintf(stderr, "imb report: warning: %s: summary.json reach.%d (episode %s) disagrees with episodes.csv "
+                   "(episode %s); the table uses episodes.csv\n", r.dir.c_str(), level,
+                   claimed.episode ? std::to_string(*claimed.episode).c_str() : "null",
+                   derived.episode ? std::to_string(*derived.episode).c_str() : "null");
+  }
+}
+
 }  // namespace
 
 std::vector<VariantStats> aggregate_runs(const std::vector<RunFolder>& runs, int step_grid) {
@@ -317,6 +330,7 @@ void write_report(const ReportOptions& o) {
     std::fprintf(stderr, "imb report: skipping %s (no summary.json: unfinished or failed run)\n", s.c_str());
   std::vector<RunFolder> runs;
   for (const fs::path& f : folders) runs.push_back(read_run_folder(f));
+  for (const RunFolder& r : runs) warn_if_reach_disagrees(r);
   const std::vector<VariantStats> stats = aggregate_runs(runs);
   const fs::path out = o.out.empty() ? o.dirs.front() : o.out;
   fs::create_directories(out);
