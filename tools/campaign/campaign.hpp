@@ -21,7 +21,7 @@ struct CampaignOptions {
   std::uint64_t seed = 1;
   std::vector<imbrt::Strategy> strategies{imbrt::Strategy::ve_bridging, imbrt::Strategy::hold_last,
                                           imbrt::Strategy::zero_action, imbrt::Strategy::no_detection};
-  std::vector<int> sweep_lengths{10, 25, 50, 75, 100, 125, 150, 175, 200, 250, 300, 400};
+  std::vector<int> sweep_lengths{10, 20, 30, 40, 50, 60, 70, 80, 90, 100, 125, 150, 200, 300};
   int sweep_episodes = 0;  // 0: same as episodes
   std::string out_dir;
   std::string command_line;  // recorded in campaign.md
