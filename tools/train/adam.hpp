@@ -37,7 +37,7 @@ class Adam {
 
  private:
   AdamParams p_;
-  std::vector<float> m_, v_;
+  std::vector<float, Eigen::aligned_allocator<float>> m_, v_;  // see mlp.hpp: alignment
   long t_ = 0;
 };
 

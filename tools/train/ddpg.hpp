@@ -16,7 +16,7 @@ struct DdpgParams {
   std::vector<int> critic_hidden{64, 64};
   float actor_lr = 1e-3f;
   float critic_lr = 1e-3f;
-  float gamma = 0.99f;
+  float gamma = 0.995f;
   float tau = 0.005f;
   float final_init = 3e-3f;  // output-layer init range (actor and critic)
 };

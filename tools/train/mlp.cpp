@@ -23,15 +23,23 @@ Mlp::Mlp(std::vector<LayerSpec> layers) : layers_(std::move(layers)) {
     if (layers_[l].in <= 0 || layers_[l].out <= 0) throw std::invalid_argument("Mlp: empty layer");
     if (l > 0 && layers_[l].in != layers_[l - 1].out)
       throw std::invalid_argument("Mlp: layer chain mismatch");
+    auto pad = [](std::size_t x) { return (x + 15) / 16 * 16; };  // 16 floats = 64 bytes
     offsets_.push_back(n);
-    n += static_cast<std::size_t>(layers_[l].in) * layers_[l].out + layers_[l].out;
+    n = pad(n + static_cast<std::size_t>(layers_[l].in) * layers_[l].out);
+    bias_offsets_.push_back(n);
+    n = pad(n + layers_[l].out);
   }
   params_.assign(n, 0.0f);
   grads_.assign(n, 0.0f);
   bind_views();
 }
 
-Mlp::Mlp(const Mlp& o) : layers_(o.layers_), offsets_(o.offsets_), params_(o.params_), grads_(o.grads_) {
+Mlp::Mlp(const Mlp& o)
+    : layers_(o.layers_),
+      offsets_(o.offsets_),
+      bias_offsets_(o.bias_offsets_),
+      params_(o.params_),
+      grads_(o.grads_) {
   bind_views();
 }
 
@@ -39,6 +47,7 @@ Mlp& Mlp::operator=(const Mlp& o) {
   if (this != &o) {
     layers_ = o.layers_;
     offsets_ = o.offsets_;
+    bias_offsets_ = o.bias_offsets_;
     params_ = o.params_;
     grads_ = o.grads_;
     bind_views();
@@ -75,14 +84,13 @@ MatrixMap Mlp::weight(int l) {
   return MatrixMap(params_.data() + offsets_[l], layers_[l].out, layers_[l].in);
 }
 VectorMap Mlp::bias(int l) {
-  return VectorMap(params_.data() + offsets_[l] + layers_[l].in * layers_[l].out, layers_[l].out);
+  return VectorMap(params_.data() + bias_offsets_[l], layers_[l].out);
 }
 Eigen::Map<const Matrix> Mlp::weight(int l) const {
   return Eigen::Map<const Matrix>(params_.data() + offsets_[l], layers_[l].out, layers_[l].in);
 }
 Eigen::Map<const Vector> Mlp::bias(int l) const {
-  return Eigen::Map<const Vector>(params_.data() + offsets_[l] + layers_[l].in * layers_[l].out,
-                                  layers_[l].out);
+  return Eigen::Map<const Vector>(params_.data() + bias_offsets_[l], layers_[l].out);
 }
 
 const Matrix& Mlp::forward(const Matrix& x) {
@@ -118,7 +126,7 @@ const Matrix& Mlp::backward(Matrix& d_out, bool want_param_grads, bool want_inpu
     const Matrix& x = l == 0 ? *input_ : act_[l - 1];
     if (want_param_grads) {
       MatrixMap gw(grads_.data() + offsets_[l], layers_[l].out, layers_[l].in);
-      VectorMap gb(grads_.data() + offsets_[l] + layers_[l].in * layers_[l].out, layers_[l].out);
+      VectorMap gb(grads_.data() + bias_offsets_[l], layers_[l].out);
       gw.noalias() += (*d) * x.transpose();
       gb.noalias() += d->rowwise().sum();
     }

@@ -5,6 +5,9 @@
 // buffer (per layer: W column-major, then b) and so do the gradients: Adam,
 // soft target updates and gradient checks run over flat arrays.
 // Every work matrix is allocated once per batch size and then reused.
+// Determinism: every layer's W and b start on a 64-byte boundary of a
+// 64-byte-aligned buffer. Eigen picks scalar or SIMD (FMA) paths by alignment,
+// so a heap-dependent alignment would change rounding from run to run.
 #include <Eigen/Core>
 #include <cstdint>
 #include <random>
@@ -73,8 +76,9 @@ class Mlp {
  private:
   void bind_views();
   std::vector<LayerSpec> layers_;
-  std::vector<std::size_t> offsets_;  // start of each layer's W in params_
-  std::vector<float> params_, grads_;
+  std::vector<std::size_t> offsets_;       // start of each layer's W in params_
+  std::vector<std::size_t> bias_offsets_;  // start of each layer's b in params_
+  std::vector<float, Eigen::aligned_allocator<float>> params_, grads_;
   const Matrix* input_ = nullptr;     // input of the last forward()
   std::vector<Matrix> act_;           // post-activation output of each layer
   std::vector<Matrix> delta_;         // d(loss)/d(pre-activation input) of each layer

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
+#include <type_traits>
 #include <sstream>
 #include <stdexcept>
 #include <toml++/toml.h>
@@ -188,6 +190,7 @@ const std::vector<Field>& fields() {
       number<float>("ddpg.final_init", ACC(c.ddpg.final_init)),
       number<int>("ddpg.batch", ACC(c.batch)),
       number<double>("ddpg.updates_per_step", ACC(c.updates_per_step)),
+      number<int>("ddpg.min_updates_per_episode", ACC(c.min_updates_per_episode)),
       number<int>("ddpg.max_updates_per_episode", ACC(c.max_updates_per_episode)),
       number<int>("ddpg.learning_starts", ACC(c.learning_starts)),
       number<int>("ddpg.warmup_steps", ACC(c.warmup_steps)),
@@ -328,7 +331,8 @@ void validate_config(const TrainConfig& c) {
   need(c.ddpg.tau > 0 && c.ddpg.tau <= 1, "ddpg.tau must be in (0, 1]");
   need(c.batch >= 1 && c.ve_batch >= 1, "batch sizes must be >= 1");
   need(c.updates_per_step >= 0, "ddpg.updates_per_step must be >= 0");
-  need(c.max_updates_per_episode >= 0, "ddpg.max_updates_per_episode must be >= 0");
+  need(c.min_updates_per_episode >= 0 && c.max_updates_per_episode >= c.min_updates_per_episode,
+       "need 0 <= ddpg.min_updates_per_episode <= ddpg.max_updates_per_episode");
   need(c.learning_starts >= 1, "ddpg.learning_starts must be >= 1");
   need(c.warmup_steps >= 0, "ddpg.warmup_steps must be >= 0");
   need(c.buffer_capacity >= 1000, "ddpg.buffer_capacity must be >= 1000");

@@ -42,8 +42,9 @@ struct TrainConfig {
   // [ddpg]
   DdpgParams ddpg;
   int batch = 256;
-  double updates_per_step = 1.0;     // gradient updates per environment step
-  int max_updates_per_episode = 500;  // cap; long episodes of a good policy
+  double updates_per_step = 4.0;       // gradient updates per environment step
+  int min_updates_per_episode = 200;   // floor; short early episodes still train
+  int max_updates_per_episode = 1000;  // cap; long episodes of a good policy
   int learning_starts = 256;          // real transitions before the first update
   int warmup_steps = 0;               // uniform random actions at the start
   int buffer_capacity = 1000000;

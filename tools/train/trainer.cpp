@@ -102,8 +102,8 @@ Snapshot Trainer::snapshot() const {
 // seb.max_batch_fraction * B; the rest come from the real buffer D.
 void Trainer::train_agent(int steps) {
   if (static_cast<int>(real_buf_.size()) < cfg_.learning_starts) return;
-  const int n = std::min(static_cast<int>(std::lround(cfg_.updates_per_step * steps)),
-                         cfg_.max_updates_per_episode);
+  const int n = std::clamp(static_cast<int>(std::lround(cfg_.updates_per_step * steps)),
+                           cfg_.min_updates_per_episode, cfg_.max_updates_per_episode);
   const int b = cfg_.batch;
   int n_sim = 0;
   if (seb_ && seb_->size() > 0) {
@@ -116,6 +116,7 @@ void Trainer::train_agent(int steps) {
     sample_into(real_buf_, norm_, sample_rng_, 0, b - n_sim, batch_);
     if (n_sim > 0) sample_into(*seb_, norm_, sample_rng_, b - n_sim, n_sim, batch_);
     agent_.update(batch_);
+    agent_simulated_samples_ += batch_.simulated;
     ++updates_;
   }
 }

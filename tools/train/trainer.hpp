@@ -74,6 +74,8 @@ class Trainer {
   std::int64_t real_steps() const { return real_steps_; }
   std::int64_t sim_steps() const { return sim_steps_; }
   std::int64_t updates() const { return updates_; }
+  // Simulated transitions that went into actor/critic batches (SEB mixing).
+  std::int64_t agent_simulated_samples() const { return agent_simulated_samples_; }
   bool stopped_by_time() const { return stopped_by_time_; }
   Snapshot snapshot() const;
   // Deterministic action of the current actor for a physical state.
@@ -100,7 +102,7 @@ class Trainer {
   Batch batch_, ve_batch_;
   std::deque<int> last40_;
   int episodes_ = 0, real_episodes_ = 0, sim_episodes_ = 0;
-  std::int64_t real_steps_ = 0, sim_steps_ = 0, updates_ = 0;
+  std::int64_t real_steps_ = 0, sim_steps_ = 0, updates_ = 0, agent_simulated_samples_ = 0;
   double last_ve_loss_ = std::numeric_limits<double>::quiet_NaN();
   double best_avg40_ = -1;
   Snapshot best_;

@@ -1,0 +1,81 @@
+// Configuration: --set parsing, clear errors, TOML round trip of every key.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "tools/train/train_config.hpp"
+
+namespace {
+
+using namespace imb::train;
+
+TEST(Config, SetOverridesTypedValues) {
+  TrainConfig c;
+  set_config_value(c, "ddpg.batch", "128");
+  set_config_value(c, "ddpg.actor_hidden", "[32, 16]");
+  set_config_value(c, "noise.kind", "ou");
+  set_config_value(c, "obs.scale", "1,2,3,4");
+  set_config_value(c, "run.record_wall_time", "false");
+  EXPECT_EQ(c.batch, 128);
+  EXPECT_EQ(c.ddpg.actor_hidden, (std::vector<int>{32, 16}));
+  EXPECT_EQ(c.noise.kind, NoiseKind::ou);
+  EXPECT_EQ(c.obs_scale[3], 4.0f);
+  EXPECT_FALSE(c.record_wall_time);
+}
+
+TEST(Config, BadKeysAndValuesAreClearErrors) {
+  TrainConfig c;
+  EXPECT_THROW(set_config_value(c, "ddpg.bach", "1"), std::invalid_argument);
+  EXPECT_THROW(set_config_value(c, "ddpg.batch", "12x"), std::invalid_argument);
+  EXPECT_THROW(set_config_value(c, "obs.scale", "1,2"), std::invalid_argument);
+  EXPECT_THROW(set_config_value(c, "run.record_wall_time", "maybe"), std::invalid_argument);
+  c.variant = "td3";
+  EXPECT_THROW(validate_config(c), std::invalid_argument);
+  try {
+    set_config_value(c, "nope.key", "1");
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("nope.key"), std::string::npos);
+  }
+}
+
+TEST(Config, ResolvedTomlRoundTripsEveryKey) {
+  TrainConfig a;
+  set_config_value(a, "ddpg.gamma", "0.97");
+  set_config_value(a, "sim.horizon", "77");
+  set_config_value(a, "ve.delta_scale", "[1.5, 2, 3, 4.25]");
+  const auto file = std::filesystem::temp_directory_path() / "imb_train_cfg.toml";
+  {
+    std::ofstream f(file);
+    f << config_to_toml(a);
+  }
+  TrainConfig b;
+  load_config_file(b, file.string());
+  EXPECT_EQ(config_to_toml(a), config_to_toml(b));
+  EXPECT_EQ(b.sim_horizon, 77);
+  EXPECT_FLOAT_EQ(b.ve.delta_scale[3], 4.25f);
+  const std::string text = config_to_toml(a);
+  for (const auto& k : config_keys()) {
+    const std::string leaf = k.substr(k.find('.') + 1);
+    EXPECT_NE(text.find("\n" + leaf + " = "), std::string::npos) << k;
+  }
+  std::filesystem::remove(file);
+}
+
+TEST(Config, FileErrorsNameTheFile) {
+  const auto file = std::filesystem::temp_directory_path() / "imb_train_bad.toml";
+  {
+    std::ofstream f(file);
+    f << "[ddpg]\nbatch = \"many\"\n";
+  }
+  TrainConfig c;
+  try {
+    load_config_file(c, file.string());
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("imb_train_bad.toml"), std::string::npos);
+  }
+  std::filesystem::remove(file);
+}
+
+}  // namespace

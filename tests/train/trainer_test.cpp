@@ -1,0 +1,161 @@
+// Trainer behaviour: SEB isolation (the VE never trains on a simulated
+// transition), PT inside the loop, determinism, and a short run that must
+// clearly beat a random policy.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "tools/train/run_output.hpp"
+#include "tools/train/train_run.hpp"
+#include "tools/train/trainer.hpp"
+
+namespace {
+
+using namespace imb::train;
+
+// Many simulated episodes early: SR eq. (8) moved to the first episodes.
+TrainConfig sim_heavy(const std::string& variant) {
+  TrainConfig c;
+  c.variant = variant;
+  c.seed = 5;
+  c.episodes = 25;
+  c.learning_starts = 64;
+  c.ve_min_transitions = 64;
+  c.ve_batch = 64;
+  c.ve_train_steps = 20;
+  c.sr.ep_min = -100;
+  c.sr.ep_max = 100;  // SR ~ psi = 0.6 throughout
+  c.sr.constant = 0.6;
+  c.sim_horizon = 30;
+  c.max_updates_per_episode = 20;
+  c.min_updates_per_episode = 0;
+  return c;
+}
+
+TEST(Seb, VeNeverTrainsOnSimulatedTransitionsButTheAgentDoes) {
+  Trainer t(sim_heavy("mb-var-seb"));
+  t.run(nullptr);
+  ASSERT_GT(t.sim_episodes(), 5);
+  ASSERT_NE(t.seb(), nullptr);
+  EXPECT_GT(t.seb()->size(), 0u);
+  EXPECT_EQ(t.real_buffer().simulated_count(), 0);  // simulated data went to the SEB only
+  EXPECT_GT(t.ve()->trained_samples(), 0);
+  EXPECT_EQ(t.ve()->trained_simulated_samples(), 0);
+  EXPECT_GT(t.agent_simulated_samples(), 0);  // actor/critic batches do mix the SEB in
+}
+
+TEST(Seb, WithoutItTheVeDoesSeeSimulatedData) {
+  // The instrument can fail: without a SEB (mb-var) the VE trains on its own output.
+  Trainer t(sim_heavy("mb-var"));
+  t.run(nullptr);
+  ASSERT_GT(t.sim_episodes(), 5);
+  EXPECT_EQ(t.seb(), nullptr);
+  EXPECT_GT(t.real_buffer().simulated_count(), 0);
+  EXPECT_GT(t.ve()->trained_simulated_samples(), 0);
+}
+
+TEST(Pt, SwitchesToTheVeAndReturnsExactlyAsDocumented) {
+  TrainConfig c = sim_heavy("imb");
+  c.episodes = 60;
+  c.sr.psi = 0.0;  // no SR episodes: every simulated episode is PT's
+  c.pt.threshold = 14;
+  c.pt.exit_consecutive = 2;
+  c.pt.max_sim_episodes = 6;
+  c.sim_horizon = 12;
+  Trainer t(c);
+  std::vector<EpisodeRecord> rows;
+  t.run([&](const EpisodeRecord& r) { rows.push_back(r); });
+  ASSERT_GT(t.pt().entries(), 0) << "test setup: PT never triggered";
+  bool armed = false;
+  for (std::size_t i = 0; i + 1 < rows.size(); ++i) {
+    const auto& r = rows[i];
+    if (r.real && r.pt_mode == PtMode::armed) armed = true;
+    if (r.real && r.pt_mode == PtMode::ve_training) {
+      EXPECT_TRUE(armed);
+      EXPECT_LT(r.avg40_real, c.pt.threshold);
+      // From here: simulated episodes until the exit rule holds, then real.
+      std::size_t j = i + 1;
+      int streak = 0, spent = 0;
+      while (j < rows.size() && !rows[j].real) {
+        ++spent;
+        streak = rows[j].reached_horizon ? streak + 1 : 0;
+        const bool should_exit = streak >= c.pt.exit_consecutive || spent >= c.pt.max_sim_episodes;
+        EXPECT_EQ(rows[j].pt_mode, should_exit ? PtMode::off : PtMode::ve_training) << "row " << j;
+        ++j;
+        if (should_exit) break;
+      }
+      EXPECT_GE(spent, 1);
+      if (j < rows.size()) {
+        EXPECT_TRUE(rows[j].real) << "back to the plant after the exit, row " << j;
+      }
+      armed = false;
+      i = j - 1;
+    }
+  }
+}
+
+TEST(Trainer, SameSeedAndConfigGiveBitIdenticalRunFolders) {
+  TrainConfig c = sim_heavy("imb");
+  c.episodes = 15;
+  c.record_wall_time = false;
+  const auto base = std::filesystem::temp_directory_path() / "imb_train_det";
+  std::filesystem::remove_all(base);
+  RunOptions o;
+  o.progress = false;
+  o.out_dir = base / "a";
+  run_training(c, o);
+  o.out_dir = base / "b";
+  run_training(c, o);
+  auto slurp = [](const std::filesystem::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  };
+  for (const char* f : {"episodes.csv", "final.imb", "best.imb", "config.toml", "summary.json"}) {
+    const std::string a = slurp(base / "a" / f), b = slurp(base / "b" / f);
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_EQ(a, b) << f;
+  }
+  EXPECT_EQ(slurp(base / "a" / "episodes.csv").rfind(kEpisodesHeader, 0), 0u);
+  // A different seed must change the run (the comparison above is not vacuous).
+  c.seed = 6;
+  o.out_dir = base / "c";
+  run_training(c, o);
+  EXPECT_NE(slurp(base / "a" / "episodes.csv"), slurp(base / "c" / "episodes.csv"));
+  std::filesystem::remove_all(base);
+}
+
+double mean_length(const std::function<double(const imb::plant::CartPoleState&)>& policy) {
+  std::mt19937_64 rng(1234);
+  double total = 0;
+  for (int e = 0; e < 10; ++e) {
+    imb::plant::CartPole p;
+    p.reset(rng);
+    imb::plant::StepResult r{};
+    do {
+      r = p.step(policy(p.state()));
+    } while (!r.terminated && !r.truncated);
+    total += p.steps();
+  }
+  return total / 10.0;
+}
+
+TEST(Trainer, ShortRunClearlyBeatsARandomPolicy) {
+  TrainConfig c;  // defaults, short
+  c.variant = "ddpg";
+  c.seed = 10;
+  c.episodes = 40;
+  Trainer t(c);
+  t.run(nullptr);
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double random = mean_length([&](const imb::plant::CartPoleState&) { return u(rng); });
+  const double trained = mean_length([&](const imb::plant::CartPoleState& s) { return t.policy(s); });
+  EXPECT_GT(trained, 5.0 * random) << "random " << random << ", trained " << trained;
+}
+
+}  // namespace
