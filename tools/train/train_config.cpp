@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <type_traits>
@@ -75,20 +76,20 @@ std::vector<std::string> split_list(const std::string& v) {
   return out;
 }
 
-std::string fmt(double x) {
+// Shortest text that reads back to the same value (readable config files).
+template <class T>
+std::string shortest(T x, int from, int to) {
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
+  for (int p = from; p <= to; ++p) {
+    std::snprintf(buf, sizeof buf, "%.*g", p, static_cast<double>(x));
+    if (static_cast<T>(std::strtod(buf, nullptr)) == x) break;
+  }
   std::string s = buf;
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep it a TOML float
   return s;
 }
-std::string fmt(float x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(x));
-  std::string s = buf;
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-  return s;
-}
+std::string fmt(double x) { return shortest(x, 6, 17); }
+std::string fmt(float x) { return shortest(x, 6, 9); }
 
 struct Field {
   std::string key;
