@@ -193,8 +193,10 @@ TEST_F(TrainedBlob, NanSensorNeverProducesANanCommand) {
 }
 
 TEST_F(TrainedBlob, StuckSensorIsDetectedByTheVeResidual) {
+  // theta only, stuck while the pole still moves after the reset (stuck at
+  // rest, a sensor is indistinguishable from a good one).
   Scenario s;
-  s.sensor.stuck = {150, 60, 400};
+  s.sensor.stuck = {5, 60, 0};
   s.sensor.stuck_channels = {false, false, true, false};
   const EpisodeResult r = run(s, 14);
   EXPECT_GT(r.health.verdicts[static_cast<int>(Verdict::residual)], 0u);
