@@ -176,6 +176,17 @@ TEST(Eval, FixedPointTwinRunsTheFixed16ActorCloseToTheFloatOne) {
   EXPECT_EQ(compared, 5);
 }
 
+TEST(Eval, TheCommittedTrainedBlobBalancesForTheWholeEpisode) {
+  // tests/data/TRAINED.md: this actor held the pole for 2000 steps in 50/50 episodes.
+  const fs::path blob = fs::path(IMB_TEST_DATA_DIR) / "trained_cartpole.imb";
+  if (!fs::exists(blob)) GTEST_SKIP() << "no trained blob committed yet";
+  EvalOptions o;
+  o.episodes = 5;
+  o.seed = 3;
+  const EvalResult r = evaluate_blob(read_file(blob.string()), o);
+  for (int length : r.lengths) EXPECT_EQ(length, plant::CartPoleParams{}.max_steps);
+}
+
 std::string error_of(const std::vector<std::uint8_t>& blob, const EvalOptions& o) {
   try {
     evaluate_blob(blob, o);
