@@ -27,9 +27,14 @@
 // measured worst error over 10,000 inputs in the normalisation range is
 // ~9e-4, i.e. 0.04 % of the action range [-1, 1] (criterion: < 1 %).
 // The kernel is a plain int32 MAC loop over int16 rows: GCC vectorises it on
-// x86 (vpdpwssd with AVX-512 VNNI) and the pairs map onto SMLAD on Cortex-M4.
+// x86 (vpdpwssd with AVX-512 VNNI); on cores with the DSP extension
+// (Cortex-M4/M7) it uses SMLAD explicitly, two MACs per instruction.
 #include <array>
 #include <cstdint>
+#include <cstring>
+#if defined(__ARM_FEATURE_DSP)
+#include <arm_acle.h>
+#endif
 
 #include "core/nn/activation.hpp"
 #include "core/nn/fixed16.hpp"
@@ -84,17 +89,31 @@ struct DenseT<Fixed16, In, Out, Act> {
   }
 
  private:
+  // bias + sum row[i]·x[i] over kStride (a multiple of 4) int16 pairs. Exact:
+  // the headroom rule bounds every partial sum, so the order does not matter.
+  static std::int32_t dot(const std::int16_t* row, const std::int16_t* x, std::int32_t acc) {
+#if defined(__ARM_FEATURE_DSP)
+    // Cortex-M4/M7: SMLAD does two 16x16 MACs per instruction (GCC does not
+    // emit it from the plain loop); unrolled because -O2 would not.
+#pragma GCC unroll 8
+    for (int i = 0; i < kStride; i += 2) {
+      std::int32_t w2, x2;
+      std::memcpy(&w2, row + i, sizeof w2);
+      std::memcpy(&x2, x + i, sizeof x2);
+      acc = __smlad(w2, x2, acc);
+    }
+#else
+    for (int i = 0; i < kStride; ++i) acc += std::int32_t{row[i]} * std::int32_t{x[i]};
+#endif
+    return acc;
+  }
+
   void rows(const std::int16_t* x, OutVec& y) const {
     // Results go to a local first: stores into y could alias x (both int16),
     // which would force x to be reloaded after every row.
     // Two passes, MACs then requantisation, so each loop vectorises on its own.
     std::array<std::int32_t, Out> acc;
-    for (int o = 0; o < Out; ++o) {
-      const std::int16_t* row = weight.data() + o * kStride;
-      std::int32_t a = bias[o];
-      for (int i = 0; i < kStride; ++i) a += std::int32_t{row[i]} * std::int32_t{x[i]};
-      acc[o] = a;
-    }
+    for (int o = 0; o < Out; ++o) acc[o] = dot(weight.data() + o * kStride, x, bias[o]);
     OutVec result;
     for (int o = 0; o < Out; ++o) result[o] = activate(fx::rescale_to_16(acc[o], acc_shift));
     y = result;
