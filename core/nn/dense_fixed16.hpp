@@ -102,6 +102,10 @@ struct DenseT<Fixed16, In, Out, Act> {
       std::memcpy(&x2, x + i, sizeof x2);
       acc = __smlad(w2, x2, acc);
     }
+#elif defined(__arm__)
+    // Cortex-M3 and other cores without DSP: one MLA per MAC, unrolled.
+#pragma GCC unroll 8
+    for (int i = 0; i < kStride; ++i) acc += std::int32_t{row[i]} * std::int32_t{x[i]};
 #else
     for (int i = 0; i < kStride; ++i) acc += std::int32_t{row[i]} * std::int32_t{x[i]};
 #endif
