@@ -44,11 +44,13 @@ void write_blackout_plot(const std::filesystem::path& dir, const CampaignResult&
     }
     g << "set ylabel 'theta (rad)'\n"
          "plot 'blackout.dat' using 2:3 with lines lw 2 lc rgb '#1f77b4' title 'true theta', \\\n"
-         "     '' using 2:4 with lines lw 1.5 dt 2 lc rgb '#d62728' title 'estimate (VE while dark)'\n"
+         "     '' using 2:4 with lines lw 1 dt 2 lc rgb '#d62728' title 'estimate', \\\n"
+         "     '' using 2:($7 == 1 ? $4 : 1/0) with lines lw 3 lc rgb '#d62728' title 'VE dead reckoning (sensor dark)'\n"
          "set xlabel 'time (s)'\n"
          "set ylabel 'x (m)'\n"
          "plot 'blackout.dat' using 2:5 with lines lw 2 lc rgb '#2ca02c' title 'true x', \\\n"
-         "     '' using 2:6 with lines lw 1.5 dt 2 lc rgb '#9467bd' title 'estimate (VE while dark)'\n"
+         "     '' using 2:6 with lines lw 1 dt 2 lc rgb '#9467bd' title 'estimate', \\\n"
+         "     '' using 2:($7 == 1 ? $6 : 1/0) with lines lw 3 lc rgb '#9467bd' title 'VE dead reckoning (sensor dark)'\n"
          "unset multiplot\n";
   }
   const std::string cmd = "cd '" + dir.string() + "' && gnuplot blackout.gp";
