@@ -18,14 +18,15 @@
 //    Q12 pre-activation keeps tanh's useful input range independent of the
 //    output format (tanh's output always fits Q15).
 //
-// Accuracy against float (tests/core/test_fixed_point.cpp, FixedVsFloat): a
-// first-order worst-case bound is derived there by interval propagation of
-// the input rounding (2^-(f_in+1)), each weight's and bias's actual rounding
-// error times the largest activation it multiplies, each rescale's rounding
-// (2^-(f+1)) and tanh_q15's 2 LSB, through 1-Lipschitz activations. On the
-// cart-pole actor with random weights the bound is ~0.12 action units; the
-// measured worst error over 10,000 inputs in the normalisation range is
-// ~9e-4, i.e. 0.04 % of the action range [-1, 1] (criterion: < 1 %).
+// Accuracy against float (tests/core/test_fixed_point.cpp, FixedVsFloat): an
+// error bound is derived there per input by first-order interval propagation
+// along the exact forward pass: input rounding 2^-(f_in+1), each weight's and
+// bias's actual rounding error times the activation it multiplies, each
+// rescale's rounding 2^-(f+1), tanh_q15's 2 LSB scaled by sech^2 over the
+// interval, ReLU units that are surely inactive pass no error. The test checks
+// every one of 10,000 inputs against its bound. On the cart-pole actor (random
+// weights, test quantizer) the worst bound is 0.018 action units (0.89 % of the
+// action range [-1, 1]) and the worst measured error 8.5e-4 (0.043 %).
 // The kernel is a plain int32 MAC loop over int16 rows: GCC vectorises it on
 // x86 (vpdpwssd with AVX-512 VNNI); on cores with the DSP extension
 // (Cortex-M4/M7) it uses SMLAD explicitly, two MACs per instruction.

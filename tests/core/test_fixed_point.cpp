@@ -118,43 +118,60 @@ TEST(DenseFixed16, KernelMatchesDocumentedSemanticsBitForBit) {
   check_kernel_is_bit_exact<Activation::tanh>(23);
 }
 
-// Worst-case first-order error bound of a quantised network relative to its
-// float original, by interval propagation (every activation is 1-Lipschitz):
-//   e_0,i  = 2^-(f_in+1) + 2^-17·|s_i| + 2^-30·X_0,i        input rounding
-//   e_k,o  = sum_i |w_oi| e_k-1,i + sum_i |dw_oi| X_k-1,i + |db_o| + 2^-(f_pre+1)
-//            (+ 2/32768 + 2^-(f_out+1) for tanh layers)
-//   e_phys = |output_scale_j| · e_L,j + 2^-16                 output rounding
-// dw, db are the actual rounding errors of the quantised weights; X bounds the
-// magnitude of each float activation over the test inputs. It assumes no
-// saturation inside the network, which the quantizer's 25 % margin provides.
-std::vector<double> derived_error_bound(const TestNetwork& f, const TestNetwork& q,
-                                        const std::vector<std::vector<double>>& x_max) {
-  std::vector<double> e(f.input_dim());
-  for (int i = 0; i < f.input_dim(); ++i)
-    e[i] = std::ldexp(1.0, -(q.input_frac_bits + 1)) + std::ldexp(std::abs(f.input_scale[i]), -17) +
-           std::ldexp(x_max[0][i], -30);
+// Derived error bound of the quantised network against exact arithmetic, for
+// one input p, by first-order interval propagation along the double-precision
+// forward pass (z = pre-activation, x = activation, e = bound on |x_fixed - x|):
+//   e_0,i = 2^-(f_in+1) + 2^-16·|s_i| + 2^-30·|x_0,i|       input rounding (Q16.16, multiplier, Q)
+//   d_o   = sum_i |w_oi|·e_i + |dw_oi|·(|x_i| + e_i) + |db_o| + 2^-(f_pre+1)
+//   ReLU: e_o = 0 if z_o + d_o <= 0 (surely inactive), else d_o
+//   tanh: e_o = sech^2(max(0, |z_o| - d_o))·d_o + 2/32768 + 2^-(f_out+1) (if f_out < 15)
+//   identity: e_o = d_o
+//   output: |output_scale|·e + 2^-15 + 1e-6·(1 + |y|)       Q16.16 roundings, float conversion
+// dw, db are the weights' and biases' actual rounding errors. Valid while
+// nothing saturates inside the network, which the quantizer's margin gives.
+std::vector<double> derived_error_bound(const TestNetwork& f, const TestNetwork& q, const std::vector<float>& p) {
+  std::vector<double> x(f.input_dim()), e(f.input_dim());
+  for (int i = 0; i < f.input_dim(); ++i) {
+    x[i] = (double{p[i]} - f.input_offset[i]) * double{f.input_scale[i]};
+    e[i] = std::ldexp(1.0, -(q.input_frac_bits + 1)) + std::ldexp(std::abs(double{f.input_scale[i]}), -16) +
+           std::ldexp(std::abs(x[i]), -30);
+  }
   int in_frac = q.input_frac_bits;
   for (std::size_t k = 0; k < f.layers.size(); ++k) {
     const auto& lf = f.layers[k];
     const auto& lq = q.layers[k];
-    const int pre_frac = lf.activation == Activation::tanh ? 12 : lq.output_frac_bits;
-    std::vector<double> next(lf.out);
+    const bool is_tanh = lf.activation == Activation::tanh;
+    const int pre_frac = is_tanh ? 12 : lq.output_frac_bits;
+    std::vector<double> nx(lf.out), ne(lf.out);
     for (int o = 0; o < lf.out; ++o) {
-      double b = std::abs(lf.bias[o] - std::ldexp(static_cast<double>(lq.bias_q[o]), -(in_frac + lq.weight_frac_bits)));
+      double z = lf.bias[o];
+      double d = std::abs(lf.bias[o] - std::ldexp(static_cast<double>(lq.bias_q[o]), -(in_frac + lq.weight_frac_bits)));
       for (int i = 0; i < lf.in; ++i) {
         const double w = lf.weight[o * lf.in + i];
-        b += std::abs(w) * e[i] +
-             std::abs(w - std::ldexp(static_cast<double>(lq.weight_q[o * lf.in + i]), -lq.weight_frac_bits)) * x_max[k][i];
+        const double dw = std::abs(w - std::ldexp(static_cast<double>(lq.weight_q[o * lf.in + i]), -lq.weight_frac_bits));
+        z += w * x[i];
+        d += std::abs(w) * e[i] + dw * (std::abs(x[i]) + e[i]);
       }
-      b += std::ldexp(1.0, -(pre_frac + 1));
-      if (lf.activation == Activation::tanh)
-        b += 2.0 / 32768.0 + (lq.output_frac_bits < 15 ? std::ldexp(1.0, -(lq.output_frac_bits + 1)) : 0.0);
-      next[o] = b;
+      d += std::ldexp(1.0, -(pre_frac + 1));
+      if (lf.activation == Activation::relu) {
+        nx[o] = std::max(z, 0.0);
+        ne[o] = z + d <= 0 ? 0.0 : d;
+      } else if (is_tanh) {
+        const double c = std::cosh(std::max(0.0, std::abs(z) - d));
+        nx[o] = std::tanh(z);
+        ne[o] = d / (c * c) + 2.0 / 32768.0 + (lq.output_frac_bits < 15 ? std::ldexp(1.0, -(lq.output_frac_bits + 1)) : 0.0);
+      } else {
+        nx[o] = z;
+        ne[o] = d;
+      }
     }
-    e = next;
+    x = nx, e = ne;
     in_frac = lq.output_frac_bits;
   }
-  for (int j = 0; j < f.output_dim(); ++j) e[j] = std::abs(f.output_scale[j]) * e[j] + std::ldexp(1.0, -16);
+  for (int j = 0; j < f.output_dim(); ++j) {
+    const double y = x[j] * f.output_scale[j] + f.output_offset[j];
+    e[j] = std::abs(double{f.output_scale[j]}) * e[j] + std::ldexp(1.0, -15) + 1e-6 * (1.0 + std::abs(y));
+  }
   return e;
 }
 
@@ -175,35 +192,37 @@ void compare_fixed_with_float(Role role, std::uint64_t seed, double criterion_fr
   const TestNetwork& qnet = qb.networks[net_index];
 
   std::mt19937_64 rng(seed + 100);
-  std::vector<std::vector<float>> inputs;
-  for (int n = 0; n < 10000; ++n) inputs.push_back(test::random_physical_input(fnet, rng));
-  std::vector<std::vector<double>> x_max(fnet.layers.size() + 1);
-  for (std::size_t k = 0; k < x_max.size(); ++k)
-    x_max[k].assign(k == 0 ? fnet.input_dim() : fnet.layers[k - 1].out, 0.0);
-  std::vector<double> worst(FloatModel::kOut, 0.0), out_min(FloatModel::kOut, 1e30), out_max(FloatModel::kOut, -1e30);
-  for (const auto& p : inputs) {
-    const auto trace = test::reference_trace(fnet, p);
-    for (std::size_t k = 0; k < trace.size(); ++k)
-      for (std::size_t i = 0; i < trace[k].size(); ++i) x_max[k][i] = std::max(x_max[k][i], std::abs(trace[k][i]));
+  constexpr int kOut = FloatModel::kOut;
+  std::vector<double> worst(kOut, 0.0), worst_bound(kOut, 0.0), out_min(kOut, 1e30), out_max(kOut, -1e30);
+  for (int n = 0; n < 10000; ++n) {
+    const auto p = test::random_physical_input(fnet, rng);
     std::array<float, FloatModel::kIn> in{};
     std::copy(p.begin(), p.end(), in.begin());
-    std::array<float, FloatModel::kOut> yf{}, yq{};
+    std::array<float, kOut> yf{}, yq{};
     fm.forward(in, yf);
     qm.forward(in, yq);
-    for (int j = 0; j < FloatModel::kOut; ++j) {
-      worst[j] = std::max(worst[j], double{std::abs(yf[j] - yq[j])});
-      out_min[j] = std::min(out_min[j], double{yf[j]} - (fnet.residual ? p[j] : 0.0f));
-      out_max[j] = std::max(out_max[j], double{yf[j]} - (fnet.residual ? p[j] : 0.0f));
+    const auto bound = derived_error_bound(fnet, qnet, p);
+    for (int j = 0; j < kOut; ++j) {
+      const double err = std::abs(double{yf[j]} - double{yq[j]});
+      // 1e-5: the float model's own rounding, since the bound is against exact arithmetic.
+      ASSERT_LE(err, bound[j] + 1e-5) << "the derived bound is violated at input " << n << ", output " << j;
+      worst[j] = std::max(worst[j], err);
+      worst_bound[j] = std::max(worst_bound[j], bound[j]);
+      const double delta = double{yf[j]} - (fnet.residual ? p[j] : 0.0f);
+      out_min[j] = std::min(out_min[j], delta);
+      out_max[j] = std::max(out_max[j], delta);
     }
   }
-  const auto bound = derived_error_bound(fnet, qnet, x_max);
-  for (int j = 0; j < FloatModel::kOut; ++j) {
+  for (int j = 0; j < kOut; ++j) {
     // Actor: the action range is [-1, 1]. VE: the range of the predicted change.
     const double range = role == Role::actor ? 2.0 : out_max[j] - out_min[j];
-    std::printf("role %d output %d: worst |fixed - float| = %.3g, derived bound %.3g, range %.3g (%.3f %%)\n",
-                static_cast<int>(role), j, worst[j], bound[j], range, 100.0 * worst[j] / range);
-    EXPECT_LE(worst[j], bound[j]) << "the error model is violated";
+    std::printf("role %d output %d: worst |fixed - float| = %.3g (%.3f %% of range %.3g), worst derived bound %.3g (%.2f %%)\n",
+                static_cast<int>(role), j, worst[j], 100.0 * worst[j] / range, range, worst_bound[j],
+                100.0 * worst_bound[j] / range);
     EXPECT_LT(worst[j], criterion_fraction * range);
+    if (role == Role::actor) {
+      EXPECT_LT(worst_bound[j], criterion_fraction * range) << "derived bound above 1 % of the action range";
+    }
   }
 }
 
