@@ -27,6 +27,7 @@ TrainConfig short_config() {
   c.ve_min_transitions = 64;
   c.max_updates_per_episode = 50;
   c.min_updates_per_episode = 0;
+  c.ddpg.final_init = 0.5f;  // a clearly state-dependent actor, so the comparison has teeth
   return c;
 }
 
@@ -42,9 +43,10 @@ std::vector<std::uint8_t> export_bytes(const Trainer& t) {
 }
 
 TEST(Export, CoreActorVeAndFallbackReproduceTheTrainer) {
+  // Freshly initialised networks with a wide output init: every weight is
+  // exercised and the actor is far from saturation, so a transposed or
+  // misplaced weight would show (a trained actor is often saturated).
   Trainer t(short_config());
-  t.run(nullptr);
-  ASSERT_GT(t.agent().actor_target().param_count(), 0u);
   const auto bytes = export_bytes(t);
   const auto span = std::as_bytes(std::span<const std::uint8_t>(bytes));
   imbrt::BlobView view;
@@ -86,7 +88,7 @@ TEST(Export, CoreActorVeAndFallbackReproduceTheTrainer) {
     EXPECT_NEAR(f[0], lqr, 1e-4 * (1 + std::abs(lqr)));
   }
   EXPECT_LT(max_action_diff, 1e-5);
-  EXPECT_GT(spread, 1e-3);  // a constant policy would make the comparison vacuous
+  EXPECT_GT(spread, 1e-2);  // a constant policy would make the comparison vacuous
   EXPECT_EQ(view.metadata.control_period_us, 20000u);
 }
 
