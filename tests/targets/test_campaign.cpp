@@ -79,5 +79,23 @@ TEST(Campaign, BadInputIsAClearError) {
   EXPECT_THROW(run_campaign(opt), std::runtime_error);
 }
 
+TEST(RuntimeOverrides, KeysLandInTheConfig) {
+  const fs::path path = fs::temp_directory_path() / "imbrt_runtime_overrides.toml";
+  std::ofstream(path) << "bridge_horizon_steps = 30\nstop_after_steps = 20\ntrust_samples = 7\n"
+                         "guard_abs = [1.5, 1e6, 0.12, 1e6]\nresidual_abs = [0.03, 0.1, 0.03, 0.1]\n";
+  const imbrt::ControlConfig c = load_runtime_overrides(path.string(), imbrt::ControlConfig{});
+  EXPECT_EQ(c.failsafe.bridge_horizon_ticks, 30u * c.period_ticks);
+  EXPECT_EQ(c.failsafe.stop_horizon_ticks, 50u * c.period_ticks);
+  EXPECT_EQ(c.failsafe.trust_samples, 7);
+  EXPECT_FLOAT_EQ(c.envelope.guard_abs[2], 0.12f);
+  EXPECT_FLOAT_EQ(c.validator.residual_abs[0], 0.03f);
+}
+
+TEST(RuntimeOverrides, UnknownKeyIsRefused) {
+  const fs::path path = fs::temp_directory_path() / "imbrt_runtime_overrides_bad.toml";
+  std::ofstream(path) << "trust_sample = 7\n";
+  EXPECT_THROW(load_runtime_overrides(path.string(), imbrt::ControlConfig{}), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace imb::campaign
