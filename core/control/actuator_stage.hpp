@@ -10,7 +10,11 @@ namespace imbrt {
 
 struct ActuatorConfig {
   float limit = 1.0f;       // |command| ≤ limit (actor units; force = action_scale · command)
-  float max_delta = 0.5f;   // |command_k − command_{k−1}| ≤ max_delta per period
+  // |command_k − command_{k−1}| ≤ max_delta per period. A property of the
+  // actuator: the cart-pole's (Gym's) force has no slew limit and its actor
+  // was trained without one — a 0.5 limit measurably hurt it (worst |θ| in
+  // nominal episodes 0.162 vs 0.147 rad), so the default allows a full swing.
+  float max_delta = 2.0f;
 };
 
 struct ActuatorOutput {
