@@ -49,7 +49,9 @@ TEST(Campaign, SmallRunWritesEveryOutput) {
     EXPECT_EQ(c.episodes, 2);
     EXPECT_EQ(c.nonfinite_commands, 0) << c.scenario << " " << c.strategy;
     EXPECT_GT(c.injected, 0);
-    if (c.strategy == "ve-bridging") EXPECT_EQ(c.detected, c.injected) << c.scenario;
+    if (c.strategy == "ve-bridging") {
+      EXPECT_EQ(c.detected, c.injected) << c.scenario;
+    }
   }
   EXPECT_EQ(r.sweep.size(), 2u * 3u);
   for (const char* f : {"campaign.md", "campaign.csv", "sweep.csv", "blackout.dat", "blackout.gp", "blackout.png"})

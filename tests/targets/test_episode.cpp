@@ -85,7 +85,9 @@ TEST(Episode, NanSensorNeverProducesANanCommand) {
       EXPECT_TRUE(r.survived);
       EXPECT_GT(r.health.verdicts[static_cast<int>(Verdict::non_finite)], 0u);
     }
-    if (strategy == Strategy::no_detection) EXPECT_GT(r.health.commands_sanitised, 0u);
+    if (strategy == Strategy::no_detection) {
+      EXPECT_GT(r.health.commands_sanitised, 0u);
+    }
   }
 }
 

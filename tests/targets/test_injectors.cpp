@@ -63,7 +63,9 @@ TEST(SensorInjector, BlackoutsFollowTheSchedule) {
     const bool expect_dark = k >= 100 && (k - 100) % 200 < 25;
     const SensorEmission e = inj.emit(k, kTruth, 0);
     EXPECT_EQ(!e.sent, expect_dark) << k;
-    if (expect_dark) EXPECT_TRUE(e.faults & kBlackout);
+    if (expect_dark) {
+      EXPECT_TRUE(e.faults & kBlackout);
+    }
   }
 }
 
@@ -77,8 +79,12 @@ TEST(SensorInjector, StuckRepeatsTheValueAtOnset) {
     truth[0] = static_cast<float>(k);
     const SensorEmission e = inj.emit(k, truth, 0);
     if (k == 10) at_onset = e.value;
-    if (k >= 10 && k < 15) EXPECT_EQ(e.value, at_onset) << k;
-    if (k >= 15) EXPECT_EQ(e.value[0], static_cast<float>(k));
+    if (k >= 10 && k < 15) {
+      EXPECT_EQ(e.value, at_onset) << k;
+    }
+    if (k >= 15) {
+      EXPECT_EQ(e.value[0], static_cast<float>(k));
+    }
   }
   EXPECT_EQ(at_onset[0], 10.0f);
 }
