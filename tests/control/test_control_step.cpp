@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "core/control/control_step.hpp"
 #include "core/control/strategy.hpp"
