@@ -27,27 +27,31 @@ ObsNormaliser normaliser() {
   return n;
 }
 
+// Steps the plant with action a, stores the transition, resets after an episode end.
+void step_and_store(imb::plant::CartPole& plant, ReplayBuffer& buf, std::mt19937_64& rng, double a) {
+  const auto s = plant.state();
+  const auto r = plant.step(a);
+  const auto s2 = plant.state();
+  const double p[4] = {s.x, s.x_dot, s.theta, s.theta_dot};
+  const double q[4] = {s2.x, s2.x_dot, s2.theta, s2.theta_dot};
+  Transition t{};
+  for (int k = 0; k < 4; ++k) {
+    t.obs[k] = static_cast<float>(p[k]);
+    t.next_obs[k] = static_cast<float>(q[k]);
+  }
+  t.action = static_cast<float>(a);
+  t.reward = 1.0f;
+  t.terminal = r.terminated;
+  buf.add(t);
+  if (r.terminated || r.truncated) plant.reset(rng);
+}
+
 void fill_buffer(ReplayBuffer& buf, std::mt19937_64& rng, int n) {
   imb::plant::CartPole plant;
   std::uniform_real_distribution<double> u(-1, 1);
   plant.reset(rng);
   for (int i = 0; i < n; ++i) {
-    const auto s = plant.state();
-    const double a = u(rng);
-    const auto r = plant.step(a);
-    Transition t{};
-    const auto s2 = plant.state();
-    const double p[4] = {s.x, s.x_dot, s.theta, s.theta_dot};
-    const double q[4] = {s2.x, s2.x_dot, s2.theta, s2.theta_dot};
-    for (int k = 0; k < 4; ++k) {
-      t.obs[k] = static_cast<float>(p[k]);
-      t.next_obs[k] = static_cast<float>(q[k]);
-    }
-    t.action = static_cast<float>(a);
-    t.reward = 1.0f;
-    t.terminal = r.terminated;
-    buf.add(t);
-    if (r.terminated || r.truncated) plant.reset(rng);
+    step_and_store(plant, buf, rng, u(rng));
   }
 }
 
@@ -81,20 +85,7 @@ void BM_TrainStep(benchmark::State& state) {
     float n[4];
     const double ph[4] = {s.x, s.x_dot, s.theta, s.theta_dot};
     for (int k = 0; k < 4; ++k) n[k] = static_cast<float>(ph[k]) * norm.scale[k];
-    const double a = imb::plant::clamp_action(agent.act(n) + noise.sample(rng));
-    const auto r = plant.step(a);
-    Transition t{};
-    const auto s2 = plant.state();
-    const double q[4] = {s2.x, s2.x_dot, s2.theta, s2.theta_dot};
-    for (int k = 0; k < 4; ++k) {
-      t.obs[k] = static_cast<float>(ph[k]);
-      t.next_obs[k] = static_cast<float>(q[k]);
-    }
-    t.action = static_cast<float>(a);
-    t.reward = 1.0f;
-    t.terminal = r.terminated;
-    buf.add(t);
-    if (r.terminated || r.truncated) plant.reset(rng);
+    step_and_store(plant, buf, rng, imb::plant::clamp_action(agent.act(n) + noise.sample(rng)));
     b.simulated = 0;
     sample_into(buf, norm, rng, 0, batch, b);
     benchmark::DoNotOptimize(agent.update(b));

@@ -39,6 +39,20 @@ if(IMBRT_HOST_IMB)
   file(WRITE ${gen}/probe_states.h "// Generated from tests/data/probe_states.csv. Do not edit.\n#pragma once\n#include <array>\ninline constexpr std::array<std::array<float, 4>, ${probe_count}> kProbes{{\n${probe_init}}};\n")
   imbrt_firmware(fw_core_selftest fw_core_selftest.cpp ${gen}/blob_float.c ${gen}/blob_fixed.c)
   target_include_directories(fw_core_selftest PRIVATE ${gen})
+  # The trained blob and its fixed-point twin (quantised here by the host imb).
+  set(trained ${PROJECT_SOURCE_DIR}/tests/data/trained_cartpole.imb)
+  add_custom_command(OUTPUT ${gen}/trained_fixed.imb
+    COMMAND ${IMBRT_HOST_IMB} blob quantize ${trained} ${gen}/trained_fixed.imb
+    DEPENDS ${trained} ${IMBRT_HOST_IMB} VERBATIM)
+  add_custom_command(OUTPUT ${gen}/blob_trained_float.c ${gen}/blob_trained_float.h
+    COMMAND ${IMBRT_HOST_IMB} blob to-c ${trained} --name blob_trained_float --out ${gen}/blob_trained_float.c
+    DEPENDS ${trained} ${IMBRT_HOST_IMB} VERBATIM)
+  add_custom_command(OUTPUT ${gen}/blob_trained_fixed.c ${gen}/blob_trained_fixed.h
+    COMMAND ${IMBRT_HOST_IMB} blob to-c ${gen}/trained_fixed.imb --name blob_trained_fixed --out ${gen}/blob_trained_fixed.c
+    DEPENDS ${gen}/trained_fixed.imb ${IMBRT_HOST_IMB} VERBATIM)
+  imbrt_firmware(fw_control_loop fw_control_loop.cpp ${gen}/blob_trained_float.c ${gen}/blob_trained_fixed.c)
+  target_include_directories(fw_control_loop PRIVATE ${gen})
+
   # Instruction counts need QEMU's -icount: run by scripts/bench_embedded.sh, not ctest.
   imbrt_firmware(fw_bench_inference fw_bench_inference.cpp ${gen}/blob_float.c ${gen}/blob_fixed.c)
   target_include_directories(fw_bench_inference PRIVATE ${gen})

@@ -22,7 +22,7 @@ using imbrt::Role;
 volatile std::uint32_t* const kSystCsr = reinterpret_cast<volatile std::uint32_t*>(0xE000E010);
 volatile std::uint32_t* const kSystRvr = reinterpret_cast<volatile std::uint32_t*>(0xE000E014);
 volatile std::uint32_t* const kSystCvr = reinterpret_cast<volatile std::uint32_t*>(0xE000E018);
-constexpr int kCalls = 1;  // -icount is exact; M3 soft-float needs ~9M of SysTick's 16.7M ticks
+constexpr int kCalls = 4;  // -icount is exact; 4 calls of M3 soft-float fit SysTick at shift=8
 
 void systick_start() {
   *kSystRvr = 0x00FFFFFF;

@@ -16,16 +16,6 @@ namespace {
 
 using nlohmann::json;
 
-const char* role_name(NetworkRole r) {
-  switch (r) {
-    case NetworkRole::actor: return "actor";
-    case NetworkRole::ve: return "ve";
-    case NetworkRole::fallback: return "fallback";
-    case NetworkRole::critic: return "critic";
-  }
-  return "?";
-}
-
 const char* activation_name(LayerActivation a) {
   switch (a) {
     case LayerActivation::identity: return "identity";
@@ -69,7 +59,7 @@ json report(const std::string& file, const std::vector<std::uint8_t>& bytes, con
   r["crc"] = {{"stored", crc}, {"ok", stored == crc32_ieee({bytes.data(), bytes.size() - kCrcSize})}};
   r["networks"] = json::array();
   for (const HostNetwork& n : blob.networks) {
-    json jn = {{"role", role_name(n.role)}, {"residual", n.residual},
+    json jn = {{"role", to_string(n.role)}, {"residual", n.residual},
                {"input_dim", n.input_dim()}, {"output_dim", n.output_dim()},
                {"input_offset", n.input_offset}, {"input_scale", n.input_scale},
                {"output_scale", n.output_scale}, {"output_offset", n.output_offset}};

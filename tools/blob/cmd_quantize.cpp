@@ -10,19 +10,6 @@
 #include "tools/blob/quantizer.hpp"
 
 namespace imb {
-namespace {
-
-const char* role_label(NetworkRole r) {
-  switch (r) {
-    case NetworkRole::actor: return "actor";
-    case NetworkRole::ve: return "ve";
-    case NetworkRole::fallback: return "fallback";
-    case NetworkRole::critic: return "critic";
-  }
-  return "?";
-}
-
-}  // namespace
 
 int run_quantize(const QuantizeOptions& opt) {
   const auto in_bytes = read_file(opt.in);
@@ -57,7 +44,7 @@ int run_quantize(const QuantizeOptions& opt) {
                   : (std::to_string(opt.samples) + " uniform samples in the normalisation range").c_str());
   for (std::size_t i = 0; i < fixed.networks.size(); ++i) {
     const HostNetwork& n = fixed.networks[i];
-    std::printf("\n%s: input Q%d, layers", role_label(n.role), n.input_frac_bits);
+    std::printf("\n%s: input Q%d, layers", to_string(n.role), n.input_frac_bits);
     for (const HostLayer& l : n.layers) std::printf(" [w Q%d, out Q%d]", l.weight_frac_bits, l.output_frac_bits);
     std::printf("\n");
     if (n.role == NetworkRole::critic) {

@@ -1,24 +1,11 @@
 #include "tools/blob/crc32.hpp"
 
-#include <array>
+#include "core/blob/crc32.hpp"
 
 namespace imb {
-namespace {
-constexpr std::array<std::uint32_t, 256> make_table() {
-  std::array<std::uint32_t, 256> table{};
-  for (std::uint32_t i = 0; i < 256; ++i) {
-    std::uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1u) ? (0xEDB88320u ^ (c >> 1)) : (c >> 1);
-    table[i] = c;
-  }
-  return table;
-}
-constexpr auto kTable = make_table();
-}  // namespace
-
+// One CRC for writer and reader: the host encoder uses core's table, so the
+// two sides cannot disagree about what a valid trailer is.
 std::uint32_t crc32_ieee(std::span<const std::uint8_t> bytes) {
-  std::uint32_t c = 0xFFFFFFFFu;
-  for (std::uint8_t b : bytes) c = kTable[(c ^ b) & 0xFFu] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
+  return imbrt::crc32(std::as_bytes(bytes));
 }
 }  // namespace imb

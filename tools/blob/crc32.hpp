@@ -1,7 +1,7 @@
 #pragma once
 // IEEE 802.3 CRC-32 (reflected 0xEDB88320, init and final XOR 0xFFFFFFFF), as
-// the blob trailer uses. The host keeps its own implementation on purpose: an
-// encoder that shared the reader's CRC code could not catch a bug in it.
+// the blob trailer uses; a thin host wrapper over core's implementation, which
+// its own tests pin to the standard check value 0xCBF43926.
 #include <cstdint>
 #include <span>
 

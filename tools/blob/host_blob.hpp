@@ -13,6 +13,16 @@ enum class NetworkRole : std::uint8_t { actor = 1, ve = 2, fallback = 3, critic 
 enum class LayerActivation : std::uint8_t { identity = 0, relu = 1, tanh = 2 };
 enum class NumberType : std::uint8_t { float32 = 0, fixed16 = 1 };
 
+constexpr const char* to_string(NetworkRole r) {
+  switch (r) {
+    case NetworkRole::actor: return "actor";
+    case NetworkRole::ve: return "ve";
+    case NetworkRole::fallback: return "fallback";
+    case NetworkRole::critic: return "critic";
+  }
+  return "?";
+}
+
 struct HostLayer {
   int in = 0;
   int out = 0;
