@@ -9,6 +9,10 @@ if(TARGET imb_train)
   target_link_libraries(train_tests PRIVATE imb_train)
   target_compile_definitions(train_tests PRIVATE IMB_HAVE_TRAIN_LIB=1)
 endif()
+if(IMBRT_SANITIZED)
+  # The 40-episode learning test takes minutes under ASan; it runs in the Release suite.
+  target_compile_definitions(train_tests PRIVATE IMBRT_SANITIZED=1)
+endif()
 gtest_discover_tests(train_tests DISCOVERY_TIMEOUT 60)
 
 # The report helper's tests live in their own sub-folder.

@@ -145,6 +145,9 @@ double mean_length(const std::function<double(const imb::plant::CartPoleState&)>
 }
 
 TEST(Trainer, ShortRunClearlyBeatsARandomPolicy) {
+#if IMBRT_SANITIZED
+  GTEST_SKIP() << "40 training episodes take minutes under ASan; the Release suite runs this";
+#endif
   TrainConfig c;  // defaults, short
   c.variant = "ddpg";
   c.seed = 10;
