@@ -1,5 +1,7 @@
 #include "tools/blob/example_blob.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <string>
@@ -77,19 +79,9 @@ HostBlob make_example_blob(std::uint64_t seed) {
   ve.output_scale = {0.06f, 0.2f, 0.06f, 0.3f};
   ve.output_offset = {0.0f, 0.0f, 0.0f, 0.0f};
 
-  HostNetwork fallback;
-  fallback.role = NetworkRole::fallback;
-  HostLayer gains;
-  gains.in = 4;
-  gains.out = 1;
-  gains.activation = LayerActivation::identity;
-  gains.weight.assign(std::begin(kExampleFallbackGains), std::end(kExampleFallbackGains));
-  gains.bias = {0.0f};
-  fallback.layers.push_back(gains);
-  fallback.input_offset = {0.0f, 0.0f, 0.0f, 0.0f};
-  fallback.input_scale = {1.0f, 1.0f, 1.0f, 1.0f};  // gains act on physical units directly
-  fallback.output_scale = {1.0f};
-  fallback.output_offset = {0.0f};
+  std::array<float, 4> gains{};
+  std::copy(std::begin(kExampleFallbackGains), std::end(kExampleFallbackGains), gains.begin());
+  HostNetwork fallback = linear_fallback_network(gains);
 
   blob.networks = {std::move(actor), std::move(ve), std::move(fallback)};
   return blob;

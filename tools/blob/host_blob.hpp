@@ -3,6 +3,7 @@
 // produces and what `imb blob` tools read and write. Encoding and decoding
 // follow docs/blob-format.md; decoding goes through core's BlobReader so that
 // host and runtime can never disagree about what a valid blob is.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -61,5 +62,24 @@ struct HostBlob {
     return nullptr;
   }
 };
+
+// The linear state-feedback fallback (role fallback, 4 -> 1 identity):
+// action = weights · state, in physical units (no normalisation).
+inline HostNetwork linear_fallback_network(const std::array<float, 4>& weights) {
+  HostNetwork fb;
+  fb.role = NetworkRole::fallback;
+  HostLayer gains;
+  gains.in = 4;
+  gains.out = 1;
+  gains.activation = LayerActivation::identity;
+  gains.weight.assign(weights.begin(), weights.end());
+  gains.bias = {0.0f};
+  fb.layers.push_back(std::move(gains));
+  fb.input_offset.assign(4, 0.0f);
+  fb.input_scale.assign(4, 1.0f);
+  fb.output_scale = {1.0f};
+  fb.output_offset = {0.0f};
+  return fb;
+}
 
 }  // namespace imb

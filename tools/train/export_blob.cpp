@@ -1,5 +1,6 @@
 #include "tools/train/export_blob.hpp"
 
+#include <array>
 #include <stdexcept>
 
 namespace imb::train {
@@ -88,19 +89,9 @@ HostBlob make_cartpole_blob(const ExportInputs& in) {
     blob.networks.push_back(std::move(ve));
   }
 
-  HostNetwork fb;
-  fb.role = NetworkRole::fallback;
-  HostLayer l;
-  l.in = 4;
-  l.out = 1;
-  l.activation = LayerActivation::identity;
-  for (int k = 0; k < 4; ++k) l.weight.push_back(static_cast<float>(-in.lqr_gains[k]));
-  l.bias = {0.0f};
-  fb.layers.push_back(std::move(l));
-  fb.input_offset.assign(4, 0.0f);
-  fb.input_scale.assign(4, 1.0f);
-  fb.output_scale = {1.0f};
-  fb.output_offset = {0.0f};
+  std::array<float, 4> minus_k{};  // a = -K s
+  for (int k = 0; k < 4; ++k) minus_k[k] = static_cast<float>(-in.lqr_gains[k]);
+  HostNetwork fb = linear_fallback_network(minus_k);
   blob.networks.push_back(std::move(fb));
   return blob;
 }
