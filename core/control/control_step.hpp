@@ -44,7 +44,7 @@ class ControlStep {
   ControlStep(const Actor& actor, const Ve& ve, const Fallback& fallback, const ControlConfig& cfg)
       : actor_(actor), ve_(ve), fallback_(fallback), cfg_(cfg) {}
 
-  // Starts a new run at `now`; the first good sample initialises the estimate.
+  // Starts another run at `now`; the first good sample initialises the estimate.
   void reset(Tick now) {
     validator_.reset();
     failsafe_ = failsafe_initial(now);
