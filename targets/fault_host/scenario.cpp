@@ -167,16 +167,20 @@ void read_link(const Reader& r, const toml::table& s, LinkFaults& f) {
   }
 }
 
+toml::table parse_file(Reader& r, const std::string& path) {
+  try {
+    return toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    r.fail(std::string("TOML parse error: ") + std::string(e.description()));
+  }
+  return {};
+}
+
 }  // namespace
 
 Scenario load_scenario(const std::string& path) {
   Reader r{path};
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    r.fail(std::string("TOML parse error: ") + std::string(e.description()));
-  }
+  const toml::table root = parse_file(r, path);
   r.only(root, "the file", {"name", "description", "steps", "sensor", "link", "actuator"});
   Scenario s;
   s.source = path;
@@ -197,12 +201,7 @@ Scenario load_scenario(const std::string& path) {
 
 std::vector<std::string> load_scenario_set(const std::string& path) {
   Reader r{path};
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    r.fail(std::string("TOML parse error: ") + std::string(e.description()));
-  }
+  const toml::table root = parse_file(r, path);
   r.only(root, "the set file", {"scenarios", "description"});
   const toml::array* list = root["scenarios"].as_array();
   if (list == nullptr || list->empty()) r.fail("'scenarios' must be a non-empty array of file names");
