@@ -15,6 +15,14 @@ option(IMBRT_SANITIZED "Sanitizer build (tests that count allocations adapt)" OF
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+# Host builds target a fixed x86-64 level, never the build machine's CPU, so a
+# binary and its results are the same on every CPU of that level
+# (docs/portability.md). `native` is for the opt-in benchmark preset only.
+set(IMBRT_X86_LEVEL "x86-64-v3" CACHE STRING "x86-64 ISA level of host builds: x86-64-v2, x86-64-v3 or native")
+if(NOT CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_compile_options(-march=${IMBRT_X86_LEVEL})
+endif()
+
 # core/ is header-only templates; the include root is the repository root so
 # that every include names its layer: "core/...", "hal/...".
 add_library(imbrt_core INTERFACE)

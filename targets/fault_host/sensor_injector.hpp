@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/control/sample.hpp"
+#include "tools/plant/det_math.hpp"
 #include "targets/fault_host/scenario.hpp"
 
 namespace imb::fault {
@@ -30,7 +31,7 @@ class SensorInjector {
   SensorFaults cfg_;
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  imb::det::StandardNormal normal_;
   int burst_left_ = 0;
   bool stuck_was_active_ = false;
   imbrt::StateVector stuck_value_{};

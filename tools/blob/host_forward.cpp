@@ -3,12 +3,14 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tools/plant/det_math.hpp"
+
 namespace imb {
 
 float apply_activation(LayerActivation act, float v) {
   switch (act) {
     case LayerActivation::relu: return v > 0.0f ? v : 0.0f;
-    case LayerActivation::tanh: return std::tanh(v);
+    case LayerActivation::tanh: return static_cast<decltype(v)>(det::tanh(v));
     case LayerActivation::identity: break;
   }
   return v;

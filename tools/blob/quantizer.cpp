@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "tools/blob/host_forward.hpp"
+#include "tools/plant/det_math.hpp"
 
 namespace imb {
 namespace {
@@ -59,7 +60,7 @@ void quantize_layer(const HostLayer& f, int in_frac, HostLayer& q) {
 float needed_range(LayerActivation act, float max_pos, float max_neg) {
   switch (act) {
     case LayerActivation::relu: return max_pos;  // negatives saturate, then become 0
-    case LayerActivation::tanh: return std::tanh(std::max(max_pos, max_neg));
+    case LayerActivation::tanh: return static_cast<decltype(max_pos)>(det::tanh(std::max(max_pos, max_neg)));
     case LayerActivation::identity: break;
   }
   return std::max(max_pos, max_neg);

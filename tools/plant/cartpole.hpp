@@ -11,6 +11,8 @@
 #include <numbers>
 #include <random>
 
+#include "tools/plant/det_math.hpp"
+
 namespace imb::plant {
 
 struct CartPoleParams {
@@ -43,8 +45,8 @@ inline CartPoleState cartpole_dynamics(const CartPoleParams& p, const CartPoleSt
                                        double force) {
   const double total_mass = p.mass_cart + p.mass_pole;
   const double polemass_length = p.mass_pole * p.half_length;
-  const double cos_t = std::cos(s.theta);
-  const double sin_t = std::sin(s.theta);
+  const double cos_t = det::cos(s.theta);
+  const double sin_t = det::sin(s.theta);
   const double temp =
       (force - p.friction * s.x_dot + polemass_length * s.theta_dot * s.theta_dot * sin_t) /
       total_mass;

@@ -22,8 +22,10 @@ class Adam {
 
   void step(float* params, const float* grads) {
     ++t_;
-    const float c1 = 1.0f - static_cast<float>(std::pow(p_.beta1, t_));
-    const float c2 = 1.0f - static_cast<float>(std::pow(p_.beta2, t_));
+    beta1_t_ *= p_.beta1;  // running beta^t: libm's pow differs between CPUs
+    beta2_t_ *= p_.beta2;
+    const float c1 = 1.0f - static_cast<float>(beta1_t_);
+    const float c2 = 1.0f - static_cast<float>(beta2_t_);
     const auto n = static_cast<Eigen::Index>(m_.size());
     Eigen::Map<Eigen::ArrayXf> p(params, n), m(m_.data(), n), v(v_.data(), n);
     Eigen::Map<const Eigen::ArrayXf> g(grads, n);
@@ -39,6 +41,7 @@ class Adam {
   AdamParams p_;
   std::vector<float, Eigen::aligned_allocator<float>> m_, v_;  // see mlp.hpp: alignment
   long t_ = 0;
+  double beta1_t_ = 1.0, beta2_t_ = 1.0;
 };
 
 }  // namespace imb::train

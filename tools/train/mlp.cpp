@@ -5,6 +5,16 @@
 
 namespace imb::train {
 
+namespace {
+// Eigen sizes its matrix-product blocks from the CPU's cache sizes (cpuid),
+// and the block depth sets the summation order: pin them so that products,
+// and so whole training runs, are the same on every CPU.
+bool pin_eigen_blocking() {
+  Eigen::setCpuCacheSizes(32 * 1024, 1024 * 1024, 8 * 1024 * 1024);
+  return true;
+}
+}  // namespace
+
 std::vector<LayerSpec> mlp_shape(int in, const std::vector<int>& hidden, int out, Act out_act) {
   std::vector<LayerSpec> l;
   int prev = in;
@@ -17,6 +27,8 @@ std::vector<LayerSpec> mlp_shape(int in, const std::vector<int>& hidden, int out
 }
 
 Mlp::Mlp(std::vector<LayerSpec> layers) : layers_(std::move(layers)) {
+  static const bool pinned = pin_eigen_blocking();
+  (void)pinned;
   if (layers_.empty()) throw std::invalid_argument("Mlp: no layers");
   std::size_t n = 0;
   for (std::size_t l = 0; l < layers_.size(); ++l) {

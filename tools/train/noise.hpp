@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "tools/plant/det_math.hpp"
+
 namespace imb::train {
 
 enum class NoiseKind { none, gaussian, ou };
@@ -44,7 +46,7 @@ class ExplorationNoise {
  private:
   NoiseParams p_;
   double x_ = 0.0;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  det::StandardNormal normal_;
 };
 
 }  // namespace imb::train

@@ -16,6 +16,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "tools/plant/det_math.hpp"
+
 namespace imb::train {
 
 enum class SrKind { none, constant, variable };
@@ -32,7 +34,7 @@ inline double simulation_rate(const SrParams& p, int real_episodes_done) {
     case SrKind::constant: return p.constant;
     case SrKind::variable: {
       const double n = real_episodes_done;
-      return p.psi * (std::tanh(p.eta * (n - p.ep_min)) - std::tanh(p.eta * (n - p.ep_max))) / 2.0;
+      return p.psi * (det::tanh(p.eta * (n - p.ep_min)) - det::tanh(p.eta * (n - p.ep_max))) / 2.0;
     }
   }
   return 0.0;
