@@ -25,6 +25,9 @@ enum class Status : std::uint8_t {
   // Runtime / control loop.
   invalid_argument,
   not_loaded,
+  // Blob parsing, appended so that earlier codes keep their values.
+  bad_metadata,  // control_period_us, bridge_horizon_steps or action_scale out of range
+  bad_text,      // plant_id / provenance: not NUL-padded, printable UTF-8
 };
 
 constexpr const char* to_string(Status s) {
@@ -46,6 +49,8 @@ constexpr const char* to_string(Status s) {
     case Status::number_type_mismatch: return "number_type_mismatch";
     case Status::invalid_argument: return "invalid_argument";
     case Status::not_loaded: return "not_loaded";
+    case Status::bad_metadata: return "bad_metadata";
+    case Status::bad_text: return "bad_text";
   }
   return "unknown";
 }

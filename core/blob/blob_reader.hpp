@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <span>
 
+#include "core/blob/blob_text.hpp"
 #include "core/blob/blob_view.hpp"
 #include "core/blob/byte_io.hpp"
 #include "core/blob/crc32.hpp"
@@ -25,6 +26,16 @@ inline constexpr std::size_t kNetworkHeaderSize = 16;
 inline constexpr std::size_t kLayerDescriptorSize = 8;
 inline constexpr std::uint16_t kFormatVersion = 1;
 inline constexpr std::int64_t kAccumulatorLimit = std::int64_t{1} << 31;
+
+// Metadata ranges (docs/blob-format.md, "Metadata"). The period and horizon
+// bounds keep period × horizon (the bridging horizon in µs ticks) below 2^31,
+// so it fits a 32-bit tick count with half the counter range to spare.
+inline constexpr std::uint32_t kMinControlPeriodUs = 100;        // 10 kHz
+inline constexpr std::uint32_t kMaxControlPeriodUs = 1'000'000;  // 1 Hz
+inline constexpr std::uint16_t kMaxBridgeHorizonSteps = 1000;
+static_assert(std::uint64_t{kMaxControlPeriodUs} * kMaxBridgeHorizonSteps < (std::uint64_t{1} << 31));
+inline constexpr std::size_t kPlantIdOffset = 0;      // in the metadata block
+inline constexpr std::size_t kProvenanceOffset = 32;  // in the metadata block
 
 constexpr std::size_t weight_bytes(NumberType t) { return t == NumberType::float32 ? 4 : 2; }
 
@@ -140,9 +151,21 @@ inline void assign_payload_spans(std::span<const std::byte> record, NumberType t
   }
 }
 
-// Step 7's value checks, after every record's structure is known to be sound.
+// Step 7: the metadata ranges. A non-finite action_scale keeps its own
+// status (non_finite); a finite one must be > 0.
+inline Status check_metadata(std::span<const std::byte> metadata_block, const BlobMetadata& m) {
+  if (!std::isfinite(m.action_scale)) return Status::non_finite;
+  if (m.control_period_us < kMinControlPeriodUs || m.control_period_us > kMaxControlPeriodUs ||
+      m.bridge_horizon_steps > kMaxBridgeHorizonSteps || !(m.action_scale > 0.0f))
+    return Status::bad_metadata;
+  if (!text_field_ok(metadata_block.subspan(kPlantIdOffset, m.plant_id.size()), 1) ||
+      !text_field_ok(metadata_block.subspan(kProvenanceOffset, m.provenance.size()), 0))
+    return Status::bad_text;
+  return Status::ok;
+}
+
+// Step 8's value checks, after every record's structure is known to be sound.
 inline Status check_values(const BlobView& v) {
-  if (!std::isfinite(v.metadata.action_scale)) return Status::non_finite;
   for (int i = 0; i < v.network_count; ++i) {
     const NetworkView& n = v.networks[i];
     if (!normalisation_ok(n)) return Status::non_finite;
@@ -188,9 +211,12 @@ inline Status parse_blob(std::span<const std::byte> b, BlobView& out) {
   m.control_period_us = le::u32(b, kHeaderSize + 16);
   m.bridge_horizon_steps = le::u16(b, kHeaderSize + 20);
   m.action_scale = le::f32(b, kHeaderSize + 24);
-  for (std::size_t i = 0; i < m.provenance.size(); ++i) m.provenance[i] = static_cast<char>(b[kHeaderSize + 32 + i]);
+  for (std::size_t i = 0; i < m.provenance.size(); ++i)
+    m.provenance[i] = static_cast<char>(b[kHeaderSize + kProvenanceOffset + i]);
+  // 7: metadata ranges and text.
+  if (Status s = check_metadata(b.subspan(kHeaderSize, kMetadataSize), m); s != Status::ok) return s;
 
-  // 7: network records, structure first.
+  // 8: network records, structure first.
   std::size_t at = kFirstRecord;
   unsigned seen_roles = 0;
   for (int i = 0; i < network_count; ++i) {

@@ -42,13 +42,19 @@ Status load_cartpole_networks(std::span<const std::byte> blob, CartpoleNetworks<
 // The blob decides the control period and the bridging horizon; 0 steps
 // means no bridging (a missing sample hands straight to the fallback).
 // The stop horizon keeps its distance beyond the bridging horizon.
+// parse_blob's metadata ranges keep period × horizon far below 2^32; the
+// 64-bit arithmetic and saturation here only guard metadata that did not come
+// through the reader, so a horizon can never wrap to a short one.
 constexpr ControlConfig configure_from_blob(ControlConfig cfg, const BlobMetadata& m) {
+  constexpr std::uint64_t kMaxTicks = 0xFFFFFFFFu;
+  auto saturated = [](std::uint64_t v) { return static_cast<std::uint32_t>(v < kMaxTicks ? v : kMaxTicks); };
   if (m.control_period_us != 0) cfg.period_ticks = m.control_period_us;
   const std::uint32_t extra = cfg.failsafe.stop_horizon_ticks > cfg.failsafe.bridge_horizon_ticks
                                   ? cfg.failsafe.stop_horizon_ticks - cfg.failsafe.bridge_horizon_ticks
                                   : 0u;
-  cfg.failsafe.bridge_horizon_ticks = static_cast<std::uint32_t>(m.bridge_horizon_steps) * cfg.period_ticks;
-  cfg.failsafe.stop_horizon_ticks = cfg.failsafe.bridge_horizon_ticks + extra;
+  const std::uint64_t bridge = std::uint64_t{m.bridge_horizon_steps} * cfg.period_ticks;
+  cfg.failsafe.bridge_horizon_ticks = saturated(bridge);
+  cfg.failsafe.stop_horizon_ticks = saturated(bridge + extra);
   return cfg;
 }
 

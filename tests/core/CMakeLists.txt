@@ -11,6 +11,12 @@ foreach(name test_nn_forward test_fixed_point test_blob_reader test_load_network
   gtest_discover_tests(${name})
 endforeach()
 
+add_executable(test_blob_metadata test_blob_metadata.cpp)
+target_compile_options(test_blob_metadata PRIVATE ${IMBRT_WARNINGS})
+target_compile_definitions(test_blob_metadata PRIVATE IMBRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+target_link_libraries(test_blob_metadata PRIVATE core_test_support imbrt_core GTest::gtest_main)
+gtest_discover_tests(test_blob_metadata)
+
 # Replaces the global operator new/delete, so it lives in its own executable.
 add_executable(test_core_no_heap test_no_heap.cpp)
 target_compile_options(test_core_no_heap PRIVATE ${IMBRT_WARNINGS})

@@ -27,7 +27,17 @@ imbrt::Status decode_blob(std::span<const std::uint8_t> bytes, HostBlob& out);
 
 // Whole-file helpers; throw std::runtime_error "cannot open/read/write PATH: reason".
 std::vector<std::uint8_t> read_file(const std::string& path);
-void write_file(const std::string& path, std::span<const std::uint8_t> bytes);
+
+struct OutputFile {
+  std::string path;
+  std::span<const std::uint8_t> bytes;
+};
+// Writes every file to a temporary name next to it, then renames them all
+// into place; on any failure the temporaries are removed and no target is
+// touched (a rename failing after an earlier one succeeded is the one case
+// that can leave a subset renamed: each renamed file is still complete).
+void write_files_atomically(const std::vector<OutputFile>& files);
+void write_file(const std::string& path, std::span<const std::uint8_t> bytes);  // one file, atomically
 
 // Sizes fixed by format v1 (docs/blob-format.md).
 inline constexpr std::size_t kHeaderSize = 32;

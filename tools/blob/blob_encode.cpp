@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/blob/blob_reader.hpp"
+#include "core/blob/blob_text.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/byte_writer.hpp"
 #include "tools/blob/crc32.hpp"
@@ -90,6 +92,29 @@ void write_network(ByteWriter& w, const HostNetwork& net, NumberType type) {
   w.patch_u32(record_size_at, static_cast<std::uint32_t>(w.size() - start));
 }
 
+// The reader's metadata ranges (docs/blob-format.md), checked here so that a
+// producer learns which field is wrong instead of writing a refused blob.
+void check_metadata(const HostBlob& blob) {
+  namespace b = imbrt::blob;
+  if (blob.control_period_us < b::kMinControlPeriodUs || blob.control_period_us > b::kMaxControlPeriodUs)
+    fail("control_period_us " + std::to_string(blob.control_period_us) + " not in " +
+         std::to_string(b::kMinControlPeriodUs) + ".." + std::to_string(b::kMaxControlPeriodUs));
+  if (blob.bridge_horizon_steps > b::kMaxBridgeHorizonSteps)
+    fail("bridge_horizon_steps " + std::to_string(blob.bridge_horizon_steps) + " not in 0.." +
+         std::to_string(b::kMaxBridgeHorizonSteps));
+  if (!std::isfinite(blob.action_scale) || !(blob.action_scale > 0.0f))
+    fail("action_scale " + std::to_string(blob.action_scale) + " must be finite and > 0");
+  auto text_ok = [](const std::string& t, std::size_t field, std::size_t min_length) {
+    std::vector<std::byte> padded(field, std::byte{0});
+    for (std::size_t i = 0; i < t.size() && i < field; ++i) padded[i] = static_cast<std::byte>(t[i]);
+    return t.size() <= field && t.find('\0') == std::string::npos && b::text_field_ok(padded, min_length);
+  };
+  if (!text_ok(blob.plant_id, kPlantIdSize, 1))
+    fail("plant_id must be 1..16 bytes of UTF-8 without control characters");
+  if (!text_ok(blob.provenance, kProvenanceSize, 0))
+    fail("provenance must be at most 96 bytes of UTF-8 without control characters");
+}
+
 }  // namespace
 
 std::vector<std::uint8_t> encode_blob(const HostBlob& blob) {
@@ -98,6 +123,7 @@ std::vector<std::uint8_t> encode_blob(const HostBlob& blob) {
     fail("network count " + std::to_string(count) + " not in 1..8");
   if (blob.plant_id.size() > kPlantIdSize) fail("plant_id longer than 16 bytes");
   if (blob.provenance.size() > kProvenanceSize) fail("provenance longer than 96 bytes");
+  check_metadata(blob);
   if (blob.number_type != NumberType::float32 && blob.number_type != NumberType::fixed16)
     fail("unknown number_type");
   for (std::size_t i = 0; i < count; ++i)

@@ -1,6 +1,7 @@
 // imb infer BLOB [--input CSV|-] [--network actor|ve|fallback]: physical
 // inputs in (CSV rows), the network's physical outputs out (CSV), computed by
 // core in the blob's number type — try a blob with no hardware.
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -22,7 +23,7 @@ RoleInfo role_info(const std::string& name) {
   if (name == "actor") return {NetworkRole::actor, 4, "action"};
   if (name == "ve") return {NetworkRole::ve, 5, "x_next,x_dot_next,theta_next,theta_dot_next"};
   if (name == "fallback") return {NetworkRole::fallback, 4, "action"};
-  throw std::invalid_argument("--network must be actor, ve or fallback, not '" + name + "'");
+  throw cli::UsageError("--network must be actor, ve or fallback, not '" + name + "'");
 }
 
 }  // namespace
@@ -30,11 +31,19 @@ RoleInfo role_info(const std::string& name) {
 int run_infer(const InferOptions& opt) {
   const RoleInfo info = role_info(opt.network);
   const auto bytes = read_file(opt.blob);
-  const CsvTable table = read_csv_file(opt.input, info.inputs);
+  const CsvTable table = read_csv_file(opt.input, cartpole_input_columns(), info.inputs);
+  const std::string source = opt.input == "-" ? "<stdin>" : opt.input;
   if (table.columns > info.inputs)
-    throw std::runtime_error(opt.input + ": rows have " + std::to_string(table.columns) + " values, the " +
+    throw std::runtime_error(source + ": rows have " + std::to_string(table.columns) + " values, the " +
                              opt.network + " network takes " + std::to_string(info.inputs));
   const InputRows outputs = run_core_network(bytes, info.role, table.rows);
+  // Inputs far outside the training range (e.g. 3.4e38) can overflow a float
+  // network; say so instead of printing inf or nan.
+  for (std::size_t r = 0; r < outputs.size(); ++r)
+    for (float v : outputs[r])
+      if (!std::isfinite(v))
+        throw std::runtime_error(source + " line " + std::to_string(table.row_lines[r]) + ": the " + opt.network +
+                                 " network's output is not finite (input beyond its numeric range)");
   std::printf("%s\n", info.columns);
   for (const auto& row : outputs) {
     for (std::size_t j = 0; j < row.size(); ++j) std::printf("%s%.9g", j ? "," : "", row[j]);

@@ -1,15 +1,64 @@
 // imb blob quantize IN OUT [--calibration CSV] [--samples N] [--seed N]:
 // float32 blob -> fixed16 twin, then the measured output error per network.
+// Everything is computed and checked first; OUT is written (atomically) only
+// when quantisation, validation and the error measurement all succeeded.
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
 
 #include "tools/blob/blob_cli.hpp"
 #include "tools/blob/blob_codec.hpp"
+#include "tools/blob/host_forward.hpp"
 #include "tools/blob/quantize_error.hpp"
 #include "tools/blob/quantizer.hpp"
 
 namespace imb {
+namespace {
+
+// The float network must give finite outputs on every calibration input, or
+// its ranges (and the error report) would be nan.
+void require_finite_outputs(const HostNetwork& net, const InputRows& rows, const CsvTable* csv,
+                            const std::string& csv_path) {
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (float v : host_forward(net, rows[r]).physical_output) {
+      if (std::isfinite(v)) continue;
+      const std::string where = csv ? csv_path + " line " + std::to_string(csv->row_lines[r])
+                                    : "calibration sample " + std::to_string(r + 1);
+      throw std::runtime_error(where + ": the float " + to_string(net.role) +
+                               " network's output is not finite (input beyond its numeric range)");
+    }
+  }
+}
+
+struct NetworkReport {
+  bool measured = false;
+  std::vector<OutputError> errors;
+};
+
+void print_report(const QuantizeOptions& opt, const HostBlob& fixed, std::size_t out_size, const CsvTable* csv,
+                  const std::vector<NetworkReport>& reports) {
+  std::printf("wrote %s (%zu bytes, fixed16); headroom %d bit(s); calibration: %s\n", opt.out.c_str(), out_size,
+              opt.headroom_bits,
+              csv ? (opt.calibration_csv + ", " + std::to_string(csv->rows.size()) + " rows").c_str()
+                  : (std::to_string(opt.samples) + " uniform samples in the normalisation range").c_str());
+  for (std::size_t i = 0; i < fixed.networks.size(); ++i) {
+    const HostNetwork& n = fixed.networks[i];
+    std::printf("\n%s: input Q%d, layers", to_string(n.role), n.input_frac_bits);
+    for (const HostLayer& l : n.layers) std::printf(" [w Q%d, out Q%d]", l.weight_frac_bits, l.output_frac_bits);
+    std::printf("\n");
+    if (!reports[i].measured) {
+      std::printf("  error not measured: core has no compiled critic model\n");
+      continue;
+    }
+    const auto& errors = reports[i].errors;
+    for (std::size_t j = 0; j < errors.size(); ++j)
+      std::printf("  output %zu: worst |error| %.3g, mean %.3g (physical units); worst %.3g%% of range %.3g\n", j,
+                  errors[j].worst_abs, errors[j].mean_abs, errors[j].worst_pct_of_range(), errors[j].range);
+  }
+}
+
+}  // namespace
 
 int run_quantize(const QuantizeOptions& opt) {
   const auto in_bytes = read_file(opt.in);
@@ -21,13 +70,13 @@ int run_quantize(const QuantizeOptions& opt) {
   if (opt.calibration_csv.empty() && opt.samples < 1) throw std::runtime_error("--samples must be >= 1");
 
   std::unique_ptr<CsvTable> csv;
-  if (!opt.calibration_csv.empty()) {
-    csv = std::make_unique<CsvTable>(read_csv_file(opt.calibration_csv));
-    if (csv->rows.empty()) throw std::runtime_error(opt.calibration_csv + ": no calibration rows");
-  }
+  if (!opt.calibration_csv.empty())
+    csv = std::make_unique<CsvTable>(read_csv_file(opt.calibration_csv, cartpole_input_columns()));
   std::vector<InputRows> calibration;
-  for (std::size_t i = 0; i < src.networks.size(); ++i)
+  for (std::size_t i = 0; i < src.networks.size(); ++i) {
     calibration.push_back(calibration_inputs(src.networks[i], csv.get(), opt.samples, opt.seed + i));
+    require_finite_outputs(src.networks[i], calibration.back(), csv.get(), opt.calibration_csv);
+  }
 
   HostBlob fixed = quantize_blob(src, calibration, opt.headroom_bits);
   if (!fixed.provenance.empty() && fixed.provenance.size() + 12 <= kProvenanceSize)
@@ -36,26 +85,15 @@ int run_quantize(const QuantizeOptions& opt) {
   HostBlob check;
   if (const imbrt::Status st = decode_blob(out_bytes, check); st != imbrt::Status::ok)
     throw std::runtime_error(std::string("quantized blob fails core validation: ") + imbrt::to_string(st));
-  write_file(opt.out, out_bytes);
 
-  std::printf("wrote %s (%zu bytes, fixed16); headroom %d bit(s); calibration: %s\n", opt.out.c_str(),
-              out_bytes.size(), opt.headroom_bits,
-              csv ? (opt.calibration_csv + ", " + std::to_string(csv->rows.size()) + " rows").c_str()
-                  : (std::to_string(opt.samples) + " uniform samples in the normalisation range").c_str());
+  std::vector<NetworkReport> reports(fixed.networks.size());
   for (std::size_t i = 0; i < fixed.networks.size(); ++i) {
     const HostNetwork& n = fixed.networks[i];
-    std::printf("\n%s: input Q%d, layers", to_string(n.role), n.input_frac_bits);
-    for (const HostLayer& l : n.layers) std::printf(" [w Q%d, out Q%d]", l.weight_frac_bits, l.output_frac_bits);
-    std::printf("\n");
-    if (n.role == NetworkRole::critic) {
-      std::printf("  error not measured: core has no compiled critic model\n");
-      continue;
-    }
-    const auto errors = measure_quantization_error(in_bytes, out_bytes, n.role, n.residual, calibration[i]);
-    for (std::size_t j = 0; j < errors.size(); ++j)
-      std::printf("  output %zu: worst |error| %.3g, mean %.3g (physical units); worst %.3g%% of range %.3g\n", j,
-                  errors[j].worst_abs, errors[j].mean_abs, errors[j].worst_pct_of_range(), errors[j].range);
+    if (n.role == NetworkRole::critic) continue;
+    reports[i] = {true, measure_quantization_error(in_bytes, out_bytes, n.role, n.residual, calibration[i])};
   }
+  write_file(opt.out, out_bytes);
+  print_report(opt, fixed, out_bytes.size(), csv.get(), reports);
   return 0;
 }
 

@@ -19,7 +19,7 @@ int run_to_c(const ToCOptions& opt) {
     throw std::runtime_error(opt.file + ": invalid blob (" + imbrt::to_string(st) +
                              "); refusing to embed it");
   const std::string name = opt.name.empty() ? c_identifier_from_path(opt.file) : opt.name;
-  if (!is_c_identifier(name)) throw std::runtime_error("--name '" + name + "' is not a C identifier");
+  if (!is_c_identifier(name)) throw cli::UsageError("--name '" + name + "' is not a C identifier");
   const std::string origin = std::filesystem::path(opt.file).filename().string();
 
   if (opt.out_path.empty()) {  // stdout: the source with its declarations inline
@@ -33,13 +33,13 @@ int run_to_c(const ToCOptions& opt) {
   std::filesystem::path header_path(opt.out_path);
   header_path.replace_extension(".h");
   if (header_path == std::filesystem::path(opt.out_path))
-    throw std::runtime_error("--out must not end in .h (the header is written next to it)");
+    throw cli::UsageError("--out must not end in .h (the header is written next to it)");
   const CArraySources c = render_c_array(bytes, name, header_path.filename().string(), origin);
   auto as_bytes = [](const std::string& s) {
     return std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(s.data()), s.size());
   };
-  write_file(opt.out_path, as_bytes(c.source));
-  write_file(header_path.string(), as_bytes(c.header));
+  // Both or neither: a source without its header (or an old header) would not build.
+  write_files_atomically({{opt.out_path, as_bytes(c.source)}, {header_path.string(), as_bytes(c.header)}});
   std::printf("wrote %s and %s (%s, %zu bytes)\n", opt.out_path.c_str(),
               header_path.string().c_str(), name.c_str(), bytes.size());
   return 0;

@@ -12,6 +12,8 @@
 namespace imb {
 namespace {
 
+constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
+
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
@@ -30,59 +32,115 @@ std::vector<std::string_view> split(std::string_view line) {
   return cells;
 }
 
-bool parse_number(std::string_view cell, float& value) {
-  if (!cell.empty() && cell.front() == '+') cell.remove_prefix(1);
-  const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), value);
-  return ec == std::errc() && end == cell.data() + cell.size() && !cell.empty() &&
-         std::isfinite(value);
+// Empty when `cell` is a finite float32, else why it is not.
+std::string number_problem(std::string_view cell) {
+  if (cell.empty()) return "is empty";
+  std::string_view digits = cell;
+  if (digits.front() == '+') digits.remove_prefix(1);
+  float value = 0.0f;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  const bool whole = end == digits.data() + digits.size() && !digits.empty();
+  if (ec == std::errc::result_out_of_range && whole) return "is outside the float32 range";
+  if (ec != std::errc() || !whole) {
+    const bool semicolons = cell.find(';') != std::string_view::npos;
+    return semicolons ? "is not a number (cells are separated by ',', not ';')" : "is not a number";
+  }
+  if (!std::isfinite(value)) return "is not a finite number";
+  return {};
 }
 
-}  // namespace
+bool is_header(const std::vector<std::string_view>& cells, const std::vector<std::string>& names) {
+  if (cells.size() > names.size()) return false;
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    if (cells[i] != names[i]) return false;
+  return true;
+}
 
-CsvTable read_csv(std::istream& in, const std::string& source, int min_columns) {
+std::string expected_header(const std::vector<std::string>& names, int min_columns) {
+  std::string s;
+  const std::size_t n = min_columns > 0 ? static_cast<std::size_t>(min_columns) : names.size();
+  for (std::size_t i = 0; i < n && i < names.size(); ++i) s += (i ? "," : "") + names[i];
+  return s;
+}
+
+struct CsvReader {
+  const std::string& source;
+  const std::vector<std::string>& names;
+  int min_columns;
   CsvTable table;
-  std::string line;
-  int line_no = 0;
   bool first_content = true;
-  while (std::getline(in, line)) {
-    ++line_no;
-    const std::string_view text = trim(line);
-    if (text.empty() || text.front() == '#') continue;
+
+  void line(std::string_view text, int line_no) {
     const auto cells = split(text);
-    std::vector<float> row(cells.size());
-    std::size_t bad = cells.size();
-    for (std::size_t i = 0; i < cells.size() && bad == cells.size(); ++i)
-      if (!parse_number(cells[i], row[i])) bad = i;
     const auto where = source + " line " + std::to_string(line_no) + ": ";
-    if (bad != cells.size()) {
-      if (first_content) {  // a header line
-        for (auto c : cells) table.header.emplace_back(c);
-        first_content = false;
-        continue;
-      }
-      throw std::runtime_error(where + "column " + std::to_string(bad + 1) + " '" +
-                               std::string(cells[bad]) + "' is not a finite number");
-    }
+    const bool first = first_content;
     first_content = false;
-    const int n = static_cast<int>(row.size());
+    if (first && !names.empty() && is_header(cells, names)) {
+      for (auto c : cells) table.header.emplace_back(c);
+      table.columns = static_cast<int>(cells.size());
+      check_width(table.columns, where);
+      return;
+    }
+    std::vector<float> row(cells.size());
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (const std::string problem = number_problem(cells[i]); !problem.empty()) {
+        std::string hint;
+        if (first && !names.empty())
+          hint = " (a header line must name the columns " + expected_header(names, min_columns) + ")";
+        throw std::runtime_error(where + "column " + std::to_string(i + 1) + " '" + std::string(cells[i]) + "' " +
+                                 problem + hint);
+      }
+      std::from_chars(cells[i].data() + (cells[i].front() == '+'), cells[i].data() + cells[i].size(), row[i]);
+    }
+    check_width(static_cast<int>(row.size()), where);
+    table.columns = static_cast<int>(row.size());
+    table.rows.push_back(std::move(row));
+    table.row_lines.push_back(line_no);
+  }
+
+  void check_width(int n, const std::string& where) const {
     if (n < min_columns)
       throw std::runtime_error(where + "has " + std::to_string(n) + " values, expected " +
                                std::to_string(min_columns));
     if (table.columns != 0 && n != table.columns)
-      throw std::runtime_error(where + "has " + std::to_string(n) + " values, earlier rows have " +
+      throw std::runtime_error(where + "has " + std::to_string(n) + " values, " +
+                               (table.rows.empty() ? "the header names " : "earlier rows have ") +
                                std::to_string(table.columns));
-    table.columns = n;
-    table.rows.push_back(std::move(row));
+  }
+};
+
+}  // namespace
+
+CsvTable read_csv(std::istream& in, const std::string& source, const std::vector<std::string>& column_names,
+                  int min_columns) {
+  CsvReader reader{source, column_names, min_columns, {}};
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    std::string_view text = line;
+    if (line_no == 1 && text.starts_with(kByteOrderMark)) text.remove_prefix(kByteOrderMark.size());
+    text = trim(text);
+    if (text.empty() || text.front() == '#') continue;
+    reader.line(text, line_no);
   }
   if (in.bad()) throw std::runtime_error("cannot read " + source);
-  return table;
+  if (reader.table.rows.empty())
+    throw std::runtime_error(source + (reader.table.header.empty() ? ": no data rows (empty input)"
+                                                                     : ": only a header, no data rows"));
+  return std::move(reader.table);
 }
 
-CsvTable read_csv_file(const std::string& path, int min_columns) {
-  if (path == "-") return read_csv(std::cin, "<stdin>", min_columns);
+CsvTable read_csv_file(const std::string& path, const std::vector<std::string>& column_names, int min_columns) {
+  if (path == "-") return read_csv(std::cin, "<stdin>", column_names, min_columns);
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot open " + path + ": " + std::strerror(errno));
-  return read_csv(in, path, min_columns);
+  return read_csv(in, path, column_names, min_columns);
+}
+
+const std::vector<std::string>& cartpole_input_columns() {
+  static const std::vector<std::string> names = {"x", "x_dot", "theta", "theta_dot", "action"};
+  return names;
 }
 
 }  // namespace imb
