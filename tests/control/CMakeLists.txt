@@ -10,9 +10,12 @@ target_compile_options(test_control PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(test_control PRIVATE imbrt_hal GTest::gtest_main)
 gtest_discover_tests(test_control)
 
-# Replaces the global operator new, so it lives in its own executable.
-add_executable(test_control_no_alloc test_no_allocation.cpp)
+# Counts every allocation (tests/core/allocation_counter.cpp replaces glibc's
+# malloc family), so it lives in its own executable; runs the real networks
+# from the committed blobs.
+add_executable(test_control_no_alloc test_no_allocation.cpp ${PROJECT_SOURCE_DIR}/tests/core/allocation_counter.cpp)
 target_compile_options(test_control_no_alloc PRIVATE ${IMBRT_WARNINGS})
+target_compile_definitions(test_control_no_alloc PRIVATE IMB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 target_link_libraries(test_control_no_alloc PRIVATE imbrt_hal GTest::gtest_main)
 if(IMBRT_SANITIZED)
   target_compile_definitions(test_control_no_alloc PRIVATE IMBRT_SANITIZED=1)

@@ -1,75 +1,90 @@
 // Bounded work: 100,000 control steps under faults (dropouts, NaN bursts,
-// stuck values, blackouts, lost commands) make no heap allocation. The global
-// operator new is replaced to count; sanitizer builds own operator new, so
-// there the count is skipped.
+// stuck values, blackouts, lost commands) make no heap allocation, on the
+// product's own networks (core/models/cartpole.hpp) loaded from the committed
+// blobs, float and Fixed16. tests/core/allocation_counter.cpp counts every
+// malloc-family call and so every operator new; the sanitizer build cannot
+// count, and there the test skips, saying so.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <iterator>
 #include <limits>
-#include <new>
+#include <memory>
+#include <string>
+#include <vector>
 
-#include "core/control/control_step.hpp"
+#include "core/control/cartpole_runtime.hpp"
 #include "core/control/strategy.hpp"
-#include "tests/control/stand_in_models.hpp"
-
-#ifndef IMBRT_SANITIZED
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#endif
+#include "tests/core/allocation_counter.hpp"
 
 namespace imbrt {
 namespace {
 
-using Step = ControlStep<test::LinearPolicy, test::EulerVe, test::LinearPolicy>;
+using test::allocations;
 
-long allocations() {
-#ifndef IMBRT_SANITIZED
-  return g_allocations.load();
-#else
-  return 0;
-#endif
+std::vector<std::uint8_t> read_blob(const std::string& name) {
+  std::ifstream in(std::string(IMB_TEST_DATA_DIR) + "/" + name, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-TEST(ControlStepAllocation, HundredThousandFaultyStepsAllocateNothing) {
-  const test::LinearPolicy policy = test::LinearPolicy::lqr();
-  const test::EulerVe ve;
+// Deterministic pseudo-random faults (an LCG: no <random>, no allocation).
+SensorSample faulty_sample(std::uint32_t k, std::uint32_t r, const StateVector& last_command_state) {
+  SensorSample s;
+  s.present = r >= 40 && (k % 400) >= 30;  // ~16 % dropouts + a 30-step blackout every 400
+  s.stamp = k * 20000u;
+  s.sequence = k;
+  s.value = last_command_state;
+  if (r < 8) s.value[2] = std::numeric_limits<float>::quiet_NaN();
+  if (k % 1000 < 10) s.value = {0.1f, 0.1f, 0.01f, 0.01f};  // stuck
+  return s;
+}
+
+template <class S>
+void hundred_thousand_faulty_steps_allocate_nothing(const std::string& blob_name) {
+  IMBRT_SKIP_WITHOUT_ALLOCATION_COUNTER();
+  const std::vector<std::uint8_t> bytes = read_blob(blob_name);
+  auto nets = std::make_unique<CartpoleNetworks<S>>();
+  ASSERT_EQ(load_cartpole_networks<S>(std::as_bytes(std::span(bytes)), *nets), Status::ok) << blob_name;
   for (int si = 0; si < kStrategyCount; ++si) {
-    Step step(policy, ve, policy, apply_strategy(ControlConfig{}, static_cast<Strategy>(si)));
-    step.reset(0);
-    std::uint32_t lcg = 12345;  // deterministic pseudo-random faults, no <random> allocation
+    const ControlConfig cfg =
+        configure_from_blob(apply_strategy(ControlConfig{}, static_cast<Strategy>(si)), nets->metadata);
+    auto step = std::make_unique<CartpoleControlStep<S>>(nets->actor, nets->ve, nets->fallback, cfg);
+    step->reset(0);
+    std::uint32_t lcg = 12345;
     float checksum = 0;
     const long before = allocations();
     for (std::uint32_t k = 0; k < 100000; ++k) {
       lcg = lcg * 1664525u + 1013904223u;
       const std::uint32_t r = lcg >> 24;
-      SensorSample s;
-      s.present = r >= 40 && (k % 400) >= 30;  // ~16 % dropouts + a 30-step blackout every 400
-      s.stamp = k * 20000u;
-      s.sequence = k;
       const float phase = static_cast<float>(k % 97) * 0.001f;
-      s.value = {phase, -phase, 0.5f * phase, 0.0f};
-      if (r < 8) s.value[2] = std::numeric_limits<float>::quiet_NaN();
-      if (k % 1000 < 10) s.value = {0.1f, 0.1f, 0.01f, 0.01f};  // stuck
-      const StepOutput out = step.step(s, s.stamp);
-      step.acknowledge(r % 16 != 0);
+      const SensorSample s = faulty_sample(k, r, {phase, -phase, 0.5f * phase, 0.0f});
+      const StepOutput out = step->step(s, s.stamp);
+      step->acknowledge(r % 16 != 0);
       checksum += out.command;
     }
-    EXPECT_EQ(allocations() - before, 0) << to_string(static_cast<Strategy>(si));
+    EXPECT_EQ(allocations() - before, 0) << blob_name << ", " << to_string(static_cast<Strategy>(si));
     EXPECT_TRUE(std::isfinite(checksum));
-    EXPECT_EQ(step.health().steps, 100000u);
+    EXPECT_EQ(step->health().steps, 100000u);
   }
+}
+
+TEST(ControlStepAllocation, FloatCartpoleNetworksHundredThousandFaultyStepsAllocateNothing) {
+  hundred_thousand_faulty_steps_allocate_nothing<float>("trained_cartpole.imb");
+}
+
+TEST(ControlStepAllocation, Fixed16CartpoleNetworksHundredThousandFaultyStepsAllocateNothing) {
+  hundred_thousand_faulty_steps_allocate_nothing<Fixed16>("example_actor_fixed.imb");
+}
+
+// The counter itself must see the allocations the step would make, or the
+// tests above could never fail.
+TEST(ControlStepAllocation, CounterSeesAStdVector) {
+  IMBRT_SKIP_WITHOUT_ALLOCATION_COUNTER();
+  const long before = allocations();
+  auto v = std::make_unique<std::vector<float>>(64);
+  EXPECT_GE(allocations() - before, 2);
 }
 
 }  // namespace

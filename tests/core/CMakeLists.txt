@@ -17,8 +17,9 @@ target_compile_definitions(test_blob_metadata PRIVATE IMBRT_TEST_DATA_DIR="${PRO
 target_link_libraries(test_blob_metadata PRIVATE core_test_support imbrt_core GTest::gtest_main)
 gtest_discover_tests(test_blob_metadata)
 
-# Replaces the global operator new/delete, so it lives in its own executable.
-add_executable(test_core_no_heap test_no_heap.cpp)
+# Counts every allocation (allocation_counter.cpp replaces glibc's malloc
+# family), so it lives in its own executable; test_control_no_alloc uses it too.
+add_executable(test_core_no_heap test_no_heap.cpp allocation_counter.cpp)
 target_compile_options(test_core_no_heap PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(test_core_no_heap PRIVATE core_test_support imbrt_core GTest::gtest_main)
 if(IMBRT_SANITIZED)

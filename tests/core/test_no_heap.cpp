@@ -1,10 +1,9 @@
 // Zero heap use: counts every global allocation while blobs are parsed and
 // loaded and while 10,000 forward passes run, float and fixed point.
-// Under ASan (IMBRT_SANITIZED) the sanitizer owns operator new, so the
-// replacement is compiled out and the tests skip.
+// Under ASan (IMBRT_SANITIZED) the sanitizer owns the allocator, so the
+// counter (allocation_counter.cpp) is compiled out and the tests skip, saying so.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
 #include <new>
 #include <vector>
@@ -12,57 +11,55 @@
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
 #include "core/models/cartpole.hpp"
+#include "tests/core/allocation_counter.hpp"
 #include "tests/core/test_blob_builder.hpp"
-
-#ifndef IMBRT_SANITIZED
-namespace {
-std::atomic<long> g_allocations{0};
-void* counted_alloc(std::size_t n, std::size_t align = alignof(std::max_align_t)) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (n == 0) n = 1;
-  void* p = align > alignof(std::max_align_t) ? std::aligned_alloc(align, (n + align - 1) / align * align) : std::malloc(n);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-}  // namespace
-
-void* operator new(std::size_t n) { return counted_alloc(n); }
-void* operator new[](std::size_t n) { return counted_alloc(n); }
-void* operator new(std::size_t n, std::align_val_t a) { return counted_alloc(n, static_cast<std::size_t>(a)); }
-void* operator new[](std::size_t n, std::align_val_t a) { return counted_alloc(n, static_cast<std::size_t>(a)); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  try { return counted_alloc(n); } catch (...) { return nullptr; }
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  try { return counted_alloc(n); } catch (...) { return nullptr; }
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-#endif
 
 namespace imbrt {
 namespace {
 
-#ifdef IMBRT_SANITIZED
-#define SKIP_UNDER_SANITIZER() GTEST_SKIP() << "ASan owns operator new in this build"
-long allocations() { return 0; }
-#else
-#define SKIP_UNDER_SANITIZER() (void)0
-long allocations() { return g_allocations.load(); }
-#endif
+using test::allocations;
+
+// Keeps the compiler from eliding a malloc/free pair it can see through.
+void* escape(void* p) {
+  asm volatile("" : : "g"(p) : "memory");
+  return p;
+}
 
 TEST(NoHeap, CounterSeesAnAllocation) {
-  SKIP_UNDER_SANITIZER();
+  IMBRT_SKIP_WITHOUT_ALLOCATION_COUNTER();
   const long before = allocations();
   auto* v = new std::vector<int>(100);  // proves the counter works, so the next tests can fail
   EXPECT_GE(allocations() - before, 2);
   delete v;
+}
+
+// Eigen's aligned allocator and C code allocate without operator new: each
+// entry point must be counted, or a forward pass could allocate unseen.
+TEST(NoHeap, CounterSeesEveryCAllocationFunction) {
+  IMBRT_SKIP_WITHOUT_ALLOCATION_COUNTER();
+  long before = allocations();
+  void* m = escape(std::malloc(24));
+  EXPECT_EQ(allocations() - before, 1) << "malloc";
+  before = allocations();
+  void* c = escape(std::calloc(3, 8));
+  EXPECT_EQ(allocations() - before, 1) << "calloc";
+  before = allocations();
+  m = escape(std::realloc(m, 4096));
+  EXPECT_EQ(allocations() - before, 1) << "realloc";
+  before = allocations();
+  void* a = escape(std::aligned_alloc(64, 128));
+  EXPECT_EQ(allocations() - before, 1) << "aligned_alloc";
+  before = allocations();
+  void* pm = nullptr;
+  ASSERT_EQ(posix_memalign(&pm, 64, 128), 0);
+  escape(pm);
+  EXPECT_EQ(allocations() - before, 1) << "posix_memalign";
+  before = allocations();
+  auto* aligned_new = new (std::align_val_t{64}) float[16];
+  escape(aligned_new);
+  EXPECT_GE(allocations() - before, 1) << "aligned operator new";
+  ::operator delete[](aligned_new, std::align_val_t{64});
+  for (void* p : {m, c, a, pm}) std::free(p);
 }
 
 template <class S>
@@ -93,19 +90,19 @@ void parse_load_and_run_without_heap(const test::Bytes& bytes) {
 }
 
 TEST(NoHeap, FloatParseLoadAndTenThousandForwardPasses) {
-  SKIP_UNDER_SANITIZER();
+  IMBRT_SKIP_WITHOUT_ALLOCATION_COUNTER();
   const auto bytes = test::encode(test::cartpole_float_blob(1));  // the builder itself may allocate
   parse_load_and_run_without_heap<float>(bytes);
 }
 
 TEST(NoHeap, FixedParseLoadAndTenThousandForwardPasses) {
-  SKIP_UNDER_SANITIZER();
+  IMBRT_SKIP_WITHOUT_ALLOCATION_COUNTER();
   const auto bytes = test::encode(test::cartpole_fixed_blob(1));
   parse_load_and_run_without_heap<Fixed16>(bytes);
 }
 
 TEST(NoHeap, FixedIntegerPathWithoutHeap) {
-  SKIP_UNDER_SANITIZER();
+  IMBRT_SKIP_WITHOUT_ALLOCATION_COUNTER();
   const auto bytes = test::encode(test::cartpole_fixed_blob(2));
   static BlobView view;
   static CartpoleVe<Fixed16> ve;

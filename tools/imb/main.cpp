@@ -1,12 +1,36 @@
-// imb: the one host CLI of imbrt. Subcommands are registered by their areas.
+// imb: the one host CLI of imbrt. Subcommands are registered by their areas;
+// exit codes and error lines follow tools/common/cli_error.hpp (docs/cli.md).
+#include <exception>
+#include <string>
+
+#include "tools/common/cli_error.hpp"
 #include "tools/imb/commands.hpp"
 
-#include <cstdio>
+namespace {
+
+// "blob inspect" for `imb blob inspect …`: the deepest subcommand the parser
+// reached, so a usage error names the command it belongs to.
+std::string parsed_command_path(const CLI::App& app) {
+  std::string path;
+  const CLI::App* at = &app;
+  for (;;) {
+    const auto parsed = at->get_subcommands();
+    if (parsed.empty()) return path;
+    at = parsed.front();
+    path += (path.empty() ? "" : " ") + at->get_name();
+  }
+}
+
+bool is_help_request(const CLI::ParseError& e) {
+  return e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"imb - train, package, inspect and fault-test learned controllers"};
   app.require_subcommand(1);
-  int exit_code = 0;
+  int exit_code = imb::cli::kExitSuccess;
 #if IMB_HAVE_BLOB
   imb::register_blob_commands(app, exit_code);
 #endif
@@ -19,10 +43,14 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (is_help_request(e)) return app.exit(e);
+    const std::string command = parsed_command_path(app);
+    imb::cli::print_error(command, e.what());
+    std::fprintf(stderr, "Run 'imb%s%s --help' for the usage.\n", command.empty() ? "" : " ", command.c_str());
+    return imb::cli::kExitUsage;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "imb: error: %s\n", e.what());
-    return 1;
+    imb::cli::print_error("", e.what());
+    return imb::cli::kExitFailure;
   }
   return exit_code;
 }

@@ -1,0 +1,64 @@
+#pragma once
+// The one error convention of every `imb` command (docs/cli.md):
+//   0  success
+//   1  the work failed: a missing, unreadable or refused input file, an
+//      output that cannot be written, a run that failed
+//   2  usage error: the command line alone is wrong (unknown flag or
+//      subcommand, a value its option refuses, a required argument missing)
+// Every error is one line on stderr, "imb <command>: error: <what>", and an
+// error that concerns a file names the file.
+#include <cstdio>
+#include <exception>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+
+namespace imb::cli {
+
+inline constexpr int kExitSuccess = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitUsage = 2;
+
+// A command-line value the parser accepted but the command refuses
+// (e.g. `--set` without '='): reported with exit code 2.
+struct UsageError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+inline void print_error(std::string_view command, std::string_view what) {
+  std::fprintf(stderr, "imb%s%.*s: error: %.*s\n", command.empty() ? "" : " ", static_cast<int>(command.size()),
+               command.data(), static_cast<int>(what.size()), what.data());
+}
+
+// Runs a command body and returns its exit code; an escaped exception is
+// printed and becomes 2 (UsageError) or 1 (anything else).
+inline int run_reported(std::string_view command, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const UsageError& e) {
+    print_error(command, e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    print_error(command, e.what());
+    return kExitFailure;
+  }
+}
+
+// Runs fn; an exception whose message does not name `path` yet comes out
+// as "<path>: <message>", so a reader's "bad_magic" says which file.
+template <class F>
+decltype(auto) naming_file(const std::string& path, F&& fn) {
+  try {
+    return std::forward<F>(fn)();
+  } catch (const UsageError&) {
+    throw;
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    if (what.find(path) != std::string::npos) throw;
+    throw std::runtime_error(path + ": " + what);
+  }
+}
+
+}  // namespace imb::cli
