@@ -2,6 +2,8 @@
 // fixed-point twin) from flash, runs the actor on probe states, proves that a
 // corrupted blob is refused while the loaded model keeps working, and prints
 // every output so that scripts/embedded.sh can compare them with the host.
+// Two corruptions: a flipped byte (the CRC refuses it) and a changed byte
+// behind a recomputed CRC (the load stage refuses it).
 #include <array>
 #include <cstddef>
 #include <span>
@@ -12,6 +14,7 @@
 #include "core/blob/load_network.hpp"
 #include "core/models/cartpole.hpp"
 #include "probe_states.h"  // kProbes, from tests/data/probe_states.csv
+#include "targets/mps2/selftest_corruption.hpp"
 #include "targets/mps2/semihosting.hpp"
 
 namespace {
@@ -87,6 +90,18 @@ int main() {
   check(status == Status::crc_mismatch, "corruption reported as crc_mismatch");
   actor_float.forward(kProbes[1], after);
   check(before[0] == after[0], "refused load leaves the old model in place");
+
+  // A corrupted byte behind a recomputed CRC: the reader accepts it, so the
+  // load stage is what must refuse it (selftest_corruption.hpp).
+  for (unsigned int i = 0; i < blob_float_len && i < scratch.size(); ++i) scratch[i] = blob_float[i];
+  const std::span<std::byte> copy(reinterpret_cast<std::byte*>(scratch.data()), blob_float_len);
+  check(mps2::corrupt_actor_activation_behind_valid_crc(copy), "corruption behind a valid CRC crafted");
+  imbrt::BlobView resealed;
+  check(imbrt::parse_blob(copy, resealed) == Status::ok, "reader accepts the resealed corruption");
+  check(!load_actor(copy, actor_float, status), "corruption behind a valid CRC refused");
+  check(status == Status::shape_mismatch, "refused by the load stage (shape_mismatch)");
+  actor_float.forward(kProbes[1], after);
+  check(before[0] == after[0], "load-stage refusal leaves the old model in place");
 
   mps2::write(failures == 0 ? "selftest: ok\n" : "selftest: FAILED\n");
   return failures == 0 ? 0 : 1;

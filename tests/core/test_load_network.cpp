@@ -8,6 +8,7 @@
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
 #include "core/models/cartpole.hpp"
+#include "targets/mps2/selftest_corruption.hpp"
 #include "tests/core/test_blob_builder.hpp"
 
 namespace imbrt {
@@ -217,13 +218,20 @@ void refused_loads_change_nothing() {
   EXPECT_EQ(m.load(other_type.view), Status::number_type_mismatch);
   EXPECT_EQ(load_network(other_type.view, Role::actor, m.actor), Status::number_type_mismatch);
 
-  // A corrupted blob never gets to load: the documented pattern parses into a
-  // fresh view and keeps the old models when parsing fails.
-  Parsed good(cartpole_blob<S>(24));
+  // A corrupted byte behind a recomputed CRC: the reader accepts it (a valid
+  // activation code), so the load stage must be what refuses it. It is the
+  // last network's, so a loader that stored actor and VE before checking the
+  // fallback would change the models.
+  const TestBlob good_blob = cartpole_blob<S>(24);
+  Parsed good(good_blob);
   Bytes corrupted = good.bytes;
-  corrupted[corrupted.size() / 3] ^= 0x04;
+  const std::size_t fallback_activation = test::record_offset(good_blob, 2) + blob::kNetworkHeaderSize + 4;
+  ASSERT_EQ(corrupted[fallback_activation], static_cast<std::uint8_t>(Activation::identity));
+  corrupted[fallback_activation] = static_cast<std::uint8_t>(Activation::relu);
+  test::reseal(corrupted);
   BlobView scratch;
-  EXPECT_EQ(parse_blob(test::as_span(corrupted), scratch), Status::crc_mismatch);
+  ASSERT_EQ(parse_blob(test::as_span(corrupted), scratch), Status::ok) << "the reader must not be what refuses it";
+  EXPECT_EQ(m.load(scratch), Status::shape_mismatch);
 
   EXPECT_EQ(m.outputs(), before) << "a refused load changed a model";
   ASSERT_EQ(m.load(good.view), Status::ok);
@@ -232,6 +240,29 @@ void refused_loads_change_nothing() {
 
 TEST(LoadAllOrNothing, RefusedFloatLoadsLeaveTheOldModelsInPlace) { refused_loads_change_nothing<float>(); }
 TEST(LoadAllOrNothing, RefusedFixedLoadsLeaveTheOldModelsInPlace) { refused_loads_change_nothing<Fixed16>(); }
+
+// The host twin of the firmware self-test's second corruption
+// (targets/mps2/fw_core_selftest.cpp): the same helper, the same expectations.
+template <class S>
+void selftest_corruption_is_refused_by_the_load_stage() {
+  Parsed good(cartpole_blob<S>(25));
+  static CartpoleActor<S> actor;
+  ASSERT_EQ(load_network(good.view, Role::actor, actor), Status::ok);
+  std::array<float, 1> before{}, after{};
+  actor.forward({0.1f, -0.2f, 0.03f, 0.4f}, before);
+  Bytes copy = good.bytes;
+  const std::span<std::byte> bytes(reinterpret_cast<std::byte*>(copy.data()), copy.size());
+  ASSERT_TRUE(mps2::corrupt_actor_activation_behind_valid_crc(bytes));
+  EXPECT_NE(copy, good.bytes);
+  BlobView resealed;
+  ASSERT_EQ(parse_blob(bytes, resealed), Status::ok) << "the reader must not be what refuses it";
+  EXPECT_EQ(load_network(resealed, Role::actor, actor), Status::shape_mismatch);
+  actor.forward({0.1f, -0.2f, 0.03f, 0.4f}, after);
+  EXPECT_EQ(before, after) << "a refused load changed the actor";
+}
+
+TEST(SelftestCorruption, FloatIsRefusedByTheLoadStage) { selftest_corruption_is_refused_by_the_load_stage<float>(); }
+TEST(SelftestCorruption, FixedIsRefusedByTheLoadStage) { selftest_corruption_is_refused_by_the_load_stage<Fixed16>(); }
 
 }  // namespace
 }  // namespace imbrt
