@@ -1,5 +1,8 @@
 # Host-side tooling. Each area is a static library that registers its own
 # imb subcommands; the imb executable only dispatches.
+# Helpers shared by the areas (no subcommands of their own).
+add_subdirectory(common)
+
 set(IMB_AREAS blob train campaign)
 set(IMB_AREA_LIBS)
 foreach(area IN LISTS IMB_AREAS)

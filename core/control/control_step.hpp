@@ -45,7 +45,10 @@ class ControlStep {
       : actor_(actor), ve_(ve), fallback_(fallback), cfg_(cfg) {}
 
   // Starts another run at `now`; the first good sample initialises the estimate.
+  // Optional before the first step: a step never reset starts its run at the
+  // first step's tick, so a freshly built step is ready (no stale timers).
   void reset(Tick now) {
+    started_ = true;
     validator_.reset();
     failsafe_ = failsafe_initial(now);
     estimate_ = {};
@@ -57,6 +60,7 @@ class ControlStep {
   }
 
   StepOutput step(const SensorSample& sample, Tick now) {
+    if (!started_) reset(now);
     StepOutput out;
     out.prediction = predict();
 
@@ -188,6 +192,7 @@ class ControlStep {
   float applied_before_ = 0;
   float blend_ = 0;  // 0 = actor, 1 = fallback
   HealthRecord health_{};
+  bool started_ = false;  // reset() has set the run's start tick
 };
 
 }  // namespace imbrt

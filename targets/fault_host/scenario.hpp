@@ -1,6 +1,7 @@
 #pragma once
 // A fault scenario: which injectors run, with what parameters. Loaded from
 // TOML files (docs/scenarios.md); every field defaults to "no fault".
+// The episode length is not part of a scenario: it is the campaign's --steps.
 #include <array>
 #include <string>
 #include <vector>
@@ -54,7 +55,6 @@ struct Scenario {
   SensorFaults sensor;
   LinkFaults link;
   ActuatorFaults actuator;
-  int steps = 2000;
 };
 
 // Throws std::runtime_error naming the file and the offending key.

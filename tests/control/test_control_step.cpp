@@ -3,6 +3,7 @@
 // acknowledgement handling, and the mode switches reaching the command.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -88,12 +89,28 @@ TEST(ControlStep, HoldLastKeepsTheLastGoodMeasurement) {
   EXPECT_EQ(loop.last.mode, Mode::nominal);  // no failsafe in this baseline
 }
 
+// A slew limit well below the command (the default, 2, allows a full swing
+// in one period and would pass an instant jump): the command must walk to
+// zero by max_delta per period, never overshooting, then stay there.
 TEST(ControlStep, ZeroActionRampsToZeroWhileTheSampleIsMissing) {
   ControlConfig base;
-  base.actuator.max_delta = 2.0f;
+  base.actuator.max_delta = 0.02f;
   Loop loop(Strategy::zero_action, base);
-  ASSERT_TRUE(loop.run(50, always));
-  loop.run(1, [](int, SensorSample&) { return false; });
+  ASSERT_TRUE(loop.run(6, always));
+  const float start = loop.last.command;
+  ASSERT_GE(std::abs(start), 4 * base.actuator.max_delta) << "the command must be large enough to show a ramp";
+  const int expected_steps = static_cast<int>(std::ceil(std::abs(start) / base.actuator.max_delta - 1e-4f));
+  float previous = start;
+  int steps = 0;
+  while (previous != 0.0f && steps < 100) {
+    loop.run(1, [](int, SensorSample&) { return false; });
+    ++steps;
+    const float want = std::copysign(std::max(std::abs(previous) - base.actuator.max_delta, 0.0f), start);
+    EXPECT_NEAR(loop.last.command, want, 1e-5f) << "step " << steps << " of the ramp";
+    previous = loop.last.command;
+  }
+  EXPECT_EQ(steps, expected_steps);
+  loop.run(3, [](int, SensorSample&) { return false; });
   EXPECT_EQ(loop.last.command, 0.0f);
 }
 
@@ -157,6 +174,34 @@ TEST(ControlStep, SameInputsGiveBitIdenticalOutputs) {
     return out;
   };
   EXPECT_EQ(trace(), trace());
+}
+
+
+// A step used straight from its constructor, never reset: its run starts at
+// the first step's tick, so a missing first sample means bridging, not a
+// timer that has "run" since tick 0.
+TEST(ControlStep, NeverResetStepIsReadyAtItsFirstTick) {
+  LinearPolicy actor = LinearPolicy::lqr(), fallback = LinearPolicy::lqr();
+  EulerVe ve;
+  Step fresh(actor, ve, fallback, ControlConfig{});
+  Step reset(actor, ve, fallback, ControlConfig{});
+  const Tick start = 0x80000000u;  // far from tick 0 in either direction
+  reset.reset(start);
+  SensorSample missing;
+  missing.present = false;
+  SensorSample good;
+  good.present = true;
+  good.value = {0.01f, 0.0f, 0.02f, 0.0f};
+  for (int k = 0; k < 60; ++k) {
+    const Tick now = start + static_cast<Tick>(k) * 20000u;
+    SensorSample s = k < 3 || k % 5 == 0 ? missing : good;
+    s.sequence = static_cast<std::uint32_t>(k);
+    s.stamp = now;
+    const StepOutput a = fresh.step(s, now), b = reset.step(s, now);
+    ASSERT_NE(a.mode, Mode::safe_stop) << "step " << k;
+    ASSERT_EQ(a.mode, b.mode) << "step " << k;
+    ASSERT_EQ(a.command, b.command) << "step " << k;
+  }
 }
 
 }  // namespace

@@ -1,14 +1,17 @@
 // `imb campaign` end to end on the synthetic blob: a small run writes every
 // output, counts faults, never lets a non-finite command through, and is
-// reproducible.
+// reproducible; hostile output paths stay paths, outputs appear all together
+// or not at all, and the flags refuse what they cannot mean.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "tests/targets/synthetic_blob.hpp"
 #include "tools/campaign/campaign.hpp"
+#include "tools/imb/commands.hpp"
 
 namespace imb::campaign {
 namespace {
@@ -21,6 +24,9 @@ std::string slurp(const fs::path& p) {
   s << f.rdbuf();
   return s.str();
 }
+
+const char* const kOutputs[] = {"campaign.md", "campaign.csv", "sweep.csv", "blackout.dat", "blackout.gp",
+                                "blackout.png"};
 
 CampaignOptions small_run(const std::string& tag) {
   const fs::path dir = fs::temp_directory_path() / ("imbrt_campaign_" + tag);
@@ -54,7 +60,7 @@ TEST(Campaign, SmallRunWritesEveryOutput) {
     }
   }
   EXPECT_EQ(r.sweep.size(), 2u * 3u);
-  for (const char* f : {"campaign.md", "campaign.csv", "sweep.csv", "blackout.dat", "blackout.gp", "blackout.png"})
+  for (const char* f : kOutputs)
     EXPECT_TRUE(fs::exists(fs::path(opt.out_dir) / f)) << f;
   const std::string md = slurp(fs::path(opt.out_dir) / "campaign.md");
   EXPECT_NE(md.find("nan_burst"), std::string::npos);
@@ -97,6 +103,111 @@ TEST(RuntimeOverrides, UnknownKeyIsRefused) {
   const fs::path path = fs::temp_directory_path() / "imbrt_runtime_overrides_bad.toml";
   std::ofstream(path) << "trust_sample = 7\n";
   EXPECT_THROW(load_runtime_overrides(path.string(), imbrt::ControlConfig{}), std::runtime_error);
+}
+
+
+TEST(Campaign, HostileOutPathNeitherRunsAnythingNorBreaksTheOutput) {
+  for (const std::string leaf : {"a'; touch X; echo '", "it's"}) {
+    CampaignOptions opt = small_run("hostile");
+    const fs::path parent = fs::path(opt.out_dir).parent_path();
+    opt.out_dir = (parent / "out" / leaf).string();
+    const CampaignResult r = run_campaign(opt);
+    check_outputs_possible(opt);
+    write_campaign_outputs(opt, r);
+    for (const char* f : kOutputs) EXPECT_TRUE(fs::exists(fs::path(opt.out_dir) / f)) << leaf << ": " << f;
+    EXPECT_GT(fs::file_size(fs::path(opt.out_dir) / "blackout.png"), 1000u) << leaf;
+    for (const fs::path& d : {fs::current_path(), parent, parent / "out", fs::path(opt.out_dir)})
+      EXPECT_FALSE(fs::exists(d / "X")) << "the path was run as a command, in " << d;
+  }
+}
+
+// Restores PATH when the test ends, however it ends.
+struct PathOverride {
+  std::string saved = std::getenv("PATH") ? std::getenv("PATH") : "";
+  explicit PathOverride(const std::string& path) { setenv("PATH", path.c_str(), 1); }
+  ~PathOverride() { setenv("PATH", saved.c_str(), 1); }
+};
+
+TEST(Campaign, FailedPlotLeavesNoOutputBehind) {
+  const CampaignOptions opt = small_run("no_plot");
+  const CampaignResult r = run_campaign(opt);
+  const fs::path bin = fs::path(opt.out_dir).parent_path() / "bin";
+  fs::create_directories(bin);
+  std::ofstream(bin / "gnuplot") << "#!/bin/sh\necho half > .blackout.png.tmp\nexit 3\n";
+  fs::permissions(bin / "gnuplot", fs::perms::owner_all);
+  {
+    PathOverride path(bin.string() + ":/usr/bin:/bin");
+    EXPECT_THROW(write_campaign_outputs(opt, r), std::runtime_error);
+  }
+  ASSERT_TRUE(fs::is_directory(opt.out_dir));
+  EXPECT_TRUE(fs::is_empty(opt.out_dir)) << "a failed render left files in " << opt.out_dir;
+}
+
+TEST(Campaign, UnwritableOutIsRefusedBeforeTheRun) {
+  CampaignOptions opt = small_run("unwritable");
+  opt.out_dir = opt.blob_path + "/out";  // under a regular file
+  EXPECT_THROW(check_outputs_possible(opt), std::runtime_error);
+}
+
+// `imb campaign ARGS…` through the real option parser: "" if it ran (or was
+// refused by the command, see exit_code), else the parser's error.
+std::string parse_campaign(std::vector<std::string> args, int& exit_code) {
+  CLI::App app;
+  exit_code = -1;
+  register_campaign_commands(app, exit_code);
+  args.insert(args.begin(), "campaign");
+  std::reverse(args.begin(), args.end());  // CLI11 takes a reversed vector
+  try {
+    app.parse(args);
+  } catch (const CLI::ParseError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CampaignFlags, OutOfRangeValuesAreRefusedByTheParser) {
+  const CampaignOptions opt = small_run("flags");
+  const std::vector<std::string> base = {"--blob", opt.blob_path, "--out", opt.out_dir};
+  const std::vector<std::vector<std::string>> bad = {
+      {"--seed", "18446744073709551616"}, {"--seed", "-1"},          {"--seed", "1.5"},
+      {"--seed", "0x10"},                 {"--sweep-lengths", "-5"}, {"--sweep-lengths", "0"},
+      {"--sweep-episodes", "-3"},         {"--sweep-episodes", "0"}, {"--episodes", "0"},
+      {"--steps", "-1"}};
+  for (const auto& flag : bad) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), flag.begin(), flag.end());
+    int exit_code = 0;
+    const std::string err = parse_campaign(args, exit_code);
+    EXPECT_FALSE(err.empty()) << flag[0] << " " << flag[1] << " accepted";
+    EXPECT_EQ(exit_code, -1) << flag[0] << " " << flag[1] << ": the command ran";
+  }
+}
+
+TEST(CampaignFlags, StepsTooShortForTheSweepIsRefusedBeforeAnyRun) {
+  CampaignOptions opt = small_run("short");
+  opt.steps = 150;  // the sweep's blackout (from step 200) would never happen
+  try {
+    run_campaign(opt);
+    FAIL() << "--steps 150 accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("--steps"), std::string::npos) << e.what();
+  }
+  opt.steps = 399;  // the 100-step blackout would end 1 step before the episode's recovery margin
+  EXPECT_THROW(validate_options(opt), std::runtime_error);
+  opt.steps = 400;
+  EXPECT_NO_THROW(validate_options(opt));
+  int exit_code = 0;
+  EXPECT_EQ(parse_campaign({"--blob", opt.blob_path, "--out", opt.out_dir, "--steps", "150"}, exit_code), "");
+  EXPECT_EQ(exit_code, 1);
+  EXPECT_FALSE(fs::exists(fs::path(opt.out_dir) / "campaign.md"));
+}
+
+TEST(CampaignFlags, SeedIsADecimalUint64) {
+  EXPECT_EQ(parse_seed("0"), 0u);
+  EXPECT_EQ(parse_seed("18446744073709551615"), 18446744073709551615ull);
+  EXPECT_EQ(parse_seed("42"), 42u);
+  for (const char* bad : {"", "-1", "+1", " 1", "1 ", "18446744073709551616", "99999999999999999999999", "1e3"})
+    EXPECT_THROW(parse_seed(bad), std::invalid_argument) << "'" << bad << "'";
 }
 
 }  // namespace

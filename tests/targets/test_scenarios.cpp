@@ -25,7 +25,6 @@ TEST(Scenarios, TheDefaultSetLoadsCompletely) {
     const Scenario s = load_scenario(f);
     EXPECT_FALSE(s.name.empty()) << f;
     EXPECT_FALSE(s.description.empty()) << f;
-    EXPECT_EQ(s.steps, 2000) << f;
   }
 }
 
@@ -63,6 +62,69 @@ TEST(Scenarios, WindowLongerThanItsPeriodIsRefused) {
 
 TEST(Scenarios, MissingFileIsAClearError) {
   EXPECT_THROW(load_scenario("/nonexistent/x.toml"), std::runtime_error);
+}
+
+
+// The error load_scenario raises for `text`, or "" if it accepted it.
+std::string refusal(const std::string& name, const std::string& text) {
+  const std::string path = write_temp(name, text);
+  try {
+    load_scenario(path);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Each bad value is refused, and the message names the file and the key.
+void expect_refused(const std::string& tag, const std::string& text, const std::string& key) {
+  const std::string err = refusal(tag, text);
+  ASSERT_FALSE(err.empty()) << "accepted: " << text;
+  EXPECT_NE(err.find("imbrt_test_" + tag + ".toml"), std::string::npos) << err;
+  EXPECT_NE(err.find(key), std::string::npos) << err;
+}
+
+TEST(Scenarios, NonFiniteProbabilitiesAndRatesAreRefused) {
+  expect_refused("nan_p", "name = \"t\"\n[sensor.dropout]\nprobability = nan\n", "sensor.dropout.probability");
+  expect_refused("nan_rate", "name = \"t\"\n[sensor.burst]\nrate = nan\nlength = 5\n", "sensor.burst.rate");
+  expect_refused("nan_link", "name = \"t\"\n[link.loss]\nprobability = nan\n", "link.loss.probability");
+  expect_refused("inf_ge", "name = \"t\"\n[link.gilbert_elliott]\nloss_bad = inf\n", "link.gilbert_elliott.loss_bad");
+  expect_refused("nan_act", "name = \"t\"\n[actuator.loss]\nprobability = nan\n", "actuator.loss.probability");
+}
+
+TEST(Scenarios, NoiseSigmaAndBiasMustBeFiniteAndSane) {
+  for (const char* bad : {"nan", "1e300", "-0.1", "inf"}) {
+    expect_refused("sigma", std::string("name = \"t\"\n[sensor.noise]\nsigma = [0.01, 0.01, ") + bad + ", 0.01]\n",
+                   "sensor.noise.sigma");
+  }
+  for (const char* bad : {"nan", "1e300", "-inf"}) {
+    expect_refused("bias", std::string("name = \"t\"\n[sensor.bias]\nvalue = [0, 0, ") + bad + ", 0]\n",
+                   "sensor.bias.value");
+  }
+  // A negative bias is a bias, not an error.
+  EXPECT_EQ(refusal("bias_neg", "name = \"t\"\n[sensor.bias]\nvalue = [-0.2, 0, -0.03, 0]\n"), "");
+}
+
+TEST(Scenarios, NameAndDescriptionMustBeStrings) {
+  expect_refused("name_int", "name = 5\n", "'name'");
+  expect_refused("name_comma", "name = \"a,b|c\"\n", "'name'");
+  expect_refused("desc_int", "name = \"t\"\ndescription = 5\n", "'description'");
+  expect_refused("kind_int", "name = \"t\"\n[sensor.non_finite]\nkind = 5\n", "sensor.non_finite.kind");
+}
+
+TEST(Scenarios, EmptyFileIsRefused) {
+  expect_refused("empty", "", "empty");
+  expect_refused("comment_only", "# nothing here\n", "empty");
+}
+
+TEST(Scenarios, StepsIsNotAScenarioKey) {
+  const std::string err = refusal("steps", "name = \"t\"\nsteps = 10\n");
+  EXPECT_NE(err.find("'steps'"), std::string::npos) << err;
+  EXPECT_NE(err.find("--steps"), std::string::npos) << err;
+}
+
+TEST(Scenarios, FractionalIntegerIsRefusedWithItsKey) {
+  expect_refused("frac", "name = \"t\"\n[sensor.blackout]\nfirst = 1.5\nlength = 10\n", "sensor.blackout.first");
 }
 
 }  // namespace

@@ -12,6 +12,16 @@
 
 namespace imb::campaign {
 
+// Limits of the options (the command line refuses anything outside them).
+inline constexpr int kMaxEpisodes = 1'000'000;
+inline constexpr int kMaxSteps = 10'000'000;
+inline constexpr int kMaxSweepLength = 100'000;
+// The sweep's single blackout starts at this step, and every swept blackout
+// must end this many steps before the episode does, so its outcome (recovery
+// or failure) is measured rather than assumed.
+inline constexpr int kSweepBlackoutFirst = 200;
+inline constexpr int kSweepRecoverySteps = 100;
+
 struct CampaignOptions {
   std::string blob_path;
   std::string runtime_path;                 // optional TOML overrides of the control config
@@ -77,10 +87,23 @@ struct CampaignResult {
   std::vector<fault::TracePoint> plot_trace;
 };
 
+// Throws std::runtime_error naming the option when `opt` is out of range or
+// inconsistent (e.g. --steps too short for the sweep's longest blackout).
+void validate_options(const CampaignOptions& opt);
+
+// --seed: a decimal integer in [0, 2^64 - 1], nothing else (no sign, no
+// spaces, no wrap-around); throws std::invalid_argument otherwise.
+std::uint64_t parse_seed(const std::string& text);
+
 // Runs everything; throws std::runtime_error with a clear message on bad input.
 CampaignResult run_campaign(const CampaignOptions& opt);
 
-// campaign.md, campaign.csv, sweep.csv, blackout.dat/.gp/.png in opt.out_dir.
+// Before the run: the output folder can be created and written, and gnuplot
+// runs; throws std::runtime_error otherwise, so a bad --out fails in seconds.
+void check_outputs_possible(const CampaignOptions& opt);
+
+// campaign.md, campaign.csv, sweep.csv, blackout.dat/.gp/.png in opt.out_dir,
+// written under temporary names and renamed together once all are complete.
 void write_campaign_outputs(const CampaignOptions& opt, const CampaignResult& r);
 
 // Applies a TOML file of runtime overrides (docs/runtime.md) to `cfg`.

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "tools/campaign/campaign.hpp"
+#include "tools/common/cli_error.hpp"
 #include "tools/imb/commands.hpp"
 
 namespace imb {
@@ -11,43 +12,66 @@ namespace imb {
 void register_campaign_commands(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<campaign::CampaignOptions>();
   auto strategies = std::make_shared<std::vector<std::string>>();
+  auto seed_text = std::make_shared<std::string>(std::to_string(opt->seed));
   CLI::App* cmd = app.add_subcommand(
       "campaign", "Fault-injection campaign: scenarios x episodes x strategies on the host target");
-  cmd->add_option("--blob", opt->blob_path, "Blob with actor, VE and fallback networks")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--blob", opt->blob_path, "Blob with actor, VE and fallback networks")->required();
   cmd->add_option("--scenario", opt->scenario_files,
-                  "Scenario TOML file(s), or a *_set.toml listing them (default: the default set)")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--episodes", opt->episodes, "Episodes per scenario and strategy")->capture_default_str();
-  cmd->add_option("--steps", opt->steps, "Steps per episode (survival = reaching them)")->capture_default_str();
-  cmd->add_option("--seed", opt->seed, "Base seed")->capture_default_str();
+                  "Scenario TOML file(s), or a *_set.toml listing them (default: the default set)");
+  cmd->add_option("--episodes", opt->episodes, "Episodes per scenario and strategy")
+      ->capture_default_str()
+      ->check(CLI::Range(1, campaign::kMaxEpisodes));
+  cmd->add_option("--steps", opt->steps,
+                  "Steps per episode (survival = reaching them); at least 300 + the longest swept blackout")
+      ->capture_default_str()
+      ->check(CLI::Range(1, campaign::kMaxSteps));
+  // A string, parsed here: CLI11 would wrap -1 and saturate 2^64 silently.
+  cmd->add_option("--seed", *seed_text, "Base seed, a decimal integer in [0, 2^64-1]")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            try {
+              campaign::parse_seed(text);
+              return std::string();
+            } catch (const std::invalid_argument& e) {
+              return std::string(e.what());
+            }
+          },
+          "UINT64", "seed"));
   cmd->add_option("--strategy", *strategies,
                   "Strategies to compare (ve-bridging, hold-last, zero-action, no-detection; default all)");
-  cmd->add_option("--sweep-lengths", opt->sweep_lengths, "Blackout lengths (steps) for the sweep");
-  cmd->add_option("--sweep-episodes", opt->sweep_episodes, "Episodes per sweep point (default: --episodes)");
-  cmd->add_option("--runtime", opt->runtime_path, "TOML overrides of the runtime thresholds (docs/runtime.md)")
-      ->check(CLI::ExistingFile);
+  cmd->add_option("--sweep-lengths", opt->sweep_lengths, "Blackout lengths (steps) for the sweep")
+      ->check(CLI::Range(1, campaign::kMaxSweepLength));
+  cmd->add_option("--sweep-episodes", opt->sweep_episodes, "Episodes per sweep point (default: --episodes)")
+      ->check(CLI::Range(1, campaign::kMaxEpisodes));
+  cmd->add_option("--runtime", opt->runtime_path, "TOML overrides of the runtime thresholds (docs/runtime.md)");
   cmd->add_option("--out", opt->out_dir, "Output directory")->required();
   cmd->callback([opt, strategies, &exit_code, &app]() {
-    try {
+    exit_code = cli::run_reported("campaign", [&] {
       if (!strategies->empty()) {
         opt->strategies.clear();
         for (const auto& s : *strategies) {
           imbrt::Strategy st;
-          if (!imbrt::strategy_from_string(s.c_str(), st)) throw std::runtime_error("unknown strategy '" + s + "'");
+          if (!imbrt::strategy_from_string(s.c_str(), st)) throw cli::UsageError("unknown strategy '" + s + "'");
           opt->strategies.push_back(st);
         }
       }
-      if (opt->steps < 1) throw std::runtime_error("--steps must be at least 1");
+      if (opt->steps < 1) throw cli::UsageError("--steps must be at least 1");
       std::ostringstream line;
       line << "imb campaign --blob " << opt->blob_path;
       for (const auto& s : opt->scenario_files) line << " --scenario " << s;
       line << " --episodes " << opt->episodes << " --steps " << opt->steps << " --seed " << opt->seed;
       if (!opt->runtime_path.empty()) line << " --runtime " << opt->runtime_path;
       for (const auto& s : *strategies) line << " --strategy " << s;
+      if (opt->sweep_lengths != campaign::CampaignOptions{}.sweep_lengths) {
+        line << " --sweep-lengths";
+        for (int l : opt->sweep_lengths) line << ' ' << l;
+      }
       if (opt->sweep_episodes > 0) line << " --sweep-episodes " << opt->sweep_episodes;
       line << " --out " << opt->out_dir;
       opt->command_line = line.str();
       (void)app;
+      campaign::check_outputs_possible(*opt);
       const campaign::CampaignResult r = campaign::run_campaign(*opt);
       campaign::write_campaign_outputs(*opt, r);
       std::int64_t nonfinite = 0;
@@ -56,16 +80,11 @@ void register_campaign_commands(CLI::App& app, int& exit_code) {
       std::fprintf(stderr, "imb campaign: wrote %s/campaign.md, campaign.csv, sweep.csv, blackout.png\n",
                    opt->out_dir.c_str());
       if (nonfinite != 0) {
-        std::fprintf(stderr, "imb campaign: error: %lld non-finite commands reached the actuator\n",
-                     static_cast<long long>(nonfinite));
-        exit_code = 2;
-        return;
+        cli::print_error("campaign", std::to_string(nonfinite) + " non-finite commands reached the actuator");
+        return cli::kExitFailure;
       }
-      exit_code = 0;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "imb campaign: error: %s\n", e.what());
-      exit_code = 1;
-    }
+      return cli::kExitSuccess;
+    });
   });
 }
 

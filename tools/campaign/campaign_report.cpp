@@ -1,28 +1,34 @@
-// campaign.md / campaign.csv / sweep.csv from a CampaignResult.
-#include <array>
+// campaign.md / campaign.csv / sweep.csv / the blackout plot from a
+// CampaignResult, staged and renamed together (tools/campaign/staged_files.hpp).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <memory>
 #include <sstream>
 #include <stdexcept>
 
 #include "tools/campaign/campaign.hpp"
 #include "tools/campaign/campaign_plot.hpp"
+#include "tools/campaign/staged_files.hpp"
+#include "tools/common/run_program.hpp"
 
 namespace imb::campaign {
 namespace {
 
-std::string shell_line(const char* cmd) {
-  std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd, "r"), pclose);
-  if (!p) return "unknown";
-  std::array<char, 256> buf{};
-  std::string out;
-  while (fgets(buf.data(), buf.size(), p.get())) out += buf.data();
-  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-  return out.empty() ? "unknown" : out;
+std::string commit_id() {
+  return program_first_line({"git", "rev-parse", "--short", "HEAD"}).value_or("unknown");
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("model name", 0) != 0) continue;
+    const std::size_t colon = line.find(':');
+    if (colon != std::string::npos && colon + 2 <= line.size()) return line.substr(colon + 2);
+  }
+  return "unknown";
 }
 
 std::string fmt(const char* f, double v) {
@@ -39,9 +45,8 @@ const CellStats* find(const CampaignResult& r, const std::string& scenario, cons
   return nullptr;
 }
 
-void write_csv(const std::filesystem::path& path, const CampaignResult& r) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path.string());
+std::string campaign_csv(const CampaignResult& r) {
+  std::ostringstream f;
   f << "scenario,strategy,episodes,survived,survival,mean_steps_to_failure,worst_abs_theta,worst_abs_x,"
        "faults_injected,faults_detected,false_alarms,fallback_activations,safe_stops,commands_sanitised,"
        "nonfinite_commands\n";
@@ -52,11 +57,11 @@ void write_csv(const std::filesystem::path& path, const CampaignResult& r) {
       << c.detected << ',' << c.false_alarms << ',' << c.fallback_activations << ',' << c.safe_stops << ','
       << c.sanitised << ',' << c.nonfinite_commands << '\n';
   }
+  return f.str();
 }
 
-void write_sweep_csv(const std::filesystem::path& path, const CampaignResult& r) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("cannot write " + path.string());
+std::string sweep_csv(const CampaignResult& r) {
+  std::ostringstream f;
   f << "blackout_steps,variant,episodes,survived,survival,mean_steps_to_failure,worst_abs_theta,worst_abs_x,"
        "fallback_activations,safe_stops\n";
   for (const auto& p : r.sweep) {
@@ -66,6 +71,7 @@ void write_sweep_csv(const std::filesystem::path& path, const CampaignResult& r)
       << ',' << fmt("%.4f", c.worst_theta) << ',' << fmt("%.4f", c.worst_x) << ',' << c.fallback_activations
       << ',' << c.safe_stops << '\n';
   }
+  return f.str();
 }
 
 // Ours against the two simple baselines, per fault scenario.
@@ -86,26 +92,18 @@ std::string comparison(const CampaignResult& r, const std::string& scenario) {
   return "**worse**";
 }
 
-}  // namespace
+std::int64_t nonfinite_total(const CampaignResult& r) {
+  std::int64_t n = 0;
+  for (const auto& c : r.cells) n += c.nonfinite_commands;
+  for (const auto& p : r.sweep) n += p.stats.nonfinite_commands;
+  return n;
+}
 
-void write_campaign_outputs(const CampaignOptions& opt, const CampaignResult& r) {
-  namespace fs = std::filesystem;
-  const fs::path dir(opt.out_dir);
-  fs::create_directories(dir);
-  write_csv(dir / "campaign.csv", r);
-  write_sweep_csv(dir / "sweep.csv", r);
-  write_blackout_plot(dir, r);
-
-  std::int64_t nonfinite = 0;
-  for (const auto& c : r.cells) nonfinite += c.nonfinite_commands;
-  for (const auto& p : r.sweep) nonfinite += p.stats.nonfinite_commands;
-
-  std::ofstream md(dir / "campaign.md");
-  if (!md) throw std::runtime_error("cannot write " + (dir / "campaign.md").string());
+void md_header(std::ostream& md, const CampaignOptions& opt, const CampaignResult& r) {
   md << "# Fault campaign\n\n";
   md << "Command:\n\n```\n" << opt.command_line << "\n```\n\n";
-  md << "- commit: `" << shell_line("git rev-parse --short HEAD 2>/dev/null") << "`\n";
-  md << "- CPU: " << shell_line("lscpu 2>/dev/null | grep 'Model name' | sed 's/Model name: *//'") << "\n";
+  md << "- commit: `" << commit_id() << "`\n";
+  md << "- CPU: " << cpu_model() << "\n";
   md << "- blob: `" << opt.blob_path << "` (" << r.blob.number_type << ", bridge horizon "
      << r.blob.bridge_horizon_steps << " steps, period " << r.blob.control_period_us << " µs)";
   if (!r.blob.provenance.empty()) md << ", provenance: `" << r.blob.provenance << "`";
@@ -114,7 +112,10 @@ void write_campaign_outputs(const CampaignOptions& opt, const CampaignResult& r)
   md << "- " << opt.episodes << " episodes × " << opt.steps << " steps per (scenario, strategy); seeds "
      << opt.seed << "·1000003 + episode, identical for every strategy\n";
   md << "- survival = the episode reaches " << opt.steps << " steps with |θ| ≤ 0.2095 rad and |x| ≤ 2.4 m\n\n";
+}
 
+void md_goals(std::ostream& md, const CampaignResult& r) {
+  const std::int64_t nonfinite = nonfinite_total(r);
   md << "## Goals, measured\n\n";
   auto survival_of = [&](const std::string& s) {
     const CellStats* c = find(r, s, "ve-bridging");
@@ -123,7 +124,10 @@ void write_campaign_outputs(const CampaignOptions& opt, const CampaignResult& r)
   md << "- ≥ 99 % survival with 20 % independent sensor loss: " << survival_of("sensor_loss_20") << "\n";
   md << "- ≥ 99 % survival with 25-step blackouts every 4 s: " << survival_of("blackout_025") << "\n";
   md << "- longest single blackout the VE bridges (bridge-only, ≥ 95 % survival, every shorter swept length too): "
-     << r.longest_bridged << " steps (" << fmt("%.2f", r.longest_bridged * 0.02) << " s)\n";
+     << (r.longest_bridged > 0
+             ? std::to_string(r.longest_bridged) + " steps (" + fmt("%.2f", r.longest_bridged * 0.02) + " s)"
+             : std::string("none of the swept lengths"))
+     << "\n";
   md << "- NaN/Inf commands reaching the actuator, all runs and strategies: " << nonfinite
      << (nonfinite == 0 ? " (asserted)" : " (**ASSERTION FAILED**)") << "\n";
   md << "- ours vs hold-last and zero-action, per fault scenario (survival; ties broken by worst |θ|):\n\n";
@@ -137,7 +141,9 @@ void write_campaign_outputs(const CampaignOptions& opt, const CampaignResult& r)
     }
     md << " | " << comparison(r, sc.name) << " |\n";
   }
+}
 
+void md_all_results(std::ostream& md, const CampaignResult& r) {
   md << "\n## All results\n\n";
   md << "Faults are counted per step (a step whose sample path carried any injected fault counts once; each lost "
         "actuator command counts once); *detected* = the runtime flagged that step (sample missing or rejected, "
@@ -153,8 +159,10 @@ void write_campaign_outputs(const CampaignOptions& opt, const CampaignResult& r)
        << " | " << fmt("%.2f", c.worst_x) << " | " << c.injected << " | " << c.detected << " | " << c.false_alarms
        << " | " << c.fallback_activations << " | " << c.safe_stops << " |\n";
   }
+}
 
-  md << "\n## Blackout sweep (one blackout per episode, at step 200)\n\n";
+void md_sweep_and_plot(std::ostream& md, const CampaignResult& r) {
+  md << "\n## Blackout sweep (one blackout per episode, at step " << kSweepBlackoutFirst << ")\n\n";
   md << "*bridge-only*: the VE dead-reckons through the whole blackout (horizon set beyond it). *ve-bridging*: the "
         "runtime as configured (horizon "
      << r.base_config.failsafe.bridge_horizon_ticks / std::max<std::uint32_t>(1, r.base_config.period_ticks)
@@ -172,6 +180,33 @@ void write_campaign_outputs(const CampaignOptions& opt, const CampaignResult& r)
   md << "Scenario `" << r.plot_scenario << "`, strategy ve-bridging: true θ and x against the runtime's estimate "
         "(the VE's dead reckoning while the sensor is dark; shaded).\n\n![blackout](blackout.png)\n\n";
   md << "Data: `blackout.dat`, script: `blackout.gp`; per-cell numbers: `campaign.csv`, sweep: `sweep.csv`.\n";
+}
+
+std::string campaign_markdown(const CampaignOptions& opt, const CampaignResult& r) {
+  std::ostringstream md;
+  md_header(md, opt, r);
+  md_goals(md, r);
+  md_all_results(md, r);
+  md_sweep_and_plot(md, r);
+  return md.str();
+}
+
+}  // namespace
+
+void check_outputs_possible(const CampaignOptions& opt) {
+  check_folder_writable(opt.out_dir);
+  check_gnuplot_available();
+}
+
+void write_campaign_outputs(const CampaignOptions& opt, const CampaignResult& r) {
+  const std::filesystem::path dir(opt.out_dir);
+  check_folder_writable(dir);
+  StagedFiles out(dir);
+  out.write("campaign.csv", campaign_csv(r));
+  out.write("sweep.csv", sweep_csv(r));
+  stage_blackout_plot(out, dir, r);
+  out.write("campaign.md", campaign_markdown(opt, r));
+  out.commit();
 }
 
 }  // namespace imb::campaign

@@ -41,7 +41,7 @@ std::uint64_t episode_seed(std::uint64_t seed, int episode) {
 fault::Scenario single_blackout(int length) {
   fault::Scenario s;
   s.name = "single_blackout_" + std::to_string(length);
-  s.sensor.blackout = {200, length, 0};
+  s.sensor.blackout = {kSweepBlackoutFirst, length, 0};
   return s;
 }
 
@@ -144,8 +144,7 @@ void run_all(const std::vector<std::uint8_t>& bytes, const CampaignOptions& opt,
 }  // namespace
 
 CampaignResult run_campaign(const CampaignOptions& opt) {
-  if (opt.episodes < 1) throw std::runtime_error("--episodes must be at least 1");
-  if (opt.strategies.empty()) throw std::runtime_error("no strategies selected");
+  validate_options(opt);
   CampaignResult r;
   std::vector<std::string> files = opt.scenario_files;
   if (files.empty()) files = fault::load_scenario_set(std::string(IMBRT_SCENARIO_DIR) + "/default_set.toml");
@@ -157,7 +156,6 @@ CampaignResult run_campaign(const CampaignOptions& opt) {
       r.scenarios.push_back(fault::load_scenario(f));
     }
   }
-  for (auto& s : r.scenarios) s.steps = opt.steps;
 
   const std::vector<std::uint8_t> bytes = read_file(opt.blob_path);
   imbrt::BlobView view;

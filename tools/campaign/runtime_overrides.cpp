@@ -1,5 +1,7 @@
 // TOML overrides of the control configuration, so thresholds can be tuned
-// per blob without recompiling. Unknown keys are errors.
+// per blob without recompiling. Unknown keys, non-finite numbers, fractions
+// for integer keys and values out of range are errors naming the file and key.
+#include <cstdint>
 #include <initializer_list>
 #include <stdexcept>
 #include <string_view>
@@ -10,29 +12,87 @@
 namespace imb::campaign {
 namespace {
 
-[[noreturn]] void fail(const std::string& path, const std::string& what) {
-  throw std::runtime_error(path + ": " + what);
-}
+constexpr double kMaxThreshold = 1e6;  // array thresholds: positive, finite, and well inside float
 
-void read_vec(const std::string& path, const toml::table& t, std::string_view key, imbrt::StateVector& out) {
-  const toml::node* n = t.get(key);
-  if (!n) return;
-  const toml::array* a = n->as_array();
-  if (!a || a->size() != 4) fail(path, std::string(key) + " must be an array of 4 numbers");
-  for (std::size_t i = 0; i < 4; ++i) {
-    auto v = a->get(i)->value<double>();
-    if (!v || !(*v > 0)) fail(path, std::string(key) + " must hold positive numbers");
-    out[i] = static_cast<float>(*v);
+struct OverrideReader {
+  const std::string& path;
+  const toml::table& root;
+
+  [[noreturn]] void fail(std::string_view key, const std::string& what) const {
+    throw std::runtime_error(path + ": '" + std::string(key) + "' " + what);
+  }
+
+  // A TOML integer in [lo, hi]; `1.7`, `nan` or a string are refused, not cast.
+  template <class T>
+  void integer(std::string_view key, T& out, std::int64_t lo, std::int64_t hi) const {
+    const toml::node* n = root.get(key);
+    if (!n) return;
+    const std::optional<std::int64_t> v = n->value_exact<std::int64_t>();
+    const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    if (!v) fail(key, "must be an integer in " + range);
+    if (*v < lo || *v > hi) fail(key, "= " + std::to_string(*v) + " is outside " + range);
+    out = static_cast<T>(*v);
+  }
+
+  // A finite number in [lo, hi] (NaN fails the comparison and is refused).
+  void number(std::string_view key, float& out, double lo, double hi) const {
+    const toml::node* n = root.get(key);
+    if (!n) return;
+    const std::optional<double> v = n->value<double>();
+    if (!v || !(*v >= lo && *v <= hi))
+      fail(key, "must be a finite number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    out = static_cast<float>(*v);
+  }
+
+  void vec(std::string_view key, imbrt::StateVector& out) const {
+    const toml::node* n = root.get(key);
+    if (!n) return;
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != 4) fail(key, "must be an array of 4 numbers [x, x_dot, theta, theta_dot]");
+    for (std::size_t i = 0; i < 4; ++i) {
+      const std::optional<double> v = a->get(i)->value<double>();
+      if (!v || !(*v > 0 && *v <= kMaxThreshold))
+        fail(key, "must hold finite positive numbers up to " + std::to_string(kMaxThreshold));
+      out[static_cast<int>(i)] = static_cast<float>(*v);
+    }
+  }
+};
+
+void refuse_unknown_keys(const std::string& path, const toml::table& root) {
+  const std::initializer_list<std::string_view> kKeys = {
+      "bridge_horizon_steps", "stop_after_steps", "trust_samples", "settle_steps", "envelope_debounce",
+      "bridge_debounce", "guard_abs", "recovery_abs", "residual_abs", "residual_growth", "drift_abs",
+      "drift_decay", "max_step", "range_abs", "max_age_us", "frozen_samples", "actuator_max_delta",
+      "brake_gain"};
+  for (const auto& [k, v] : root) {
+    bool known = false;
+    for (auto key : kKeys) known = known || k.str() == key;
+    if (!known) throw std::runtime_error(path + ": unknown key '" + std::string(k.str()) + "'");
   }
 }
 
-template <class T>
-void read_num(const std::string& path, const toml::table& t, std::string_view key, T& out, double lo, double hi) {
-  const toml::node* n = t.get(key);
-  if (!n) return;
-  auto v = n->value<double>();
-  if (!v || *v < lo || *v > hi) fail(path, std::string(key) + " must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  out = static_cast<T>(*v);
+// docs/runtime.md: the stop horizon is the bridging horizon plus
+// stop_after_steps. A key left out keeps its current value, so raising
+// bridge_horizon_steps alone moves the stop horizon with it.
+void read_horizons(const OverrideReader& in, imbrt::ControlConfig& cfg) {
+  const std::uint64_t period = cfg.period_ticks == 0 ? 1 : cfg.period_ticks;
+  const imbrt::FailsafeConfig& f = cfg.failsafe;
+  std::uint64_t bridge_steps = f.bridge_horizon_ticks / period;
+  std::uint64_t after_steps = f.stop_horizon_ticks > f.bridge_horizon_ticks
+                                  ? (f.stop_horizon_ticks - f.bridge_horizon_ticks) / period
+                                  : 0;
+  const bool bridge_given = in.root.get("bridge_horizon_steps") != nullptr;
+  const bool after_given = in.root.get("stop_after_steps") != nullptr;
+  if (!bridge_given && !after_given) return;
+  in.integer("bridge_horizon_steps", bridge_steps, 0, 100000);
+  in.integer("stop_after_steps", after_steps, 0, 100000);
+  const std::uint64_t stop_ticks = (bridge_steps + after_steps) * period;
+  if (stop_ticks > 0xFFFFFFFFu)
+    in.fail(after_given ? "stop_after_steps" : "bridge_horizon_steps",
+            "makes the stop horizon (" + std::to_string(bridge_steps + after_steps) +
+                " steps) longer than the 32-bit tick counter can time");
+  cfg.failsafe.bridge_horizon_ticks = static_cast<std::uint32_t>(bridge_steps * period);
+  cfg.failsafe.stop_horizon_ticks = static_cast<std::uint32_t>(stop_ticks);
 }
 
 }  // namespace
@@ -42,45 +102,27 @@ imbrt::ControlConfig load_runtime_overrides(const std::string& path, imbrt::Cont
   try {
     root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    fail(path, std::string("TOML parse error: ") + std::string(e.description()));
+    throw std::runtime_error(path + ": TOML parse error: " + std::string(e.description()));
   }
-  const std::initializer_list<std::string_view> kKeys = {
-      "bridge_horizon_steps", "stop_after_steps", "trust_samples", "settle_steps", "envelope_debounce",
-      "bridge_debounce", "guard_abs", "recovery_abs", "residual_abs", "residual_growth", "drift_abs",
-      "drift_decay", "max_step", "range_abs", "max_age_us", "frozen_samples", "actuator_max_delta",
-      "brake_gain"};
-  for (const auto& [k, v] : root) {
-    bool known = false;
-    for (auto key : kKeys) known = known || k.str() == key;
-    if (!known) fail(path, "unknown key '" + std::string(k.str()) + "'");
-  }
-  const std::uint32_t period = cfg.period_ticks;
-  if (root.get("bridge_horizon_steps")) {
-    int steps = 0;
-    read_num(path, root, "bridge_horizon_steps", steps, 0, 100000);
-    cfg.failsafe.bridge_horizon_ticks = static_cast<std::uint32_t>(steps) * period;
-  }
-  if (root.get("stop_after_steps")) {
-    int steps = 0;
-    read_num(path, root, "stop_after_steps", steps, 0, 100000);
-    cfg.failsafe.stop_horizon_ticks = cfg.failsafe.bridge_horizon_ticks + static_cast<std::uint32_t>(steps) * period;
-  }
-  read_num(path, root, "trust_samples", cfg.failsafe.trust_samples, 1, 1000);
-  read_num(path, root, "settle_steps", cfg.failsafe.settle_steps, 0, 10000);
-  read_num(path, root, "envelope_debounce", cfg.failsafe.envelope_debounce, 1, 1000);
-  read_num(path, root, "bridge_debounce", cfg.failsafe.bridge_debounce, 1, 1000);
-  read_vec(path, root, "guard_abs", cfg.envelope.guard_abs);
-  read_vec(path, root, "recovery_abs", cfg.envelope.recovery_abs);
-  read_vec(path, root, "residual_abs", cfg.validator.residual_abs);
-  read_num(path, root, "residual_growth", cfg.validator.residual_growth, 0, 100);
-  read_vec(path, root, "drift_abs", cfg.validator.drift_abs);
-  read_num(path, root, "drift_decay", cfg.validator.drift_decay, 0, 0.999);
-  read_vec(path, root, "max_step", cfg.validator.max_step);
-  read_vec(path, root, "range_abs", cfg.validator.range_abs);
-  read_num(path, root, "max_age_us", cfg.validator.max_age_ticks, 0, 1e9);
-  read_num(path, root, "frozen_samples", cfg.validator.frozen_samples, 2, 60000);
-  read_num(path, root, "actuator_max_delta", cfg.actuator.max_delta, 0.001, 2);
-  read_num(path, root, "brake_gain", cfg.brake_gain, 0, 100);
+  refuse_unknown_keys(path, root);
+  const OverrideReader in{path, root};
+  read_horizons(in, cfg);
+  in.integer("trust_samples", cfg.failsafe.trust_samples, 1, 1000);
+  in.integer("settle_steps", cfg.failsafe.settle_steps, 0, 10000);
+  in.integer("envelope_debounce", cfg.failsafe.envelope_debounce, 1, 1000);
+  in.integer("bridge_debounce", cfg.failsafe.bridge_debounce, 1, 1000);
+  in.vec("guard_abs", cfg.envelope.guard_abs);
+  in.vec("recovery_abs", cfg.envelope.recovery_abs);
+  in.vec("residual_abs", cfg.validator.residual_abs);
+  in.number("residual_growth", cfg.validator.residual_growth, 0, 100);
+  in.vec("drift_abs", cfg.validator.drift_abs);
+  in.number("drift_decay", cfg.validator.drift_decay, 0, 0.999);
+  in.vec("max_step", cfg.validator.max_step);
+  in.vec("range_abs", cfg.validator.range_abs);
+  in.integer("max_age_us", cfg.validator.max_age_ticks, 0, 1'000'000'000);
+  in.integer("frozen_samples", cfg.validator.frozen_samples, 2, 60000);
+  in.number("actuator_max_delta", cfg.actuator.max_delta, 0.001, 2);
+  in.number("brake_gain", cfg.brake_gain, 0, 100);
   return cfg;
 }
 

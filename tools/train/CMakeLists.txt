@@ -5,7 +5,7 @@ add_library(imb_train STATIC ${IMB_TRAIN_SOURCES})
 target_compile_options(imb_train PRIVATE ${IMBRT_WARNINGS})
 # The trainer's kernels are the hot path of every run: optimise them fully.
 target_compile_options(imb_train PRIVATE $<$<CONFIG:Release>:-O3>)
-target_link_libraries(imb_train PUBLIC imbrt_core imb_blob CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(imb_train PUBLIC imbrt_core imb_blob imb_run_program CLI11::CLI11 nlohmann_json::nlohmann_json
                       PkgConfig::TOMLPP)
 
 execute_process(COMMAND git rev-parse --short HEAD

@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "tools/common/run_program.hpp"
 #include "tools/train/report_commands.hpp"
 
 namespace imb {
@@ -338,10 +339,11 @@ void write_report(const ReportOptions& o) {
   write_markdown(out / "report.md", o, stats, runs);
   write_plots(out, o, stats);
   if (o.render) {
-    const int rc = std::system(("cd " + shell_quote(out.string()) + " && gnuplot learning_curves.gp").c_str());
-    if (rc != 0)
-      throw std::runtime_error("gnuplot failed (status " + std::to_string(rc) + "); data and learning_curves.gp are in " +
-                               out.string());
+    const ProgramRun plot = run_program({"gnuplot", "learning_curves.gp"}, out);
+    if (!plot.succeeded())
+      throw std::runtime_error((plot.started ? "gnuplot failed (status " + std::to_string(plot.exit_status) + ")"
+                                             : std::string("cannot run gnuplot")) +
+                               "; data and learning_curves.gp are in " + out.string());
   }
   std::fprintf(stderr, "imb report: %zu runs, %zu variants -> %s/report.md\n", runs.size(), stats.size(),
                out.c_str());

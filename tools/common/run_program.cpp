@@ -1,0 +1,89 @@
+#include "tools/common/run_program.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <stdexcept>
+
+extern char** environ;
+
+namespace imb {
+namespace {
+
+// posix_spawn file actions, released on every path out.
+struct SpawnActions {
+  posix_spawn_file_actions_t actions;
+  SpawnActions() { posix_spawn_file_actions_init(&actions); }
+  ~SpawnActions() { posix_spawn_file_actions_destroy(&actions); }
+  SpawnActions(const SpawnActions&) = delete;
+  SpawnActions& operator=(const SpawnActions&) = delete;
+};
+
+int wait_for(pid_t pid) {
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
+}
+
+std::string drain(int fd) {
+  std::string out;
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = read(fd, buf, sizeof buf);
+    if (n > 0) {
+      out.append(buf, static_cast<std::size_t>(n));
+    } else if (n == 0 || errno != EINTR) {
+      return out;
+    }
+  }
+}
+
+}  // namespace
+
+ProgramRun run_program(const std::vector<std::string>& argv, const std::filesystem::path& working_dir,
+                       bool capture_output) {
+  if (argv.empty() || argv.front().empty()) throw std::invalid_argument("run_program: no program given");
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+
+  SpawnActions fa;
+  if (!working_dir.empty()) posix_spawn_file_actions_addchdir_np(&fa.actions, working_dir.c_str());
+  int pipe_fds[2] = {-1, -1};
+  if (capture_output) {
+    if (pipe2(pipe_fds, O_CLOEXEC) != 0) return {};
+    posix_spawn_file_actions_adddup2(&fa.actions, pipe_fds[1], STDOUT_FILENO);
+  }
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, args[0], &fa.actions, nullptr, args.data(), environ);
+  ProgramRun run;
+  if (capture_output) {
+    close(pipe_fds[1]);
+    if (rc == 0) run.output = drain(pipe_fds[0]);
+    close(pipe_fds[0]);
+  }
+  if (rc != 0) return run;
+  // glibc's posix_spawnp reports a failed chdir or exec as its own error,
+  // so a pid means the program itself ran.
+  run.started = true;
+  run.exit_status = wait_for(pid);
+  return run;
+}
+
+std::optional<std::string> program_first_line(const std::vector<std::string>& argv,
+                                              const std::filesystem::path& working_dir) {
+  const ProgramRun run = run_program(argv, working_dir, true);
+  if (!run.succeeded()) return std::nullopt;
+  std::string line = run.output.substr(0, run.output.find('\n'));
+  while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+  return line;
+}
+
+}  // namespace imb

@@ -1,0 +1,29 @@
+#pragma once
+// Runs an external program (gnuplot, git, …) without a shell: the arguments
+// go to the program exactly as given, so a path holding quotes, `;` or `$`
+// is only ever a path. Looked up on PATH like execvp.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace imb {
+
+struct ProgramRun {
+  bool started = false;  // false: the program could not be run (not found, not executable)
+  int exit_status = -1;  // the program's exit status; 128 + signal if a signal ended it
+  std::string output;    // its standard output, when captured
+  bool succeeded() const { return started && exit_status == 0; }
+};
+
+// `argv[0]` is the program. Runs it in `working_dir` (empty: the current
+// directory), waits for it, and captures its standard output when asked;
+// standard error stays the caller's. Throws std::invalid_argument on an empty argv.
+ProgramRun run_program(const std::vector<std::string>& argv, const std::filesystem::path& working_dir = {},
+                       bool capture_output = false);
+
+// The first line of a program's standard output, if it ran and succeeded.
+std::optional<std::string> program_first_line(const std::vector<std::string>& argv,
+                                              const std::filesystem::path& working_dir = {});
+
+}  // namespace imb
