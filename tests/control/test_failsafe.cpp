@@ -9,7 +9,7 @@ namespace {
 
 constexpr std::uint32_t kPeriod = 20000;
 
-FailsafeConfig small_config() {
+constexpr FailsafeConfig small_config() {
   FailsafeConfig c;
   c.bridge_horizon_ticks = 10 * kPeriod;
   c.stop_horizon_ticks = 30 * kPeriod;
@@ -166,18 +166,52 @@ TEST(Failsafe, HorizonTimingHoldsAcrossTheTickWrap) {
   EXPECT_EQ(sim.step(false), Mode::fallback);
 }
 
-TEST(Failsafe, IsAPureFunctionOfItsInputs) {
+// A scripted run through every mode (bad samples, envelope excursions,
+// recovery, the plant's limits), from one start state.
+constexpr FailsafeState run_script(FailsafeState s) {
   const FailsafeConfig cfg = small_config();
+  Tick now = 1000;
+  for (int k = 0; k < 120; ++k) {
+    FailsafeInputs in;
+    in.sample_good = (k % 7) != 3 && !(k >= 20 && k < 45);  // isolated drops and one long blackout
+    in.outside_envelope = k >= 60 && k < 66;
+    in.inside_recovery = !in.outside_envelope;
+    in.beyond_limits = k >= 100 && k < 103;
+    now += kPeriod;
+    s = failsafe_update(cfg, s, in, now);
+  }
+  return s;
+}
+
+bool same_state(const FailsafeState& a, const FailsafeState& b) {
+  return a.mode == b.mode && a.last_good_tick == b.last_good_tick && a.had_good == b.had_good &&
+         a.bad_streak == b.bad_streak && a.good_streak == b.good_streak && a.envelope_streak == b.envelope_streak &&
+         a.limit_streak == b.limit_streak && a.settle_streak == b.settle_streak && a.stop_latched == b.stop_latched;
+}
+
+// Pure: the result depends on (config, state, inputs, now) only. Evaluated at
+// compile time the script can touch no hidden state, so the run-time result
+// must equal it, however many other updates (a different history) ran before,
+// and the same call from two different histories gives the same state.
+TEST(Failsafe, IsAPureFunctionOfItsInputs) {
+  constexpr FailsafeState at_compile_time = run_script(failsafe_initial(1000));
+  static_assert(at_compile_time.stop_latched, "the script reaches the latched safe stop");
+  EXPECT_TRUE(same_state(run_script(failsafe_initial(1000)), at_compile_time));
+
+  Sim other(77);  // a different history: a blackout into safe stop, then recovery
+  other.steps(40, false);
+  other.steps(20, true);
+  EXPECT_TRUE(same_state(run_script(failsafe_initial(1000)), at_compile_time));
+
   FailsafeState s = failsafe_initial(0);
   s.bad_streak = 1;
-  s.mode = Mode::nominal;
-  FailsafeInputs in;
-  const FailsafeState a = failsafe_update(cfg, s, in, 5 * kPeriod);
-  const FailsafeState b = failsafe_update(cfg, s, in, 5 * kPeriod);
-  EXPECT_EQ(a.mode, b.mode);
-  EXPECT_EQ(a.bad_streak, b.bad_streak);
-  EXPECT_EQ(a.mode, Mode::bridging);
-  static_assert(failsafe_update(FailsafeConfig{}, failsafe_initial(0), FailsafeInputs{}, 0).bad_streak == 1);
+  FailsafeInputs bad;  // sample_good = false: the second bad sample meets the debounce
+  const FailsafeState first = failsafe_update(small_config(), s, bad, 5 * kPeriod);
+  other.steps(3, false);
+  const FailsafeState again = failsafe_update(small_config(), s, bad, 5 * kPeriod);
+  EXPECT_TRUE(same_state(first, again));
+  EXPECT_EQ(first.mode, Mode::bridging);
+  EXPECT_EQ(s.bad_streak, 1) << "the previous state is an input, not modified";
 }
 
 }  // namespace
