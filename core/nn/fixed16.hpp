@@ -65,13 +65,20 @@ namespace imbrt::fx {
 
 // Float <-> Q16.16 conversion for the float entry point of a fixed-point
 // model. Boundary only: the integer path itself never touches floats.
+// v · 2^16 rounded to nearest, ties away from zero, exactly (every step below
+// is exact in binary32; adding 0.5f instead would round twice); NaN → 0;
+// |v| ≥ 32768 saturates symmetrically to ±(2^31 − 1).
 constexpr std::int32_t q16_from_float(float v) {
   if (!(v == v)) return 0;  // NaN
-  constexpr float kLimit = 32767.99998f;
+  constexpr float kLimit = 32768.0f;
   if (v >= kLimit) return std::numeric_limits<std::int32_t>::max();
   if (v <= -kLimit) return -std::numeric_limits<std::int32_t>::max();
-  const float scaled = v * 65536.0f;
-  return static_cast<std::int32_t>(scaled >= 0 ? scaled + 0.5f : scaled - 0.5f);
+  const float scaled = v * 65536.0f;                         // exact: a power-of-two scale, |scaled| < 2^31
+  const auto whole = static_cast<std::int32_t>(scaled);      // truncated toward zero
+  const float fraction = scaled - static_cast<float>(whole);  // exact (Sterbenz), in (-1, 1)
+  if (fraction >= 0.5f) return whole + 1;
+  if (fraction <= -0.5f) return whole - 1;
+  return whole;
 }
 
 constexpr float q16_to_float(std::int32_t v) { return static_cast<float>(v) * (1.0f / 65536.0f); }

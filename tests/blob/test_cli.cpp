@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
+#include <filesystem>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -61,6 +63,14 @@ std::vector<std::uint8_t> with_fixed_crc(std::vector<std::uint8_t> b) {
   const std::uint32_t crc = imb::crc32_ieee({b.data(), b.size() - 4});
   for (int i = 0; i < 4; ++i) b[b.size() - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
   return b;
+}
+
+// The float example blob with metadata bytes replaced (offset in the
+// metadata block) and the CRC made valid again, so the metadata check is reached.
+std::vector<std::uint8_t> with_metadata(std::size_t at, const std::vector<std::uint8_t>& bytes) {
+  auto b = imb::read_file(kFloatBlob);
+  std::copy(bytes.begin(), bytes.end(), b.begin() + 32 + static_cast<std::ptrdiff_t>(at));
+  return with_fixed_crc(b);
 }
 
 std::vector<std::vector<float>> parse_output_csv(const std::string& text) {
@@ -130,6 +140,28 @@ TEST(CliInspect, CorruptBlobsExitOneAndNameTheCheck) {
   }
 }
 
+TEST(CliInspect, InvalidUtf8OrOutOfRangeMetadataIsRefusedWithValidJson) {
+  const auto dir = blobtest::temp_dir("CliInspectMetadata");
+  const std::pair<std::vector<std::uint8_t>, std::string> cases[] = {
+      {with_metadata(0, {'c', 0xFF, 0xFE, 'p'}), "bad_text"},           // plant_id not UTF-8
+      {with_metadata(32, {'r', 'u', 'n', 0xC0, 0xAF}), "bad_text"},     // provenance: overlong '/'
+      {with_metadata(0, {'c', 0x1B, '[', '2', 'J'}), "bad_text"},       // terminal escape in plant_id
+      {with_metadata(16, {0xFF, 0xFF, 0xFF, 0xFF}), "bad_metadata"},    // control_period_us 0xFFFFFFFF
+      {with_metadata(20, {0xE9, 0x03}), "bad_metadata"},                // bridge_horizon_steps 1001
+      {with_metadata(24, {0x00, 0x00, 0x20, 0xC1}), "bad_metadata"},    // action_scale -10
+  };
+  for (const auto& [bytes, check] : cases) {
+    const auto path = write_bytes(dir, "m.imb", bytes);
+    const CliRun j = imb("blob inspect --json '" + path + "'", dir);
+    EXPECT_EQ(j.exit_code, 1) << check;
+    nlohmann::json parsed;
+    ASSERT_NO_THROW(parsed = nlohmann::json::parse(j.out)) << j.out << j.err;
+    EXPECT_EQ(parsed["check_failed"], check);
+    EXPECT_TRUE(contains(j.err, "check failed: " + check)) << j.err;
+    EXPECT_FALSE(contains(j.err, "json")) << j.err;  // no JSON library exception
+  }
+}
+
 TEST(CliInspect, MissingFileExitsOne) {
   const auto dir = blobtest::temp_dir("CliInspectMissing");
   const CliRun r = imb("blob inspect '" + dir + "/nope.imb'", dir);
@@ -193,7 +225,7 @@ TEST(CliInfer, BadRowNamesItsLine) {
   EXPECT_EQ(short_row.exit_code, 1);
   EXPECT_TRUE(contains(short_row.err, "line 2")) << short_row.err;
   const CliRun bad_net = imb("infer '" + kFloatBlob + "' --network critic", dir, "0,0,0,0\n");
-  EXPECT_EQ(bad_net.exit_code, 1);
+  EXPECT_EQ(bad_net.exit_code, 2);  // a usage error (docs/cli.md)
 }
 
 TEST(CliQuantize, RefusesFixedInputAndCorruptInput) {
@@ -219,6 +251,95 @@ TEST(CliQuantize, CalibrationCsvGivesAValidFixedBlobAndAnErrorReport) {
   EXPECT_EQ(q.number_type, imb::NumberType::fixed16);
 }
 
+TEST(CliInfer, BadFirstRowsEmptyAndHeaderOnlyInputsAreErrors) {
+  const auto dir = blobtest::temp_dir("CliInferHostile");
+  const std::pair<std::string, std::string> cases[] = {
+      {"nan,0,0,0\n0,0,0,0\n", "<stdin> line 1: column 1 'nan'"},
+      {"0,,0,0\n0,0,0,0\n", "<stdin> line 1: column 2 '' is empty"},
+      {"1e39,0,0,0\n0,0,0,0\n", "'1e39' is outside the float32 range"},
+      {"0;0;0;0\n0,0,0,0\n", "not ';'"},
+      {"", "<stdin>: no data rows"},
+      {"x,x_dot,theta,theta_dot\n", "<stdin>: only a header, no data rows"},
+  };
+  for (const auto& [input, message] : cases) {
+    const CliRun r = imb("infer '" + kFloatBlob + "'", dir, input);
+    EXPECT_EQ(r.exit_code, 1) << input;
+    EXPECT_TRUE(contains(r.err, message)) << input << " -> " << r.err;
+    EXPECT_EQ(r.out, "") << input;
+  }
+  // A byte order mark is not a header: the row is kept.
+  const CliRun bom = imb("infer '" + kFloatBlob + "'", dir, "\xEF\xBB\xBF" "0,0,0.05,0\n");
+  ASSERT_EQ(bom.exit_code, 0) << bom.err;
+  EXPECT_EQ(parse_output_csv(bom.out).size(), 1u);
+}
+
+TEST(CliInfer, HugeFiniteInputsNeverPrintNan) {
+  const auto dir = blobtest::temp_dir("CliInferHuge");
+  // 3.4e38 is a finite float32, but (x − offset) · scale and W·x overflow a
+  // float network to ±inf, and inf − inf is nan: the fallback's gains (and the
+  // trained actor) mix signs.
+  const std::string rows = "0,0,0,0\n3.4e38,-3.4e38,3.4e38,-3.4e38\n";
+  const struct {
+    std::string args, network, rows;
+  } float_cases[] = {
+      {"'" + kFloatBlob + "' --network fallback", "fallback", rows},
+      {"'" + kData + "/trained_cartpole.imb'", "actor", "0,0,0,0\n3.4e38,0,0,0\n"},
+  };
+  for (const auto& [args, network, input] : float_cases) {
+    const CliRun r = imb("infer " + args, dir, input);
+    EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.out;
+    EXPECT_FALSE(contains(r.out, "nan")) << r.out;
+    EXPECT_TRUE(contains(r.err, "<stdin> line 2: the " + network + " network's output is not finite")) << r.err;
+  }
+  const CliRun q = imb("infer '" + kFixedBlob + "' --network fallback", dir, rows);  // fixed point saturates
+  ASSERT_EQ(q.exit_code, 0) << q.err;
+  const auto outputs = parse_output_csv(q.out);
+  ASSERT_EQ(outputs.size(), 2u);
+  for (const auto& row : outputs)
+    for (float v : row) EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST(CliQuantize, BadCalibrationCsvIsRefusedAndNothingIsWritten) {
+  const auto dir = blobtest::temp_dir("CliQuantizeBadCsv");
+  const std::pair<std::string, std::string> cases[] = {
+      {"nan,0,0,0\n", "cal.csv line 1: column 1 'nan'"},
+      {"x,x_dot,theta,theta_dot\n", "only a header"},
+      {"", "no data rows"},
+      {"0,0,0,0\n3.4e38,3.4e38,3.4e38,3.4e38\n", "cal.csv line 2: the float"},
+  };
+  for (const auto& [csv, message] : cases) {
+    std::ofstream(dir + "/cal.csv") << csv;
+    const CliRun r = imb("blob quantize '" + kFloatBlob + "' '" + dir + "/q.imb' --calibration '" + dir + "/cal.csv'", dir);
+    EXPECT_EQ(r.exit_code, 1) << csv;
+    EXPECT_TRUE(contains(r.err, message)) << csv << " -> " << r.err;
+    EXPECT_FALSE(std::ifstream(dir + "/q.imb").good()) << csv;
+  }
+}
+
+TEST(CliQuantize, AFailedMeasurementWritesNothing) {
+  // A blob core has no compiled model for (not the cart-pole shapes):
+  // quantisation succeeds, measuring the error fails, and OUT must keep its
+  // old content.
+  const auto dir = blobtest::temp_dir("CliQuantizeUnmeasurable");
+  const auto in = write_bytes(dir, "small.imb", imb::encode_blob(blobtest::make_small_blob(imb::NumberType::float32)));
+  std::ofstream(dir + "/q.imb") << "old";
+  const CliRun r = imb("blob quantize '" + in + "' '" + dir + "/q.imb'", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(contains(r.err, "shape_mismatch")) << r.err;
+  EXPECT_EQ(slurp(dir + "/q.imb"), "old");
+}
+
+TEST(CliToC, WritesBothFilesOrNeither) {
+  const auto dir = blobtest::temp_dir("CliToCAtomic");
+  std::filesystem::create_directory(dir + "/fw.h");  // the header cannot be written
+  const CliRun r = imb("blob to-c '" + kFixedBlob + "' --name fw_blob --out '" + dir + "/fw.c'", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(contains(r.err, "fw.h")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/fw.c"));
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    EXPECT_FALSE(contains(e.path().filename().string(), ".tmp")) << e.path();
+}
+
 TEST(CliToC, RefusesACorruptBlobAndWritesSourceAndHeader) {
   const auto dir = blobtest::temp_dir("CliToC");
   const auto corrupt = write_bytes(dir, "c.imb", blobtest::with_byte_flipped(imb::read_file(kFloatBlob), 300));
@@ -230,7 +351,7 @@ TEST(CliToC, RefusesACorruptBlobAndWritesSourceAndHeader) {
   EXPECT_TRUE(contains(slurp(dir + "/fw.c"), "alignas(4) const unsigned char fw_blob[19652]"));
   EXPECT_TRUE(contains(slurp(dir + "/fw.h"), "extern const unsigned int fw_blob_len;"));
   const CliRun bad_name = imb("blob to-c '" + kFixedBlob + "' --name 9x", dir);
-  EXPECT_EQ(bad_name.exit_code, 1);
+  EXPECT_EQ(bad_name.exit_code, 2);  // a usage error (docs/cli.md)
 }
 
 TEST(CliExample, DocumentedCommandsRegenerateTheCommittedBlobs) {

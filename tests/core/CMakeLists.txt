@@ -4,7 +4,7 @@ add_library(core_test_support STATIC test_blob_builder.cpp)
 target_compile_options(core_test_support PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(core_test_support PUBLIC imbrt_core)
 
-foreach(name test_nn_forward test_fixed_point test_blob_reader test_load_network)
+foreach(name test_nn_forward test_fixed_point test_blob_reader test_load_network test_blob_format_spec)
   add_executable(${name} ${name}.cpp)
   target_compile_options(${name} PRIVATE ${IMBRT_WARNINGS})
   target_link_libraries(${name} PRIVATE core_test_support imbrt_core GTest::gtest_main)

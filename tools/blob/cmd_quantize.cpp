@@ -67,7 +67,7 @@ int run_quantize(const QuantizeOptions& opt) {
     throw std::runtime_error(opt.in + ": invalid blob: check failed: " + imbrt::to_string(st));
   if (src.number_type != NumberType::float32)
     throw std::runtime_error(opt.in + " is already fixed point (fixed16); quantize needs a float32 blob");
-  if (opt.calibration_csv.empty() && opt.samples < 1) throw std::runtime_error("--samples must be >= 1");
+  if (opt.calibration_csv.empty() && opt.samples < 1) throw cli::UsageError("--samples must be >= 1");
 
   std::unique_ptr<CsvTable> csv;
   if (!opt.calibration_csv.empty())

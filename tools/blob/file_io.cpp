@@ -48,6 +48,11 @@ void write_files_atomically(const std::vector<OutputFile>& files) {
       temps.push_back(temp_name_for(f.path));
       write_whole(temps.back(), f.bytes, f.path);
     }
+    // A directory in a target's place is the one rename failure that can be
+    // foreseen: refuse before the first rename rather than half-way.
+    for (const OutputFile& f : files)
+      if (std::filesystem::is_directory(f.path))
+        throw std::runtime_error("cannot write " + f.path + ": is a directory");
     for (std::size_t i = 0; i < files.size(); ++i) {
       if (std::rename(temps[i].c_str(), files[i].path.c_str()) != 0)
         throw std::runtime_error("cannot write " + files[i].path + ": " + std::strerror(errno));
