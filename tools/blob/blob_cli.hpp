@@ -1,10 +1,13 @@
 #pragma once
 // The `imb blob …` and `imb infer` command bodies, one file each; the
 // registration in blob_commands.cpp only wires CLI11 options to these.
-// Each returns the process exit code; errors escape as exceptions and are
-// reported by the registration wrapper as "imb <cmd>: error: <what>".
+// Each returns the process exit code; errors escape as exceptions (a bad
+// command-line value as cli::UsageError) and are reported by the registration
+// wrapper as "imb <cmd>: error: <what>" (tools/common/cli_error.hpp).
 #include <cstdint>
 #include <string>
+
+#include "tools/common/cli_error.hpp"
 
 namespace imb {
 

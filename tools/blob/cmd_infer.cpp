@@ -36,7 +36,8 @@ int run_infer(const InferOptions& opt) {
   if (table.columns > info.inputs)
     throw std::runtime_error(source + ": rows have " + std::to_string(table.columns) + " values, the " +
                              opt.network + " network takes " + std::to_string(info.inputs));
-  const InputRows outputs = run_core_network(bytes, info.role, table.rows);
+  // core_inference knows bytes, not paths: its refusals name the blob here.
+  const InputRows outputs = cli::naming_file(opt.blob, [&] { return run_core_network(bytes, info.role, table.rows); });
   // Inputs far outside the training range (e.g. 3.4e38) can overflow a float
   // network; say so instead of printing inf or nan.
   for (std::size_t r = 0; r < outputs.size(); ++r)

@@ -22,14 +22,15 @@ TEST(EvalCli, PrintsLengthsAndWritesTheTrace) {
   EXPECT_TRUE(fs::file_size(dir / "t.csv") > 100);
 }
 
-TEST(EvalCli, CorruptBlobExitsOneNamingTheCheck) {
+TEST(EvalCli, CorruptBlobExitsOneNamingTheFileAndTheCheck) {
   const fs::path dir = test::fresh_dir("eval_corrupt");
   auto bytes = encode_blob(make_example_blob(2));
   bytes[40] ^= 0x01;
   write_file((dir / "bad.imb").string(), bytes);
   const auto r = test::run_imb("eval " + (dir / "bad.imb").string());
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("imb eval: error: crc_mismatch"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("imb eval: error: " + (dir / "bad.imb").string() + ": crc_mismatch"), std::string::npos)
+      << r.output;
 }
 
 TEST(ReportCli, WritesIntoOutAndFailsClearlyOnAnEmptyFolder) {

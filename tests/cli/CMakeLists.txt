@@ -1,0 +1,11 @@
+# The imb command line as one convention (docs/cli.md): every subcommand's
+# exit codes, error lines that name the file, help texts.
+add_executable(test_cli_convention test_cli_convention.cpp)
+add_dependencies(test_cli_convention imb)
+target_compile_options(test_cli_convention PRIVATE ${IMBRT_WARNINGS})
+target_compile_definitions(test_cli_convention PRIVATE
+  IMB_EXECUTABLE="$<TARGET_FILE:imb>"
+  IMB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  IMB_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+target_link_libraries(test_cli_convention PRIVATE GTest::gtest_main)
+gtest_discover_tests(test_cli_convention)
