@@ -12,6 +12,7 @@
 #include "tools/common/run_program.hpp"
 #include "tools/train/report_commands.hpp"
 
+#include "tools/train/run_set.hpp"
 namespace imb {
 namespace fs = std::filesystem;
 
@@ -333,11 +334,14 @@ void write_report(const ReportOptions& o) {
   for (const fs::path& f : folders) runs.push_back(read_run_folder(f));
   for (const RunFolder& r : runs) warn_if_reach_disagrees(r);
   const std::vector<VariantStats> stats = aggregate_runs(runs);
+  const RunSetCheck run_set = check_run_set(o.dirs, runs, skipped, o.allow_mixed);  // run_set.hpp
+  print_run_set_check(run_set);
   const fs::path out = o.out.empty() ? o.dirs.front() : o.out;
   fs::create_directories(out);
   write_csv(out / "report.csv", stats);
   write_markdown(out / "report.md", o, stats, runs);
   write_plots(out, o, stats);
+  append_run_set_section(out / "report.md", run_set);
   if (o.render) {
     const ProgramRun plot = run_program({"gnuplot", "learning_curves.gp"}, out);
     if (!plot.succeeded())
@@ -368,6 +372,7 @@ void register_report_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", options->out, "Output folder (default: the first DIR)");
   cmd->add_option("--title", options->title, "Plot and report title");
   cmd->callback([options, &exit_code] {
+  cmd->add_flag("--allow-mixed", options->allow_mixed, "Report runs of different commits or configurations together");
     options->command = current_command_line();
     try {
       write_report(*options);

@@ -58,14 +58,24 @@ struct SweepOptions {
   bool resume = false;
   bool report = true;  // run the report on `out` when done
 };
-// Runs every variant × seed as a child `imb train`; returns the exit code.
+// Runs every variant × seed as a child `imb train` (local), or submits them as
+// one Slurm job array; returns the exit code.
 int run_sweep(const SweepOptions& options, const std::filesystem::path& imb_exe);
 
 // ---- imb report -----------------------------------------------------------
 struct CurvePoint {
+  std::string backend = "local";  // local | slurm (docs/sweep.md)
+  // Slurm only: resources of each array task (empty: Slurm's default), and
+  // whether to wait for the job (else print its id and return).
+  int cpus_per_task = 1;
+  std::string time, partition, mem;
+  bool wait = false;
+  double poll_seconds = 5;
   double x = 0;     // real-episode index, or cumulative real environment steps
   double mean = 0;  // of avg40_real over the seeds that have this point
   double stddev = 0;  // sample standard deviation (n − 1), 0 for one seed
+// `imb sweep --status DIR`: prints each run's state; 0 unless a run failed or was interrupted.
+int print_sweep_status(const std::filesystem::path& dir);
   int n = 0;
 };
 struct LevelStats {
@@ -98,6 +108,7 @@ struct ReportOptions {
 void write_report(const ReportOptions& options);
 
 // The current process's command line ("imb ..."), for provenance.
+  bool allow_mixed = false;   // report runs of different commits or configs together
 std::string current_command_line();
 
 }  // namespace imb

@@ -210,6 +210,8 @@ std::vector<fs::path> find_run_folders(const std::vector<fs::path>& args, std::v
     }
     std::vector<fs::path> inside;
     for (const auto& entry : fs::directory_iterator(arg)) {
+      // Hidden folders are sweep attempts in progress or failed (.partial-*), never results.
+      if (entry.path().filename().string().front() == '.') continue;
       if (!entry.is_directory() || !is_run_folder(entry.path())) continue;
       if (fs::exists(entry.path() / "summary.json")) inside.push_back(entry.path());
       else skipped.push_back(entry.path());

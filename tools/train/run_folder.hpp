@@ -81,7 +81,7 @@ RunFolder read_run_folder(const std::filesystem::path& dir);
 bool is_run_folder(const std::filesystem::path& dir);
 
 // Each argument that is a run folder, else the run folders directly inside it
-// (one level), sorted by name. Sub-folders without summary.json (unfinished or
+// (one level, hidden ones such as a sweep's .partial-* ignored), sorted by name. Sub-folders without summary.json (unfinished or
 // failed runs) are skipped with their path in `skipped`; an argument that is not
 // a directory, or holds no run folder at all, is an error.
 std::vector<std::filesystem::path> find_run_folders(const std::vector<std::filesystem::path>& args,

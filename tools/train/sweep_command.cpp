@@ -1,9 +1,9 @@
-// `imb sweep`: variants × seeds of `imb train`, as child processes of this same
-// binary, at most J at once; then `imb report` on the output folder.
-#include <fcntl.h>
+// `imb sweep`: variants × seeds of `imb train`, either as child processes of
+// this same binary, at most J at once (local), or as one Slurm job array
+// (slurm); then `imb report` on the output folder. Both backends run each
+// attempt the same way (sweep_plan.hpp): train into OUT/.partial-<run>-<attempt>,
+// rename to OUT/<run> when `imb train` succeeded.
 #include <sched.h>
-#include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,57 +11,23 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <stdexcept>
 #include <thread>
 
+#include "tools/common/cli_error.hpp"
 #include "tools/train/report_commands.hpp"
-
-extern char** environ;
+#include "tools/train/slurm_backend.hpp"
+#include "tools/train/sweep_plan.hpp"
+#include "tools/train/sweep_process.hpp"
+#include "tools/train/train_config.hpp"
 
 namespace imb {
 namespace fs = std::filesystem;
 
 namespace {
-
-struct SweepRun {
-  std::string variant;
-  int seed = 0;
-  fs::path dir;
-  std::string name() const { return variant + "-s" + std::to_string(seed); }
-};
-
-std::vector<std::string> train_args(const SweepOptions& o, const SweepRun& r, const fs::path& exe) {
-  std::vector<std::string> a{exe.string(), "train", "--variant", r.variant, "--seed", std::to_string(r.seed),
-                             "--episodes", std::to_string(o.episodes), "--quiet", "--out", r.dir.string()};
-  if (!o.config_file.empty()) a.insert(a.end(), {"--config", o.config_file});
-  for (const std::string& s : o.sets) a.insert(a.end(), {"--set", s});
-  return a;
-}
-
-// Starts one child with stdout and stderr going to DIR/train.log.
-pid_t spawn_train(const std::vector<std::string>& args, const fs::path& log) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  std::vector<char*> argv;
-  for (const std::string& s : args) argv.push_back(const_cast<char*>(s.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
-  return pid;
-}
-
-std::string describe_status(int status) {
-  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return std::string("killed by signal ") + strsignal(WTERMSIG(status));
-  return "status " + std::to_string(status);
-}
 
 std::string clock_text(double seconds) {
   const long s = static_cast<long>(seconds + 0.5);
@@ -78,33 +44,21 @@ int usable_cores() {
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
-}  // namespace
+struct LocalAttempt {
+  SweepRunSpec run;
+  fs::path partial;
+};
 
-int run_sweep(const SweepOptions& o, const fs::path& imb_exe) {
-  if (o.variants.empty() || o.seeds.empty()) throw std::runtime_error("nothing to run: empty --variants or --seeds");
-  if (o.episodes < 1) throw std::runtime_error("--episodes must be ≥ 1");
-  const int jobs = o.jobs > 0 ? o.jobs : usable_cores();
-
-  // Seed-major order: an early look at a half-finished sweep already compares every variant.
-  std::vector<SweepRun> pending;
-  int skipped = 0;
-  for (int seed : o.seeds)
-    for (const std::string& v : o.variants) {
-      SweepRun r{v, seed, o.out / (v + "-s" + std::to_string(seed))};
-      if (o.resume && fs::exists(r.dir / "summary.json")) { ++skipped; continue; }
-      pending.push_back(std::move(r));
-    }
+// Runs `pending` at most `jobs` at once; returns the failure messages.
+std::vector<std::string> run_local(const SweepPlan& plan, const std::vector<SweepRunSpec>& pending, int jobs) {
   const std::size_t total = pending.size();
-  std::fprintf(stderr, "imb sweep: %zu runs (%zu variants × %zu seeds, %d skipped as done), %d at once -> %s\n",
-               total, o.variants.size(), o.seeds.size(), skipped, jobs, o.out.c_str());
-
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  std::map<pid_t, SweepRun> running;
+  std::map<pid_t, LocalAttempt> running;
   std::vector<std::string> failures;
   std::size_t next = 0, done = 0;
   double last_progress = 0;
-  auto progress = [&](const char* event, const SweepRun* r) {
+  auto progress = [&](const char* event, const SweepRunSpec* r) {
     const double t = elapsed();
     std::string eta = "?";
     if (done > 0 && done < total) eta = clock_text(t / static_cast<double>(done) * static_cast<double>(total - done));
@@ -114,13 +68,12 @@ int run_sweep(const SweepOptions& o, const fs::path& imb_exe) {
                  event);
     last_progress = t;
   };
-
+  const std::string attempt = "local" + std::to_string(::getpid());
   auto fill = [&] {
     while (next < total && static_cast<int>(running.size()) < jobs) {
-      SweepRun& r = pending[next++];
-      fs::create_directories(r.dir);
-      const pid_t pid = spawn_train(train_args(o, r, imb_exe), r.dir / "train.log");
-      running.emplace(pid, r);
+      const SweepRunSpec& r = pending[next++];
+      const fs::path partial = begin_attempt(plan, r, attempt);
+      running.emplace(spawn_logged(train_argv(plan, r, partial), partial / "train.log"), LocalAttempt{r, partial});
     }
   };
   while (next < total || !running.empty()) {
@@ -128,61 +81,171 @@ int run_sweep(const SweepOptions& o, const fs::path& imb_exe) {
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
     if (pid > 0 && running.count(pid)) {
-      const SweepRun r = running.at(pid);
+      const LocalAttempt a = running.at(pid);
       running.erase(pid);
       ++done;
-      const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(r.dir / "summary.json");
+      const auto failure = finish_attempt(plan, a.run, a.partial, status);
       fill();  // start the next run before reporting, so "running" is current
-      if (!ok) {
-        failures.push_back(r.name() + " failed: " + describe_status(status) + ", see " + (r.dir / "train.log").string());
-        progress(" FAILED", &r);
-      } else {
-        progress(" finished", &r);
-      }
+      if (failure) failures.push_back(*failure);
+      progress(failure ? " FAILED" : " finished", &a.run);
       continue;
     }
     if (pid < 0 && errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
     if (elapsed() - last_progress >= 30) progress("", nullptr);
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
+  return failures;
+}
 
-  int rc = 0;
-  if (!failures.empty()) {
-    for (const std::string& f : failures) std::fprintf(stderr, "imb sweep: error: run %s\n", f.c_str());
-    rc = 1;
+// Submits `pending` as one array; with --wait, returns the failures once Slurm is done with it.
+std::vector<std::string> run_slurm(SweepPlan& plan, const std::vector<SweepRunSpec>& pending, const SweepOptions& o,
+                                   bool& finished) {
+  std::vector<int> tasks;
+  for (const SweepRunSpec& r : pending) tasks.push_back(r.task);
+  const std::string job = submit_sweep(plan, tasks, o);
+  std::fprintf(stderr, "imb sweep: submitted Slurm job %s (array %s); logs in %s\n", job.c_str(),
+               array_spec(tasks).c_str(), (plan.out / ".slurm").c_str());
+  std::printf("%s\n", job.c_str());
+  std::fflush(stdout);
+  finished = o.wait;
+  if (!o.wait) return {};
+  wait_for_slurm_job(plan, job, tasks, o.poll_seconds);
+  std::vector<std::string> failures;
+  const std::vector<RunStatus> status = status_from_files(plan);
+  for (int t : tasks) {
+    const RunStatus& s = status[static_cast<std::size_t>(t)];
+    if (s.state == RunState::done) continue;
+    failures.push_back(s.state == RunState::failed
+                           ? s.detail
+                           : s.run.name() + " " + to_string(s.state) + " after the job ended; see " +
+                                 (plan.out / ".slurm").string() + "/" + job + "_" + std::to_string(t) + ".out");
   }
-  if (o.report && failures.size() < total + skipped) {
+  return failures;
+}
+
+}  // namespace
+
+namespace {
+
+// The checks `imb train --config FILE` makes, once: a missing or bad file is
+// one error naming it, not one failed run per variant and seed.
+void check_config_file(const std::string& path) {
+  cli::naming_file(path, [&] {
+    train::TrainConfig cfg;
+    train::load_config_file(cfg, path);
+    train::validate_config(cfg);
+  });
+}
+
+}  // namespace
+
+int run_sweep(const SweepOptions& o, const fs::path& imb_exe) {
+  if (o.backend != "local" && o.backend != "slurm")
+    throw cli::UsageError("--backend must be local or slurm, got '" + o.backend + "'");
+  if (!o.config_file.empty()) check_config_file(o.config_file);
+  SweepPlan plan = plan_sweep(o, imb_exe);
+  std::vector<SweepRunSpec> pending;
+  int skipped = 0;
+  // Seed-major order: an early look at a half-finished sweep already compares every variant.
+  for (const SweepRunSpec& r : requested_runs(plan, o)) {
+    if (o.resume && run_is_done(plan, r)) { ++skipped; continue; }
+    pending.push_back(r);
+  }
+  write_manifest(plan);
+  const int jobs = o.jobs > 0 ? o.jobs : usable_cores();
+  const std::size_t total = pending.size();
+  std::fprintf(stderr, "imb sweep: %zu runs (%zu variants × %zu seeds, %d skipped as done), %s -> %s\n", total,
+               o.variants.size(), o.seeds.size(), skipped,
+               o.backend == "local" ? (std::to_string(jobs) + " at once").c_str() : "on Slurm", plan.out.c_str());
+
+  std::vector<std::string> failures;
+  bool finished = true;
+  if (total > 0 && o.backend == "slurm") failures = run_slurm(plan, pending, o, finished);
+  else if (total > 0) failures = run_local(plan, pending, jobs);
+  for (const std::string& f : failures) std::fprintf(stderr, "imb sweep: error: run %s\n", f.c_str());
+  if (finished && o.report && failures.size() < total + static_cast<std::size_t>(skipped)) {
     ReportOptions report;
-    report.dirs = {o.out};
+    report.dirs = {plan.out};
     report.command = current_command_line();
     write_report(report);
   }
-  return rc;
+  return failures.empty() ? 0 : 1;
 }
+
+int print_sweep_status(const fs::path& dir) {
+  const SweepPlan plan = read_manifest(dir);
+  const std::vector<RunStatus> status = plan.slurm_jobs.empty() ? status_from_files(plan) : slurm_status(plan);
+  std::map<RunState, int> counts;
+  for (const RunStatus& s : status) ++counts[s.state];
+  std::printf("%s: %zu runs: %d done, %d running, %d pending, %d failed, %d interrupted, %d not started\n",
+              plan.out.c_str(), status.size(), counts[RunState::done], counts[RunState::running],
+              counts[RunState::pending], counts[RunState::failed], counts[RunState::interrupted],
+              counts[RunState::not_started]);
+  for (const RunStatus& s : status)
+    std::printf("  task %-3d %-20s %-11s %s\n", s.run.task, s.run.name().c_str(), to_string(s.state),
+                s.detail.c_str());
+  return counts[RunState::failed] + counts[RunState::interrupted] > 0 ? 1 : 0;
+}
+
+namespace {
+
+fs::path this_executable() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find this executable: " + ec.message());
+  return exe;
+}
+
+// The attempt tag of a Slurm array task: its own job id (the same on a requeue,
+// whose stale partial folder begin_attempt then removes).
+std::string slurm_attempt_tag() {
+  const char* job = std::getenv("SLURM_JOB_ID");
+  return job && *job ? std::string("slurm") + job : "task" + std::to_string(::getpid());
+}
+
+void register_sweep_task_command(CLI::App& app, int& exit_code) {
+  auto dir = std::make_shared<fs::path>();
+  auto task = std::make_shared<int>(-1);
+  CLI::App* cmd = app.add_subcommand("sweep-task", "One run of a sweep folder (the body of a Slurm array task)");
+  cmd->group("");  // internal: not listed in --help
+  cmd->add_option("dir", *dir, "Sweep folder (holds sweep.json)")->required();
+  cmd->add_option("task", *task, "Task id = index in sweep.json's runs")->required();
+  cmd->callback([dir, task, &exit_code] {
+    exit_code = cli::run_reported("sweep-task", [&] { return run_sweep_task(*dir, *task, slurm_attempt_tag()); });
+  });
+}
+
+}  // namespace
 
 void register_sweep_command(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<SweepOptions>();
-  CLI::App* cmd = app.add_subcommand("sweep", "Run imb train for variants × seeds in parallel, then imb report");
+  auto status_dir = std::make_shared<fs::path>();
+  CLI::App* cmd = app.add_subcommand("sweep", "Run imb train for variants × seeds in parallel or on Slurm, then imb report");
   cmd->add_option("--variants", o->variants, "Comma-separated variants")->delimiter(',')->capture_default_str();
   cmd->add_option("--seeds", o->seeds, "Comma-separated seeds")->delimiter(',')->capture_default_str();
   cmd->add_option("--episodes", o->episodes, "Real episodes per run")->capture_default_str();
   cmd->add_option("--out", o->out, "Output folder; runs go to OUT/<variant>-s<seed>")->capture_default_str();
-  cmd->add_option("--jobs,-j", o->jobs, "Runs at once (default: number of cores)");
+  cmd->add_option("--jobs,-j", o->jobs, "Local backend: runs at once (default: number of cores)");
   cmd->add_option("--config", o->config_file, "Config file passed to every run");
-  cmd->add_option("--set", o->sets, "key=value override passed to every run (repeatable)");
-  cmd->add_flag("--resume", o->resume, "Skip runs whose summary.json exists");
-  cmd->add_flag("--report,!--no-report", o->report, "Run imb report on OUT at the end (default on)");
-  cmd->callback([o, &exit_code] {
-    try {
-      std::error_code ec;
-      const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-      if (ec) throw std::runtime_error("cannot find this executable: " + ec.message());
-      exit_code = run_sweep(*o, exe);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "imb sweep: error: %s\n", e.what());
-      exit_code = 1;
-    }
+  cmd->add_option("--set", o->sets, "Override a config key in every run: --set key=value (repeatable)");
+  cmd->add_flag("--resume", o->resume, "Skip runs whose run folder is complete");
+  // Reporting is on by default; one flag turns it off (a "--report,!--no-report"
+  // pair made CLI11 print "--no-report{false}" next to "(default on)").
+  cmd->add_flag_callback("--no-report", [o] { o->report = false; }, "Skip the imb report on OUT at the end");
+  cmd->add_option("--backend", o->backend, "Backend: local (child processes) or slurm (one job array)")->capture_default_str();
+  cmd->add_option("--cpus-per-task", o->cpus_per_task, "Slurm: CPUs of each array task")->capture_default_str();
+  cmd->add_option("--time", o->time, "Slurm: time limit of each task (sbatch --time)");
+  cmd->add_option("--partition", o->partition, "Slurm: partition (sbatch --partition)");
+  cmd->add_option("--mem", o->mem, "Slurm: memory of each task (sbatch --mem)");
+  cmd->add_flag("--wait", o->wait, "Slurm: wait for the job, with progress, then report (default: print the job id)");
+  cmd->add_option("--poll", o->poll_seconds, "Slurm --wait: seconds between squeue polls")->capture_default_str();
+  cmd->add_option("--status", *status_dir, "Print the state of every run of sweep folder DIR and exit");
+  cmd->callback([o, status_dir, &exit_code] {
+    exit_code = cli::run_reported("sweep", [&] {
+      return status_dir->empty() ? run_sweep(*o, this_executable()) : print_sweep_status(*status_dir);
+    });
   });
+  register_sweep_task_command(app, exit_code);
 }
 
 }  // namespace imb

@@ -1,5 +1,5 @@
 // `imb sweep` on a tiny workload of the real `imb train`: parallel children,
-// logs, resume, failure reporting, and the report at the end.
+// logs, resume, failure reporting, --status, and the report at the end.
 #include <gtest/gtest.h>
 
 #include "tests/train/report/run_imb.hpp"
@@ -32,6 +32,10 @@ TEST(SweepCli, RunsEverySeedLogsResumesAndReports) {
   EXPECT_NE(r.output.find("0 runs"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("2 skipped"), std::string::npos) << r.output;
   EXPECT_EQ(fs::last_write_time(out / "ddpg-s1" / "summary.json"), before);
+
+  r = test::run_imb("sweep --status " + out.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("2 runs: 2 done, 0 running"), std::string::npos) << r.output;
 }
 
 TEST(SweepCli, AFailedRunMakesTheSweepFailAndIsNamed) {
@@ -39,7 +43,28 @@ TEST(SweepCli, AFailedRunMakesTheSweepFailAndIsNamed) {
   const auto r = test::run_imb("sweep --episodes 1 --variants no-such-variant --seeds 7 --out " + out.string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("run no-such-variant-s7 failed"), std::string::npos) << r.output;
-  EXPECT_TRUE(fs::exists(out / "no-such-variant-s7" / "train.log"));
+  // Nothing a report would read as a result; the log stays in the failed attempt.
+  EXPECT_FALSE(fs::exists(out / "no-such-variant-s7"));
+  int attempts = 0;
+  for (const auto& e : fs::directory_iterator(out))
+    if (e.path().filename().string().rfind(".partial-no-such-variant-s7-local", 0) == 0) {
+      ++attempts;
+      EXPECT_TRUE(fs::exists(e.path() / "train.log"));
+      EXPECT_TRUE(fs::exists(e.path() / "FAILED"));
+    }
+  EXPECT_EQ(attempts, 1);
+
+  const auto status = test::run_imb("sweep --status " + out.string());
+  EXPECT_EQ(status.exit_code, 1) << status.output;
+  EXPECT_NE(status.output.find("1 runs: 0 done, 0 running, 0 pending, 1 failed"), std::string::npos) << status.output;
+  EXPECT_NE(status.output.find("no-such-variant-s7 failed: exit code"), std::string::npos) << status.output;
+}
+
+TEST(SweepCli, RefusesAnUnknownBackendAsAUsageError) {
+  const fs::path out = test::fresh_dir("sweep_backend") / "sweep";
+  const auto r = test::run_imb("sweep --backend pbs --episodes 1 --variants ddpg --seeds 1 --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--backend must be local or slurm"), std::string::npos) << r.output;
 }
 
 }  // namespace
