@@ -13,6 +13,7 @@
 #include "core/blob/load_network.hpp"
 #include "core/models/cartpole.hpp"
 #include "tools/blob/blob_codec.hpp"
+#include "tools/common/cli_error.hpp"
 #include "tools/plant/cartpole.hpp"
 #include "tools/train/report_commands.hpp"
 
@@ -61,7 +62,7 @@ void run_episodes(const imbrt::BlobView& view, const EvalOptions& o, EvalResult&
 }  // namespace
 
 EvalResult evaluate_blob(const std::vector<std::uint8_t>& blob, const EvalOptions& o) {
-  if (o.episodes < 1) throw std::runtime_error("invalid_argument: --episodes must be >= 1");
+  if (o.episodes < 1) throw cli::UsageError("--episodes must be >= 1");
   imbrt::BlobView view;
   const auto bytes = std::as_bytes(std::span<const std::uint8_t>(blob));
   if (const imbrt::Status s = imbrt::parse_blob(bytes, view); s != imbrt::Status::ok)
@@ -90,6 +91,29 @@ void write_trace_csv(const std::filesystem::path& file, const std::vector<TraceR
   if (std::fflush(f.get()) != 0 || std::ferror(f.get())) throw std::runtime_error("write error on " + file.string());
 }
 
+namespace {
+
+// One line per episode, then the summary line.
+void print_eval_summary(const EvalResult& r, const EvalOptions& o) {
+  const int limit = plant::CartPoleParams{}.max_steps;
+  long sum = 0;
+  int lo = r.lengths.front(), hi = r.lengths.front(), full = 0;
+  for (std::size_t i = 0; i < r.lengths.size(); ++i) {
+    std::printf("episode %zu: %d steps\n", i + 1, r.lengths[i]);
+    sum += r.lengths[i];
+    lo = std::min(lo, r.lengths[i]);
+    hi = std::max(hi, r.lengths[i]);
+    full += r.lengths[i] >= limit ? 1 : 0;
+  }
+  std::printf("%zu episodes: mean %.1f, min %d, max %d steps, %d/%zu reached the %d-step limit "
+              "(%s actor, action_scale %g N, friction %g, seed %llu)\n",
+              r.lengths.size(), static_cast<double>(sum) / static_cast<double>(r.lengths.size()), lo, hi, full,
+              r.lengths.size(), limit, r.fixed_point ? "fixed16" : "float32", static_cast<double>(r.action_scale),
+              o.friction, static_cast<unsigned long long>(o.seed));
+}
+
+}  // namespace
+
 void register_eval_command(CLI::App& app, int& exit_code) {
   struct Args {
     std::string blob, trace;
@@ -104,30 +128,13 @@ void register_eval_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--fixed", a->options.fixed, "Require a fixed-point blob (CartpoleActor<Fixed16>)");
   cmd->add_option("--friction", a->options.friction, "Cart friction b of the plant")->capture_default_str();
   cmd->callback([a, &exit_code] {
-    try {
+    exit_code = cli::run_reported("eval", [&] {
       a->options.record_trace = !a->trace.empty();
-      const EvalResult r = evaluate_blob(read_file(a->blob), a->options);
+      const EvalResult r = cli::naming_file(a->blob, [&] { return evaluate_blob(read_file(a->blob), a->options); });
       if (!a->trace.empty()) write_trace_csv(a->trace, r.trace);
-      const int limit = plant::CartPoleParams{}.max_steps;
-      long sum = 0;
-      int lo = r.lengths.front(), hi = r.lengths.front(), full = 0;
-      for (std::size_t i = 0; i < r.lengths.size(); ++i) {
-        std::printf("episode %zu: %d steps\n", i + 1, r.lengths[i]);
-        sum += r.lengths[i];
-        lo = std::min(lo, r.lengths[i]);
-        hi = std::max(hi, r.lengths[i]);
-        full += r.lengths[i] >= limit ? 1 : 0;
-      }
-      std::printf("%zu episodes: mean %.1f, min %d, max %d steps, %d/%zu reached the %d-step limit "
-                  "(%s actor, action_scale %g N, friction %g, seed %llu)\n",
-                  r.lengths.size(), static_cast<double>(sum) / static_cast<double>(r.lengths.size()), lo, hi, full,
-                  r.lengths.size(), limit, r.fixed_point ? "fixed16" : "float32",
-                  static_cast<double>(r.action_scale), a->options.friction,
-                  static_cast<unsigned long long>(a->options.seed));
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "imb eval: error: %s\n", e.what());
-      exit_code = 1;
-    }
+      print_eval_summary(r, a->options);
+      return cli::kExitSuccess;
+    });
   });
 }
 

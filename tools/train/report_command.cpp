@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "tools/common/run_program.hpp"
+#include "tools/common/cli_error.hpp"
 #include "tools/train/report_commands.hpp"
 
 #include "tools/train/run_set.hpp"
@@ -374,12 +375,10 @@ void register_report_command(CLI::App& app, int& exit_code) {
   cmd->callback([options, &exit_code] {
   cmd->add_flag("--allow-mixed", options->allow_mixed, "Report runs of different commits or configurations together");
     options->command = current_command_line();
-    try {
+    exit_code = cli::run_reported("report", [&] {
       write_report(*options);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "imb report: error: %s\n", e.what());
-      exit_code = 1;
-    }
+      return cli::kExitSuccess;
+    });
   });
 }
 

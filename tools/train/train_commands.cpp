@@ -2,9 +2,11 @@
 // and report): command-line front end of the trainer.
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "tools/common/cli_error.hpp"
 #include "tools/imb/commands.hpp"
 #include "tools/train/train_config.hpp"
 #include "tools/train/train_run.hpp"
@@ -27,14 +29,21 @@ struct TrainArgs {
   bool quiet = false;
 };
 
-int run_train(CLI::App& cmd, const TrainArgs& a) {
+// The configuration a command line asks for: the file's values (a bad file
+// is a refused input, exit 1), then --set and the flags (a bad value there
+// is a usage error, exit 2).
+train::TrainConfig resolve_config(CLI::App& cmd, const TrainArgs& a) {
   train::TrainConfig cfg;
+  if (!a.config.empty()) {
+    cli::naming_file(a.config, [&] {
+      train::load_config_file(cfg, a.config);
+      train::validate_config(cfg);
+    });
+  }
   try {
-    if (!a.config.empty()) train::load_config_file(cfg, a.config);
     for (const auto& s : a.sets) {
       const auto eq = s.find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw std::invalid_argument("--set expects key=value, got '" + s + "'");
+      if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--set expects key=value, got '" + s + "'");
       train::set_config_value(cfg, s.substr(0, eq), s.substr(eq + 1));
     }
     if (cmd.count("--variant")) cfg.variant = a.variant;
@@ -42,42 +51,43 @@ int run_train(CLI::App& cmd, const TrainArgs& a) {
     if (cmd.count("--episodes")) cfg.episodes = a.episodes;
     if (cmd.count("--max-minutes")) cfg.max_minutes = a.max_minutes;
     train::validate_config(cfg);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "imb train: error: %s\n", e.what());
-    return 2;
+  } catch (const std::invalid_argument& e) {
+    throw cli::UsageError(e.what());
   }
+  return cfg;
+}
+
+int run_train(CLI::App& cmd, const TrainArgs& a) {
+  const train::TrainConfig cfg = resolve_config(cmd, a);
   train::RunOptions opt;
   opt.out_dir = a.out.empty() ? "runs/" + cfg.variant + "-s" + std::to_string(cfg.seed) : a.out;
   opt.config_file = a.config;
   opt.progress = !a.quiet;
-  try {
-    const auto s = train::run_training(cfg, opt);
-    std::fprintf(stderr,
-                 "imb train: %s seed %lld: %d real + %d simulated episodes, final avg40 %.1f, best "
-                 "%.1f, %.1f s -> %s\n",
-                 cfg.variant.c_str(), static_cast<long long>(cfg.seed), s.real_episodes,
-                 s.sim_episodes, s.final_avg40, s.best_avg40, s.wall_s, opt.out_dir.string().c_str());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "imb train: error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+  const auto s = train::run_training(cfg, opt);
+  std::fprintf(stderr,
+               "imb train: %s seed %lld: %d real + %d simulated episodes, final avg40 %.1f, best "
+               "%.1f, %.1f s -> %s\n",
+               cfg.variant.c_str(), static_cast<long long>(cfg.seed), s.real_episodes, s.sim_episodes,
+               s.final_avg40, s.best_avg40, s.wall_s, opt.out_dir.string().c_str());
+  return cli::kExitSuccess;
 }
 
 }  // namespace
 
 void register_train_commands(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<TrainArgs>();
-  CLI::App* cmd = app.add_subcommand("train", "train a cart-pole controller (DDPG / IMB-DDPG variants)");
-  cmd->add_option("--variant", args->variant, "ddpg | mb-const | mb-var | mb-var-seb | imb (default imb)");
-  cmd->add_option("--seed", args->seed, "random seed (default 10)");
-  cmd->add_option("--episodes", args->episodes, "real episodes (default 500)");
-  cmd->add_option("--out", args->out, "run folder (default runs/<variant>-s<seed>)");
+  CLI::App* cmd = app.add_subcommand("train", "Train a cart-pole controller (DDPG / IMB-DDPG variants)");
+  cmd->add_option("--variant", args->variant, "Variant: ddpg | mb-const | mb-var | mb-var-seb | imb (default imb)");
+  cmd->add_option("--seed", args->seed, "Random seed (default 10)");
+  cmd->add_option("--episodes", args->episodes, "Real episodes (default 500)");
+  cmd->add_option("--out", args->out, "Run folder (default runs/<variant>-s<seed>)");
   cmd->add_option("--config", args->config, "TOML configuration file");
-  cmd->add_option("--set", args->sets, "override a config key: --set ddpg.batch=128 (repeatable)");
-  cmd->add_flag("--quiet", args->quiet, "no live progress");
-  cmd->add_option("--max-minutes", args->max_minutes, "stop after this many minutes of training");
-  cmd->callback([cmd, args, &exit_code] { exit_code = run_train(*cmd, *args); });
+  cmd->add_option("--set", args->sets, "Override a config key: --set ddpg.batch=128 (repeatable)");
+  cmd->add_flag("--quiet", args->quiet, "No live progress");
+  cmd->add_option("--max-minutes", args->max_minutes, "Stop after this many minutes of training");
+  cmd->callback([cmd, args, &exit_code] {
+    exit_code = cli::run_reported("train", [&] { return run_train(*cmd, *args); });
+  });
 #ifdef IMB_HAVE_REPORT_COMMANDS
   register_eval_command(app, exit_code);
   register_sweep_command(app, exit_code);
