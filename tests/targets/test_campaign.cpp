@@ -11,6 +11,7 @@
 
 #include "tests/targets/synthetic_blob.hpp"
 #include "tools/campaign/campaign.hpp"
+#include "tools/common/cli_error.hpp"
 #include "tools/imb/commands.hpp"
 
 namespace imb::campaign {
@@ -198,8 +199,21 @@ TEST(CampaignFlags, StepsTooShortForTheSweepIsRefusedBeforeAnyRun) {
   EXPECT_NO_THROW(validate_options(opt));
   int exit_code = 0;
   EXPECT_EQ(parse_campaign({"--blob", opt.blob_path, "--out", opt.out_dir, "--steps", "150"}, exit_code), "");
-  EXPECT_EQ(exit_code, 1);
-  EXPECT_FALSE(fs::exists(fs::path(opt.out_dir) / "campaign.md"));
+  EXPECT_EQ(exit_code, cli::kExitUsage);
+  EXPECT_FALSE(fs::exists(opt.out_dir)) << "refused, yet it created the output folder";
+}
+
+TEST(CampaignFlags, TheSeedGivenIsTheSeedUsed) {
+  const CampaignOptions opt = small_run("seed");
+  int exit_code = -1;
+  const std::string err = parse_campaign(
+      {"--blob", opt.blob_path, "--out", opt.out_dir, "--scenario", opt.scenario_files[0], "--episodes", "1",
+       "--steps", "310", "--sweep-lengths", "10", "--seed", "18446744073709551615"},
+      exit_code);
+  ASSERT_EQ(err, "");
+  ASSERT_EQ(exit_code, 0);
+  const std::string md = slurp(fs::path(opt.out_dir) / "campaign.md");
+  EXPECT_NE(md.find("--seed 18446744073709551615 "), std::string::npos) << md.substr(0, 300);
 }
 
 TEST(CampaignFlags, SeedIsADecimalUint64) {

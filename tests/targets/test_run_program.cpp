@@ -49,6 +49,12 @@ TEST(RunProgram, ExitStatusAndMissingProgramAreReported) {
   EXPECT_FALSE(run_program({"true"}, fs::temp_directory_path() / "imbrt-no-such-dir").succeeded());
 }
 
+TEST(RunProgram, QueriesDiscardTheProgramsErrors) {
+  testing::internal::CaptureStderr();
+  EXPECT_FALSE(program_first_line({"sh", "-c", "echo noise >&2; exit 1"}).has_value());
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+}
+
 TEST(RunProgram, OutputIsCaptured) {
   EXPECT_EQ(program_first_line({"echo", "one", "two"}).value_or(""), "one two");
   EXPECT_EQ(run_program({"printf", "%s|", kHostile}, {}, true).output, kHostile + "|");

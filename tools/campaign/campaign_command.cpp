@@ -46,8 +46,9 @@ void register_campaign_commands(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(1, campaign::kMaxEpisodes));
   cmd->add_option("--runtime", opt->runtime_path, "TOML overrides of the runtime thresholds (docs/runtime.md)");
   cmd->add_option("--out", opt->out_dir, "Output directory")->required();
-  cmd->callback([opt, strategies, &exit_code, &app]() {
+  cmd->callback([opt, strategies, seed_text, &exit_code, &app]() {
     exit_code = cli::run_reported("campaign", [&] {
+      opt->seed = campaign::parse_seed(*seed_text);
       if (!strategies->empty()) {
         opt->strategies.clear();
         for (const auto& s : *strategies) {
@@ -56,7 +57,11 @@ void register_campaign_commands(CLI::App& app, int& exit_code) {
           opt->strategies.push_back(st);
         }
       }
-      if (opt->steps < 1) throw cli::UsageError("--steps must be at least 1");
+      try {
+        campaign::validate_options(*opt);  // before anything is created or run
+      } catch (const std::runtime_error& e) {
+        throw cli::UsageError(e.what());
+      }
       std::ostringstream line;
       line << "imb campaign --blob " << opt->blob_path;
       for (const auto& s : opt->scenario_files) line << " --scenario " << s;

@@ -40,7 +40,7 @@ std::uint64_t parse_seed(const std::string& text) {
       !text.empty() && std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
   if (!digits_only || ec != std::errc{} || end != text.data() + text.size())
-    throw std::invalid_argument("--seed '" + text + "' must be a decimal integer in [0, 18446744073709551615]");
+    throw std::invalid_argument("'" + text + "' is not a decimal integer in [0, 18446744073709551615]");
   return v;
 }
 

@@ -48,7 +48,7 @@ std::string drain(int fd) {
 }  // namespace
 
 ProgramRun run_program(const std::vector<std::string>& argv, const std::filesystem::path& working_dir,
-                       bool capture_output) {
+                       bool capture_output, ErrorOutput errors) {
   if (argv.empty() || argv.front().empty()) throw std::invalid_argument("run_program: no program given");
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -56,6 +56,8 @@ ProgramRun run_program(const std::vector<std::string>& argv, const std::filesyst
 
   SpawnActions fa;
   if (!working_dir.empty()) posix_spawn_file_actions_addchdir_np(&fa.actions, working_dir.c_str());
+  if (errors == ErrorOutput::discarded)
+    posix_spawn_file_actions_addopen(&fa.actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
   int pipe_fds[2] = {-1, -1};
   if (capture_output) {
     if (pipe2(pipe_fds, O_CLOEXEC) != 0) return {};
@@ -79,7 +81,7 @@ ProgramRun run_program(const std::vector<std::string>& argv, const std::filesyst
 
 std::optional<std::string> program_first_line(const std::vector<std::string>& argv,
                                               const std::filesystem::path& working_dir) {
-  const ProgramRun run = run_program(argv, working_dir, true);
+  const ProgramRun run = run_program(argv, working_dir, true, ErrorOutput::discarded);
   if (!run.succeeded()) return std::nullopt;
   std::string line = run.output.substr(0, run.output.find('\n'));
   while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();

@@ -16,13 +16,17 @@ struct ProgramRun {
   bool succeeded() const { return started && exit_status == 0; }
 };
 
+enum class ErrorOutput { shown, discarded };
+
 // `argv[0]` is the program. Runs it in `working_dir` (empty: the current
 // directory), waits for it, and captures its standard output when asked;
-// standard error stays the caller's. Throws std::invalid_argument on an empty argv.
+// standard error stays the caller's unless discarded. Throws
+// std::invalid_argument on an empty argv.
 ProgramRun run_program(const std::vector<std::string>& argv, const std::filesystem::path& working_dir = {},
-                       bool capture_output = false);
+                       bool capture_output = false, ErrorOutput errors = ErrorOutput::shown);
 
-// The first line of a program's standard output, if it ran and succeeded.
+// The first line of a program's standard output, if it ran and succeeded; a
+// query, so the program's standard error is discarded.
 std::optional<std::string> program_first_line(const std::vector<std::string>& argv,
                                               const std::filesystem::path& working_dir = {});
 
