@@ -1,30 +1,62 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer target for the blob reader/loader (preset `fuzz`,
-# clang, build/fuzz) and runs it; exits non-zero on any crash, leak or UB.
-#   scripts/fuzz.sh          5 minutes (FUZZ_SECONDS to change)
-#   scripts/fuzz.sh --ci     short run for CI: 30 s or 100,000 executions
+# Builds the libFuzzer targets (preset `fuzz`: clang, build/fuzz) and runs
+# each in turn; exits non-zero on the first crash, leak, UB, timeout or broken
+# invariant (the reproducer is left in <build>/fuzz_artifacts/).
+#   scripts/fuzz.sh [TARGET…]        120 s per target (FUZZ_SECONDS to change)
+#   scripts/fuzz.sh --ci [TARGET…]   short CI run: 12 s per target, 25 s for the
+#                                    blob reader (FUZZ_CI_SECONDS to change)
+# TARGET is a name without the fuzz_ prefix (blob_reader, frame_receiver, …);
+# default: all of them. FUZZ_BUILD_DIR overrides the build directory.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+targets_all=(blob_reader frame_receiver control_step csv_reader scenario runtime_overrides train_config)
+
+ci=0
 if [ "${1:-}" = "--ci" ]; then
-  limits=(-max_total_time=30 -runs=100000)
-else
-  limits=(-max_total_time="${FUZZ_SECONDS:-300}")
+  ci=1
+  shift
 fi
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=("${targets_all[@]}")
 
-cmake --preset fuzz >/dev/null
-cmake --build --preset fuzz --target fuzz_blob_reader
+seconds_for() {
+  if [ $ci = 0 ]; then
+    echo "${FUZZ_SECONDS:-120}"
+  elif [ "$1" = blob_reader ]; then
+    echo "${FUZZ_CI_SECONDS:-25}"
+  else
+    echo "${FUZZ_CI_SECONDS:-12}"
+  fi
+}
 
-build=build/fuzz
-corpus=$build/fuzz_corpus/blob     # grows across runs; seeds are added below
+# Seeds: inputs the parsers accept, so mutations start from valid structure.
+seed_files() {
+  case "$1" in
+    blob_reader) echo "$build"/fuzz_seeds/blob/*.imb tests/data/*.imb ;;
+    csv_reader) echo tests/data/*.csv ;;
+    scenario | runtime_overrides) echo targets/fault_host/scenarios/*.toml ;;
+    train_config) ls bench/results/training/runs/*/config.toml 2>/dev/null | head -n 3 ;;
+    *) ;;
+  esac
+}
+
+build=${FUZZ_BUILD_DIR:-build/fuzz}
+cmake --preset fuzz -B "$build" >/dev/null
+cmake --build "$build" --target "${targets[@]/#/fuzz_}"
+
 artifacts=$build/fuzz_artifacts/
-mkdir -p "$corpus" "$artifacts"
-cp -n "$build"/fuzz_seeds/blob/*.imb "$corpus"/
-# Valid blobs produced by the host tools, when present, are good seeds too.
-for f in tests/data/*.imb; do
-  [ -e "$f" ] && cp -n "$f" "$corpus"/
+scratch=$build/fuzz_scratch   # the file-based parsers' per-process input file
+mkdir -p "$artifacts" "$scratch"
+for t in "${targets[@]}"; do
+  corpus=$build/fuzz_corpus/$t   # grows across runs
+  mkdir -p "$corpus"
+  for f in $(seed_files "$t"); do
+    [ -e "$f" ] && cp -n "$f" "$corpus"/
+  done
+  s=$(seconds_for "$t")
+  echo "fuzz: running fuzz_$t for ${s} s"
+  TMPDIR=$scratch "$build/bin/fuzz_$t" -max_total_time="$s" -timeout=10 -rss_limit_mb=2048 \
+    -artifact_prefix="$artifacts" -print_final_stats=1 "$corpus"
 done
-
-echo "fuzz: running fuzz_blob_reader ${limits[*]}"
-"$build"/bin/fuzz_blob_reader "${limits[@]}" -artifact_prefix="$artifacts" -print_final_stats=1 "$corpus"
-echo "fuzz: no crash"
+echo "fuzz: no crash in ${targets[*]}"

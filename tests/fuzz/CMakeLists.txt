@@ -1,27 +1,52 @@
-# libFuzzer targets (configure with the `fuzz` preset: clang++, -DIMBRT_FUZZ=ON).
-# fuzz_blob_reader feeds arbitrary bytes to parse_blob and, when they parse,
-# to load_network / load_networks and a forward pass of the cart-pole models.
+# libFuzzer targets (configure with the `fuzz` preset: clang++, -DIMBRT_FUZZ=ON);
+# scripts/fuzz.sh builds and runs them all.
+#   fuzz_blob_reader        arbitrary bytes -> parse_blob, load_network(s), forward passes
+#   fuzz_frame_receiver     sensor frames of any size and content -> FrameReceiver
+#   fuzz_control_step       sample/timestamp sequences -> ControlStep (command invariants)
+#   fuzz_csv_reader         text -> the blob tools' CSV reader
+#   fuzz_scenario           TOML -> fault scenario and scenario-set parsers
+#   fuzz_runtime_overrides  TOML -> `imb campaign` runtime overrides
+#   fuzz_train_config       TOML / key=value -> the trainer's configuration
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "IMBRT_FUZZ needs clang++ (libFuzzer): use the `fuzz` preset")
 endif()
 
 set(IMBRT_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 
-add_executable(fuzz_blob_reader fuzz_blob_reader.cpp)
-target_compile_options(fuzz_blob_reader PRIVATE ${IMBRT_WARNINGS} ${IMBRT_FUZZ_FLAGS})
-target_link_options(fuzz_blob_reader PRIVATE ${IMBRT_FUZZ_FLAGS})
-target_link_libraries(fuzz_blob_reader PRIVATE imbrt_core)
+# The host parsers are compiled into each target with the fuzz flags (so they
+# are instrumented), toml++ in its header-only form for the same reason.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED tomlplusplus)
 
-# Seed corpus: valid float and fixed blobs (cart-pole and small shapes),
-# written at build time by the tests' blob builder.
-add_executable(make_fuzz_seeds make_fuzz_seeds.cpp ${PROJECT_SOURCE_DIR}/tests/core/test_blob_builder.cpp)
+function(imbrt_fuzz_target name)
+  add_executable(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE ${IMBRT_WARNINGS} ${IMBRT_FUZZ_FLAGS})
+  target_link_options(${name} PRIVATE ${IMBRT_FUZZ_FLAGS})
+  target_link_libraries(${name} PRIVATE imbrt_core)
+  target_include_directories(${name} PRIVATE ${TOMLPP_INCLUDE_DIRS})
+  target_compile_definitions(${name} PRIVATE TOML_HEADER_ONLY=1 TOML_SHARED_LIB=0)
+  add_dependencies(${name} fuzz_seeds)
+endfunction()
+
+set(SRC ${PROJECT_SOURCE_DIR})
+imbrt_fuzz_target(fuzz_blob_reader fuzz_blob_reader.cpp)
+imbrt_fuzz_target(fuzz_frame_receiver fuzz_frame_receiver.cpp)
+imbrt_fuzz_target(fuzz_control_step fuzz_control_step.cpp ${SRC}/tests/core/test_blob_builder.cpp)
+imbrt_fuzz_target(fuzz_csv_reader fuzz_csv_reader.cpp ${SRC}/tools/blob/csv_input.cpp)
+imbrt_fuzz_target(fuzz_scenario fuzz_scenario.cpp ${SRC}/targets/fault_host/scenario.cpp)
+imbrt_fuzz_target(fuzz_runtime_overrides fuzz_runtime_overrides.cpp ${SRC}/tools/campaign/runtime_overrides.cpp)
+imbrt_fuzz_target(fuzz_train_config fuzz_train_config.cpp ${SRC}/tools/train/train_config.cpp)
+
+# Seed blobs, written at build time by the tests' blob builder: valid float and
+# fixed blobs, cart-pole and small shapes. (scripts/fuzz.sh seeds the text
+# parsers with the repository's own scenarios, CSV files and configs.)
+add_executable(make_fuzz_seeds make_fuzz_seeds.cpp ${SRC}/tests/core/test_blob_builder.cpp)
 target_link_libraries(make_fuzz_seeds PRIVATE imbrt_core)
-set(IMBRT_FUZZ_SEEDS ${CMAKE_BINARY_DIR}/fuzz_seeds/blob)
+set(IMBRT_FUZZ_SEEDS ${CMAKE_BINARY_DIR}/fuzz_seeds)
 add_custom_command(
-  OUTPUT ${IMBRT_FUZZ_SEEDS}/cartpole_float.imb
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${IMBRT_FUZZ_SEEDS}
+  OUTPUT ${IMBRT_FUZZ_SEEDS}/blob/cartpole_float.imb
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${IMBRT_FUZZ_SEEDS}/blob
   COMMAND make_fuzz_seeds ${IMBRT_FUZZ_SEEDS}
   DEPENDS make_fuzz_seeds
   COMMENT "Writing fuzz seed blobs")
-add_custom_target(fuzz_seeds DEPENDS ${IMBRT_FUZZ_SEEDS}/cartpole_float.imb)
-add_dependencies(fuzz_blob_reader fuzz_seeds)
+add_custom_target(fuzz_seeds DEPENDS ${IMBRT_FUZZ_SEEDS}/blob/cartpole_float.imb)

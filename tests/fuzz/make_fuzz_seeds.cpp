@@ -1,4 +1,4 @@
-// Writes valid seed blobs for fuzz_blob_reader into the directory given.
+// Writes valid seed blobs for fuzz_blob_reader into DIR/blob.
 #include <cstdio>
 #include <random>
 #include <string>
@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: make_fuzz_seeds DIR\n");
     return 2;
   }
-  const std::string dir = argv[1];
+  const std::string dir = std::string(argv[1]) + "/blob";
   test::TestBlob small_float = test::cartpole_float_blob(2);
   small_float.networks = {small_float.networks[2]};
   test::TestBlob small_fixed = test::cartpole_fixed_blob(2);

@@ -1,0 +1,17 @@
+// libFuzzer target: `imb campaign --runtime` override files
+// (tools/campaign/runtime_overrides.cpp). Any file either yields a
+// ControlConfig or is refused with a std::exception.
+#include <exception>
+
+#include "tests/fuzz/fuzz_temp_file.hpp"
+#include "tools/campaign/campaign.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string& path = fuzz::scratch_path("overrides", ".toml");
+  fuzz::write_scratch(path, data, size);
+  try {
+    (void)imb::campaign::load_runtime_overrides(path, imbrt::ControlConfig{});
+  } catch (const std::exception&) {
+  }
+  return 0;
+}
