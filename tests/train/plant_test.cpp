@@ -107,7 +107,9 @@ TEST(CartPole, TruncatesExactlyAtMaxStepsWithoutTerminating) {
     r = plant.step(imb::plant::lqr_action(k, plant.state()));
     ++steps;
     ASSERT_FALSE(r.terminated) << "fell at step " << steps;
-    if (steps < p.max_steps) ASSERT_FALSE(r.truncated) << "step " << steps;
+    if (steps < p.max_steps) {
+      ASSERT_FALSE(r.truncated) << "step " << steps;
+    }
   } while (!r.truncated);
   EXPECT_EQ(steps, p.max_steps);
   EXPECT_TRUE(plant.done());
