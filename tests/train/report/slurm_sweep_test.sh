@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The same small sweep (2 variants × 2 seeds × 5 episodes) through the local
 # backend and through a real Slurm (sbatch, job array, squeue): the run folders
-# must be equal bit for bit, except train.log (it names the attempt folder).
+# must be equal bit for bit, except train.log (it names the attempt folder);
+# then a task requeued mid-training must re-run cleanly to the same folder.
 # Needs a running cluster: `scripts/slurm-local.sh start`, or run everything with
 # `scripts/slurm-local.sh test BUILD_DIR`. Without one it skips (exit 77), unless
 # IMB_REQUIRE_SLURM is set. Usage: slurm_sweep_test.sh path/to/imb
@@ -49,3 +50,30 @@ for run in "${runs[@]}"; do
   done <<<"$files"
 done
 echo "PASS: $compared files in ${#runs[@]} run folders equal on the local and the Slurm backend"
+
+# Preemption: requeue the array task while it trains. The re-run must start clean
+# (its stale attempt removed) and leave the same folder as an uninterrupted run.
+one=(--variants ddpg --seeds 3 --episodes 10 --set run.record_wall_time=false --no-report)
+"$imb" sweep "${one[@]}" --out "$dir/requeue" --backend slurm --wait --poll 1 >"$root/requeue.log" 2>&1 &
+waiter=$!
+for _ in $(seq 1 300); do
+  [ -n "$(find "$dir/requeue" -maxdepth 2 -path '*/.partial-ddpg-s3-*/episodes.csv' 2>/dev/null)" ] && break
+  sleep 0.1
+done
+job=$(grep -o 'submitted Slurm job [0-9]*' "$root/requeue.log" | grep -o '[0-9]*$')
+[ -n "$job" ] || { echo "FAIL: no job id"; cat "$root/requeue.log"; exit 1; }
+scontrol requeue "${job}_0"
+# A requeued job is held back for ~2 minutes (its begin time); once it is pending again, start it now.
+for _ in $(seq 1 100); do
+  [ "$(squeue -h -r -j "$job" -o %t 2>/dev/null)" = PD ] && break
+  sleep 0.1
+done
+scontrol update JobId="${job}_0" StartTime=now
+wait $waiter || { echo "FAIL: the requeued sweep failed"; cat "$root/requeue.log"; exit 1; }
+scontrol show job "${job}_0" | grep -q 'Restarts=1' || { echo "FAIL: the task was not requeued"; exit 1; }
+"$imb" sweep "${one[@]}" --out "$dir/requeue-local"
+[ -z "$(find "$dir/requeue" -maxdepth 1 -name '.partial-*')" ] || { echo "FAIL: an attempt folder is left"; exit 1; }
+while read -r f; do
+  cmp "$dir/requeue-local/ddpg-s3/$f" "$dir/requeue/ddpg-s3/$f" || { echo "FAIL: requeued ddpg-s3/$f differs"; exit 1; }
+done < <(cd "$dir/requeue-local/ddpg-s3" && find . -type f ! -name train.log)
+echo "PASS: a task requeued while training re-ran cleanly to the same folder"
