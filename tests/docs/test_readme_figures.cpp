@@ -1,0 +1,317 @@
+// The README's headline figures are the committed results. The mapping from a
+// figure to its source is in the README itself, so regenerated figures stay
+// checked:
+//  - a table with a `scenario` column: each row's scenario (`name` from
+//    bench/results/campaign/campaign.csv, `fixed16/name` from
+//    campaign/fixed16/campaign.csv) and each strategy column (header starts
+//    with the strategy: "VE bridging", "hold-last", "zero-action",
+//    "no-detection") give one survival percentage;
+//  - a table whose header names `sweep.csv`: numeric columns are blackout
+//    lengths, rows are sweep variants, cells survival percentages;
+//  - the training table (first header cell "variant"): rows are variants of
+//    bench/results/training/report.csv, columns say which statistic;
+//  - the prose figures matched by the regexes below, recomputed here.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+const std::string kRoot = IMBRT_SOURCE_DIR;
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream in(s);
+  while (std::getline(in, cell, sep)) out.push_back(cell);
+  if (!s.empty() && s.back() == sep) out.push_back("");
+  return out;
+}
+
+std::string trim(std::string s) {
+  const auto a = s.find_first_not_of(" \t*");
+  const auto b = s.find_last_not_of(" \t*");
+  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
+
+// A CSV with a header row: rows as column-name -> text.
+using CsvRow = std::map<std::string, std::string>;
+std::vector<CsvRow> read_csv(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::vector<CsvRow> rows;
+  if (!std::getline(in, line)) return rows;
+  const std::vector<std::string> header = split(line, ',');
+  while (std::getline(in, line)) {
+    const std::vector<std::string> cells = split(line, ',');
+    CsvRow r;
+    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) r[header[i]] = cells[i];
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+const CsvRow* find_row(const std::vector<CsvRow>& rows, const std::map<std::string, std::string>& key) {
+  for (const CsvRow& r : rows) {
+    bool all = true;
+    for (const auto& [k, v] : key) all = all && r.count(k) && r.at(k) == v;
+    if (all) return &r;
+  }
+  return nullptr;
+}
+
+// A Markdown table: header cells and body rows (cells trimmed of spaces and **).
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+std::vector<std::string> cells_of(const std::string& line) {
+  std::vector<std::string> cells = split(line.substr(1, line.rfind('|') - 1), '|');
+  for (std::string& c : cells) c = trim(c);
+  return cells;
+}
+
+std::vector<Table> tables_of(const std::string& markdown) {
+  std::vector<Table> tables;
+  std::istringstream in(markdown);
+  std::vector<std::string> block;
+  auto flush = [&] {
+    if (block.size() >= 3 && block[1].find("---") != std::string::npos) {
+      Table t;
+      t.header = cells_of(block[0]);
+      for (std::size_t i = 2; i < block.size(); ++i) t.rows.push_back(cells_of(block[i]));
+      tables.push_back(t);
+    }
+    block.clear();
+  };
+  for (std::string line; std::getline(in, line);) {
+    const std::string t = trim(line);
+    if (!t.empty() && t.front() == '|') block.push_back(t);
+    else flush();
+  }
+  flush();
+  return tables;
+}
+
+// "98 %" -> 98, "1,234" -> 1234; the decimals written, so the comparison
+// rounds the source the same way.
+struct Figure {
+  double value = 0;
+  int decimals = 0;
+};
+std::optional<Figure> number_in(const std::string& text) {
+  static const std::regex number("(-?[0-9][0-9,]*)(?:\\.([0-9]+))?");
+  std::smatch m;
+  if (!std::regex_search(text, m, number)) return std::nullopt;
+  std::string digits = m[1];
+  digits.erase(std::remove(digits.begin(), digits.end(), ','), digits.end());
+  Figure f;
+  f.decimals = m[2].matched ? static_cast<int>(m[2].length()) : 0;
+  if (m[2].matched) {
+    digits += '.';
+    digits += m[2].str();
+  }
+  f.value = std::stod(digits);
+  return f;
+}
+
+// The source value written with the README figure's decimals.
+bool agrees(const Figure& readme, double source) {
+  char a[64], b[64];
+  std::snprintf(a, sizeof a, "%.*f", readme.decimals, readme.value);
+  std::snprintf(b, sizeof b, "%.*f", readme.decimals, source + (source >= 0 ? 1e-9 : -1e-9));  // 114.5 -> 115
+  return std::string(a) == b;
+}
+
+std::string strategy_of(const std::string& header) {
+  for (const auto& [prefix, strategy] : std::map<std::string, std::string>{
+           {"VE bridging", "ve-bridging"}, {"hold-last", "hold-last"}, {"zero-action", "zero-action"},
+           {"no-detection", "no-detection"}, {"VE only", "bridge-only"}}) {
+    if (header.rfind(prefix, 0) == 0) return strategy;
+  }
+  return "";
+}
+
+std::string unquote(const std::string& cell) {
+  const auto a = cell.find('`'), b = cell.rfind('`');
+  return a != std::string::npos && b > a ? cell.substr(a + 1, b - a - 1) : "";
+}
+
+class ReadmeFigures : public ::testing::Test {
+ protected:
+  const std::string readme = slurp(kRoot + "/README.md");
+  const std::vector<Table> tables = tables_of(readme);
+  const std::string results = kRoot + "/bench/results";
+};
+
+TEST_F(ReadmeFigures, CampaignSurvivalIsTheCommittedCampaignCsv) {
+  const std::vector<CsvRow> float_csv = read_csv(results + "/campaign/campaign.csv");
+  const std::vector<CsvRow> fixed_csv = read_csv(results + "/campaign/fixed16/campaign.csv");
+  ASSERT_FALSE(float_csv.empty());
+  ASSERT_FALSE(fixed_csv.empty());
+  int checked = 0;
+  for (const Table& t : tables) {
+    std::size_t scenario_col = t.header.size();
+    for (std::size_t i = 0; i < t.header.size(); ++i)
+      if (t.header[i] == "scenario") scenario_col = i;
+    if (scenario_col == t.header.size()) continue;
+    for (const auto& row : t.rows) {
+      std::string scenario = unquote(row.at(scenario_col));
+      const bool fixed = scenario.rfind("fixed16/", 0) == 0;
+      if (fixed) scenario = scenario.substr(8);
+      ASSERT_FALSE(scenario.empty()) << "a campaign row without a `scenario`: " << row.front();
+      for (std::size_t i = 0; i < t.header.size() && i < row.size(); ++i) {
+        const std::string strategy = strategy_of(t.header[i]);
+        if (strategy.empty()) continue;
+        const CsvRow* r = find_row(fixed ? fixed_csv : float_csv, {{"scenario", scenario}, {"strategy", strategy}});
+        ASSERT_NE(r, nullptr) << scenario << "/" << strategy << " is not in the campaign CSV";
+        const auto figure = number_in(row[i]);
+        ASSERT_TRUE(figure) << row[i];
+        EXPECT_TRUE(agrees(*figure, 100.0 * std::stod(r->at("survival"))))
+            << "README: " << scenario << (fixed ? " (fixed16)" : "") << ", " << strategy << " = " << row[i]
+            << ", campaign.csv: " << r->at("survival");
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GE(checked, 3) << "no campaign table with a `scenario` column found in the README";
+}
+
+TEST_F(ReadmeFigures, NoNonFiniteCommandClaimIsTheCsvs) {
+  ASSERT_NE(readme.find("No NaN or Inf ever reached the actuator"), std::string::npos);
+  for (const std::string csv : {"/campaign/campaign.csv", "/campaign/fixed16/campaign.csv"})
+    for (const CsvRow& r : read_csv(results + csv))
+      EXPECT_EQ(r.at("nonfinite_commands"), "0") << csv << ": " << r.at("scenario") << "/" << r.at("strategy");
+}
+
+TEST_F(ReadmeFigures, BlackoutSweepIsTheCommittedSweepCsv) {
+  const std::vector<CsvRow> sweep = read_csv(results + "/campaign/sweep.csv");
+  ASSERT_FALSE(sweep.empty());
+  int checked = 0;
+  for (const Table& t : tables) {
+    if (t.header.empty() || t.header.front().find("sweep.csv") == std::string::npos) continue;
+    for (const auto& row : t.rows) {
+      const std::string variant = strategy_of(row.front());
+      ASSERT_FALSE(variant.empty()) << "unknown sweep variant: " << row.front();
+      for (std::size_t i = 1; i < t.header.size() && i < row.size(); ++i) {
+        const auto steps = number_in(t.header[i]);
+        ASSERT_TRUE(steps) << t.header[i];
+        const CsvRow* r =
+            find_row(sweep, {{"blackout_steps", std::to_string(static_cast<int>(steps->value))}, {"variant", variant}});
+        ASSERT_NE(r, nullptr) << variant << " at " << t.header[i] << " steps is not in sweep.csv";
+        const auto figure = number_in(row[i]);
+        ASSERT_TRUE(figure) << row[i];
+        EXPECT_TRUE(agrees(*figure, 100.0 * std::stod(r->at("survival"))))
+            << "README: " << variant << " at " << t.header[i] << " steps = " << row[i] << ", sweep.csv: "
+            << r->at("survival");
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GE(checked, 2) << "no table naming sweep.csv found in the README";
+
+  // "Longest single blackout the VE bridges with ≥ 95 % survival: **70 steps (1.4 s)**": the
+  // bridge-only variant, every shorter swept length at ≥ 95 % too (campaign.md's definition).
+  std::smatch m;
+  const std::regex longest("Longest single blackout the VE bridges[^:]*: \\**([0-9]+) steps \\(([0-9.]+) s\\)");
+  ASSERT_TRUE(std::regex_search(readme, m, longest)) << "the longest-blackout sentence moved";
+  std::map<int, double> survival_by_length;
+  for (const CsvRow& r : sweep)
+    if (r.at("variant") == "bridge-only") survival_by_length[std::stoi(r.at("blackout_steps"))] = std::stod(r.at("survival"));
+  int bridged = 0;
+  for (const auto& [length, survival] : survival_by_length) {
+    if (survival < 0.95) break;
+    bridged = length;
+  }
+  EXPECT_EQ(std::stoi(m[1]), bridged);
+  EXPECT_TRUE(agrees(*number_in(m[2]), bridged * 0.02)) << "20 ms control period";
+}
+
+// Which report.csv column a training-table header cell shows.
+struct TrainingColumn {
+  std::string value, seeds;  // report.csv columns; seeds: "k/n" counts
+  bool mean_std = false;
+};
+std::optional<TrainingColumn> training_column(const std::string& header) {
+  std::smatch m;
+  if (header.find("mean ± std") != std::string::npos) return TrainingColumn{"final_avg40_mean", "", true};
+  if (std::regex_search(header, m, std::regex("median real episodes to ([0-9]+)")))
+    return TrainingColumn{"reach" + m[1].str() + "_median_episodes", "reach" + m[1].str() + "_seeds"};
+  if (std::regex_search(header, m, std::regex("median real steps to ([0-9]+)")))
+    return TrainingColumn{"reach" + m[1].str() + "_median_real_steps", ""};
+  if (std::regex_search(header, m, std::regex("seeds reaching ([0-9]+)")))
+    return TrainingColumn{"", "reach" + m[1].str() + "_seeds"};
+  return std::nullopt;
+}
+
+void expect_cell(const std::string& cell, const CsvRow& r, const TrainingColumn& c) {
+  std::smatch m;
+  if (c.mean_std) {
+    ASSERT_TRUE(std::regex_search(cell, m, std::regex("([0-9.,]+) ± ([0-9.,]+)"))) << cell;
+    EXPECT_TRUE(agrees(*number_in(m[1]), std::stod(r.at("final_avg40_mean")))) << cell;
+    EXPECT_TRUE(agrees(*number_in(m[2]), std::stod(r.at("final_avg40_std")))) << cell;
+    return;
+  }
+  if (!c.value.empty()) {
+    EXPECT_TRUE(agrees(*number_in(cell), std::stod(r.at(c.value)))) << cell << " vs " << c.value << " " << r.at(c.value);
+  }
+  if (!c.seeds.empty()) {
+    ASSERT_TRUE(std::regex_search(cell, m, std::regex("([0-9]+)/([0-9]+)"))) << cell;
+    EXPECT_EQ(m[1].str() + "/" + m[2].str(), r.at(c.seeds) + "/" + r.at("seeds")) << cell;
+  }
+}
+
+TEST_F(ReadmeFigures, TrainingTableIsTheCommittedReportCsv) {
+  const std::vector<CsvRow> report = read_csv(results + "/training/report.csv");
+  ASSERT_FALSE(report.empty());
+  int checked = 0;
+  for (const Table& t : tables) {
+    if (t.header.empty() || t.header.front() != "variant") continue;
+    for (const auto& row : t.rows) {
+      const CsvRow* r = find_row(report, {{"variant", row.front()}});
+      ASSERT_NE(r, nullptr) << row.front() << " is not in report.csv";
+      for (std::size_t i = 1; i < t.header.size() && i < row.size(); ++i) {
+        const auto column = training_column(t.header[i]);
+        ASSERT_TRUE(column) << "a training column the test cannot map: " << t.header[i];
+        expect_cell(row[i], *r, *column);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GE(checked, 4) << "no training table (first header cell \"variant\") found in the README";
+}
+
+TEST_F(ReadmeFigures, TrainingProseIsTheCommittedReportCsv) {
+  const std::vector<CsvRow> report = read_csv(results + "/training/report.csv");
+  const CsvRow* ddpg = find_row(report, {{"variant", "ddpg"}});
+  const CsvRow* imb = find_row(report, {{"variant", "imb"}});
+  ASSERT_TRUE(ddpg && imb);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(readme, m, std::regex("([0-9]+) % fewer real steps than our DDPG")));
+  const double fewer = 100.0 * (1.0 - std::stod(imb->at("reach1500_median_real_steps")) /
+                                          std::stod(ddpg->at("reach1500_median_real_steps")));
+  EXPECT_TRUE(agrees(*number_in(m[1]), fewer)) << m[0] << " vs " << fewer;
+  ASSERT_TRUE(std::regex_search(readme, m, std::regex("median of ([0-9]+) real episodes")));
+  EXPECT_TRUE(agrees(*number_in(m[1]), std::stod(imb->at("reach1500_median_episodes")))) << m[0];
+  ASSERT_TRUE(std::regex_search(readme, m, std::regex("\\(([0-9]+) after 500\\)")));
+  EXPECT_TRUE(agrees(*number_in(m[1]), std::stod(ddpg->at("final_avg40_mean")))) << m[0];
+}
+
+}  // namespace
