@@ -299,6 +299,16 @@ TEST(CliInfer, HugeFiniteInputsNeverPrintNan) {
     for (float v : row) EXPECT_TRUE(std::isfinite(v));
 }
 
+TEST(CliQuantize, OneCalibrationRowReportsNoPercentageOfAZeroRange) {
+  const auto dir = blobtest::temp_dir("CliQuantizeOneRow");
+  std::ofstream(dir + "/cal.csv") << "x,x_dot,theta,theta_dot\n0.1,0,0.05,0\n";
+  const CliRun r = imb("blob quantize '" + kFloatBlob + "' '" + dir + "/q.imb' --calibration '" + dir + "/cal.csv'", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "1 rows")) << r.out;
+  EXPECT_FALSE(contains(r.out, "worst 0%")) << r.out;
+  EXPECT_TRUE(contains(r.out, "no % of range")) << r.out;
+}
+
 TEST(CliQuantize, BadCalibrationCsvIsRefusedAndNothingIsWritten) {
   const auto dir = blobtest::temp_dir("CliQuantizeBadCsv");
   const std::pair<std::string, std::string> cases[] = {

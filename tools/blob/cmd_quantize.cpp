@@ -52,9 +52,15 @@ void print_report(const QuantizeOptions& opt, const HostBlob& fixed, std::size_t
       continue;
     }
     const auto& errors = reports[i].errors;
-    for (std::size_t j = 0; j < errors.size(); ++j)
-      std::printf("  output %zu: worst |error| %.3g, mean %.3g (physical units); worst %.3g%% of range %.3g\n", j,
-                  errors[j].worst_abs, errors[j].mean_abs, errors[j].worst_pct_of_range(), errors[j].range);
+    for (std::size_t j = 0; j < errors.size(); ++j) {
+      std::printf("  output %zu: worst |error| %.3g, mean %.3g (physical units); ", j, errors[j].worst_abs,
+                  errors[j].mean_abs);
+      // One calibration row (or identical rows) has no range: a percentage of it would read "0 %".
+      if (errors[j].range > 0.0)
+        std::printf("worst %.3g%% of range %.3g\n", errors[j].worst_pct_of_range(), errors[j].range);
+      else
+        std::printf("no %% of range: the outputs did not vary over the calibration inputs\n");
+    }
   }
 }
 
