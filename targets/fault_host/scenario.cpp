@@ -10,6 +10,8 @@
 #include <string_view>
 #include <toml++/toml.h>
 
+#include "tools/common/toml_file.hpp"
+
 namespace imb::fault {
 namespace {
 
@@ -225,7 +227,7 @@ void read_link(const Reader& r, const toml::table& s, LinkFaults& f) {
 
 toml::table parse_file(Reader& r, const std::string& path) {
   try {
-    return toml::parse_file(path);
+    return imb::toml_file::parse_ascii(path);
   } catch (const toml::parse_error& e) {
     r.fail(std::string("TOML parse error: ") + std::string(e.description()));
   }

@@ -127,5 +127,13 @@ TEST(Scenarios, FractionalIntegerIsRefusedWithItsKey) {
   expect_refused("frac", "name = \"t\"\n[sensor.blackout]\nfirst = 1.5\nlength = 10\n", "sensor.blackout.first");
 }
 
+// toml++ 3.3 has undefined behaviour on some non-ASCII input (found by
+// tests/fuzz/fuzz_scenario; tools/common/toml_file.hpp): such files are
+// refused before toml++ sees them, naming the file and the line.
+TEST(Scenarios, NonAsciiIsRefusedBeforeParsing) {
+  expect_refused("non_ascii_key", "name = \"t\"\n[actuator\xD2\x95oss]\nprobability = 0.1\n", "line 2: non-ASCII byte 0xD2");
+  expect_refused("non_ascii_text", "name = \"t\"\ndescription = \"\"\"\\\n\xC2\xA7\"\"\"\n", "line 3: non-ASCII byte 0xC2");
+}
+
 }  // namespace
 }  // namespace imb::fault

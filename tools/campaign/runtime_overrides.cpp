@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include "tools/campaign/campaign.hpp"
+#include "tools/common/toml_file.hpp"
 
 namespace imb::campaign {
 namespace {
@@ -100,7 +101,7 @@ void read_horizons(const OverrideReader& in, imbrt::ControlConfig& cfg) {
 imbrt::ControlConfig load_runtime_overrides(const std::string& path, imbrt::ControlConfig cfg) {
   toml::table root;
   try {
-    root = toml::parse_file(path);
+    root = imb::toml_file::parse_ascii(path);
   } catch (const toml::parse_error& e) {
     throw std::runtime_error(path + ": TOML parse error: " + std::string(e.description()));
   }
