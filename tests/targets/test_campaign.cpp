@@ -203,6 +203,18 @@ TEST(CampaignFlags, StepsTooShortForTheSweepIsRefusedBeforeAnyRun) {
   EXPECT_FALSE(fs::exists(opt.out_dir)) << "refused, yet it created the output folder";
 }
 
+TEST(CampaignFlags, UnwritableOutFailsBeforeTheBlobIsEvenRead) {
+  const CampaignOptions opt = small_run("out_first");
+  int exit_code = -1;
+  testing::internal::CaptureStderr();
+  const std::string err = parse_campaign(
+      {"--blob", opt.blob_path + ".missing", "--out", opt.blob_path + "/out", "--episodes", "1"}, exit_code);
+  const std::string printed = testing::internal::GetCapturedStderr();
+  ASSERT_EQ(err, "");
+  EXPECT_EQ(exit_code, cli::kExitFailure);
+  EXPECT_NE(printed.find("output folder"), std::string::npos) << printed;
+}
+
 TEST(CampaignFlags, TheSeedGivenIsTheSeedUsed) {
   const CampaignOptions opt = small_run("seed");
   int exit_code = -1;
