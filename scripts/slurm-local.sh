@@ -84,7 +84,11 @@ EOF
   mv "$conf.tmp" "$conf"
 }
 
-pid_alive() { [ -f "$1" ] && kill -0 "$(cat "$1")" 2>/dev/null; }
+# The daemon named by pid file $1 is running (the file may vanish as it stops).
+pid_alive() {
+  local pid
+  pid=$(cat "$1" 2>/dev/null) && [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null
+}
 
 start_munge() {
   if pid_alive /run/munge/munged.pid; then return; fi
@@ -125,7 +129,7 @@ start() {
 stop_pid_file() {
   local file=$1 name=$2 t
   pid_alive "$file" || return 0
-  kill -TERM "$(cat "$file")"
+  kill -TERM "$(cat "$file" 2>/dev/null)" 2>/dev/null || return 0
   for t in $(seq 1 20); do pid_alive "$file" || return 0; sleep 0.5; done
   log "$name did not stop within 10 s"
   return 1
