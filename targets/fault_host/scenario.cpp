@@ -229,7 +229,9 @@ toml::table parse_file(Reader& r, const std::string& path) {
   try {
     return imb::toml_file::parse_ascii(path);
   } catch (const toml::parse_error& e) {
-    r.fail(std::string("TOML parse error: ") + std::string(e.description()));
+    const auto line = e.source().begin.line;  // 0: the file could not be read
+    r.fail((line ? "line " + std::to_string(line) + ": " : std::string()) + "TOML parse error: " +
+           std::string(e.description()));
   }
   return {};
 }

@@ -74,6 +74,11 @@ TEST(RuntimeOverrides, StopAfterAloneKeepsTheBridgingHorizon) {
   EXPECT_EQ(c.failsafe.stop_horizon_ticks, base.failsafe.bridge_horizon_ticks + 7u * c.period_ticks);
 }
 
+TEST(RuntimeOverrides, SyntaxErrorNamesTheLine) {
+  const std::string err = refusal("syntax", "trust_samples = 5\nbrake_gain = = 1\n");
+  EXPECT_NE(err.find("imbrt_overrides_syntax.toml: line 2"), std::string::npos) << err;
+}
+
 TEST(RuntimeOverrides, IntegersInRangeAreAccepted) {
   const imbrt::ControlConfig c = load_runtime_overrides(
       write_overrides("ints", "frozen_samples = 6\nmax_age_us = 40000\nbrake_gain = 1\n"), imbrt::ControlConfig{});

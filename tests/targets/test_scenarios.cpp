@@ -123,6 +123,11 @@ TEST(Scenarios, StepsIsNotAScenarioKey) {
   EXPECT_NE(err.find("--steps"), std::string::npos) << err;
 }
 
+TEST(Scenarios, SyntaxErrorNamesTheLine) {
+  const std::string err = refusal("syntax", "name = \"t\"\n[sensor.dropout]\nprobability = = 0.1\n");
+  EXPECT_NE(err.find("imbrt_test_syntax.toml: line 3"), std::string::npos) << err;
+}
+
 TEST(Scenarios, FractionalIntegerIsRefusedWithItsKey) {
   expect_refused("frac", "name = \"t\"\n[sensor.blackout]\nfirst = 1.5\nlength = 10\n", "sensor.blackout.first");
 }

@@ -29,7 +29,8 @@ struct OverrideReader {
     const toml::node* n = root.get(key);
     if (!n) return;
     const std::optional<std::int64_t> v = n->value_exact<std::int64_t>();
-    const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    std::string range(1, '[');  // appended: GCC 12 warns falsely (-Wrestrict) on "[" + std::string
+    range += std::to_string(lo) + ", " + std::to_string(hi) + "]";
     if (!v) fail(key, "must be an integer in " + range);
     if (*v < lo || *v > hi) fail(key, "= " + std::to_string(*v) + " is outside " + range);
     out = static_cast<T>(*v);
@@ -103,7 +104,9 @@ imbrt::ControlConfig load_runtime_overrides(const std::string& path, imbrt::Cont
   try {
     root = imb::toml_file::parse_ascii(path);
   } catch (const toml::parse_error& e) {
-    throw std::runtime_error(path + ": TOML parse error: " + std::string(e.description()));
+    const auto line = e.source().begin.line;  // 0: the file could not be read
+    throw std::runtime_error(path + ": " + (line ? "line " + std::to_string(line) + ": " : std::string()) +
+                             "TOML parse error: " + std::string(e.description()));
   }
   refuse_unknown_keys(path, root);
   const OverrideReader in{path, root};
