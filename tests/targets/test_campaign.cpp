@@ -29,6 +29,18 @@ std::string slurp(const fs::path& p) {
 const char* const kOutputs[] = {"campaign.md", "campaign.csv", "sweep.csv", "blackout.dat", "blackout.gp",
                                 "blackout.png"};
 
+// The message of the std::runtime_error fn throws; fails the test if it throws none.
+template <class F>
+std::string error_of(F fn) {
+  try {
+    fn();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no std::runtime_error thrown";
+  return "";
+}
+
 CampaignOptions small_run(const std::string& tag) {
   const fs::path dir = fs::temp_directory_path() / ("imbrt_campaign_" + tag);
   fs::remove_all(dir);
@@ -61,11 +73,28 @@ TEST(Campaign, SmallRunWritesEveryOutput) {
     }
   }
   EXPECT_EQ(r.sweep.size(), 2u * 3u);
+  // The synthetic blob's VE is the linearised plant: NaN bursts are detected
+  // and bridged by every strategy, and only VE bridging holds the pole through
+  // 100-step (2 s) blackouts; holding the last command or zero falls.
+  auto survived = [&](const std::string& scenario, const std::string& strategy) {
+    for (const auto& c : r.cells)
+      if (c.scenario == scenario && c.strategy == strategy) return c.survived;
+    ADD_FAILURE() << "no cell " << scenario << "/" << strategy;
+    return -1;
+  };
+  for (const char* s : {"ve-bridging", "hold-last", "zero-action", "no-detection"})
+    EXPECT_EQ(survived("nan_burst", s), 2) << s;
+  EXPECT_EQ(survived("blackout_100", "ve-bridging"), 2);
+  EXPECT_EQ(survived("blackout_100", "hold-last"), 0);
+  EXPECT_EQ(survived("blackout_100", "zero-action"), 0);
   for (const char* f : kOutputs)
     EXPECT_TRUE(fs::exists(fs::path(opt.out_dir) / f)) << f;
   const std::string md = slurp(fs::path(opt.out_dir) / "campaign.md");
   EXPECT_NE(md.find("nan_burst"), std::string::npos);
   EXPECT_NE(md.find("0 (asserted)"), std::string::npos);
+  const std::string csv = slurp(fs::path(opt.out_dir) / "campaign.csv");
+  EXPECT_NE(csv.find("\nblackout_100,ve-bridging,2,2,1.0000,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\nblackout_100,hold-last,2,0,0.0000,"), std::string::npos) << csv;
 }
 
 TEST(Campaign, SameSeedSameTable) {
@@ -82,10 +111,13 @@ TEST(Campaign, SameSeedSameTable) {
 TEST(Campaign, BadInputIsAClearError) {
   CampaignOptions opt = small_run("bad");
   opt.blob_path = opt.out_dir + "/missing.imb";
-  EXPECT_THROW(run_campaign(opt), std::runtime_error);
+  const std::string missing = error_of([&] { run_campaign(opt); });
+  EXPECT_NE(missing.find(opt.blob_path), std::string::npos) << "the error names the file: " << missing;
   opt = small_run("bad2");
   std::ofstream(opt.blob_path, std::ios::trunc) << "not a blob";
-  EXPECT_THROW(run_campaign(opt), std::runtime_error);
+  const std::string refused = error_of([&] { run_campaign(opt); });
+  EXPECT_NE(refused.find(opt.blob_path), std::string::npos) << refused;
+  EXPECT_NE(refused.find("truncated"), std::string::npos) << "names the reader's check: " << refused;
 }
 
 TEST(RuntimeOverrides, KeysLandInTheConfig) {
@@ -103,7 +135,9 @@ TEST(RuntimeOverrides, KeysLandInTheConfig) {
 TEST(RuntimeOverrides, UnknownKeyIsRefused) {
   const fs::path path = fs::temp_directory_path() / "imbrt_runtime_overrides_bad.toml";
   std::ofstream(path) << "trust_sample = 7\n";
-  EXPECT_THROW(load_runtime_overrides(path.string(), imbrt::ControlConfig{}), std::runtime_error);
+  const std::string what = error_of([&] { load_runtime_overrides(path.string(), imbrt::ControlConfig{}); });
+  EXPECT_NE(what.find("trust_sample"), std::string::npos) << "the key is named: " << what;
+  EXPECT_NE(what.find(path.string()), std::string::npos) << "the file is named: " << what;
 }
 
 
