@@ -103,7 +103,8 @@ std::string mixed_message(const RunSetCheck& check) {
   return m + "pass --allow-mixed to report them together";
 }
 
-// Runs named by the sweep manifests among `args`, or the full variant × seed grid, that did not finish.
+// Runs named by the sweep manifests among `args`, or in the full grid of every
+// variant × seed seen (in a finished run or a manifest), that did not finish.
 void find_missing(const std::vector<fs::path>& args, const std::vector<RunFolder>& runs, RunSetCheck& check) {
   std::set<RunKey> have, expected;
   std::set<std::string> variants;
@@ -119,6 +120,8 @@ void find_missing(const std::vector<fs::path>& args, const std::vector<RunFolder
     for (const RunStatus& s : status_from_files(plan)) {
       const RunKey k{s.run.variant, s.run.seed};
       expected.insert(k);
+      variants.insert(k.first);
+      seeds.insert(k.second);
       if (have.count(k)) continue;
       if (s.state == RunState::failed) check.failed.push_back(s.detail);
       else check.missing.push_back(key_text(k) + ": " + to_string(s.state) + " (in " + (plan.out / kManifestName).string() + ")");

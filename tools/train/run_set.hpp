@@ -27,7 +27,7 @@ struct RunSetCheck {
 // `args` are the report's arguments, `runs` the finished folders found in them,
 // `unfinished` the folders find_run_folders skipped. Expected runs are those of
 // every OUT/sweep.json among the arguments plus the full grid of the variants ×
-// seeds seen. Throws RunSetError when a variant × seed repeats, or, unless
+// seeds seen (in the runs or the manifests). Throws RunSetError when a variant × seed repeats, or, unless
 // `allow_mixed`, when the runs name more than one commit or configuration.
 RunSetCheck check_run_set(const std::vector<std::filesystem::path>& args, const std::vector<RunFolder>& runs,
                           const std::vector<std::filesystem::path>& unfinished, bool allow_mixed);

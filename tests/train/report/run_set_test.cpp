@@ -126,5 +126,23 @@ TEST(RunSet, NamesFailedAndUnstartedRunsOfASweepManifest) {
   EXPECT_NE(text.find("`abc`"), std::string::npos) << text;
 }
 
+// The check is part of `imb report` itself: refused before anything is written, or reported in report.md.
+TEST(RunSet, ReportRefusesMixedCommitsAndWritesThemDownWhenAllowed) {
+  const fs::path root = test::fresh_dir("runset_report");
+  write_run(root / "runs" / "ddpg-s1", "ddpg", 1, "abc1234");
+  write_run(root / "runs" / "ddpg-s2", "ddpg", 2, "def5678");
+  ReportOptions o;
+  o.dirs = {root / "runs"};
+  o.out = root / "out";
+  o.render = false;
+  EXPECT_THROW(write_report(o), RunSetError);
+  EXPECT_FALSE(fs::exists(root / "out" / "report.md"));
+  o.allow_mixed = true;
+  write_report(o);
+  std::ifstream in(root / "out" / "report.md");
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(text.find("**Mixed commits**"), std::string::npos) << text;
+}
+
 }  // namespace
 }  // namespace imb

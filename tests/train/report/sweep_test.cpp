@@ -60,6 +60,35 @@ TEST(SweepCli, AFailedRunMakesTheSweepFailAndIsNamed) {
   EXPECT_NE(status.output.find("no-such-variant-s7 failed: exit code"), std::string::npos) << status.output;
 }
 
+TEST(SweepCli, ReportMergesTwoSweepFoldersAndNamesTheFailedRun) {
+  const fs::path root = test::fresh_dir("sweep_merge");
+  auto r = test::run_imb("sweep --episodes 2 --variants ddpg --seeds 1 --no-report --out " + (root / "a").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = test::run_imb("sweep --episodes 2 --variants ddpg,no-such-variant --seeds 2 --no-report --out " +
+                    (root / "b").string());
+  ASSERT_NE(r.exit_code, 0) << r.output;
+  r = test::run_imb("report " + (root / "a").string() + " " + (root / "b").string() + " --out " +
+                    (root / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("2 runs"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("failed: no-such-variant-s2 failed"), std::string::npos) << r.output;
+  // The grid spans both folders: the variant that failed in b has no seed 1 anywhere.
+  EXPECT_NE(r.output.find("missing: no-such-variant seed 1: no run folder"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("missing: ddpg"), std::string::npos) << r.output;
+
+  // Another configuration in a third folder: refused unless asked.
+  r = test::run_imb("sweep --episodes 3 --variants ddpg --seeds 3 --no-report --out " + (root / "c").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string all = "report " + (root / "a").string() + " " + (root / "c").string() + " --out " +
+                          (root / "out2").string();
+  r = test::run_imb(all);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("run.episodes = 2"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--allow-mixed"), std::string::npos) << r.output;
+  r = test::run_imb(all + " --allow-mixed");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+}
+
 TEST(SweepCli, RefusesAnUnknownBackendAsAUsageError) {
   const fs::path out = test::fresh_dir("sweep_backend") / "sweep";
   const auto r = test::run_imb("sweep --backend pbs --episodes 1 --variants ddpg --seeds 1 --out " + out.string());
