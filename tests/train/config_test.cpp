@@ -3,6 +3,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <utility>
 
 #include "tools/train/train_config.hpp"
 
@@ -24,19 +26,33 @@ TEST(Config, SetOverridesTypedValues) {
   EXPECT_FALSE(c.record_wall_time);
 }
 
+// The std::invalid_argument message fn throws; fails the test if it throws none.
+template <class F>
+std::string refusal(F fn) {
+  try {
+    fn();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted";
+  return "";
+}
+
+// A clear error names what it refuses: the key, and for a bad value the value.
 TEST(Config, BadKeysAndValuesAreClearErrors) {
   TrainConfig c;
-  EXPECT_THROW(set_config_value(c, "ddpg.bach", "1"), std::invalid_argument);
-  EXPECT_THROW(set_config_value(c, "ddpg.batch", "12x"), std::invalid_argument);
-  EXPECT_THROW(set_config_value(c, "obs.scale", "1,2"), std::invalid_argument);
-  EXPECT_THROW(set_config_value(c, "run.record_wall_time", "maybe"), std::invalid_argument);
-  c.variant = "td3";
-  EXPECT_THROW(validate_config(c), std::invalid_argument);
-  try {
-    set_config_value(c, "nope.key", "1");
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("nope.key"), std::string::npos);
+  const std::pair<std::string, std::string> bad[] = {
+      {"ddpg.bach", "1"}, {"ddpg.batch", "12x"}, {"obs.scale", "1,2"}, {"run.record_wall_time", "maybe"}};
+  for (const auto& [key, value] : bad) {
+    const std::string what = refusal([&] { set_config_value(c, key, value); });
+    EXPECT_NE(what.find(key), std::string::npos) << key << "=" << value << ": " << what;
+    if (key != "ddpg.bach") {
+      EXPECT_NE(what.find(value), std::string::npos) << key << "=" << value << ": " << what;
+    }
   }
+  c.variant = "td3";
+  const std::string what = refusal([&] { validate_config(c); });
+  EXPECT_NE(what.find("td3"), std::string::npos) << what;
 }
 
 TEST(Config, ResolvedTomlRoundTripsEveryKey) {
