@@ -223,6 +223,7 @@ std::optional<std::string> finish_attempt(const SweepPlan& plan, const SweepRunS
   // Move an older result aside first: rename(2) does not replace a non-empty folder.
   const fs::path old = plan.out / (".old-" + run.name() + "-" + partial.filename().string());
   const bool had_old = fs::exists(dest);
+  fs::remove_all(old);  // left by an attempt of the same tag that died between the two renames
   if (had_old) fs::rename(dest, old);
   fs::rename(partial, dest);
   if (had_old) fs::remove_all(old);
