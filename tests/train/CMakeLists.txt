@@ -4,7 +4,7 @@ file(GLOB IMB_TRAIN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*
 add_executable(train_tests ${IMB_TRAIN_TEST_SOURCES})
 target_compile_options(train_tests PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(train_tests PRIVATE imbrt_core GTest::gtest_main)
-target_compile_options(train_tests PRIVATE -Wno-uninitialized -Wno-maybe-uninitialized)  # Eigen EigenSolver noise
+target_compile_definitions(train_tests PRIVATE IMB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 if(TARGET imb_train)
   target_link_libraries(train_tests PRIVATE imb_train)
   target_compile_definitions(train_tests PRIVATE IMB_HAVE_TRAIN_LIB=1)

@@ -1,5 +1,7 @@
 #include "tools/train/ddpg.hpp"
 
+#include <algorithm>
+
 namespace imb::train {
 
 Ddpg::Ddpg(const DdpgParams& p, std::mt19937_64& init_rng)
@@ -8,12 +10,21 @@ Ddpg::Ddpg(const DdpgParams& p, std::mt19937_64& init_rng)
       critic_(mlp_shape(kObsDim + 1, p.critic_hidden, 1, Act::identity)),
       actor_t_(actor_),
       critic_t_(critic_),
+      critic2_(critic_),
+      critic2_t_(critic_),
       actor_opt_(actor_.param_count(), AdamParams{p.actor_lr}),
-      critic_opt_(critic_.param_count(), AdamParams{p.critic_lr}) {
+      critic_opt_(critic_.param_count(), AdamParams{p.critic_lr}),
+      critic2_opt_(p.twin_critics ? critic_.param_count() : 0, AdamParams{p.critic_lr}) {
   actor_.init(init_rng, p.final_init);
   critic_.init(init_rng, p.final_init);
   actor_t_ = actor_;
   critic_t_ = critic_;
+  // Drawn after the DDPG networks, so plain DDPG's initialisation is unchanged.
+  if (p.twin_critics) {
+    critic2_.init(init_rng, p.final_init);
+    critic2_t_ = critic2_;
+  }
+  if (p.target_noise > 0) smoothing_rng_.seed(init_rng());
 }
 
 float Ddpg::act(const float* obs_norm) const {
@@ -24,30 +35,64 @@ float Ddpg::act(const float* obs_norm) const {
 
 UpdateStats Ddpg::update(const Batch& b) {
   const int n = b.size();
-  const float inv_n = 1.0f / static_cast<float>(n);
   critic_in_.resize(kObsDim + 1, n);
   target_in_.resize(kObsDim + 1, n);
 
-  // Critic target y = r + gamma * (1 - terminal) * Q'(s', mu'(s')).
+  // Critic target y = r + gamma * (1 - terminal) * Q'(s', mu'(s') [+ clipped noise]),
+  // with Q' the smaller of the two target critics under twin_critics.
   target_in_.topRows(kObsDim) = b.next_obs;
   target_in_.row(kObsDim) = actor_t_.forward(b.next_obs);
-  const Matrix& q_next = critic_t_.forward(target_in_);
-  y_ = b.reward + p_.gamma * b.not_done.cwiseProduct(q_next);
+  if (p_.target_noise > 0) {
+    smoothing_.resize(1, n);
+    for (int i = 0; i < n; ++i) {
+      const auto e = static_cast<float>(p_.target_noise * smoothing_normal_(smoothing_rng_));
+      smoothing_(0, i) = std::clamp(e, -p_.target_noise_clip, p_.target_noise_clip);
+    }
+    target_in_.row(kObsDim) = (target_in_.row(kObsDim) + smoothing_).cwiseMax(-1.0f).cwiseMin(1.0f);
+  }
+  if (p_.twin_critics) {
+    y_ = critic_t_.forward(target_in_);
+    y_ = y_.cwiseMin(critic2_t_.forward(target_in_));
+  } else {
+    y_ = critic_t_.forward(target_in_);
+  }
+  y_ = b.reward + p_.gamma * b.not_done.cwiseProduct(y_);
 
-  // Critic step on the mean squared TD error.
   critic_in_.topRows(kObsDim) = b.obs;
   critic_in_.row(kObsDim) = b.action;
-  const Matrix& q = critic_.forward(critic_in_);
   UpdateStats st;
-  st.mean_q = q.mean();
-  d_q_ = q - y_;
-  st.critic_loss = d_q_.squaredNorm() * inv_n;
-  d_q_ *= 2.0f * inv_n;
-  critic_.zero_grads();
-  critic_.backward(d_q_, true, false);
-  critic_opt_.step(critic_.params(), critic_.grads());
+  critic_step(critic_, critic_opt_, &st);
+  if (p_.twin_critics) critic_step(critic2_, critic2_opt_, nullptr);
 
-  // Actor step: ascend Q(s, mu(s)) through the (just updated) critic.
+  ++updates_;
+  if (updates_ % p_.policy_delay == 0) {
+    actor_step(b);
+    soft_update(actor_t_, actor_, p_.tau);
+    soft_update(critic_t_, critic_, p_.tau);
+    if (p_.twin_critics) soft_update(critic2_t_, critic2_, p_.tau);
+  }
+  return st;
+}
+
+// One step on the mean squared TD error against y_ (critic_in_ holds s, a).
+void Ddpg::critic_step(Mlp& critic, Adam& opt, UpdateStats* st) {
+  const float inv_n = 1.0f / static_cast<float>(critic_in_.cols());
+  const Matrix& q = critic.forward(critic_in_);
+  d_q_ = q - y_;
+  if (st != nullptr) {
+    st->mean_q = q.mean();
+    st->critic_loss = d_q_.squaredNorm() * inv_n;
+  }
+  d_q_ *= 2.0f * inv_n;
+  critic.zero_grads();
+  critic.backward(d_q_, true, false);
+  opt.step(critic.params(), critic.grads());
+}
+
+// Ascend Q1(s, mu(s)) through the (just updated) first critic.
+void Ddpg::actor_step(const Batch& b) {
+  const int n = b.size();
+  const float inv_n = 1.0f / static_cast<float>(n);
   const Matrix& a = actor_.forward(b.obs);
   critic_in_.row(kObsDim) = a;
   critic_.forward(critic_in_);
@@ -57,10 +102,33 @@ UpdateStats Ddpg::update(const Batch& b) {
   actor_.zero_grads();
   actor_.backward(d_a_, true, false);
   actor_opt_.step(actor_.params(), actor_.grads());
+}
 
-  soft_update(actor_t_, actor_, p_.tau);
-  soft_update(critic_t_, critic_, p_.tau);
-  return st;
+namespace {
+std::vector<float> copy_of(const Mlp& m) { return {m.params(), m.params() + m.param_count()}; }
+void restore(Mlp& m, const std::vector<float>& w) {
+  if (w.size() == m.param_count()) std::copy(w.begin(), w.end(), m.params());
+}
+}  // namespace
+
+Ddpg::Weights Ddpg::weights() const {
+  Weights w{copy_of(actor_), copy_of(critic_), {}, copy_of(actor_t_), copy_of(critic_t_), {}};
+  if (p_.twin_critics) {
+    w.critic2 = copy_of(critic2_);
+    w.critic2_t = copy_of(critic2_t_);
+  }
+  return w;
+}
+
+void Ddpg::set_weights(const Weights& w) {
+  restore(actor_, w.actor);
+  restore(critic_, w.critic);
+  restore(actor_t_, w.actor_t);
+  restore(critic_t_, w.critic_t);
+  if (p_.twin_critics) {
+    restore(critic2_, w.critic2);
+    restore(critic2_t_, w.critic2_t);
+  }
 }
 
 std::int64_t Ddpg::update_macs_per_sample() const {

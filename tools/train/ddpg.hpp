@@ -2,9 +2,12 @@
 // DDPG (Lillicrap et al. 2016): deterministic actor, Q critic, target copies
 // of both with Polyak (soft) updates, Adam. One update() is one critic step
 // and one actor step on the same mini-batch, then both soft updates.
+// With the TD3 options: critic steps on both critics every update; the actor
+// step (through critic 1) and all soft updates every policy_delay-th update.
 #include <random>
 #include <vector>
 
+#include "tools/plant/det_math.hpp"
 #include "tools/train/adam.hpp"
 #include "tools/train/mlp.hpp"
 #include "tools/train/replay_buffer.hpp"
@@ -19,6 +22,11 @@ struct DdpgParams {
   float gamma = 0.995f;
   float tau = 0.005f;
   float final_init = 3e-3f;  // output-layer init range (actor and critic)
+  // TD3's corrections (Fujimoto et al. 2018), each off by default (plain DDPG):
+  bool twin_critics = false;   // two critics; the target takes their minimum
+  float target_noise = 0.0f;   // target-policy smoothing sigma (TD3: 0.2); 0 = off
+  float target_noise_clip = 0.5f;
+  int policy_delay = 1;        // actor and target updates every n-th update (TD3: 2)
 };
 
 struct UpdateStats {
@@ -38,6 +46,12 @@ class Ddpg {
   const Mlp& actor() const { return actor_; }
   Mlp& critic() { return critic_; }
   const Mlp& critic() const { return critic_; }
+  // Actor, critics and their targets, for a validated checkpoint to restore.
+  struct Weights {
+    std::vector<float> actor, critic, critic2, actor_t, critic_t, critic2_t;
+  };
+  Weights weights() const;
+  void set_weights(const Weights& w);
   const Mlp& actor_target() const { return actor_t_; }
   const Mlp& critic_target() const { return critic_t_; }
   const DdpgParams& params() const { return p_; }
@@ -47,9 +61,16 @@ class Ddpg {
 
  private:
   DdpgParams p_;
+  void critic_step(Mlp& critic, Adam& opt, UpdateStats* st);
+  void actor_step(const Batch& b);
+
   Mlp actor_, critic_, actor_t_, critic_t_;
-  Adam actor_opt_, critic_opt_;
-  Matrix critic_in_, target_in_, y_, d_q_, d_a_;
+  Mlp critic2_, critic2_t_;  // used only with twin_critics
+  Adam actor_opt_, critic_opt_, critic2_opt_;
+  Matrix critic_in_, target_in_, y_, d_q_, d_a_, smoothing_;
+  std::mt19937_64 smoothing_rng_;
+  det::StandardNormal smoothing_normal_;
+  std::int64_t updates_ = 0;
 };
 
 }  // namespace imb::train

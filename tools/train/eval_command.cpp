@@ -38,11 +38,18 @@ void run_episodes(const imbrt::BlobView& view, const EvalOptions& o, EvalResult&
   // The actor's unit action means action_scale newtons; the plant takes
   // force_mag newtons per unit, so convert through newtons.
   const double plant_per_actor = static_cast<double>(result.action_scale) / params.force_mag;
+  result.max_steps = params.max_steps;
+  double sum_theta2 = 0;
+  std::int64_t total_steps = 0;
   for (int episode = 1; episode <= o.episodes; ++episode) {
     plant.reset(rng);
     int steps = 0;
     for (;;) {
       const plant::CartPoleState s = plant.state();
+      result.worst_abs_theta = std::max(result.worst_abs_theta, std::abs(s.theta));
+      result.worst_abs_x = std::max(result.worst_abs_x, std::abs(s.x));
+      sum_theta2 += s.theta * s.theta;
+      ++total_steps;
       std::array<float, 4> in{static_cast<float>(s.x), static_cast<float>(s.x_dot),
                               static_cast<float>(s.theta), static_cast<float>(s.theta_dot)};
       std::array<float, 1> out{};
@@ -57,9 +64,14 @@ void run_episodes(const imbrt::BlobView& view, const EvalOptions& o, EvalResult&
     }
     result.lengths.push_back(steps);
   }
+  result.rms_theta = std::sqrt(sum_theta2 / static_cast<double>(std::max<std::int64_t>(total_steps, 1)));
 }
 
 }  // namespace
+
+int EvalResult::balanced() const {
+  return static_cast<int>(std::count_if(lengths.begin(), lengths.end(), [&](int n) { return n >= max_steps; }));
+}
 
 EvalResult evaluate_blob(const std::vector<std::uint8_t>& blob, const EvalOptions& o) {
   if (o.episodes < 1) throw cli::UsageError("--episodes must be >= 1");

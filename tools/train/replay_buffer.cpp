@@ -43,23 +43,36 @@ void Batch::resize(int b) {
   not_done.resize(1, b);
 }
 
+namespace {
+void copy_column(const ReplayBuffer& buf, const ObsNormaliser& norm, std::size_t i, int c, Batch& out) {
+  const float* s = buf.obs(i);
+  const float* s2 = buf.next_obs(i);
+  for (int k = 0; k < kObsDim; ++k) {
+    out.obs(k, c) = (s[k] - norm.offset[k]) * norm.scale[k];
+    out.next_obs(k, c) = (s2[k] - norm.offset[k]) * norm.scale[k];
+  }
+  out.action(0, c) = buf.action(i);
+  out.reward(0, c) = buf.reward(i);
+  out.not_done(0, c) = buf.terminal(i) ? 0.0f : 1.0f;
+  out.simulated += buf.simulated(i) ? 1 : 0;
+}
+}  // namespace
+
+void recent_into(const ReplayBuffer& buf, const ObsNormaliser& norm, int count, Batch& out) {
+  if (count < 1 || static_cast<std::size_t>(count) > buf.size())
+    throw std::logic_error("recent_into: count out of range");
+  out.resize(count);
+  out.simulated = 0;
+  for (int c = 0; c < count; ++c) copy_column(buf, norm, buf.recent(static_cast<std::size_t>(count - 1 - c)), c, out);
+}
+
 void sample_into(const ReplayBuffer& buf, const ObsNormaliser& norm, std::mt19937_64& rng,
                  int first, int count, Batch& out) {
   if (count <= 0) return;
   if (buf.size() == 0) throw std::logic_error("sample_into: empty buffer");
   std::uniform_int_distribution<std::size_t> pick(0, buf.size() - 1);
   for (int c = first; c < first + count; ++c) {
-    const std::size_t i = pick(rng);
-    const float* s = buf.obs(i);
-    const float* s2 = buf.next_obs(i);
-    for (int k = 0; k < kObsDim; ++k) {
-      out.obs(k, c) = (s[k] - norm.offset[k]) * norm.scale[k];
-      out.next_obs(k, c) = (s2[k] - norm.offset[k]) * norm.scale[k];
-    }
-    out.action(0, c) = buf.action(i);
-    out.reward(0, c) = buf.reward(i);
-    out.not_done(0, c) = buf.terminal(i) ? 0.0f : 1.0f;
-    out.simulated += buf.simulated(i) ? 1 : 0;
+    copy_column(buf, norm, pick(rng), c, out);
   }
 }
 

@@ -35,6 +35,8 @@ class ReplayBuffer {
   float reward(std::size_t i) const { return reward_[i]; }
   bool terminal(std::size_t i) const { return terminal_[i] != 0; }
   bool simulated(std::size_t i) const { return simulated_[i] != 0; }
+  // Storage index of the k-th most recent transition (k = 0: the newest); k < size().
+  std::size_t recent(std::size_t k) const { return (next_ + capacity_ - 1 - k) % capacity_; }
 
  private:
   std::size_t capacity_, size_ = 0, next_ = 0;
@@ -59,6 +61,10 @@ struct Batch {
   void resize(int b);
   int size() const { return static_cast<int>(obs.cols()); }
 };
+
+// Fills `out` (resized to count columns) with the count most recent
+// transitions of `buf`, oldest first.
+void recent_into(const ReplayBuffer& buf, const ObsNormaliser& norm, int count, Batch& out);
 
 // Fills columns [first, first + count) of `out` with uniform draws (with
 // replacement) from `buf`. `buf` must be non-empty when count > 0.

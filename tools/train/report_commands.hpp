@@ -37,6 +37,12 @@ struct EvalResult {
   std::vector<TraceRow> trace;
   bool fixed_point = false;
   float action_scale = 0;
+  // Control quality over every step of every episode.
+  double worst_abs_theta = 0;  // rad
+  double rms_theta = 0;        // rad
+  double worst_abs_x = 0;      // m
+  int max_steps = 0;           // the plant's episode limit
+  int balanced() const;        // episodes that reached max_steps
 };
 // Runs the blob's actor without exploration noise. Throws std::runtime_error
 // whose message starts with the Status name when the blob is refused.
@@ -57,13 +63,6 @@ struct SweepOptions {
   std::vector<std::string> sets;  // forwarded as --set k=v
   bool resume = false;
   bool report = true;  // run the report on `out` when done
-};
-// Runs every variant × seed as a child `imb train` (local), or submits them as
-// one Slurm job array; returns the exit code.
-int run_sweep(const SweepOptions& options, const std::filesystem::path& imb_exe);
-
-// ---- imb report -----------------------------------------------------------
-struct CurvePoint {
   std::string backend = "local";  // local | slurm (docs/sweep.md)
   // Slurm only: resources of each array task (empty: Slurm's default), and
   // whether to wait for the job (else print its id and return).
@@ -71,11 +70,18 @@ struct CurvePoint {
   std::string time, partition, mem;
   bool wait = false;
   double poll_seconds = 5;
+};
+// Runs every variant × seed as a child `imb train` (local), or submits them as
+// one Slurm job array; returns the exit code.
+int run_sweep(const SweepOptions& options, const std::filesystem::path& imb_exe);
+// `imb sweep --status DIR`: prints each run's state; 0 unless a run failed or was interrupted.
+int print_sweep_status(const std::filesystem::path& dir);
+
+// ---- imb report -----------------------------------------------------------
+struct CurvePoint {
   double x = 0;     // real-episode index, or cumulative real environment steps
   double mean = 0;  // of avg40_real over the seeds that have this point
   double stddev = 0;  // sample standard deviation (n − 1), 0 for one seed
-// `imb sweep --status DIR`: prints each run's state; 0 unless a run failed or was interrupted.
-int print_sweep_status(const std::filesystem::path& dir);
   int n = 0;
 };
 struct LevelStats {
@@ -102,13 +108,13 @@ struct ReportOptions {
   std::string title = "Cart-pole: last-40 average of real episodes (mean ± std over seeds)";
   std::string command;        // recorded in report.md
   bool render = true;         // run gnuplot for the PNGs
+  bool allow_mixed = false;   // report runs of different commits or configs together
 };
 // Writes report.md, report.csv, the plot data, learning_curves.gp and the PNGs.
 // Throws std::runtime_error (RunFolderError for bad folders).
 void write_report(const ReportOptions& options);
 
 // The current process's command line ("imb ..."), for provenance.
-  bool allow_mixed = false;   // report runs of different commits or configs together
 std::string current_command_line();
 
 }  // namespace imb

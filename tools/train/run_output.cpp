@@ -26,19 +26,30 @@ std::string episode_csv_row(const EpisodeRecord& r) {
   return s + buf;
 }
 
-EpisodeCsv::EpisodeCsv(const std::filesystem::path& file) {
+std::string gate_csv_row(const EpisodeRecord& r) {
+  return std::to_string(r.real_index) + "," + std::to_string(r.deployed_generation) + "," +
+         num(r.gate_learner) + "," + num(r.gate_deployed) + "," + (r.deployed_learner ? "1," : "0,") +
+         (r.restored_best ? "1," : "0,") + num(r.ve_heldout) + "," + num(r.model_share) + "," +
+         std::to_string(r.updates);
+}
+
+EpisodeCsv::EpisodeCsv(const std::filesystem::path& file, const char* header) {
   f_ = std::fopen(file.string().c_str(), "w");
   if (f_ == nullptr) throw std::runtime_error("cannot write " + file.string());
-  std::fprintf(f_, "%s\n", kEpisodesHeader);
+  std::fprintf(f_, "%s\n", header);
 }
 
 EpisodeCsv::~EpisodeCsv() {
   if (f_ != nullptr) std::fclose(f_);
 }
 
-void EpisodeCsv::write(const EpisodeRecord& r) {
-  std::fprintf(f_, "%s\n", episode_csv_row(r).c_str());
+// Flushed per row: a run in progress can be watched, and a killed one keeps its rows.
+void EpisodeCsv::write_row(const std::string& row) {
+  std::fprintf(f_, "%s\n", row.c_str());
+  std::fflush(f_);
 }
+
+void EpisodeCsv::write(const EpisodeRecord& r) { write_row(episode_csv_row(r)); }
 
 std::vector<ReachLevel> reach_levels(const std::vector<EpisodeRecord>& rows) {
   std::vector<ReachLevel> out{{500}, {1000}, {1500}, {1900}};
@@ -54,7 +65,8 @@ std::vector<ReachLevel> reach_levels(const std::vector<EpisodeRecord>& rows) {
 }
 
 std::string summary_json(const Trainer& t, const std::vector<EpisodeRecord>& rows, double wall_s,
-                         const std::string& config_file, const std::string& commit) {
+                         const std::string& config_file, const std::string& commit,
+                         const FinalEval& eval) {
   nlohmann::ordered_json j;
   const auto& c = t.config();
   j["variant"] = c.variant;
@@ -86,14 +98,37 @@ std::string summary_json(const Trainer& t, const std::vector<EpisodeRecord>& row
     reach[std::to_string(l.level)] = p;
   }
   j["reach"] = reach;
+  j["deployments"] = t.deployments();
+  j["restores"] = t.restores();
+  j["best_score"] = t.best_score();
+  nlohmann::ordered_json ev;
+  for (const BlobEval* b : {&eval.best, &eval.final}) {
+    nlohmann::ordered_json e;
+    e["episodes"] = b->episodes;
+    e["balanced"] = b->balanced;
+    e["mean_steps"] = b->mean_steps;
+    e["worst_abs_theta"] = b->worst_abs_theta;
+    e["rms_theta"] = b->rms_theta;
+    e["worst_abs_x"] = b->worst_abs_x;
+    e["passed"] = b->passed;
+    ev[b->file] = e;
+  }
+  ev["deployed"] = eval.deployed.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(eval.deployed);
+  j["final_eval"] = ev;
   return j.dump(2) + "\n";
 }
 
+// Whole or not at all: a temporary name in the same folder, then rename.
 void write_text(const std::filesystem::path& file, const std::string& text) {
-  std::FILE* f = std::fopen(file.string().c_str(), "w");
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  std::FILE* f = std::fopen(tmp.string().c_str(), "w");
   if (f == nullptr) throw std::runtime_error("cannot write " + file.string());
-  std::fwrite(text.data(), 1, text.size(), f);
-  if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + file.string());
+  const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !wrote) {
+    std::filesystem::remove(tmp);
+    throw std::runtime_error("cannot write " + file.string());
+  }
+  std::filesystem::rename(tmp, file);
 }
 
 }  // namespace imb::train

@@ -3,7 +3,8 @@
 // and read by the report helper's run_folder.hpp):
 //   config.toml   resolved configuration
 //   episodes.csv  one row per episode (header kEpisodesHeader)
-//   final.imb, best.imb, summary.json
+//   gate.csv      per real episode: deployment gate, VE held-out error, model share, updates
+//   final.imb, best.imb, summary.json (written last: its presence marks a finished run)
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -18,13 +19,31 @@ inline constexpr const char* kEpisodesHeader =
 
 std::string episode_csv_row(const EpisodeRecord& r);
 
+inline constexpr const char* kGateHeader =
+    "real_index,deployed_generation,gate_learner,gate_deployed,deployed_learner,restored_best,"
+    "ve_heldout,model_share,updates";
+std::string gate_csv_row(const EpisodeRecord& r);
+
+// The end-of-run test of one exported blob: noise-free episodes on the plant.
+struct BlobEval {
+  std::string file;
+  int episodes = 0, balanced = 0;
+  double mean_steps = 0, worst_abs_theta = 0, rms_theta = 0, worst_abs_x = 0;
+  bool passed = false;
+};
+struct FinalEval {
+  BlobEval best, final;
+  std::string deployed;  // file name of the blob that passed ("" = none)
+};
+
 class EpisodeCsv {
  public:
-  explicit EpisodeCsv(const std::filesystem::path& file);
+  EpisodeCsv(const std::filesystem::path& file, const char* header);
   ~EpisodeCsv();
   EpisodeCsv(const EpisodeCsv&) = delete;
   EpisodeCsv& operator=(const EpisodeCsv&) = delete;
   void write(const EpisodeRecord& r);
+  void write_row(const std::string& row);
 
  private:
   std::FILE* f_ = nullptr;
@@ -40,7 +59,8 @@ struct ReachLevel {
 std::vector<ReachLevel> reach_levels(const std::vector<EpisodeRecord>& rows);
 
 std::string summary_json(const Trainer& t, const std::vector<EpisodeRecord>& rows,
-                         double wall_s, const std::string& config_file, const std::string& commit);
+                         double wall_s, const std::string& config_file, const std::string& commit,
+                         const FinalEval& eval);
 
 void write_text(const std::filesystem::path& file, const std::string& text);
 

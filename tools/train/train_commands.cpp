@@ -27,6 +27,7 @@ struct TrainArgs {
   double max_minutes = 0;
   std::vector<std::string> sets;
   bool quiet = false;
+  bool require_pass = false;
 };
 
 // The configuration a command line asks for: the file's values (a bad file
@@ -69,6 +70,24 @@ int run_train(CLI::App& cmd, const TrainArgs& a) {
                "%.1f, %.1f s -> %s\n",
                cfg.variant.c_str(), static_cast<long long>(cfg.seed), s.real_episodes, s.sim_episodes,
                s.final_avg40, s.best_avg40, s.wall_s, opt.out_dir.string().c_str());
+  for (const train::BlobEval* b : {&s.eval.best, &s.eval.final})
+    if (b->episodes > 0)
+      std::fprintf(stderr,
+                   "imb train: %s on the plant, noise-free: %d/%d episodes balanced (mean %.0f steps, "
+                   "worst |theta| %.3f rad, worst |x| %.2f m)%s\n",
+                   b->file.c_str(), b->balanced, b->episodes, b->mean_steps, b->worst_abs_theta, b->worst_abs_x,
+                   b->passed ? ": passed" : "");
+  if (!s.eval.deployed.empty()) {
+    std::fprintf(stderr, "imb train: deployed.imb = %s (passed the end-of-run evaluation)\n",
+                 s.eval.deployed.c_str());
+  } else if (cfg.final_eval.episodes > 0) {
+    std::fprintf(stderr,
+                 "imb train: NO blob passed the end-of-run evaluation (eval.pass_fraction %.2f); no "
+                 "deployed.imb written. Try more episodes (--episodes), another seed, or the "
+                 "gated-mbpo variant.\n",
+                 cfg.final_eval.pass_fraction);
+    if (a.require_pass) return cli::kExitFailure;
+  }
   return cli::kExitSuccess;
 }
 
@@ -77,13 +96,15 @@ int run_train(CLI::App& cmd, const TrainArgs& a) {
 void register_train_commands(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<TrainArgs>();
   CLI::App* cmd = app.add_subcommand("train", "Train a cart-pole controller (DDPG / IMB-DDPG variants)");
-  cmd->add_option("--variant", args->variant, "Variant: ddpg | mb-const | mb-var | mb-var-seb | imb (default imb)");
+  cmd->add_option("--variant", args->variant, "Variant: ddpg, mb-const, mb-var, mb-var-seb, imb (the paper), imb-gated, ddpg-matched, gated-mbpo[-nogate|-norollout|-notd3] (default imb)");
   cmd->add_option("--seed", args->seed, "Random seed (default 10)");
   cmd->add_option("--episodes", args->episodes, "Real episodes (default 500)");
   cmd->add_option("--out", args->out, "Run folder (default runs/<variant>-s<seed>)");
   cmd->add_option("--config", args->config, "TOML configuration file");
   cmd->add_option("--set", args->sets, "Override a config key: --set ddpg.batch=128 (repeatable)");
   cmd->add_flag("--quiet", args->quiet, "No live progress");
+  cmd->add_flag("--require-pass", args->require_pass,
+                "Exit 1 when no exported blob passes the end-of-run evaluation");
   cmd->add_option("--max-minutes", args->max_minutes, "Stop after this many minutes of training");
   cmd->callback([cmd, args, &exit_code] {
     exit_code = cli::run_reported("train", [&] { return run_train(*cmd, *args); });

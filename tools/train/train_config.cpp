@@ -12,14 +12,41 @@
 
 namespace imb::train {
 
+namespace {
+std::vector<Variant> all_variants() {
+  // name, ve, sr, seb, pt, gate, rollouts, td3, per_real_step, matched
+  return {
+      {"ddpg", false, SrKind::none, false, false},
+      {"mb-const", true, SrKind::constant, false, false},
+      {"mb-var", true, SrKind::variable, false, false},
+      {"mb-var-seb", true, SrKind::variable, true, false},
+      {"imb", true, SrKind::variable, true, true},
+      {"imb-gated", true, SrKind::variable, true, true, true},
+      {"ddpg-gated", true, SrKind::none, false, false, true},
+      {"ddpg-matched", false, SrKind::none, false, false, false, false, false, false, true},
+      {"gated-mbpo", true, SrKind::none, false, false, true, true, true, true},
+      {"gated-mbpo-nogate", true, SrKind::none, false, false, false, true, true, true},
+      {"gated-mbpo-norollout", true, SrKind::none, false, false, true, false, true, true},
+      {"gated-mbpo-notd3", true, SrKind::none, false, false, true, true, false, true},
+  };
+}
+}  // namespace
+
+const std::vector<std::string>& variant_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& v : all_variants()) n.push_back(v.name);
+    return n;
+  }();
+  return names;
+}
+
 Variant variant_by_name(const std::string& name) {
-  if (name == "ddpg") return {name, false, SrKind::none, false, false};
-  if (name == "mb-const") return {name, true, SrKind::constant, false, false};
-  if (name == "mb-var") return {name, true, SrKind::variable, false, false};
-  if (name == "mb-var-seb") return {name, true, SrKind::variable, true, false};
-  if (name == "imb") return {name, true, SrKind::variable, true, true};
-  throw std::invalid_argument("unknown variant '" + name +
-                              "' (expected ddpg, mb-const, mb-var, mb-var-seb or imb)");
+  for (const auto& v : all_variants())
+    if (v.name == name) return v;
+  std::string list;
+  for (const auto& n : variant_names()) list += (list.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown variant '" + name + "' (expected one of " + list + ")");
 }
 
 namespace {
@@ -225,6 +252,27 @@ const std::vector<Field>& fields() {
       number<double>("pt.threshold", ACC(c.pt.threshold)),
       number<int>("pt.exit_consecutive", ACC(c.pt.exit_consecutive)),
       number<int>("pt.max_sim_episodes", ACC(c.pt.max_sim_episodes)),
+      number<int>("gate.episodes", ACC(c.gate.episodes)),
+      number<int>("gate.horizon", ACC(c.gate.horizon)),
+      number<double>("gate.restore_below", ACC(c.gate.restore_below)),
+      number<int>("gate.arm_score", ACC(c.gate.arm_score)),
+      number<double>("rollout.per_real_step", ACC(c.rollout.per_real_step)),
+      number<int>("rollout.length", ACC(c.rollout.length)),
+      number<int>("rollout.retention_steps", ACC(c.rollout.retention_steps)),
+      number<double>("rollout.max_share", ACC(c.rollout.max_share)),
+      number<double>("rollout.error_good", ACC(c.rollout.error_good)),
+      number<double>("rollout.error_bad", ACC(c.rollout.error_bad)),
+      number<double>("budget.updates_per_real_step", ACC(c.budget.updates_per_real_step)),
+      number<int>("budget.hold_episodes", ACC(c.budget.hold_episodes)),
+      number<double>("budget.hold_fraction", ACC(c.budget.hold_fraction)),
+      number<double>("budget.matched_factor", ACC(c.budget.matched_factor)),
+      number<float>("td3.target_noise", ACC(c.td3.target_noise)),
+      number<float>("td3.target_noise_clip", ACC(c.td3.target_noise_clip)),
+      number<int>("td3.policy_delay", ACC(c.td3.policy_delay)),
+      number<double>("reward.theta_weight", ACC(c.reward.theta_weight)),
+      number<double>("reward.x_weight", ACC(c.reward.x_weight)),
+      number<int>("eval.episodes", ACC(c.final_eval.episodes)),
+      number<double>("eval.pass_fraction", ACC(c.final_eval.pass_fraction)),
       number<int>("export.bridge_horizon_steps", ACC(c.bridge_horizon_steps)),
       array<double, 4>("export.lqr_q", [](TrainConfig& c) { return c.lqr.q.data(); }),
       number<double>("export.lqr_r", ACC(c.lqr.r)),
@@ -349,6 +397,26 @@ void validate_config(const TrainConfig& c) {
   need(c.pt.exit_consecutive >= 1 && c.pt.max_sim_episodes >= 1, "pt.exit_consecutive, pt.max_sim_episodes >= 1");
   need(c.bridge_horizon_steps >= 0 && c.bridge_horizon_steps <= 65535, "export.bridge_horizon_steps in 0..65535");
   need(c.lqr.r > 0, "export.lqr_r must be > 0");
+  need(c.gate.episodes >= 1 && c.gate.episodes <= 100, "gate.episodes in 1..100");
+  need(c.gate.horizon >= 0, "gate.horizon must be >= 0 (0 = plant.max_steps)");
+  need(c.gate.arm_score >= 1, "gate.arm_score must be >= 1");
+  need(c.gate.restore_below >= 0 && c.gate.restore_below <= 1, "gate.restore_below in [0, 1]");
+  need(c.rollout.per_real_step >= 0 && c.rollout.per_real_step <= 100, "rollout.per_real_step in [0, 100]");
+  need(c.rollout.length >= 1 && c.rollout.length <= 1000, "rollout.length in 1..1000");
+  need(c.rollout.retention_steps >= 1, "rollout.retention_steps must be >= 1");
+  need(c.rollout.max_share >= 0 && c.rollout.max_share < 1, "rollout.max_share in [0, 1)");
+  need(c.rollout.error_good > 0 && c.rollout.error_bad > c.rollout.error_good,
+       "need 0 < rollout.error_good < rollout.error_bad");
+  need(c.budget.updates_per_real_step >= 0 && c.budget.updates_per_real_step <= 100,
+       "budget.updates_per_real_step in [0, 100]");
+  need(c.budget.matched_factor > 0 && c.budget.matched_factor <= 100, "budget.matched_factor in (0, 100]");
+  need(c.budget.hold_episodes >= 1, "budget.hold_episodes must be >= 1");
+  need(c.budget.hold_fraction >= 0 && c.budget.hold_fraction <= 1, "budget.hold_fraction in [0, 1]");
+  need(c.td3.target_noise >= 0 && c.td3.target_noise_clip >= 0, "td3.target_noise and td3.target_noise_clip >= 0");
+  need(c.td3.policy_delay >= 1 && c.td3.policy_delay <= 100, "td3.policy_delay in 1..100");
+  need(c.reward.theta_weight >= 0 && c.reward.x_weight >= 0, "reward weights must be >= 0");
+  need(c.final_eval.episodes >= 0 && c.final_eval.episodes <= 100000, "eval.episodes in 0..100000");
+  need(c.final_eval.pass_fraction >= 0 && c.final_eval.pass_fraction <= 1, "eval.pass_fraction in [0, 1]");
 }
 
 }  // namespace imb::train

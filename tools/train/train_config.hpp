@@ -17,16 +17,74 @@
 
 namespace imb::train {
 
+// Which components run. The first five are the paper's ablation, exactly as
+// specified; the rest add this project's improvements (docs/trainer.md).
 struct Variant {
   std::string name;
   bool ve = false;
   SrKind sr = SrKind::none;
   bool seb = false;
   bool pt = false;
+  bool gate = false;           // deploy only VE-validated actors, restore on collapse
+  bool rollouts = false;       // short branched VE rollouts from real states (MBPO)
+  bool td3 = false;            // twin critics, target smoothing, delayed actor
+  bool per_real_step = false;  // updates = budget.updates_per_real_step x real steps
+  bool matched = false;        // per-episode budget x budget.matched_factor (ddpg-matched)
 };
 
-// ddpg | mb-const | mb-var | mb-var-seb | imb; throws std::invalid_argument otherwise.
+// One of variant_names(); throws std::invalid_argument otherwise.
 Variant variant_by_name(const std::string& name);
+const std::vector<std::string>& variant_names();
+
+// [gate] The deployment gate: the learner replaces the deployed actor only
+// after K full-length VE episodes (training noise) score at least as well
+// as the deployed actor on the same starts and noise.
+struct GateParams {
+  int episodes = 5;               // K
+  int horizon = 0;                // VE episode length; 0 = plant.max_steps
+  double restore_below = 0.9;     // a real episode below this x the best score restores the best
+  int arm_score = 1000;           // the gate arms once an actor lasted this long on the plant
+};
+
+// [rollout] Branched model rollouts (Janner et al. 2019).
+struct RolloutParams {
+  double per_real_step = 1.0;     // rollouts started per real step of the episode just played
+  int length = 5;                 // steps per rollout (cut at a predicted failure)
+  int retention_steps = 20000;    // the pool keeps rollouts of the last N real steps
+  double max_share = 0.5;         // largest share of model data in a batch
+  double error_good = 1e-4;       // held-out VE error at which the share is max_share
+  double error_bad = 1e-2;        // ... and at which it is 0 (log-linear between)
+};
+
+// [budget] Updates per real step, independent of episode length.
+struct BudgetParams {
+  double updates_per_real_step = 2.0;
+  int hold_episodes = 5;          // once the deployed actor held max_steps this many real episodes in a row
+  double hold_fraction = 0.25;    // ... updates per real step are scaled by this
+  // ddpg-matched: the per-episode budget (updates_per_step, min, max) scaled
+  // by this, the updates per real step of imb over DDPG in the committed sweep.
+  double matched_factor = 1.5;
+};
+
+// [td3]
+struct Td3Params {
+  float target_noise = 0.2f;
+  float target_noise_clip = 0.5f;
+  int policy_delay = 2;
+};
+
+// [reward] Optional shaping on top of the paper's +1 per step (0 = off):
+// r = 1 - theta_weight (theta / theta_limit)^2 - x_weight (x / x_limit)^2.
+struct RewardParams {
+  double theta_weight = 0.0;
+  double x_weight = 0.0;
+};
+
+// [eval] The end-of-run test of the exported blobs on the plant, noise-free.
+struct FinalEvalParams {
+  int episodes = 100;
+  double pass_fraction = 1.0;     // share of episodes that must reach max_steps
+};
 
 struct TrainConfig {
   // [run]
@@ -66,6 +124,13 @@ struct TrainConfig {
   double seb_max_batch_fraction = 0.25;
   // [pt]
   PtParams pt;
+  // [gate] [rollout] [budget] [td3] [reward] [eval]
+  GateParams gate;
+  RolloutParams rollout;
+  BudgetParams budget;
+  Td3Params td3;
+  RewardParams reward;
+  FinalEvalParams final_eval;
   // [export]
   int bridge_horizon_steps = 50;
   plant::LqrWeights lqr;

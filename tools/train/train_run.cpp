@@ -1,11 +1,13 @@
 #include "tools/train/train_run.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "tools/blob/blob_codec.hpp"
 #include "tools/train/export_blob.hpp"
 #include "tools/train/run_output.hpp"
+#include "tools/train/report_commands.hpp"
 #include "tools/train/trainer.hpp"
 
 #ifndef IMB_GIT_COMMIT
@@ -41,34 +43,67 @@ void write_blob(const Trainer& t, const Snapshot& snap, const std::filesystem::p
   write_file(file.string(), bytes);
 }
 
+// Runs the exported blob on the plant, noise-free, through core's loader and
+// compiled model (imb eval's path); these episodes are not training episodes.
+BlobEval evaluate_exported(const std::filesystem::path& file, const TrainConfig& c) {
+  BlobEval b;
+  b.file = file.filename().string();
+  b.episodes = c.final_eval.episodes;
+  if (b.episodes == 0) return b;
+  EvalOptions o;
+  o.episodes = b.episodes;
+  o.seed = 1000003ULL + static_cast<std::uint64_t>(c.seed);  // not the training resets
+  o.friction = c.plant.friction;
+  const EvalResult r = evaluate_blob(read_file(file.string()), o);
+  b.balanced = r.balanced();
+  double sum = 0;
+  for (int n : r.lengths) sum += n;
+  b.mean_steps = sum / static_cast<double>(r.lengths.size());
+  b.worst_abs_theta = r.worst_abs_theta;
+  b.rms_theta = r.rms_theta;
+  b.worst_abs_x = r.worst_abs_x;
+  b.passed = b.balanced >= static_cast<int>(std::ceil(c.final_eval.pass_fraction * b.episodes - 1e-9));
+  return b;
+}
+
+void print_progress_header() {
+  std::fprintf(stderr, "%7s  %-4s  %9s  %4s  %7s  %5s  %-11s  %6s  %9s\n", "episode", "kind", "real", "len",
+               "avg40", "SR", "PT", "deploy", "steps/s");
+}
+
 }  // namespace
 
 RunSummary run_training(const TrainConfig& cfg, const RunOptions& opt) {
   validate_config(cfg);
   std::filesystem::create_directories(opt.out_dir);
+  // A finished run is marked by summary.json: a re-run never leaves an old one beside new files.
+  std::filesystem::remove(opt.out_dir / "summary.json");
   write_text(opt.out_dir / "config.toml", config_to_toml(cfg));
   Trainer trainer(cfg);
   // Refuse unexportable shapes before spending the training time.
   write_blob(trainer, trainer.snapshot(), opt.out_dir / "final.imb");
 
-  EpisodeCsv csv(opt.out_dir / "episodes.csv");
+  EpisodeCsv csv(opt.out_dir / "episodes.csv", kEpisodesHeader);
+  EpisodeCsv gate_csv(opt.out_dir / "gate.csv", kGateHeader);
   std::vector<EpisodeRecord> rows;
   const auto start = std::chrono::steady_clock::now();
   auto last_print = start;
   std::int64_t printed_steps = 0;
+  int printed_lines = 0;
   trainer.run([&](const EpisodeRecord& r) {
     csv.write(r);
+    if (r.real) gate_csv.write_row(gate_csv_row(r));
     rows.push_back(r);
     if (!opt.progress) return;
     const auto now = std::chrono::steady_clock::now();
     const double since = std::chrono::duration<double>(now - last_print).count();
     const bool last = r.real && r.real_index >= cfg.episodes;
     if (since < 1.0 && !last) return;
+    if (printed_lines++ % 25 == 0) print_progress_header();
     const std::int64_t steps = trainer.real_steps() + trainer.sim_steps();
-    std::fprintf(stderr,
-                 "episode %5d  %-4s  real %4d/%d  len %4d  avg40 %7.1f  SR %.3f  PT %-11s  %7.0f steps/s\n",
-                 r.episode, r.real ? "real" : "sim", r.real_index, cfg.episodes, r.steps,
-                 r.avg40_real, r.sr, to_string(r.pt_mode),
+    std::fprintf(stderr, "%7d  %-4s  %4d/%-4d  %4d  %7.1f  %5.3f  %-11s  %6d  %9.0f\n", r.episode,
+                 r.real ? "real" : "sim", r.real_index, cfg.episodes, r.steps, r.avg40_real, r.sr,
+                 to_string(r.pt_mode), trainer.deployments(),
                  static_cast<double>(steps - printed_steps) / std::max(since, 1e-9));
     last_print = now;
     printed_steps = steps;
@@ -78,15 +113,24 @@ RunSummary run_training(const TrainConfig& cfg, const RunOptions& opt) {
 
   write_blob(trainer, trainer.snapshot(), opt.out_dir / "final.imb");
   write_blob(trainer, trainer.best(), opt.out_dir / "best.imb");
+  FinalEval eval;
+  eval.best = evaluate_exported(opt.out_dir / "best.imb", cfg);
+  eval.final = evaluate_exported(opt.out_dir / "final.imb", cfg);
+  if (eval.best.passed) eval.deployed = eval.best.file;
+  else if (eval.final.passed) eval.deployed = eval.final.file;
+  const std::filesystem::path deployed = opt.out_dir / "deployed.imb";
+  std::filesystem::remove(deployed);
+  if (!eval.deployed.empty()) std::filesystem::copy_file(opt.out_dir / eval.deployed, deployed);
   write_text(opt.out_dir / "summary.json",
              summary_json(trainer, rows, cfg.record_wall_time ? wall : 0.0, opt.config_file,
-                          build_commit()));
+                          build_commit(), eval));
   RunSummary s;
   s.final_avg40 = trainer.avg40();
   s.best_avg40 = trainer.best_avg40();
   s.real_episodes = trainer.real_episodes();
   s.sim_episodes = trainer.sim_episodes();
   s.wall_s = wall;
+  s.eval = eval;
   return s;
 }
 

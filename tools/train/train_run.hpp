@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <string>
 
+#include "tools/train/run_output.hpp"
 #include "tools/train/train_config.hpp"
 
 namespace imb::train {
@@ -19,6 +20,7 @@ struct RunSummary {
   int real_episodes = 0;
   int sim_episodes = 0;
   double wall_s = 0;
+  FinalEval eval;  // the end-of-run test of best.imb and final.imb
 };
 
 // Build id baked in at configure time (git short hash, or "unknown").

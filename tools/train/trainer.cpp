@@ -37,6 +37,16 @@ bool finite(const plant::CartPoleState& s) {
   return std::isfinite(s.x) && std::isfinite(s.x_dot) && std::isfinite(s.theta) &&
          std::isfinite(s.theta_dot);
 }
+DdpgParams agent_params(const TrainConfig& c, const Variant& v) {
+  DdpgParams p = c.ddpg;
+  if (v.td3) {
+    p.twin_critics = true;
+    p.target_noise = c.td3.target_noise;
+    p.target_noise_clip = c.td3.target_noise_clip;
+    p.policy_delay = c.td3.policy_delay;
+  }
+  return p;
+}
 
 }  // namespace
 
@@ -51,14 +61,17 @@ Trainer::Trainer(const TrainConfig& cfg)
       kind_rng_(stream(cfg.seed, 5)),
       sim_rng_(stream(cfg.seed, 6)),
       plant_(cfg.plant),
-      agent_(cfg.ddpg, init_rng_),
+      agent_(agent_params(cfg, variant_by_name(cfg.variant)), init_rng_),
       real_buf_(static_cast<std::size_t>(cfg.buffer_capacity)),
       noise_(cfg.noise),
       pt_([&] {
         PtParams p = cfg.pt;
         p.enabled = variant_by_name(cfg.variant).pt;
         return p;
-      }()) {
+      }()),
+      rollout_rng_(stream(cfg.seed, 7)),
+      gate_rng_(stream(cfg.seed, 8)),
+      acting_(agent_.actor()) {
   validate_config(cfg_);
   cfg_.sr.kind = variant_.sr;
   if (variant_.ve) ve_ = std::make_unique<VirtualEnv>(cfg_.ve, norm_, init_rng_);
@@ -67,9 +80,15 @@ Trainer::Trainer(const TrainConfig& cfg)
         std::max(1.0, std::round(cfg_.seb_capacity_fraction * cfg_.buffer_capacity)));
     seb_ = std::make_unique<ReplayBuffer>(cap);
   }
+  if (variant_.rollouts) {
+    const double cap = cfg_.rollout.retention_steps * cfg_.rollout.per_real_step * cfg_.rollout.length;
+    pool_ = std::make_unique<ReplayBuffer>(static_cast<std::size_t>(std::max(1.0, std::round(cap))));
+  }
   batch_.resize(cfg_.batch);
   ve_batch_.resize(cfg_.ve_batch);
   best_ = snapshot();
+  deployed_weights_ = agent_.weights();
+  best_weights_ = deployed_weights_;
   start_ = std::chrono::steady_clock::now();
 }
 
@@ -97,24 +116,43 @@ Snapshot Trainer::snapshot() const {
   return s;
 }
 
-// SEB mixing rule: a batch takes n_sim = round(B * |SEB| / (|SEB| + |D|))
-// simulated transitions (uniform over the union of both buffers), capped at
-// seb.max_batch_fraction * B; the rest come from the real buffer D.
-void Trainer::train_agent(int steps) {
+double Trainer::reward_of(const plant::CartPoleState& s2) const {
+  const double th = s2.theta / cfg_.plant.theta_limit, x = s2.x / cfg_.plant.x_limit;
+  return (1.0 - cfg_.reward.theta_weight * th * th - cfg_.reward.x_weight * x * x) * cfg_.reward_scale;
+}
+
+int Trainer::update_budget(int steps, bool real) const {
+  if (!variant_.per_real_step) {
+    const double f = variant_.matched ? cfg_.budget.matched_factor : 1.0;
+    return std::clamp(static_cast<int>(std::lround(f * cfg_.updates_per_step * steps)),
+                      static_cast<int>(std::lround(f * cfg_.min_updates_per_episode)),
+                      static_cast<int>(std::lround(f * cfg_.max_updates_per_episode)));
+  }
+  if (!real) return 0;
+  double u = cfg_.budget.updates_per_real_step;
+  if (held_streak_ >= cfg_.budget.hold_episodes) u *= cfg_.budget.hold_fraction;
+  return static_cast<int>(std::lround(u * steps));
+}
+
+// Batch mixing: with a SEB, n_sim = round(B * |SEB| / (|SEB| + |D|)) capped at
+// seb.max_batch_fraction * B (uniform over the union of both buffers); with a
+// rollout pool, n_sim = round(B * model_share). The rest come from D.
+void Trainer::train_agent(int updates) {
   if (static_cast<int>(real_buf_.size()) < cfg_.learning_starts) return;
-  const int n = std::clamp(static_cast<int>(std::lround(cfg_.updates_per_step * steps)),
-                           cfg_.min_updates_per_episode, cfg_.max_updates_per_episode);
   const int b = cfg_.batch;
   int n_sim = 0;
+  const ReplayBuffer* sim = seb_ ? seb_.get() : pool_.get();
   if (seb_ && seb_->size() > 0) {
     const double frac = static_cast<double>(seb_->size()) /
                         static_cast<double>(seb_->size() + real_buf_.size());
     n_sim = static_cast<int>(std::lround(b * std::min(frac, cfg_.seb_max_batch_fraction)));
+  } else if (pool_ && pool_->size() > 0) {
+    n_sim = static_cast<int>(std::lround(b * model_share_));
   }
-  for (int u = 0; u < n; ++u) {
+  for (int u = 0; u < updates; ++u) {
     batch_.simulated = 0;
     sample_into(real_buf_, norm_, sample_rng_, 0, b - n_sim, batch_);
-    if (n_sim > 0) sample_into(*seb_, norm_, sample_rng_, b - n_sim, n_sim, batch_);
+    if (n_sim > 0) sample_into(*sim, norm_, sample_rng_, b - n_sim, n_sim, batch_);
     agent_.update(batch_);
     agent_simulated_samples_ += batch_.simulated;
     ++updates_;
@@ -154,78 +192,239 @@ plant::CartPoleState Trainer::sim_start_state() {
   return s;
 }
 
-EpisodeRecord Trainer::play_episode(bool real) {
+// Model rollouts branched from real states (MBPO): round(per_real_step x
+// steps) rollouts of up to rollout.length steps with the learner and the
+// training noise, into the pool; the VE never trains on the pool.
+void Trainer::branch_rollouts(int real_steps) {
+  if (!pool_ || static_cast<int>(real_buf_.size()) < cfg_.ve_min_transitions) return;
+  const int n = static_cast<int>(std::lround(cfg_.rollout.per_real_step * real_steps));
+  std::uniform_int_distribution<std::size_t> pick(0, real_buf_.size() - 1);
+  ExplorationNoise noise(cfg_.noise);
+  Transition t{};
+  float obs_n[kObsDim];
+  for (int i = 0; i < n; ++i) {
+    const float* start = real_buf_.obs(pick(rollout_rng_));
+    plant::CartPoleState s{start[0], start[1], start[2], start[3]};
+    noise.reset();
+    for (int k = 0; k < cfg_.rollout.length; ++k) {
+      normalise(s, obs_n);
+      const double a = plant::clamp_action(agent_.act(obs_n) + noise.sample(rollout_rng_));
+      const plant::CartPoleState s2 = ve_->predict(s, a);
+      if (!finite(s2)) break;
+      const bool failed = plant::cartpole_out_of_bounds(cfg_.plant, s2);
+      fill(t, s, a, reward_of(s2), s2, failed, true);
+      pool_->add(t);
+      ++sim_steps_;
+      if (failed) break;
+      s = s2;
+    }
+  }
+}
+
+// Mean length of gate.episodes VE episodes of `actor` with the training
+// noise, from the plant's reset distribution; the seed fixes starts and noise
+// so that two actors are compared on the same episodes.
+double Trainer::ve_score(const Mlp& actor, std::uint64_t seed) const {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-cfg_.plant.reset_range, cfg_.plant.reset_range);
+  ExplorationNoise noise(cfg_.noise);
+  const int horizon = cfg_.gate.horizon > 0 ? cfg_.gate.horizon : cfg_.plant.max_steps;
+  float obs_n[kObsDim];
+  double total = 0;
+  for (int e = 0; e < cfg_.gate.episodes; ++e) {
+    plant::CartPoleState s;
+    s.x = u(rng);
+    s.x_dot = u(rng);
+    s.theta = u(rng);
+    s.theta_dot = u(rng);
+    noise.reset();
+    int steps = 0;
+    while (steps < horizon) {
+      normalise(s, obs_n);
+      float a = 0;
+      actor.forward_one(obs_n, &a);
+      const plant::CartPoleState s2 = ve_->predict(s, plant::clamp_action(a + noise.sample(rng)));
+      ++steps;
+      if (!finite(s2) || plant::cartpole_out_of_bounds(cfg_.plant, s2)) break;
+      s = s2;
+    }
+    total += steps;
+  }
+  return total / cfg_.gate.episodes;
+}
+
+// Scores the actor that just acted on the plant and keeps the best one.
+// Unarmed (no gate, or no actor has reached gate.arm_score yet): the learner
+// acts and an actor's score is its episode's length. Armed: a deployed
+// generation's score is min(its VE score, the mean of its real episodes), and
+// a real episode below restore_below x the best score restores the best
+// generation (actor, critics, targets) into learner and plant.
+void Trainer::score_acting_actor(EpisodeRecord& rec) {
+  const bool held = rec.steps >= cfg_.plant.max_steps;
+  held_streak_ = held ? held_streak_ + 1 : 0;
+  if (!gate_armed_) {
+    if (rec.steps >= best_score_) {
+      best_score_ = rec.steps;
+      best_.actor.assign(acting_.params(), acting_.params() + acting_.param_count());
+      if (ve_) best_.ve.assign(ve_->net().params(), ve_->net().params() + ve_->net().param_count());
+      best_weights_ = deployed_weights_;
+    }
+    if (variant_.gate && rec.steps >= cfg_.gate.arm_score) {
+      // This actor becomes the first deployed generation; from now on only a
+      // VE-validated learner replaces it.
+      gate_armed_ = true;
+      generation_ = best_generation_ = 1;
+      deployed_ve_score_ = rec.steps;
+      gen_real_sum_ = rec.steps;
+      gen_real_count_ = 1;
+      best_score_ = rec.steps;
+      best_weights_ = deployed_weights_;
+      best_.actor = deployed_weights_.actor;
+    }
+    return;
+  }
+  gen_real_sum_ += rec.steps;
+  ++gen_real_count_;
+  const double score = std::min(deployed_ve_score_, gen_real_sum_ / gen_real_count_);
+  if (generation_ == best_generation_ || score >= best_score_) {
+    best_score_ = score;
+    best_generation_ = generation_;
+    best_weights_ = deployed_weights_;
+    best_.actor = deployed_weights_.actor;
+    if (ve_) best_.ve.assign(ve_->net().params(), ve_->net().params() + ve_->net().param_count());
+  }
+  if (best_generation_ != generation_ && rec.steps < cfg_.gate.restore_below * best_score_) {
+    agent_.set_weights(best_weights_);
+    deployed_weights_ = best_weights_;
+    std::copy(best_weights_.actor.begin(), best_weights_.actor.end(), acting_.params());
+    generation_ = best_generation_;
+    gen_real_sum_ = best_score_;
+    gen_real_count_ = 1;
+    deployed_ve_score_ = best_score_;
+    rec.restored_best = true;
+    ++restores_;
+  }
+}
+
+// After the updates: the learner replaces the deployed actor only if its VE
+// score is at least the deployed actor's on the same episodes.
+void Trainer::gate_after_updates(EpisodeRecord& rec) {
+  if (!gate_armed_) return;
+  const std::uint64_t seed = gate_rng_();
+  rec.gate_learner = ve_score(agent_.actor(), seed);
+  rec.gate_deployed = ve_score(acting_, seed);
+  if (rec.gate_learner < rec.gate_deployed) return;
+  acting_ = agent_.actor();
+  deployed_weights_ = agent_.weights();
+  deployed_ve_score_ = rec.gate_learner;
+  ++generation_;
+  gen_real_sum_ = 0;
+  gen_real_count_ = 0;
+  rec.deployed_learner = true;
+}
+
+EpisodeRecord Trainer::play_real_episode() {
   EpisodeRecord rec;
-  rec.real = real;
+  rec.real = true;
+  rec.deployed_generation = generation_;
+  if (!gate_armed_) {  // the learner acts; keep what acted
+    acting_ = agent_.actor();
+    if (variant_.gate) deployed_weights_ = agent_.weights();
+  }
   noise_.reset();
   Transition t{};
   float obs_n[kObsDim];
   std::uniform_real_distribution<double> uniform_action(-1.0, 1.0);
-  if (real) {
-    plant::CartPoleState s = plant_.reset(env_rng_);
-    for (;;) {
-      normalise(s, obs_n);
-      double a = real_steps_ < cfg_.warmup_steps
-                     ? uniform_action(noise_rng_)
-                     : agent_.act(obs_n) + noise_.sample(noise_rng_);
-      a = plant::clamp_action(a);
-      const auto r = plant_.step(a);
-      const plant::CartPoleState s2 = plant_.state();
-      fill(t, s, a, r.reward * cfg_.reward_scale, s2, r.terminated, false);
-      real_buf_.add(t);
-      ++rec.steps;
-      ++real_steps_;
-      rec.reward += r.reward;
-      s = s2;
-      if (r.terminated || r.truncated) break;
-    }
-    ++real_episodes_;
-    last40_.push_back(rec.steps);
-    if (last40_.size() > 40) last40_.pop_front();
-    rec.ve_loss = train_ve();
-    train_agent(rec.steps);
-    pt_.on_real_episode(avg40());
-  } else {
-    plant::CartPoleState s = sim_start_state();
-    ReplayBuffer& dest = seb_ ? *seb_ : real_buf_;
-    bool failed = false;
-    for (int k = 0; k < cfg_.sim_horizon; ++k) {
-      normalise(s, obs_n);
-      const double a = plant::clamp_action(agent_.act(obs_n) + noise_.sample(noise_rng_));
-      const plant::CartPoleState s2 = ve_->predict(s, a);
-      // Reward and termination from the predicted state, by the plant's rules.
-      failed = !finite(s2) || plant::cartpole_out_of_bounds(cfg_.plant, s2);
-      if (!finite(s2)) break;
-      fill(t, s, a, 1.0 * cfg_.reward_scale, s2, failed, true);
-      dest.add(t);
-      ++rec.steps;
-      ++sim_steps_;
-      rec.reward += 1.0;
-      s = s2;
-      if (failed) break;
-    }
-    ++sim_episodes_;
-    rec.reached_horizon = !failed && rec.steps == cfg_.sim_horizon;
-    rec.ve_loss = last_ve_loss_;
-    train_agent(rec.steps);
-    pt_.on_sim_episode(rec.reached_horizon);
+  plant::CartPoleState s = plant_.reset(env_rng_);
+  for (;;) {
+    normalise(s, obs_n);
+    float mu = 0;
+    acting_.forward_one(obs_n, &mu);
+    double a = real_steps_ < cfg_.warmup_steps ? uniform_action(noise_rng_) : mu + noise_.sample(noise_rng_);
+    a = plant::clamp_action(a);
+    const auto r = plant_.step(a);
+    const plant::CartPoleState s2 = plant_.state();
+    fill(t, s, a, reward_of(s2), s2, r.terminated, false);
+    real_buf_.add(t);
+    ++rec.steps;
+    ++real_steps_;
+    rec.reward += r.reward;
+    s = s2;
+    if (r.terminated || r.truncated) break;
   }
+  ++real_episodes_;
+  last40_.push_back(rec.steps);
+  if (last40_.size() > 40) last40_.pop_front();
+  score_acting_actor(rec);
+  if (ve_ && static_cast<int>(real_buf_.size()) >= cfg_.ve_batch + rec.steps) {
+    Batch heldout;
+    recent_into(real_buf_, norm_, rec.steps, heldout);  // not trained on yet
+    rec.ve_heldout = ve_->loss(heldout);
+  }
+  rec.ve_loss = train_ve();
+  if (pool_ && std::isfinite(rec.ve_heldout)) {
+    const double good = std::log(cfg_.rollout.error_good), bad = std::log(cfg_.rollout.error_bad);
+    const double level = std::clamp((bad - std::log(std::max(rec.ve_heldout, 1e-30))) / (bad - good), 0.0, 1.0);
+    model_share_ = cfg_.rollout.max_share * level;
+  }
+  rec.model_share = model_share_;
+  if (model_share_ > 0) branch_rollouts(rec.steps);
+  rec.updates = update_budget(rec.steps, true);
+  train_agent(rec.updates);
+  gate_after_updates(rec);
+  pt_.on_real_episode(avg40());
+  return rec;
+}
+
+EpisodeRecord Trainer::play_sim_episode() {
+  EpisodeRecord rec;
+  rec.real = false;
+  noise_.reset();
+  Transition t{};
+  float obs_n[kObsDim];
+  plant::CartPoleState s = sim_start_state();
+  ReplayBuffer& dest = seb_ ? *seb_ : real_buf_;
+  bool failed = false;
+  for (int k = 0; k < cfg_.sim_horizon; ++k) {
+    normalise(s, obs_n);
+    const double a = plant::clamp_action(agent_.act(obs_n) + noise_.sample(noise_rng_));
+    const plant::CartPoleState s2 = ve_->predict(s, a);
+    // Reward and termination from the predicted state, by the plant's rules.
+    failed = !finite(s2) || plant::cartpole_out_of_bounds(cfg_.plant, s2);
+    if (!finite(s2)) break;
+    fill(t, s, a, reward_of(s2), s2, failed, true);
+    dest.add(t);
+    ++rec.steps;
+    ++sim_steps_;
+    rec.reward += 1.0;
+    s = s2;
+    if (failed) break;
+  }
+  ++sim_episodes_;
+  rec.reached_horizon = !failed && rec.steps == cfg_.sim_horizon;
+  rec.ve_loss = last_ve_loss_;
+  rec.updates = update_budget(rec.steps, false);
+  train_agent(rec.updates);
+  pt_.on_sim_episode(rec.reached_horizon);
+  return rec;
+}
+
+EpisodeRecord Trainer::play_episode(bool real) {
+  EpisodeRecord rec = real ? play_real_episode() : play_sim_episode();
   ++episodes_;
   rec.episode = episodes_;
   rec.real_index = real_episodes_;
   rec.avg40_real = avg40();
   rec.pt_mode = pt_.mode();
   rec.real_steps_total = real_steps_;
-  if (real && rec.avg40_real > best_avg40_) {
-    best_avg40_ = rec.avg40_real;
-    best_ = snapshot();
-  }
+  if (real && rec.avg40_real > best_avg40_) best_avg40_ = rec.avg40_real;
   return rec;
 }
 
 bool Trainer::next_is_simulated() {
   if (!ve_ || static_cast<int>(real_buf_.size()) < cfg_.ve_min_transitions) return false;
   if (pt_.mode() == PtMode::ve_training) return true;
+  if (variant_.sr == SrKind::none) return false;
   std::uniform_real_distribution<double> u(0.0, 1.0);
   return u(kind_rng_) < simulation_rate(cfg_.sr, real_episodes_);
 }

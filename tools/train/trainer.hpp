@@ -7,7 +7,15 @@
 // simulated with probability SR(N_real) (or always, while PT holds the agent
 // in the VE). All gradient updates of an episode run when it ends:
 // min(round(updates_per_step * steps), max_updates_per_episode) DDPG updates,
-// and after a real episode first ve.train_steps VE steps.
+// and after a real episode first ve.train_steps VE steps. Variants with
+// per_real_step budget instead make round(u * real steps) updates after a real
+// episode and none after a simulated one.
+//
+// The actor that acts on the plant: the learner itself, or, once the gate is
+// armed (an actor reached gate.arm_score on the plant), the deployed actor,
+// which only a VE-validated learner replaces.
+// best() is always an actor that acted on the plant, never a snapshot taken
+// after untested updates.
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -40,6 +48,15 @@ struct EpisodeRecord {
   std::int64_t real_steps_total = 0;
   double wall_s = 0;
   bool reached_horizon = false;  // sim: ran sim.horizon steps without a predicted failure
+  // Gate and rollouts (gate.csv), real episodes only.
+  int deployed_generation = 0;        // which deployed actor played this episode
+  double gate_learner = std::numeric_limits<double>::quiet_NaN();   // VE score of the learner
+  double gate_deployed = std::numeric_limits<double>::quiet_NaN();  // ... of the deployed actor
+  bool deployed_learner = false;      // the learner passed and is now deployed
+  bool restored_best = false;         // a collapse restored the best validated actor
+  double ve_heldout = std::numeric_limits<double>::quiet_NaN();  // VE loss on this episode before training on it
+  double model_share = 0;             // share of model data in the next batches
+  int updates = 0;                    // gradient updates after this episode
 };
 
 struct Snapshot {
@@ -67,7 +84,12 @@ class Trainer {
   const ObsNormaliser& normaliser() const { return norm_; }
   const PerformanceThreshold& pt() const { return pt_; }
   const Snapshot& best() const { return best_; }
+  double best_score() const { return best_score_; }
   double best_avg40() const { return best_avg40_; }
+  int deployments() const { return generation_; }
+  bool gate_armed() const { return gate_armed_; }
+  int restores() const { return restores_; }
+  const ReplayBuffer* model_pool() const { return pool_.get(); }
   double avg40() const;
   int real_episodes() const { return real_episodes_; }
   int sim_episodes() const { return sim_episodes_; }
@@ -83,7 +105,15 @@ class Trainer {
 
  private:
   void normalise(const plant::CartPoleState& s, float* out) const;
-  void train_agent(int steps);
+  EpisodeRecord play_real_episode();
+  EpisodeRecord play_sim_episode();
+  double reward_of(const plant::CartPoleState& s2) const;
+  int update_budget(int steps, bool real) const;
+  void train_agent(int updates);
+  void branch_rollouts(int real_steps);
+  double ve_score(const Mlp& actor, std::uint64_t seed) const;
+  void gate_after_updates(EpisodeRecord& rec);
+  void score_acting_actor(EpisodeRecord& rec);
   double train_ve();
   plant::CartPoleState sim_start_state();
   bool next_is_simulated();
@@ -97,6 +127,17 @@ class Trainer {
   std::unique_ptr<VirtualEnv> ve_;
   ReplayBuffer real_buf_;
   std::unique_ptr<ReplayBuffer> seb_;
+  std::unique_ptr<ReplayBuffer> pool_;  // rollout model pool
+  std::mt19937_64 rollout_rng_, gate_rng_;
+  Mlp acting_;                 // the actor that plays real episodes under the gate
+  Ddpg::Weights deployed_weights_, best_weights_;
+  double deployed_ve_score_ = 0;
+  int generation_ = 0, best_generation_ = -1, restores_ = 0, held_streak_ = 0;
+  bool gate_armed_ = false;
+  double gen_real_sum_ = 0;
+  int gen_real_count_ = 0;
+  double model_share_ = 0;
+  double best_score_ = -1;
   ExplorationNoise noise_;
   PerformanceThreshold pt_;
   Batch batch_, ve_batch_;

@@ -11,7 +11,7 @@ VirtualEnv::VirtualEnv(const VeParams& p, const ObsNormaliser& norm, std::mt1993
   net_.init(init_rng, 1.0f / std::sqrt(static_cast<float>(p.hidden.empty() ? 5 : p.hidden.back())));
 }
 
-float VirtualEnv::train_step(const Batch& b) {
+float VirtualEnv::residual(const Batch& b) {
   const int n = b.size();
   in_.resize(kObsDim + 1, n);
   in_.topRows(kObsDim) = b.obs;
@@ -23,9 +23,15 @@ float VirtualEnv::train_step(const Batch& b) {
     const float to_delta = p_.delta_scale[k] / norm_.scale[k];
     d_out_.row(k) = out.row(k) - (b.next_obs.row(k) - b.obs.row(k)) * to_delta;
   }
-  const float inv = 1.0f / static_cast<float>(n * kObsDim);
-  const float loss = d_out_.squaredNorm() * inv;
-  d_out_ *= 2.0f * inv;
+  return d_out_.squaredNorm() / static_cast<float>(n * kObsDim);
+}
+
+float VirtualEnv::loss(const Batch& b) { return residual(b); }
+
+float VirtualEnv::train_step(const Batch& b) {
+  const int n = b.size();
+  const float loss = residual(b);
+  d_out_ *= 2.0f / static_cast<float>(n * kObsDim);
   net_.zero_grads();
   net_.backward(d_out_, true, false);
   opt_.step(net_.params(), net_.grads());

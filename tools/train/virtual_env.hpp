@@ -31,6 +31,8 @@ class VirtualEnv {
 
   // One Adam step on a batch; returns the loss (mean over batch and dims).
   float train_step(const Batch& b);
+  // The same loss on a batch without training on it (held-out error).
+  float loss(const Batch& b);
   // s' for one physical state and action.
   plant::CartPoleState predict(const plant::CartPoleState& s, double action) const;
 
@@ -45,6 +47,8 @@ class VirtualEnv {
   ObsNormaliser norm_;
   Mlp net_;
   Adam opt_;
+  float residual(const Batch& b);  // fills d_out_, returns the loss
+
   Matrix in_, d_out_;
   std::int64_t trained_samples_ = 0, trained_simulated_ = 0;
 };
