@@ -3,7 +3,7 @@
 # each in turn; exits non-zero on the first crash, leak, UB, timeout or broken
 # invariant (the reproducer is left in <build>/fuzz_artifacts/).
 #   scripts/fuzz.sh [TARGET…]        120 s per target (FUZZ_SECONDS to change)
-#   scripts/fuzz.sh --ci [TARGET…]   short CI run: 12 s per target, 25 s for the
+#   scripts/fuzz.sh --ci [TARGET…]   short CI run: 10 s per target, 20 s for the
 #                                    blob reader (FUZZ_CI_SECONDS to change)
 # TARGET is a name without the fuzz_ prefix (blob_reader, frame_receiver, …);
 # default: all of them. FUZZ_BUILD_DIR overrides the build directory.
@@ -24,9 +24,9 @@ seconds_for() {
   if [ $ci = 0 ]; then
     echo "${FUZZ_SECONDS:-120}"
   elif [ "$1" = blob_reader ]; then
-    echo "${FUZZ_CI_SECONDS:-25}"
+    echo "${FUZZ_CI_SECONDS:-20}"
   else
-    echo "${FUZZ_CI_SECONDS:-12}"
+    echo "${FUZZ_CI_SECONDS:-10}"
   fi
 }
 

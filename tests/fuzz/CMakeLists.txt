@@ -14,9 +14,15 @@ endif()
 set(IMBRT_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 
 # The host parsers are compiled into each target with the fuzz flags (so they
-# are instrumented), toml++ in its header-only form for the same reason.
+# are instrumented), and so is toml++: its implementation once, from source
+# (toml_implementation.cpp), instead of the system's uninstrumented library.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED tomlplusplus)
+set(IMBRT_FUZZ_TOML_DEFINES TOML_HEADER_ONLY=0 TOML_SHARED_LIB=0)
+add_library(fuzz_toml OBJECT toml_implementation.cpp)
+target_compile_options(fuzz_toml PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+target_include_directories(fuzz_toml PRIVATE ${TOMLPP_INCLUDE_DIRS})
+target_compile_definitions(fuzz_toml PRIVATE ${IMBRT_FUZZ_TOML_DEFINES})
 
 function(imbrt_fuzz_target name)
   add_executable(${name} ${ARGN})
@@ -24,7 +30,7 @@ function(imbrt_fuzz_target name)
   target_link_options(${name} PRIVATE ${IMBRT_FUZZ_FLAGS})
   target_link_libraries(${name} PRIVATE imbrt_core)
   target_include_directories(${name} PRIVATE ${TOMLPP_INCLUDE_DIRS})
-  target_compile_definitions(${name} PRIVATE TOML_HEADER_ONLY=1 TOML_SHARED_LIB=0)
+  target_compile_definitions(${name} PRIVATE ${IMBRT_FUZZ_TOML_DEFINES})
   add_dependencies(${name} fuzz_seeds)
 endfunction()
 
@@ -33,9 +39,10 @@ imbrt_fuzz_target(fuzz_blob_reader fuzz_blob_reader.cpp)
 imbrt_fuzz_target(fuzz_frame_receiver fuzz_frame_receiver.cpp)
 imbrt_fuzz_target(fuzz_control_step fuzz_control_step.cpp ${SRC}/tests/core/test_blob_builder.cpp)
 imbrt_fuzz_target(fuzz_csv_reader fuzz_csv_reader.cpp ${SRC}/tools/blob/csv_input.cpp)
-imbrt_fuzz_target(fuzz_scenario fuzz_scenario.cpp ${SRC}/targets/fault_host/scenario.cpp)
-imbrt_fuzz_target(fuzz_runtime_overrides fuzz_runtime_overrides.cpp ${SRC}/tools/campaign/runtime_overrides.cpp)
-imbrt_fuzz_target(fuzz_train_config fuzz_train_config.cpp ${SRC}/tools/train/train_config.cpp)
+imbrt_fuzz_target(fuzz_scenario fuzz_scenario.cpp ${SRC}/targets/fault_host/scenario.cpp $<TARGET_OBJECTS:fuzz_toml>)
+imbrt_fuzz_target(fuzz_runtime_overrides fuzz_runtime_overrides.cpp ${SRC}/tools/campaign/runtime_overrides.cpp
+                  $<TARGET_OBJECTS:fuzz_toml>)
+imbrt_fuzz_target(fuzz_train_config fuzz_train_config.cpp ${SRC}/tools/train/train_config.cpp $<TARGET_OBJECTS:fuzz_toml>)
 
 # Seed blobs, written at build time by the tests' blob builder: valid float and
 # fixed blobs, cart-pole and small shapes. (scripts/fuzz.sh seeds the text

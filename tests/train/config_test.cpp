@@ -94,4 +94,30 @@ TEST(Config, FileErrorsNameTheFile) {
   std::filesystem::remove(file);
 }
 
+// toml++ 3.3 has undefined behaviour on some non-ASCII input (found by
+// tests/fuzz/fuzz_train_config): the file is refused before toml++ sees it.
+TEST(Config, NonAsciiConfigFileIsRefusedNamingTheLine) {
+  const auto file = std::filesystem::temp_directory_path() / "imb_train_non_ascii.toml";
+  std::ofstream(file) << "[ddpg]\nbatch = 64\n[actuator\xD2\x95oss]\n";
+  TrainConfig c;
+  try {
+    load_config_file(c, file.string());
+    ADD_FAILURE() << "accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("imb_train_non_ascii.toml line 3: non-ASCII byte 0xD2"), std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove(file);
+}
+
+// A bridging horizon the blob reader would refuse must not wait for the
+// export at the end of a run (docs/blob-format.md, metadata ranges).
+TEST(Config, BridgeHorizonIsLimitedToTheBlobRange) {
+  TrainConfig c;
+  c.bridge_horizon_steps = 1000;
+  EXPECT_NO_THROW(validate_config(c));
+  c.bridge_horizon_steps = 1001;
+  EXPECT_NE(refusal([&] { validate_config(c); }).find("export.bridge_horizon_steps"), std::string::npos);
+}
+
 }  // namespace

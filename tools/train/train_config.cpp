@@ -10,6 +10,9 @@
 #include <stdexcept>
 #include <toml++/toml.h>
 
+#include "core/blob/blob_reader.hpp"
+#include "tools/common/toml_file.hpp"
+
 namespace imb::train {
 
 namespace {
@@ -334,7 +337,7 @@ void set_config_value(TrainConfig& c, const std::string& key, const std::string&
 void load_config_file(TrainConfig& c, const std::string& path) {
   toml::table t;
   try {
-    t = toml::parse_file(path);
+    t = imb::toml_file::parse_ascii(path);  // toml++ 3.3: UB on some non-ASCII input
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << path << ":" << e.source().begin.line << ": " << e.description();
@@ -395,7 +398,9 @@ void validate_config(const TrainConfig& c) {
   need(c.seb_capacity_fraction > 0 && c.seb_capacity_fraction <= 1, "seb.capacity_fraction in (0, 1]");
   need(c.seb_max_batch_fraction >= 0 && c.seb_max_batch_fraction <= 1, "seb.max_batch_fraction in [0, 1]");
   need(c.pt.exit_consecutive >= 1 && c.pt.max_sim_episodes >= 1, "pt.exit_consecutive, pt.max_sim_episodes >= 1");
-  need(c.bridge_horizon_steps >= 0 && c.bridge_horizon_steps <= 65535, "export.bridge_horizon_steps in 0..65535");
+  // The blob reader's range (docs/blob-format.md), so a run cannot end in an export the reader refuses.
+  need(c.bridge_horizon_steps >= 0 && c.bridge_horizon_steps <= imbrt::blob::kMaxBridgeHorizonSteps,
+       "export.bridge_horizon_steps in 0..1000");
   need(c.lqr.r > 0, "export.lqr_r must be > 0");
   need(c.gate.episodes >= 1 && c.gate.episodes <= 100, "gate.episodes in 1..100");
   need(c.gate.horizon >= 0, "gate.horizon must be >= 0 (0 = plant.max_steps)");
