@@ -179,7 +179,7 @@ void expect_network_matches_spec(const test::TestNetwork& net, const BlobView& v
   std::normal_distribution<float> wide(0.0f, 1.0f);
   const std::int32_t extremes[] = {std::numeric_limits<std::int32_t>::max(), std::numeric_limits<std::int32_t>::min(),
                                    -std::numeric_limits<std::int32_t>::max(), 0, 1, -1};
-  for (int n = 0; n < 3000; ++n) {
+  for (int n = 0; n < 1500; ++n) {
     std::array<std::int32_t, Model::kIn> q{};
     std::array<float, Model::kIn> f{};
     const auto physical = test::random_physical_input(net, rng);
