@@ -33,7 +33,20 @@ target_compile_definitions(imbrt_core INTERFACE EIGEN_NO_IO)
 add_library(imbrt_hal INTERFACE)
 target_link_libraries(imbrt_hal INTERFACE imbrt_core)
 
+# Our own targets compile with IMBRT_WARNINGS; third-party headers come in as
+# system includes (imported targets), so their noise is not ours. CI turns
+# warnings in our code into errors: the Release host presets set IMBRT_WERROR.
+option(IMBRT_WERROR "Treat warnings in imbrt's own targets as errors" OFF)
 set(IMBRT_WARNINGS -Wall -Wextra -Wpedantic)
+# GCC 12's libstdc++ raises a false -Wrestrict inside std::string's operator+
+# (`"text" + std::string`) once inlined at -O2 and above (GCC bug 105651, fixed
+# in GCC 13): noise from a system header that no include-site pragma can reach.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  list(APPEND IMBRT_WARNINGS -Wno-restrict)
+endif()
+if(IMBRT_WERROR)
+  list(APPEND IMBRT_WARNINGS -Werror)
+endif()
 
 # Bare-metal cross build (toolchains/arm-none-eabi-*.cmake): only core/ and the
 # firmware images that run it under QEMU.

@@ -3,7 +3,7 @@
 // on the number type. This file holds the primary template and the float
 // kernel (Eigen fixed-size, weights inside the object, no heap); the Fixed16
 // integer kernel is in dense_fixed16.hpp.
-#include <Eigen/Core>
+#include "core/nn/eigen.hpp"
 
 #include "core/nn/activation.hpp"
 

@@ -42,8 +42,7 @@ endif()
 
 add_executable(test_blob_cli test_cli.cpp)
 add_dependencies(test_blob_cli imb)
-# -Wno-maybe-uninitialized: see tools/blob/CMakeLists.txt (GCC 12 noise in AVX-512 intrinsics).
-target_compile_options(test_blob_cli PRIVATE ${IMBRT_WARNINGS} -Wno-maybe-uninitialized)
+target_compile_options(test_blob_cli PRIVATE ${IMBRT_WARNINGS})
 target_compile_definitions(test_blob_cli PRIVATE IMB_EXECUTABLE="$<TARGET_FILE:imb>")
 target_link_libraries(test_blob_cli PRIVATE blob_test_support GTest::gtest_main)
 gtest_discover_tests(test_blob_cli)

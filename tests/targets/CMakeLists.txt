@@ -9,7 +9,7 @@ add_executable(test_targets
   test_campaign.cpp
   test_runtime_overrides.cpp
   test_run_program.cpp)
-target_compile_options(test_targets PRIVATE ${IMBRT_WARNINGS} -Wno-maybe-uninitialized)
+target_compile_options(test_targets PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(test_targets PRIVATE imbrt_fault_host imb_campaign imb_blob GTest::gtest_main)
 target_compile_definitions(test_targets PRIVATE
   IMBRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
@@ -17,5 +17,5 @@ gtest_discover_tests(test_targets)
 
 # Not a test: writes the synthetic blob for manual campaign runs.
 add_executable(make_synthetic_blob make_synthetic_blob.cpp)
-target_compile_options(make_synthetic_blob PRIVATE ${IMBRT_WARNINGS} -Wno-maybe-uninitialized)
+target_compile_options(make_synthetic_blob PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(make_synthetic_blob PRIVATE imb_blob)

@@ -20,6 +20,3 @@ add_library(imb_blob STATIC
 )
 target_compile_options(imb_blob PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(imb_blob PUBLIC imbrt_core CLI11::CLI11 nlohmann_json::nlohmann_json)
-# GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics when
-# Eigen is inlined with -march=native: noise from system headers, not our code.
-set_source_files_properties(core_inference.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

@@ -9,6 +9,3 @@ add_library(imb_campaign STATIC
   runtime_overrides.cpp)
 target_compile_options(imb_campaign PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(imb_campaign PUBLIC imbrt_fault_host imb_blob imb_run_program CLI11::CLI11 PkgConfig::TOMLPP)
-# GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics when
-# Eigen is inlined with -march=native: noise from system headers.
-set_source_files_properties(campaign_runner.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

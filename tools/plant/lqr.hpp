@@ -4,10 +4,11 @@
 // differences on the double-precision dynamics), so the gains fit exactly the
 // discretisation the controller runs on. Gains are in ACTION units:
 // a = -K s, clamped to [-1, 1]; force = force_mag * a.
-#include <Eigen/Dense>
 #include <array>
 #include <stdexcept>
 
+#include "core/nn/eigen.hpp"  // first: Eigen's core is read there
+#include <Eigen/Dense>
 #include "tools/plant/cartpole.hpp"
 
 namespace imb::plant {

@@ -2,7 +2,7 @@
 // Adam (Kingma & Ba 2015) over a flat parameter buffer, with bias correction:
 //   m <- b1 m + (1-b1) g;  v <- b2 v + (1-b2) g^2
 //   p <- p - lr * (m / (1-b1^t)) / (sqrt(v / (1-b2^t)) + eps)
-#include <Eigen/Core>
+#include "core/nn/eigen.hpp"
 #include <cmath>
 #include <cstddef>
 #include <vector>

@@ -8,7 +8,7 @@
 // Determinism: every layer's W and b start on a 64-byte boundary of a
 // 64-byte-aligned buffer. Eigen picks scalar or SIMD (FMA) paths by alignment,
 // so a heap-dependent alignment would change rounding from run to run.
-#include <Eigen/Core>
+#include "core/nn/eigen.hpp"
 #include <cstdint>
 #include <random>
 #include <vector>
