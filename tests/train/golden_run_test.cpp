@@ -62,6 +62,7 @@ TrainConfig golden_config(const std::string& variant) {
   c.budget.updates_per_real_step = 0.5;
   c.gate.episodes = 2;
   c.gate.horizon = 100;
+  c.gate.arm_score = 15;  // arm within so short a run: the gate's paths run too
   c.rollout.per_real_step = 0.2;
   c.rollout.error_bad = 10.0;  // let the rollouts start in so short a run
   c.final_eval.episodes = 3;
@@ -126,7 +127,7 @@ TEST_P(GoldenRun, RunFolderDigestMatchesTheCommittedOne) {
   EXPECT_EQ(got, m.at(GetParam())) << "the trainer's output changed (or differs on this CPU)";
 }
 
-INSTANTIATE_TEST_SUITE_P(Variants, GoldenRun, ::testing::Values("imb", "gated-mbpo", "ddpg-matched"),
+INSTANTIATE_TEST_SUITE_P(Variants, GoldenRun, ::testing::Values("imb", "imb-gated", "ddpg-gated", "ddpg-matched", "gated-mbpo"),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& ch : n)

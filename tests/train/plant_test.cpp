@@ -37,6 +37,8 @@ struct GymReference {
   }
 };
 
+// The plant uses det::sin/cos (the same on every CPU), the reference libm's:
+// they agree to a few ulp, so the trajectories agree to 1e-12.
 TEST(CartPole, MatchesGymFormulasForFixedActionSequence) {
   const CartPoleState start{0.01, -0.02, 0.03, -0.04};
   CartPole plant;
@@ -49,10 +51,10 @@ TEST(CartPole, MatchesGymFormulasForFixedActionSequence) {
     const bool ref_done = ref.step(a);
     const auto r = plant.step(a);
     ++steps;
-    EXPECT_DOUBLE_EQ(plant.state().x, ref.x) << "step " << k;
-    EXPECT_DOUBLE_EQ(plant.state().x_dot, ref.x_dot) << "step " << k;
-    EXPECT_DOUBLE_EQ(plant.state().theta, ref.theta) << "step " << k;
-    EXPECT_DOUBLE_EQ(plant.state().theta_dot, ref.theta_dot) << "step " << k;
+    EXPECT_NEAR(plant.state().x, ref.x, 1e-12) << "step " << k;
+    EXPECT_NEAR(plant.state().x_dot, ref.x_dot, 1e-12) << "step " << k;
+    EXPECT_NEAR(plant.state().theta, ref.theta, 1e-12) << "step " << k;
+    EXPECT_NEAR(plant.state().theta_dot, ref.theta_dot, 1e-12) << "step " << k;
     EXPECT_EQ(r.terminated, ref_done);
     EXPECT_EQ(r.reward, 1.0);
     if (ref_done) break;

@@ -144,21 +144,87 @@ double mean_length(const std::function<double(const imb::plant::CartPoleState&)>
   return total / 10.0;
 }
 
-TEST(Trainer, ShortRunClearlyBeatsARandomPolicy) {
+// A property over seeds, not one trajectory: on every one of three seeds,
+// the best actor of a 40-episode DDPG run (an actor that acted on the plant)
+// lasts, noise-free, over 5x as long as a random policy. Measured margin:
+// bench/results/training-smoke.md.
+TEST(Trainer, ShortRunsClearlyBeatARandomPolicyOnEverySeed) {
 #if IMBRT_SANITIZED
-  GTEST_SKIP() << "40 training episodes take minutes under ASan; the Release suite runs this";
+  GTEST_SKIP() << "3 x 40 training episodes take minutes under ASan; the Release suite runs this";
 #endif
-  TrainConfig c;  // defaults, short
-  c.variant = "ddpg";
-  c.seed = 10;
-  c.episodes = 40;
-  Trainer t(c);
-  t.run(nullptr);
   std::mt19937_64 rng(99);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const double random = mean_length([&](const imb::plant::CartPoleState&) { return u(rng); });
-  const double trained = mean_length([&](const imb::plant::CartPoleState& s) { return t.policy(s); });
-  EXPECT_GT(trained, 5.0 * random) << "random " << random << ", trained " << trained;
+  for (const int seed : {10, 30, 50}) {
+    TrainConfig c;  // defaults, short
+    c.variant = "ddpg";
+    c.seed = seed;
+    c.episodes = 40;
+    Trainer t(c);
+    t.run(nullptr);
+    Mlp best = t.agent().actor();
+    std::copy(t.best().actor.begin(), t.best().actor.end(), best.params());
+    const ObsNormaliser& norm = t.normaliser();
+    const double trained = mean_length([&](const imb::plant::CartPoleState& s) {
+      const double p[kObsDim] = {s.x, s.x_dot, s.theta, s.theta_dot};
+      float n[kObsDim], a = 0;
+      for (int k = 0; k < kObsDim; ++k) n[k] = (static_cast<float>(p[k]) - norm.offset[k]) * norm.scale[k];
+      best.forward_one(n, &a);
+      return static_cast<double>(a);
+    });
+    EXPECT_GT(trained, 5.0 * random) << "seed " << seed << ": random " << random << ", trained " << trained;
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// The gate as documented: before it arms, the learner acts; once armed, the
+// generation that acts on the plant changes only when a learner scored at
+// least the deployed actor's VE score, or when a collapse restored the best.
+TEST(Gate, OnlyValidatedLearnersReplaceTheDeployedActor) {
+  TrainConfig c = sim_heavy("ddpg-gated");
+  c.episodes = 40;
+  c.gate.episodes = 2;
+  c.gate.horizon = 60;
+  c.gate.arm_score = 12;
+  c.final_eval.episodes = 0;
+  Trainer t(c);
+  std::vector<EpisodeRecord> rows;
+  t.run([&](const EpisodeRecord& r) { rows.push_back(r); });
+  ASSERT_TRUE(t.gate_armed()) << "test setup: the gate never armed";
+  int deploys = 0, refusals = 0;
+  for (std::size_t i = 0; i + 1 < rows.size(); ++i) {
+    const EpisodeRecord& r = rows[i];
+    if (!std::isnan(r.gate_learner)) {
+      EXPECT_EQ(r.deployed_learner, r.gate_learner >= r.gate_deployed) << "episode " << r.episode;
+      (r.deployed_learner ? deploys : refusals) += 1;
+    }
+    const EpisodeRecord& next = rows[i + 1];
+    if (r.deployed_generation > 0 && !r.deployed_learner && !r.restored_best) {
+      EXPECT_EQ(next.deployed_generation, r.deployed_generation) << "episode " << next.episode;
+    }
+  }
+  EXPECT_GT(deploys, 0);
+  EXPECT_GT(refusals, 0) << "test setup: every learner passed, the gate was never tested";
+}
+
+// best.imb is an actor that acted on the plant: its snapshot equals the
+// actor of some real episode, never the learner after untested updates.
+TEST(Gate, BestIsAnActorThatActedOnThePlant) {
+  TrainConfig c = sim_heavy("ddpg");
+  c.episodes = 12;
+  c.final_eval.episodes = 0;
+  Trainer t(c);
+  std::vector<std::vector<float>> acted;
+  std::vector<float> before(t.agent().actor().params(), t.agent().actor().params() + t.agent().actor().param_count());
+  t.run([&](const EpisodeRecord& r) {
+    if (r.real) acted.push_back(before);
+    before.assign(t.agent().actor().params(), t.agent().actor().params() + t.agent().actor().param_count());
+  });
+  EXPECT_NE(std::find(acted.begin(), acted.end(), t.best().actor), acted.end());
+  EXPECT_NE(t.best().actor, before) << "test setup: the last update left the actor where the best was";
 }
 
 }  // namespace

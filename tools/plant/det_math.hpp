@@ -144,17 +144,6 @@ inline double tanh(double x) {
   return x < 0 ? -t : t;
 }
 
-// b^n for a non-negative integer n by repeated squaring (exact order, no libm).
-inline double powi(double b, std::int64_t n) {
-  double r = 1.0;
-  while (n > 0) {
-    if (n & 1) r *= b;
-    b *= b;
-    n >>= 1;
-  }
-  return r;
-}
-
 // Standard normal deviates by Marsaglia's polar method on det::log; keeps
 // the spare deviate like std::normal_distribution does.
 class StandardNormal {

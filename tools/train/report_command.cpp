@@ -12,8 +12,9 @@
 #include "tools/common/run_program.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/train/report_commands.hpp"
-
+#include "tools/train/train_config.hpp"
 #include "tools/train/run_set.hpp"
+
 namespace imb {
 namespace fs = std::filesystem;
 
@@ -43,8 +44,8 @@ CurvePoint curve_point(double x, const std::vector<double>& values) {
 }
 
 int variant_rank(const std::string& v) {
-  const auto it = std::find(kAllVariants.begin(), kAllVariants.end(), v);
-  return static_cast<int>(it - kAllVariants.begin());  // unknown variants rank last
+  const auto& names = train::variant_names();  // the trainer's order; unknown variants rank last
+  return static_cast<int>(std::find(names.begin(), names.end(), v) - names.begin());
 }
 
 std::vector<const EpisodeRow*> real_rows(const RunFolder& run) {
@@ -94,6 +95,64 @@ std::vector<CurvePoint> curve_by_steps(const std::vector<const RunFolder*>& runs
     curve.push_back(curve_point(x, values));
   }
   return curve;
+}
+
+// Mean of a run's avg40 over its real episodes first..last (NaN when it has none there).
+double window_mean(const RunFolder& r, int first, int last) {
+  double sum = 0;
+  int n = 0;
+  for (const EpisodeRow* e : real_rows(r))
+    if (e->real_index >= first && e->real_index <= last) {
+      sum += e->avg40_real;
+      ++n;
+    }
+  return n ? sum / n : std::nan("");
+}
+
+// Median with non-reaching seeds as +infinity; empty when the median is one of them.
+std::optional<double> censored_median(std::vector<double> v, std::size_t seeds) {
+  v.resize(seeds, std::numeric_limits<double>::infinity());
+  const double m = median(v);
+  return std::isfinite(m) ? std::optional<double>(m) : std::nullopt;
+}
+
+void add_window_and_eval_stats(const std::vector<const RunFolder*>& members, VariantStats& v) {
+  double mid = 0, late = 0;
+  v.mid_min = v.late_min = std::numeric_limits<double>::infinity();
+  std::int64_t updates = 0, real_steps = 0;
+  double balanced = 0;
+  for (const RunFolder* r : members) {
+    const double m = window_mean(*r, 101, 500), l = window_mean(*r, 301, 500);
+    mid += m;
+    late += l;
+    v.mid_min = std::min(v.mid_min, m);
+    v.late_min = std::min(v.late_min, l);
+    updates += r->summary.updates;
+    real_steps += r->summary.real_steps_total;
+    v.max_real_episodes = std::max(v.max_real_episodes, r->summary.episodes);
+    if (r->summary.deployed) ++v.deployed_seeds;
+    if (const auto& e = r->summary.eval_best; e && e->episodes > 0) {
+      ++v.eval_seeds;
+      if (e->balanced == e->episodes) ++v.eval_passed;
+      balanced += e->balanced;
+      v.eval_worst_theta = std::max(v.eval_worst_theta, e->worst_abs_theta);
+      v.eval_worst_x = std::max(v.eval_worst_x, e->worst_abs_x);
+      v.eval_rms_theta += e->rms_theta;
+    }
+  }
+  const double n = static_cast<double>(members.size());
+  v.mid_mean = mid / n;
+  v.late_mean = late / n;
+  v.updates_per_real_step = real_steps ? static_cast<double>(updates) / static_cast<double>(real_steps) : 0;
+  if (v.eval_seeds) {
+    v.eval_balanced_mean = balanced / v.eval_seeds;
+    v.eval_rms_theta /= v.eval_seeds;
+  }
+  for (const RunFolder* r : members) {
+    std::vector<CurvePoint> c;
+    for (const EpisodeRow* e : real_rows(*r)) c.push_back({static_cast<double>(e->real_index), e->avg40_real, 0, 1});
+    v.per_seed.push_back(std::move(c));
+  }
 }
 
 std::string fmt(const char* format, double v) {
@@ -150,15 +209,23 @@ void write_csv(const fs::path& file, const std::vector<VariantStats>& stats) {
   out << "variant,seeds,final_avg40_mean,final_avg40_std";
   for (int level : kReachLevels)
     out << ",reach" << level << "_seeds,reach" << level << "_median_episodes,reach" << level
-        << "_median_real_steps";
-  out << '\n';
+        << "_median_real_steps,reach" << level << "_median_episodes_all,reach" << level
+        << "_median_real_steps_all,reach" << level << "_episode_share";
+  out << ",avg40_101_500_mean,avg40_101_500_min,avg40_301_500_mean,avg40_301_500_min,updates_per_real_step,"
+         "eval_seeds,eval_all_balanced_seeds,eval_balanced_mean,eval_worst_abs_theta,eval_rms_theta_mean,"
+         "eval_worst_abs_x,deployed_seeds\n";
   for (const VariantStats& v : stats) {
     out << v.variant << ',' << v.seeds.size() << ',' << fmt("%.6g", v.final_mean) << ','
         << fmt("%.6g", v.final_std);
     for (const LevelStats& l : v.levels)
       out << ',' << l.seeds_reaching << ',' << fmt_opt(l.median_episodes) << ','
-          << fmt_opt(l.median_real_steps);
-    out << '\n';
+          << fmt_opt(l.median_real_steps) << ',' << fmt_opt(l.median_all_episodes) << ','
+          << fmt_opt(l.median_all_real_steps) << ',' << fmt("%.4f", l.episode_fraction);
+    out << ',' << fmt("%.6g", v.mid_mean) << ',' << fmt("%.6g", v.mid_min) << ',' << fmt("%.6g", v.late_mean)
+        << ',' << fmt("%.6g", v.late_min) << ',' << fmt("%.4f", v.updates_per_real_step) << ',' << v.eval_seeds
+        << ',' << v.eval_passed << ',' << fmt("%.6g", v.eval_balanced_mean) << ','
+        << fmt("%.6g", v.eval_worst_theta) << ',' << fmt("%.6g", v.eval_rms_theta) << ','
+        << fmt("%.6g", v.eval_worst_x) << ',' << v.deployed_seeds << '\n';
   }
 }
 
@@ -166,22 +233,46 @@ void write_markdown(const fs::path& file, const ReportOptions& o, const std::vec
                     const std::vector<RunFolder>& runs) {
   auto out = open_out(file);
   out << "# " << o.title << "\n\n";
-  out << runs.size() << " runs. Each level column: seeds whose last-40 average of real episodes "
-         "reached it / median real episodes to get there / median real environment steps "
-         "(medians over the seeds that reach it; — when none does).\n\n";
+  std::int64_t most_steps = 0;
+  for (const RunFolder& r : runs) most_steps = std::max(most_steps, r.summary.real_steps_total);
+  out << runs.size() << " runs. Reach columns, per level of the last-40 average of real episodes: seeds "
+         "reaching it / median real episodes and median real environment steps to get there over ALL "
+         "seeds, a seed that never reached it counting as not reached (\"> N\" when the median seed did "
+         "not) / share of all real episodes that lasted at least that many steps.\n\n";
   out << "| variant | seeds | final avg40 (mean ± std) |";
-  for (int level : kReachLevels) out << " ≥" << level << " seeds | ≥" << level << " episodes | ≥" << level << " real steps |";
+  for (int level : kReachLevels) out << " ≥" << level << " seeds | episodes | real steps | share |";
   out << "\n|---|---|---|";
-  for (std::size_t i = 0; i < kReachLevels.size(); ++i) out << "---|---|---|";
+  for (std::size_t i = 0; i < kReachLevels.size(); ++i) out << "---|---|---|---|";
   out << '\n';
   for (const VariantStats& v : stats) {
     out << "| " << v.variant << " | " << v.seeds.size() << " | " << fmt("%.1f", v.final_mean) << " ± "
         << fmt("%.1f", v.final_std) << " |";
     for (const LevelStats& l : v.levels)
       out << ' ' << l.seeds_reaching << '/' << v.seeds.size() << " | "
-          << (l.median_episodes ? fmt("%.1f", *l.median_episodes) : "—") << " | "
-          << (l.median_real_steps ? fmt("%.0f", *l.median_real_steps) : "—") << " |";
+          << (l.median_all_episodes ? fmt("%.0f", *l.median_all_episodes) : "> " + std::to_string(v.max_real_episodes))
+          << " | "
+          << (l.median_all_real_steps ? fmt("%.0f", *l.median_all_real_steps) : "> " + std::to_string(most_steps))
+          << " | " << fmt("%.0f", 100.0 * l.episode_fraction) << " % |";
     out << '\n';
+  }
+  out << "\nStability, budget and the end-of-run test. Mean last-40 average over real episodes 101–500 and "
+         "301–500 (mean over seeds / the worst seed); gradient updates per real step; `best.imb` of each "
+         "seed run on the plant without noise after training (these test episodes are not training "
+         "episodes): seeds whose blob balanced every test episode, mean balanced episodes, worst |θ| and "
+         "|x| over all seeds, mean RMS θ; seeds with a deployed blob.\n\n"
+         "| variant | avg40 101–500 | worst seed | avg40 301–500 | worst seed | updates / real step | "
+         "test: seeds all balanced | balanced (mean) | worst \\|θ\\| rad | RMS θ rad | worst \\|x\\| m | deployed |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const VariantStats& v : stats) {
+    out << "| " << v.variant << " | " << fmt("%.0f", v.mid_mean) << " | " << fmt("%.0f", v.mid_min) << " | "
+        << fmt("%.0f", v.late_mean) << " | " << fmt("%.0f", v.late_min) << " | "
+        << fmt("%.2f", v.updates_per_real_step) << " | ";
+    if (v.eval_seeds)
+      out << v.eval_passed << '/' << v.eval_seeds << " | " << fmt("%.1f", v.eval_balanced_mean) << " | "
+          << fmt("%.3f", v.eval_worst_theta) << " | " << fmt("%.4f", v.eval_rms_theta) << " | "
+          << fmt("%.2f", v.eval_worst_x) << " | " << v.deployed_seeds << '/' << v.seeds.size() << " |\n";
+    else
+      out << "— | — | — | — | — | — |\n";
   }
   out << "\nPaper's reference (IMB-DDPG paper, cart-pole, Fig. 8): IMB-DDPG reaches a last-40 "
          "average of 1500 at ~310 real episodes; plain DDPG stays below 1000 after 500 episodes.\n\n";
@@ -211,7 +302,8 @@ void write_markdown(const fs::path& file, const ReportOptions& o, const std::vec
 std::string variant_colour(const std::string& v, std::size_t index) {
   static const std::map<std::string, std::string> fixed{{"ddpg", "#d62728"},   {"mb-const", "#ff7f0e"},
                                                         {"mb-var", "#2ca02c"}, {"mb-var-seb", "#9467bd"},
-                                                        {"imb", "#1f77b4"}};
+                                                        {"imb", "#1f77b4"},    {"imb-gated", "#17becf"},
+                                                        {"ddpg-gated", "#000000"}, {"ddpg-matched", "#e377c2"}};
   static const char* others[] = {"#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
   const auto it = fixed.find(v);
   return it != fixed.end() ? it->second : others[index % 5];
@@ -260,7 +352,16 @@ void write_plots(const fs::path& dir, const ReportOptions& o, const std::vector<
       const std::string data = "curve_" + std::string(axis) + "_" + file_safe(stats[i].variant) + ".dat";
       write_curve(dir / data, by_episode ? stats[i].by_episode : stats[i].by_real_steps);
       const std::string colour = variant_colour(stats[i].variant, i);
-      gp << (i ? ", \\\n     " : "") << "'" << gp_escape(data) << "' using 1:($2-$3):($2+$3) with filledcurves lc rgb '"
+      gp << (i ? ", \\\n     " : "");
+      if (by_episode)
+        for (std::size_t k = 0; k < stats[i].per_seed.size(); ++k) {
+          const std::string seed_data = "curve_seed_" + file_safe(stats[i].variant) + "_" +
+                                        std::to_string(stats[i].seeds[k]) + ".dat";
+          write_curve(dir / seed_data, stats[i].per_seed[k]);
+          gp << "'" << gp_escape(seed_data) << "' using 1:2 with lines lw 0.6 lc rgb '" << colour
+             << "' notitle, ";
+        }
+      gp << "'" << gp_escape(data) << "' using 1:($2-$3):($2+$3) with filledcurves lc rgb '"
          << colour << "' notitle, '' using 1:2 with lines lw 2 lc rgb '" << colour << "' title '"
          << gp_escape(stats[i].variant) << " (" << stats[i].seeds.size() << " seeds)'";
     }
@@ -316,8 +417,18 @@ std::vector<VariantStats> aggregate_runs(const std::vector<RunFolder>& runs, int
         l.median_episodes = median(episodes);
         l.median_real_steps = median(steps);
       }
+      l.median_all_episodes = censored_median(episodes, members.size());
+      l.median_all_real_steps = censored_median(steps, members.size());
+      long at_level = 0, total = 0;
+      for (const RunFolder* r : members)
+        for (const EpisodeRow* e : real_rows(*r)) {
+          ++total;
+          at_level += e->steps >= level ? 1 : 0;
+        }
+      l.episode_fraction = total ? static_cast<double>(at_level) / static_cast<double>(total) : 0;
       v.levels.push_back(l);
     }
+    add_window_and_eval_stats(members, v);
     v.by_episode = curve_by_episode(members);
     v.by_real_steps = curve_by_steps(members, step_grid);
     out.push_back(std::move(v));
@@ -334,15 +445,15 @@ void write_report(const ReportOptions& o) {
   std::vector<RunFolder> runs;
   for (const fs::path& f : folders) runs.push_back(read_run_folder(f));
   for (const RunFolder& r : runs) warn_if_reach_disagrees(r);
-  const std::vector<VariantStats> stats = aggregate_runs(runs);
   const RunSetCheck run_set = check_run_set(o.dirs, runs, skipped, o.allow_mixed);  // run_set.hpp
   print_run_set_check(run_set);
+  const std::vector<VariantStats> stats = aggregate_runs(runs);
   const fs::path out = o.out.empty() ? o.dirs.front() : o.out;
   fs::create_directories(out);
   write_csv(out / "report.csv", stats);
   write_markdown(out / "report.md", o, stats, runs);
-  write_plots(out, o, stats);
   append_run_set_section(out / "report.md", run_set);
+  write_plots(out, o, stats);
   if (o.render) {
     const ProgramRun plot = run_program({"gnuplot", "learning_curves.gp"}, out);
     if (!plot.succeeded())
@@ -372,8 +483,8 @@ void register_report_command(CLI::App& app, int& exit_code) {
   cmd->add_option("dirs", options->dirs, "Run folders, or folders containing them (one level)")->required();
   cmd->add_option("--out", options->out, "Output folder (default: the first DIR)");
   cmd->add_option("--title", options->title, "Plot and report title");
-  cmd->callback([options, &exit_code] {
   cmd->add_flag("--allow-mixed", options->allow_mixed, "Report runs of different commits or configurations together");
+  cmd->callback([options, &exit_code] {
     options->command = current_command_line();
     exit_code = cli::run_reported("report", [&] {
       write_report(*options);

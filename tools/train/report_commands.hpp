@@ -89,6 +89,10 @@ struct LevelStats {
   int seeds_reaching = 0;
   std::optional<double> median_episodes;    // over the seeds that reach it
   std::optional<double> median_real_steps;
+  // Over ALL seeds, a seed that never reached the level counting as +infinity
+  // (censored): empty when the median seed did not reach it ("> N").
+  std::optional<double> median_all_episodes, median_all_real_steps;
+  double episode_fraction = 0;  // share of all real episodes lasting >= level steps
 };
 struct VariantStats {
   std::string variant;
@@ -97,6 +101,14 @@ struct VariantStats {
   std::vector<LevelStats> levels;        // one per kReachLevels entry, same order
   std::vector<CurvePoint> by_episode;
   std::vector<CurvePoint> by_real_steps;  // up to the end of the shortest run
+  std::vector<std::vector<CurvePoint>> per_seed;  // avg40 by real episode, one per seed
+  int max_real_episodes = 0;
+  // Mean over episodes 101-500 (301-500) of each seed's avg40: mean and min over seeds.
+  double mid_mean = 0, mid_min = 0, late_mean = 0, late_min = 0;
+  double updates_per_real_step = 0;  // over all seeds
+  // End-of-run noise-free test of best.imb (seeds that have one).
+  int eval_seeds = 0, eval_passed = 0, deployed_seeds = 0;
+  double eval_balanced_mean = 0, eval_worst_theta = 0, eval_rms_theta = 0, eval_worst_x = 0;
 };
 // Groups runs by variant in the order ddpg, mb-const, mb-var, mb-var-seb, imb,
 // then any others alphabetically; `step_grid` points on the real-steps axis.

@@ -179,6 +179,26 @@ RunSummary read_summary_json(const fs::path& file) {
       if (const auto episode = optional_int(point.at("episode"))) p.episode = static_cast<int>(*episode);
       p.real_steps = optional_int(point.at("real_steps"));
     }
+    key = "updates";
+    if (j.contains("updates")) s.updates = j.at("updates").get<std::int64_t>();
+    key = "final_eval";
+    if (j.contains("final_eval")) {
+      const nlohmann::json& ev = j.at("final_eval");
+      auto blob = [&](const char* name) -> std::optional<RunSummary::Eval> {
+        if (!ev.contains(name)) return std::nullopt;
+        const nlohmann::json& b = ev.at(name);
+        RunSummary::Eval e;
+        e.episodes = b.at("episodes").get<int>();
+        e.balanced = b.at("balanced").get<int>();
+        e.worst_abs_theta = number_or_nan(b.at("worst_abs_theta"));
+        e.rms_theta = number_or_nan(b.at("rms_theta"));
+        e.worst_abs_x = number_or_nan(b.at("worst_abs_x"));
+        return e;
+      };
+      s.eval_best = blob("best.imb");
+      s.eval_final = blob("final.imb");
+      s.deployed = ev.contains("deployed") && !ev.at("deployed").is_null();
+    }
   } catch (const nlohmann::json::exception& e) {
     fail(file, 0, std::string("key '") + key + "': " + e.what());
   }

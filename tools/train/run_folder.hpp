@@ -64,6 +64,14 @@ struct RunSummary {
   double steps_per_s = 0;
   std::string config_file;
   std::map<int, ReachPoint> reach;  // keyed by level, for every kReachLevels entry
+  // The end-of-run noise-free test (summary.json "final_eval"; absent in older runs).
+  struct Eval {
+    int episodes = 0, balanced = 0;
+    double worst_abs_theta = 0, rms_theta = 0, worst_abs_x = 0;
+  };
+  std::optional<Eval> eval_best, eval_final;
+  bool deployed = false;  // a blob passed and was deployed
+  std::int64_t updates = 0;
 };
 
 struct RunFolder {

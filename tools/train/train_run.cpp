@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "tools/blob/blob_codec.hpp"
 #include "tools/train/export_blob.hpp"
@@ -83,16 +84,17 @@ RunSummary run_training(const TrainConfig& cfg, const RunOptions& opt) {
   // Refuse unexportable shapes before spending the training time.
   write_blob(trainer, trainer.snapshot(), opt.out_dir / "final.imb");
 
-  EpisodeCsv csv(opt.out_dir / "episodes.csv", kEpisodesHeader);
-  EpisodeCsv gate_csv(opt.out_dir / "gate.csv", kGateHeader);
+  // Closed before summary.json is written: summary.json marks a finished run.
+  auto csv = std::make_unique<EpisodeCsv>(opt.out_dir / "episodes.csv", kEpisodesHeader);
+  auto gate_csv = std::make_unique<EpisodeCsv>(opt.out_dir / "gate.csv", kGateHeader);
   std::vector<EpisodeRecord> rows;
   const auto start = std::chrono::steady_clock::now();
   auto last_print = start;
   std::int64_t printed_steps = 0;
   int printed_lines = 0;
   trainer.run([&](const EpisodeRecord& r) {
-    csv.write(r);
-    if (r.real) gate_csv.write_row(gate_csv_row(r));
+    csv->write(r);
+    if (r.real) gate_csv->write_row(gate_csv_row(r));
     rows.push_back(r);
     if (!opt.progress) return;
     const auto now = std::chrono::steady_clock::now();
@@ -110,6 +112,8 @@ RunSummary run_training(const TrainConfig& cfg, const RunOptions& opt) {
   });
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  csv.reset();
+  gate_csv.reset();
 
   write_blob(trainer, trainer.snapshot(), opt.out_dir / "final.imb");
   write_blob(trainer, trainer.best(), opt.out_dir / "best.imb");

@@ -127,6 +127,16 @@ class Trainer {
   std::unique_ptr<VirtualEnv> ve_;
   ReplayBuffer real_buf_;
   std::unique_ptr<ReplayBuffer> seb_;
+  ExplorationNoise noise_;
+  PerformanceThreshold pt_;
+  Batch batch_, ve_batch_;
+  std::deque<int> last40_;
+  int episodes_ = 0, real_episodes_ = 0, sim_episodes_ = 0;
+  std::int64_t real_steps_ = 0, sim_steps_ = 0, updates_ = 0, agent_simulated_samples_ = 0;
+  double last_ve_loss_ = std::numeric_limits<double>::quiet_NaN();
+  double best_avg40_ = -1;
+  Snapshot best_;
+  bool stopped_by_time_ = false;
   std::unique_ptr<ReplayBuffer> pool_;  // rollout model pool
   std::mt19937_64 rollout_rng_, gate_rng_;
   Mlp acting_;                 // the actor that plays real episodes under the gate
@@ -138,16 +148,6 @@ class Trainer {
   int gen_real_count_ = 0;
   double model_share_ = 0;
   double best_score_ = -1;
-  ExplorationNoise noise_;
-  PerformanceThreshold pt_;
-  Batch batch_, ve_batch_;
-  std::deque<int> last40_;
-  int episodes_ = 0, real_episodes_ = 0, sim_episodes_ = 0;
-  std::int64_t real_steps_ = 0, sim_steps_ = 0, updates_ = 0, agent_simulated_samples_ = 0;
-  double last_ve_loss_ = std::numeric_limits<double>::quiet_NaN();
-  double best_avg40_ = -1;
-  Snapshot best_;
-  bool stopped_by_time_ = false;
   std::chrono::steady_clock::time_point start_;
 };
 

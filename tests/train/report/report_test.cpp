@@ -169,6 +169,35 @@ std::string slurp(const fs::path& file) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+// Censoring and shares, by brute force on runs whose answers are known.
+TEST(Report, MediansCountNonReachingSeedsAndSharesCountEpisodes) {
+  const std::vector<SyntheticRun> runs{
+      {"ddpg", 1, std::vector<int>(150, 2000), 0},  // reaches 1900 at episode 1
+      {"ddpg", 2, std::vector<int>(150, 10), 0},    // never reaches 500
+      {"ddpg", 3, std::vector<int>(150, 10), 0},    // never reaches 500
+  };
+  const auto stats = aggregate_runs(write_and_read(test::fresh_dir("censor"), runs));
+  ASSERT_EQ(stats.size(), 1u);
+  const LevelStats& l500 = stats[0].levels[0];
+  EXPECT_EQ(l500.seeds_reaching, 1);
+  ASSERT_TRUE(l500.median_episodes.has_value());  // over the reaching seed only: 1
+  EXPECT_DOUBLE_EQ(*l500.median_episodes, 1.0);
+  EXPECT_FALSE(l500.median_all_episodes.has_value());  // the median seed never reached it
+  EXPECT_NEAR(l500.episode_fraction, 150.0 / 450.0, 1e-12);
+  EXPECT_NEAR(stats[0].mid_mean, (2000.0 + 10.0 + 10.0) / 3.0, 1e-9);  // episodes 101-150 exist
+  EXPECT_DOUBLE_EQ(stats[0].mid_min, 10.0);
+  EXPECT_EQ(stats[0].max_real_episodes, 150);
+
+  const std::vector<SyntheticRun> two_of_three{
+      {"imb", 1, std::vector<int>(100, 2000), 0},
+      {"imb", 2, std::vector<int>(100, 2000), 0},
+      {"imb", 3, std::vector<int>(100, 10), 0},
+  };
+  const auto s2 = aggregate_runs(write_and_read(test::fresh_dir("censor2"), two_of_three));
+  ASSERT_TRUE(s2[0].levels[3].median_all_episodes.has_value());
+  EXPECT_DOUBLE_EQ(*s2[0].levels[3].median_all_episodes, 1.0);
+}
+
 TEST(Report, WritesTheTablesAndThePlots) {
   const fs::path root = test::fresh_dir("write");
   const auto runs = write_and_read(root / "sweep", kRuns);
@@ -181,7 +210,7 @@ TEST(Report, WritesTheTablesAndThePlots) {
   const auto csv = read_csv(o.out / "report.csv");
   const auto stats = aggregate_runs(runs);
   ASSERT_EQ(csv.size(), stats.size() + 1);
-  ASSERT_EQ(csv[0].size(), 4 + 3 * kReachLevels.size());
+  ASSERT_EQ(csv[0].size(), 4 + 6 * kReachLevels.size() + 12);
   EXPECT_EQ(csv[0][4], "reach500_seeds");
   for (std::size_t i = 0; i < stats.size(); ++i) {
     EXPECT_EQ(csv[i + 1][0], stats[i].variant);
