@@ -35,7 +35,7 @@ target_link_libraries(imbrt_hal INTERFACE imbrt_core)
 
 # Our own targets compile with IMBRT_WARNINGS; third-party headers come in as
 # system includes (imported targets), so their noise is not ours. CI turns
-# warnings in our code into errors: the Release host presets set IMBRT_WERROR.
+# warnings in our code into errors: the host presets (Release and sanitizer) set IMBRT_WERROR.
 option(IMBRT_WERROR "Treat warnings in imbrt's own targets as errors" OFF)
 set(IMBRT_WARNINGS -Wall -Wextra -Wpedantic)
 # GCC 12's libstdc++ raises a false -Wrestrict inside std::string's operator+
