@@ -51,29 +51,36 @@ TEST(Scenarios, UnknownKeyIsRefused) {
   }
 }
 
-TEST(Scenarios, OutOfRangeProbabilityIsRefused) {
-  EXPECT_THROW(load_scenario(write_temp("range", "[link.loss]\nprobability = 1.5\n")), std::runtime_error);
-}
-
-TEST(Scenarios, WindowLongerThanItsPeriodIsRefused) {
-  EXPECT_THROW(load_scenario(write_temp("window", "[sensor.blackout]\nlength = 200\nevery = 100\n")),
-               std::runtime_error);
-}
-
-TEST(Scenarios, MissingFileIsAClearError) {
-  EXPECT_THROW(load_scenario("/nonexistent/x.toml"), std::runtime_error);
-}
-
-
-// The error load_scenario raises for `text`, or "" if it accepted it.
-std::string refusal(const std::string& name, const std::string& text) {
-  const std::string path = write_temp(name, text);
+// The error load_scenario raises for the file at `path`, or "" if it accepted it.
+std::string refusal_of_file(const std::string& path) {
   try {
     load_scenario(path);
   } catch (const std::runtime_error& e) {
     return e.what();
   }
   return "";
+}
+
+// The error load_scenario raises for `text`, or "" if it accepted it.
+std::string refusal(const std::string& name, const std::string& text) {
+  return refusal_of_file(write_temp(name, text));
+}
+
+TEST(Scenarios, OutOfRangeProbabilityIsRefused) {
+  const std::string what = refusal("range", "[link.loss]\nprobability = 1.5\n");
+  EXPECT_NE(what.find("probability"), std::string::npos) << "the key is named: " << what;
+  EXPECT_NE(what.find("imbrt_test_range.toml"), std::string::npos) << "the file is named: " << what;
+}
+
+TEST(Scenarios, WindowLongerThanItsPeriodIsRefused) {
+  const std::string what = refusal("window", "[sensor.blackout]\nlength = 200\nevery = 100\n");
+  EXPECT_NE(what.find("sensor.blackout"), std::string::npos) << "the window is named: " << what;
+  EXPECT_NE(what.find("imbrt_test_window.toml"), std::string::npos) << "the file is named: " << what;
+}
+
+TEST(Scenarios, MissingFileIsAClearError) {
+  const std::string what = refusal_of_file("/nonexistent/x.toml");
+  EXPECT_NE(what.find("/nonexistent/x.toml"), std::string::npos) << "the file is named: " << what;
 }
 
 // Each bad value is refused, and the message names the file and the key.
