@@ -170,7 +170,12 @@ TEST(FileIo, WritesReadsAndNamesThePathOnError) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("missing.imb"), std::string::npos);
   }
-  EXPECT_THROW(imb::write_file(dir + "/no/such/dir/x.bin", bytes), std::runtime_error);
+  try {
+    imb::write_file(dir + "/no/such/dir/x.bin", bytes);
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/no/such/dir/x.bin"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ExampleData, CommittedBlobsAreValidAndTheFloatOneIsSeedOne) {
