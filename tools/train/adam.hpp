@@ -31,7 +31,11 @@ class Adam {
     Eigen::Map<const Eigen::ArrayXf> g(grads, n);
     m = p_.beta1 * m + (1.0f - p_.beta1) * g;
     v = p_.beta2 * v + (1.0f - p_.beta2) * g.square();
-    p -= (p_.lr / c1) * m / ((v / c2).sqrt() + p_.eps);
+    // std::sqrt, not Eigen's packet sqrt: under EIGEN_FAST_MATH that is
+    // rsqrtps plus one Newton step, whose result differs between CPU vendors
+    // (and emulators), which made training runs CPU-dependent.
+    const float step = p_.lr / c1;
+    for (Eigen::Index i = 0; i < n; ++i) p[i] -= step * m[i] / (std::sqrt(v[i] / c2) + p_.eps);
   }
 
   long steps() const { return t_; }
