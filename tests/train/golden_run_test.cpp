@@ -112,6 +112,12 @@ std::map<std::string, std::string> committed() {
 class GoldenRun : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(GoldenRun, RunFolderDigestMatchesTheCommittedOne) {
+#if IMBRT_SANITIZED
+  // The digests are of the Release (host preset) build: the -O1 sanitizer
+  // build computes other, equally deterministic, roundings. CI runs this test
+  // in the Release suite.
+  GTEST_SKIP() << "golden digests belong to the Release build";
+#endif
   const std::string got = digest_of_run(GetParam());
   if (std::getenv("IMB_WRITE_GOLDEN") != nullptr) {
     auto m = committed();
