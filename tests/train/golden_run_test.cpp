@@ -6,6 +6,7 @@
 // After an intended change of the trainer, regenerate the file with
 //   IMB_WRITE_GOLDEN=1 build/host/bin/train_tests --gtest_filter='GoldenRun.*'
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdint>
 #include <cstdlib>
@@ -81,7 +82,8 @@ std::string blob_without_provenance(const fs::path& file) {
 }
 
 std::string digest_of_run(const std::string& variant) {
-  const fs::path dir = fs::temp_directory_path() / ("imb_golden_" + variant);
+  // Per process: two test runs at once (say, one under QEMU) must not share it.
+  const fs::path dir = fs::temp_directory_path() / ("imb_golden_" + variant + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   RunOptions o;
   o.progress = false;
