@@ -162,17 +162,6 @@ std::string fmt(const char* format, double v) {
 }
 std::string fmt_opt(const std::optional<double>& v) { return v ? fmt("%.6g", *v) : ""; }
 
-std::string read_first_line(const std::string& shell_command) {
-  std::string out;
-  if (FILE* p = popen(shell_command.c_str(), "r")) {
-    char buf[256];
-    if (std::fgets(buf, sizeof buf, p)) out = buf;
-    pclose(p);
-  }
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out;
-}
-
 std::string shell_quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -193,9 +182,8 @@ std::string cpu_model() {
 std::string git_commit() {
   std::error_code ec;
   const fs::path exe_dir = fs::read_symlink("/proc/self/exe", ec).parent_path();
-  const std::string c = read_first_line("git -C " + shell_quote(exe_dir.string()) +
-                                        " rev-parse --short HEAD 2>/dev/null");
-  return c.empty() ? "unknown" : c;
+  const auto c = program_first_line({"git", "-C", exe_dir.string(), "rev-parse", "--short", "HEAD"});
+  return c && !c->empty() ? *c : "unknown";
 }
 
 std::ofstream open_out(const fs::path& file) {
