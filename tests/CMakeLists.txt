@@ -1,7 +1,5 @@
-# Test areas add themselves when present. Every test binary links GTest::gtest_main.
+# One test folder per source folder. Every test binary links GTest::gtest_main.
 include(GoogleTest)
-foreach(area core blob train control targets embedded layering cli docs)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
-    add_subdirectory(${area})
-  endif()
+foreach(area core common blob train experiments control targets embedded layering cli docs)
+  add_subdirectory(${area})
 endforeach()

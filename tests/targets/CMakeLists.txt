@@ -1,14 +1,13 @@
 # Fault-injection target: frames, injector statistics, scenario files, and
 # end-to-end episodes (stand-in models, and the trained blob when present),
-# the campaign's outputs and flags, and running programs without a shell.
+# the campaign's outputs and flags, and the runtime overrides.
 add_executable(test_targets
   test_frame.cpp
   test_injectors.cpp
   test_scenarios.cpp
   test_episode.cpp
   test_campaign.cpp
-  test_runtime_overrides.cpp
-  test_run_program.cpp)
+  test_runtime_overrides.cpp)
 target_compile_options(test_targets PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(test_targets PRIVATE imbrt_fault_host imb_campaign imb_blob GTest::gtest_main)
 target_compile_definitions(test_targets PRIVATE

@@ -3,19 +3,10 @@
 file(GLOB IMB_TRAIN_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(train_tests ${IMB_TRAIN_TEST_SOURCES})
 target_compile_options(train_tests PRIVATE ${IMBRT_WARNINGS})
-target_link_libraries(train_tests PRIVATE imbrt_core GTest::gtest_main)
+target_link_libraries(train_tests PRIVATE imb_train GTest::gtest_main)
 target_compile_definitions(train_tests PRIVATE IMB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
-if(TARGET imb_train)
-  target_link_libraries(train_tests PRIVATE imb_train)
-  target_compile_definitions(train_tests PRIVATE IMB_HAVE_TRAIN_LIB=1)
-endif()
 if(IMBRT_SANITIZED)
   # The 40-episode learning test takes minutes under ASan; it runs in the Release suite.
   target_compile_definitions(train_tests PRIVATE IMBRT_SANITIZED=1)
 endif()
 gtest_discover_tests(train_tests DISCOVERY_TIMEOUT 60)
-
-# The report helper's tests live in their own sub-folder.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/report/CMakeLists.txt)
-  add_subdirectory(report)
-endif()

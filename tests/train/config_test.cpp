@@ -121,3 +121,46 @@ TEST(Config, BridgeHorizonIsLimitedToTheBlobRange) {
 }
 
 }  // namespace
+
+namespace {
+
+// A file value is read as its TOML type, not through text: the error names
+// the file, the line and the key.
+TEST(Config, FileValuesAreTypedAndErrorsNameFileLineAndKey) {
+  const auto file = std::filesystem::temp_directory_path() / "imb_train_typed.toml";
+  const std::pair<std::string, std::string> bad[] = {
+      {"[ddpg]\nbatch = 1.5\n", "imb_train_typed.toml:2: ddpg.batch: expected an integer"},
+      {"[run]\n\nseed = \"10\"\n", "imb_train_typed.toml:3: run.seed: expected an integer"},
+      {"[ddpg]\nactor_hidden = [64, 0]\n", "imb_train_typed.toml:2: ddpg.actor_hidden: expected a non-empty list"},
+      {"[obs]\nscale = [1, 2, 3]\n", "imb_train_typed.toml:2: obs.scale: expected a list of 4 numbers"},
+      {"[noise]\nkind = \"pink\"\n", "imb_train_typed.toml:2: noise.kind: expected none, gaussian or ou"},
+      {"[run]\nrecord_wall_time = 1\n", "imb_train_typed.toml:2: run.record_wall_time: expected true or false"},
+      {"[ddpg]\n\n\nbach = 1\n", "imb_train_typed.toml:4: unknown config key 'ddpg.bach'"},
+  };
+  for (const auto& [text, want] : bad) {
+    std::ofstream(file) << text;
+    TrainConfig c;
+    const std::string what = refusal([&] { load_config_file(c, file.string()); });
+    EXPECT_NE(what.find(want), std::string::npos) << text << "-> " << what;
+  }
+  std::ofstream(file) << "[plant]\nfriction = 0\n[obs]\nscale = [1, 2.5, 3, 4]\n";  // integers where numbers go
+  TrainConfig c;
+  load_config_file(c, file.string());
+  EXPECT_EQ(c.plant.friction, 0.0);
+  EXPECT_EQ(c.obs_scale[1], 2.5f);
+  std::filesystem::remove(file);
+}
+
+// Resolved once: the variant's switches are in the value the trainer gets.
+TEST(Config, ResolvedConfigCarriesTheVariant) {
+  TrainConfig c;
+  c.variant = "mb-const";
+  const ResolvedConfig r(c);
+  EXPECT_TRUE(r.variant().ve);
+  EXPECT_EQ(r.config().sr.kind, SrKind::constant);
+  EXPECT_FALSE(r.config().pt.enabled);
+  c.variant = "td3";
+  EXPECT_NE(refusal([&] { ResolvedConfig{c}; }).find("td3"), std::string::npos);
+}
+
+}  // namespace

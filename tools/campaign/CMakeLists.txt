@@ -8,4 +8,4 @@ add_library(imb_campaign STATIC
   staged_files.cpp
   runtime_overrides.cpp)
 target_compile_options(imb_campaign PRIVATE ${IMBRT_WARNINGS})
-target_link_libraries(imb_campaign PUBLIC imbrt_fault_host imb_blob imb_run_program CLI11::CLI11 PkgConfig::TOMLPP)
+target_link_libraries(imb_campaign PUBLIC imbrt_fault_host imb_blob imb_common CLI11::CLI11 PkgConfig::TOMLPP)

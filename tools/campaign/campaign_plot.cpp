@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "targets/fault_host/fault_flags.hpp"
-#include "tools/common/run_program.hpp"
+#include "tools/common/gnuplot.hpp"
 
 namespace imb::campaign {
 namespace {
@@ -40,9 +40,9 @@ std::string blackout_script(const CampaignResult& r, const std::string& data, co
   std::ostringstream g;
   g << "# gnuplot blackout.gp  (run in this directory)\n"
        "set terminal pngcairo size 1100,750 font 'Sans,10'\n"
-       "set output " << gnuplot_quoted(png) << "\n"
+       "set output " << gnuplot::quoted(png) << "\n"
        "set termoption noenhanced\n"
-       "set multiplot layout 2,1 title " << gnuplot_quoted(title) << "\n"
+       "set multiplot layout 2,1 title " << gnuplot::quoted(title) << "\n"
        "set grid\n"
        "set key top right\n";
   for (int k = 0; k < 2; ++k) {
@@ -50,7 +50,7 @@ std::string blackout_script(const CampaignResult& r, const std::string& data, co
     g << "set object " << k + 1 << " rect from " << a << ", graph 0 to " << b
       << ", graph 1 fc rgb '#f4c2c2' fs solid 0.5 noborder behind\n";
   }
-  const std::string d = gnuplot_quoted(data);
+  const std::string d = gnuplot::quoted(data);
   g << "set ylabel 'theta (rad)'\n"
        "plot " << d << " using 2:3 with lines lw 2 lc rgb '#1f77b4' title 'true theta', \\\n"
        "     '' using 2:4 with lines lw 1 dt 2 lc rgb '#d62728' title 'estimate', \\\n"
@@ -66,19 +66,6 @@ std::string blackout_script(const CampaignResult& r, const std::string& data, co
 
 }  // namespace
 
-std::string gnuplot_quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    if (c == '\'') {
-      q += "''";
-    } else {
-      q += u < 0x20 || u == 0x7f ? ' ' : c;
-    }
-  }
-  return q + "'";
-}
-
 void stage_blackout_plot(StagedFiles& out, const std::filesystem::path& dir, const CampaignResult& r) {
   out.write("blackout.dat", blackout_data(r));
   out.write("blackout.gp", blackout_script(r, "blackout.dat", "blackout.png"));
@@ -87,16 +74,8 @@ void stage_blackout_plot(StagedFiles& out, const std::filesystem::path& dir, con
   render.write("blackout.render.gp", blackout_script(r, StagedFiles::temporary_name("blackout.dat"),
                                                      StagedFiles::temporary_name("blackout.png")));
   out.adopt("blackout.png");
-  const ProgramRun plot = run_program({"gnuplot", StagedFiles::temporary_name("blackout.render.gp")}, dir);
-  if (!plot.succeeded())
-    throw std::runtime_error(plot.started ? "gnuplot failed (status " + std::to_string(plot.exit_status) +
-                                                ") rendering the blackout plot in " + dir.string()
-                                          : std::string("cannot run gnuplot"));
-}
-
-void check_gnuplot_available() {
-  if (!run_program({"gnuplot", "--version"}, {}, true).succeeded())
-    throw std::runtime_error("cannot run gnuplot (needed for blackout.png): install it or put it on PATH");
+  gnuplot::render(StagedFiles::temporary_name("blackout.render.gp"), dir,
+                  " rendering the blackout plot in " + dir.string());
 }
 
 }  // namespace imb::campaign

@@ -12,24 +12,11 @@
 #include "tools/campaign/campaign.hpp"
 #include "tools/campaign/campaign_plot.hpp"
 #include "tools/campaign/staged_files.hpp"
-#include "tools/common/run_program.hpp"
+#include "tools/common/gnuplot.hpp"
+#include "tools/common/provenance.hpp"
 
 namespace imb::campaign {
 namespace {
-
-std::string commit_id() {
-  return program_first_line({"git", "rev-parse", "--short", "HEAD"}).value_or("unknown");
-}
-
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("model name", 0) != 0) continue;
-    const std::size_t colon = line.find(':');
-    if (colon != std::string::npos && colon + 2 <= line.size()) return line.substr(colon + 2);
-  }
-  return "unknown";
-}
 
 std::string fmt(const char* f, double v) {
   char b[64];
@@ -102,7 +89,7 @@ std::int64_t nonfinite_total(const CampaignResult& r) {
 void md_header(std::ostream& md, const CampaignOptions& opt, const CampaignResult& r) {
   md << "# Fault campaign\n\n";
   md << "Command:\n\n```\n" << opt.command_line << "\n```\n\n";
-  md << "- commit: `" << commit_id() << "`\n";
+  md << "- commit: `" << build_commit() << "`\n";
   md << "- CPU: " << cpu_model() << "\n";
   md << "- blob: `" << opt.blob_path << "` (" << r.blob.number_type << ", bridge horizon "
      << r.blob.bridge_horizon_steps << " steps, period " << r.blob.control_period_us << " µs)";
@@ -195,7 +182,8 @@ std::string campaign_markdown(const CampaignOptions& opt, const CampaignResult& 
 
 void check_outputs_possible(const CampaignOptions& opt) {
   check_folder_writable(opt.out_dir);
-  check_gnuplot_available();
+  if (!gnuplot::available())
+    throw std::runtime_error("cannot run gnuplot (needed for blackout.png): install it or put it on PATH");
 }
 
 void write_campaign_outputs(const CampaignOptions& opt, const CampaignResult& r) {

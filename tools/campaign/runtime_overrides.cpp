@@ -28,7 +28,7 @@ struct OverrideReader {
   void integer(std::string_view key, T& out, std::int64_t lo, std::int64_t hi) const {
     const toml::node* n = root.get(key);
     if (!n) return;
-    const std::optional<std::int64_t> v = n->value_exact<std::int64_t>();
+    const std::optional<std::int64_t> v = toml_file::exact_integer(*n);
     std::string range(1, '[');  // appended: GCC 12 warns falsely (-Wrestrict) on "[" + std::string
     range += std::to_string(lo) + ", " + std::to_string(hi) + "]";
     if (!v) fail(key, "must be an integer in " + range);
@@ -40,7 +40,7 @@ struct OverrideReader {
   void number(std::string_view key, float& out, double lo, double hi) const {
     const toml::node* n = root.get(key);
     if (!n) return;
-    const std::optional<double> v = n->value<double>();
+    const std::optional<double> v = toml_file::finite_number(*n);
     if (!v || !(*v >= lo && *v <= hi))
       fail(key, "must be a finite number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     out = static_cast<float>(*v);
@@ -52,7 +52,7 @@ struct OverrideReader {
     const toml::array* a = n->as_array();
     if (!a || a->size() != 4) fail(key, "must be an array of 4 numbers [x, x_dot, theta, theta_dot]");
     for (std::size_t i = 0; i < 4; ++i) {
-      const std::optional<double> v = a->get(i)->value<double>();
+      const std::optional<double> v = toml_file::finite_number(*a->get(i));
       if (!v || !(*v > 0 && *v <= kMaxThreshold))
         fail(key, "must hold finite positive numbers up to " + std::to_string(kMaxThreshold));
       out[static_cast<int>(i)] = static_cast<float>(*v);
@@ -66,11 +66,8 @@ void refuse_unknown_keys(const std::string& path, const toml::table& root) {
       "bridge_debounce", "guard_abs", "recovery_abs", "residual_abs", "residual_growth", "drift_abs",
       "drift_decay", "max_step", "range_abs", "max_age_us", "frozen_samples", "actuator_max_delta",
       "brake_gain"};
-  for (const auto& [k, v] : root) {
-    bool known = false;
-    for (auto key : kKeys) known = known || k.str() == key;
-    if (!known) throw std::runtime_error(path + ": unknown key '" + std::string(k.str()) + "'");
-  }
+  if (const auto key = toml_file::unknown_key(root, kKeys))
+    throw std::runtime_error(path + ": unknown key '" + *key + "'");
 }
 
 // docs/runtime.md: the stop horizon is the bridging horizon plus
@@ -100,14 +97,7 @@ void read_horizons(const OverrideReader& in, imbrt::ControlConfig& cfg) {
 }  // namespace
 
 imbrt::ControlConfig load_runtime_overrides(const std::string& path, imbrt::ControlConfig cfg) {
-  toml::table root;
-  try {
-    root = imb::toml_file::parse_ascii(path);
-  } catch (const toml::parse_error& e) {
-    const auto line = e.source().begin.line;  // 0: the file could not be read
-    throw std::runtime_error(path + ": " + (line ? "line " + std::to_string(line) + ": " : std::string()) +
-                             "TOML parse error: " + std::string(e.description()));
-  }
+  const toml::table root = toml_file::parse_strict(path);
   refuse_unknown_keys(path, root);
   const OverrideReader in{path, root};
   read_horizons(in, cfg);

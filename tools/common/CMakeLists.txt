@@ -1,5 +1,16 @@
-# imb_run_program: running external programs (gnuplot, git) without a shell,
-# shared by every host command that renders or asks a tool.
-add_library(imb_run_program STATIC run_program.cpp)
-target_include_directories(imb_run_program PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_options(imb_run_program PRIVATE ${IMBRT_WARNINGS})
+# imb_common: helpers shared by every host command (no subcommands of their
+# own): the error convention, running programs without a shell (gnuplot,
+# git), the strict TOML reader, provenance (build commit, CPU), plotting.
+set(IMB_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_target(imb_build_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${IMB_GENERATED}/imb_build_commit.hpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/write_build_commit.cmake
+  BYPRODUCTS ${IMB_GENERATED}/imb_build_commit.hpp
+  COMMENT "Recording the build's commit")
+
+add_library(imb_common STATIC run_program.cpp provenance.cpp gnuplot.cpp)
+add_dependencies(imb_common imb_build_commit)
+target_include_directories(imb_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(imb_common PRIVATE ${IMB_GENERATED})
+target_compile_options(imb_common PRIVATE ${IMBRT_WARNINGS})
+target_link_libraries(imb_common PUBLIC PkgConfig::TOMLPP)

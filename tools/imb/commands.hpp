@@ -6,6 +6,7 @@
 
 namespace imb {
 void register_blob_commands(CLI::App& app, int& exit_code);      // imb blob …, imb infer
-void register_train_commands(CLI::App& app, int& exit_code);     // imb train, eval, sweep, report
+void register_train_commands(CLI::App& app, int& exit_code);       // imb train
+void register_experiment_commands(CLI::App& app, int& exit_code);  // imb eval, sweep, report
 void register_campaign_commands(CLI::App& app, int& exit_code);  // imb campaign
 }  // namespace imb

@@ -31,15 +31,10 @@ int main(int argc, char** argv) {
   CLI::App app{"imb - train, package, inspect and fault-test learned controllers"};
   app.require_subcommand(1);
   int exit_code = imb::cli::kExitSuccess;
-#if IMB_HAVE_BLOB
   imb::register_blob_commands(app, exit_code);
-#endif
-#if IMB_HAVE_TRAIN
   imb::register_train_commands(app, exit_code);
-#endif
-#if IMB_HAVE_CAMPAIGN
+  imb::register_experiment_commands(app, exit_code);
   imb::register_campaign_commands(app, exit_code);
-#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

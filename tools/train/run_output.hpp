@@ -1,6 +1,6 @@
 #pragma once
 // Writes the run folder of `imb train` (names fixed by docs/architecture.md
-// and read by the report helper's run_folder.hpp):
+// and read by tools/experiments/run_folder.hpp; headers and PtMode in run_folder_format.hpp):
 //   config.toml   resolved configuration
 //   episodes.csv  one row per episode (header kEpisodesHeader)
 //   gate.csv      per real episode: deployment gate, VE held-out error, model share, updates
@@ -10,18 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "tools/train/run_folder_format.hpp"
 #include "tools/train/trainer.hpp"
 
 namespace imb::train {
 
-inline constexpr const char* kEpisodesHeader =
-    "episode,kind,real_index,steps,reward,avg40_real,sr,pt_mode,ve_loss,real_steps_total,wall_s";
-
 std::string episode_csv_row(const EpisodeRecord& r);
 
-inline constexpr const char* kGateHeader =
-    "real_index,deployed_generation,gate_learner,gate_deployed,deployed_learner,restored_best,"
-    "ve_heldout,model_share,updates";
 std::string gate_csv_row(const EpisodeRecord& r);
 
 // The end-of-run test of one exported blob: noise-free episodes on the plant.

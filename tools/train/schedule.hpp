@@ -17,6 +17,7 @@
 #include <string>
 
 #include "tools/plant/det_math.hpp"
+#include "tools/train/run_folder_format.hpp"
 
 namespace imb::train {
 
@@ -38,17 +39,6 @@ inline double simulation_rate(const SrParams& p, int real_episodes_done) {
     }
   }
   return 0.0;
-}
-
-enum class PtMode { off, armed, ve_training };
-
-inline const char* to_string(PtMode m) {
-  switch (m) {
-    case PtMode::off: return "off";
-    case PtMode::armed: return "armed";
-    case PtMode::ve_training: return "ve_training";
-  }
-  return "?";
 }
 
 struct PtParams {

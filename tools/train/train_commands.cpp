@@ -1,20 +1,15 @@
-// `imb train` (and, when the report helper's files are present, eval, sweep
-// and report): command-line front end of the trainer.
+// `imb train`: command-line front end of the trainer.
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tools/common/cli_error.hpp"
 #include "tools/imb/commands.hpp"
 #include "tools/train/train_config.hpp"
 #include "tools/train/train_run.hpp"
-
-#if __has_include("tools/train/report_commands.hpp")
-#include "tools/train/report_commands.hpp"
-#define IMB_HAVE_REPORT_COMMANDS 1
-#endif
 
 namespace imb {
 
@@ -30,17 +25,13 @@ struct TrainArgs {
   bool require_pass = false;
 };
 
-// The configuration a command line asks for: the file's values (a bad file
-// is a refused input, exit 1), then --set and the flags (a bad value there
-// is a usage error, exit 2).
-train::TrainConfig resolve_config(CLI::App& cmd, const TrainArgs& a) {
+// The configuration a command line asks for, validated and resolved once:
+// the file's values (a bad file is a refused input, exit 1), then --set and
+// the flags (a bad value there is a usage error, exit 2).
+train::ResolvedConfig resolve_config(CLI::App& cmd, const TrainArgs& a) {
   train::TrainConfig cfg;
-  if (!a.config.empty()) {
-    cli::naming_file(a.config, [&] {
-      train::load_config_file(cfg, a.config);
-      train::validate_config(cfg);
-    });
-  }
+  if (!a.config.empty()) cli::naming_file(a.config, [&] { train::load_config_file(cfg, a.config); });
+  const train::TrainConfig from_file = cfg;
   try {
     for (const auto& s : a.sets) {
       const auto eq = s.find('=');
@@ -51,20 +42,23 @@ train::TrainConfig resolve_config(CLI::App& cmd, const TrainArgs& a) {
     if (cmd.count("--seed")) cfg.seed = a.seed;
     if (cmd.count("--episodes")) cfg.episodes = a.episodes;
     if (cmd.count("--max-minutes")) cfg.max_minutes = a.max_minutes;
-    train::validate_config(cfg);
+    return train::ResolvedConfig(std::move(cfg));
   } catch (const std::invalid_argument& e) {
+    // Refused: the file is to blame if it is invalid on its own (checked
+    // only on this path), else the command line.
+    if (!a.config.empty()) cli::naming_file(a.config, [&] { train::validate_config(from_file); });
     throw cli::UsageError(e.what());
   }
-  return cfg;
 }
 
 int run_train(CLI::App& cmd, const TrainArgs& a) {
-  const train::TrainConfig cfg = resolve_config(cmd, a);
+  const train::ResolvedConfig resolved = resolve_config(cmd, a);
+  const train::TrainConfig& cfg = resolved.config();
   train::RunOptions opt;
   opt.out_dir = a.out.empty() ? "runs/" + cfg.variant + "-s" + std::to_string(cfg.seed) : a.out;
   opt.config_file = a.config;
   opt.progress = !a.quiet;
-  const auto s = train::run_training(cfg, opt);
+  const auto s = train::run_training(resolved, opt);
   std::fprintf(stderr,
                "imb train: %s seed %lld: %d real + %d simulated episodes, final avg40 %.1f, best "
                "%.1f, %.1f s -> %s\n",
@@ -109,11 +103,6 @@ void register_train_commands(CLI::App& app, int& exit_code) {
   cmd->callback([cmd, args, &exit_code] {
     exit_code = cli::run_reported("train", [&] { return run_train(*cmd, *args); });
   });
-#ifdef IMB_HAVE_REPORT_COMMANDS
-  register_eval_command(app, exit_code);
-  register_sweep_command(app, exit_code);
-  register_report_command(app, exit_code);
-#endif
 }
 
 }  // namespace imb

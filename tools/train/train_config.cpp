@@ -1,11 +1,12 @@
 #include "tools/train/train_config.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <functional>
 #include <limits>
 #include <type_traits>
+#include <utility>
 #include <sstream>
 #include <stdexcept>
 #include <toml++/toml.h>
@@ -64,35 +65,6 @@ std::string trim(std::string s) {
   return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
 }
 
-std::int64_t parse_i64(const std::string& key, const std::string& v) {
-  const std::string t = trim(v);
-  try {
-    std::size_t used = 0;
-    const long long x = std::stoll(t, &used);
-    if (used == t.size()) return x;
-  } catch (const std::exception&) {
-  }
-  bad(key, v, "an integer");
-}
-
-double parse_f64(const std::string& key, const std::string& v) {
-  const std::string t = trim(v);
-  try {
-    std::size_t used = 0;
-    const double x = std::stod(t, &used);
-    if (used == t.size() && std::isfinite(x)) return x;
-  } catch (const std::exception&) {
-  }
-  bad(key, v, "a finite number");
-}
-
-bool parse_bool(const std::string& key, const std::string& v) {
-  const std::string t = trim(v);
-  if (t == "true" || t == "1") return true;
-  if (t == "false" || t == "0") return false;
-  bad(key, v, "true or false");
-}
-
 std::vector<std::string> split_list(const std::string& v) {
   std::string t = trim(v);
   if (!t.empty() && t.front() == '[') t.erase(0, 1);
@@ -121,203 +93,303 @@ std::string shortest(T x, int from, int to) {
 std::string fmt(double x) { return shortest(x, 6, 17); }
 std::string fmt(float x) { return shortest(x, 6, 9); }
 
-struct Field {
-  std::string key;
-  std::function<void(TrainConfig&, const std::string&)> set;
-  std::function<std::string(const TrainConfig&)> get;
+// Hidden-layer widths: a non-empty list of integers in 1..256.
+struct Widths {
+  std::vector<int>& v;
+};
+struct ConstWidths {
+  const std::vector<int>& v;
+};
+Widths widths(std::vector<int>& v) { return {v}; }
+ConstWidths widths(const std::vector<int>& v) { return {v}; }
+
+// The one table of configuration keys: each key with the member it sets, in
+// the order config.toml lists them. The member's type picks the parser and
+// the writer below; `Config` is TrainConfig or const TrainConfig.
+template <class Config, class Visit>
+void for_each_key(Config& c, Visit&& key) {
+  key("run.variant", c.variant);
+  key("run.seed", c.seed);
+  key("run.episodes", c.episodes);
+  key("run.max_minutes", c.max_minutes);
+  key("run.record_wall_time", c.record_wall_time);
+  key("plant.friction", c.plant.friction);
+  key("plant.max_steps", c.plant.max_steps);
+  key("obs.scale", c.obs_scale);
+  key("ddpg.actor_hidden", widths(c.ddpg.actor_hidden));
+  key("ddpg.critic_hidden", widths(c.ddpg.critic_hidden));
+  key("ddpg.actor_lr", c.ddpg.actor_lr);
+  key("ddpg.critic_lr", c.ddpg.critic_lr);
+  key("ddpg.gamma", c.ddpg.gamma);
+  key("ddpg.tau", c.ddpg.tau);
+  key("ddpg.final_init", c.ddpg.final_init);
+  key("ddpg.batch", c.batch);
+  key("ddpg.updates_per_step", c.updates_per_step);
+  key("ddpg.min_updates_per_episode", c.min_updates_per_episode);
+  key("ddpg.max_updates_per_episode", c.max_updates_per_episode);
+  key("ddpg.learning_starts", c.learning_starts);
+  key("ddpg.warmup_steps", c.warmup_steps);
+  key("ddpg.buffer_capacity", c.buffer_capacity);
+  key("ddpg.reward_scale", c.reward_scale);
+  key("noise.kind", c.noise.kind);
+  key("noise.sigma", c.noise.sigma);
+  key("noise.ou_theta", c.noise.ou_theta);
+  key("noise.ou_dt", c.noise.ou_dt);
+  key("ve.hidden", widths(c.ve.hidden));
+  key("ve.lr", c.ve.lr);
+  key("ve.delta_scale", c.ve.delta_scale);
+  key("ve.batch", c.ve_batch);
+  key("ve.train_steps", c.ve_train_steps);
+  key("ve.min_transitions", c.ve_min_transitions);
+  key("sim.horizon", c.sim_horizon);
+  key("sim.start", c.sim_start);
+  key("sr.constant", c.sr.constant);
+  key("sr.psi", c.sr.psi);
+  key("sr.eta", c.sr.eta);
+  key("sr.ep_min", c.sr.ep_min);
+  key("sr.ep_max", c.sr.ep_max);
+  key("seb.capacity_fraction", c.seb_capacity_fraction);
+  key("seb.max_batch_fraction", c.seb_max_batch_fraction);
+  key("pt.threshold", c.pt.threshold);
+  key("pt.exit_consecutive", c.pt.exit_consecutive);
+  key("pt.max_sim_episodes", c.pt.max_sim_episodes);
+  key("gate.episodes", c.gate.episodes);
+  key("gate.horizon", c.gate.horizon);
+  key("gate.restore_below", c.gate.restore_below);
+  key("gate.arm_score", c.gate.arm_score);
+  key("rollout.per_real_step", c.rollout.per_real_step);
+  key("rollout.length", c.rollout.length);
+  key("rollout.retention_steps", c.rollout.retention_steps);
+  key("rollout.max_share", c.rollout.max_share);
+  key("rollout.error_good", c.rollout.error_good);
+  key("rollout.error_bad", c.rollout.error_bad);
+  key("budget.updates_per_real_step", c.budget.updates_per_real_step);
+  key("budget.hold_episodes", c.budget.hold_episodes);
+  key("budget.hold_fraction", c.budget.hold_fraction);
+  key("budget.matched_factor", c.budget.matched_factor);
+  key("td3.target_noise", c.td3.target_noise);
+  key("td3.target_noise_clip", c.td3.target_noise_clip);
+  key("td3.policy_delay", c.td3.policy_delay);
+  key("reward.theta_weight", c.reward.theta_weight);
+  key("reward.x_weight", c.reward.x_weight);
+  key("eval.episodes", c.final_eval.episodes);
+  key("eval.pass_fraction", c.final_eval.pass_fraction);
+  key("export.bridge_horizon_steps", c.bridge_horizon_steps);
+  key("export.lqr_q", c.lqr.q);
+  key("export.lqr_r", c.lqr.r);
+}
+
+const char* noise_kind_name(NoiseKind k) {
+  return k == NoiseKind::none ? "none" : k == NoiseKind::gaussian ? "gaussian" : "ou";
+}
+
+// ---- values as text (--set key=value; the writer of config.toml) ----------
+
+template <class T>
+void integer_in_range(const std::string& key, const std::string& v, std::int64_t x, T& out) {
+  if (x < static_cast<std::int64_t>(std::numeric_limits<T>::min()) ||
+      x > static_cast<std::int64_t>(std::numeric_limits<T>::max()))
+    bad(key, v, "an integer in range");
+  out = static_cast<T>(x);
+}
+
+std::int64_t parse_i64(const std::string& key, const std::string& v) {
+  const std::string t = trim(v);
+  try {
+    std::size_t used = 0;
+    const long long x = std::stoll(t, &used);
+    if (used == t.size()) return x;
+  } catch (const std::exception&) {
+  }
+  bad(key, v, "an integer");
+}
+
+double parse_f64(const std::string& key, const std::string& v) {
+  const std::string t = trim(v);
+  try {
+    std::size_t used = 0;
+    const double x = std::stod(t, &used);
+    if (used == t.size() && std::isfinite(x)) return x;
+  } catch (const std::exception&) {
+  }
+  bad(key, v, "a finite number");
+}
+
+void from_text(const std::string&, const std::string& v, std::string& out) { out = trim(v); }
+void from_text(const std::string& key, const std::string& v, bool& out) {
+  const std::string t = trim(v);
+  if (t == "true" || t == "1") out = true;
+  else if (t == "false" || t == "0") out = false;
+  else bad(key, v, "true or false");
+}
+template <class T>
+  requires std::is_integral_v<T>
+void from_text(const std::string& key, const std::string& v, T& out) {
+  integer_in_range(key, v, parse_i64(key, v), out);
+}
+template <class T>
+  requires std::is_floating_point_v<T>
+void from_text(const std::string& key, const std::string& v, T& out) {
+  out = static_cast<T>(parse_f64(key, v));
+}
+void from_text(const std::string&, const std::string& v, NoiseKind& out) {
+  out = parse_noise_kind(trim(v));
+}
+template <class T, std::size_t N>
+void fixed_list_from_text(const std::string& key, const std::string& v, T* out) {
+  const auto items = split_list(v);
+  if (items.size() != N) bad(key, v, "a list of 4 numbers");
+  for (std::size_t i = 0; i < N; ++i) out[i] = static_cast<T>(parse_f64(key, items[i]));
+}
+template <class T, std::size_t N>
+void from_text(const std::string& key, const std::string& v, T (&out)[N]) {
+  fixed_list_from_text<T, N>(key, v, out);
+}
+template <class T, std::size_t N>
+void from_text(const std::string& key, const std::string& v, std::array<T, N>& out) {
+  fixed_list_from_text<T, N>(key, v, out.data());
+}
+void from_text(const std::string& key, const std::string& v, Widths out) {
+  std::vector<int> w;
+  for (const auto& it : split_list(v)) {
+    const auto x = parse_i64(key, it);
+    if (x < 1 || x > 256) bad(key, v, "a list of layer widths in 1..256");
+    w.push_back(static_cast<int>(x));
+  }
+  if (w.empty()) bad(key, v, "at least one hidden layer");
+  out.v = w;
+}
+
+std::string to_text(const std::string& v) { return "\"" + v + "\""; }
+std::string to_text(bool v) { return v ? "true" : "false"; }
+template <class T>
+  requires std::is_integral_v<T>
+std::string to_text(T v) {
+  return std::to_string(v);
+}
+std::string to_text(double v) { return fmt(v); }
+std::string to_text(float v) { return fmt(v); }
+std::string to_text(NoiseKind k) { return to_text(std::string(noise_kind_name(k))); }
+template <class Range>
+std::string list_text(const Range& r) {
+  std::string s = "[";
+  bool first = true;
+  for (const auto& x : r) {
+    s += (first ? "" : ", ") + to_text(x);
+    first = false;
+  }
+  return s + "]";
+}
+template <class T, std::size_t N>
+std::string to_text(const T (&v)[N]) {
+  return list_text(v);
+}
+template <class T, std::size_t N>
+std::string to_text(const std::array<T, N>& v) {
+  return list_text(v);
+}
+std::string to_text(ConstWidths w) { return list_text(w.v); }
+
+// ---- values from a TOML file: typed, no detour through text ---------------
+
+struct NodeReader {
+  const std::string& path;
+  const std::string& key;
+  const toml::node& node;
+
+  [[noreturn]] void fail(const std::string& what) const {
+    const auto line = node.source().begin.line;
+    throw std::invalid_argument(path + ":" + (line ? std::to_string(line) + ":" : std::string()) + " " + key +
+                                ": expected " + what);
+  }
+
+  double number(const toml::node& n) const {
+    const std::optional<double> x = toml_file::finite_number(n);
+    if (!x) fail("a finite number");
+    return *x;
+  }
+
+  void read(std::string& out) const {
+    if (!node.is_string()) fail("a string");
+    out = node.as_string()->get();
+  }
+  void read(bool& out) const {
+    if (!node.is_boolean()) fail("true or false");
+    out = node.as_boolean()->get();
+  }
+  template <class T>
+    requires std::is_integral_v<T>
+  void read(T& out) const {
+    const std::optional<std::int64_t> x = toml_file::exact_integer(node);
+    if (!x) fail("an integer");
+    if (*x < static_cast<std::int64_t>(std::numeric_limits<T>::min()) ||
+        *x > static_cast<std::int64_t>(std::numeric_limits<T>::max()))
+      fail("an integer in range");
+    out = static_cast<T>(*x);
+  }
+  template <class T>
+    requires std::is_floating_point_v<T>
+  void read(T& out) const {
+    out = static_cast<T>(number(node));
+  }
+  void read(NoiseKind& out) const {
+    std::string name;
+    read(name);
+    try {
+      out = parse_noise_kind(name);
+    } catch (const std::invalid_argument&) {
+      fail("none, gaussian or ou");
+    }
+  }
+  template <class T>
+  void read_fixed(T* out, std::size_t n) const {
+    const toml::array* a = node.as_array();
+    if (a == nullptr || a->size() != n) fail("a list of " + std::to_string(n) + " numbers");
+    for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<T>(number(*a->get(i)));
+  }
+  template <class T, std::size_t N>
+  void read(T (&out)[N]) const {
+    read_fixed(out, N);
+  }
+  template <class T, std::size_t N>
+  void read(std::array<T, N>& out) const {
+    read_fixed(out.data(), N);
+  }
+  void read(Widths out) const {
+    const toml::array* a = node.as_array();
+    if (a == nullptr || a->empty()) fail("a non-empty list of layer widths in 1..256");
+    std::vector<int> w;
+    for (const toml::node& el : *a) {
+      const std::optional<std::int64_t> x = toml_file::exact_integer(el);
+      if (!x || *x < 1 || *x > 256) fail("a non-empty list of layer widths in 1..256");
+      w.push_back(static_cast<int>(*x));
+    }
+    out.v = w;
+  }
 };
 
-template <class T, class Acc>
-Field number(std::string key, Acc acc) {
-  Field f;
-  f.key = key;
-  f.set = [key, acc](TrainConfig& c, const std::string& v) {
-    if constexpr (std::is_same_v<T, bool>) {
-      acc(c) = parse_bool(key, v);
-    } else if constexpr (std::is_integral_v<T>) {
-      const std::int64_t x = parse_i64(key, v);
-      if (x < static_cast<std::int64_t>(std::numeric_limits<T>::min()) ||
-          x > static_cast<std::int64_t>(std::numeric_limits<T>::max()))
-        bad(key, v, "an integer in range");
-      acc(c) = static_cast<T>(x);
-    } else {
-      acc(c) = static_cast<T>(parse_f64(key, v));
-    }
-  };
-  f.get = [acc](const TrainConfig& c) -> std::string {
-    const T x = acc(const_cast<TrainConfig&>(c));
-    if constexpr (std::is_same_v<T, bool>) return x ? "true" : "false";
-    else if constexpr (std::is_integral_v<T>) return std::to_string(x);
-    else return fmt(x);
-  };
-  return f;
+// Sets `name` from a TOML node; false when there is no such key.
+bool set_from_node(TrainConfig& c, const std::string& name, const toml::node& node, const std::string& path) {
+  bool found = false;
+  for_each_key(c, [&](const char* key, auto&& member) {
+    if (found || name != key) return;
+    found = true;
+    NodeReader{path, name, node}.read(member);
+  });
+  return found;
 }
 
-template <class Acc>
-Field text(std::string key, Acc acc) {
-  return {key, [acc](TrainConfig& c, const std::string& v) { acc(c) = trim(v); },
-          [acc](const TrainConfig& c) { return "\"" + acc(const_cast<TrainConfig&>(c)) + "\""; }};
-}
-
-// Fixed-length float array (T* accessor) or a variable int list.
-template <class T, int N, class Acc>
-Field array(std::string key, Acc acc) {
-  Field f;
-  f.key = key;
-  f.set = [key, acc](TrainConfig& c, const std::string& v) {
-    const auto items = split_list(v);
-    if (static_cast<int>(items.size()) != N) bad(key, v, "a list of 4 numbers");
-    for (int i = 0; i < N; ++i) acc(c)[i] = static_cast<T>(parse_f64(key, items[i]));
-  };
-  f.get = [acc](const TrainConfig& c) {
-    std::string s = "[";
-    for (int i = 0; i < N; ++i) s += (i ? ", " : "") + fmt(acc(const_cast<TrainConfig&>(c))[i]);
-    return s + "]";
-  };
-  return f;
-}
-
-template <class Acc>
-Field int_list(std::string key, Acc acc) {
-  Field f;
-  f.key = key;
-  f.set = [key, acc](TrainConfig& c, const std::string& v) {
-    std::vector<int> out;
-    for (const auto& it : split_list(v)) {
-      const auto x = parse_i64(key, it);
-      if (x < 1 || x > 256) bad(key, v, "a list of layer widths in 1..256");
-      out.push_back(static_cast<int>(x));
-    }
-    if (out.empty()) bad(key, v, "at least one hidden layer");
-    acc(c) = out;
-  };
-  f.get = [acc](const TrainConfig& c) {
-    std::string s = "[";
-    const auto& v = acc(const_cast<TrainConfig&>(c));
-    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
-    return s + "]";
-  };
-  return f;
-}
-
-#define ACC(expr) [](TrainConfig & c) -> auto& { return expr; }
-
-const std::vector<Field>& fields() {
-  static const std::vector<Field> f = {
-      text("run.variant", ACC(c.variant)),
-      number<std::int64_t>("run.seed", ACC(c.seed)),
-      number<int>("run.episodes", ACC(c.episodes)),
-      number<double>("run.max_minutes", ACC(c.max_minutes)),
-      number<bool>("run.record_wall_time", ACC(c.record_wall_time)),
-      number<double>("plant.friction", ACC(c.plant.friction)),
-      number<int>("plant.max_steps", ACC(c.plant.max_steps)),
-      array<float, 4>("obs.scale", [](TrainConfig& c) { return c.obs_scale; }),
-      int_list("ddpg.actor_hidden", ACC(c.ddpg.actor_hidden)),
-      int_list("ddpg.critic_hidden", ACC(c.ddpg.critic_hidden)),
-      number<float>("ddpg.actor_lr", ACC(c.ddpg.actor_lr)),
-      number<float>("ddpg.critic_lr", ACC(c.ddpg.critic_lr)),
-      number<float>("ddpg.gamma", ACC(c.ddpg.gamma)),
-      number<float>("ddpg.tau", ACC(c.ddpg.tau)),
-      number<float>("ddpg.final_init", ACC(c.ddpg.final_init)),
-      number<int>("ddpg.batch", ACC(c.batch)),
-      number<double>("ddpg.updates_per_step", ACC(c.updates_per_step)),
-      number<int>("ddpg.min_updates_per_episode", ACC(c.min_updates_per_episode)),
-      number<int>("ddpg.max_updates_per_episode", ACC(c.max_updates_per_episode)),
-      number<int>("ddpg.learning_starts", ACC(c.learning_starts)),
-      number<int>("ddpg.warmup_steps", ACC(c.warmup_steps)),
-      number<int>("ddpg.buffer_capacity", ACC(c.buffer_capacity)),
-      number<float>("ddpg.reward_scale", ACC(c.reward_scale)),
-      Field{"noise.kind",
-            [](TrainConfig& c, const std::string& v) { c.noise.kind = parse_noise_kind(trim(v)); },
-            [](const TrainConfig& c) {
-              return std::string(c.noise.kind == NoiseKind::none       ? "\"none\""
-                                 : c.noise.kind == NoiseKind::gaussian ? "\"gaussian\""
-                                                                       : "\"ou\"");
-            }},
-      number<double>("noise.sigma", ACC(c.noise.sigma)),
-      number<double>("noise.ou_theta", ACC(c.noise.ou_theta)),
-      number<double>("noise.ou_dt", ACC(c.noise.ou_dt)),
-      int_list("ve.hidden", ACC(c.ve.hidden)),
-      number<float>("ve.lr", ACC(c.ve.lr)),
-      array<float, 4>("ve.delta_scale", [](TrainConfig& c) { return c.ve.delta_scale; }),
-      number<int>("ve.batch", ACC(c.ve_batch)),
-      number<int>("ve.train_steps", ACC(c.ve_train_steps)),
-      number<int>("ve.min_transitions", ACC(c.ve_min_transitions)),
-      number<int>("sim.horizon", ACC(c.sim_horizon)),
-      text("sim.start", ACC(c.sim_start)),
-      number<double>("sr.constant", ACC(c.sr.constant)),
-      number<double>("sr.psi", ACC(c.sr.psi)),
-      number<double>("sr.eta", ACC(c.sr.eta)),
-      number<double>("sr.ep_min", ACC(c.sr.ep_min)),
-      number<double>("sr.ep_max", ACC(c.sr.ep_max)),
-      number<double>("seb.capacity_fraction", ACC(c.seb_capacity_fraction)),
-      number<double>("seb.max_batch_fraction", ACC(c.seb_max_batch_fraction)),
-      number<double>("pt.threshold", ACC(c.pt.threshold)),
-      number<int>("pt.exit_consecutive", ACC(c.pt.exit_consecutive)),
-      number<int>("pt.max_sim_episodes", ACC(c.pt.max_sim_episodes)),
-      number<int>("gate.episodes", ACC(c.gate.episodes)),
-      number<int>("gate.horizon", ACC(c.gate.horizon)),
-      number<double>("gate.restore_below", ACC(c.gate.restore_below)),
-      number<int>("gate.arm_score", ACC(c.gate.arm_score)),
-      number<double>("rollout.per_real_step", ACC(c.rollout.per_real_step)),
-      number<int>("rollout.length", ACC(c.rollout.length)),
-      number<int>("rollout.retention_steps", ACC(c.rollout.retention_steps)),
-      number<double>("rollout.max_share", ACC(c.rollout.max_share)),
-      number<double>("rollout.error_good", ACC(c.rollout.error_good)),
-      number<double>("rollout.error_bad", ACC(c.rollout.error_bad)),
-      number<double>("budget.updates_per_real_step", ACC(c.budget.updates_per_real_step)),
-      number<int>("budget.hold_episodes", ACC(c.budget.hold_episodes)),
-      number<double>("budget.hold_fraction", ACC(c.budget.hold_fraction)),
-      number<double>("budget.matched_factor", ACC(c.budget.matched_factor)),
-      number<float>("td3.target_noise", ACC(c.td3.target_noise)),
-      number<float>("td3.target_noise_clip", ACC(c.td3.target_noise_clip)),
-      number<int>("td3.policy_delay", ACC(c.td3.policy_delay)),
-      number<double>("reward.theta_weight", ACC(c.reward.theta_weight)),
-      number<double>("reward.x_weight", ACC(c.reward.x_weight)),
-      number<int>("eval.episodes", ACC(c.final_eval.episodes)),
-      number<double>("eval.pass_fraction", ACC(c.final_eval.pass_fraction)),
-      number<int>("export.bridge_horizon_steps", ACC(c.bridge_horizon_steps)),
-      array<double, 4>("export.lqr_q", [](TrainConfig& c) { return c.lqr.q.data(); }),
-      number<double>("export.lqr_r", ACC(c.lqr.r)),
-  };
-  return f;
-}
-
-#undef ACC
-
-void flatten(const toml::table& t, const std::string& prefix, TrainConfig& c,
-             const std::string& path) {
+void read_table(const toml::table& t, const std::string& prefix, TrainConfig& c, const std::string& path) {
   for (const auto& [k, node] : t) {
     const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (const auto* sub = node.as_table()) {
-      flatten(*sub, key, c, path);
+      read_table(*sub, key, c, path);
       continue;
     }
-    std::string value;
-    if (const auto* arr = node.as_array()) {
-      for (const auto& el : *arr) {
-        std::ostringstream os;
-        if (const auto* s = el.as_string()) os << s->get();
-        else if (const auto* i = el.as_integer()) os << i->get();
-        else if (const auto* d = el.as_floating_point()) os << fmt(d->get());
-        else throw std::invalid_argument(path + ": " + key + ": unsupported array element");
-        value += (value.empty() ? "" : ",") + os.str();
-      }
-    } else if (const auto* s = node.as_string()) {
-      value = s->get();
-    } else if (const auto* i = node.as_integer()) {
-      value = std::to_string(i->get());
-    } else if (const auto* d = node.as_floating_point()) {
-      value = fmt(d->get());
-    } else if (const auto* b = node.as_boolean()) {
-      value = b->get() ? "true" : "false";
-    } else {
-      throw std::invalid_argument(path + ": " + key + ": unsupported value type");
-    }
-    try {
-      set_config_value(c, key, value);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(path + ": " + e.what());
+    if (!set_from_node(c, key, node, path)) {
+      const auto line = node.source().begin.line;
+      throw std::invalid_argument(path + ":" + (line ? std::to_string(line) + ":" : std::string()) +
+                                  " unknown config key '" + key + "'");
     }
   }
 }
@@ -325,53 +397,48 @@ void flatten(const toml::table& t, const std::string& prefix, TrainConfig& c,
 }  // namespace
 
 void set_config_value(TrainConfig& c, const std::string& key, const std::string& value) {
-  for (const auto& f : fields()) {
-    if (f.key == key) {
-      f.set(c, value);
-      return;
-    }
-  }
-  throw std::invalid_argument("unknown config key '" + key + "'");
+  bool found = false;
+  for_each_key(c, [&](const char* name, auto&& member) {
+    if (found || key != name) return;
+    found = true;
+    from_text(key, value, member);
+  });
+  if (!found) throw std::invalid_argument("unknown config key '" + key + "'");
 }
 
 void load_config_file(TrainConfig& c, const std::string& path) {
-  toml::table t;
-  try {
-    t = imb::toml_file::parse_ascii(path);  // toml++ 3.3: UB on some non-ASCII input
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << path << ":" << e.source().begin.line << ": " << e.description();
-    throw std::invalid_argument(os.str());
-  }
-  flatten(t, "", c, path);
+  read_table(toml_file::parse_strict(path), "", c, path);
 }
 
 std::string config_to_toml(const TrainConfig& c) {
   std::string out = "# imb train: resolved configuration (every key; docs/trainer.md)\n";
   std::string section;
-  for (const auto& f : fields()) {
-    const auto dot = f.key.find('.');
-    const std::string sec = f.key.substr(0, dot);
+  for_each_key(c, [&](const std::string& key, const auto& member) {
+    const auto dot = key.find('.');
+    const std::string sec = key.substr(0, dot);
     if (sec != section) {
       out += "\n[" + sec + "]\n";
       section = sec;
     }
-    out += f.key.substr(dot + 1) + " = " + f.get(c) + "\n";
-  }
+    out += key.substr(dot + 1) + " = " + to_text(member) + "\n";
+  });
   return out;
 }
 
 std::vector<std::string> config_keys() {
   std::vector<std::string> k;
-  for (const auto& f : fields()) k.push_back(f.key);
+  const TrainConfig defaults;
+  for_each_key(defaults, [&](const char* key, const auto&) { k.push_back(key); });
   return k;
 }
 
-void validate_config(const TrainConfig& c) {
+namespace {
+
+// Every check of validate_config but the variant's.
+void check_values(const TrainConfig& c) {
   auto need = [](bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument(what);
   };
-  variant_by_name(c.variant);
   need(c.episodes >= 1, "run.episodes must be >= 1");
   need(c.max_minutes >= 0, "run.max_minutes must be >= 0");
   need(c.plant.friction >= 0, "plant.friction must be >= 0");
@@ -422,6 +489,20 @@ void validate_config(const TrainConfig& c) {
   need(c.reward.theta_weight >= 0 && c.reward.x_weight >= 0, "reward weights must be >= 0");
   need(c.final_eval.episodes >= 0 && c.final_eval.episodes <= 100000, "eval.episodes in 0..100000");
   need(c.final_eval.pass_fraction >= 0 && c.final_eval.pass_fraction <= 1, "eval.pass_fraction in [0, 1]");
+}
+
+}  // namespace
+
+void validate_config(const TrainConfig& c) {
+  variant_by_name(c.variant);
+  check_values(c);
+}
+
+ResolvedConfig::ResolvedConfig(TrainConfig c) : variant_(variant_by_name(c.variant)) {
+  check_values(c);
+  c.sr.kind = variant_.sr;
+  c.pt.enabled = variant_.pt;
+  config_ = std::move(c);
 }
 
 }  // namespace imb::train

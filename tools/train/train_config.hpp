@@ -145,6 +145,20 @@ void load_config_file(TrainConfig& c, const std::string& path);
 std::string config_to_toml(const TrainConfig& c);
 // Checks ranges and the variant; throws std::invalid_argument.
 void validate_config(const TrainConfig& c);
+
+// A configuration that passed validate_config, with its variant resolved
+// (the SR kind and the PT switch set from it): made once where a run starts,
+// then passed on read-only. Implicit, so a TrainConfig converts there.
+class ResolvedConfig {
+ public:
+  ResolvedConfig(TrainConfig c);  // throws std::invalid_argument as validate_config
+  const TrainConfig& config() const { return config_; }
+  const Variant& variant() const { return variant_; }
+
+ private:
+  Variant variant_;
+  TrainConfig config_;
+};
 std::vector<std::string> config_keys();
 
 }  // namespace imb::train

@@ -6,18 +6,13 @@
 #include <memory>
 
 #include "tools/blob/blob_codec.hpp"
+#include "tools/common/provenance.hpp"
+#include "tools/train/blob_eval.hpp"
 #include "tools/train/export_blob.hpp"
 #include "tools/train/run_output.hpp"
-#include "tools/train/report_commands.hpp"
 #include "tools/train/trainer.hpp"
 
-#ifndef IMB_GIT_COMMIT
-#define IMB_GIT_COMMIT "unknown"
-#endif
-
 namespace imb::train {
-
-const char* build_commit() { return IMB_GIT_COMMIT; }
 
 namespace {
 
@@ -74,13 +69,13 @@ void print_progress_header() {
 
 }  // namespace
 
-RunSummary run_training(const TrainConfig& cfg, const RunOptions& opt) {
-  validate_config(cfg);
+TrainingResult run_training(const ResolvedConfig& resolved, const RunOptions& opt) {
+  const TrainConfig& cfg = resolved.config();
   std::filesystem::create_directories(opt.out_dir);
   // A finished run is marked by summary.json: a re-run never leaves an old one beside new files.
   std::filesystem::remove(opt.out_dir / "summary.json");
   write_text(opt.out_dir / "config.toml", config_to_toml(cfg));
-  Trainer trainer(cfg);
+  Trainer trainer(resolved);
   // Refuse unexportable shapes before spending the training time.
   write_blob(trainer, trainer.snapshot(), opt.out_dir / "final.imb");
 
@@ -128,7 +123,7 @@ RunSummary run_training(const TrainConfig& cfg, const RunOptions& opt) {
   write_text(opt.out_dir / "summary.json",
              summary_json(trainer, rows, cfg.record_wall_time ? wall : 0.0, opt.config_file,
                           build_commit(), eval));
-  RunSummary s;
+  TrainingResult s;
   s.final_avg40 = trainer.avg40();
   s.best_avg40 = trainer.best_avg40();
   s.real_episodes = trainer.real_episodes();

@@ -14,7 +14,9 @@ struct RunOptions {
   bool progress = true;     // live progress on stderr
 };
 
-struct RunSummary {
+// What one run returns to its caller (the run folder's summary.json, as the
+// harness reads it, is imb::RunSummary in tools/experiments/run_folder.hpp).
+struct TrainingResult {
   double final_avg40 = 0;
   double best_avg40 = 0;
   int real_episodes = 0;
@@ -23,9 +25,6 @@ struct RunSummary {
   FinalEval eval;  // the end-of-run test of best.imb and final.imb
 };
 
-// Build id baked in at configure time (git short hash, or "unknown").
-const char* build_commit();
-
-RunSummary run_training(const TrainConfig& cfg, const RunOptions& opt);
+TrainingResult run_training(const ResolvedConfig& cfg, const RunOptions& opt);
 
 }  // namespace imb::train

@@ -50,30 +50,24 @@ DdpgParams agent_params(const TrainConfig& c, const Variant& v) {
 
 }  // namespace
 
-Trainer::Trainer(const TrainConfig& cfg)
-    : cfg_(cfg),
-      variant_(variant_by_name(cfg.variant)),
-      norm_(make_normaliser(cfg)),
-      init_rng_(stream(cfg.seed, 1)),
-      env_rng_(stream(cfg.seed, 2)),
-      noise_rng_(stream(cfg.seed, 3)),
-      sample_rng_(stream(cfg.seed, 4)),
-      kind_rng_(stream(cfg.seed, 5)),
-      sim_rng_(stream(cfg.seed, 6)),
-      plant_(cfg.plant),
-      agent_(agent_params(cfg, variant_by_name(cfg.variant)), init_rng_),
-      real_buf_(static_cast<std::size_t>(cfg.buffer_capacity)),
-      noise_(cfg.noise),
-      pt_([&] {
-        PtParams p = cfg.pt;
-        p.enabled = variant_by_name(cfg.variant).pt;
-        return p;
-      }()),
-      rollout_rng_(stream(cfg.seed, 7)),
-      gate_rng_(stream(cfg.seed, 8)),
+Trainer::Trainer(const ResolvedConfig& resolved)
+    : cfg_(resolved.config()),
+      variant_(resolved.variant()),
+      norm_(make_normaliser(cfg_)),
+      init_rng_(stream(cfg_.seed, 1)),
+      env_rng_(stream(cfg_.seed, 2)),
+      noise_rng_(stream(cfg_.seed, 3)),
+      sample_rng_(stream(cfg_.seed, 4)),
+      kind_rng_(stream(cfg_.seed, 5)),
+      sim_rng_(stream(cfg_.seed, 6)),
+      plant_(cfg_.plant),
+      agent_(agent_params(cfg_, variant_), init_rng_),
+      real_buf_(static_cast<std::size_t>(cfg_.buffer_capacity)),
+      noise_(cfg_.noise),
+      pt_(cfg_.pt),
+      rollout_rng_(stream(cfg_.seed, 7)),
+      gate_rng_(stream(cfg_.seed, 8)),
       acting_(agent_.actor()) {
-  validate_config(cfg_);
-  cfg_.sr.kind = variant_.sr;
   if (variant_.ve) ve_ = std::make_unique<VirtualEnv>(cfg_.ve, norm_, init_rng_);
   if (variant_.seb) {
     const auto cap = static_cast<std::size_t>(

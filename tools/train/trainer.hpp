@@ -66,7 +66,7 @@ struct Snapshot {
 
 class Trainer {
  public:
-  explicit Trainer(const TrainConfig& cfg);
+  explicit Trainer(const ResolvedConfig& cfg);
 
   // Runs until cfg.episodes real episodes (or the time guard); calls
   // on_episode after every episode.

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "tools/train/run_folder.hpp"
+#include "tools/experiments/run_folder.hpp"
 
 namespace imb {
 

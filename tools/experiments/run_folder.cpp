@@ -1,4 +1,4 @@
-#include "tools/train/run_folder.hpp"
+#include "tools/experiments/run_folder.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -67,9 +67,7 @@ EpisodeRow parse_row(const std::vector<std::string>& f, const fs::path& file, st
   r.reward = parse_double(f[4], "reward", file, line);
   r.avg40_real = parse_double(f[5], "avg40_real", file, line);
   r.sr = parse_double(f[6], "sr", file, line);
-  if (f[7] == "off") r.pt_mode = PtMode::off;
-  else if (f[7] == "armed") r.pt_mode = PtMode::armed;
-  else if (f[7] == "ve_training") r.pt_mode = PtMode::ve_training;
+  if (const auto mode = train::pt_mode_from_string(f[7])) r.pt_mode = *mode;
   else fail(file, line, "column pt_mode: expected off, armed or ve_training, got '" + f[7] + "'");
   r.ve_loss = parse_double(f[8], "ve_loss", file, line, /*empty_is_nan=*/true);
   r.real_steps_total = parse_int<std::int64_t>(f[9], "real_steps_total", file, line);
@@ -123,8 +121,8 @@ std::vector<EpisodeRow> read_episodes_csv(const fs::path& file) {
     ++line;
     if (!text.empty() && text.back() == '\r') text.pop_back();
     if (line == 1) {
-      if (text != kEpisodesCsvHeader)
-        fail(file, 1, std::string("unexpected header '") + text + "' (expected '" + kEpisodesCsvHeader + "')");
+      if (text != train::kEpisodesHeader)
+        fail(file, 1, std::string("unexpected header '") + text + "' (expected '" + train::kEpisodesHeader + "')");
       continue;
     }
     if (text.empty()) continue;
@@ -257,14 +255,5 @@ double final_avg40(const std::vector<EpisodeRow>& episodes) {
 }
 
 const char* to_string(EpisodeKind k) { return k == EpisodeKind::real ? "real" : "sim"; }
-
-const char* to_string(PtMode m) {
-  switch (m) {
-    case PtMode::off: return "off";
-    case PtMode::armed: return "armed";
-    case PtMode::ve_training: return "ve_training";
-  }
-  return "?";
-}
 
 }  // namespace imb

@@ -1,4 +1,4 @@
-#include "tools/train/sweep_process.hpp"
+#include "tools/experiments/sweep_process.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>

@@ -13,11 +13,9 @@
 #include <string>
 #include <vector>
 
-namespace imb {
+#include "tools/train/run_folder_format.hpp"
 
-// The header episodes.csv must start with, exactly.
-inline constexpr const char* kEpisodesCsvHeader =
-    "episode,kind,real_index,steps,reward,avg40_real,sr,pt_mode,ve_loss,real_steps_total,wall_s";
+namespace imb {
 
 // The last-40 averages the report tracks (the paper's Fig. 8 levels, and 1900 ≈ solved).
 inline constexpr std::array<int, 4> kReachLevels{500, 1000, 1500, 1900};
@@ -30,7 +28,7 @@ class RunFolderError : public std::runtime_error {
 };
 
 enum class EpisodeKind { real, sim };
-enum class PtMode { off, armed, ve_training };
+using train::PtMode;  // the trainer's, one vocabulary for writer and reader
 
 struct EpisodeRow {
   int episode = 0;              // count over all episodes, real and simulated (consecutive)
@@ -102,6 +100,6 @@ ReachPoint first_reach(const std::vector<EpisodeRow>& episodes, double level);
 double final_avg40(const std::vector<EpisodeRow>& episodes);
 
 const char* to_string(EpisodeKind k);
-const char* to_string(PtMode m);
+using train::to_string;
 
 }  // namespace imb

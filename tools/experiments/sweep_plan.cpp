@@ -1,4 +1,4 @@
-#include "tools/train/sweep_plan.hpp"
+#include "tools/experiments/sweep_plan.hpp"
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tools/train/sweep_process.hpp"
+#include "tools/experiments/sweep_process.hpp"
 
 namespace imb {
 namespace fs = std::filesystem;

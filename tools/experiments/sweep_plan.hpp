@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "tools/train/report_commands.hpp"
+#include "tools/experiments/report_commands.hpp"
 
 namespace imb {
 

@@ -2,8 +2,8 @@
 // messages, and the files they leave.
 #include <gtest/gtest.h>
 
-#include "tests/train/report/run_imb.hpp"
-#include "tests/train/report/synthetic_run.hpp"
+#include "tests/experiments/run_imb.hpp"
+#include "tests/experiments/synthetic_run.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/example_blob.hpp"
 

@@ -2,9 +2,9 @@
 // logs, resume, failure reporting, --status, and the report at the end.
 #include <gtest/gtest.h>
 
-#include "tests/train/report/run_imb.hpp"
-#include "tests/train/report/synthetic_run.hpp"
-#include "tools/train/run_folder.hpp"
+#include "tests/experiments/run_imb.hpp"
+#include "tests/experiments/synthetic_run.hpp"
+#include "tools/experiments/run_folder.hpp"
 
 namespace imb {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "tests/train/report/synthetic_run.hpp"
-#include "tools/train/run_folder.hpp"
+#include "tests/experiments/synthetic_run.hpp"
+#include "tools/experiments/run_folder.hpp"
 
 namespace imb {
 namespace {
@@ -35,7 +35,7 @@ std::string json_error(const std::string& name, const std::string& json) {
   return "(no error)";
 }
 
-const std::string kHeader = kEpisodesCsvHeader;
+const std::string kHeader = imb::train::kEpisodesHeader;
 
 TEST(RunFolder, ReadsEveryFieldOfASyntheticRun) {
   const fs::path dir = test::fresh_dir("reads");

@@ -7,10 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tests/train/report/synthetic_run.hpp"
-#include "tools/train/report_commands.hpp"
-#include "tools/train/run_set.hpp"
-#include "tools/train/sweep_plan.hpp"
+#include "tests/experiments/synthetic_run.hpp"
+#include "tools/experiments/report_commands.hpp"
+#include "tools/experiments/run_set.hpp"
+#include "tools/experiments/sweep_plan.hpp"
 
 namespace imb {
 namespace {

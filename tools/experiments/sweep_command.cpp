@@ -18,10 +18,10 @@
 #include <thread>
 
 #include "tools/common/cli_error.hpp"
-#include "tools/train/report_commands.hpp"
-#include "tools/train/slurm_backend.hpp"
-#include "tools/train/sweep_plan.hpp"
-#include "tools/train/sweep_process.hpp"
+#include "tools/experiments/report_commands.hpp"
+#include "tools/experiments/slurm_backend.hpp"
+#include "tools/experiments/sweep_plan.hpp"
+#include "tools/experiments/sweep_process.hpp"
 #include "tools/train/train_config.hpp"
 
 namespace imb {

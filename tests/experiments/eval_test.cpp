@@ -8,11 +8,11 @@
 #include <random>
 #include <sstream>
 
-#include "tests/train/report/synthetic_run.hpp"
+#include "tests/experiments/synthetic_run.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/example_blob.hpp"
 #include "tools/plant/cartpole.hpp"
-#include "tools/train/report_commands.hpp"
+#include "tools/experiments/report_commands.hpp"
 
 namespace imb {
 namespace {

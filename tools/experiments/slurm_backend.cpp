@@ -1,4 +1,4 @@
-#include "tools/train/slurm_backend.hpp"
+#include "tools/experiments/slurm_backend.hpp"
 
 #include <algorithm>
 #include <chrono>

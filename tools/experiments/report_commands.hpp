@@ -9,7 +9,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "tools/train/run_folder.hpp"
+#include "tools/experiments/run_folder.hpp"
+#include "tools/train/blob_eval.hpp"
 
 namespace imb {
 
@@ -17,36 +18,7 @@ void register_eval_command(CLI::App& app, int& exit_code);
 void register_sweep_command(CLI::App& app, int& exit_code);
 void register_report_command(CLI::App& app, int& exit_code);
 
-// ---- imb eval -------------------------------------------------------------
-struct EvalOptions {
-  int episodes = 10;
-  std::uint64_t seed = 0;   // seeds the plant's reset distribution
-  bool fixed = false;       // require a fixed-point blob and run CartpoleActor<Fixed16>
-  double friction = 0;      // cart friction b of the plant
-  bool record_trace = false;
-};
-// One control step: the state before it and the force the plant applied.
-struct TraceRow {
-  int episode = 0;  // 1-based
-  int step = 0;     // 0-based within the episode
-  double x = 0, x_dot = 0, theta = 0, theta_dot = 0;
-  double force_n = 0;
-};
-struct EvalResult {
-  std::vector<int> lengths;  // steps survived, per episode
-  std::vector<TraceRow> trace;
-  bool fixed_point = false;
-  float action_scale = 0;
-  // Control quality over every step of every episode.
-  double worst_abs_theta = 0;  // rad
-  double rms_theta = 0;        // rad
-  double worst_abs_x = 0;      // m
-  int max_steps = 0;           // the plant's episode limit
-  int balanced() const;        // episodes that reached max_steps
-};
-// Runs the blob's actor without exploration noise. Throws std::runtime_error
-// whose message starts with the Status name when the blob is refused.
-EvalResult evaluate_blob(const std::vector<std::uint8_t>& blob, const EvalOptions& options);
+// ---- imb eval (the evaluation itself: tools/train/blob_eval.hpp) ---------
 // Header "episode,step,x,x_dot,theta,theta_dot,force_n", doubles as %.17g.
 void write_trace_csv(const std::filesystem::path& file, const std::vector<TraceRow>& trace);
 

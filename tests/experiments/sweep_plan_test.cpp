@@ -10,10 +10,10 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "tests/train/report/synthetic_run.hpp"
-#include "tools/train/run_folder.hpp"
-#include "tools/train/slurm_backend.hpp"
-#include "tools/train/sweep_plan.hpp"
+#include "tests/experiments/synthetic_run.hpp"
+#include "tools/experiments/run_folder.hpp"
+#include "tools/experiments/slurm_backend.hpp"
+#include "tools/experiments/sweep_plan.hpp"
 
 namespace imb {
 namespace {

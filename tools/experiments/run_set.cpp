@@ -1,4 +1,4 @@
-#include "tools/train/run_set.hpp"
+#include "tools/experiments/run_set.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tools/train/sweep_plan.hpp"
+#include "tools/experiments/sweep_plan.hpp"
 
 namespace imb {
 namespace fs = std::filesystem;

@@ -9,11 +9,12 @@
 #include <map>
 #include <sstream>
 
-#include "tools/common/run_program.hpp"
+#include "tools/common/gnuplot.hpp"
+#include "tools/common/provenance.hpp"
 #include "tools/common/cli_error.hpp"
-#include "tools/train/report_commands.hpp"
+#include "tools/experiments/report_commands.hpp"
 #include "tools/train/train_config.hpp"
-#include "tools/train/run_set.hpp"
+#include "tools/experiments/run_set.hpp"
 
 namespace imb {
 namespace fs = std::filesystem;
@@ -168,24 +169,6 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-std::string cpu_model() {
-  std::ifstream in("/proc/cpuinfo");
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("model name", 0) == 0) {
-      const auto colon = line.find(':');
-      return colon == std::string::npos ? line : line.substr(line.find_first_not_of(' ', colon + 1));
-    }
-  return "unknown";
-}
-
-// The commit of the checkout the binary was built in (build dirs live inside it).
-std::string git_commit() {
-  std::error_code ec;
-  const fs::path exe_dir = fs::read_symlink("/proc/self/exe", ec).parent_path();
-  const auto c = program_first_line({"git", "-C", exe_dir.string(), "rev-parse", "--short", "HEAD"});
-  return c && !c->empty() ? *c : "unknown";
-}
-
 std::ofstream open_out(const fs::path& file) {
   std::ofstream out(file);
   if (!out) throw std::runtime_error(file.string() + ": cannot write");
@@ -283,7 +266,7 @@ void write_markdown(const fs::path& file, const ReportOptions& o, const std::vec
     }
     out << ' ' << r.summary.sim_episodes << " | " << fmt("%.1f", r.summary.wall_s) << " |\n";
   }
-  out << "\nProduced by `" << o.command << "` at commit `" << git_commit() << "` on " << cpu_model()
+  out << "\nProduced by `" << o.command << "` at commit `" << build_commit() << "` on " << cpu_model()
       << ".\n";
 }
 
@@ -443,11 +426,7 @@ void write_report(const ReportOptions& o) {
   append_run_set_section(out / "report.md", run_set);
   write_plots(out, o, stats);
   if (o.render) {
-    const ProgramRun plot = run_program({"gnuplot", "learning_curves.gp"}, out);
-    if (!plot.succeeded())
-      throw std::runtime_error((plot.started ? "gnuplot failed (status " + std::to_string(plot.exit_status) + ")"
-                                             : std::string("cannot run gnuplot")) +
-                               "; data and learning_curves.gp are in " + out.string());
+    gnuplot::render("learning_curves.gp", out, "; data and learning_curves.gp are in " + out.string());
   }
   std::fprintf(stderr, "imb report: %zu runs, %zu variants -> %s/report.md\n", runs.size(), stats.size(),
                out.c_str());

@@ -9,8 +9,8 @@
 #include <numeric>
 #include <sstream>
 
-#include "tests/train/report/synthetic_run.hpp"
-#include "tools/train/report_commands.hpp"
+#include "tests/experiments/synthetic_run.hpp"
+#include "tools/experiments/report_commands.hpp"
 
 namespace imb {
 namespace {

@@ -1,9 +1,8 @@
-// `imb eval BLOB`: runs a blob's actor on the cart-pole plant, without
-// exploration noise, through core's reader, loader and compiled model — the
-// same code path the firmware uses — and reports episode lengths.
+// The noise-free plant test of a blob's actor, through core's reader, loader
+// and compiled model (the firmware's code path): `imb eval` and the end of
+// every `imb train` run.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <memory>
 #include <random>
 #include <span>
@@ -12,10 +11,9 @@
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
 #include "core/models/cartpole.hpp"
-#include "tools/blob/blob_codec.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/plant/cartpole.hpp"
-#include "tools/train/report_commands.hpp"
+#include "tools/train/blob_eval.hpp"
 
 namespace imb {
 namespace {
@@ -90,64 +88,6 @@ EvalResult evaluate_blob(const std::vector<std::uint8_t>& blob, const EvalOption
   if (result.fixed_point) run_episodes<imbrt::Fixed16>(view, o, result);
   else run_episodes<float>(view, o, result);
   return result;
-}
-
-void write_trace_csv(const std::filesystem::path& file, const std::vector<TraceRow>& trace) {
-  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(file.c_str(), "w"), &std::fclose);
-  if (!f) throw std::runtime_error("cannot write " + file.string());
-  std::fputs("episode,step,x,x_dot,theta,theta_dot,force_n\n", f.get());
-  // %.17g: every double comes back bit for bit from strtod.
-  for (const TraceRow& r : trace)
-    std::fprintf(f.get(), "%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g\n", r.episode, r.step, r.x, r.x_dot, r.theta,
-                 r.theta_dot, r.force_n);
-  if (std::fflush(f.get()) != 0 || std::ferror(f.get())) throw std::runtime_error("write error on " + file.string());
-}
-
-namespace {
-
-// One line per episode, then the summary line.
-void print_eval_summary(const EvalResult& r, const EvalOptions& o) {
-  const int limit = plant::CartPoleParams{}.max_steps;
-  long sum = 0;
-  int lo = r.lengths.front(), hi = r.lengths.front(), full = 0;
-  for (std::size_t i = 0; i < r.lengths.size(); ++i) {
-    std::printf("episode %zu: %d steps\n", i + 1, r.lengths[i]);
-    sum += r.lengths[i];
-    lo = std::min(lo, r.lengths[i]);
-    hi = std::max(hi, r.lengths[i]);
-    full += r.lengths[i] >= limit ? 1 : 0;
-  }
-  std::printf("%zu episodes: mean %.1f, min %d, max %d steps, %d/%zu reached the %d-step limit "
-              "(%s actor, action_scale %g N, friction %g, seed %llu)\n",
-              r.lengths.size(), static_cast<double>(sum) / static_cast<double>(r.lengths.size()), lo, hi, full,
-              r.lengths.size(), limit, r.fixed_point ? "fixed16" : "float32", static_cast<double>(r.action_scale),
-              o.friction, static_cast<unsigned long long>(o.seed));
-}
-
-}  // namespace
-
-void register_eval_command(CLI::App& app, int& exit_code) {
-  struct Args {
-    std::string blob, trace;
-    EvalOptions options;
-  };
-  auto a = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("eval", "Run a blob's actor on the cart-pole plant (no exploration noise)");
-  cmd->add_option("blob", a->blob, "Blob file (.imb)")->required();
-  cmd->add_option("--episodes", a->options.episodes, "Episodes to run")->capture_default_str();
-  cmd->add_option("--seed", a->options.seed, "Seed of the reset distribution")->capture_default_str();
-  cmd->add_option("--trace", a->trace, "Write every step (state, force in N) as CSV to FILE");
-  cmd->add_flag("--fixed", a->options.fixed, "Require a fixed-point blob (CartpoleActor<Fixed16>)");
-  cmd->add_option("--friction", a->options.friction, "Cart friction b of the plant")->capture_default_str();
-  cmd->callback([a, &exit_code] {
-    exit_code = cli::run_reported("eval", [&] {
-      a->options.record_trace = !a->trace.empty();
-      const EvalResult r = cli::naming_file(a->blob, [&] { return evaluate_blob(read_file(a->blob), a->options); });
-      if (!a->trace.empty()) write_trace_csv(a->trace, r.trace);
-      print_eval_summary(r, a->options);
-      return cli::kExitSuccess;
-    });
-  });
 }
 
 }  // namespace imb

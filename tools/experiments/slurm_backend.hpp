@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "tools/train/sweep_plan.hpp"
+#include "tools/experiments/sweep_plan.hpp"
 
 namespace imb {
 
