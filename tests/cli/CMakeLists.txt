@@ -3,6 +3,7 @@
 add_executable(test_cli_convention test_cli_convention.cpp)
 add_dependencies(test_cli_convention imb)
 target_compile_options(test_cli_convention PRIVATE ${IMBRT_WARNINGS})
+target_include_directories(test_cli_convention PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_cli_convention PRIVATE
   IMB_EXECUTABLE="$<TARGET_FILE:imb>"
   IMB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"

@@ -3,29 +3,7 @@
 // (and the error line names the file), help texts capitalised one way.
 // The list of subcommands comes from `imb --help`, so a new command without
 // an entry here fails the test.
-// Only system headers here. GCC 12 under the sanitizer build (-O1 -fsanitize)
-// raises -Wmaybe-uninitialized inside libstdc++'s std::regex/std::function
-// code; it is silenced for these headers' own lines, not for this file.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-#include <fcntl.h>
-#include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
-#include <filesystem>
-#include <fstream>
-#include <map>
-#include <regex>
-#include <set>
-#include <sstream>
-#include <string>
-#include <vector>
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+#include "tests/common/quiet_system_headers.hpp"
 
 extern char** environ;
 

@@ -3,6 +3,7 @@
 # what the CSV says.
 add_executable(test_readme_figures test_readme_figures.cpp)
 target_compile_options(test_readme_figures PRIVATE ${IMBRT_WARNINGS})
+target_include_directories(test_readme_figures PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_readme_figures PRIVATE IMBRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_readme_figures PRIVATE GTest::gtest_main)
 gtest_discover_tests(test_readme_figures)

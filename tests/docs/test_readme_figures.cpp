@@ -11,28 +11,7 @@
 //  - the training table (first header cell "variant"): rows are variants of
 //    bench/results/training/report.csv, columns say which statistic;
 //  - the prose figures matched by the regexes below, recomputed here.
-// Only system headers here. GCC 12 under the sanitizer build (-O1 -fsanitize)
-// raises -Wmaybe-uninitialized inside libstdc++'s std::regex/std::function
-// code; it is silenced for these headers' own lines, not for this file.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-#include <gtest/gtest.h>
-
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
-#include <fstream>
-#include <map>
-#include <optional>
-#include <regex>
-#include <sstream>
-#include <string>
-#include <vector>
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+#include "tests/common/quiet_system_headers.hpp"
 
 namespace {
 

@@ -10,15 +10,6 @@
 #include "tools/imb/commands.hpp"
 
 namespace imb {
-namespace {
-
-// Runs a command body under the one error convention (tools/common/cli_error.hpp).
-void run_reported(const std::string& cmd, int& exit_code, const std::function<int()>& body) {
-  exit_code = cli::run_reported(cmd, body);
-}
-
-}  // namespace
-
 void register_blob_commands(CLI::App& app, int& exit_code) {
   auto* blob = app.add_subcommand("blob", "Inspect, quantize, embed and generate weight blobs");
   blob->require_subcommand(1);
@@ -27,9 +18,7 @@ void register_blob_commands(CLI::App& app, int& exit_code) {
   auto* ins = blob->add_subcommand("inspect", "Print a blob's header, networks, weight statistics and CRC status");
   ins->add_option("FILE", inspect->file, "Blob file")->required();
   ins->add_flag("--json", inspect->json, "Machine-readable output");
-  ins->callback([inspect, &exit_code] {
-    run_reported("blob inspect", exit_code, [&] { return run_inspect(*inspect); });
-  });
+  cli::report_into(*ins, "blob inspect", exit_code, [inspect] { return run_inspect(*inspect); });
 
   auto quant = std::make_shared<QuantizeOptions>();
   auto* q = blob->add_subcommand("quantize", "Float32 blob -> fixed16 blob, reporting the measured output error");
@@ -43,35 +32,27 @@ void register_blob_commands(CLI::App& app, int& exit_code) {
                 "Bits of range kept above the largest calibration value (inputs, activations)")
       ->capture_default_str()
       ->check(CLI::Range(0, 15));
-  q->callback([quant, &exit_code] {
-    run_reported("blob quantize", exit_code, [&] { return run_quantize(*quant); });
-  });
+  cli::report_into(*q, "blob quantize", exit_code, [quant] { return run_quantize(*quant); });
 
   auto to_c = std::make_shared<ToCOptions>();
   auto* tc = blob->add_subcommand("to-c", "Emit a validated blob as a C/C++ const byte array (+ header)");
   tc->add_option("FILE", to_c->file, "Blob file")->required();
   tc->add_option("--name", to_c->name, "Array name (default: from the file name)");
   tc->add_option("--out", to_c->out_path, "Source file to write (header: same name, .h); default stdout");
-  tc->callback([to_c, &exit_code] {
-    run_reported("blob to-c", exit_code, [&] { return run_to_c(*to_c); });
-  });
+  cli::report_into(*tc, "blob to-c", exit_code, [to_c] { return run_to_c(*to_c); });
 
   auto example = std::make_shared<ExampleOptions>();
   auto* ex = blob->add_subcommand("example", "Write a seeded, untrained example blob (cart-pole shapes)");
   ex->add_option("OUT", example->out, "Output blob path")->required();
   ex->add_option("--seed", example->seed, "Random seed for the weights")->capture_default_str();
-  ex->callback([example, &exit_code] {
-    run_reported("blob example", exit_code, [&] { return run_example(*example); });
-  });
+  cli::report_into(*ex, "blob example", exit_code, [example] { return run_example(*example); });
 
   auto infer = std::make_shared<InferOptions>();
   auto* inf = app.add_subcommand("infer", "Run a blob's network on CSV rows of physical inputs");
   inf->add_option("BLOB", infer->blob, "Blob file")->required();
   inf->add_option("--input", infer->input, "CSV file of inputs, or - for stdin")->capture_default_str();
   inf->add_option("--network", infer->network, "Network: actor, ve or fallback")->capture_default_str();
-  inf->callback([infer, &exit_code] {
-    run_reported("infer", exit_code, [&] { return run_infer(*infer); });
-  });
+  cli::report_into(*inf, "infer", exit_code, [infer] { return run_infer(*infer); });
 }
 
 }  // namespace imb

@@ -46,6 +46,15 @@ inline int run_reported(std::string_view command, const std::function<int()>& bo
   }
 }
 
+// Makes `body` the callback of subcommand `cmd` (a CLI::App): it runs under
+// run_reported as `command`, and its result becomes the process's exit code.
+template <class App, class Body>
+void report_into(App& cmd, std::string command, int& exit_code, Body body) {
+  cmd.callback([command = std::move(command), &exit_code, body = std::move(body)] {
+    exit_code = run_reported(command, body);
+  });
+}
+
 // Runs fn; an exception whose message does not name `path` yet comes out
 // as "<path>: <message>", so a reader's "bad_magic" says which file.
 template <class F>

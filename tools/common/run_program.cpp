@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstring>
 #include <stdexcept>
 
 extern char** environ;
@@ -22,10 +23,20 @@ struct SpawnActions {
   SpawnActions& operator=(const SpawnActions&) = delete;
 };
 
-int wait_for(pid_t pid) {
+std::vector<char*> c_argv(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  return argv;
+}
+
+// The exit status of a finished program; 128 + signal; -1 if it cannot be waited for.
+int exit_status_of(pid_t pid) {
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
+  try {
+    status = wait_for(pid);
+  } catch (const std::runtime_error&) {
+    return -1;
   }
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
@@ -50,9 +61,7 @@ std::string drain(int fd) {
 ProgramRun run_program(const std::vector<std::string>& argv, const std::filesystem::path& working_dir,
                        bool capture_output, ErrorOutput errors) {
   if (argv.empty() || argv.front().empty()) throw std::invalid_argument("run_program: no program given");
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
+  std::vector<char*> args = c_argv(argv);
 
   SpawnActions fa;
   if (!working_dir.empty()) posix_spawn_file_actions_addchdir_np(&fa.actions, working_dir.c_str());
@@ -75,7 +84,7 @@ ProgramRun run_program(const std::vector<std::string>& argv, const std::filesyst
   // glibc's posix_spawnp reports a failed chdir or exec as its own error,
   // so a pid means the program itself ran.
   run.started = true;
-  run.exit_status = wait_for(pid);
+  run.exit_status = exit_status_of(pid);
   return run;
 }
 
@@ -86,6 +95,32 @@ std::optional<std::string> program_first_line(const std::vector<std::string>& ar
   std::string line = run.output.substr(0, run.output.find('\n'));
   while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
   return line;
+}
+
+pid_t spawn_logged(const std::vector<std::string>& args, const std::filesystem::path& log) {
+  SpawnActions fa;
+  posix_spawn_file_actions_addopen(&fa.actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&fa.actions, STDERR_FILENO, STDOUT_FILENO);
+  posix_spawn_file_actions_addopen(&fa.actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  auto argv = c_argv(args);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &fa.actions, nullptr, argv.data(), environ);
+  if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
+  return pid;
+}
+
+int wait_for(pid_t pid) {
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+  }
+  return status;
+}
+
+std::string describe_wait_status(int status) {
+  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return std::string("killed by signal ") + strsignal(WTERMSIG(status));
+  return "status " + std::to_string(status);
 }
 
 }  // namespace imb

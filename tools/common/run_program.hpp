@@ -2,6 +2,8 @@
 // Runs an external program (gnuplot, git, …) without a shell: the arguments
 // go to the program exactly as given, so a path holding quotes, `;` or `$`
 // is only ever a path. Looked up on PATH like execvp.
+#include <sys/types.h>
+
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -29,5 +31,18 @@ ProgramRun run_program(const std::vector<std::string>& argv, const std::filesyst
 // query, so the program's standard error is discarded.
 std::optional<std::string> program_first_line(const std::vector<std::string>& argv,
                                               const std::filesystem::path& working_dir = {});
+
+// The concurrent, logged counterpart (the `imb train` children of `imb sweep`):
+// starts argv[0] (a path, not looked up in PATH) with stdin from /dev/null and
+// stdout + stderr appended to `log`, and returns at once. Throws
+// std::runtime_error if it cannot start.
+pid_t spawn_logged(const std::vector<std::string>& argv, const std::filesystem::path& log);
+
+// Waits for `pid`; returns its raw wait status (retries on EINTR). Throws
+// std::runtime_error when waitpid fails.
+int wait_for(pid_t pid);
+
+// "exit code 3", "killed by signal Killed", for messages.
+std::string describe_wait_status(int status);
 
 }  // namespace imb

@@ -8,8 +8,7 @@ add_library(imb_experiments STATIC
   run_set.cpp
   slurm_backend.cpp
   sweep_command.cpp
-  sweep_plan.cpp
-  sweep_process.cpp)
+  sweep_plan.cpp)
 target_compile_options(imb_experiments PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(imb_experiments PUBLIC imb_train imb_blob imb_common CLI11::CLI11
                       nlohmann_json::nlohmann_json)

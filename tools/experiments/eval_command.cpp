@@ -58,14 +58,12 @@ void register_eval_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--trace", a->trace, "Write every step (state, force in N) as CSV to FILE");
   cmd->add_flag("--fixed", a->options.fixed, "Require a fixed-point blob (CartpoleActor<Fixed16>)");
   cmd->add_option("--friction", a->options.friction, "Cart friction b of the plant")->capture_default_str();
-  cmd->callback([a, &exit_code] {
-    exit_code = cli::run_reported("eval", [&] {
+  cli::report_into(*cmd, "eval", exit_code, [a] {
       a->options.record_trace = !a->trace.empty();
       const EvalResult r = cli::naming_file(a->blob, [&] { return evaluate_blob(read_file(a->blob), a->options); });
       if (!a->trace.empty()) write_trace_csv(a->trace, r.trace);
       print_eval_summary(r, a->options);
       return cli::kExitSuccess;
-    });
   });
 }
 

@@ -451,12 +451,10 @@ void register_report_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", options->out, "Output folder (default: the first DIR)");
   cmd->add_option("--title", options->title, "Plot and report title");
   cmd->add_flag("--allow-mixed", options->allow_mixed, "Report runs of different commits or configurations together");
-  cmd->callback([options, &exit_code] {
+  cli::report_into(*cmd, "report", exit_code, [options] {
     options->command = current_command_line();
-    exit_code = cli::run_reported("report", [&] {
-      write_report(*options);
-      return cli::kExitSuccess;
-    });
+    write_report(*options);
+    return cli::kExitSuccess;
   });
 }
 

@@ -182,10 +182,13 @@ RunSummary read_summary_json(const fs::path& file) {
     key = "final_eval";
     if (j.contains("final_eval")) {
       const nlohmann::json& ev = j.at("final_eval");
-      auto blob = [&](const char* name) -> std::optional<RunSummary::Eval> {
+      auto blob = [&](const char* name) -> std::optional<train::BlobEval> {
         if (!ev.contains(name)) return std::nullopt;
         const nlohmann::json& b = ev.at(name);
-        RunSummary::Eval e;
+        train::BlobEval e;
+        e.file = name;
+        if (b.contains("mean_steps")) e.mean_steps = number_or_nan(b.at("mean_steps"));
+        if (b.contains("passed")) e.passed = b.at("passed").get<bool>();
         e.episodes = b.at("episodes").get<int>();
         e.balanced = b.at("balanced").get<int>();
         e.worst_abs_theta = number_or_nan(b.at("worst_abs_theta"));

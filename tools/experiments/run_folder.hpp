@@ -50,6 +50,7 @@ struct ReachPoint {
   std::optional<std::int64_t> real_steps; // real environment steps by then
 };
 
+// summary.json as the harness reads it (written by tools/train/run_output.cpp).
 struct RunSummary {
   std::string variant;
   int seed = 0;
@@ -63,11 +64,7 @@ struct RunSummary {
   std::string config_file;
   std::map<int, ReachPoint> reach;  // keyed by level, for every kReachLevels entry
   // The end-of-run noise-free test (summary.json "final_eval"; absent in older runs).
-  struct Eval {
-    int episodes = 0, balanced = 0;
-    double worst_abs_theta = 0, rms_theta = 0, worst_abs_x = 0;
-  };
-  std::optional<Eval> eval_best, eval_final;
+  std::optional<train::BlobEval> eval_best, eval_final;
   bool deployed = false;  // a blob passed and was deployed
   std::int64_t updates = 0;
 };

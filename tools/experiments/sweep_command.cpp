@@ -21,7 +21,7 @@
 #include "tools/experiments/report_commands.hpp"
 #include "tools/experiments/slurm_backend.hpp"
 #include "tools/experiments/sweep_plan.hpp"
-#include "tools/experiments/sweep_process.hpp"
+#include "tools/common/run_program.hpp"
 #include "tools/train/train_config.hpp"
 
 namespace imb {
@@ -210,9 +210,8 @@ void register_sweep_task_command(CLI::App& app, int& exit_code) {
   cmd->group("");  // internal: not listed in --help
   cmd->add_option("dir", *dir, "Sweep folder (holds sweep.json)")->required();
   cmd->add_option("task", *task, "Task id = index in sweep.json's runs")->required();
-  cmd->callback([dir, task, &exit_code] {
-    exit_code = cli::run_reported("sweep-task", [&] { return run_sweep_task(*dir, *task, slurm_attempt_tag()); });
-  });
+  cli::report_into(*cmd, "sweep-task", exit_code,
+                   [dir, task] { return run_sweep_task(*dir, *task, slurm_attempt_tag()); });
 }
 
 }  // namespace
@@ -240,10 +239,8 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--wait", o->wait, "Slurm: wait for the job, with progress, then report (default: print the job id)");
   cmd->add_option("--poll", o->poll_seconds, "Slurm --wait: seconds between squeue polls")->capture_default_str();
   cmd->add_option("--status", *status_dir, "Print the state of every run of sweep folder DIR and exit");
-  cmd->callback([o, status_dir, &exit_code] {
-    exit_code = cli::run_reported("sweep", [&] {
-      return status_dir->empty() ? run_sweep(*o, this_executable()) : print_sweep_status(*status_dir);
-    });
+  cli::report_into(*cmd, "sweep", exit_code, [o, status_dir] {
+    return status_dir->empty() ? run_sweep(*o, this_executable()) : print_sweep_status(*status_dir);
   });
   register_sweep_task_command(app, exit_code);
 }

@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tools/experiments/sweep_process.hpp"
+#include "tools/common/run_program.hpp"
 
 namespace imb {
 namespace fs = std::filesystem;

@@ -3,6 +3,7 @@
 // (tools/train/run_output.hpp) and the experiment harness reads it
 // (tools/experiments/run_folder.hpp).
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace imb::train {
@@ -14,6 +15,15 @@ inline constexpr const char* kEpisodesHeader =
 inline constexpr const char* kGateHeader =
     "real_index,deployed_generation,gate_learner,gate_deployed,deployed_learner,restored_best,"
     "ve_heldout,model_share,updates";
+
+// summary.json "final_eval": the end-of-run test of one exported blob,
+// noise-free episodes on the plant.
+struct BlobEval {
+  std::string file;
+  int episodes = 0, balanced = 0;
+  double mean_steps = 0, worst_abs_theta = 0, rms_theta = 0, worst_abs_x = 0;
+  bool passed = false;
+};
 
 // The performance threshold's state (episodes.csv column pt_mode).
 enum class PtMode { off, armed, ve_training };

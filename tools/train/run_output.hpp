@@ -19,13 +19,6 @@ std::string episode_csv_row(const EpisodeRecord& r);
 
 std::string gate_csv_row(const EpisodeRecord& r);
 
-// The end-of-run test of one exported blob: noise-free episodes on the plant.
-struct BlobEval {
-  std::string file;
-  int episodes = 0, balanced = 0;
-  double mean_steps = 0, worst_abs_theta = 0, rms_theta = 0, worst_abs_x = 0;
-  bool passed = false;
-};
 struct FinalEval {
   BlobEval best, final;
   std::string deployed;  // file name of the blob that passed ("" = none)

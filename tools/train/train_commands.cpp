@@ -100,9 +100,7 @@ void register_train_commands(CLI::App& app, int& exit_code) {
   cmd->add_flag("--require-pass", args->require_pass,
                 "Exit 1 when no exported blob passes the end-of-run evaluation");
   cmd->add_option("--max-minutes", args->max_minutes, "Stop after this many minutes of training");
-  cmd->callback([cmd, args, &exit_code] {
-    exit_code = cli::run_reported("train", [&] { return run_train(*cmd, *args); });
-  });
+  cli::report_into(*cmd, "train", exit_code, [cmd, args] { return run_train(*cmd, *args); });
 }
 
 }  // namespace imb
