@@ -3,7 +3,7 @@
 // counter; compare them only through imbrt::elapsed_ticks / tick_reached.
 #include <concepts>
 
-#include "core/control/tick.hpp"
+#include "core/base/tick.hpp"
 
 namespace imbrt::hal {
 

@@ -10,9 +10,9 @@
 
 #include "core/blob/blob_text.hpp"
 #include "core/blob/blob_view.hpp"
-#include "core/blob/byte_io.hpp"
-#include "core/blob/crc32.hpp"
-#include "core/status.hpp"
+#include "core/base/byte_io.hpp"
+#include "core/base/crc32.hpp"
+#include "core/base/status.hpp"
 
 namespace imbrt {
 

@@ -17,10 +17,10 @@
 
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/blob_view.hpp"
-#include "core/blob/byte_io.hpp"
+#include "core/base/byte_io.hpp"
 #include "core/nn/fixed16.hpp"
 #include "core/nn/mlp.hpp"
-#include "core/status.hpp"
+#include "core/base/status.hpp"
 
 namespace imbrt {
 

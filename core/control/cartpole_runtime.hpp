@@ -11,7 +11,7 @@
 #include "core/control/control_config.hpp"
 #include "core/control/control_step.hpp"
 #include "core/models/cartpole.hpp"
-#include "core/status.hpp"
+#include "core/base/status.hpp"
 
 namespace imbrt {
 

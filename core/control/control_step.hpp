@@ -21,7 +21,7 @@
 #include "core/control/failsafe.hpp"
 #include "core/control/health.hpp"
 #include "core/control/sample.hpp"
-#include "core/control/tick.hpp"
+#include "core/base/tick.hpp"
 #include "core/control/validator.hpp"
 
 namespace imbrt {

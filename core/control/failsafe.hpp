@@ -15,7 +15,7 @@
 //               the plant's limits: brake the cart
 #include <cstdint>
 
-#include "core/control/tick.hpp"
+#include "core/base/tick.hpp"
 
 namespace imbrt {
 

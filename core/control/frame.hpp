@@ -19,12 +19,12 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <span>
 
-#include "core/blob/crc32.hpp"
+#include "core/base/byte_io.hpp"
+#include "core/base/crc32.hpp"
 #include "core/control/sample.hpp"
-#include "core/control/tick.hpp"
+#include "core/base/tick.hpp"
 
 namespace imbrt {
 
@@ -34,34 +34,12 @@ using SensorFrameBytes = std::array<std::byte, kSensorFrameBytes>;
 
 enum class FrameVerdict : std::uint8_t { accepted = 0, wrong_size, bad_crc, duplicate, out_of_order };
 
-namespace frame_detail {
-inline void put_u32(std::byte* p, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) p[i] = static_cast<std::byte>((v >> (8 * i)) & 0xFFu);
-}
-inline std::uint32_t get_u32(const std::byte* p) {
-  std::uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p[i]) << (8 * i);
-  return v;
-}
-inline std::uint32_t float_bits(float f) {
-  std::uint32_t u;
-  std::memcpy(&u, &f, sizeof u);
-  return u;
-}
-inline float bits_float(std::uint32_t u) {
-  float f;
-  std::memcpy(&f, &u, sizeof f);
-  return f;
-}
-}  // namespace frame_detail
-
 inline SensorFrameBytes encode_sensor_frame(std::uint32_t sequence, Tick stamp, const StateVector& value) {
-  using namespace frame_detail;
   SensorFrameBytes b{};
-  put_u32(&b[0], sequence);
-  put_u32(&b[4], stamp);
-  for (int i = 0; i < kStateDim; ++i) put_u32(&b[8 + 4 * i], float_bits(value[i]));
-  put_u32(&b[24], crc32(std::span<const std::byte>(b.data(), 24)));
+  le::put_u32(b, 0, sequence);
+  le::put_u32(b, 4, stamp);
+  for (int i = 0; i < kStateDim; ++i) le::put_f32(b, 8 + 4 * static_cast<std::size_t>(i), value[i]);
+  le::put_u32(b, 24, crc32(std::span<const std::byte>(b.data(), 24)));
   return b;
 }
 
@@ -69,11 +47,10 @@ class FrameReceiver {
  public:
   // On `accepted`, fills `out` (present = true); otherwise leaves it alone.
   FrameVerdict receive(std::span<const std::byte> bytes, SensorSample& out) {
-    using namespace frame_detail;
     if (bytes.size() != kSensorFrameBytes) return FrameVerdict::wrong_size;
-    if (crc32(bytes.first(24)) != get_u32(&bytes[24])) return FrameVerdict::bad_crc;
-    const std::uint32_t seq = get_u32(&bytes[0]);
-    const Tick stamp = get_u32(&bytes[4]);
+    if (crc32(bytes.first(24)) != le::u32(bytes, 24)) return FrameVerdict::bad_crc;
+    const std::uint32_t seq = le::u32(bytes, 0);
+    const Tick stamp = le::u32(bytes, 4);
     if (!have_last_ || sequence_newer(seq, last_sequence_)) {
       if (have_floor_ && sequence_newer(floor_stamp_, stamp)) return FrameVerdict::out_of_order;
       run_length_ = 0;
@@ -90,7 +67,7 @@ class FrameReceiver {
     out.present = true;
     out.sequence = seq;
     out.stamp = stamp;
-    for (int i = 0; i < kStateDim; ++i) out.value[i] = bits_float(get_u32(&bytes[8 + 4 * i]));
+    for (int i = 0; i < kStateDim; ++i) out.value[i] = le::f32(bytes, 8 + 4 * static_cast<std::size_t>(i));
     return FrameVerdict::accepted;
   }
   void reset() { *this = FrameReceiver{}; }

@@ -4,7 +4,7 @@
 #include <array>
 #include <cstdint>
 
-#include "core/control/tick.hpp"
+#include "core/base/tick.hpp"
 
 namespace imbrt {
 

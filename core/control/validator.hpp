@@ -9,7 +9,7 @@
 #include <cstring>
 
 #include "core/control/sample.hpp"
-#include "core/control/tick.hpp"
+#include "core/base/tick.hpp"
 
 namespace imbrt {
 

@@ -9,7 +9,7 @@
 #include "core/control/frame.hpp"
 #include "core/control/health.hpp"
 #include "core/control/sample.hpp"
-#include "core/control/tick.hpp"
+#include "core/base/tick.hpp"
 #include "hal/actuator_port.hpp"
 #include "hal/clock.hpp"
 #include "hal/sensor_port.hpp"

@@ -10,8 +10,9 @@
 #include <span>
 
 #include "core/blob/blob_reader.hpp"
-#include "core/blob/crc32.hpp"
-#include "core/status.hpp"
+#include "core/base/byte_io.hpp"
+#include "core/base/crc32.hpp"
+#include "core/base/status.hpp"
 
 namespace mps2 {
 
@@ -33,7 +34,7 @@ inline bool corrupt_actor_activation_behind_valid_crc(std::span<std::byte> blob)
   blob[activation] = static_cast<std::byte>(old_code == 0 ? 1 : 0);  // identity <-> relu: valid, but not the model's
   const std::size_t crc_at = blob.size() - 4;
   const std::uint32_t crc = imbrt::crc32(blob.first(crc_at));
-  for (int i = 0; i < 4; ++i) blob[crc_at + i] = static_cast<std::byte>(crc >> (8 * i));
+  imbrt::le::put_u32(blob, crc_at, crc);
   return true;
 }
 

@@ -19,7 +19,7 @@
 #include "core/blob/load_network.hpp"
 #include "core/models/cartpole.hpp"
 #include "tools/blob/blob_codec.hpp"
-#include "tools/blob/crc32.hpp"
+#include "core/base/crc32.hpp"
 
 namespace {
 
@@ -60,7 +60,7 @@ std::string write_bytes(const std::string& dir, const std::string& name, const s
 }
 
 std::vector<std::uint8_t> with_fixed_crc(std::vector<std::uint8_t> b) {
-  const std::uint32_t crc = imb::crc32_ieee({b.data(), b.size() - 4});
+  const std::uint32_t crc = imbrt::crc32(std::as_bytes(std::span(b).first(b.size() - 4)));
   for (int i = 0; i < 4; ++i) b[b.size() - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
   return b;
 }

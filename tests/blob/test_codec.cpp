@@ -8,9 +8,9 @@
 
 #include "blob_test_util.hpp"
 #include "core/blob/blob_reader.hpp"
-#include "core/blob/byte_io.hpp"
+#include "core/base/byte_io.hpp"
 #include "tools/blob/blob_codec.hpp"
-#include "tools/blob/crc32.hpp"
+#include "core/base/crc32.hpp"
 #include "tools/blob/example_blob.hpp"
 
 namespace {
@@ -77,7 +77,7 @@ void expect_view_matches(const imbrt::BlobView& v, const HostBlob& b) {
 
 TEST(Crc32, MatchesTheIeeeCheckValue) {
   const std::string_view s = "123456789";
-  EXPECT_EQ(imb::crc32_ieee({reinterpret_cast<const std::uint8_t*>(s.data()), s.size()}), 0xCBF43926u);
+  EXPECT_EQ(imbrt::crc32(std::as_bytes(std::span(s.data(), s.size()))), 0xCBF43926u);
 }
 
 TEST(EncodeBlob, FloatBlobParsesInCoreWithEveryField) {
@@ -108,7 +108,7 @@ TEST(EncodeBlob, HeaderFramingAndSizeFormula) {
   const std::size_t ve = 16 + 8 * 1 + 4 * (2 * 4 + 2 * 3) + (4 * 3 * 4 + 3 * 4);
   EXPECT_EQ(bytes.size(), 32 + 128 + actor + ve + 4);
   EXPECT_EQ(imbrt::le::u32(span, 160 + 8), actor);
-  EXPECT_EQ(imbrt::le::u32(span, bytes.size() - 4), imb::crc32_ieee({bytes.data(), bytes.size() - 4}));
+  EXPECT_EQ(imbrt::le::u32(span, bytes.size() - 4), imbrt::crc32(std::as_bytes(std::span(bytes).first(bytes.size() - 4))));
 }
 
 TEST(DecodeBlob, RoundTripsToIdenticalBytes) {

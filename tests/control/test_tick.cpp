@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "core/control/tick.hpp"
+#include "core/base/tick.hpp"
 
 namespace imbrt {
 namespace {

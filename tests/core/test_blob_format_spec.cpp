@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "core/blob/blob_reader.hpp"
-#include "core/blob/crc32.hpp"
+#include "core/base/crc32.hpp"
 #include "core/blob/load_network.hpp"
 #include "core/models/cartpole.hpp"
 #include "core/nn/tanh_q15.hpp"

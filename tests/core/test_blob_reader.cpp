@@ -9,7 +9,7 @@
 #include <limits>
 
 #include "core/blob/blob_reader.hpp"
-#include "core/blob/crc32.hpp"
+#include "core/base/crc32.hpp"
 #include "tests/core/test_blob_builder.hpp"
 
 namespace imbrt {

@@ -13,7 +13,7 @@
 #include <cstring>
 #include <vector>
 
-#include "core/blob/crc32.hpp"
+#include "core/base/crc32.hpp"
 #include "core/control/frame.hpp"
 
 namespace {

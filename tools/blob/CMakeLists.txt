@@ -1,6 +1,5 @@
 # imb_blob: host blob codec, quantizer and the `imb blob …` / `imb infer` commands.
 add_library(imb_blob STATIC
-  crc32.cpp
   blob_encode.cpp
   blob_decode.cpp
   file_io.cpp

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/status.hpp"
+#include "core/base/status.hpp"
 #include "tools/blob/host_blob.hpp"
 
 namespace imb {

@@ -4,7 +4,7 @@
 #include <cstring>
 
 #include "core/blob/blob_reader.hpp"
-#include "core/blob/byte_io.hpp"
+#include "core/base/byte_io.hpp"
 #include "tools/blob/blob_codec.hpp"
 
 namespace imb {

@@ -7,7 +7,7 @@
 #include "core/blob/blob_text.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/byte_writer.hpp"
-#include "tools/blob/crc32.hpp"
+#include "core/base/crc32.hpp"
 
 namespace imb {
 namespace {
@@ -151,7 +151,7 @@ std::vector<std::uint8_t> encode_blob(const HostBlob& blob) {
   w.text(blob.provenance, kProvenanceSize);
   for (const HostNetwork& net : blob.networks) write_network(w, net, blob.number_type);
   w.patch_u32(8, static_cast<std::uint32_t>(bytes.size() + kCrcSize));
-  w.u32(crc32_ieee(bytes));
+  w.u32(imbrt::crc32(std::as_bytes(std::span(bytes))));
   return bytes;
 }
 

@@ -1,10 +1,13 @@
 #pragma once
-// Appends little-endian fields to a byte vector, independent of host
-// endianness (the blob format fixes little-endian, no padding).
-#include <bit>
+// Appends little-endian fields to a byte vector through core's byte_io (the
+// blob format fixes little-endian, no padding), so encoder and reader share
+// one definition of every field's bytes.
 #include <cstdint>
+#include <span>
 #include <string_view>
 #include <vector>
+
+#include "core/base/byte_io.hpp"
 
 namespace imb {
 
@@ -13,11 +16,11 @@ class ByteWriter {
   explicit ByteWriter(std::vector<std::uint8_t>& out) : out_(out) {}
   void u8(std::uint8_t v) { out_.push_back(v); }
   void i8(std::int8_t v) { out_.push_back(static_cast<std::uint8_t>(v)); }
-  void u16(std::uint16_t v) { le(v, 2); }
-  void i16(std::int16_t v) { le(static_cast<std::uint16_t>(v), 2); }
-  void u32(std::uint32_t v) { le(v, 4); }
-  void i32(std::int32_t v) { le(static_cast<std::uint32_t>(v), 4); }
-  void f32(float v) { le(std::bit_cast<std::uint32_t>(v), 4); }
+  void u16(std::uint16_t v) { imbrt::le::put_u16(grow(2), 0, v); }
+  void i16(std::int16_t v) { u16(static_cast<std::uint16_t>(v)); }
+  void u32(std::uint32_t v) { imbrt::le::put_u32(grow(4), 0, v); }
+  void i32(std::int32_t v) { u32(static_cast<std::uint32_t>(v)); }
+  void f32(float v) { imbrt::le::put_f32(grow(4), 0, v); }
   void zeros(std::size_t n) { out_.insert(out_.end(), n, 0); }
   // Fixed-size NUL-padded text field; the caller has checked the length.
   void text(std::string_view s, std::size_t field_size) {
@@ -25,13 +28,13 @@ class ByteWriter {
     zeros(field_size - s.size());
   }
   std::size_t size() const { return out_.size(); }
-  void patch_u32(std::size_t at, std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) out_[at + i] = static_cast<std::uint8_t>(v >> (8 * i));
-  }
+  void patch_u32(std::size_t at, std::uint32_t v) { imbrt::le::put_u32(std::as_writable_bytes(std::span(out_)), at, v); }
 
  private:
-  void le(std::uint32_t v, int n) {
-    for (int i = 0; i < n; ++i) out_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  // The n bytes just appended, to be filled.
+  std::span<std::byte> grow(std::size_t n) {
+    out_.resize(out_.size() + n);
+    return std::as_writable_bytes(std::span(out_)).last(n);
   }
   std::vector<std::uint8_t>& out_;
 };

@@ -7,9 +7,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/base/byte_io.hpp"
+#include "core/base/crc32.hpp"
 #include "tools/blob/blob_cli.hpp"
 #include "tools/blob/blob_codec.hpp"
-#include "tools/blob/crc32.hpp"
 
 namespace imb {
 namespace {
@@ -39,8 +40,7 @@ json stats(const std::vector<float>& v) {
 }
 
 std::uint32_t le32(const std::vector<std::uint8_t>& b, std::size_t at) {
-  return static_cast<std::uint32_t>(b[at]) | static_cast<std::uint32_t>(b[at + 1]) << 8 |
-         static_cast<std::uint32_t>(b[at + 2]) << 16 | static_cast<std::uint32_t>(b[at + 3]) << 24;
+  return imbrt::le::u32(std::as_bytes(std::span(b)), at);
 }
 
 json report(const std::string& file, const std::vector<std::uint8_t>& bytes, const HostBlob& blob) {
@@ -56,7 +56,7 @@ json report(const std::string& file, const std::vector<std::uint8_t>& bytes, con
   const std::uint32_t stored = le32(bytes, bytes.size() - kCrcSize);
   char crc[16];
   std::snprintf(crc, sizeof crc, "0x%08x", stored);
-  r["crc"] = {{"stored", crc}, {"ok", stored == crc32_ieee({bytes.data(), bytes.size() - kCrcSize})}};
+  r["crc"] = {{"stored", crc}, {"ok", stored == imbrt::crc32(std::as_bytes(std::span(bytes).first(bytes.size() - kCrcSize)))}};
   r["networks"] = json::array();
   for (const HostNetwork& n : blob.networks) {
     json jn = {{"role", to_string(n.role)}, {"residual", n.residual},
@@ -134,7 +134,7 @@ int run_inspect(const InspectOptions& opt) {
     if (st == imbrt::Status::crc_mismatch && bytes.size() >= kCrcSize) {
       char buf[64];
       std::snprintf(buf, sizeof buf, " (stored 0x%08x, computed 0x%08x)", le32(bytes, bytes.size() - kCrcSize),
-                    crc32_ieee({bytes.data(), bytes.size() - kCrcSize}));
+                    imbrt::crc32(std::as_bytes(std::span(bytes).first(bytes.size() - kCrcSize))));
       detail = buf;
     }
     if (opt.json)
