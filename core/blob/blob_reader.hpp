@@ -10,6 +10,7 @@
 
 #include "core/blob/blob_text.hpp"
 #include "core/blob/blob_view.hpp"
+#include "core/blob/format.hpp"
 #include "core/base/byte_io.hpp"
 #include "core/base/crc32.hpp"
 #include "core/base/status.hpp"
@@ -17,34 +18,12 @@
 namespace imbrt {
 
 namespace blob {
-inline constexpr std::size_t kHeaderSize = 32;
-inline constexpr std::size_t kMetadataSize = 128;
-inline constexpr std::size_t kCrcSize = 4;
-inline constexpr std::size_t kFirstRecord = kHeaderSize + kMetadataSize;
-inline constexpr std::size_t kMinSize = kFirstRecord + kCrcSize;  // 164
-inline constexpr std::size_t kNetworkHeaderSize = 16;
-inline constexpr std::size_t kLayerDescriptorSize = 8;
-inline constexpr std::uint16_t kFormatVersion = 1;
 inline constexpr std::int64_t kAccumulatorLimit = std::int64_t{1} << 31;
-
-// Metadata ranges (docs/blob-format.md, "Metadata"). The period and horizon
-// bounds keep period × horizon (the bridging horizon in µs ticks) below 2^31,
-// so it fits a 32-bit tick count with half the counter range to spare.
-inline constexpr std::uint32_t kMinControlPeriodUs = 100;        // 10 kHz
-inline constexpr std::uint32_t kMaxControlPeriodUs = 1'000'000;  // 1 Hz
-inline constexpr std::uint16_t kMaxBridgeHorizonSteps = 1000;
-static_assert(std::uint64_t{kMaxControlPeriodUs} * kMaxBridgeHorizonSteps < (std::uint64_t{1} << 31));
-inline constexpr std::size_t kPlantIdOffset = 0;      // in the metadata block
-inline constexpr std::size_t kProvenanceOffset = 32;  // in the metadata block
-
-constexpr std::size_t weight_bytes(NumberType t) { return t == NumberType::float32 ? 4 : 2; }
 
 // The record size the spec computes from the dimensions.
 constexpr std::uint64_t record_size(NumberType t, int input_dim, int output_dim, const LayerView* layers, int count) {
-  std::uint64_t size = kNetworkHeaderSize + kLayerDescriptorSize * static_cast<std::uint64_t>(count) +
-                       4u * (2u * static_cast<std::uint64_t>(input_dim) + 2u * static_cast<std::uint64_t>(output_dim));
-  for (int k = 0; k < count; ++k)
-    size += static_cast<std::uint64_t>(layers[k].in) * layers[k].out * weight_bytes(t) + 4u * layers[k].out;
+  std::uint64_t size = record_fixed_bytes(input_dim, output_dim, count);
+  for (int k = 0; k < count; ++k) size += layer_payload_bytes(t, layers[k].in, layers[k].out);
   return size;
 }
 
@@ -82,22 +61,21 @@ inline bool accumulator_headroom_ok(const LayerView& l) {
   return true;
 }
 
-constexpr bool frac_ok(int frac_bits) { return frac_bits >= 0 && frac_bits <= 15; }
-
 inline Status parse_network_header(std::span<const std::byte> b, std::size_t at, unsigned& seen_roles, NetworkView& n, std::uint32_t& declared_size) {
-  const std::uint8_t role = le::u8(b, at + 0);
-  if (role < 1 || role > 4) return Status::bad_role;
+  const std::uint8_t role = le::u8(b, at + record::kRole);
+  if (!is_valid_role(role)) return Status::bad_role;
   if (seen_roles & (1u << role)) return Status::duplicate_role;
   seen_roles |= 1u << role;
-  const std::uint8_t flags = le::u8(b, at + 2);
-  if ((flags & ~1u) != 0 || le::u32(b, at + 12) != 0) return Status::bad_header;
+  const std::uint8_t flags = le::u8(b, at + record::kFlags);
+  if ((flags & ~unsigned{record::kResidualFlag}) != 0 || le::u32(b, at + record::kReserved) != 0)
+    return Status::bad_header;
   n.role = static_cast<Role>(role);
-  n.layer_count = le::u8(b, at + 1);
-  n.residual = (flags & 1u) != 0;
-  n.input_frac_bits = le::i8(b, at + 3);
-  n.input_dim = le::u16(b, at + 4);
-  n.output_dim = le::u16(b, at + 6);
-  declared_size = le::u32(b, at + 8);
+  n.layer_count = le::u8(b, at + record::kLayerCount);
+  n.residual = (flags & record::kResidualFlag) != 0;
+  n.input_frac_bits = le::i8(b, at + record::kInputFracBits);
+  n.input_dim = le::u16(b, at + record::kInputDim);
+  n.output_dim = le::u16(b, at + record::kOutputDim);
+  declared_size = le::u32(b, at + record::kRecordSize);
   if (n.layer_count < 1 || n.layer_count > kMaxLayers) return Status::shape_mismatch;
   if (n.input_dim < 1 || n.input_dim > kMaxDim || n.output_dim < 1 || n.output_dim > kMaxDim)
     return Status::shape_mismatch;
@@ -110,17 +88,17 @@ inline Status parse_layer_descriptors(std::span<const std::byte> b, std::size_t 
   for (int k = 0; k < n.layer_count; ++k) {
     const std::size_t d = at + kLayerDescriptorSize * k;
     LayerView& l = n.layers[k];
-    l.in = le::u16(b, d + 0);
-    l.out = le::u16(b, d + 2);
-    l.weight_frac_bits = le::i8(b, d + 5);
-    l.output_frac_bits = le::i8(b, d + 6);
-    if (le::u8(b, d + 7) != 0) return Status::bad_header;
+    l.in = le::u16(b, d + layer::kIn);
+    l.out = le::u16(b, d + layer::kOut);
+    l.weight_frac_bits = le::i8(b, d + layer::kWeightFracBits);
+    l.output_frac_bits = le::i8(b, d + layer::kOutputFracBits);
+    if (le::u8(b, d + layer::kReserved) != 0) return Status::bad_header;
     const int expected_in = k == 0 ? n.input_dim : n.layers[k - 1].out;
     if (l.in != expected_in || l.out < 1 || l.out > kMaxDim) return Status::shape_mismatch;
   }
   if (n.layers[n.layer_count - 1].out != n.output_dim) return Status::shape_mismatch;
   for (int k = 0; k < n.layer_count; ++k) {
-    const std::uint8_t code = le::u8(b, at + kLayerDescriptorSize * k + 4);
+    const std::uint8_t code = le::u8(b, at + kLayerDescriptorSize * k + layer::kActivation);
     if (!is_valid_activation(code)) return Status::bad_activation;
     n.layers[k].activation = static_cast<Activation>(code);
   }
@@ -140,14 +118,14 @@ inline void assign_payload_spans(std::span<const std::byte> record, NumberType t
     at += bytes;
     return s;
   };
-  n.input_offset = take(4u * n.input_dim);
-  n.input_scale = take(4u * n.input_dim);
-  n.output_scale = take(4u * n.output_dim);
-  n.output_offset = take(4u * n.output_dim);
+  n.input_offset = take(kNormValueBytes * n.input_dim);
+  n.input_scale = take(kNormValueBytes * n.input_dim);
+  n.output_scale = take(kNormValueBytes * n.output_dim);
+  n.output_offset = take(kNormValueBytes * n.output_dim);
   for (int k = 0; k < n.layer_count; ++k) {
     LayerView& l = n.layers[k];
     l.weight = take(static_cast<std::size_t>(l.in) * l.out * weight_bytes(type));
-    l.bias = take(4u * l.out);
+    l.bias = take(kBiasBytes * l.out);
   }
 }
 
@@ -158,8 +136,8 @@ inline Status check_metadata(std::span<const std::byte> metadata_block, const Bl
   if (m.control_period_us < kMinControlPeriodUs || m.control_period_us > kMaxControlPeriodUs ||
       m.bridge_horizon_steps > kMaxBridgeHorizonSteps || !(m.action_scale > 0.0f))
     return Status::bad_metadata;
-  if (!text_field_ok(metadata_block.subspan(kPlantIdOffset, m.plant_id.size()), 1) ||
-      !text_field_ok(metadata_block.subspan(kProvenanceOffset, m.provenance.size()), 0))
+  if (!text_field_ok(metadata_block.subspan(metadata::kPlantId, metadata::kPlantIdSize), 1) ||
+      !text_field_ok(metadata_block.subspan(metadata::kProvenance, metadata::kProvenanceSize), 0))
     return Status::bad_text;
   return Status::ok;
 }
@@ -188,33 +166,36 @@ inline Status parse_blob(std::span<const std::byte> b, BlobView& out) {
   using namespace blob;
   // 1-5: framing and integrity.
   if (b.size() < kMinSize) return Status::truncated;
-  if (le::u8(b, 0) != 0x49 || le::u8(b, 1) != 0x4D || le::u8(b, 2) != 0x42 || le::u8(b, 3) != 0x52)
-    return Status::bad_magic;
-  if (le::u16(b, 4) != kFormatVersion) return Status::unsupported_version;
-  const std::uint32_t total = le::u32(b, 8);
+  for (std::size_t i = 0; i < kMagic.size(); ++i)
+    if (le::u8(b, header::kMagic + i) != kMagic[i]) return Status::bad_magic;
+  if (le::u16(b, header::kVersion) != kFormatVersion) return Status::unsupported_version;
+  const std::uint32_t total = le::u32(b, header::kTotalSize);
   if (total > b.size()) return Status::truncated;
   if (total < b.size()) return Status::size_mismatch;
   const std::size_t crc_at = total - kCrcSize;
   if (crc32(b.first(crc_at)) != le::u32(b, crc_at)) return Status::crc_mismatch;
 
   // 6: header and metadata fields.
-  const std::uint8_t number_type = le::u8(b, 12);
-  const std::uint8_t network_count = le::u8(b, 13);
-  if (le::u16(b, 6) != kHeaderSize || le::u32(b, 16) != kMetadataSize || number_type > 1 || network_count < 1 ||
-      network_count > kMaxNetworks || le::u16(b, 14) != 0 || le::u32(b, 20) != 0 || le::u32(b, 24) != 0 ||
-      le::u32(b, 28) != 0 || le::u16(b, kHeaderSize + 22) != 0 || le::u32(b, kHeaderSize + 28) != 0)
+  const std::uint8_t number_type = le::u8(b, header::kNumberType);
+  const std::uint8_t network_count = le::u8(b, header::kNetworkCount);
+  bool reserved_zero = le::u16(b, header::kReserved0) == 0 && le::u16(b, kHeaderSize + metadata::kReserved0) == 0 &&
+                       le::u32(b, kHeaderSize + metadata::kReserved1) == 0;
+  for (std::size_t w = 0; w < header::kReserved1Words; ++w) reserved_zero &= le::u32(b, header::kReserved1 + 4 * w) == 0;
+  if (le::u16(b, header::kHeaderSize) != kHeaderSize || le::u32(b, header::kMetadataSize) != kMetadataSize ||
+      !is_valid_number_type(number_type) || network_count < 1 || network_count > kMaxNetworks || !reserved_zero)
     return Status::bad_header;
   out.number_type = static_cast<NumberType>(number_type);
   out.network_count = network_count;
   BlobMetadata& m = out.metadata;
-  for (std::size_t i = 0; i < m.plant_id.size(); ++i) m.plant_id[i] = static_cast<char>(b[kHeaderSize + i]);
-  m.control_period_us = le::u32(b, kHeaderSize + 16);
-  m.bridge_horizon_steps = le::u16(b, kHeaderSize + 20);
-  m.action_scale = le::f32(b, kHeaderSize + 24);
+  const std::span<const std::byte> meta = b.subspan(kHeaderSize, kMetadataSize);
+  for (std::size_t i = 0; i < m.plant_id.size(); ++i) m.plant_id[i] = static_cast<char>(meta[metadata::kPlantId + i]);
+  m.control_period_us = le::u32(meta, metadata::kControlPeriodUs);
+  m.bridge_horizon_steps = le::u16(meta, metadata::kBridgeHorizonSteps);
+  m.action_scale = le::f32(meta, metadata::kActionScale);
   for (std::size_t i = 0; i < m.provenance.size(); ++i)
-    m.provenance[i] = static_cast<char>(b[kHeaderSize + kProvenanceOffset + i]);
+    m.provenance[i] = static_cast<char>(meta[metadata::kProvenance + i]);
   // 7: metadata ranges and text.
-  if (Status s = check_metadata(b.subspan(kHeaderSize, kMetadataSize), m); s != Status::ok) return s;
+  if (Status s = check_metadata(meta, m); s != Status::ok) return s;
 
   // 8: network records, structure first.
   std::size_t at = kFirstRecord;

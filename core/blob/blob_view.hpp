@@ -6,16 +6,10 @@
 #include <cstdint>
 #include <span>
 
+#include "core/blob/format.hpp"
 #include "core/nn/activation.hpp"
 
 namespace imbrt {
-
-enum class Role : std::uint8_t { actor = 1, ve = 2, fallback = 3, critic = 4 };
-enum class NumberType : std::uint8_t { float32 = 0, fixed16 = 1 };
-
-inline constexpr int kMaxNetworks = 8;
-inline constexpr int kMaxLayers = 8;
-inline constexpr int kMaxDim = 256;
 
 struct LayerView {
   int in = 0;
@@ -42,11 +36,11 @@ struct NetworkView {
 };
 
 struct BlobMetadata {
-  std::array<char, 16> plant_id{};  // NUL-padded, may be full
+  std::array<char, blob::metadata::kPlantIdSize> plant_id{};  // NUL-padded, may be full
   std::uint32_t control_period_us = 0;
   std::uint16_t bridge_horizon_steps = 0;
   float action_scale = 0.0f;
-  std::array<char, 96> provenance{};  // NUL-padded, may be full
+  std::array<char, blob::metadata::kProvenanceSize> provenance{};  // NUL-padded, may be full
 };
 
 struct BlobView {

@@ -29,7 +29,7 @@ inline bool corrupt_actor_activation_behind_valid_crc(std::span<std::byte> blob)
                              imbrt::blob::kLayerDescriptorSize * static_cast<std::size_t>(actor->layer_count);
   const std::size_t activation = record + imbrt::blob::kNetworkHeaderSize +
                                  imbrt::blob::kLayerDescriptorSize * static_cast<std::size_t>(actor->layer_count - 1) +
-                                 4;
+                                 imbrt::blob::layer::kActivation;
   const auto old_code = static_cast<std::uint8_t>(blob[activation]);
   blob[activation] = static_cast<std::byte>(old_code == 0 ? 1 : 0);  // identity <-> relu: valid, but not the model's
   const std::size_t crc_at = blob.size() - 4;

@@ -5,7 +5,7 @@
 namespace blobtest {
 namespace {
 
-imb::HostLayer layer(int in, int out, imb::LayerActivation act, imb::NumberType type, int seed) {
+imb::HostLayer layer(int in, int out, imbrt::Activation act, imbrt::NumberType type, int seed) {
   imb::HostLayer l;
   l.in = in;
   l.out = out;
@@ -13,7 +13,7 @@ imb::HostLayer layer(int in, int out, imb::LayerActivation act, imb::NumberType 
   const auto n = static_cast<std::size_t>(in * out);
   for (std::size_t k = 0; k < n; ++k) l.weight.push_back(0.01f * static_cast<float>((static_cast<int>(k) * 7 + seed) % 41 - 20));
   for (int o = 0; o < out; ++o) l.bias.push_back(0.125f * static_cast<float>(o - seed % 3));
-  if (type == imb::NumberType::fixed16) {
+  if (type == imbrt::NumberType::fixed16) {
     l.weight_frac_bits = 10 + seed % 4;
     l.output_frac_bits = 9 + seed % 5;
     for (std::size_t k = 0; k < n; ++k) l.weight_q.push_back(static_cast<std::int16_t>((static_cast<int>(k) * 131 + seed) % 2001 - 1000));
@@ -24,7 +24,7 @@ imb::HostLayer layer(int in, int out, imb::LayerActivation act, imb::NumberType 
 
 }  // namespace
 
-imb::HostBlob make_small_blob(imb::NumberType type) {
+imb::HostBlob make_small_blob(imbrt::NumberType type) {
   imb::HostBlob b;
   b.number_type = type;
   b.plant_id = "plant-id-16bytes";  // exactly fills the field: no terminating NUL
@@ -34,19 +34,19 @@ imb::HostBlob make_small_blob(imb::NumberType type) {
   b.provenance = std::string(96, 'p');
 
   imb::HostNetwork actor;
-  actor.role = imb::NetworkRole::actor;
-  actor.input_frac_bits = type == imb::NumberType::fixed16 ? 12 : 0;
-  actor.layers = {layer(3, 5, imb::LayerActivation::relu, type, 1), layer(5, 2, imb::LayerActivation::tanh, type, 2)};
+  actor.role = imbrt::Role::actor;
+  actor.input_frac_bits = type == imbrt::NumberType::fixed16 ? 12 : 0;
+  actor.layers = {layer(3, 5, imbrt::Activation::relu, type, 1), layer(5, 2, imbrt::Activation::tanh, type, 2)};
   actor.input_offset = {0.5f, -1.0f, 2.0f};
   actor.input_scale = {1.5f, 0.25f, -3.0f};
   actor.output_scale = {4.0f, 0.5f};
   actor.output_offset = {-0.75f, 0.125f};
 
   imb::HostNetwork ve;
-  ve.role = imb::NetworkRole::ve;
+  ve.role = imbrt::Role::ve;
   ve.residual = true;
-  ve.input_frac_bits = type == imb::NumberType::fixed16 ? 11 : 0;
-  ve.layers = {layer(4, 3, imb::LayerActivation::identity, type, 3)};
+  ve.input_frac_bits = type == imbrt::NumberType::fixed16 ? 11 : 0;
+  ve.layers = {layer(4, 3, imbrt::Activation::identity, type, 3)};
   ve.input_offset = {0.0f, 1.0f, 2.0f, 3.0f};
   ve.input_scale = {1.0f, 2.0f, 4.0f, 8.0f};
   ve.output_scale = {0.1f, 0.2f, 0.3f};

@@ -11,7 +11,7 @@ namespace blobtest {
 
 // Two networks (actor 3→5 ReLU→2 tanh; residual VE 4→3 identity) with
 // distinct values in every field, in the given number type.
-imb::HostBlob make_small_blob(imb::NumberType type);
+imb::HostBlob make_small_blob(imbrt::NumberType type);
 
 // A fresh, empty directory under the build tree's temp area.
 std::string temp_dir(const std::string& test_name);

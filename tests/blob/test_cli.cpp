@@ -248,7 +248,7 @@ TEST(CliQuantize, CalibrationCsvGivesAValidFixedBlobAndAnErrorReport) {
   EXPECT_TRUE(contains(r.out, "worst |error|")) << r.out;
   imb::HostBlob q;
   ASSERT_EQ(imb::decode_blob(imb::read_file(dir + "/q.imb"), q), imbrt::Status::ok);
-  EXPECT_EQ(q.number_type, imb::NumberType::fixed16);
+  EXPECT_EQ(q.number_type, imbrt::NumberType::fixed16);
 }
 
 TEST(CliInfer, BadFirstRowsEmptyAndHeaderOnlyInputsAreErrors) {
@@ -331,7 +331,7 @@ TEST(CliQuantize, AFailedMeasurementWritesNothing) {
   // quantisation succeeds, measuring the error fails, and OUT must keep its
   // old content.
   const auto dir = blobtest::temp_dir("CliQuantizeUnmeasurable");
-  const auto in = write_bytes(dir, "small.imb", imb::encode_blob(blobtest::make_small_blob(imb::NumberType::float32)));
+  const auto in = write_bytes(dir, "small.imb", imb::encode_blob(blobtest::make_small_blob(imbrt::NumberType::float32)));
   std::ofstream(dir + "/q.imb") << "old";
   const CliRun r = imb("blob quantize '" + in + "' '" + dir + "/q.imb'", dir);
   EXPECT_EQ(r.exit_code, 1);

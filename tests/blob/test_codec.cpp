@@ -16,7 +16,7 @@
 namespace {
 
 using imb::HostBlob;
-using imb::NumberType;
+using imbrt::NumberType;
 
 imbrt::Status parse(const std::vector<std::uint8_t>& bytes, imbrt::BlobView& view) {
   return imbrt::parse_blob(std::as_bytes(std::span(bytes)), view);

@@ -15,7 +15,7 @@
 namespace {
 
 using imb::HostBlob;
-using imb::NumberType;
+using imbrt::NumberType;
 
 std::vector<imb::InputRows> uniform_calibration(const HostBlob& b, int samples, std::uint64_t seed) {
   std::vector<imb::InputRows> cal;
@@ -131,7 +131,7 @@ TEST(QuantizeError, DetectsAWrongFormat) {
   HostBlob q = imb::quantize_blob(b, cal);
   q.networks[2].layers[0].output_frac_bits = 0;  // fallback output in whole action units
   const auto errors = imb::measure_quantization_error(imb::encode_blob(b), imb::encode_blob(q),
-                                                      imb::NetworkRole::fallback, false, cal[2]);
+                                                      imbrt::Role::fallback, false, cal[2]);
   EXPECT_GT(errors[0].worst_abs, 0.1);
 }
 

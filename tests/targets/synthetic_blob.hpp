@@ -15,7 +15,7 @@
 
 namespace imbrt::test {
 
-inline imb::HostLayer dense(int in, int out, imb::LayerActivation act) {
+inline imb::HostLayer dense(int in, int out, imbrt::Activation act) {
   imb::HostLayer l;
   l.in = in;
   l.out = out;
@@ -36,14 +36,14 @@ inline imb::HostBlob synthetic_cartpole_blob(int bridge_horizon_steps = 50) {
   const imb::plant::CartPoleParams p;
   const auto k = imb::plant::lqr_gains(p);
   const imb::plant::LinearModel m = imb::plant::linearise_upright(p);
-  using A = imb::LayerActivation;
+  using A = imbrt::Activation;
 
   imb::HostBlob blob;
   blob.bridge_horizon_steps = static_cast<std::uint16_t>(bridge_horizon_steps);
   blob.provenance = "synthetic: LQR actor as ReLU MLP, linearised VE (tests/targets/synthetic_blob.hpp)";
 
   imb::HostNetwork actor;
-  actor.role = imb::NetworkRole::actor;
+  actor.role = imbrt::Role::actor;
   unit_normalisation(actor, 4, 1);
   auto a1 = dense(4, 64, A::relu), a2 = dense(64, 64, A::relu), a3 = dense(64, 1, A::tanh);
   for (int i = 0; i < 4; ++i) {
@@ -59,7 +59,7 @@ inline imb::HostBlob synthetic_cartpole_blob(int bridge_horizon_steps = 50) {
   actor.layers = {a1, a2, a3};
 
   imb::HostNetwork ve;
-  ve.role = imb::NetworkRole::ve;
+  ve.role = imbrt::Role::ve;
   ve.residual = true;
   unit_normalisation(ve, 5, 4);
   auto v1 = dense(5, 64, A::relu), v2 = dense(64, 64, A::relu), v3 = dense(64, 4, A::identity);
@@ -78,7 +78,7 @@ inline imb::HostBlob synthetic_cartpole_blob(int bridge_horizon_steps = 50) {
   ve.layers = {v1, v2, v3};
 
   imb::HostNetwork fallback;
-  fallback.role = imb::NetworkRole::fallback;
+  fallback.role = imbrt::Role::fallback;
   unit_normalisation(fallback, 4, 1);
   auto f1 = dense(4, 1, A::identity);
   for (int i = 0; i < 4; ++i) f1.weight[i] = static_cast<float>(-k[i]);

@@ -20,7 +20,7 @@ double loss_of(Mlp& net, const Matrix& x, const Matrix& r) {
 
 TEST(Mlp, BackpropMatchesFiniteDifferences) {
   std::mt19937_64 rng(3);
-  Mlp net({{3, 6, Act::tanh}, {6, 5, Act::relu}, {5, 2, Act::tanh}});
+  Mlp net({{3, 6, Activation::tanh}, {6, 5, Activation::relu}, {5, 2, Activation::tanh}});
   net.init(rng, 0.5f);
   std::normal_distribution<float> n(0.0f, 1.0f);
   Matrix x(3, 7), r(2, 7);
@@ -60,7 +60,7 @@ TEST(Mlp, BackpropMatchesFiniteDifferences) {
 
 TEST(Mlp, ForwardOneEqualsBatchedForward) {
   std::mt19937_64 rng(4);
-  Mlp net(mlp_shape(4, {64, 64}, 1, Act::tanh));
+  Mlp net(mlp_shape(4, {64, 64}, 1, Activation::tanh));
   net.init(rng, 0.3f);
   Matrix x = Matrix::Random(4, 5);
   const Matrix y = net.forward(x);
@@ -97,7 +97,7 @@ TEST(Adam, TwoStepsMatchHandComputation) {
 
 TEST(SoftUpdate, IsPolyakAveraging) {
   std::mt19937_64 rng(5);
-  Mlp a(mlp_shape(3, {4}, 1, Act::identity)), b(a.layers());
+  Mlp a(mlp_shape(3, {4}, 1, Activation::identity)), b(a.layers());
   a.init(rng, 0.1f);
   b.init(rng, 0.1f);
   const std::vector<float> before(a.params(), a.params() + a.param_count());

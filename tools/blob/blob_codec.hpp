@@ -39,14 +39,4 @@ struct OutputFile {
 void write_files_atomically(const std::vector<OutputFile>& files);
 void write_file(const std::string& path, std::span<const std::uint8_t> bytes);  // one file, atomically
 
-// Sizes fixed by format v1 (docs/blob-format.md).
-inline constexpr std::size_t kHeaderSize = 32;
-inline constexpr std::size_t kMetadataSize = 128;
-inline constexpr std::size_t kPlantIdSize = 16;
-inline constexpr std::size_t kProvenanceSize = 96;
-inline constexpr std::size_t kCrcSize = 4;
-inline constexpr int kMaxNetworks = 8;
-inline constexpr int kMaxLayers = 8;
-inline constexpr int kMaxDim = 256;
-
 }  // namespace imb

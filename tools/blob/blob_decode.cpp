@@ -24,7 +24,7 @@ HostLayer copy_layer(const imbrt::LayerView& lv, bool fixed, int in_frac) {
   HostLayer l;
   l.in = lv.in;
   l.out = lv.out;
-  l.activation = static_cast<LayerActivation>(lv.activation);
+  l.activation = lv.activation;
   if (!fixed) {
     l.weight = floats(lv.weight);
     l.bias = floats(lv.bias);
@@ -56,7 +56,7 @@ imbrt::Status decode_blob(std::span<const std::uint8_t> bytes, HostBlob& out) {
 
   HostBlob blob;
   const bool fixed = view.number_type == imbrt::NumberType::fixed16;
-  blob.number_type = fixed ? NumberType::fixed16 : NumberType::float32;
+  blob.number_type = view.number_type;
   blob.plant_id = text(view.metadata.plant_id.data(), view.metadata.plant_id.size());
   blob.control_period_us = view.metadata.control_period_us;
   blob.bridge_horizon_steps = view.metadata.bridge_horizon_steps;
@@ -65,7 +65,7 @@ imbrt::Status decode_blob(std::span<const std::uint8_t> bytes, HostBlob& out) {
   for (int n = 0; n < view.network_count; ++n) {
     const imbrt::NetworkView& nv = view.networks[static_cast<std::size_t>(n)];
     HostNetwork net;
-    net.role = static_cast<NetworkRole>(nv.role);
+    net.role = nv.role;
     net.residual = nv.residual;
     net.input_frac_bits = nv.input_frac_bits;
     net.input_offset = floats(nv.input_offset);

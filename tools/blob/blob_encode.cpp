@@ -1,16 +1,23 @@
 // encode_blob: HostBlob -> bytes, exactly per docs/blob-format.md.
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include "core/blob/blob_reader.hpp"
+#include "core/base/byte_io.hpp"
+#include "core/base/crc32.hpp"
 #include "core/blob/blob_text.hpp"
+#include "core/blob/format.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/byte_writer.hpp"
-#include "core/base/crc32.hpp"
 
 namespace imb {
 namespace {
+
+namespace fmt = imbrt::blob;
+using imbrt::kMaxDim;
+using imbrt::kMaxLayers;
+using imbrt::kMaxNetworks;
 
 [[noreturn]] void fail(const std::string& what) {
   throw std::invalid_argument("encode_blob: " + what);
@@ -24,21 +31,22 @@ void require_size(std::size_t got, std::size_t want, const std::string& what) {
 void check_network(const HostNetwork& net, NumberType type, const std::string& name) {
   const auto layers = net.layers.size();
   if (layers < 1 || layers > kMaxLayers)
-    fail(name + ": layer count " + std::to_string(layers) + " not in 1..8");
+    fail(name + ": layer count " + std::to_string(layers) + " not in 1.." + std::to_string(kMaxLayers));
   const std::size_t in = static_cast<std::size_t>(net.input_dim());
   const std::size_t out = static_cast<std::size_t>(net.output_dim());
   require_size(net.input_offset.size(), in, name + ".input_offset");
   require_size(net.input_scale.size(), in, name + ".input_scale");
   require_size(net.output_scale.size(), out, name + ".output_scale");
   require_size(net.output_offset.size(), out, name + ".output_offset");
-  if (type == NumberType::fixed16 && (net.input_frac_bits < 0 || net.input_frac_bits > 15))
-    fail(name + ".input_frac_bits out of 0..15");
+  const std::string frac_range = "0.." + std::to_string(fmt::kMaxFracBits);
+  if (type == NumberType::fixed16 && !fmt::frac_ok(net.input_frac_bits))
+    fail(name + ".input_frac_bits out of " + frac_range);
   int prev_out = net.layers.front().in;
   for (std::size_t k = 0; k < layers; ++k) {
     const HostLayer& l = net.layers[k];
     const std::string lname = name + ".layers[" + std::to_string(k) + "]";
     if (l.in < 1 || l.in > kMaxDim || l.out < 1 || l.out > kMaxDim)
-      fail(lname + ": dims " + std::to_string(l.in) + "x" + std::to_string(l.out) + " not in 1..256");
+      fail(lname + ": dims " + std::to_string(l.in) + "x" + std::to_string(l.out) + " not in 1.." + std::to_string(kMaxDim));
     if (l.in != prev_out) fail(lname + ".in does not equal the previous layer's out");
     prev_out = l.out;
     const std::size_t n_w = static_cast<std::size_t>(l.in) * static_cast<std::size_t>(l.out);
@@ -48,33 +56,41 @@ void check_network(const HostNetwork& net, NumberType type, const std::string& n
     } else {
       require_size(l.weight_q.size(), n_w, lname + ".weight_q");
       require_size(l.bias_q.size(), static_cast<std::size_t>(l.out), lname + ".bias_q");
-      if (l.weight_frac_bits < 0 || l.weight_frac_bits > 15 || l.output_frac_bits < 0 ||
-          l.output_frac_bits > 15)
-        fail(lname + ": frac bits out of 0..15");
+      if (!fmt::frac_ok(l.weight_frac_bits) || !fmt::frac_ok(l.output_frac_bits))
+        fail(lname + ": frac bits out of " + frac_range);
     }
   }
   if (net.residual && out > in) fail(name + ": residual requires output_dim <= input_dim");
 }
 
+// Fixed-layout blocks are filled field by field at format.hpp's offsets
+// (reserved bytes stay zero), then appended.
+template <std::size_t N>
+using Block = std::array<std::byte, N>;
+
 void write_network(ByteWriter& w, const HostNetwork& net, NumberType type) {
+  namespace rec = fmt::record;
+  namespace lay = fmt::layer;
+  using imbrt::le::put_u16;
+  using imbrt::le::put_u8;
   const bool fixed = type == NumberType::fixed16;
   const std::size_t start = w.size();
-  w.u8(static_cast<std::uint8_t>(net.role));
-  w.u8(static_cast<std::uint8_t>(net.layers.size()));
-  w.u8(net.residual ? 1u : 0u);
-  w.i8(static_cast<std::int8_t>(fixed ? net.input_frac_bits : 0));
-  w.u16(static_cast<std::uint16_t>(net.input_dim()));
-  w.u16(static_cast<std::uint16_t>(net.output_dim()));
-  const std::size_t record_size_at = w.size();
-  w.u32(0);  // record_size, patched below
-  w.u32(0);  // reserved
+  Block<fmt::kNetworkHeaderSize> head{};
+  put_u8(head, rec::kRole, static_cast<std::uint8_t>(net.role));
+  put_u8(head, rec::kLayerCount, static_cast<std::uint8_t>(net.layers.size()));
+  put_u8(head, rec::kFlags, net.residual ? rec::kResidualFlag : 0u);
+  put_u8(head, rec::kInputFracBits, static_cast<std::uint8_t>(fixed ? net.input_frac_bits : 0));
+  put_u16(head, rec::kInputDim, static_cast<std::uint16_t>(net.input_dim()));
+  put_u16(head, rec::kOutputDim, static_cast<std::uint16_t>(net.output_dim()));
+  w.bytes(head);  // record_size patched below
   for (const HostLayer& l : net.layers) {
-    w.u16(static_cast<std::uint16_t>(l.in));
-    w.u16(static_cast<std::uint16_t>(l.out));
-    w.u8(static_cast<std::uint8_t>(l.activation));
-    w.i8(static_cast<std::int8_t>(fixed ? l.weight_frac_bits : 0));
-    w.i8(static_cast<std::int8_t>(fixed ? l.output_frac_bits : 0));
-    w.u8(0);
+    Block<fmt::kLayerDescriptorSize> d{};
+    put_u16(d, lay::kIn, static_cast<std::uint16_t>(l.in));
+    put_u16(d, lay::kOut, static_cast<std::uint16_t>(l.out));
+    put_u8(d, lay::kActivation, static_cast<std::uint8_t>(l.activation));
+    put_u8(d, lay::kWeightFracBits, static_cast<std::uint8_t>(fixed ? l.weight_frac_bits : 0));
+    put_u8(d, lay::kOutputFracBits, static_cast<std::uint8_t>(fixed ? l.output_frac_bits : 0));
+    w.bytes(d);
   }
   for (float v : net.input_offset) w.f32(v);
   for (float v : net.input_scale) w.f32(v);
@@ -89,13 +105,13 @@ void write_network(ByteWriter& w, const HostNetwork& net, NumberType type) {
       for (float v : l.bias) w.f32(v);
     }
   }
-  w.patch_u32(record_size_at, static_cast<std::uint32_t>(w.size() - start));
+  w.patch_u32(start + rec::kRecordSize, static_cast<std::uint32_t>(w.size() - start));
 }
 
 // The reader's metadata ranges (docs/blob-format.md), checked here so that a
 // producer learns which field is wrong instead of writing a refused blob.
 void check_metadata(const HostBlob& blob) {
-  namespace b = imbrt::blob;
+  namespace b = fmt;
   if (blob.control_period_us < b::kMinControlPeriodUs || blob.control_period_us > b::kMaxControlPeriodUs)
     fail("control_period_us " + std::to_string(blob.control_period_us) + " not in " +
          std::to_string(b::kMinControlPeriodUs) + ".." + std::to_string(b::kMaxControlPeriodUs));
@@ -109,10 +125,35 @@ void check_metadata(const HostBlob& blob) {
     for (std::size_t i = 0; i < t.size() && i < field; ++i) padded[i] = static_cast<std::byte>(t[i]);
     return t.size() <= field && t.find('\0') == std::string::npos && b::text_field_ok(padded, min_length);
   };
-  if (!text_ok(blob.plant_id, kPlantIdSize, 1))
-    fail("plant_id must be 1..16 bytes of UTF-8 without control characters");
-  if (!text_ok(blob.provenance, kProvenanceSize, 0))
-    fail("provenance must be at most 96 bytes of UTF-8 without control characters");
+  if (!text_ok(blob.plant_id, fmt::metadata::kPlantIdSize, 1))
+    fail("plant_id must be 1.." + std::to_string(fmt::metadata::kPlantIdSize) +
+         " bytes of UTF-8 without control characters");
+  if (!text_ok(blob.provenance, fmt::metadata::kProvenanceSize, 0))
+    fail("provenance must be at most " + std::to_string(fmt::metadata::kProvenanceSize) +
+         " bytes of UTF-8 without control characters");
+}
+
+void write_header_and_metadata(ByteWriter& w, const HostBlob& blob) {
+  namespace hdr = fmt::header;
+  namespace meta = fmt::metadata;
+  using namespace imbrt::le;
+  Block<fmt::kFirstRecord> b{};
+  for (std::size_t i = 0; i < fmt::kMagic.size(); ++i) put_u8(b, hdr::kMagic + i, fmt::kMagic[i]);
+  put_u16(b, hdr::kVersion, fmt::kFormatVersion);
+  put_u16(b, hdr::kHeaderSize, static_cast<std::uint16_t>(fmt::kHeaderSize));
+  put_u8(b, hdr::kNumberType, static_cast<std::uint8_t>(blob.number_type));
+  put_u8(b, hdr::kNetworkCount, static_cast<std::uint8_t>(blob.networks.size()));
+  put_u32(b, hdr::kMetadataSize, static_cast<std::uint32_t>(fmt::kMetadataSize));
+  const std::span<std::byte> m = std::span(b).subspan(fmt::kHeaderSize, fmt::kMetadataSize);
+  auto put_text = [&](std::size_t at, const std::string& t) {  // lengths checked, NUL padding already there
+    for (std::size_t i = 0; i < t.size(); ++i) m[at + i] = static_cast<std::byte>(t[i]);
+  };
+  put_text(meta::kPlantId, blob.plant_id);
+  put_u32(m, meta::kControlPeriodUs, blob.control_period_us);
+  put_u16(m, meta::kBridgeHorizonSteps, blob.bridge_horizon_steps);
+  put_f32(m, meta::kActionScale, blob.action_scale);
+  put_text(meta::kProvenance, blob.provenance);
+  w.bytes(b);  // total_size patched by the caller
 }
 
 }  // namespace
@@ -120,9 +161,7 @@ void check_metadata(const HostBlob& blob) {
 std::vector<std::uint8_t> encode_blob(const HostBlob& blob) {
   const auto count = blob.networks.size();
   if (count < 1 || count > kMaxNetworks)
-    fail("network count " + std::to_string(count) + " not in 1..8");
-  if (blob.plant_id.size() > kPlantIdSize) fail("plant_id longer than 16 bytes");
-  if (blob.provenance.size() > kProvenanceSize) fail("provenance longer than 96 bytes");
+    fail("network count " + std::to_string(count) + " not in 1.." + std::to_string(kMaxNetworks));
   check_metadata(blob);
   if (blob.number_type != NumberType::float32 && blob.number_type != NumberType::fixed16)
     fail("unknown number_type");
@@ -131,26 +170,9 @@ std::vector<std::uint8_t> encode_blob(const HostBlob& blob) {
 
   std::vector<std::uint8_t> bytes;
   ByteWriter w(bytes);
-  // Header (32 bytes).
-  w.text("IMBR", 4);
-  w.u16(1);  // format_version
-  w.u16(static_cast<std::uint16_t>(kHeaderSize));
-  w.u32(0);  // total_size, patched below
-  w.u8(static_cast<std::uint8_t>(blob.number_type));
-  w.u8(static_cast<std::uint8_t>(count));
-  w.u16(0);
-  w.u32(static_cast<std::uint32_t>(kMetadataSize));
-  w.zeros(12);
-  // Metadata (128 bytes).
-  w.text(blob.plant_id, kPlantIdSize);
-  w.u32(blob.control_period_us);
-  w.u16(blob.bridge_horizon_steps);
-  w.u16(0);
-  w.f32(blob.action_scale);
-  w.u32(0);
-  w.text(blob.provenance, kProvenanceSize);
+  write_header_and_metadata(w, blob);
   for (const HostNetwork& net : blob.networks) write_network(w, net, blob.number_type);
-  w.patch_u32(8, static_cast<std::uint32_t>(bytes.size() + kCrcSize));
+  w.patch_u32(fmt::header::kTotalSize, static_cast<std::uint32_t>(bytes.size() + fmt::kCrcSize));
   w.u32(imbrt::crc32(std::as_bytes(std::span(bytes))));
   return bytes;
 }

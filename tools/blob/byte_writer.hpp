@@ -4,7 +4,6 @@
 // one definition of every field's bytes.
 #include <cstdint>
 #include <span>
-#include <string_view>
 #include <vector>
 
 #include "core/base/byte_io.hpp"
@@ -21,11 +20,9 @@ class ByteWriter {
   void u32(std::uint32_t v) { imbrt::le::put_u32(grow(4), 0, v); }
   void i32(std::int32_t v) { u32(static_cast<std::uint32_t>(v)); }
   void f32(float v) { imbrt::le::put_f32(grow(4), 0, v); }
-  void zeros(std::size_t n) { out_.insert(out_.end(), n, 0); }
-  // Fixed-size NUL-padded text field; the caller has checked the length.
-  void text(std::string_view s, std::size_t field_size) {
-    for (char c : s) out_.push_back(static_cast<std::uint8_t>(c));
-    zeros(field_size - s.size());
+  // A block filled in place by the caller (fixed-layout headers).
+  void bytes(std::span<const std::byte> b) {
+    for (std::byte x : b) out_.push_back(static_cast<std::uint8_t>(x));
   }
   std::size_t size() const { return out_.size(); }
   void patch_u32(std::size_t at, std::uint32_t v) { imbrt::le::put_u32(std::as_writable_bytes(std::span(out_)), at, v); }

@@ -14,15 +14,15 @@ namespace imb {
 namespace {
 
 struct RoleInfo {
-  NetworkRole role;
+  Role role;
   int inputs;
   const char* columns;
 };
 
 RoleInfo role_info(const std::string& name) {
-  if (name == "actor") return {NetworkRole::actor, 4, "action"};
-  if (name == "ve") return {NetworkRole::ve, 5, "x_next,x_dot_next,theta_next,theta_dot_next"};
-  if (name == "fallback") return {NetworkRole::fallback, 4, "action"};
+  if (name == "actor") return {Role::actor, 4, "action"};
+  if (name == "ve") return {Role::ve, 5, "x_next,x_dot_next,theta_next,theta_dot_next"};
+  if (name == "fallback") return {Role::fallback, 4, "action"};
   throw cli::UsageError("--network must be actor, ve or fallback, not '" + name + "'");
 }
 

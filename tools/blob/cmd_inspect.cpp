@@ -17,15 +17,6 @@ namespace {
 
 using nlohmann::json;
 
-const char* activation_name(LayerActivation a) {
-  switch (a) {
-    case LayerActivation::identity: return "identity";
-    case LayerActivation::relu: return "relu";
-    case LayerActivation::tanh: return "tanh";
-  }
-  return "?";
-}
-
 json stats(const std::vector<float>& v) {
   if (v.empty()) return json::object();
   double lo = v[0], hi = v[0], sum = 0.0, sq = 0.0;
@@ -48,15 +39,15 @@ json report(const std::string& file, const std::vector<std::uint8_t>& bytes, con
   json r;
   r["file"] = file;
   r["size"] = bytes.size();
-  r["header"] = {{"format_version", 1}, {"total_size", le32(bytes, 8)},
+  r["header"] = {{"format_version", imbrt::blob::kFormatVersion}, {"total_size", le32(bytes, imbrt::blob::header::kTotalSize)},
                  {"number_type", fixed ? "fixed16" : "float32"}, {"network_count", blob.networks.size()}};
   r["metadata"] = {{"plant_id", blob.plant_id}, {"control_period_us", blob.control_period_us},
                    {"bridge_horizon_steps", blob.bridge_horizon_steps},
                    {"action_scale", blob.action_scale}, {"provenance", blob.provenance}};
-  const std::uint32_t stored = le32(bytes, bytes.size() - kCrcSize);
+  const std::uint32_t stored = le32(bytes, bytes.size() - imbrt::blob::kCrcSize);
   char crc[16];
   std::snprintf(crc, sizeof crc, "0x%08x", stored);
-  r["crc"] = {{"stored", crc}, {"ok", stored == imbrt::crc32(std::as_bytes(std::span(bytes).first(bytes.size() - kCrcSize)))}};
+  r["crc"] = {{"stored", crc}, {"ok", stored == imbrt::crc32(std::as_bytes(std::span(bytes).first(bytes.size() - imbrt::blob::kCrcSize)))}};
   r["networks"] = json::array();
   for (const HostNetwork& n : blob.networks) {
     json jn = {{"role", to_string(n.role)}, {"residual", n.residual},
@@ -66,7 +57,7 @@ json report(const std::string& file, const std::vector<std::uint8_t>& bytes, con
     if (fixed) jn["input_frac_bits"] = n.input_frac_bits;
     jn["layers"] = json::array();
     for (const HostLayer& l : n.layers) {
-      json jl = {{"in", l.in}, {"out", l.out}, {"activation", activation_name(l.activation)},
+      json jl = {{"in", l.in}, {"out", l.out}, {"activation", to_string(l.activation)},
                  {"weight", stats(l.weight)}, {"bias", stats(l.bias)}};
       if (fixed) {
         jl["weight_frac_bits"] = l.weight_frac_bits;
@@ -131,10 +122,10 @@ int run_inspect(const InspectOptions& opt) {
   const imbrt::Status st = decode_blob(bytes, blob);
   if (st != imbrt::Status::ok) {
     std::string detail;
-    if (st == imbrt::Status::crc_mismatch && bytes.size() >= kCrcSize) {
+    if (st == imbrt::Status::crc_mismatch && bytes.size() >= imbrt::blob::kCrcSize) {
       char buf[64];
-      std::snprintf(buf, sizeof buf, " (stored 0x%08x, computed 0x%08x)", le32(bytes, bytes.size() - kCrcSize),
-                    imbrt::crc32(std::as_bytes(std::span(bytes).first(bytes.size() - kCrcSize))));
+      std::snprintf(buf, sizeof buf, " (stored 0x%08x, computed 0x%08x)", le32(bytes, bytes.size() - imbrt::blob::kCrcSize),
+                    imbrt::crc32(std::as_bytes(std::span(bytes).first(bytes.size() - imbrt::blob::kCrcSize))));
       detail = buf;
     }
     if (opt.json)

@@ -85,7 +85,7 @@ int run_quantize(const QuantizeOptions& opt) {
   }
 
   HostBlob fixed = quantize_blob(src, calibration, opt.headroom_bits);
-  if (!fixed.provenance.empty() && fixed.provenance.size() + 12 <= kProvenanceSize)
+  if (!fixed.provenance.empty() && fixed.provenance.size() + 12 <= imbrt::blob::metadata::kProvenanceSize)
     fixed.provenance += " +quantized";
   const auto out_bytes = encode_blob(fixed);
   HostBlob check;
@@ -95,7 +95,7 @@ int run_quantize(const QuantizeOptions& opt) {
   std::vector<NetworkReport> reports(fixed.networks.size());
   for (std::size_t i = 0; i < fixed.networks.size(); ++i) {
     const HostNetwork& n = fixed.networks[i];
-    if (n.role == NetworkRole::critic) continue;
+    if (n.role == Role::critic) continue;
     reports[i] = {true, measure_quantization_error(in_bytes, out_bytes, n.role, n.residual, calibration[i])};
   }
   write_file(opt.out, out_bytes);

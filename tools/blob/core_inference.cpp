@@ -33,19 +33,19 @@ InputRows run_model(const imbrt::BlobView& view, imbrt::Role role, const InputRo
 }
 
 template <class S>
-InputRows run_typed(const imbrt::BlobView& view, NetworkRole role, const InputRows& rows) {
+InputRows run_typed(const imbrt::BlobView& view, Role role, const InputRows& rows) {
   switch (role) {
-    case NetworkRole::actor: return run_model<imbrt::CartpoleActor<S>>(view, imbrt::Role::actor, rows);
-    case NetworkRole::ve: return run_model<imbrt::CartpoleVe<S>>(view, imbrt::Role::ve, rows);
-    case NetworkRole::fallback: return run_model<imbrt::CartpoleFallback<S>>(view, imbrt::Role::fallback, rows);
-    case NetworkRole::critic: break;
+    case Role::actor: return run_model<imbrt::CartpoleActor<S>>(view, imbrt::Role::actor, rows);
+    case Role::ve: return run_model<imbrt::CartpoleVe<S>>(view, imbrt::Role::ve, rows);
+    case Role::fallback: return run_model<imbrt::CartpoleFallback<S>>(view, imbrt::Role::fallback, rows);
+    case Role::critic: break;
   }
   throw std::invalid_argument("core has no compiled model for the critic role");
 }
 
 }  // namespace
 
-InputRows run_core_network(std::span<const std::uint8_t> bytes, NetworkRole role, const InputRows& rows) {
+InputRows run_core_network(std::span<const std::uint8_t> bytes, Role role, const InputRows& rows) {
   imbrt::BlobView view;
   const imbrt::Status st = imbrt::parse_blob(std::as_bytes(bytes), view);
   if (st != imbrt::Status::ok)

@@ -17,6 +17,6 @@ using InputRows = std::vector<std::vector<float>>;
 // Throws std::runtime_error naming the core Status when parsing or loading
 // fails (e.g. shape_mismatch for a blob that is not in the cart-pole shapes),
 // and std::invalid_argument for a row of the wrong width or the critic role.
-InputRows run_core_network(std::span<const std::uint8_t> bytes, NetworkRole role, const InputRows& rows);
+InputRows run_core_network(std::span<const std::uint8_t> bytes, Role role, const InputRows& rows);
 
 }  // namespace imb

@@ -23,7 +23,7 @@ class SeededUniform {
   std::mt19937_64 rng_;
 };
 
-HostLayer random_layer(SeededUniform& uni, int in, int out, LayerActivation act, float gain) {
+HostLayer random_layer(SeededUniform& uni, int in, int out, Activation act, float gain) {
   HostLayer l;
   l.in = in;
   l.out = out;
@@ -36,12 +36,12 @@ HostLayer random_layer(SeededUniform& uni, int in, int out, LayerActivation act,
   return l;
 }
 
-HostNetwork mlp(SeededUniform& uni, NetworkRole role, int in, int out, LayerActivation last,
+HostNetwork mlp(SeededUniform& uni, Role role, int in, int out, Activation last,
                 float last_gain) {
   HostNetwork n;
   n.role = role;
-  n.layers.push_back(random_layer(uni, in, 64, LayerActivation::relu, 1.0f));
-  n.layers.push_back(random_layer(uni, 64, 64, LayerActivation::relu, 1.0f));
+  n.layers.push_back(random_layer(uni, in, 64, Activation::relu, 1.0f));
+  n.layers.push_back(random_layer(uni, 64, 64, Activation::relu, 1.0f));
   n.layers.push_back(random_layer(uni, 64, out, last, last_gain));
   return n;
 }
@@ -58,7 +58,7 @@ HostBlob make_example_blob(std::uint64_t seed) {
   blob.action_scale = 10.0f;
   blob.provenance = "imb blob example seed=" + std::to_string(seed) + " (random weights, untrained)";
 
-  HostNetwork actor = mlp(uni, NetworkRole::actor, 4, 1, LayerActivation::tanh, 1.0f);
+  HostNetwork actor = mlp(uni, Role::actor, 4, 1, Activation::tanh, 1.0f);
   for (float r : kExampleStateRange) {
     actor.input_offset.push_back(0.0f);
     actor.input_scale.push_back(1.0f / r);
@@ -68,7 +68,7 @@ HostBlob make_example_blob(std::uint64_t seed) {
 
   // VE predicts the per-step change of state; output_scale is a typical
   // |Δs| over one 20 ms step, so f(input) stays O(1).
-  HostNetwork ve = mlp(uni, NetworkRole::ve, 5, 4, LayerActivation::identity, 0.5f);
+  HostNetwork ve = mlp(uni, Role::ve, 5, 4, Activation::identity, 0.5f);
   ve.residual = true;
   for (float r : kExampleStateRange) {
     ve.input_offset.push_back(0.0f);

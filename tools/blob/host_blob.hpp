@@ -8,26 +8,20 @@
 #include <string>
 #include <vector>
 
+#include "core/blob/format.hpp"
+
 namespace imb {
 
-enum class NetworkRole : std::uint8_t { actor = 1, ve = 2, fallback = 3, critic = 4 };
-enum class LayerActivation : std::uint8_t { identity = 0, relu = 1, tanh = 2 };
-enum class NumberType : std::uint8_t { float32 = 0, fixed16 = 1 };
-
-constexpr const char* to_string(NetworkRole r) {
-  switch (r) {
-    case NetworkRole::actor: return "actor";
-    case NetworkRole::ve: return "ve";
-    case NetworkRole::fallback: return "fallback";
-    case NetworkRole::critic: return "critic";
-  }
-  return "?";
-}
+// Roles, activations and number types are core's (core/blob/format.hpp,
+// core/nn/activation.hpp): the host speaks the wire types directly.
+using imbrt::Activation;
+using imbrt::NumberType;
+using imbrt::Role;
 
 struct HostLayer {
   int in = 0;
   int out = 0;
-  LayerActivation activation = LayerActivation::identity;
+  Activation activation = Activation::identity;
   std::vector<float> weight;  // out × in, row-major (all inputs of output 0 first)
   std::vector<float> bias;    // out
   // Fixed point only (number_type == fixed16): Q-formats and integer payload.
@@ -38,7 +32,7 @@ struct HostLayer {
 };
 
 struct HostNetwork {
-  NetworkRole role = NetworkRole::actor;
+  Role role = Role::actor;
   bool residual = false;  // physical output = input[0:out] + f(input)
   int input_frac_bits = 0;
   std::vector<float> input_offset, input_scale;    // input_dim each
@@ -56,7 +50,7 @@ struct HostBlob {
   float action_scale = 10.0f;
   std::string provenance;
   std::vector<HostNetwork> networks;
-  const HostNetwork* find(NetworkRole r) const {
+  const HostNetwork* find(Role r) const {
     for (const auto& n : networks)
       if (n.role == r) return &n;
     return nullptr;
@@ -67,11 +61,11 @@ struct HostBlob {
 // action = weights · state, in physical units (no normalisation).
 inline HostNetwork linear_fallback_network(const std::array<float, 4>& weights) {
   HostNetwork fb;
-  fb.role = NetworkRole::fallback;
+  fb.role = Role::fallback;
   HostLayer gains;
   gains.in = 4;
   gains.out = 1;
-  gains.activation = LayerActivation::identity;
+  gains.activation = Activation::identity;
   gains.weight.assign(weights.begin(), weights.end());
   gains.bias = {0.0f};
   fb.layers.push_back(std::move(gains));

@@ -7,11 +7,11 @@
 
 namespace imb {
 
-float apply_activation(LayerActivation act, float v) {
+float apply_activation(Activation act, float v) {
   switch (act) {
-    case LayerActivation::relu: return v > 0.0f ? v : 0.0f;
-    case LayerActivation::tanh: return static_cast<decltype(v)>(det::tanh(v));
-    case LayerActivation::identity: break;
+    case Activation::relu: return v > 0.0f ? v : 0.0f;
+    case Activation::tanh: return static_cast<decltype(v)>(det::tanh(v));
+    case Activation::identity: break;
   }
   return v;
 }

@@ -18,6 +18,6 @@ struct ForwardTrace {
 
 ForwardTrace host_forward(const HostNetwork& net, std::span<const float> physical_in);
 
-float apply_activation(LayerActivation act, float v);
+float apply_activation(Activation act, float v);
 
 }  // namespace imb

@@ -8,7 +8,7 @@ namespace imb {
 
 std::vector<OutputError> measure_quantization_error(std::span<const std::uint8_t> float_blob,
                                                     std::span<const std::uint8_t> fixed_blob,
-                                                    NetworkRole role, bool residual, const InputRows& rows) {
+                                                    Role role, bool residual, const InputRows& rows) {
   const InputRows ref = run_core_network(float_blob, role, rows);
   const InputRows got = run_core_network(fixed_blob, role, rows);
   if (ref.empty()) return {};

@@ -21,6 +21,6 @@ struct OutputError {
 
 std::vector<OutputError> measure_quantization_error(std::span<const std::uint8_t> float_blob,
                                                     std::span<const std::uint8_t> fixed_blob,
-                                                    NetworkRole role, bool residual, const InputRows& rows);
+                                                    Role role, bool residual, const InputRows& rows);
 
 }  // namespace imb

@@ -57,11 +57,11 @@ void quantize_layer(const HostLayer& f, int in_frac, HostLayer& q) {
                               "with 0 weight frac bits (weights or bias too large)");
 }
 
-float needed_range(LayerActivation act, float max_pos, float max_neg) {
+float needed_range(Activation act, float max_pos, float max_neg) {
   switch (act) {
-    case LayerActivation::relu: return max_pos;  // negatives saturate, then become 0
-    case LayerActivation::tanh: return static_cast<decltype(max_pos)>(det::tanh(std::max(max_pos, max_neg)));
-    case LayerActivation::identity: break;
+    case Activation::relu: return max_pos;  // negatives saturate, then become 0
+    case Activation::tanh: return static_cast<decltype(max_pos)>(det::tanh(std::max(max_pos, max_neg)));
+    case Activation::identity: break;
   }
   return std::max(max_pos, max_neg);
 }
@@ -87,7 +87,7 @@ HostNetwork quantize_network(const HostNetwork& f, const InputRows& inputs, int 
     quantize_layer(f.layers[k], in_frac, q.layers[k]);
     const int frac = frac_bits_for(needed_range(f.layers[k].activation, max_pos[k], max_neg[k]));
     // tanh's output is bounded by 1 whatever the input: no headroom needed.
-    q.layers[k].output_frac_bits = f.layers[k].activation == LayerActivation::tanh ? frac : with_headroom(frac);
+    q.layers[k].output_frac_bits = f.layers[k].activation == Activation::tanh ? frac : with_headroom(frac);
     in_frac = q.layers[k].output_frac_bits;
   }
   return q;

@@ -6,8 +6,8 @@ namespace imb::train {
 
 Ddpg::Ddpg(const DdpgParams& p, std::mt19937_64& init_rng)
     : p_(p),
-      actor_(mlp_shape(kObsDim, p.actor_hidden, 1, Act::tanh)),
-      critic_(mlp_shape(kObsDim + 1, p.critic_hidden, 1, Act::identity)),
+      actor_(mlp_shape(kObsDim, p.actor_hidden, 1, Activation::tanh)),
+      critic_(mlp_shape(kObsDim + 1, p.critic_hidden, 1, Activation::identity)),
       actor_t_(actor_),
       critic_t_(critic_),
       critic2_(critic_),

@@ -7,15 +7,6 @@ namespace imb::train {
 
 namespace {
 
-LayerActivation to_layer_activation(Act a) {
-  switch (a) {
-    case Act::identity: return LayerActivation::identity;
-    case Act::relu: return LayerActivation::relu;
-    case Act::tanh: return LayerActivation::tanh;
-  }
-  return LayerActivation::identity;
-}
-
 std::string describe(const std::vector<LayerSpec>& l) {
   std::string s = std::to_string(l.front().in);
   for (const auto& x : l) s += "->" + std::to_string(x.out);
@@ -35,7 +26,7 @@ void require_shape(const Mlp& net, const std::vector<LayerSpec>& want, const cha
 
 }  // namespace
 
-HostNetwork to_host_network(const Mlp& net, NetworkRole role) {
+HostNetwork to_host_network(const Mlp& net, Role role) {
   HostNetwork h;
   h.role = role;
   for (int l = 0; l < static_cast<int>(net.layers().size()); ++l) {
@@ -43,7 +34,7 @@ HostNetwork to_host_network(const Mlp& net, NetworkRole role) {
     HostLayer hl;
     hl.in = spec.in;
     hl.out = spec.out;
-    hl.activation = to_layer_activation(spec.act);
+    hl.activation = spec.act;
     const auto w = net.weight(l);
     hl.weight.resize(static_cast<std::size_t>(spec.in) * spec.out);
     for (int o = 0; o < spec.out; ++o)
@@ -61,7 +52,7 @@ HostNetwork to_host_network(const Mlp& net, NetworkRole role) {
 
 HostBlob make_cartpole_blob(const ExportInputs& in) {
   if (in.actor == nullptr) throw std::invalid_argument("cannot export: no actor");
-  require_shape(*in.actor, mlp_shape(4, {64, 64}, 1, Act::tanh), "actor");
+  require_shape(*in.actor, mlp_shape(4, {64, 64}, 1, Activation::tanh), "actor");
   HostBlob blob;
   blob.number_type = NumberType::float32;
   blob.plant_id = "cartpole";
@@ -70,7 +61,7 @@ HostBlob make_cartpole_blob(const ExportInputs& in) {
   blob.action_scale = in.action_scale;
   blob.provenance = in.provenance.substr(0, 96);
 
-  HostNetwork actor = to_host_network(*in.actor, NetworkRole::actor);
+  HostNetwork actor = to_host_network(*in.actor, Role::actor);
   for (int k = 0; k < kObsDim; ++k) {
     actor.input_offset[k] = in.obs_norm.offset[k];
     actor.input_scale[k] = in.obs_norm.scale[k];
@@ -78,8 +69,8 @@ HostBlob make_cartpole_blob(const ExportInputs& in) {
   blob.networks.push_back(std::move(actor));
 
   if (in.ve != nullptr) {
-    require_shape(*in.ve, mlp_shape(5, {64, 64}, 4, Act::identity), "VE");
-    HostNetwork ve = to_host_network(*in.ve, NetworkRole::ve);
+    require_shape(*in.ve, mlp_shape(5, {64, 64}, 4, Activation::identity), "VE");
+    HostNetwork ve = to_host_network(*in.ve, Role::ve);
     ve.residual = true;
     for (int k = 0; k < kObsDim; ++k) {
       ve.input_offset[k] = in.obs_norm.offset[k];

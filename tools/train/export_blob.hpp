@@ -29,6 +29,6 @@ struct ExportInputs {
 HostBlob make_cartpole_blob(const ExportInputs& in);
 
 // HostNetwork of one trained Mlp (weights transposed to row-major out x in).
-HostNetwork to_host_network(const Mlp& net, NetworkRole role);
+HostNetwork to_host_network(const Mlp& net, Role role);
 
 }  // namespace imb::train

@@ -15,11 +15,11 @@ bool pin_eigen_blocking() {
 }
 }  // namespace
 
-std::vector<LayerSpec> mlp_shape(int in, const std::vector<int>& hidden, int out, Act out_act) {
+std::vector<LayerSpec> mlp_shape(int in, const std::vector<int>& hidden, int out, Activation out_act) {
   std::vector<LayerSpec> l;
   int prev = in;
   for (int h : hidden) {
-    l.push_back({prev, h, Act::relu});
+    l.push_back({prev, h, Activation::relu});
     prev = h;
   }
   l.push_back({prev, out, out_act});
@@ -116,9 +116,9 @@ const Matrix& Mlp::forward(const Matrix& x) {
     const auto b = bias(static_cast<int>(l));
     // Bias and activation fused into one pass over the GEMM result.
     switch (layers_[l].act) {
-      case Act::identity: a.colwise() += b; break;
-      case Act::relu: a = (a.colwise() + b).cwiseMax(0.0f); break;
-      case Act::tanh: a = (a.colwise() + b).array().tanh().matrix(); break;
+      case Activation::identity: a.colwise() += b; break;
+      case Activation::relu: a = (a.colwise() + b).cwiseMax(0.0f); break;
+      case Activation::tanh: a = (a.colwise() + b).array().tanh().matrix(); break;
     }
     prev = &a;
   }
@@ -131,9 +131,9 @@ const Matrix& Mlp::backward(Matrix& d_out, bool want_param_grads, bool want_inpu
   for (int l = static_cast<int>(layers_.size()) - 1; l >= 0; --l) {
     const Matrix& a = act_[l];
     switch (layers_[l].act) {  // in place: d becomes d(loss)/d(pre-activation)
-      case Act::identity: break;
-      case Act::relu: *d = (a.array() > 0.0f).select(d->array(), 0.0f).matrix(); break;
-      case Act::tanh: d->array() *= 1.0f - a.array().square(); break;
+      case Activation::identity: break;
+      case Activation::relu: *d = (a.array() > 0.0f).select(d->array(), 0.0f).matrix(); break;
+      case Activation::tanh: d->array() *= 1.0f - a.array().square(); break;
     }
     const Matrix& x = l == 0 ? *input_ : act_[l - 1];
     if (want_param_grads) {
@@ -163,9 +163,9 @@ void Mlp::forward_one(const float* in, float* out) const {
     y.noalias() = weight(static_cast<int>(l)) * cur->head(n_in);
     y += bias(static_cast<int>(l));
     switch (layers_[l].act) {
-      case Act::identity: break;
-      case Act::relu: y = y.cwiseMax(0.0f); break;
-      case Act::tanh: y = y.array().tanh().matrix(); break;
+      case Activation::identity: break;
+      case Activation::relu: y = y.cwiseMax(0.0f); break;
+      case Activation::tanh: y = y.array().tanh().matrix(); break;
     }
     std::swap(cur, nxt);
   }

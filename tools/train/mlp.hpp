@@ -8,6 +8,7 @@
 // Determinism: every layer's W and b start on a 64-byte boundary of a
 // 64-byte-aligned buffer. Eigen picks scalar or SIMD (FMA) paths by alignment,
 // so a heap-dependent alignment would change rounding from run to run.
+#include "core/nn/activation.hpp"
 #include "core/nn/eigen.hpp"
 #include <cstdint>
 #include <random>
@@ -15,12 +16,12 @@
 
 namespace imb::train {
 
-enum class Act : std::uint8_t { identity = 0, relu = 1, tanh = 2 };
+using imbrt::Activation;  // the blob's activation codes (core/nn/activation.hpp)
 
 struct LayerSpec {
   int in = 0;
   int out = 0;
-  Act act = Act::identity;
+  Activation act = Activation::identity;
 };
 
 using Matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic>;  // column-major
@@ -29,7 +30,7 @@ using MatrixMap = Eigen::Map<Matrix>;
 using VectorMap = Eigen::Map<Vector>;
 
 // Hidden layers ReLU, output activation given: in -> h1 -> ... -> out.
-std::vector<LayerSpec> mlp_shape(int in, const std::vector<int>& hidden, int out, Act out_act);
+std::vector<LayerSpec> mlp_shape(int in, const std::vector<int>& hidden, int out, Activation out_act);
 
 class Mlp {
  public:

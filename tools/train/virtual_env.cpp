@@ -5,7 +5,7 @@ namespace imb::train {
 VirtualEnv::VirtualEnv(const VeParams& p, const ObsNormaliser& norm, std::mt19937_64& init_rng)
     : p_(p),
       norm_(norm),
-      net_(mlp_shape(kObsDim + 1, p.hidden, kObsDim, Act::identity)),
+      net_(mlp_shape(kObsDim + 1, p.hidden, kObsDim, Activation::identity)),
       opt_(net_.param_count(), AdamParams{p.lr}) {
   // Full fan-in range for the output too: the VE is a regression net, not a policy.
   net_.init(init_rng, 1.0f / std::sqrt(static_cast<float>(p.hidden.empty() ? 5 : p.hidden.back())));

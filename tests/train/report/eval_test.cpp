@@ -106,7 +106,7 @@ HostBlob constant_actor_blob(float action_scale) {
   HostBlob b = make_example_blob(3);
   b.action_scale = action_scale;
   for (HostNetwork& n : b.networks) {
-    if (n.role != NetworkRole::actor) continue;
+    if (n.role != Role::actor) continue;
     for (HostLayer& l : n.layers) {
       std::fill(l.weight.begin(), l.weight.end(), 0.0f);
       std::fill(l.bias.begin(), l.bias.end(), 0.0f);

@@ -1,0 +1,131 @@
+#pragma once
+// Weight blob format v1 (docs/blob-format.md): the one owner of the layout.
+// The reader (blob_reader.hpp) and the host encoder (tools/blob/blob_encode.cpp)
+// both take every magic number, size, field offset and wire code from here.
+// All fields are little-endian (core/base/byte_io.hpp), no padding.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "core/nn/activation.hpp"  // layer activation codes: imbrt::Activation
+
+namespace imbrt {
+
+// Wire values of the header's number_type and the record's role.
+enum class NumberType : std::uint8_t { float32 = 0, fixed16 = 1 };
+enum class Role : std::uint8_t { actor = 1, ve = 2, fallback = 3, critic = 4 };
+
+constexpr bool is_valid_number_type(std::uint8_t code) { return code <= 1; }
+constexpr bool is_valid_role(std::uint8_t code) { return code >= 1 && code <= 4; }
+
+constexpr const char* to_string(Role r) {
+  switch (r) {
+    case Role::actor: return "actor";
+    case Role::ve: return "ve";
+    case Role::fallback: return "fallback";
+    case Role::critic: return "critic";
+  }
+  return "?";
+}
+
+inline constexpr int kMaxNetworks = 8;
+inline constexpr int kMaxLayers = 8;
+inline constexpr int kMaxDim = 256;
+
+namespace blob {
+
+inline constexpr std::array<std::uint8_t, 4> kMagic = {0x49, 0x4D, 0x42, 0x52};  // "IMBR"
+inline constexpr std::uint16_t kFormatVersion = 1;
+
+// Block sizes: header, metadata, trailer; records follow the metadata.
+inline constexpr std::size_t kHeaderSize = 32;
+inline constexpr std::size_t kMetadataSize = 128;
+inline constexpr std::size_t kCrcSize = 4;
+inline constexpr std::size_t kFirstRecord = kHeaderSize + kMetadataSize;
+inline constexpr std::size_t kMinSize = kFirstRecord + kCrcSize;  // 164
+inline constexpr std::size_t kNetworkHeaderSize = 16;
+inline constexpr std::size_t kLayerDescriptorSize = 8;
+
+// Header fields (offsets from the start of the blob); [20, 32) is reserved, zero.
+namespace header {
+inline constexpr std::size_t kMagic = 0;          // u8[4]
+inline constexpr std::size_t kVersion = 4;        // u16
+inline constexpr std::size_t kHeaderSize = 6;     // u16, = blob::kHeaderSize
+inline constexpr std::size_t kTotalSize = 8;      // u32, whole blob including the CRC
+inline constexpr std::size_t kNumberType = 12;    // u8, NumberType
+inline constexpr std::size_t kNetworkCount = 13;  // u8, 1..kMaxNetworks
+inline constexpr std::size_t kReserved0 = 14;     // u16, zero
+inline constexpr std::size_t kMetadataSize = 16;  // u32, = blob::kMetadataSize
+inline constexpr std::size_t kReserved1 = 20;     // u32 × 3, zero
+inline constexpr std::size_t kReserved1Words = 3;
+}  // namespace header
+
+// Metadata fields (offsets within the metadata block, which starts at kHeaderSize).
+namespace metadata {
+inline constexpr std::size_t kPlantId = 0;            // char[16], NUL-padded, 1..16 bytes
+inline constexpr std::size_t kPlantIdSize = 16;
+inline constexpr std::size_t kControlPeriodUs = 16;   // u32
+inline constexpr std::size_t kBridgeHorizonSteps = 20;  // u16
+inline constexpr std::size_t kReserved0 = 22;         // u16, zero
+inline constexpr std::size_t kActionScale = 24;       // f32
+inline constexpr std::size_t kReserved1 = 28;         // u32, zero
+inline constexpr std::size_t kProvenance = 32;        // char[96], NUL-padded, 0..96 bytes
+inline constexpr std::size_t kProvenanceSize = 96;
+static_assert(kProvenance + kProvenanceSize == kMetadataSize);
+}  // namespace metadata
+
+// Network record header (offsets from the start of the record).
+namespace record {
+inline constexpr std::size_t kRole = 0;           // u8, Role
+inline constexpr std::size_t kLayerCount = 1;     // u8, 1..kMaxLayers
+inline constexpr std::size_t kFlags = 2;          // u8, bit 0: residual; other bits zero
+inline constexpr std::size_t kInputFracBits = 3;  // i8, fixed16 only (else 0)
+inline constexpr std::size_t kInputDim = 4;       // u16
+inline constexpr std::size_t kOutputDim = 6;      // u16
+inline constexpr std::size_t kRecordSize = 8;     // u32, the whole record
+inline constexpr std::size_t kReserved = 12;      // u32, zero
+inline constexpr std::uint8_t kResidualFlag = 1;
+}  // namespace record
+
+// Layer descriptor (offsets from the start of the descriptor), one per layer
+// after the record header; then f32 input_offset, input_scale [input_dim],
+// output_scale, output_offset [output_dim]; then per layer weight [out][in]
+// (f32 or i16) and bias [out] (f32 or i32).
+namespace layer {
+inline constexpr std::size_t kIn = 0;              // u16
+inline constexpr std::size_t kOut = 2;             // u16
+inline constexpr std::size_t kActivation = 4;      // u8, Activation
+inline constexpr std::size_t kWeightFracBits = 5;  // i8, fixed16 only (else 0)
+inline constexpr std::size_t kOutputFracBits = 6;  // i8, fixed16 only (else 0)
+inline constexpr std::size_t kReserved = 7;        // u8, zero
+}  // namespace layer
+
+// Q-format range of every frac-bits field of a fixed16 blob.
+inline constexpr int kMaxFracBits = 15;
+constexpr bool frac_ok(int frac_bits) { return frac_bits >= 0 && frac_bits <= kMaxFracBits; }
+
+// Metadata ranges (docs/blob-format.md, "Metadata"). The period and horizon
+// bounds keep period × horizon (the bridging horizon in µs ticks) below 2^31,
+// so it fits a 32-bit tick count with half the counter range to spare.
+inline constexpr std::uint32_t kMinControlPeriodUs = 100;        // 10 kHz
+inline constexpr std::uint32_t kMaxControlPeriodUs = 1'000'000;  // 1 Hz
+inline constexpr std::uint16_t kMaxBridgeHorizonSteps = 1000;
+static_assert(std::uint64_t{kMaxControlPeriodUs} * kMaxBridgeHorizonSteps < (std::uint64_t{1} << 31));
+
+constexpr std::size_t weight_bytes(NumberType t) { return t == NumberType::float32 ? 4 : 2; }
+inline constexpr std::size_t kBiasBytes = 4;        // f32 or i32
+inline constexpr std::size_t kNormValueBytes = 4;   // f32
+
+// Bytes of one network record's fixed part (header, descriptors, the four
+// normalisation vectors) and of one layer's payload.
+constexpr std::uint64_t record_fixed_bytes(int input_dim, int output_dim, int layer_count) {
+  return kNetworkHeaderSize + kLayerDescriptorSize * static_cast<std::uint64_t>(layer_count) +
+         kNormValueBytes * (2u * static_cast<std::uint64_t>(input_dim) + 2u * static_cast<std::uint64_t>(output_dim));
+}
+constexpr std::uint64_t layer_payload_bytes(NumberType t, int in, int out) {
+  return static_cast<std::uint64_t>(in) * static_cast<std::uint64_t>(out) * weight_bytes(t) +
+         kBiasBytes * static_cast<std::uint64_t>(out);
+}
+
+}  // namespace blob
+}  // namespace imbrt
