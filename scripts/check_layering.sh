@@ -1,14 +1,32 @@
 #!/usr/bin/env bash
-# core/ must stand alone: no includes from hal/, targets/ or tools/, and none of
-# the constructs that allocate, throw or need an OS. Prints each violation.
+# The include arrows point one way (docs/architecture.md):
+#   tools/ -> sim/, core/ ;  targets/ -> hal/, core/, sim/ (fault_host also tools/common) ;  hal/ -> core/ ;  sim/ -> core/
+#   inside core/: plants/ -> control/, blob/, nn/, base/ ; control/, blob/, nn/ -> base/ ; base/ -> nothing
+# and core/ uses none of the constructs that allocate, throw or need an OS.
+# Prints each violation and exits 1. Optional argument: the tree to check
+# (default: this repository), so a test can check a tree with a planted error.
 set -uo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-cd "$root"
+root=${1:-$(cd "$(dirname "$0")/.." && pwd)}
+cd "$root" || exit 2
 status=0
 report() { echo "layering: $1"; echo "$2"; status=1; }
 
-hits=$(grep -rnE '#\s*include\s*[<"](hal|targets|tools)/' core hal 2>/dev/null | grep -v '^hal/.*"hal/' | grep -E '^core/|^hal/.*(targets|tools)/')
-[ -n "$hits" ] && report "core/ or hal/ includes a layer above it" "$hits"
+# forbid DIR PATTERN WHAT: no file under DIR includes a path matching PATTERN.
+forbid() {
+  local hits
+  hits=$(grep -rnE "#\s*include\s*[<\"]$2" "$1" 2>/dev/null)
+  [ -n "$hits" ] && report "$3" "$hits"
+}
+
+forbid core '(hal|targets|tools|sim|tests|bench)/' "core/ includes a layer above it"
+forbid hal '(targets|tools|sim|tests)/' "hal/ includes a layer above it"
+forbid sim '(hal|targets|tools|tests)/' "sim/ includes a layer above it"
+forbid targets/mps2 '(tools|tests)/' "the firmware includes host code"
+forbid targets '(tools/(blob|train|experiments|campaign|imb)|tests)/' "targets/ include host tools (tools/common's host helpers are allowed on the host target)"
+for generic in core/base core/nn core/blob core/control; do
+  forbid "$generic" 'core/plants/' "$generic is generic: it may not name a plant"
+done
+forbid core/base 'core/(nn|blob|control|plants)/' "core/base/ depends on nothing else in core/"
 
 code=$(grep -rnE '\b(malloc|calloc|realloc|free)\s*\(|\bnew\s+[A-Za-z_(]|\bdelete\b|\bthrow\b|\btry\s*\{|\bcatch\s*\(|dynamic_cast|typeid|std::(vector|string|map|unordered_map|function|shared_ptr|unique_ptr|thread|mutex|cout|cerr)\b|#\s*include\s*<(iostream|fstream|thread|mutex|chrono|filesystem|vector|string|map|functional|memory)>' core 2>/dev/null | grep -vE '^\S+:[0-9]+:\s*//')
 [ -n "$code" ] && report "core/ uses a construct that allocates, throws or needs an OS" "$code"

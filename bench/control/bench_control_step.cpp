@@ -13,12 +13,12 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/control/cartpole_runtime.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 #include "core/control/strategy.hpp"
 #include "tests/targets/synthetic_blob.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/quantizer.hpp"
-#include "tools/plant/cartpole.hpp"
+#include "sim/cartpole.hpp"
 
 namespace {
 
@@ -47,19 +47,18 @@ std::unique_ptr<imbrt::CartpoleNetworks<S>> load() {
   return nets;
 }
 
-std::vector<imbrt::SensorSample> recorded_samples() {
+std::vector<imbrt::cartpole::SensorSample> recorded_samples() {
   imb::plant::CartPole plant;
   std::mt19937_64 rng(3);
   plant.reset(rng);
   const auto k = imb::plant::lqr_gains(imb::plant::CartPoleParams{});
-  std::vector<imbrt::SensorSample> out;
+  std::vector<imbrt::cartpole::SensorSample> out;
   for (int i = 0; i < 1024; ++i) {
     const auto& s = plant.state();
-    imbrt::SensorSample smp;
+    imbrt::cartpole::SensorSample smp;
     smp.present = i % 10 != 9;
     smp.sequence = static_cast<std::uint32_t>(i);
-    smp.value = {static_cast<float>(s.x), static_cast<float>(s.x_dot), static_cast<float>(s.theta),
-                 static_cast<float>(s.theta_dot)};
+    smp.value = imbrt::cartpole::to_state(s);
     out.push_back(smp);
     plant.step(imb::plant::lqr_action(k, s));
   }
@@ -69,17 +68,17 @@ std::vector<imbrt::SensorSample> recorded_samples() {
 template <class S>
 void BM_ControlStep(benchmark::State& state) {
   const auto nets = load<S>();
-  imbrt::ControlConfig cfg = imbrt::configure_from_blob(
-      imbrt::apply_strategy(imbrt::ControlConfig{}, imbrt::Strategy::ve_bridging), nets->metadata);
+  imbrt::cartpole::ControlConfig cfg = imbrt::configure_from_blob(
+      imbrt::apply_strategy(imbrt::cartpole::ControlConfig{}, imbrt::Strategy::ve_bridging), nets->metadata);
   imbrt::CartpoleControlStep<S> step(nets->actor, nets->ve, nets->fallback, cfg);
-  const std::vector<imbrt::SensorSample> samples = recorded_samples();
+  const std::vector<imbrt::cartpole::SensorSample> samples = recorded_samples();
   imbrt::Tick now = 0xFFF00000u;
   step.reset(now);
   std::size_t i = 0;
   for (auto _ : state) {
-    imbrt::SensorSample s = samples[i];
+    imbrt::cartpole::SensorSample s = samples[i];
     s.stamp = now;
-    const imbrt::StepOutput out = step.step(s, now);
+    const imbrt::cartpole::StepOutput out = step.step(s, now);
     benchmark::DoNotOptimize(out.command);
     now += cfg.period_ticks;
     i = (i + 1) % samples.size();

@@ -8,7 +8,7 @@
 #include <random>
 #include <tuple>
 
-#include "core/models/cartpole.hpp"
+#include "core/plants/cartpole/profile.hpp"
 
 namespace {
 

@@ -11,7 +11,7 @@
 
 #include <random>
 
-#include "tools/plant/cartpole.hpp"
+#include "sim/cartpole.hpp"
 #include "tools/train/ddpg.hpp"
 #include "tools/train/noise.hpp"
 #include "tools/train/replay_buffer.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // Configuration of one control step. The comparison strategies of the fault
-// campaign are presets of this one configuration (strategy.hpp), not copies
-// of the step.
+// campaign are presets of this one configuration (tools/campaign/strategy.hpp),
+// not copies of the step.
 #include <cstdint>
 
 #include "core/control/actuator_stage.hpp"
@@ -18,23 +18,25 @@ enum class MissingPolicy : std::uint8_t {
   zero_action,  // command 0 until a good sample arrives
 };
 
-// Boxes around the upright equilibrium, |component| ≤ bound. Velocity bounds
-// that should not trigger are simply large.
-struct EnvelopeConfig {
-  StateVector guard_abs{1.8f, 1e6f, 0.15f, 1e6f};    // leave it → fallback (performance guard)
-  StateVector recovery_abs{1.0f, 1.0f, 0.05f, 0.5f}; // back inside → the actor may resume
-  StateVector limit_abs{2.4f, 1e6f, 0.2095f, 1e6f};  // the plant's own limits → safe stop
+// Boxes around the plant's equilibrium, |component| ≤ bound; the defaults
+// are the plant profile's.
+template <class Plant>
+struct EnvelopeConfigT {
+  typename Plant::State guard_abs = Plant::kGuardAbs;        // leave it → fallback (performance guard)
+  typename Plant::State recovery_abs = Plant::kRecoveryAbs;  // back inside → the actor may resume
+  typename Plant::State limit_abs = Plant::kLimitAbs;        // the plant's own limits → safe stop
 };
 
-struct ControlConfig {
-  std::uint32_t period_ticks = 20000;  // 20 ms in microsecond ticks
-  ValidatorConfig validator{};
+template <class Plant>
+struct ControlConfigT {
+  std::uint32_t period_ticks = Plant::kControlPeriodUs;  // microsecond ticks
+  ValidatorConfigT<Plant> validator{};
   MissingPolicy missing = MissingPolicy::predict;
   bool failsafe_enabled = true;
-  FailsafeConfig failsafe{};
-  EnvelopeConfig envelope{};
+  FailsafeConfig failsafe = failsafe_defaults(Plant::kControlPeriodUs);
+  EnvelopeConfigT<Plant> envelope{};
   ActuatorConfig actuator{};
-  float brake_gain = 0.5f;  // safe stop: command = −brake_gain · estimated cart velocity
+  float brake_gain = 0.5f;  // safe stop: command = −brake_gain · estimate[Plant::kBrakeIndex]
   // Bumpless transfer: switching between actor and fallback blends the two
   // commands over this many periods (both run every cycle anyway), so a
   // handover on a dead-reckoned state does not kick the plant. 1 = switch at once.

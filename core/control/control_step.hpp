@@ -26,22 +26,31 @@
 
 namespace imbrt {
 
-struct StepOutput {
+template <class Plant>
+struct StepOutputT {
   float command = 0;  // what to write to the actuator (finite, shaped)
   Mode mode = Mode::nominal;
   Verdict verdict = Verdict::missing;
-  StateVector estimate{};
-  StateVector prediction{};
+  typename Plant::State estimate{};
+  typename Plant::State prediction{};
 };
 
-template <class Actor, class Ve, class Fallback>
-class ControlStep {
+// Plant is a plant profile (core/plants/<plant>/profile.hpp).
+template <class Plant, class Actor, class Ve, class Fallback>
+class ControlStepT {
+  static constexpr int kStateDim = Plant::kStateDim;
+  using StateVector = typename Plant::State;
+  using SensorSample = SensorSampleT<Plant>;
+  using ControlConfig = ControlConfigT<Plant>;
+  using EnvelopeConfig = EnvelopeConfigT<Plant>;
+  using StepOutput = StepOutputT<Plant>;
+
   static_assert(Actor::kIn == kStateDim && Actor::kOut == 1, "actor: state → action");
   static_assert(Ve::kIn == kStateDim + 1 && Ve::kOut == kStateDim, "VE: (state, action) → state");
   static_assert(Fallback::kIn == kStateDim && Fallback::kOut == 1, "fallback: state → action");
 
  public:
-  ControlStep(const Actor& actor, const Ve& ve, const Fallback& fallback, const ControlConfig& cfg)
+  ControlStepT(const Actor& actor, const Ve& ve, const Fallback& fallback, const ControlConfig& cfg)
       : actor_(actor), ve_(ve), fallback_(fallback), cfg_(cfg) {}
 
   // Starts another run at `now`; the first good sample initialises the estimate.
@@ -161,7 +170,7 @@ class ControlStep {
     std::array<float, 1> actor_out{}, fallback_out{};
     actor_.forward(estimate_, actor_out);
     fallback_.forward(estimate_, fallback_out);
-    const float brake = -cfg_.brake_gain * estimate_[1];
+    const float brake = -cfg_.brake_gain * estimate_[Plant::kBrakeIndex];
     // Weight of the fallback, moved one step towards the active controller.
     const float target = mode == Mode::fallback || mode == Mode::safe_stop ? 1.0f : 0.0f;
     const float rate = 1.0f / static_cast<float>(cfg_.handover_steps < 1 ? 1 : cfg_.handover_steps);
@@ -184,7 +193,7 @@ class ControlStep {
   const Ve& ve_;
   const Fallback& fallback_;
   ControlConfig cfg_;
-  SampleValidator validator_{};
+  SampleValidatorT<Plant> validator_{};
   FailsafeState failsafe_{};
   StateVector estimate_{};
   bool have_estimate_ = false;

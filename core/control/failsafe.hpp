@@ -32,15 +32,27 @@ constexpr const char* to_string(Mode m) {
   return "unknown";
 }
 
+// Default horizons in control periods; failsafe_defaults() turns them into
+// ticks for a plant's period (the blob's metadata may override the bridge).
+inline constexpr std::uint32_t kDefaultBridgePeriods = 50;
+inline constexpr std::uint32_t kDefaultStopPeriods = 150;
+
 struct FailsafeConfig {
-  std::uint32_t bridge_horizon_ticks = 50u * 20000u;  // longest dead reckoning without a good sample
-  std::uint32_t stop_horizon_ticks = 150u * 20000u;   // no good sample for this long: safe stop
+  std::uint32_t bridge_horizon_ticks = 0;  // longest dead reckoning without a good sample
+  std::uint32_t stop_horizon_ticks = 0;    // no good sample for this long: safe stop
   std::uint16_t bridge_debounce = 1;    // consecutive bad samples before leaving nominal
   std::uint16_t envelope_debounce = 2;  // consecutive steps outside the safety envelope
   std::uint16_t limit_debounce = 1;     // consecutive steps beyond the plant's limits
   std::uint16_t trust_samples = 5;      // consecutive good samples to restore trust
   std::uint16_t settle_steps = 25;      // steps inside the recovery envelope before fallback → nominal
 };
+
+constexpr FailsafeConfig failsafe_defaults(std::uint32_t period_ticks) {
+  FailsafeConfig c;
+  c.bridge_horizon_ticks = kDefaultBridgePeriods * period_ticks;
+  c.stop_horizon_ticks = kDefaultStopPeriods * period_ticks;
+  return c;
+}
 
 struct FailsafeInputs {
   bool sample_good = false;        // this period's sample passed validation

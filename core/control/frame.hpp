@@ -1,7 +1,8 @@
 #pragma once
-// Sensor samples on a packet link travel as fixed 28-byte frames:
+// Sensor samples on a packet link travel as fixed-size frames (28 bytes for
+// the cart-pole's four state components):
 //
-//   u32 sequence | u32 stamp (tick) | f32 value[4] | u32 CRC-32 of bytes [0, 24)
+//   u32 sequence | u32 stamp (tick) | f32 value[kStateDim] | u32 CRC-32 of the bytes before it
 //
 // little-endian, the blob format's CRC-32. The receiver drops a frame that
 // fails the CRC (bit flips), and one whose sequence number is not newer than
@@ -28,29 +29,47 @@
 
 namespace imbrt {
 
-inline constexpr std::size_t kSensorFrameBytes = 28;
 inline constexpr int kResyncFrames = 4;
-using SensorFrameBytes = std::array<std::byte, kSensorFrameBytes>;
+
+namespace frame {
+inline constexpr std::size_t kSequence = 0;  // u32
+inline constexpr std::size_t kStamp = 4;     // u32
+inline constexpr std::size_t kValue = 8;     // f32[state_dim]
+constexpr std::size_t crc_offset(int state_dim) { return kValue + 4 * static_cast<std::size_t>(state_dim); }
+}  // namespace frame
+
+constexpr std::size_t sensor_frame_bytes(int state_dim) { return frame::crc_offset(state_dim) + 4; }
+template <int StateDim>
+using SensorFrameBytesT = std::array<std::byte, sensor_frame_bytes(StateDim)>;
 
 enum class FrameVerdict : std::uint8_t { accepted = 0, wrong_size, bad_crc, duplicate, out_of_order };
 
-inline SensorFrameBytes encode_sensor_frame(std::uint32_t sequence, Tick stamp, const StateVector& value) {
-  SensorFrameBytes b{};
-  le::put_u32(b, 0, sequence);
-  le::put_u32(b, 4, stamp);
-  for (int i = 0; i < kStateDim; ++i) le::put_f32(b, 8 + 4 * static_cast<std::size_t>(i), value[i]);
-  le::put_u32(b, 24, crc32(std::span<const std::byte>(b.data(), 24)));
+template <std::size_t StateDim>
+SensorFrameBytesT<static_cast<int>(StateDim)> encode_sensor_frame(std::uint32_t sequence, Tick stamp,
+                                                                  const std::array<float, StateDim>& value) {
+  constexpr std::size_t crc_at = frame::crc_offset(static_cast<int>(StateDim));
+  SensorFrameBytesT<static_cast<int>(StateDim)> b{};
+  le::put_u32(b, frame::kSequence, sequence);
+  le::put_u32(b, frame::kStamp, stamp);
+  for (std::size_t i = 0; i < StateDim; ++i) le::put_f32(b, frame::kValue + 4 * i, value[i]);
+  le::put_u32(b, crc_at, crc32(std::span<const std::byte>(b.data(), crc_at)));
   return b;
 }
 
-class FrameReceiver {
+// Plant is a plant profile (core/plants/<plant>/profile.hpp).
+template <class Plant>
+class FrameReceiverT {
+  static constexpr int kStateDim = Plant::kStateDim;
+  static constexpr std::size_t kFrameBytes = sensor_frame_bytes(kStateDim);
+  static constexpr std::size_t kCrcAt = frame::crc_offset(kStateDim);
+
  public:
   // On `accepted`, fills `out` (present = true); otherwise leaves it alone.
-  FrameVerdict receive(std::span<const std::byte> bytes, SensorSample& out) {
-    if (bytes.size() != kSensorFrameBytes) return FrameVerdict::wrong_size;
-    if (crc32(bytes.first(24)) != le::u32(bytes, 24)) return FrameVerdict::bad_crc;
-    const std::uint32_t seq = le::u32(bytes, 0);
-    const Tick stamp = le::u32(bytes, 4);
+  FrameVerdict receive(std::span<const std::byte> bytes, SensorSampleT<Plant>& out) {
+    if (bytes.size() != kFrameBytes) return FrameVerdict::wrong_size;
+    if (crc32(bytes.first(kCrcAt)) != le::u32(bytes, kCrcAt)) return FrameVerdict::bad_crc;
+    const std::uint32_t seq = le::u32(bytes, frame::kSequence);
+    const Tick stamp = le::u32(bytes, frame::kStamp);
     if (!have_last_ || sequence_newer(seq, last_sequence_)) {
       if (have_floor_ && sequence_newer(floor_stamp_, stamp)) return FrameVerdict::out_of_order;
       run_length_ = 0;
@@ -67,10 +86,10 @@ class FrameReceiver {
     out.present = true;
     out.sequence = seq;
     out.stamp = stamp;
-    for (int i = 0; i < kStateDim; ++i) out.value[i] = le::f32(bytes, 8 + 4 * static_cast<std::size_t>(i));
+    for (int i = 0; i < kStateDim; ++i) out.value[i] = le::f32(bytes, frame::kValue + 4 * static_cast<std::size_t>(i));
     return FrameVerdict::accepted;
   }
-  void reset() { *this = FrameReceiver{}; }
+  void reset() { *this = FrameReceiverT{}; }
 
  private:
   // A restart candidate: continues the run (newer by sequence and stamp than

@@ -1,8 +1,8 @@
 #pragma once
 // The four strategies the fault campaign compares, as presets of one
-// ControlConfig: ours and three baselines.
+// ControlConfig: ours and three baselines. The runtime needs only the presets;
+// parsing their names is the campaign's (tools/campaign/strategy_names.hpp).
 #include <cstdint>
-#include <cstring>
 
 #include "core/control/control_config.hpp"
 
@@ -26,21 +26,10 @@ constexpr const char* to_string(Strategy s) {
   return "unknown";
 }
 
-// Parses the names above; false if unknown.
-inline bool strategy_from_string(const char* name, Strategy& out) {
-  for (int i = 0; i < kStrategyCount; ++i) {
-    const auto s = static_cast<Strategy>(i);
-    if (std::strcmp(name, to_string(s)) == 0) {
-      out = s;
-      return true;
-    }
-  }
-  return false;
-}
-
 // `base` carries the tuned thresholds and horizons; the strategy switches the
 // mechanisms on and off.
-constexpr ControlConfig apply_strategy(ControlConfig base, Strategy s) {
+template <class Plant>
+constexpr ControlConfigT<Plant> apply_strategy(ControlConfigT<Plant> base, Strategy s) {
   switch (s) {
     case Strategy::ve_bridging:
       base.validator.enabled = true;

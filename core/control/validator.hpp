@@ -39,25 +39,33 @@ constexpr const char* to_string(Verdict v) {
   return "unknown";
 }
 
-struct ValidatorConfig {
+template <class Plant>
+struct ValidatorConfigT {
+  using StateVector = typename Plant::State;
   bool enabled = true;          // false: every sample that arrives is "good" (no detection)
   bool check_residual = true;   // needs a VE prediction
   std::uint32_t max_age_ticks = 30000;           // > one period of transport delay is late
-  StateVector range_abs{4.8f, 20.0f, 1.6f, 30.0f};  // sensor's physical measuring range
-  StateVector max_step{0.3f, 0.6f, 0.15f, 1.0f};    // plausible change per period
-  StateVector residual_abs{0.02f, 0.08f, 0.02f, 0.08f};  // one-step VE residual bound
+  StateVector range_abs = Plant::kSensorRangeAbs;  // sensor's physical measuring range
+  StateVector max_step = Plant::kMaxStep;          // plausible change per period
+  StateVector residual_abs = Plant::kResidualAbs;  // one-step VE residual bound
   float residual_growth = 0.5f;  // bound widens by this fraction per period without a good sample
   // Leaky sum of the signed one-step residuals of accepted samples: a sensor
   // stuck on one channel, or drifting, leaves a small residual of constant
   // sign every step, which the one-step bound misses and the sum does not.
   float drift_decay = 0.9f;
-  StateVector drift_abs{0.06f, 0.25f, 0.03f, 0.25f};
+  StateVector drift_abs = Plant::kDriftAbs;
   std::uint16_t frozen_samples = 4;  // this many bit-identical samples in a row = stuck
 };
 
 // Remembers the last good sample and the run of identical samples; the
 // checks themselves are pure given that memory.
-class SampleValidator {
+template <class Plant>
+class SampleValidatorT {
+  static constexpr int kStateDim = Plant::kStateDim;
+  using StateVector = typename Plant::State;
+  using SensorSample = SensorSampleT<Plant>;
+  using ValidatorConfig = ValidatorConfigT<Plant>;
+
  public:
   struct Result {
     Verdict verdict = Verdict::missing;
@@ -96,7 +104,7 @@ class SampleValidator {
 
   bool has_good() const { return have_good_; }
   const StateVector& last_good() const { return last_good_; }
-  void reset() { *this = SampleValidator{}; }
+  void reset() { *this = SampleValidatorT{}; }
 
  private:
   Verdict classify(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& prediction,

@@ -18,7 +18,7 @@
 //    Q12 pre-activation keeps tanh's useful input range independent of the
 //    output format (tanh's output always fits Q15).
 //
-// Accuracy against float (tests/core/test_fixed_point.cpp, FixedVsFloat): an
+// Accuracy against float (tests/core/nn/test_fixed_point.cpp, FixedVsFloat): an
 // error bound is derived there per input by first-order interval propagation
 // along the exact forward pass: input rounding 2^-(f_in+1), each weight's and
 // bias's actual rounding error times the activation it multiplies, each

@@ -7,7 +7,7 @@
 // time). Beyond x = 8 tanh differs from 1 by < 2.3e-7, below one Q15 step.
 //
 // Error bound (documented contract, checked exhaustively over all 65,536
-// inputs by tests/core/test_fixed_point.cpp against std::tanh of the exact Q12
+// inputs by tests/core/nn/test_fixed_point.cpp against std::tanh of the exact Q12
 // input value): |tanh_q15(v)/32768 - tanh(v/4096)| <= 2 / 32768 (6.1e-5).
 // Derivation: interpolation error <= h^2/8 · max|tanh''| = (1/64)^2/8 · 0.770
 // = 2.35e-5 (0.77 LSB); knot rounding <= 0.5 LSB; interpolation rounding

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/control/cartpole_runtime.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 #include "core/control/control_config.hpp"
 #include "core/control/health.hpp"
 #include "targets/fault_host/scenario.hpp"

@@ -5,25 +5,23 @@
 #include <optional>
 #include <random>
 
-#include "core/control/control_step.hpp"
-#include "core/control/frame.hpp"
-#include "hal/run_cycle.hpp"
+#include "core/plants/cartpole/runtime.hpp"
+#include "targets/run_cycle.hpp"
 #include "targets/fault_host/fault_flags.hpp"
 #include "targets/fault_host/host_ports.hpp"
 #include "targets/fault_host/link_injector.hpp"
 #include "targets/fault_host/sensor_injector.hpp"
-#include "tools/plant/cartpole.hpp"
+#include "sim/cartpole.hpp"
 
 namespace imb::fault {
 
-inline imbrt::StateVector to_sample(const plant::CartPoleState& s) {
-  return {static_cast<float>(s.x), static_cast<float>(s.x_dot), static_cast<float>(s.theta),
-          static_cast<float>(s.theta_dot)};
+inline imbrt::cartpole::StateVector to_sample(const plant::CartPoleState& s) {
+  return imbrt::cartpole::to_state(s);
 }
 
 template <class Actor, class Ve, class Fallback>
 EpisodeResult run_episode_with(const Actor& actor, const Ve& ve, const Fallback& fallback,
-                               const imbrt::ControlConfig& cfg, const Scenario& scenario,
+                               const imbrt::cartpole::ControlConfig& cfg, const Scenario& scenario,
                                const EpisodeOptions& opt, std::vector<TracePoint>* trace = nullptr) {
   plant::CartPoleParams params;
   params.max_steps = opt.steps;
@@ -38,7 +36,7 @@ EpisodeResult run_episode_with(const Actor& actor, const Ve& ve, const Fallback&
   LastRecordTelemetry telemetry;
   SimClock clock(opt.start_tick);
 
-  imbrt::ControlStep<Actor, Ve, Fallback> step(actor, ve, fallback, cfg);
+  imbrt::cartpole::ControlStep<Actor, Ve, Fallback> step(actor, ve, fallback, cfg);
   step.reset(clock.now());
 
   EpisodeResult r;
@@ -47,13 +45,13 @@ EpisodeResult run_episode_with(const Actor& actor, const Ve& ve, const Fallback&
   for (int k = 0; k < opt.steps; ++k) {
     const plant::CartPoleState truth = cartpole.state();
     const SensorEmission e = sensor.emit(k, to_sample(truth), clock.now());
-    std::optional<imbrt::SensorFrameBytes> frame;
+    std::optional<imbrt::cartpole::SensorFrameBytes> frame;
     if (e.sent) frame = imbrt::encode_sensor_frame(sequence++, e.stamp, e.value);
     LinkDelivery d = link.transmit(frame);
     port.deliver(std::move(d.frames));
 
     const std::uint32_t unacked_before = step.health().commands_unacknowledged;
-    const imbrt::StepOutput out = imbrt::hal::run_cycle(clock, port, step, actuator, telemetry);
+    const imbrt::cartpole::StepOutput out = imbrt::hal::run_cycle<imbrt::cartpole::Profile>(clock, port, step, actuator, telemetry);
     for (int i = 0; i < port.frames_bad(); ++i) step.count_frame_bad();
     for (int i = 0; i < port.frames_out_of_order(); ++i) step.count_frame_out_of_order();
 
@@ -98,7 +96,7 @@ EpisodeResult run_episode_with(const Actor& actor, const Ve& ve, const Fallback&
 }
 
 template <class S>
-EpisodeResult run_episode(const imbrt::CartpoleNetworks<S>& nets, const imbrt::ControlConfig& cfg,
+EpisodeResult run_episode(const imbrt::CartpoleNetworks<S>& nets, const imbrt::cartpole::ControlConfig& cfg,
                           const Scenario& scenario, const EpisodeOptions& opt,
                           std::vector<TracePoint>* trace = nullptr) {
   return run_episode_with(nets.actor, nets.ve, nets.fallback, cfg, scenario, opt, trace);

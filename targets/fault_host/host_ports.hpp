@@ -6,9 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "core/control/frame.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 #include "core/control/health.hpp"
-#include "core/control/sample.hpp"
 #include "core/base/tick.hpp"
 #include "hal/actuator_port.hpp"
 #include "hal/clock.hpp"
@@ -31,11 +30,11 @@ class SimClock {
 // the newest accepted one is the period's sample.
 class LinkSensorPort {
  public:
-  void deliver(std::vector<imbrt::SensorFrameBytes> frames) { pending_ = std::move(frames); }
-  void read(imbrt::SensorSample& out) {
+  void deliver(std::vector<imbrt::cartpole::SensorFrameBytes> frames) { pending_ = std::move(frames); }
+  void read(imbrt::cartpole::SensorSample& out) {
     bad_ = 0;
     out_of_order_ = 0;
-    out = imbrt::SensorSample{};
+    out = imbrt::cartpole::SensorSample{};
     for (const auto& f : pending_) {
       const imbrt::FrameVerdict v = receiver_.receive(f, out);
       if (v == imbrt::FrameVerdict::bad_crc || v == imbrt::FrameVerdict::wrong_size) ++bad_;
@@ -47,8 +46,8 @@ class LinkSensorPort {
   int frames_out_of_order() const { return out_of_order_; }
 
  private:
-  imbrt::FrameReceiver receiver_;
-  std::vector<imbrt::SensorFrameBytes> pending_;
+  imbrt::cartpole::FrameReceiver receiver_;
+  std::vector<imbrt::cartpole::SensorFrameBytes> pending_;
   int bad_ = 0;
   int out_of_order_ = 0;
 };
@@ -77,16 +76,16 @@ class LossyActuatorPort {
 
 struct LastRecordTelemetry {
   imbrt::HealthRecord health{};
-  imbrt::StepOutput output{};
-  void publish(const imbrt::HealthRecord& h, const imbrt::StepOutput& o) {
+  imbrt::cartpole::StepOutput output{};
+  void publish(const imbrt::HealthRecord& h, const imbrt::cartpole::StepOutput& o) {
     health = h;
     output = o;
   }
 };
 
 static_assert(imbrt::hal::MonotonicClock<SimClock>);
-static_assert(imbrt::hal::SensorPort<LinkSensorPort>);
+static_assert(imbrt::hal::SensorPort<LinkSensorPort, imbrt::cartpole::SensorSample>);
 static_assert(imbrt::hal::ActuatorPort<LossyActuatorPort>);
-static_assert(imbrt::hal::Telemetry<LastRecordTelemetry>);
+static_assert(imbrt::hal::Telemetry<LastRecordTelemetry, imbrt::cartpole::StepOutput>);
 
 }  // namespace imb::fault

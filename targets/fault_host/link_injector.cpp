@@ -8,7 +8,7 @@ namespace imb::fault {
 
 LinkInjector::LinkInjector(const LinkFaults& cfg, std::uint64_t seed) : cfg_(cfg), rng_(seed) {}
 
-LinkDelivery LinkInjector::transmit(const std::optional<imbrt::SensorFrameBytes>& frame) {
+LinkDelivery LinkInjector::transmit(const std::optional<imbrt::cartpole::SensorFrameBytes>& frame) {
   // Fixed draw order: GE transition, loss, flip, duplicate, reorder, then the flipped bit positions.
   const double u_transition = uniform_(rng_);
   const double u_loss = uniform_(rng_);
@@ -23,7 +23,7 @@ LinkDelivery LinkInjector::transmit(const std::optional<imbrt::SensorFrameBytes>
   }
 
   LinkDelivery d;
-  std::optional<imbrt::SensorFrameBytes> previous_held = held_;
+  std::optional<imbrt::cartpole::SensorFrameBytes> previous_held = held_;
   held_.reset();
   if (frame) {
     const double loss = cfg_.gilbert_elliott ? (bad_ ? cfg_.ge_loss_bad : cfg_.ge_loss_good) : 0.0;
@@ -31,10 +31,10 @@ LinkDelivery LinkInjector::transmit(const std::optional<imbrt::SensorFrameBytes>
     if (lost) {
       d.faults |= kFrameLost;
     } else {
-      imbrt::SensorFrameBytes f = *frame;
+      imbrt::cartpole::SensorFrameBytes f = *frame;
       if (u_flip < cfg_.bit_flip_probability) {
         for (int i = 0; i < cfg_.bit_flips && i < 32; ++i) {
-          const std::uint64_t bit = bit_draws[i] % (imbrt::kSensorFrameBytes * 8);
+          const std::uint64_t bit = bit_draws[i] % (imbrt::cartpole::kSensorFrameBytes * 8);
           f[bit / 8] ^= static_cast<std::byte>(1u << (bit % 8));
         }
         d.faults |= kBitFlip;

@@ -8,13 +8,13 @@
 #include <random>
 #include <vector>
 
-#include "core/control/frame.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 #include "targets/fault_host/scenario.hpp"
 
 namespace imb::fault {
 
 struct LinkDelivery {
-  std::vector<imbrt::SensorFrameBytes> frames;  // in arrival order, this period
+  std::vector<imbrt::cartpole::SensorFrameBytes> frames;  // in arrival order, this period
   std::uint32_t faults = 0;                     // FaultBit set for this step's frame
 };
 
@@ -22,7 +22,7 @@ class LinkInjector {
  public:
   LinkInjector(const LinkFaults& cfg, std::uint64_t seed);
   // `frame` is this period's frame, if the sensor sent one.
-  LinkDelivery transmit(const std::optional<imbrt::SensorFrameBytes>& frame);
+  LinkDelivery transmit(const std::optional<imbrt::cartpole::SensorFrameBytes>& frame);
   bool in_bad_state() const { return bad_; }
 
  private:
@@ -30,7 +30,7 @@ class LinkInjector {
   std::mt19937_64 rng_;
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   bool bad_ = false;  // Gilbert–Elliott channel state
-  std::optional<imbrt::SensorFrameBytes> held_;
+  std::optional<imbrt::cartpole::SensorFrameBytes> held_;
 };
 
 }  // namespace imb::fault

@@ -8,7 +8,7 @@ namespace imb::fault {
 
 SensorInjector::SensorInjector(const SensorFaults& cfg, std::uint64_t seed) : cfg_(cfg), rng_(seed) {}
 
-SensorEmission SensorInjector::emit(std::int64_t k, const imbrt::StateVector& truth, imbrt::Tick now) {
+SensorEmission SensorInjector::emit(std::int64_t k, const imbrt::cartpole::StateVector& truth, imbrt::Tick now) {
   // Fixed draw order: dropout, burst start, 4 noise values.
   const double u_drop = uniform_(rng_);
   const double u_burst = uniform_(rng_);

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <random>
 
-#include "core/control/sample.hpp"
-#include "tools/plant/det_math.hpp"
+#include "core/plants/cartpole/runtime.hpp"
+#include "sim/det_math.hpp"
 #include "targets/fault_host/scenario.hpp"
 
 namespace imb::fault {
@@ -16,7 +16,7 @@ namespace imb::fault {
 struct SensorEmission {
   bool sent = false;
   imbrt::Tick stamp = 0;
-  imbrt::StateVector value{};
+  imbrt::cartpole::StateVector value{};
   std::uint32_t faults = 0;  // FaultBit set
 };
 
@@ -24,7 +24,7 @@ class SensorInjector {
  public:
   SensorInjector(const SensorFaults& cfg, std::uint64_t seed);
   // `truth` is the plant state at step `k`, sampled at tick `now`.
-  SensorEmission emit(std::int64_t k, const imbrt::StateVector& truth, imbrt::Tick now);
+  SensorEmission emit(std::int64_t k, const imbrt::cartpole::StateVector& truth, imbrt::Tick now);
 
  private:
   static constexpr int kHistory = 16;
@@ -34,8 +34,8 @@ class SensorInjector {
   imb::det::StandardNormal normal_;
   int burst_left_ = 0;
   bool stuck_was_active_ = false;
-  imbrt::StateVector stuck_value_{};
-  std::array<imbrt::StateVector, kHistory> history_{};
+  imbrt::cartpole::StateVector stuck_value_{};
+  std::array<imbrt::cartpole::StateVector, kHistory> history_{};
   std::array<imbrt::Tick, kHistory> history_stamp_{};
 };
 

@@ -11,7 +11,7 @@
 #include "blob_float.h"
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
-#include "core/models/cartpole.hpp"
+#include "core/plants/cartpole/profile.hpp"
 #include "targets/mps2/semihosting.hpp"
 
 namespace {

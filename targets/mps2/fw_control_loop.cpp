@@ -12,10 +12,10 @@
 
 #include "blob_trained_fixed.h"
 #include "blob_trained_float.h"
-#include "core/control/cartpole_runtime.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 #include "core/control/strategy.hpp"
 #include "targets/mps2/semihosting.hpp"
-#include "tools/plant/cartpole.hpp"
+#include "sim/cartpole.hpp"
 
 namespace {
 
@@ -42,8 +42,8 @@ int run_episode(const char* name, const unsigned char* blob, unsigned int len, i
     mps2::write("control: blob failed to load\n");
     return 1;
   }
-  const imbrt::ControlConfig cfg = imbrt::apply_strategy(
-      imbrt::configure_from_blob(imbrt::ControlConfig{}, nets.metadata), imbrt::Strategy::ve_bridging);
+  const imbrt::cartpole::ControlConfig cfg = imbrt::apply_strategy(
+      imbrt::configure_from_blob(imbrt::cartpole::ControlConfig{}, nets.metadata), imbrt::Strategy::ve_bridging);
   imbrt::CartpoleControlStep<S> control(nets.actor, nets.ve, nets.fallback, cfg);
 
   imb::plant::CartPole plant;
@@ -56,15 +56,14 @@ int run_episode(const char* name, const unsigned char* blob, unsigned int len, i
   std::uint32_t step_ticks = 0;
   for (int k = 0; k < kSteps; ++k) {
     const auto& s = plant.state();
-    imbrt::SensorSample sample;
+    imbrt::cartpole::SensorSample sample;
     sample.present = (k % kBlackoutEvery) >= kBlackoutLength || k < kBlackoutEvery;
     sample.sequence = static_cast<std::uint32_t>(k);
     sample.stamp = now;
-    sample.value = {static_cast<float>(s.x), static_cast<float>(s.x_dot), static_cast<float>(s.theta),
-                    static_cast<float>(s.theta_dot)};
+    sample.value = imbrt::cartpole::to_state(s);
 
     const std::uint32_t before = *kSystCvr;
-    const imbrt::StepOutput out = control.step(sample, now);
+    const imbrt::cartpole::StepOutput out = control.step(sample, now);
     if (k == kBlackoutEvery) step_ticks = (before - *kSystCvr) & 0x00FFFFFFu;  // a bridging step
     if (!std::isfinite(out.command)) ++non_finite;
 

@@ -12,7 +12,7 @@
 #include "blob_float.h"
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
-#include "core/models/cartpole.hpp"
+#include "core/plants/cartpole/profile.hpp"
 #include "probe_states.h"  // kProbes, from tests/data/probe_states.csv
 #include "targets/mps2/selftest_corruption.hpp"
 #include "targets/mps2/semihosting.hpp"

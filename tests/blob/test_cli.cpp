@@ -17,7 +17,7 @@
 #include "blob_test_util.hpp"
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
-#include "core/models/cartpole.hpp"
+#include "core/plants/cartpole/profile.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "core/base/crc32.hpp"
 

@@ -10,9 +10,9 @@
 
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
-#include "core/models/cartpole.hpp"
+#include "core/plants/cartpole/profile.hpp"
 #include "tests/core/allocation_counter.hpp"
-#include "tests/core/test_blob_builder.hpp"
+#include "tests/core/blob/test_blob_builder.hpp"
 
 namespace imbrt {
 namespace {

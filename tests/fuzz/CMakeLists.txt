@@ -37,7 +37,7 @@ endfunction()
 set(SRC ${PROJECT_SOURCE_DIR})
 imbrt_fuzz_target(fuzz_blob_reader fuzz_blob_reader.cpp)
 imbrt_fuzz_target(fuzz_frame_receiver fuzz_frame_receiver.cpp)
-imbrt_fuzz_target(fuzz_control_step fuzz_control_step.cpp ${SRC}/tests/core/test_blob_builder.cpp)
+imbrt_fuzz_target(fuzz_control_step fuzz_control_step.cpp ${SRC}/tests/core/blob/test_blob_builder.cpp)
 imbrt_fuzz_target(fuzz_csv_reader fuzz_csv_reader.cpp ${SRC}/tools/blob/csv_input.cpp)
 imbrt_fuzz_target(fuzz_scenario fuzz_scenario.cpp ${SRC}/targets/fault_host/scenario.cpp $<TARGET_OBJECTS:fuzz_toml>)
 imbrt_fuzz_target(fuzz_runtime_overrides fuzz_runtime_overrides.cpp ${SRC}/tools/campaign/runtime_overrides.cpp
@@ -47,7 +47,7 @@ imbrt_fuzz_target(fuzz_train_config fuzz_train_config.cpp ${SRC}/tools/train/tra
 # Seed blobs, written at build time by the tests' blob builder: valid float and
 # fixed blobs, cart-pole and small shapes. (scripts/fuzz.sh seeds the text
 # parsers with the repository's own scenarios, CSV files and configs.)
-add_executable(make_fuzz_seeds make_fuzz_seeds.cpp ${SRC}/tests/core/test_blob_builder.cpp)
+add_executable(make_fuzz_seeds make_fuzz_seeds.cpp ${SRC}/tests/core/blob/test_blob_builder.cpp)
 target_link_libraries(make_fuzz_seeds PRIVATE imbrt_core)
 set(IMBRT_FUZZ_SEEDS ${CMAKE_BINARY_DIR}/fuzz_seeds)
 add_custom_command(

@@ -14,12 +14,13 @@
 
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
-#include "core/control/cartpole_runtime.hpp"
-#include "tests/core/test_blob_builder.hpp"
+#include "core/plants/cartpole/runtime.hpp"
+#include "tests/core/blob/test_blob_builder.hpp"
 
 namespace {
 
 using namespace imbrt;
+using namespace imbrt::cartpole;
 
 template <class S>
 std::unique_ptr<CartpoleNetworks<S>> load(const test::TestBlob& blob) {

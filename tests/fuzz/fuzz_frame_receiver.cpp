@@ -14,11 +14,12 @@
 #include <vector>
 
 #include "core/base/crc32.hpp"
-#include "core/control/frame.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 
 namespace {
 
 using namespace imbrt;
+using namespace imbrt::cartpole;
 
 std::uint32_t u32_at(const std::vector<std::byte>& b, std::size_t at) {
   std::uint32_t v = 0;

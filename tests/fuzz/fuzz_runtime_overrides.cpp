@@ -10,7 +10,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string& path = fuzz::scratch_path("overrides", ".toml");
   fuzz::write_scratch(path, data, size);
   try {
-    (void)imb::campaign::load_runtime_overrides(path, imbrt::ControlConfig{});
+    (void)imb::campaign::load_runtime_overrides(path, imbrt::cartpole::ControlConfig{});
   } catch (const std::exception&) {
   }
   return 0;

@@ -3,7 +3,7 @@
 #include <random>
 #include <string>
 
-#include "tests/core/test_blob_builder.hpp"
+#include "tests/core/blob/test_blob_builder.hpp"
 
 namespace {
 bool write(const std::string& path, const imbrt::test::Bytes& bytes) {

@@ -1,1 +1,2 @@
 add_test(NAME layering_core_is_standalone COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_layering.sh)
+add_test(NAME layering_check_catches_wrong_direction COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layering_catches.sh)

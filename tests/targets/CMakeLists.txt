@@ -8,7 +8,8 @@ add_executable(test_targets
   test_episode.cpp
   test_campaign.cpp
   test_runtime_overrides.cpp
-  test_run_program.cpp)
+  test_run_program.cpp
+  test_strategy_names.cpp)
 target_compile_options(test_targets PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(test_targets PRIVATE imbrt_fault_host imb_campaign imb_blob GTest::gtest_main)
 target_compile_definitions(test_targets PRIVATE

@@ -11,7 +11,7 @@
 
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/host_blob.hpp"
-#include "tools/plant/lqr.hpp"
+#include "sim/lqr.hpp"
 
 namespace imbrt::test {
 

@@ -124,7 +124,7 @@ TEST(RuntimeOverrides, KeysLandInTheConfig) {
   const fs::path path = fs::temp_directory_path() / "imbrt_runtime_overrides.toml";
   std::ofstream(path) << "bridge_horizon_steps = 30\nstop_after_steps = 20\ntrust_samples = 7\n"
                          "guard_abs = [1.5, 1e6, 0.12, 1e6]\nresidual_abs = [0.03, 0.1, 0.03, 0.1]\n";
-  const imbrt::ControlConfig c = load_runtime_overrides(path.string(), imbrt::ControlConfig{});
+  const imbrt::cartpole::ControlConfig c = load_runtime_overrides(path.string(), imbrt::cartpole::ControlConfig{});
   EXPECT_EQ(c.failsafe.bridge_horizon_ticks, 30u * c.period_ticks);
   EXPECT_EQ(c.failsafe.stop_horizon_ticks, 50u * c.period_ticks);
   EXPECT_EQ(c.failsafe.trust_samples, 7);
@@ -135,7 +135,7 @@ TEST(RuntimeOverrides, KeysLandInTheConfig) {
 TEST(RuntimeOverrides, UnknownKeyIsRefused) {
   const fs::path path = fs::temp_directory_path() / "imbrt_runtime_overrides_bad.toml";
   std::ofstream(path) << "trust_sample = 7\n";
-  const std::string what = error_of([&] { load_runtime_overrides(path.string(), imbrt::ControlConfig{}); });
+  const std::string what = error_of([&] { load_runtime_overrides(path.string(), imbrt::cartpole::ControlConfig{}); });
   EXPECT_NE(what.find("trust_sample"), std::string::npos) << "the key is named: " << what;
   EXPECT_NE(what.find(path.string()), std::string::npos) << "the file is named: " << what;
 }

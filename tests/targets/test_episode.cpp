@@ -10,16 +10,16 @@
 #include <iterator>
 #include <memory>
 
-#include "core/control/cartpole_runtime.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 #include "core/control/strategy.hpp"
 #include "targets/fault_host/episode.hpp"
 #include "targets/fault_host/fault_flags.hpp"
-#include "tests/control/stand_in_models.hpp"
+#include "tests/core/control/stand_in_models.hpp"
 
 namespace imb::fault {
 namespace {
 
-using imbrt::ControlConfig;
+using imbrt::cartpole::ControlConfig;
 using imbrt::Mode;
 using imbrt::Strategy;
 using imbrt::Verdict;

@@ -5,9 +5,10 @@
 
 #include <vector>
 
-#include "core/control/frame.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 
 namespace imbrt {
+using namespace cartpole;  // the plant these tests run
 namespace {
 
 const StateVector kValue{0.25f, -1.5f, 0.0125f, 3.0f};

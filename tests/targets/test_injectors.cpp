@@ -14,7 +14,7 @@ namespace imb::fault {
 namespace {
 
 constexpr int kSteps = 100000;
-const imbrt::StateVector kTruth{0.1f, 0.2f, 0.03f, -0.4f};
+const imbrt::cartpole::StateVector kTruth{0.1f, 0.2f, 0.03f, -0.4f};
 
 // Lengths of the runs of `true` in a sequence.
 struct Runs {
@@ -73,9 +73,9 @@ TEST(SensorInjector, StuckRepeatsTheValueAtOnset) {
   SensorFaults f;
   f.stuck = {10, 5, 0};
   SensorInjector inj(f, 1);
-  imbrt::StateVector at_onset{};
+  imbrt::cartpole::StateVector at_onset{};
   for (int k = 0; k < 20; ++k) {
-    imbrt::StateVector truth = kTruth;
+    imbrt::cartpole::StateVector truth = kTruth;
     truth[0] = static_cast<float>(k);
     const SensorEmission e = inj.emit(k, truth, 0);
     if (k == 10) at_onset = e.value;
@@ -132,7 +132,7 @@ TEST(SensorInjector, SameSeedSameFaultsOtherSeedOtherFaults) {
   EXPECT_GT(differ, 100);
 }
 
-imbrt::SensorFrameBytes frame(std::uint32_t seq) { return imbrt::encode_sensor_frame(seq, 0, kTruth); }
+imbrt::cartpole::SensorFrameBytes frame(std::uint32_t seq) { return imbrt::encode_sensor_frame(seq, 0, kTruth); }
 
 TEST(LinkInjector, BernoulliLossRateMatches) {
   LinkFaults f;
@@ -169,7 +169,7 @@ TEST(LinkInjector, BitFlipsAreCaughtByTheReceiver) {
     LinkDelivery d = link.transmit(frame(k));
     flipped += (d.faults & kBitFlip) != 0;
     port.deliver(std::move(d.frames));
-    imbrt::SensorSample s;
+    imbrt::cartpole::SensorSample s;
     port.read(s);
     bad += port.frames_bad();
   }
@@ -191,7 +191,7 @@ TEST(LinkInjector, DuplicatesAndReorderingAreCaughtBySequence) {
     dup += (d.faults & kDuplicate) != 0;
     reordered += (d.faults & kReorder) != 0;
     port.deliver(std::move(d.frames));
-    imbrt::SensorSample s;
+    imbrt::cartpole::SensorSample s;
     port.read(s);
     out_of_order += port.frames_out_of_order();
     if (s.present) {

@@ -9,7 +9,7 @@
 
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
-#include "core/models/cartpole.hpp"
+#include "core/plants/cartpole/profile.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/train/export_blob.hpp"
 #include "tools/train/trainer.hpp"

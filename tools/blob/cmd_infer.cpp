@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "core/plants/cartpole/profile.hpp"
 #include "tools/blob/blob_cli.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/core_inference.hpp"
@@ -20,9 +21,10 @@ struct RoleInfo {
 };
 
 RoleInfo role_info(const std::string& name) {
-  if (name == "actor") return {Role::actor, 4, "action"};
-  if (name == "ve") return {Role::ve, 5, "x_next,x_dot_next,theta_next,theta_dot_next"};
-  if (name == "fallback") return {Role::fallback, 4, "action"};
+  using Plant = imbrt::cartpole::Profile;
+  if (name == "actor") return {Role::actor, Plant::Actor<float>::kIn, "action"};
+  if (name == "ve") return {Role::ve, Plant::Ve<float>::kIn, "x_next,x_dot_next,theta_next,theta_dot_next"};
+  if (name == "fallback") return {Role::fallback, Plant::Fallback<float>::kIn, "action"};
   throw cli::UsageError("--network must be actor, ve or fallback, not '" + name + "'");
 }
 

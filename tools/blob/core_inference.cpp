@@ -6,7 +6,7 @@
 
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
-#include "core/models/cartpole.hpp"
+#include "core/plants/cartpole/profile.hpp"
 
 namespace imb {
 namespace {

@@ -1,6 +1,6 @@
 #pragma once
 // Runs a blob's network through core's compiled cart-pole models
-// (core/models/cartpole.hpp) — the very code the firmware runs — choosing
+// (core/plants/cartpole/profile.hpp) — the very code the firmware runs — choosing
 // float or Fixed16 from the blob's number type.
 #include <cstdint>
 #include <span>

@@ -53,7 +53,7 @@ HostBlob make_example_blob(std::uint64_t seed) {
   HostBlob blob;
   blob.number_type = NumberType::float32;
   blob.plant_id = "cartpole";
-  blob.control_period_us = 20000;
+  blob.control_period_us = imbrt::cartpole::Profile::kControlPeriodUs;
   blob.bridge_horizon_steps = 10;
   blob.action_scale = 10.0f;
   blob.provenance = "imb blob example seed=" + std::to_string(seed) + " (random weights, untrained)";

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/blob/format.hpp"
+#include "core/plants/cartpole/profile.hpp"
 
 namespace imb {
 
@@ -44,8 +45,8 @@ struct HostNetwork {
 
 struct HostBlob {
   NumberType number_type = NumberType::float32;
-  std::string plant_id = "cartpole";
-  std::uint32_t control_period_us = 20000;
+  std::string plant_id = imbrt::cartpole::Profile::kPlantId;
+  std::uint32_t control_period_us = imbrt::cartpole::Profile::kControlPeriodUs;
   std::uint16_t bridge_horizon_steps = 0;
   float action_scale = 10.0f;
   std::string provenance;
@@ -57,20 +58,21 @@ struct HostBlob {
   }
 };
 
-// The linear state-feedback fallback (role fallback, 4 -> 1 identity):
+// The linear state-feedback fallback (role fallback, state -> 1 identity):
 // action = weights · state, in physical units (no normalisation).
-inline HostNetwork linear_fallback_network(const std::array<float, 4>& weights) {
+inline HostNetwork linear_fallback_network(const std::array<float, imbrt::cartpole::Profile::kStateDim>& weights) {
+  constexpr int n = imbrt::cartpole::Profile::kStateDim;
   HostNetwork fb;
   fb.role = Role::fallback;
   HostLayer gains;
-  gains.in = 4;
+  gains.in = n;
   gains.out = 1;
   gains.activation = Activation::identity;
   gains.weight.assign(weights.begin(), weights.end());
   gains.bias = {0.0f};
   fb.layers.push_back(std::move(gains));
-  fb.input_offset.assign(4, 0.0f);
-  fb.input_scale.assign(4, 1.0f);
+  fb.input_offset.assign(n, 0.0f);
+  fb.input_scale.assign(n, 1.0f);
   fb.output_scale = {1.0f};
   fb.output_offset = {0.0f};
   return fb;

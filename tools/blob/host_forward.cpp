@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "tools/plant/det_math.hpp"
+#include "sim/det_math.hpp"
 
 namespace imb {
 

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "tools/blob/host_forward.hpp"
-#include "tools/plant/det_math.hpp"
+#include "sim/det_math.hpp"
 
 namespace imb {
 namespace {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/control/control_config.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 #include "core/control/strategy.hpp"
 #include "targets/fault_host/episode.hpp"
 #include "targets/fault_host/scenario.hpp"
@@ -77,7 +77,7 @@ struct BlobSummary {
 
 struct CampaignResult {
   BlobSummary blob;
-  imbrt::ControlConfig base_config{};
+  imbrt::cartpole::ControlConfig base_config{};
   std::vector<fault::Scenario> scenarios;
   std::vector<CellStats> cells;
   std::vector<SweepPoint> sweep;
@@ -107,6 +107,6 @@ void check_outputs_possible(const CampaignOptions& opt);
 void write_campaign_outputs(const CampaignOptions& opt, const CampaignResult& r);
 
 // Applies a TOML file of runtime overrides (docs/runtime.md) to `cfg`.
-imbrt::ControlConfig load_runtime_overrides(const std::string& path, imbrt::ControlConfig cfg);
+imbrt::cartpole::ControlConfig load_runtime_overrides(const std::string& path, imbrt::cartpole::ControlConfig cfg);
 
 }  // namespace imb::campaign

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "tools/campaign/campaign.hpp"
+#include "tools/campaign/strategy_names.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/imb/commands.hpp"
 
@@ -53,7 +54,7 @@ void register_campaign_commands(CLI::App& app, int& exit_code) {
         opt->strategies.clear();
         for (const auto& s : *strategies) {
           imbrt::Strategy st;
-          if (!imbrt::strategy_from_string(s.c_str(), st)) throw cli::UsageError("unknown strategy '" + s + "'");
+          if (!campaign::strategy_from_string(s, st)) throw cli::UsageError("unknown strategy '" + s + "'");
           opt->strategies.push_back(st);
         }
       }

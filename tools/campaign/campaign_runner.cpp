@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "core/blob/blob_reader.hpp"
-#include "core/control/cartpole_runtime.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 #include "core/nn/fixed16.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/campaign/campaign.hpp"
@@ -46,7 +46,7 @@ fault::Scenario single_blackout(int length) {
 }
 
 template <class S>
-CellStats run_cell(const imbrt::CartpoleNetworks<S>& nets, const imbrt::ControlConfig& cfg,
+CellStats run_cell(const imbrt::CartpoleNetworks<S>& nets, const imbrt::cartpole::ControlConfig& cfg,
                    const fault::Scenario& sc, const std::string& label, int episodes, const CampaignOptions& opt) {
   CellStats c;
   c.scenario = sc.name;
@@ -71,7 +71,7 @@ void run_all(const std::vector<std::uint8_t>& bytes, const CampaignOptions& opt,
   r.blob.provenance.assign(nets->metadata.provenance.data(),
                            strnlen(nets->metadata.provenance.data(), nets->metadata.provenance.size()));
 
-  imbrt::ControlConfig base = imbrt::configure_from_blob(imbrt::ControlConfig{}, nets->metadata);
+  imbrt::cartpole::ControlConfig base = imbrt::configure_from_blob(imbrt::cartpole::ControlConfig{}, nets->metadata);
   if (!opt.runtime_path.empty()) base = load_runtime_overrides(opt.runtime_path, base);
   r.base_config = base;
 
@@ -94,10 +94,10 @@ void run_all(const std::vector<std::uint8_t>& bytes, const CampaignOptions& opt,
   const int sweep_episodes = opt.sweep_episodes > 0 ? opt.sweep_episodes : opt.episodes;
   for (int length : opt.sweep_lengths) {
     const fault::Scenario sc = single_blackout(length);
-    imbrt::ControlConfig bridge_only = imbrt::apply_strategy(base, imbrt::Strategy::ve_bridging);
+    imbrt::cartpole::ControlConfig bridge_only = imbrt::apply_strategy(base, imbrt::Strategy::ve_bridging);
     bridge_only.failsafe.bridge_horizon_ticks = static_cast<std::uint32_t>(length + 1) * base.period_ticks;
     bridge_only.failsafe.stop_horizon_ticks = static_cast<std::uint32_t>(length + 2) * base.period_ticks;
-    const std::pair<std::string, imbrt::ControlConfig> variants[] = {
+    const std::pair<std::string, imbrt::cartpole::ControlConfig> variants[] = {
         {"bridge-only", bridge_only},
         {"ve-bridging", imbrt::apply_strategy(base, imbrt::Strategy::ve_bridging)},
         {"hold-last", imbrt::apply_strategy(base, imbrt::Strategy::hold_last)}};
@@ -131,7 +131,7 @@ void run_all(const std::vector<std::uint8_t>& bytes, const CampaignOptions& opt,
   r.plot_scenario = plot_sc.name;
   r.plot_blackout_first = static_cast<int>(plot_sc.sensor.blackout.first);
   r.plot_blackout_length = static_cast<int>(plot_sc.sensor.blackout.length);
-  const imbrt::ControlConfig ours = imbrt::apply_strategy(base, imbrt::Strategy::ve_bridging);
+  const imbrt::cartpole::ControlConfig ours = imbrt::apply_strategy(base, imbrt::Strategy::ve_bridging);
   for (int e = 0; e < std::max(1, opt.episodes); ++e) {
     fault::EpisodeOptions eo;
     eo.seed = episode_seed(opt.seed, e);

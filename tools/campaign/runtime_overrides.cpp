@@ -46,7 +46,7 @@ struct OverrideReader {
     out = static_cast<float>(*v);
   }
 
-  void vec(std::string_view key, imbrt::StateVector& out) const {
+  void vec(std::string_view key, imbrt::cartpole::StateVector& out) const {
     const toml::node* n = root.get(key);
     if (!n) return;
     const toml::array* a = n->as_array();
@@ -76,7 +76,7 @@ void refuse_unknown_keys(const std::string& path, const toml::table& root) {
 // docs/runtime.md: the stop horizon is the bridging horizon plus
 // stop_after_steps. A key left out keeps its current value, so raising
 // bridge_horizon_steps alone moves the stop horizon with it.
-void read_horizons(const OverrideReader& in, imbrt::ControlConfig& cfg) {
+void read_horizons(const OverrideReader& in, imbrt::cartpole::ControlConfig& cfg) {
   const std::uint64_t period = cfg.period_ticks == 0 ? 1 : cfg.period_ticks;
   const imbrt::FailsafeConfig& f = cfg.failsafe;
   std::uint64_t bridge_steps = f.bridge_horizon_ticks / period;
@@ -99,7 +99,7 @@ void read_horizons(const OverrideReader& in, imbrt::ControlConfig& cfg) {
 
 }  // namespace
 
-imbrt::ControlConfig load_runtime_overrides(const std::string& path, imbrt::ControlConfig cfg) {
+imbrt::cartpole::ControlConfig load_runtime_overrides(const std::string& path, imbrt::cartpole::ControlConfig cfg) {
   toml::table root;
   try {
     root = imb::toml_file::parse_ascii(path);

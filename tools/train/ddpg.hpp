@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "tools/plant/det_math.hpp"
+#include "sim/det_math.hpp"
 #include "tools/train/adam.hpp"
 #include "tools/train/mlp.hpp"
 #include "tools/train/replay_buffer.hpp"

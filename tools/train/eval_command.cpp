@@ -11,10 +11,10 @@
 
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
-#include "core/models/cartpole.hpp"
+#include "core/plants/cartpole/profile.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/common/cli_error.hpp"
-#include "tools/plant/cartpole.hpp"
+#include "sim/cartpole.hpp"
 #include "tools/train/report_commands.hpp"
 
 namespace imb {

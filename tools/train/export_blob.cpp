@@ -2,10 +2,26 @@
 
 #include <array>
 #include <stdexcept>
+#include <utility>
+
+#include "core/plants/cartpole/profile.hpp"
 
 namespace imb::train {
 
 namespace {
+
+using Plant = imbrt::cartpole::Profile;
+
+// The layer shapes a compiled core model has: what the runtime will load.
+template <class Model>
+std::vector<LayerSpec> compiled_shape() {
+  std::vector<LayerSpec> s;
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    (s.push_back({Model::template Layer<I>::kIn, Model::template Layer<I>::kOut, Model::template Layer<I>::kActivation}),
+     ...);
+  }(std::make_index_sequence<Model::kLayers>{});
+  return s;
+}
 
 std::string describe(const std::vector<LayerSpec>& l) {
   std::string s = std::to_string(l.front().in);
@@ -21,7 +37,7 @@ void require_shape(const Mlp& net, const std::vector<LayerSpec>& want, const cha
   if (!same)
     throw std::invalid_argument(std::string("cannot export the ") + what + ": trained shape " +
                                 describe(got) + " is not the product shape " + describe(want) +
-                                " that core/models/cartpole.hpp is compiled for");
+                                " that core/plants/cartpole/profile.hpp compiles");
 }
 
 }  // namespace
@@ -52,11 +68,11 @@ HostNetwork to_host_network(const Mlp& net, Role role) {
 
 HostBlob make_cartpole_blob(const ExportInputs& in) {
   if (in.actor == nullptr) throw std::invalid_argument("cannot export: no actor");
-  require_shape(*in.actor, mlp_shape(4, {64, 64}, 1, Activation::tanh), "actor");
+  require_shape(*in.actor, compiled_shape<Plant::Actor<float>>(), "actor");
   HostBlob blob;
   blob.number_type = NumberType::float32;
-  blob.plant_id = "cartpole";
-  blob.control_period_us = 20000;
+  blob.plant_id = Plant::kPlantId;
+  blob.control_period_us = Plant::kControlPeriodUs;
   blob.bridge_horizon_steps = static_cast<std::uint16_t>(in.bridge_horizon_steps);
   blob.action_scale = in.action_scale;
   blob.provenance = in.provenance.substr(0, 96);
@@ -69,9 +85,9 @@ HostBlob make_cartpole_blob(const ExportInputs& in) {
   blob.networks.push_back(std::move(actor));
 
   if (in.ve != nullptr) {
-    require_shape(*in.ve, mlp_shape(5, {64, 64}, 4, Activation::identity), "VE");
+    require_shape(*in.ve, compiled_shape<Plant::Ve<float>>(), "VE");
     HostNetwork ve = to_host_network(*in.ve, Role::ve);
-    ve.residual = true;
+    ve.residual = Plant::Ve<float>::kResidual;
     for (int k = 0; k < kObsDim; ++k) {
       ve.input_offset[k] = in.obs_norm.offset[k];
       ve.input_scale[k] = in.obs_norm.scale[k];
@@ -80,8 +96,8 @@ HostBlob make_cartpole_blob(const ExportInputs& in) {
     blob.networks.push_back(std::move(ve));
   }
 
-  std::array<float, 4> minus_k{};  // a = -K s
-  for (int k = 0; k < 4; ++k) minus_k[k] = static_cast<float>(-in.lqr_gains[k]);
+  std::array<float, Plant::kStateDim> minus_k{};  // a = -K s
+  for (int k = 0; k < Plant::kStateDim; ++k) minus_k[k] = static_cast<float>(-in.lqr_gains[k]);
   HostNetwork fb = linear_fallback_network(minus_k);
   blob.networks.push_back(std::move(fb));
   return blob;

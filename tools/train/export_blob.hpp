@@ -2,11 +2,12 @@
 // Trainer networks -> HostBlob (docs/blob-format.md) for core/: the actor
 // (role actor), the VE (role ve, residual, normalisation in physical units)
 // and the LQR fallback (role fallback, 4 -> 1 identity, weights -K).
-// The runtime is compiled for the cart-pole shapes of core/models/cartpole.hpp,
+// The runtime is compiled for the cart-pole shapes of core/plants/cartpole/profile.hpp,
 // so any other trained shape is refused here with a clear message.
 #include <array>
 #include <string>
 
+#include "core/plants/cartpole/profile.hpp"
 #include "tools/blob/host_blob.hpp"
 #include "tools/train/mlp.hpp"
 #include "tools/train/replay_buffer.hpp"
@@ -19,7 +20,7 @@ struct ExportInputs {
   const Mlp* ve = nullptr;     // optional (ddpg has none)
   ObsNormaliser obs_norm;
   VeParams ve_params;           // delta_scale
-  std::array<double, 4> lqr_gains{};
+  std::array<double, imbrt::cartpole::Profile::kStateDim> lqr_gains{};
   int bridge_horizon_steps = 50;
   float action_scale = 10.0f;
   std::string provenance;

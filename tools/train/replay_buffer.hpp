@@ -7,11 +7,12 @@
 #include <random>
 #include <vector>
 
+#include "core/plants/cartpole/profile.hpp"
 #include "tools/train/mlp.hpp"
 
 namespace imb::train {
 
-inline constexpr int kObsDim = 4;
+inline constexpr int kObsDim = imbrt::cartpole::Profile::kStateDim;  // the plant profile's state
 
 struct Transition {
   float obs[kObsDim];       // physical units

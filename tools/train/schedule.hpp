@@ -16,7 +16,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "tools/plant/det_math.hpp"
+#include "sim/det_math.hpp"
 
 namespace imb::train {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "tools/plant/cartpole.hpp"
-#include "tools/plant/lqr.hpp"
+#include "sim/cartpole.hpp"
+#include "sim/lqr.hpp"
 #include "tools/train/ddpg.hpp"
 #include "tools/train/noise.hpp"
 #include "tools/train/schedule.hpp"

@@ -25,7 +25,7 @@
 #include <random>
 #include <vector>
 
-#include "tools/plant/cartpole.hpp"
+#include "sim/cartpole.hpp"
 #include "tools/train/ddpg.hpp"
 #include "tools/train/noise.hpp"
 #include "tools/train/replay_buffer.hpp"

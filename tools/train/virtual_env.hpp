@@ -11,7 +11,7 @@
 #include <random>
 #include <vector>
 
-#include "tools/plant/cartpole.hpp"
+#include "sim/cartpole.hpp"
 #include "tools/train/adam.hpp"
 #include "tools/train/mlp.hpp"
 #include "tools/train/replay_buffer.hpp"

@@ -11,7 +11,7 @@
 #include "tests/train/report/synthetic_run.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/example_blob.hpp"
-#include "tools/plant/cartpole.hpp"
+#include "sim/cartpole.hpp"
 #include "tools/train/report_commands.hpp"
 
 namespace imb {

@@ -6,8 +6,9 @@
 #include <array>
 #include <cmath>
 
-#include "tools/plant/cartpole.hpp"
-#include "tools/plant/lqr.hpp"
+#include "core/plants/cartpole/profile.hpp"
+#include "sim/cartpole.hpp"
+#include "sim/lqr.hpp"
 
 namespace imbrt::test {
 
@@ -18,8 +19,7 @@ struct EulerVe {
   void forward(const std::array<float, 5>& in, std::array<float, 4>& out) const {
     const imb::plant::CartPoleState s{in[0], in[1], in[2], in[3]};
     const auto n = imb::plant::cartpole_dynamics(params, s, params.force_mag * in[4]);
-    out = {static_cast<float>(n.x), static_cast<float>(n.x_dot), static_cast<float>(n.theta),
-           static_cast<float>(n.theta_dot)};
+    out = imbrt::cartpole::to_state(n);
   }
 };
 

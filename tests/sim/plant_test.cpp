@@ -6,8 +6,8 @@
 #include <random>
 #include <vector>
 
-#include "tools/plant/cartpole.hpp"
-#include "tools/plant/lqr.hpp"
+#include "sim/cartpole.hpp"
+#include "sim/lqr.hpp"
 
 namespace {
 

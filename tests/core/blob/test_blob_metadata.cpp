@@ -11,10 +11,11 @@
 #include <string>
 
 #include "core/blob/blob_reader.hpp"
-#include "core/control/cartpole_runtime.hpp"
-#include "tests/core/test_blob_builder.hpp"
+#include "core/plants/cartpole/runtime.hpp"
+#include "tests/core/blob/test_blob_builder.hpp"
 
 namespace imbrt {
+using namespace cartpole;  // the plant these tests run
 namespace {
 
 using test::Bytes;

@@ -1,4 +1,4 @@
-#include "tests/core/test_blob_builder.hpp"
+#include "tests/core/blob/test_blob_builder.hpp"
 
 #include <algorithm>
 #include <bit>

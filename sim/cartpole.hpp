@@ -11,7 +11,7 @@
 #include <numbers>
 #include <random>
 
-#include "tools/plant/det_math.hpp"
+#include "sim/det_math.hpp"
 
 namespace imb::plant {
 

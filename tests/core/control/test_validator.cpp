@@ -5,9 +5,10 @@
 #include <cmath>
 #include <limits>
 
-#include "core/control/validator.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 
 namespace imbrt {
+using namespace cartpole;  // the plant these tests run
 namespace {
 
 constexpr Tick kNow = 1'000'000;

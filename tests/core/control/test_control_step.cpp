@@ -8,12 +8,13 @@
 #include <limits>
 #include <vector>
 
-#include "core/control/control_step.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 #include "core/control/strategy.hpp"
-#include "tests/control/stand_in_models.hpp"
-#include "tools/plant/cartpole.hpp"
+#include "tests/core/control/stand_in_models.hpp"
+#include "sim/cartpole.hpp"
 
 namespace imbrt {
+using namespace cartpole;  // the plant these tests run
 namespace {
 
 using test::EulerVe;
@@ -21,8 +22,7 @@ using test::LinearPolicy;
 using Step = ControlStep<LinearPolicy, EulerVe, LinearPolicy>;
 
 StateVector state_of(const imb::plant::CartPoleState& s) {
-  return {static_cast<float>(s.x), static_cast<float>(s.x_dot), static_cast<float>(s.theta),
-          static_cast<float>(s.theta_dot)};
+  return imbrt::cartpole::to_state(s);
 }
 
 // Plant and step in lockstep; `deliver(k)` decides whether step k's sample arrives.

@@ -9,7 +9,7 @@
 
 #include "core/nn/eigen.hpp"  // first: Eigen's core is read there
 #include <Eigen/Dense>
-#include "tools/plant/cartpole.hpp"
+#include "sim/cartpole.hpp"
 
 namespace imb::plant {
 

@@ -10,10 +10,30 @@
 #include "core/blob/load_network.hpp"
 #include "core/control/control_config.hpp"
 #include "core/control/control_step.hpp"
-#include "core/models/cartpole.hpp"
+#include "core/control/frame.hpp"
+#include "core/control/sample.hpp"
+#include "core/control/validator.hpp"
+#include "core/plants/cartpole/profile.hpp"
 #include "core/base/status.hpp"
 
 namespace imbrt {
+
+// The generic control code instantiated for this plant.
+namespace cartpole {
+inline constexpr int kStateDim = Profile::kStateDim;
+using StateVector = Profile::State;
+using SensorSample = SensorSampleT<Profile>;
+using ValidatorConfig = ValidatorConfigT<Profile>;
+using SampleValidator = SampleValidatorT<Profile>;
+using EnvelopeConfig = EnvelopeConfigT<Profile>;
+using ControlConfig = ControlConfigT<Profile>;
+using StepOutput = StepOutputT<Profile>;
+template <class Actor, class Ve, class Fallback>
+using ControlStep = ControlStepT<Profile, Actor, Ve, Fallback>;
+inline constexpr std::size_t kSensorFrameBytes = sensor_frame_bytes(kStateDim);
+using SensorFrameBytes = SensorFrameBytesT<kStateDim>;
+using FrameReceiver = FrameReceiverT<Profile>;
+}  // namespace cartpole
 
 template <class S>
 struct CartpoleNetworks {
@@ -24,7 +44,7 @@ struct CartpoleNetworks {
 };
 
 template <class S>
-using CartpoleControlStep = ControlStep<CartpoleActor<S>, CartpoleVe<S>, CartpoleFallback<S>>;
+using CartpoleControlStep = cartpole::ControlStep<CartpoleActor<S>, CartpoleVe<S>, CartpoleFallback<S>>;
 
 // Parses and loads actor, VE and fallback all-or-nothing.
 template <class S>
@@ -45,7 +65,7 @@ Status load_cartpole_networks(std::span<const std::byte> blob, CartpoleNetworks<
 // parse_blob's metadata ranges keep period × horizon far below 2^32; the
 // 64-bit arithmetic and saturation here only guard metadata that did not come
 // through the reader, so a horizon can never wrap to a short one.
-constexpr ControlConfig configure_from_blob(ControlConfig cfg, const BlobMetadata& m) {
+constexpr cartpole::ControlConfig configure_from_blob(cartpole::ControlConfig cfg, const BlobMetadata& m) {
   constexpr std::uint64_t kMaxTicks = 0xFFFFFFFFu;
   auto saturated = [](std::uint64_t v) { return static_cast<std::uint32_t>(v < kMaxTicks ? v : kMaxTicks); };
   if (m.control_period_us != 0) cfg.period_ticks = m.control_period_us;

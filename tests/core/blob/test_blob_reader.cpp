@@ -10,7 +10,7 @@
 
 #include "core/blob/blob_reader.hpp"
 #include "core/base/crc32.hpp"
-#include "tests/core/test_blob_builder.hpp"
+#include "tests/core/blob/test_blob_builder.hpp"
 
 namespace imbrt {
 namespace {

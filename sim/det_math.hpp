@@ -5,7 +5,7 @@
 // implementations at run time by CPU (FMA or not), which made training
 // trajectories differ between two x86-64 machines running one binary.
 // Accuracy: a few ulp over the ranges the plant, the trainer and the fault
-// injectors use; tests/train/det_math_test.cpp checks it against libm.
+// injectors use; tests/sim/det_math_test.cpp checks it against libm.
 #include <cmath>
 #include <cstdint>
 #include <limits>

@@ -7,9 +7,9 @@
 
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
-#include "core/models/cartpole.hpp"
+#include "core/plants/cartpole/profile.hpp"
 #include "targets/mps2/selftest_corruption.hpp"
-#include "tests/core/test_blob_builder.hpp"
+#include "tests/core/blob/test_blob_builder.hpp"
 
 namespace imbrt {
 namespace {

@@ -6,7 +6,7 @@
 #include <limits>
 #include <random>
 
-#include "tools/plant/det_math.hpp"
+#include "sim/det_math.hpp"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // Bounded work: 100,000 control steps under faults (dropouts, NaN bursts,
 // stuck values, blackouts, lost commands) make no heap allocation, on the
-// product's own networks (core/models/cartpole.hpp) loaded from the committed
+// product's own networks (core/plants/cartpole/profile.hpp) loaded from the committed
 // blobs, float and Fixed16. tests/core/allocation_counter.cpp counts every
 // malloc-family call and so every operator new; the sanitizer build cannot
 // count, and there the test skips, saying so.
@@ -15,11 +15,12 @@
 #include <string>
 #include <vector>
 
-#include "core/control/cartpole_runtime.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 #include "core/control/strategy.hpp"
 #include "tests/core/allocation_counter.hpp"
 
 namespace imbrt {
+using namespace cartpole;  // the plant these tests run
 namespace {
 
 using test::allocations;

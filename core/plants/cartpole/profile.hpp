@@ -1,0 +1,76 @@
+#pragma once
+// The cart-pole plant profile: every fact the generic control code
+// (core/control/) and the host tools need about this plant, in one place.
+// A second plant is a second folder next to this one with the same members.
+#include <array>
+#include <cstdint>
+
+#include "core/nn/dense.hpp"
+#include "core/nn/mlp.hpp"
+
+namespace imbrt {
+
+// The compiled network shapes the cart-pole product ships
+// (docs/architecture.md, "core/ contracts"). S is float or Fixed16.
+
+// 4 (x, x_dot, theta, theta_dot) -> 64 ReLU -> 64 ReLU -> 1 tanh: action in
+// [-1, 1]; force = action_scale · action.
+template <class S>
+using CartpoleActor = MlpT<S, DenseT<S, 4, 64, Activation::relu>, DenseT<S, 64, 64, Activation::relu>,
+                           DenseT<S, 64, 1, Activation::tanh>>;
+
+// 5 (x, x_dot, theta, theta_dot, a) -> 64 ReLU -> 64 ReLU -> 4 identity,
+// residual: predicts s' = s + delta.
+template <class S>
+using CartpoleVe = ResidualMlpT<S, DenseT<S, 5, 64, Activation::relu>, DenseT<S, 64, 64, Activation::relu>,
+                                DenseT<S, 64, 4, Activation::identity>>;
+
+// 4 -> 1 identity: linear state feedback (LQR gains), output in action units.
+template <class S>
+using CartpoleFallback = MlpT<S, DenseT<S, 4, 1, Activation::identity>>;
+
+namespace cartpole {
+
+struct Profile {
+  static constexpr int kStateDim = 4;
+  using State = std::array<float, kStateDim>;
+  // Named components of the state vector.
+  static constexpr int kX = 0, kXDot = 1, kTheta = 2, kThetaDot = 3;
+  // Safe stop brakes on this component: command = −brake_gain · state[kBrakeIndex].
+  static constexpr int kBrakeIndex = kXDot;
+  static constexpr std::uint32_t kControlPeriodUs = 20000;  // 50 Hz, the plant's integration step
+  static constexpr const char* kPlantId = "cartpole";
+
+  // Boxes around the upright equilibrium, |component| ≤ bound. Velocity bounds
+  // that should not trigger are simply large.
+  static constexpr State kGuardAbs{1.8f, 1e6f, 0.15f, 1e6f};     // leave it → fallback (performance guard)
+  static constexpr State kRecoveryAbs{1.0f, 1.0f, 0.05f, 0.5f};  // back inside → the actor may resume
+  static constexpr State kLimitAbs{2.4f, 1e6f, 0.2095f, 1e6f};   // the plant's own limits → safe stop
+
+  // Sample validation defaults.
+  static constexpr State kSensorRangeAbs{4.8f, 20.0f, 1.6f, 30.0f};      // sensor's physical measuring range
+  static constexpr State kMaxStep{0.3f, 0.6f, 0.15f, 1.0f};              // plausible change per period
+  static constexpr State kResidualAbs{0.02f, 0.08f, 0.02f, 0.08f};       // one-step VE residual bound
+  static constexpr State kDriftAbs{0.06f, 0.25f, 0.03f, 0.25f};          // bound on the leaky residual sum
+
+  template <class S>
+  using Actor = CartpoleActor<S>;
+  template <class S>
+  using Ve = CartpoleVe<S>;
+  template <class S>
+  using Fallback = CartpoleFallback<S>;
+
+  static_assert(Actor<float>::kIn == kStateDim && Ve<float>::kOut == kStateDim && Ve<float>::kIn == kStateDim + 1);
+};
+
+// The plant's state as the runtime's float vector, from any struct with the
+// four named members (the simulator's CartPoleState, a trace row): the one
+// conversion.
+template <class PlantState>
+constexpr Profile::State to_state(const PlantState& s) {
+  return {static_cast<float>(s.x), static_cast<float>(s.x_dot), static_cast<float>(s.theta),
+          static_cast<float>(s.theta_dot)};
+}
+
+}  // namespace cartpole
+}  // namespace imbrt
