@@ -17,9 +17,9 @@
 #include "blob_test_util.hpp"
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
-#include "core/models/cartpole.hpp"
+#include "core/plants/cartpole/profile.hpp"
 #include "tools/blob/blob_codec.hpp"
-#include "tools/blob/crc32.hpp"
+#include "core/base/crc32.hpp"
 
 namespace {
 
@@ -60,7 +60,7 @@ std::string write_bytes(const std::string& dir, const std::string& name, const s
 }
 
 std::vector<std::uint8_t> with_fixed_crc(std::vector<std::uint8_t> b) {
-  const std::uint32_t crc = imb::crc32_ieee({b.data(), b.size() - 4});
+  const std::uint32_t crc = imbrt::crc32(std::as_bytes(std::span(b).first(b.size() - 4)));
   for (int i = 0; i < 4; ++i) b[b.size() - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
   return b;
 }
@@ -248,7 +248,7 @@ TEST(CliQuantize, CalibrationCsvGivesAValidFixedBlobAndAnErrorReport) {
   EXPECT_TRUE(contains(r.out, "worst |error|")) << r.out;
   imb::HostBlob q;
   ASSERT_EQ(imb::decode_blob(imb::read_file(dir + "/q.imb"), q), imbrt::Status::ok);
-  EXPECT_EQ(q.number_type, imb::NumberType::fixed16);
+  EXPECT_EQ(q.number_type, imbrt::NumberType::fixed16);
 }
 
 TEST(CliInfer, BadFirstRowsEmptyAndHeaderOnlyInputsAreErrors) {
@@ -331,7 +331,7 @@ TEST(CliQuantize, AFailedMeasurementWritesNothing) {
   // quantisation succeeds, measuring the error fails, and OUT must keep its
   // old content.
   const auto dir = blobtest::temp_dir("CliQuantizeUnmeasurable");
-  const auto in = write_bytes(dir, "small.imb", imb::encode_blob(blobtest::make_small_blob(imb::NumberType::float32)));
+  const auto in = write_bytes(dir, "small.imb", imb::encode_blob(blobtest::make_small_blob(imbrt::NumberType::float32)));
   std::ofstream(dir + "/q.imb") << "old";
   const CliRun r = imb("blob quantize '" + in + "' '" + dir + "/q.imb'", dir);
   EXPECT_EQ(r.exit_code, 1);

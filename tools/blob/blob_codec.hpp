@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/status.hpp"
+#include "core/base/status.hpp"
 #include "tools/blob/host_blob.hpp"
 
 namespace imb {
@@ -38,15 +38,5 @@ struct OutputFile {
 // that can leave a subset renamed: each renamed file is still complete).
 void write_files_atomically(const std::vector<OutputFile>& files);
 void write_file(const std::string& path, std::span<const std::uint8_t> bytes);  // one file, atomically
-
-// Sizes fixed by format v1 (docs/blob-format.md).
-inline constexpr std::size_t kHeaderSize = 32;
-inline constexpr std::size_t kMetadataSize = 128;
-inline constexpr std::size_t kPlantIdSize = 16;
-inline constexpr std::size_t kProvenanceSize = 96;
-inline constexpr std::size_t kCrcSize = 4;
-inline constexpr int kMaxNetworks = 8;
-inline constexpr int kMaxLayers = 8;
-inline constexpr int kMaxDim = 256;
 
 }  // namespace imb

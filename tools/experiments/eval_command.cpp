@@ -7,7 +7,7 @@
 #include "tools/blob/blob_codec.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/experiments/report_commands.hpp"
-#include "tools/plant/cartpole.hpp"
+#include "sim/cartpole.hpp"
 
 namespace imb {
 

@@ -10,9 +10,9 @@
 
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
-#include "core/models/cartpole.hpp"
+#include "core/plants/cartpole/profile.hpp"
+#include "sim/cartpole.hpp"
 #include "tools/common/cli_error.hpp"
-#include "tools/plant/cartpole.hpp"
 #include "tools/train/blob_eval.hpp"
 
 namespace imb {

@@ -2,18 +2,25 @@
 
 #include <array>
 #include <stdexcept>
+#include <utility>
+
+#include "core/plants/cartpole/profile.hpp"
 
 namespace imb::train {
 
 namespace {
 
-LayerActivation to_layer_activation(Act a) {
-  switch (a) {
-    case Act::identity: return LayerActivation::identity;
-    case Act::relu: return LayerActivation::relu;
-    case Act::tanh: return LayerActivation::tanh;
-  }
-  return LayerActivation::identity;
+using Plant = imbrt::cartpole::Profile;
+
+// The layer shapes a compiled core model has: what the runtime will load.
+template <class Model>
+std::vector<LayerSpec> compiled_shape() {
+  std::vector<LayerSpec> s;
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    (s.push_back({Model::template Layer<I>::kIn, Model::template Layer<I>::kOut, Model::template Layer<I>::kActivation}),
+     ...);
+  }(std::make_index_sequence<Model::kLayers>{});
+  return s;
 }
 
 std::string describe(const std::vector<LayerSpec>& l) {
@@ -30,12 +37,12 @@ void require_shape(const Mlp& net, const std::vector<LayerSpec>& want, const cha
   if (!same)
     throw std::invalid_argument(std::string("cannot export the ") + what + ": trained shape " +
                                 describe(got) + " is not the product shape " + describe(want) +
-                                " that core/models/cartpole.hpp is compiled for");
+                                " that core/plants/cartpole/profile.hpp compiles");
 }
 
 }  // namespace
 
-HostNetwork to_host_network(const Mlp& net, NetworkRole role) {
+HostNetwork to_host_network(const Mlp& net, Role role) {
   HostNetwork h;
   h.role = role;
   for (int l = 0; l < static_cast<int>(net.layers().size()); ++l) {
@@ -43,7 +50,7 @@ HostNetwork to_host_network(const Mlp& net, NetworkRole role) {
     HostLayer hl;
     hl.in = spec.in;
     hl.out = spec.out;
-    hl.activation = to_layer_activation(spec.act);
+    hl.activation = spec.act;
     const auto w = net.weight(l);
     hl.weight.resize(static_cast<std::size_t>(spec.in) * spec.out);
     for (int o = 0; o < spec.out; ++o)
@@ -61,16 +68,16 @@ HostNetwork to_host_network(const Mlp& net, NetworkRole role) {
 
 HostBlob make_cartpole_blob(const ExportInputs& in) {
   if (in.actor == nullptr) throw std::invalid_argument("cannot export: no actor");
-  require_shape(*in.actor, mlp_shape(4, {64, 64}, 1, Act::tanh), "actor");
+  require_shape(*in.actor, compiled_shape<Plant::Actor<float>>(), "actor");
   HostBlob blob;
   blob.number_type = NumberType::float32;
-  blob.plant_id = "cartpole";
-  blob.control_period_us = 20000;
+  blob.plant_id = Plant::kPlantId;
+  blob.control_period_us = Plant::kControlPeriodUs;
   blob.bridge_horizon_steps = static_cast<std::uint16_t>(in.bridge_horizon_steps);
   blob.action_scale = in.action_scale;
   blob.provenance = in.provenance.substr(0, 96);
 
-  HostNetwork actor = to_host_network(*in.actor, NetworkRole::actor);
+  HostNetwork actor = to_host_network(*in.actor, Role::actor);
   for (int k = 0; k < kObsDim; ++k) {
     actor.input_offset[k] = in.obs_norm.offset[k];
     actor.input_scale[k] = in.obs_norm.scale[k];
@@ -78,9 +85,9 @@ HostBlob make_cartpole_blob(const ExportInputs& in) {
   blob.networks.push_back(std::move(actor));
 
   if (in.ve != nullptr) {
-    require_shape(*in.ve, mlp_shape(5, {64, 64}, 4, Act::identity), "VE");
-    HostNetwork ve = to_host_network(*in.ve, NetworkRole::ve);
-    ve.residual = true;
+    require_shape(*in.ve, compiled_shape<Plant::Ve<float>>(), "VE");
+    HostNetwork ve = to_host_network(*in.ve, Role::ve);
+    ve.residual = Plant::Ve<float>::kResidual;
     for (int k = 0; k < kObsDim; ++k) {
       ve.input_offset[k] = in.obs_norm.offset[k];
       ve.input_scale[k] = in.obs_norm.scale[k];
@@ -89,8 +96,8 @@ HostBlob make_cartpole_blob(const ExportInputs& in) {
     blob.networks.push_back(std::move(ve));
   }
 
-  std::array<float, 4> minus_k{};  // a = -K s
-  for (int k = 0; k < 4; ++k) minus_k[k] = static_cast<float>(-in.lqr_gains[k]);
+  std::array<float, Plant::kStateDim> minus_k{};  // a = -K s
+  for (int k = 0; k < Plant::kStateDim; ++k) minus_k[k] = static_cast<float>(-in.lqr_gains[k]);
   HostNetwork fb = linear_fallback_network(minus_k);
   blob.networks.push_back(std::move(fb));
   return blob;

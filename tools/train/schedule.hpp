@@ -16,7 +16,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "tools/plant/det_math.hpp"
+#include "sim/det_math.hpp"
 #include "tools/train/run_folder_format.hpp"
 
 namespace imb::train {

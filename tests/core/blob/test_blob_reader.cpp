@@ -9,8 +9,8 @@
 #include <limits>
 
 #include "core/blob/blob_reader.hpp"
-#include "core/blob/crc32.hpp"
-#include "tests/core/test_blob_builder.hpp"
+#include "core/base/crc32.hpp"
+#include "tests/core/blob/test_blob_builder.hpp"
 
 namespace imbrt {
 namespace {
