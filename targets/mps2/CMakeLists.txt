@@ -3,12 +3,14 @@
 # Each image is also a ctest test run under QEMU (CMAKE_CROSSCOMPILING_EMULATOR).
 add_library(mps2_startup OBJECT startup.cpp)
 target_link_libraries(mps2_startup PUBLIC imbrt_core)
+target_compile_options(mps2_startup PRIVATE -O2 -fstack-usage -fcallgraph-info=su)
 
 function(imbrt_firmware name)
   add_executable(${name} ${ARGN} $<TARGET_OBJECTS:mps2_startup>)
   set_target_properties(${name} PROPERTIES SUFFIX ".elf")
   target_link_libraries(${name} PRIVATE imbrt_core)
-  target_compile_options(${name} PRIVATE -O2 ${IMBRT_WARNINGS})
+  # .su/.ci files (frame sizes and call graph) for scripts/stack_worst_case.py.
+  target_compile_options(${name} PRIVATE -O2 ${IMBRT_WARNINGS} -fstack-usage -fcallgraph-info=su)
   target_link_options(${name} PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld -Wl,-Map=${name}.map)
   add_custom_command(TARGET ${name} POST_BUILD COMMAND arm-none-eabi-size $<TARGET_FILE:${name}>)
   add_test(NAME ${name} COMMAND ${name})
@@ -52,6 +54,14 @@ if(IMBRT_HOST_IMB)
     DEPENDS ${gen}/trained_fixed.imb ${IMBRT_HOST_IMB} VERBATIM)
   imbrt_firmware(fw_control_loop fw_control_loop.cpp ${gen}/blob_trained_float.c ${gen}/blob_trained_fixed.c)
   target_include_directories(fw_control_loop PRIVATE ${gen})
+
+  # One image per number type, for scripts/cost_report.sh (sizes, stack, step
+  # instructions in every mode); also a ctest: every mode must be reached.
+  foreach(kind float fixed)
+    imbrt_firmware(fw_cost_${kind} fw_cost.cpp ${gen}/blob_trained_${kind}.c)
+    target_include_directories(fw_cost_${kind} PRIVATE ${gen})
+    target_compile_definitions(fw_cost_${kind} PRIVATE IMBRT_COST_FIXED=$<STREQUAL:${kind},fixed>)
+  endforeach()
 
   # Instruction counts need QEMU's -icount: run by scripts/bench_embedded.sh, not ctest.
   imbrt_firmware(fw_bench_inference fw_bench_inference.cpp ${gen}/blob_float.c ${gen}/blob_fixed.c)

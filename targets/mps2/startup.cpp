@@ -1,9 +1,10 @@
 // Reset handler and vector table for QEMU's mps2 boards (Cortex-M3/M4).
 // Copies .data, clears .bss, enables the FPU when there is one, runs static
-// constructors, then main(); every fault exits QEMU with a distinctive code.
+// constructors, then main(); paints the free stack; every fault exits QEMU with a distinctive code.
 #include <cstdint>
 
 #include "targets/mps2/semihosting.hpp"
+#include "targets/mps2/stack_paint.hpp"
 
 extern "C" {
 extern std::uint32_t _data_load, _data_start, _data_end, _bss_start, _bss_end, _stack_top;
@@ -30,6 +31,7 @@ extern "C" [[noreturn]] void reset_handler() {
   std::uint32_t* src = &_data_load;
   for (std::uint32_t* dst = &_data_start; dst < &_data_end;) *dst++ = *src++;
   for (std::uint32_t* dst = &_bss_start; dst < &_bss_end;) *dst++ = 0;
+  mps2::paint_stack();  // so that firmware can measure its stack high-water mark
 #if defined(__ARM_FP)
   // CPACR: full access to CP10/CP11, before the first floating-point instruction.
   *reinterpret_cast<volatile std::uint32_t*>(0xE000ED88) |= (0xFu << 20);

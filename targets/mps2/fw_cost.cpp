@@ -1,0 +1,174 @@
+// What one firmware image costs on the chip, for scripts/cost_report.sh:
+// the runtime with ONE number type (IMBRT_COST_FIXED selects Fixed16), its
+// trained blob in flash, driven through every mode by a scripted sensor
+// sequence. The plant is the VE itself (each good sample is the last step's
+// prediction), so the image holds what a product would and no simulator.
+// Prints, per (mode, verdict) seen,
+// the SysTick ticks of one control step (instructions under -icount) and the
+// stack high-water marks measured by painting. Fails if a mode is never reached.
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <span>
+
+#include "core/control/cartpole_runtime.hpp"
+#include "core/control/strategy.hpp"
+#include "targets/mps2/semihosting.hpp"
+#include "targets/mps2/stack_paint.hpp"
+
+#if IMBRT_COST_FIXED
+#include "blob_trained_fixed.h"
+using Scalar = imbrt::Fixed16;
+#define COST_BLOB blob_trained_fixed
+#define COST_BLOB_LEN blob_trained_fixed_len
+#else
+#include "blob_trained_float.h"
+using Scalar = float;
+#define COST_BLOB blob_trained_float
+#define COST_BLOB_LEN blob_trained_float_len
+#endif
+
+namespace {
+
+volatile std::uint32_t* const kSystCsr = reinterpret_cast<volatile std::uint32_t*>(0xE000E010);
+volatile std::uint32_t* const kSystRvr = reinterpret_cast<volatile std::uint32_t*>(0xE000E014);
+volatile std::uint32_t* const kSystCvr = reinterpret_cast<volatile std::uint32_t*>(0xE000E018);
+
+enum class Feed : std::uint8_t { good, missing, non_finite, out_of_range, stale };
+
+struct Phase {
+  Feed feed;
+  int steps;  // for `missing`: until safe stop, then this many more
+};
+
+// Refused samples first, while the pole is up; then a blackout long enough to
+// pass through bridging, fallback and safe stop; then recovery.
+constexpr std::array<Phase, 9> kScript{{{Feed::good, 30},
+                                        {Feed::non_finite, 1},
+                                        {Feed::good, 10},
+                                        {Feed::out_of_range, 1},
+                                        {Feed::good, 10},
+                                        {Feed::stale, 1},
+                                        {Feed::good, 10},
+                                        {Feed::missing, 3},
+                                        {Feed::good, 60}}};
+constexpr int kMaxBlackout = 1000;  // bounds the `missing` phase
+
+struct Span {
+  std::uint32_t count = 0;
+  std::uint32_t min = std::numeric_limits<std::uint32_t>::max();
+  std::uint32_t max = 0;
+  void add(std::uint32_t t) {
+    ++count;
+    min = t < min ? t : min;
+    max = t > max ? t : max;
+  }
+};
+
+// Step ticks by (mode, verdict).
+std::array<std::array<Span, imbrt::kVerdictCount>, imbrt::kModeCount> spans;
+
+imbrt::CartpoleNetworks<Scalar> nets;  // the weights, copied into RAM by the loader
+
+void write_kv(const char* key, long long value) {
+  mps2::write(key);
+  mps2::write("=");
+  mps2::write_int(value);
+  mps2::write(" ");
+}
+
+imbrt::SensorSample make_sample(Feed feed, const imbrt::StateVector& state, int k, imbrt::Tick now,
+                                const imbrt::ControlConfig& cfg) {
+  imbrt::SensorSample sample;
+  sample.present = feed != Feed::missing;
+  sample.sequence = static_cast<std::uint32_t>(k);
+  sample.stamp = feed == Feed::stale ? now - 2 * cfg.validator.max_age_ticks : now;
+  sample.value = state;
+  if (feed == Feed::non_finite) sample.value[2] = std::numeric_limits<float>::quiet_NaN();
+  if (feed == Feed::out_of_range) sample.value[0] = 2 * cfg.validator.range_abs[0];
+  return sample;
+}
+
+std::uint32_t measure_baseline() {
+  const std::uint32_t before = *kSystCvr;
+  const std::uint32_t after = *kSystCvr;
+  return (before - after) & 0x00FFFFFFu;
+}
+
+int run(const imbrt::ControlConfig& cfg) {
+  imbrt::CartpoleControlStep<Scalar> control(nets.actor, nets.ve, nets.fallback, cfg);
+  imbrt::StateVector plant{0.02f, 0.0f, 0.01f, 0.0f};
+  imbrt::Tick now = 1000;
+  control.reset(now);
+  int k = 0;
+  for (const Phase& phase : kScript) {
+    int remaining = phase.steps;
+    for (int n = 0; n < kMaxBlackout && remaining > 0; ++n, ++k) {
+      const imbrt::SensorSample sample = make_sample(phase.feed, plant, k, now, cfg);
+      const std::uint32_t before = *kSystCvr;
+      const imbrt::StepOutput out = control.step(sample, now);
+      const std::uint32_t ticks = (before - *kSystCvr) & 0x00FFFFFFu;
+      spans[static_cast<int>(out.mode)][static_cast<int>(out.verdict)].add(ticks);
+      plant = out.prediction;  // the VE's prediction from the previous estimate and action
+      now += cfg.period_ticks;
+      if (phase.feed != Feed::missing || out.mode == imbrt::Mode::safe_stop) --remaining;
+    }
+  }
+  return k;
+}
+
+}  // namespace
+
+int main() {
+  *kSystRvr = 0x00FFFFFF;
+  *kSystCvr = 0;
+  *kSystCsr = 0x5;  // processor clock, no interrupt
+  const std::span<const std::byte> bytes{reinterpret_cast<const std::byte*>(COST_BLOB), COST_BLOB_LEN};
+  if (imbrt::load_cartpole_networks(bytes, nets) != imbrt::Status::ok) {
+    mps2::write("cost: blob failed to load\n");
+    return 1;
+  }
+  const std::uint32_t stack_load = mps2::stack_high_water();  // painted at reset
+  const imbrt::ControlConfig cfg = imbrt::apply_strategy(
+      imbrt::configure_from_blob(imbrt::ControlConfig{}, nets.metadata), imbrt::Strategy::ve_bridging);
+
+  mps2::paint_stack();
+  const int steps = run(cfg);
+  const std::uint32_t stack_step = mps2::stack_high_water();
+
+  mps2::write("cost: ");
+  write_kv("steps", steps);
+  write_kv("baseline_ticks", measure_baseline());
+  write_kv("stack_load", stack_load);
+  write_kv("stack_step", stack_step);
+  mps2::write("\n");
+  for (int m = 0; m < imbrt::kModeCount; ++m)
+    for (int v = 0; v < imbrt::kVerdictCount; ++v) {
+      const Span& s = spans[m][v];
+      if (s.count == 0) continue;
+      mps2::write("step,");
+      mps2::write(imbrt::to_string(static_cast<imbrt::Mode>(m)));
+      mps2::write(",");
+      mps2::write(imbrt::to_string(static_cast<imbrt::Verdict>(v)));
+      mps2::write(",");
+      mps2::write_int(s.count);
+      mps2::write(",");
+      mps2::write_int(s.min);
+      mps2::write(",");
+      mps2::write_int(s.max);
+      mps2::write("\n");
+    }
+  // Every mode, and a refused sample, must have been measured.
+  auto seen = [](imbrt::Mode m, imbrt::Verdict v) { return spans[static_cast<int>(m)][static_cast<int>(v)].count > 0; };
+  bool refused = false;
+  for (int m = 0; m < imbrt::kModeCount; ++m)
+    refused = refused || seen(static_cast<imbrt::Mode>(m), imbrt::Verdict::non_finite);
+  const bool ok = seen(imbrt::Mode::nominal, imbrt::Verdict::good) &&
+                  seen(imbrt::Mode::bridging, imbrt::Verdict::missing) &&
+                  seen(imbrt::Mode::fallback, imbrt::Verdict::missing) &&
+                  seen(imbrt::Mode::safe_stop, imbrt::Verdict::missing) && refused;
+  mps2::write(ok ? "cost: ok\n" : "cost: FAILED (a mode was not reached)\n");
+  return ok ? 0 : 1;
+}
