@@ -13,8 +13,8 @@ csv="$out/embedded-inference.csv"
 shift=8  # one instruction = 256 ns of virtual time: M3 soft-float steps (~0.7M instructions) fit SysTick's 24 bits
 echo "cpu,network,number_type,instructions_per_forward,macs,instructions_per_mac" > "$csv"
 
+bash "$root/scripts/embedded.sh" "$imb" >/dev/null || { echo "bench_embedded: scripts/embedded.sh failed" >&2; exit 1; }
 for cpu in m4 m3; do
-  bash "$root/scripts/embedded.sh" "$imb" >/dev/null
   machine=$([ $cpu = m4 ] && echo mps2-an386 || echo mps2-an385)
   core=$([ $cpu = m4 ] && echo cortex-m4 || echo cortex-m3)
   qemu-system-arm -M $machine -cpu $core -icount shift=$shift -display none -monitor none -serial none \
@@ -51,8 +51,13 @@ commit=$(git -C "$root" rev-parse --short HEAD)
   echo "\`control_step\` is one whole step of \`core/control\` while bridging a blackout (\`targets/mps2/fw_control_loop.cpp\`, trained blob):"
   echo "VE + validation + failsafe + actor + LQR fallback + actuator shaping (9,092 MACs)."
   echo
-  echo "| CPU | network | number type | instructions / forward | instructions / MAC |"
-  echo "|---|---|---|---:|---:|"
-  tail -n +2 "$csv" | awk -F, '{ printf "| %s | %s | %s | %s | %s |\n", $1, $2, $3, $4, $6 }'
+  echo "\"before\": \`embedded-inference-before.csv\`, the same benchmark at commit a3be57d, before the kernels of"
+  echo "\`core/nn/dense_f32_vfp.hpp\` (VLDM + VFMA, two rows a pass) and \`core/nn/dense_fixed16_dsp.hpp\` (LDM + SMLAD)."
+  echo
+  echo "| CPU | network | number type | instructions / forward | instructions / MAC | before: instructions / MAC |"
+  echo "|---|---|---|---:|---:|---:|"
+  awk -F, 'NR == FNR { if (FNR > 1) before[$1 "," $2 "," $3] = $6; next }
+           FNR > 1 { b = before[$1 "," $2 "," $3]; printf "| %s | %s | %s | %s | %s | %s |\n", $1, $2, $3, $4, $6, (b == "" ? "–" : b) }' \
+    "$out/embedded-inference-before.csv" "$csv"
 } > "$out/embedded-inference.md"
 cat "$out/embedded-inference.md"

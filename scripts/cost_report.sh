@@ -9,7 +9,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 imb=${1:-}
 if [ -z "$imb" ]; then
-  cmake --preset host -S "$root" >/dev/null
+  (cd "$root" && cmake --preset host >/dev/null)
   cmake --build "$root/build/host" -j2 --target imb
   imb="$root/build/host/bin/imb"
 fi

@@ -6,6 +6,10 @@
 #include "core/nn/eigen.hpp"
 
 #include "core/nn/activation.hpp"
+#if defined(__arm__) && defined(__ARM_FP) && (__ARM_FP & 4) && defined(__ARM_ARCH_ISA_THUMB) && __ARM_ARCH_PROFILE == 'M'
+#include "core/nn/dense_f32_vfp.hpp"
+#define IMBRT_DENSE_F32_VFP 1
+#endif
 
 namespace imbrt {
 
@@ -41,8 +45,19 @@ struct DenseF32 {
   OutVec bias = OutVec::Zero();
 
   void forward(const InVec& x, OutVec& y) const {
+#if defined(IMBRT_DENSE_F32_VFP)
+    if constexpr (kStorage == Eigen::RowMajor || In == 1) {
+      forward_vfp(x, y);
+      return;
+    }
+#endif
     y.noalias() = weight * x;
     y += bias;
+    activate(y);
+  }
+
+ private:
+  static void activate(OutVec& y) {
     if constexpr (Act == Activation::relu) {
       // A plain loop (vectorised by the compiler): Eigen's cwiseMax trips a
       // GCC 12 -Wmaybe-uninitialized false positive in the AVX-512 intrinsics.
@@ -51,6 +66,35 @@ struct DenseF32 {
       y = y.array().tanh().matrix();
     }
   }
+
+#if defined(IMBRT_DENSE_F32_VFP)
+  // Cortex-M with a single-precision FPU: row-major weights, two rows at a
+  // time (dense_f32_vfp.hpp); inputs past the last multiple of 4 by scalar FMAs.
+  void forward_vfp(const InVec& x, OutVec& y) const {
+    constexpr int kBlocked = In / 4 * 4;
+    const float* w = weight.data();
+    const float* xp = x.data();
+    // Bias, tail and ReLU per output while the sum is in a register.
+    auto finish = [&](int o, float acc) {
+      for (int i = kBlocked; i < In; ++i) acc = __builtin_fmaf(w[o * In + i], xp[i], acc);
+      if constexpr (Act == Activation::relu) acc = acc > 0.0f ? acc : 0.0f;
+      return acc;
+    };
+    int o = 0;
+    for (; o + 2 <= Out; o += 2) {
+      float a = bias[o], b = bias[o + 1];
+      if constexpr (kBlocked > 0) vfp::mac_two_rows<kBlocked>(w + o * In, w + (o + 1) * In, xp, a, b);
+      y[o] = finish(o, a);
+      y[o + 1] = finish(o + 1, b);
+    }
+    if constexpr (Out % 2 == 1) {
+      float a = bias[o];
+      if constexpr (kBlocked > 0) a = vfp::mac_row<kBlocked>(w + o * In, xp, a);
+      y[o] = finish(o, a);
+    }
+    if constexpr (Act == Activation::tanh) activate(y);
+  }
+#endif
 };
 
 template <int In, int Out, Activation Act>

@@ -27,19 +27,25 @@
 // every one of 10,000 inputs against its bound. On the cart-pole actor (random
 // weights, test quantizer) the worst bound is 0.018 action units (0.89 % of the
 // action range [-1, 1]) and the worst measured error 8.5e-4 (0.043 %).
-// The kernel is a plain int32 MAC loop over int16 rows: GCC vectorises it on
-// x86 (vpdpwssd with AVX-512 VNNI); on cores with the DSP extension
-// (Cortex-M4/M7) it uses SMLAD explicitly, two MACs per instruction.
+// Kernels: a plain int32 MAC loop over int16 rows (GCC vectorises it on x86,
+// vpdpwssd with AVX-512 VNNI); on cores with the DSP extension (Cortex-M4/M7)
+// dense_fixed16_dsp.hpp, SMLAD on word pairs, four rows sharing each input
+// load. Integer sums are exact and cannot overflow (headroom rule above), so
+// both give the same bits in any order; tests/core/test_golden_vectors.cpp
+// checks the outputs on every architecture against one committed file.
 #include <array>
 #include <cstdint>
 #include <cstring>
-#if defined(__ARM_FEATURE_DSP)
-#include <arm_acle.h>
-#endif
 
 #include "core/nn/activation.hpp"
 #include "core/nn/fixed16.hpp"
 #include "core/nn/tanh_q15.hpp"
+#if defined(__ARM_FEATURE_DSP)
+#include "core/nn/dense_fixed16_dsp.hpp"
+#endif
+#if defined(__ARM_FEATURE_SAT)
+#include <arm_acle.h>
+#endif
 
 namespace imbrt {
 
@@ -80,48 +86,90 @@ struct DenseT<Fixed16, In, Out, Act> {
   }
 
   void forward(const InVec& x, OutVec& y) const {
-    if constexpr (kStride == In) {
-      rows(x.data(), y);
+    // The fast requantisation needs shift >= 2 (the usual case); chosen once a call.
+    if (acc_shift >= 2) {
+      forward_with<true>(x, y);
     } else {
-      std::array<std::int16_t, kStride> padded{};
-      for (int i = 0; i < In; ++i) padded[i] = x[i];
-      rows(padded.data(), y);
+      forward_with<false>(x, y);
     }
   }
 
  private:
-  // bias + sum row[i]·x[i] over kStride (a multiple of 4) int16 pairs. Exact:
-  // the headroom rule bounds every partial sum, so the order does not matter.
-  static std::int32_t dot(const std::int16_t* row, const std::int16_t* x, std::int32_t acc) {
+  template <bool Fast>
+  void forward_with(const InVec& x, OutVec& y) const {
 #if defined(__ARM_FEATURE_DSP)
-    // Cortex-M4/M7: SMLAD does two 16x16 MACs per instruction (GCC does not
-    // emit it from the plain loop); unrolled because -O2 would not.
-#pragma GCC unroll 8
-    for (int i = 0; i < kStride; i += 2) {
-      std::int32_t w2, x2;
-      std::memcpy(&w2, row + i, sizeof w2);
-      std::memcpy(&x2, x + i, sizeof x2);
-      acc = __smlad(w2, x2, acc);
+    // The DSP kernel loads input pairs with LDM/LDRD: word-aligned, padded.
+    alignas(8) std::array<std::int16_t, kStride> xs{};
+    const std::int16_t* xp = x.data();
+    if (kStride != In || reinterpret_cast<std::uintptr_t>(xp) % 4 != 0) {
+      for (int i = 0; i < In; ++i) xs[i] = x[i];
+      xp = xs.data();
     }
-#elif defined(__arm__)
-    // Cortex-M3 and other cores without DSP: one MLA per MAC, unrolled.
-#pragma GCC unroll 8
-    for (int i = 0; i < kStride; ++i) acc += std::int32_t{row[i]} * std::int32_t{x[i]};
+    // Every input is read before y is written, so y may alias x.
+    int o = 0;
+    if constexpr (kStride <= 8) {
+      std::uint32_t xw[kStride / 2];
+      std::memcpy(xw, xp, sizeof xw);
+      for (; o + 2 <= Out; o += 2) {
+        std::int32_t a = bias[o], b = bias[o + 1];
+        dsp::mac_two_short_rows<kStride>(weight.data() + o * kStride, xw, a, b);
+        y[o] = finish<Fast>(a);
+        y[o + 1] = finish<Fast>(b);
+      }
+    } else {
+      for (; o + 2 <= Out; o += 2) {
+        std::int32_t a = bias[o], b = bias[o + 1];
+        dsp::mac_two_rows<kStride>(weight.data() + o * kStride, xp, a, b);
+        y[o] = finish<Fast>(a);
+        y[o + 1] = finish<Fast>(b);
+      }
+    }
+    if constexpr (Out % 2 == 1) y[o] = finish<Fast>(dsp::mac_row<kStride>(weight.data() + o * kStride, xp, bias[o]));
 #else
-    for (int i = 0; i < kStride; ++i) acc += std::int32_t{row[i]} * std::int32_t{x[i]};
+    std::array<std::int32_t, Out> acc;
+    if constexpr (kStride == In) {
+      accumulate(x.data(), acc);
+    } else {
+      std::array<std::int16_t, kStride> padded{};
+      for (int i = 0; i < In; ++i) padded[i] = x[i];
+      accumulate(padded.data(), acc);
+    }
+    // Every input was read above, so y may alias x.
+    for (int o = 0; o < Out; ++o) y[o] = finish<Fast>(acc[o]);
 #endif
-    return acc;
   }
 
-  void rows(const std::int16_t* x, OutVec& y) const {
-    // Results go to a local first: stores into y could alias x (both int16),
-    // which would force x to be reloaded after every row.
-    // Two passes, MACs then requantisation, so each loop vectorises on its own.
-    std::array<std::int32_t, Out> acc;
-    for (int o = 0; o < Out; ++o) acc[o] = dot(weight.data() + o * kStride, x, bias[o]);
-    OutVec result;
-    for (int o = 0; o < Out; ++o) result[o] = activate(fx::rescale_to_16(acc[o], acc_shift));
-    y = result;
+  // Requantisation and activation of one accumulator. The fast form is
+  // bit-identical to rescale_to_16 + activate (fx::round_shift_fast).
+  template <bool Fast>
+  std::int16_t finish(std::int32_t acc) const {
+    if constexpr (!Fast) {
+      return activate(fx::rescale_to_16(acc, acc_shift));
+    } else if constexpr (Act == Activation::relu) {
+      // max(0, saturate16(r)) == clamp(r, 0, 32767) == USAT #15
+      const std::int32_t r = fx::round_shift_fast(acc, acc_shift);
+#if defined(__ARM_FEATURE_SAT)
+      return static_cast<std::int16_t>(__usat(r, 15));
+#else
+      return static_cast<std::int16_t>(r < 0 ? 0 : r > fx::kQ16Max ? fx::kQ16Max : r);
+#endif
+    } else {
+      return activate(fx::saturate16(fx::round_shift_fast(acc, acc_shift)));
+    }
+  }
+
+  // Portable: bias + sum row[i]·x[i] over kStride int16 pairs per row.
+  void accumulate(const std::int16_t* x, std::array<std::int32_t, Out>& acc) const {
+    for (int o = 0; o < Out; ++o) {
+      const std::int16_t* row = weight.data() + o * kStride;
+      std::int32_t a = bias[o];
+#if defined(__arm__)
+      // Cortex-M3 and other cores without DSP: one MLA per MAC, unrolled.
+#pragma GCC unroll 8
+#endif
+      for (int i = 0; i < kStride; ++i) a += std::int32_t{row[i]} * std::int32_t{x[i]};
+      acc[o] = a;
+    }
   }
 
   std::int16_t activate(std::int16_t pre) const {

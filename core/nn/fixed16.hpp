@@ -47,6 +47,12 @@ constexpr std::int16_t rescale_to_16(std::int32_t acc, int shift) {
   return saturate16(rounding_shift(acc, shift));
 }
 
+// rounding_shift(v, shift) in 32 bits for the kernels' hot loop, shift in
+// 2..31: floor((floor(v / 2^(shift-1)) + 1) / 2) == floor((v + 2^(shift-1)) /
+// 2^shift), and v >> (shift-1) <= 2^30 leaves room for the +1 (checked against
+// rounding_shift in tests/core/test_fixed_point.cpp).
+constexpr std::int32_t round_shift_fast(std::int32_t v, int shift) { return ((v >> (shift - 1)) + 1) >> 1; }
+
 // A real multiplier r represented as mantissa · 2^-shift, mantissa in
 // [2^30, 2^31) in magnitude: applying it is one 32×32→64 multiply and a
 // rounding shift (the usual integer requantisation trick, cf. TFLM/CMSIS-NN).

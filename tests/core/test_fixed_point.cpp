@@ -37,6 +37,29 @@ TEST(FixedHelpers, RoundingShiftIsRoundToNearestHalfUp) {
   EXPECT_EQ(fx::rounding_shift(3, -4), 48);  // negative shift multiplies
 }
 
+// The kernels' 32-bit rounding shift must give rounding_shift's bits: every
+// shift the kernels use (2..31), random values and the extremes.
+TEST(FixedHelpers, FastRoundingShiftEqualsRoundingShift) {
+  std::mt19937_64 rng(12);
+  std::uniform_int_distribution<std::int32_t> value(std::numeric_limits<std::int32_t>::min(),
+                                                    std::numeric_limits<std::int32_t>::max());
+  constexpr std::int32_t kMin = std::numeric_limits<std::int32_t>::min();
+  constexpr std::int32_t kMax = std::numeric_limits<std::int32_t>::max();
+  for (int shift = 2; shift <= 31; ++shift) {
+    for (std::int32_t v : {kMin, kMin + 1, -1, 0, 1, kMax - 1, kMax}) {
+      ASSERT_EQ(fx::round_shift_fast(v, shift), fx::rounding_shift(v, shift)) << v << " >> " << shift;
+    }
+    for (int n = 0; n < 20000; ++n) {
+      const std::int32_t v = value(rng);
+      ASSERT_EQ(fx::round_shift_fast(v, shift), fx::rounding_shift(v, shift)) << v << " >> " << shift;
+      // Ties: v an odd multiple of 2^(shift-1).
+      const std::int32_t tie = static_cast<std::int32_t>((v >> shift) * (std::int64_t{1} << shift) +
+                                                         (std::int64_t{1} << (shift - 1)));
+      ASSERT_EQ(fx::round_shift_fast(tie, shift), fx::rounding_shift(tie, shift)) << tie << " >> " << shift;
+    }
+  }
+}
+
 TEST(FixedHelpers, SaturationIsSymmetricAndNeverWraps) {
   EXPECT_EQ(fx::rescale_to_16(std::numeric_limits<std::int32_t>::max(), 0), 32767);
   EXPECT_EQ(fx::rescale_to_16(std::numeric_limits<std::int32_t>::min(), 0), -32767);
