@@ -1,3 +1,17 @@
+# Golden vectors (Fixed16 bit for bit on every architecture) and a closed-loop
+# episode: built for the host and for aarch64 (toolchains/aarch64-linux-gnu.cmake,
+# run through qemu-aarch64 as CMAKE_CROSSCOMPILING_EMULATOR).
+foreach(name test_golden_vectors test_closed_loop)
+  add_executable(${name} ${name}.cpp)
+  target_compile_options(${name} PRIVATE ${IMBRT_WARNINGS})
+  target_compile_definitions(${name} PRIVATE IMBRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+  target_link_libraries(${name} PRIVATE imbrt_core GTest::gtest_main)
+  gtest_discover_tests(${name})
+endforeach()
+if(CMAKE_CROSSCOMPILING)
+  return()
+endif()
+
 # core/ cross-compiled for Cortex-M4F and Cortex-M3 and run under QEMU: proves
 # that no host-only code crept into core/ and that firmware links without a heap.
 find_program(ARM_GXX arm-none-eabi-g++)

@@ -1,0 +1,56 @@
+// Fixed16 bit for bit on the microcontroller: the example blob's actor and VE
+// on the golden inputs (tests/embedded/golden_inputs.hpp) must give exactly
+// the outputs committed in tests/data/golden_fixed16.csv, which the host and
+// aarch64 check too (tests/embedded/test_golden_vectors.cpp).
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "blob_fixed.h"
+#include "core/blob/blob_reader.hpp"
+#include "core/blob/load_network.hpp"
+#include "core/models/cartpole.hpp"
+#include "golden_fixed16.h"  // kGoldenActor, kGoldenVe, from tests/data/golden_fixed16.csv
+#include "targets/mps2/semihosting.hpp"
+#include "tests/embedded/golden_inputs.hpp"
+
+namespace {
+
+imbrt::CartpoleActor<imbrt::Fixed16> actor;
+imbrt::CartpoleVe<imbrt::Fixed16> ve;
+
+template <class Net, std::size_t N>
+int mismatches(const Net& net, const std::array<std::array<std::int32_t, Net::kOut>, N>& golden, const char* name) {
+  int bad = 0;
+  for (int v = 0; v < static_cast<int>(N); ++v) {
+    std::array<std::int32_t, Net::kOut> y{};
+    net.forward_q16(imbrt::golden::inputs<Net::kIn>(v), y);
+    if (y != golden[v]) {
+      mps2::write("golden: mismatch ");
+      mps2::write(name);
+      mps2::write(" vector ");
+      mps2::write_int(v);
+      mps2::write("\n");
+      ++bad;
+    }
+  }
+  return bad;
+}
+
+}  // namespace
+
+int main() {
+  imbrt::BlobView view;
+  const std::span<const std::byte> bytes{reinterpret_cast<const std::byte*>(blob_fixed), blob_fixed_len};
+  if (imbrt::parse_blob(bytes, view) != imbrt::Status::ok ||
+      imbrt::load_networks(view, imbrt::LoadTarget{imbrt::Role::actor, actor},
+                           imbrt::LoadTarget{imbrt::Role::ve, ve}) != imbrt::Status::ok) {
+    mps2::write("golden: blob failed to load\n");
+    return 1;
+  }
+  static_assert(kGoldenActor.size() == imbrt::golden::kVectors && kGoldenVe.size() == imbrt::golden::kVectors);
+  const int bad = mismatches(actor, kGoldenActor, "actor") + mismatches(ve, kGoldenVe, "ve");
+  mps2::write(bad == 0 ? "golden: ok (64 vectors bit for bit)\n" : "golden: FAILED\n");
+  return bad == 0 ? 0 : 1;
+}
