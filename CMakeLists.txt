@@ -59,6 +59,26 @@ if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_NAME STREQUAL "Generic")
   return()
 endif()
 
+# Cross build for aarch64 Linux (toolchains/aarch64-linux-gnu.cmake): the
+# core/ tests, the golden vectors and a closed-loop episode, run under
+# qemu-aarch64 by ctest. GoogleTest is built for the target from Debian's sources.
+if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  if(NOT CMAKE_BUILD_TYPE)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+  endif()
+  enable_testing()
+  set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
+  set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+  add_subdirectory(/usr/src/googletest ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL SYSTEM)
+  if(NOT TARGET GTest::gtest_main)
+    add_library(GTest::gtest_main ALIAS gtest_main)
+  endif()
+  include(GoogleTest)
+  add_subdirectory(tests/core)
+  add_subdirectory(tests/embedded)
+  return()
+endif()
+
 if(IMBRT_FUZZ)
   add_subdirectory(tests/fuzz)
   return()

@@ -9,6 +9,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libtomlplusplus-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
   qemu-system-arm
+  g++-aarch64-linux-gnu qemu-user
   clang libclang-rt-14-dev
   gnuplot-nox
 )

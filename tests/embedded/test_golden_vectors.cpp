@@ -1,12 +1,16 @@
-// Fixed16 outputs must be bit-identical on every architecture: the example
+// Fixed16 outputs must be bit-identical on every architecture, float outputs
+// within kFloatTolerance (summation order and FMA contraction differ between
+// kernels and compilers; test_nn_forward bounds float against double at 1e-5
+// relative too). The example
 // blob's actor and VE on the golden inputs (golden_inputs.hpp) against the
 // committed tests/data/golden_fixed16.csv. The same file is compiled into
 // targets/mps2/fw_golden.cpp for the Cortex-M4F and M3; this test runs on
 // x86-64 and, through qemu-aarch64, on aarch64.
-// Regenerate (only when the fixed-point semantics change on purpose):
-//   IMBRT_WRITE_GOLDEN=tests/data/golden_fixed16.csv build/host/bin/test_golden_vectors
+// Regenerate (only when the semantics change on purpose):
+//   IMBRT_WRITE_GOLDEN=tests/data build/host/bin/test_golden_vectors
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -28,6 +32,48 @@ std::vector<std::byte> read_bytes(const std::string& path) {
   std::vector<char> chars((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::vector<std::byte> out(chars.size());
   for (std::size_t i = 0; i < chars.size(); ++i) out[i] = static_cast<std::byte>(chars[i]);
+  return out;
+}
+
+constexpr double kFloatTolerance = 1e-5;  // absolute, plus the same relative to the value
+
+void write_atomically(const std::string& path, const std::string& header, const std::vector<std::string>& lines) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << header << "\n";
+    for (const auto& l : lines) f << l << "\n";
+    ASSERT_TRUE(f.good()) << "cannot write " << tmp;
+  }
+  ASSERT_EQ(std::rename(tmp.c_str(), path.c_str()), 0) << "cannot rename " << tmp << " to " << path;
+}
+
+std::vector<std::string> read_lines(const std::string& path) {
+  std::ifstream f(path);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(f, l);)
+    if (!l.empty() && l[0] != '#') out.push_back(l);
+  return out;
+}
+
+template <class Net>
+std::string float_line(const char* name, const Net& net, int v) {
+  std::array<float, Net::kIn> x{};
+  const auto q = golden::inputs<Net::kIn>(v);
+  for (int j = 0; j < Net::kIn; ++j) x[j] = fx::q16_to_float(q[j]);
+  std::array<float, Net::kOut> y{};
+  net.forward(x, y);
+  std::ostringstream s;
+  s.precision(9);
+  s << name << "," << v;
+  for (float f : y) s << "," << f;
+  return s.str();
+}
+
+std::vector<double> numbers(const std::string& l) {
+  std::vector<double> out;
+  std::istringstream s(l.substr(l.find(',') + 1));
+  for (std::string cell; std::getline(s, cell, ',');) out.push_back(std::stod(cell));
   return out;
 }
 
@@ -54,24 +100,42 @@ TEST(GoldenVectors, Fixed16OutputsEqualTheCommittedFile) {
   for (int v = 0; v < golden::kVectors; ++v) computed.push_back(line("actor", actor, v));
   for (int v = 0; v < golden::kVectors; ++v) computed.push_back(line("ve", ve, v));
 
-  if (const char* out = std::getenv("IMBRT_WRITE_GOLDEN")) {
-    const std::string tmp = std::string(out) + ".tmp";
-    {
-      std::ofstream f(tmp);
-      f << "# network,vector,outputs (Q16.16) of tests/data/example_actor_fixed.imb on golden_inputs.hpp\n";
-      for (const auto& l : computed) f << l << "\n";
-      ASSERT_TRUE(f.good()) << "cannot write " << tmp;
-    }
-    ASSERT_EQ(std::rename(tmp.c_str(), out), 0) << "cannot rename " << tmp << " to " << out;
+  const char* dir = std::getenv("IMBRT_WRITE_GOLDEN");
+  if (dir) {
+    write_atomically(std::string(dir) + "/golden_fixed16.csv",
+                     "# network,vector,outputs (Q16.16) of tests/data/example_actor_fixed.imb on "
+                     "tests/embedded/golden_inputs.hpp",
+                     computed);
   }
-
-  std::ifstream f(std::string(IMBRT_TEST_DATA_DIR) + "/golden_fixed16.csv");
-  ASSERT_TRUE(f.good()) << "tests/data/golden_fixed16.csv missing";
-  std::vector<std::string> expected;
-  for (std::string l; std::getline(f, l);)
-    if (!l.empty() && l[0] != '#') expected.push_back(l);
-  ASSERT_EQ(expected.size(), computed.size());
+  const auto expected = read_lines(std::string(IMBRT_TEST_DATA_DIR) + "/golden_fixed16.csv");
+  ASSERT_EQ(expected.size(), computed.size()) << "tests/data/golden_fixed16.csv missing or stale";
   for (std::size_t i = 0; i < computed.size(); ++i) EXPECT_EQ(computed[i], expected[i]) << "line " << i + 2;
+}
+
+TEST(GoldenVectors, FloatOutputsWithinToleranceOfTheCommittedFile) {
+  const auto blob = read_bytes(std::string(IMBRT_TEST_DATA_DIR) + "/example_actor_float.imb");
+  BlobView view;
+  ASSERT_EQ(parse_blob(blob, view), Status::ok);
+  static CartpoleActor<float> actor;
+  static CartpoleVe<float> ve;
+  ASSERT_EQ(load_networks(view, LoadTarget{Role::actor, actor}, LoadTarget{Role::ve, ve}), Status::ok);
+  std::vector<std::string> computed;
+  for (int v = 0; v < golden::kVectors; ++v) computed.push_back(float_line("actor", actor, v));
+  for (int v = 0; v < golden::kVectors; ++v) computed.push_back(float_line("ve", ve, v));
+  if (const char* dir = std::getenv("IMBRT_WRITE_GOLDEN")) {
+    write_atomically(std::string(dir) + "/golden_float.csv",
+                     "# network,vector,outputs of tests/data/example_actor_float.imb on the golden inputs as floats",
+                     computed);
+  }
+  const auto expected = read_lines(std::string(IMBRT_TEST_DATA_DIR) + "/golden_float.csv");
+  ASSERT_EQ(expected.size(), computed.size()) << "tests/data/golden_float.csv missing or stale";
+  for (std::size_t i = 0; i < computed.size(); ++i) {
+    const auto got = numbers(computed[i]);
+    const auto want = numbers(expected[i]);
+    ASSERT_EQ(got.size(), want.size()) << "line " << i + 2;
+    for (std::size_t k = 0; k < got.size(); ++k)
+      EXPECT_NEAR(got[k], want[k], kFloatTolerance * (1.0 + std::abs(want[k]))) << "line " << i + 2;
+  }
 }
 
 }  // namespace
