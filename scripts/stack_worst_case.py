@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Worst-case stack depth of a firmware image, from GCC's call graph.
 
-  scripts/stack_worst_case.py ELF --ci DIR [--ci DIR...] --root REGEX [--root REGEX...]
+  scripts/stack_worst_case.py ELF --ci DIR [--ci DIR...] --root REGEX [--root REGEX...] [--max BYTES]
 
 Reads every .ci file under each DIR (GCC -fcallgraph-info=su: frame sizes and
 call edges per function), adds the functions the compiler did not see
@@ -167,9 +167,15 @@ def main():
     ap.add_argument("elf")
     ap.add_argument("--ci", action="append", required=True)
     ap.add_argument("--root", action="append", required=True)
+    ap.add_argument("--max", type=int, help="fail (exit 1) if a root's worst case exceeds this many bytes")
     args = ap.parse_args()
+    over = False
     for root, depth, path in analyse(args.elf, args.ci, args.root):
         print(f"{root},{'inlined' if depth is None else depth},{path}")
+        if args.max is not None and depth is not None and depth > args.max:
+            print(f"stack: {root} needs {depth} B, over the budget of {args.max} B", file=sys.stderr)
+            over = True
+    sys.exit(1 if over else 0)
 
 
 if __name__ == "__main__":

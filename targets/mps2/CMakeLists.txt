@@ -76,10 +76,25 @@ if(IMBRT_HOST_IMB)
 
   # One image per number type, for scripts/cost_report.sh (sizes, stack, step
   # instructions in every mode); also a ctest: every mode must be reached.
+  # Budgets (docs/embedded-cost.md): what was measured plus a margin, so that
+  # growth fails the build; the goals are far lower. Static RAM is checked by
+  # the linker (mps2.ld), the stack by the static call graph (a ctest) and by
+  # painting at run time (the image fails if its high-water mark exceeds it).
+  set(ram_budget_float 40960)   # measured 38,128 B (.data + .bss, weights in RAM)
+  set(ram_budget_fixed 24576)   # measured 20,900 B
+  set(stack_budget 5120)        # measured worst case 4,344 B (static = painted)
   foreach(kind float fixed)
     imbrt_firmware(fw_cost_${kind} fw_cost.cpp ${gen}/blob_trained_${kind}.c)
     target_include_directories(fw_cost_${kind} PRIVATE ${gen})
-    target_compile_definitions(fw_cost_${kind} PRIVATE IMBRT_COST_FIXED=$<STREQUAL:${kind},fixed>)
+    target_compile_definitions(fw_cost_${kind} PRIVATE IMBRT_COST_FIXED=$<STREQUAL:${kind},fixed>
+                               IMBRT_STACK_BUDGET=${stack_budget})
+    target_link_options(fw_cost_${kind} PRIVATE -Wl,--defsym=__imbrt_ram_budget=${ram_budget_${kind}}
+                        -Wl,--defsym=__imbrt_stack_budget=${stack_budget})
+    add_test(NAME fw_cost_${kind}_static_stack
+             COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/stack_worst_case.py $<TARGET_FILE:fw_cost_${kind}>
+                     --ci ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/fw_cost_${kind}.dir
+                     --ci ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/mps2_startup.dir
+                     --root ^reset_handler$ --max ${stack_budget})
   endforeach()
 
   # Instruction counts need QEMU's -icount: run by scripts/bench_embedded.sh, not ctest.

@@ -169,6 +169,10 @@ int main() {
                   seen(imbrt::Mode::bridging, imbrt::Verdict::missing) &&
                   seen(imbrt::Mode::fallback, imbrt::Verdict::missing) &&
                   seen(imbrt::Mode::safe_stop, imbrt::Verdict::missing) && refused;
-  mps2::write(ok ? "cost: ok\n" : "cost: FAILED (a mode was not reached)\n");
-  return ok ? 0 : 1;
+  // The stack budget (targets/mps2/CMakeLists.txt), checked where it is used.
+  const bool within_budget = stack_load <= IMBRT_STACK_BUDGET && stack_step <= IMBRT_STACK_BUDGET;
+  if (!within_budget) mps2::write("cost: FAILED (stack above IMBRT_STACK_BUDGET)\n");
+  mps2::write(ok ? "cost: modes reached\n" : "cost: FAILED (a mode was not reached)\n");
+  if (ok && within_budget) mps2::write("cost: ok\n");
+  return ok && within_budget ? 0 : 1;
 }

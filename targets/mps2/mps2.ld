@@ -9,6 +9,10 @@ MEMORY
 
 ENTRY(reset_handler)
 _stack_top = ORIGIN(RAM) + LENGTH(RAM);
+/* Budgets of an image, set per image with -Wl,--defsym (targets/mps2/CMakeLists.txt);
+ * images without one are only bound by the part. */
+PROVIDE(__imbrt_ram_budget = LENGTH(RAM));
+PROVIDE(__imbrt_stack_budget = 8K);
 
 SECTIONS
 {
@@ -34,4 +38,6 @@ SECTIONS
 
   /* At least 8 KiB must remain for the stack. */
   ASSERT(_bss_end + 8K <= _stack_top, "RAM overflow: less than 8 KiB left for the stack")
+  ASSERT(_bss_end - ORIGIN(RAM) <= __imbrt_ram_budget, "RAM budget exceeded: .data + .bss is larger than __imbrt_ram_budget")
+  ASSERT(_bss_end + __imbrt_stack_budget <= _stack_top, "stack budget does not fit in RAM after .bss")
 }
