@@ -29,9 +29,9 @@
 // action range [-1, 1]) and the worst measured error 8.5e-4 (0.043 %).
 // Kernels: a plain int32 MAC loop over int16 rows (GCC vectorises it on x86,
 // vpdpwssd with AVX-512 VNNI); on cores with the DSP extension (Cortex-M4/M7)
-// dense_fixed16_dsp.hpp, SMLAD on word pairs, four rows sharing each input
+// dense_fixed16_dsp.hpp, SMLAD on word pairs, two rows sharing each input
 // load. Integer sums are exact and cannot overflow (headroom rule above), so
-// both give the same bits in any order; tests/core/test_golden_vectors.cpp
+// both give the same bits in any order; tests/embedded/test_golden_vectors.cpp
 // checks the outputs on every architecture against one committed file.
 #include <array>
 #include <cstdint>
@@ -98,14 +98,15 @@ struct DenseT<Fixed16, In, Out, Act> {
   template <bool Fast>
   void forward_with(const InVec& x, OutVec& y) const {
 #if defined(__ARM_FEATURE_DSP)
-    // The DSP kernel loads input pairs with LDM/LDRD: word-aligned, padded.
+    // The DSP kernel loads input pairs with LDM/LDRD: word-aligned, padded,
+    // and a copy when y is x (outputs are written while inputs are still read).
     alignas(8) std::array<std::int16_t, kStride> xs{};
     const std::int16_t* xp = x.data();
-    if (kStride != In || reinterpret_cast<std::uintptr_t>(xp) % 4 != 0) {
+    if (kStride != In || reinterpret_cast<std::uintptr_t>(xp) % 4 != 0 ||
+        static_cast<const void*>(xp) == static_cast<const void*>(y.data())) {
       for (int i = 0; i < In; ++i) xs[i] = x[i];
       xp = xs.data();
     }
-    // Every input is read before y is written, so y may alias x.
     int o = 0;
     if constexpr (kStride <= 8) {
       std::uint32_t xw[kStride / 2];
