@@ -3,12 +3,14 @@
 # Each image is also a ctest test run under QEMU (CMAKE_CROSSCOMPILING_EMULATOR).
 add_library(mps2_startup OBJECT startup.cpp)
 target_link_libraries(mps2_startup PUBLIC imbrt_core)
+target_compile_options(mps2_startup PRIVATE -O2 -fstack-usage -fcallgraph-info=su)
 
 function(imbrt_firmware name)
   add_executable(${name} ${ARGN} $<TARGET_OBJECTS:mps2_startup>)
   set_target_properties(${name} PROPERTIES SUFFIX ".elf")
   target_link_libraries(${name} PRIVATE imbrt_core)
-  target_compile_options(${name} PRIVATE -O2 ${IMBRT_WARNINGS})
+  # .su/.ci files (frame sizes and call graph) for scripts/stack_worst_case.py.
+  target_compile_options(${name} PRIVATE -O2 ${IMBRT_WARNINGS} -fstack-usage -fcallgraph-info=su)
   target_link_options(${name} PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld -Wl,-Map=${name}.map)
   add_custom_command(TARGET ${name} POST_BUILD COMMAND arm-none-eabi-size $<TARGET_FILE:${name}>)
   add_test(NAME ${name} COMMAND ${name})
@@ -37,6 +39,25 @@ if(IMBRT_HOST_IMB)
   endforeach()
   list(LENGTH probe_rows probe_count)
   file(WRITE ${gen}/probe_states.h "// Generated from tests/data/probe_states.csv. Do not edit.\n#pragma once\n#include <array>\ninline constexpr std::array<std::array<float, 4>, ${probe_count}> kProbes{{\n${probe_init}}};\n")
+  # Fixed16 golden vectors, the same file the host and aarch64 tests read.
+  set(golden_csv ${PROJECT_SOURCE_DIR}/tests/data/golden_fixed16.csv)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${golden_csv})
+  file(STRINGS ${golden_csv} golden_rows REGEX "^(actor|ve),")
+  set(golden_actor "")
+  set(golden_ve "")
+  foreach(row IN LISTS golden_rows)
+    string(REGEX REPLACE "^(actor|ve),[0-9]+," "" outputs "${row}")
+    string(REPLACE "," ", " outputs "${outputs}")
+    if(row MATCHES "^actor,")
+      string(APPEND golden_actor "    {${outputs}},\n")
+    else()
+      string(APPEND golden_ve "    {${outputs}},\n")
+    endif()
+  endforeach()
+  file(WRITE ${gen}/golden_fixed16.h "// Generated from tests/data/golden_fixed16.csv. Do not edit.\n#pragma once\n#include <array>\n#include <cstdint>\ninline constexpr std::array<std::array<std::int32_t, 1>, 32> kGoldenActor{{\n${golden_actor}}};\ninline constexpr std::array<std::array<std::int32_t, 4>, 32> kGoldenVe{{\n${golden_ve}}};\n")
+  imbrt_firmware(fw_golden fw_golden.cpp ${gen}/blob_fixed.c)
+  target_include_directories(fw_golden PRIVATE ${gen})
+
   imbrt_firmware(fw_core_selftest fw_core_selftest.cpp ${gen}/blob_float.c ${gen}/blob_fixed.c)
   target_include_directories(fw_core_selftest PRIVATE ${gen})
   # The trained blob and its fixed-point twin (quantised here by the host imb).
@@ -52,6 +73,29 @@ if(IMBRT_HOST_IMB)
     DEPENDS ${gen}/trained_fixed.imb ${IMBRT_HOST_IMB} VERBATIM)
   imbrt_firmware(fw_control_loop fw_control_loop.cpp ${gen}/blob_trained_float.c ${gen}/blob_trained_fixed.c)
   target_include_directories(fw_control_loop PRIVATE ${gen})
+
+  # One image per number type, for scripts/cost_report.sh (sizes, stack, step
+  # instructions in every mode); also a ctest: every mode must be reached.
+  # Budgets (docs/embedded-cost.md): what was measured plus a margin, so that
+  # growth fails the build; the goals are far lower. Static RAM is checked by
+  # the linker (mps2.ld), the stack by the static call graph (a ctest) and by
+  # painting at run time (the image fails if its high-water mark exceeds it).
+  set(ram_budget_float 40960)   # measured 38,128 B (.data + .bss, weights in RAM)
+  set(ram_budget_fixed 24576)   # measured 20,900 B
+  set(stack_budget 5120)        # measured worst case 4,344 B (static = painted)
+  foreach(kind float fixed)
+    imbrt_firmware(fw_cost_${kind} fw_cost.cpp ${gen}/blob_trained_${kind}.c)
+    target_include_directories(fw_cost_${kind} PRIVATE ${gen})
+    target_compile_definitions(fw_cost_${kind} PRIVATE IMBRT_COST_FIXED=$<STREQUAL:${kind},fixed>
+                               IMBRT_STACK_BUDGET=${stack_budget})
+    target_link_options(fw_cost_${kind} PRIVATE -Wl,--defsym=__imbrt_ram_budget=${ram_budget_${kind}}
+                        -Wl,--defsym=__imbrt_stack_budget=${stack_budget})
+    add_test(NAME fw_cost_${kind}_static_stack
+             COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/stack_worst_case.py $<TARGET_FILE:fw_cost_${kind}>
+                     --ci ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/fw_cost_${kind}.dir
+                     --ci ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/mps2_startup.dir
+                     --root ^reset_handler$ --max ${stack_budget})
+  endforeach()
 
   # Instruction counts need QEMU's -icount: run by scripts/bench_embedded.sh, not ctest.
   imbrt_firmware(fw_bench_inference fw_bench_inference.cpp ${gen}/blob_float.c ${gen}/blob_fixed.c)
