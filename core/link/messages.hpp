@@ -1,0 +1,343 @@
+#pragma once
+// The typed messages of the link protocol, one struct per message type
+// (docs/link-protocol.md, section 4). Each has kType, kPayloadBytes (fixed
+// part), write() into a payload buffer and read() from an accepted frame's
+// payload; encode_message / decode_message are the generic entry points.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <utility>
+
+#include "core/blob/byte_io.hpp"
+#include "core/control/sample.hpp"
+#include "core/control/tick.hpp"
+#include "core/link/frame_decoder.hpp"
+#include "core/link/link_format.hpp"
+#include "core/link/link_sender.hpp"
+#include "core/link/wire.hpp"
+
+namespace imbrt::link {
+
+using Payload = std::array<std::byte, kMaxPayloadBytes>;
+
+// A compiled network's shape as HELLO reports it: role (blob role code),
+// layer count and widths (input, then each layer's output).
+struct NetworkShape {
+  static constexpr int kMaxLayers = 8;  // the blob format's limit
+  std::uint8_t role = 0;
+  std::uint8_t layer_count = 0;  // 0: not compiled
+  std::array<std::uint16_t, kMaxLayers + 1> dims{};
+  friend bool operator==(const NetworkShape&, const NetworkShape&) = default;
+};
+
+template <class Model>
+constexpr NetworkShape shape_of(std::uint8_t role) {
+  static_assert(Model::kLayers <= NetworkShape::kMaxLayers);
+  NetworkShape s;
+  s.role = role;
+  s.layer_count = static_cast<std::uint8_t>(Model::kLayers);
+  s.dims[0] = static_cast<std::uint16_t>(Model::kIn);
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    ((s.dims[I + 1] = static_cast<std::uint16_t>(Model::template Layer<I>::kOut)), ...);
+  }(std::make_index_sequence<Model::kLayers>{});
+  return s;
+}
+
+struct HelloMsg {
+  static constexpr MsgType kType = MsgType::hello;
+  static constexpr std::size_t kPayloadBytes = type_info(static_cast<std::uint8_t>(kType)).payload_bytes;
+  static constexpr std::uint8_t kNoNumberType = 0xFF;
+  static constexpr std::size_t kShapeBytes = 2 + 2 * (NetworkShape::kMaxLayers + 1);
+  static constexpr std::size_t kShapesAt = 8, kPlantAt = kShapesAt + 3 * kShapeBytes, kVersionAt = kPlantAt + 16;
+  static_assert(kVersionAt + 4 == kPayloadBytes);
+
+  Role role = Role::host;
+  std::uint8_t number_type = kNoNumberType;
+  std::uint16_t max_frame_bytes = kMaxFrameBytes;
+  std::uint32_t control_period_us = 0;
+  std::array<NetworkShape, 3> networks{};  // actor, VE, fallback
+  std::array<char, 16> plant_id{};
+  std::uint32_t firmware_version = 0;
+
+  std::size_t write(std::span<std::byte> p) const {
+    wire::put_u8(p, 0, static_cast<std::uint8_t>(role));
+    wire::put_u8(p, 1, number_type);
+    wire::put_u16(p, 2, max_frame_bytes);
+    wire::put_u32(p, 4, control_period_us);
+    for (std::size_t n = 0; n < networks.size(); ++n) {
+      const std::size_t at = kShapesAt + n * kShapeBytes;
+      wire::put_u8(p, at, networks[n].role);
+      wire::put_u8(p, at + 1, networks[n].layer_count);
+      for (std::size_t d = 0; d < networks[n].dims.size(); ++d) wire::put_u16(p, at + 2 + 2 * d, networks[n].dims[d]);
+    }
+    for (std::size_t i = 0; i < plant_id.size(); ++i) wire::put_u8(p, kPlantAt + i, static_cast<std::uint8_t>(plant_id[i]));
+    wire::put_u32(p, kVersionAt, firmware_version);
+    return kPayloadBytes;
+  }
+  static bool read(std::span<const std::byte> p, HelloMsg& m) {
+    if (p.size() != kPayloadBytes) return false;
+    m.role = le::u8(p, 0) == 0 ? Role::host : Role::device;
+    m.number_type = le::u8(p, 1);
+    m.max_frame_bytes = le::u16(p, 2);
+    m.control_period_us = le::u32(p, 4);
+    for (std::size_t n = 0; n < m.networks.size(); ++n) {
+      const std::size_t at = kShapesAt + n * kShapeBytes;
+      m.networks[n].role = le::u8(p, at);
+      m.networks[n].layer_count = le::u8(p, at + 1);
+      for (std::size_t d = 0; d < m.networks[n].dims.size(); ++d) m.networks[n].dims[d] = le::u16(p, at + 2 + 2 * d);
+    }
+    for (std::size_t i = 0; i < m.plant_id.size(); ++i) m.plant_id[i] = static_cast<char>(le::u8(p, kPlantAt + i));
+    m.firmware_version = le::u32(p, kVersionAt);
+    return true;
+  }
+};
+
+struct SensorSampleMsg {
+  static constexpr MsgType kType = MsgType::sensor_sample;
+  static constexpr std::size_t kPayloadBytes = type_info(static_cast<std::uint8_t>(kType)).payload_bytes;
+  static_assert(kPayloadBytes == 4 + 4 * kStateDim);
+
+  Tick stamp = 0;
+  StateVector value{};
+
+  std::size_t write(std::span<std::byte> p) const {
+    wire::put_u32(p, 0, stamp);
+    for (int i = 0; i < kStateDim; ++i) wire::put_f32(p, 4 + 4 * static_cast<std::size_t>(i), value[i]);
+    return kPayloadBytes;
+  }
+  static bool read(std::span<const std::byte> p, SensorSampleMsg& m) {
+    if (p.size() != kPayloadBytes) return false;
+    m.stamp = le::u32(p, 0);
+    for (int i = 0; i < kStateDim; ++i) m.value[i] = le::f32(p, 4 + 4 * static_cast<std::size_t>(i));
+    return true;
+  }
+};
+
+struct ActuatorCommandMsg {
+  static constexpr MsgType kType = MsgType::actuator_command;
+  static constexpr std::size_t kPayloadBytes = type_info(static_cast<std::uint8_t>(kType)).payload_bytes;
+
+  Tick tick = 0;
+  std::uint16_t sample_sequence = 0;
+  bool sample_used = false;
+  std::uint8_t mode = 0;
+  float command = 0;
+
+  std::size_t write(std::span<std::byte> p) const {
+    wire::put_u32(p, 0, tick);
+    wire::put_u16(p, 4, sample_used ? sample_sequence : 0);
+    wire::put_u8(p, 6, sample_used ? 1 : 0);
+    wire::put_u8(p, 7, mode);
+    wire::put_f32(p, 8, command);
+    return kPayloadBytes;
+  }
+  static bool read(std::span<const std::byte> p, ActuatorCommandMsg& m) {
+    if (p.size() != kPayloadBytes) return false;
+    m.tick = le::u32(p, 0);
+    m.sample_sequence = le::u16(p, 4);
+    m.sample_used = (le::u8(p, 6) & 1u) != 0;
+    m.mode = le::u8(p, 7);
+    m.command = le::f32(p, 8);
+    return true;
+  }
+};
+
+struct HeartbeatMsg {
+  static constexpr MsgType kType = MsgType::heartbeat;
+  static constexpr std::size_t kPayloadBytes = type_info(static_cast<std::uint8_t>(kType)).payload_bytes;
+
+  Tick tick = 0;
+  std::uint32_t count = 0;
+
+  std::size_t write(std::span<std::byte> p) const {
+    wire::put_u32(p, 0, tick);
+    wire::put_u32(p, 4, count);
+    return kPayloadBytes;
+  }
+  static bool read(std::span<const std::byte> p, HeartbeatMsg& m) {
+    if (p.size() != kPayloadBytes) return false;
+    m.tick = le::u32(p, 0);
+    m.count = le::u32(p, 4);
+    return true;
+  }
+};
+
+struct TelemetryMsg {
+  static constexpr MsgType kType = MsgType::telemetry;
+  static constexpr std::size_t kPayloadBytes = type_info(static_cast<std::uint8_t>(kType)).payload_bytes;
+  static_assert(kPayloadBytes == 28 + 4 * kDropReasonCount);
+
+  std::uint8_t mode = 0;
+  std::uint8_t last_verdict = 0;
+  std::uint32_t steps = 0;
+  std::uint32_t fallback_activations = 0;
+  std::uint32_t safe_stop_activations = 0;
+  std::uint32_t commands_sanitised = 0;
+  std::uint32_t frames_accepted = 0;
+  std::uint32_t idle_delimiters = 0;
+  std::array<std::uint32_t, kDropReasonCount> frames_dropped{};  // by DropReason code − 1
+
+  std::size_t write(std::span<std::byte> p) const {
+    wire::put_u8(p, 0, mode);
+    wire::put_u8(p, 1, last_verdict);
+    wire::put_u16(p, 2, 0);
+    wire::put_u32(p, 4, steps);
+    wire::put_u32(p, 8, fallback_activations);
+    wire::put_u32(p, 12, safe_stop_activations);
+    wire::put_u32(p, 16, commands_sanitised);
+    wire::put_u32(p, 20, frames_accepted);
+    wire::put_u32(p, 24, idle_delimiters);
+    for (std::size_t i = 0; i < frames_dropped.size(); ++i) wire::put_u32(p, 28 + 4 * i, frames_dropped[i]);
+    return kPayloadBytes;
+  }
+  static bool read(std::span<const std::byte> p, TelemetryMsg& m) {
+    if (p.size() != kPayloadBytes) return false;
+    m.mode = le::u8(p, 0);
+    m.last_verdict = le::u8(p, 1);
+    m.steps = le::u32(p, 4);
+    m.fallback_activations = le::u32(p, 8);
+    m.safe_stop_activations = le::u32(p, 12);
+    m.commands_sanitised = le::u32(p, 16);
+    m.frames_accepted = le::u32(p, 20);
+    m.idle_delimiters = le::u32(p, 24);
+    for (std::size_t i = 0; i < m.frames_dropped.size(); ++i) m.frames_dropped[i] = le::u32(p, 28 + 4 * i);
+    return true;
+  }
+};
+
+struct BlobBeginMsg {
+  static constexpr MsgType kType = MsgType::blob_begin;
+  static constexpr std::size_t kPayloadBytes = type_info(static_cast<std::uint8_t>(kType)).payload_bytes;
+
+  std::uint32_t total_length = 0;
+  std::uint32_t blob_crc = 0;
+  std::uint8_t slot = 0;
+
+  std::size_t write(std::span<std::byte> p) const {
+    wire::put_u32(p, 0, total_length);
+    wire::put_u32(p, 4, blob_crc);
+    wire::put_u32(p, 8, slot);  // slot and three reserved zero bytes
+    return kPayloadBytes;
+  }
+  static bool read(std::span<const std::byte> p, BlobBeginMsg& m) {
+    if (p.size() != kPayloadBytes) return false;
+    m.total_length = le::u32(p, 0);
+    m.blob_crc = le::u32(p, 4);
+    m.slot = le::u8(p, 8);
+    return true;
+  }
+};
+
+// `data` views the caller's bytes (write) or the frame's payload (read).
+struct BlobChunkMsg {
+  static constexpr MsgType kType = MsgType::blob_chunk;
+  static constexpr std::size_t kPayloadBytes = kChunkHeaderBytes;  // fixed part
+
+  std::uint32_t offset = 0;
+  std::uint32_t chunk_crc = 0;
+  std::span<const std::byte> data{};
+
+  // Returns 0 if the data is empty or longer than kMaxChunkData.
+  std::size_t write(std::span<std::byte> p) const {
+    if (data.empty() || data.size() > kMaxChunkData || p.size() < kChunkHeaderBytes + data.size()) return 0;
+    wire::put_u32(p, 0, offset);
+    wire::put_u16(p, 4, static_cast<std::uint16_t>(data.size()));
+    wire::put_u16(p, 6, 0);
+    wire::put_u32(p, 8, chunk_crc);
+    for (std::size_t i = 0; i < data.size(); ++i) p[kChunkHeaderBytes + i] = data[i];
+    return kChunkHeaderBytes + data.size();
+  }
+  static bool read(std::span<const std::byte> p, BlobChunkMsg& m) {
+    if (p.size() < kChunkHeaderBytes) return false;
+    const std::size_t n = le::u16(p, 4);
+    if (n < 1 || n > kMaxChunkData || p.size() != kChunkHeaderBytes + n) return false;
+    m.offset = le::u32(p, 0);
+    m.chunk_crc = le::u32(p, 8);
+    m.data = p.subspan(kChunkHeaderBytes, n);
+    return true;
+  }
+};
+
+struct BlobCommitMsg {
+  static constexpr MsgType kType = MsgType::blob_commit;
+  static constexpr std::size_t kPayloadBytes = type_info(static_cast<std::uint8_t>(kType)).payload_bytes;
+
+  std::uint32_t total_length = 0;
+  std::uint32_t blob_crc = 0;
+
+  std::size_t write(std::span<std::byte> p) const {
+    wire::put_u32(p, 0, total_length);
+    wire::put_u32(p, 4, blob_crc);
+    return kPayloadBytes;
+  }
+  static bool read(std::span<const std::byte> p, BlobCommitMsg& m) {
+    if (p.size() != kPayloadBytes) return false;
+    m.total_length = le::u32(p, 0);
+    m.blob_crc = le::u32(p, 4);
+    return true;
+  }
+};
+
+enum class NackReason : std::uint8_t {
+  none = 0,
+  no_session = 1,
+  bad_chunk_crc,
+  bad_offset,
+  bad_blob_crc,
+  truncated,
+  bad_shape,
+  bad_plant,
+  busy,
+  unsupported,
+};
+
+// ACK and NACK share one layout; NACK carries a reason.
+template <MsgType T>
+struct AckLikeMsg {
+  static constexpr MsgType kType = T;
+  static constexpr std::size_t kPayloadBytes = type_info(static_cast<std::uint8_t>(kType)).payload_bytes;
+
+  std::uint8_t acked_type = 0;
+  NackReason reason = NackReason::none;
+  std::uint16_t acked_sequence = 0;
+  std::uint32_t detail = 0;
+
+  std::size_t write(std::span<std::byte> p) const {
+    wire::put_u8(p, 0, acked_type);
+    wire::put_u8(p, 1, static_cast<std::uint8_t>(reason));
+    wire::put_u16(p, 2, acked_sequence);
+    wire::put_u32(p, 4, detail);
+    return kPayloadBytes;
+  }
+  static bool read(std::span<const std::byte> p, AckLikeMsg& m) {
+    if (p.size() != kPayloadBytes) return false;
+    m.acked_type = le::u8(p, 0);
+    m.reason = static_cast<NackReason>(le::u8(p, 1));
+    m.acked_sequence = le::u16(p, 2);
+    m.detail = le::u32(p, 4);
+    return true;
+  }
+};
+using AckMsg = AckLikeMsg<MsgType::ack>;
+using NackMsg = AckLikeMsg<MsgType::nack>;
+
+// Encodes `m` as the sender's next frame. Returns the bytes to send (0: `m`
+// does not encode, e.g. an empty or over-long blob chunk).
+template <class M>
+std::size_t encode_message(LinkSender& sender, const M& m, EncodedFrame& out) {
+  Payload p{};
+  const std::size_t n = m.write(p);
+  if (n == 0) return 0;
+  return sender.encode(M::kType, std::span<const std::byte>(p.data(), n), out);
+}
+
+enum class DecodeStatus : std::uint8_t { ok, wrong_type, bad_length };
+
+template <class M>
+DecodeStatus decode_message(const RawFrame& f, M& out) {
+  if (f.header.type != M::kType) return DecodeStatus::wrong_type;
+  return M::read(f.payload, out) ? DecodeStatus::ok : DecodeStatus::bad_length;
+}
+
+}  // namespace imbrt::link
