@@ -4,15 +4,20 @@
 add_library(mps2_startup OBJECT startup.cpp)
 target_link_libraries(mps2_startup PUBLIC imbrt_core)
 
+# imbrt_firmware(name [NO_TEST] sources...): NO_TEST for firmware that needs a
+# host on its UART (run by tests/hil instead).
 function(imbrt_firmware name)
-  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:mps2_startup>)
+  cmake_parse_arguments(fw "NO_TEST" "" "" ${ARGN})
+  add_executable(${name} ${fw_UNPARSED_ARGUMENTS} $<TARGET_OBJECTS:mps2_startup>)
   set_target_properties(${name} PROPERTIES SUFFIX ".elf")
   target_link_libraries(${name} PRIVATE imbrt_core)
   target_compile_options(${name} PRIVATE -O2 ${IMBRT_WARNINGS})
   target_link_options(${name} PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld -Wl,-Map=${name}.map)
   add_custom_command(TARGET ${name} POST_BUILD COMMAND arm-none-eabi-size $<TARGET_FILE:${name}>)
-  add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 120)
+  if(NOT fw_NO_TEST)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES TIMEOUT 120)
+  endif()
 endfunction()
 
 imbrt_firmware(fw_smoke smoke.cpp)
@@ -52,6 +57,9 @@ if(IMBRT_HOST_IMB)
     DEPENDS ${gen}/trained_fixed.imb ${IMBRT_HOST_IMB} VERBATIM)
   imbrt_firmware(fw_control_loop fw_control_loop.cpp ${gen}/blob_trained_float.c ${gen}/blob_trained_fixed.c)
   target_include_directories(fw_control_loop PRIVATE ${gen})
+  # Lockstep over UART0 with the plant on the host: run by tests/hil (targets/hil).
+  imbrt_firmware(fw_link_loop NO_TEST fw_link_loop.cpp ${gen}/blob_trained_float.c ${gen}/blob_trained_fixed.c)
+  target_include_directories(fw_link_loop PRIVATE ${gen})
 
   # Instruction counts need QEMU's -icount: run by scripts/bench_embedded.sh, not ctest.
   imbrt_firmware(fw_bench_inference fw_bench_inference.cpp ${gen}/blob_float.c ${gen}/blob_fixed.c)

@@ -1,0 +1,59 @@
+// The control loop as a separate device: the trained blob's networks inside
+// core/'s control step, fed over UART0 by the link protocol in lockstep
+// (targets/mps2/link_device.hpp); the plant runs on the host
+// (targets/hil/). Float networks on the Cortex-M4F, fixed point on the
+// FPU-less Cortex-M3. Runs until QEMU is stopped; a blob that fails to load
+// exits with status 2.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "blob_trained_fixed.h"
+#include "blob_trained_float.h"
+#include "core/control/cartpole_runtime.hpp"
+#include "core/control/strategy.hpp"
+#include "targets/mps2/link_device.hpp"
+#include "targets/mps2/semihosting.hpp"
+#include "targets/mps2/uart_cmsdk.hpp"
+
+namespace {
+
+#if defined(__ARM_FP)
+using Scalar = float;
+constexpr std::uint8_t kNumberType = 0;  // blob format: float32
+const unsigned char* const kBlob = blob_trained_float;
+const unsigned int& kBlobLen = blob_trained_float_len;
+#else
+using Scalar = imbrt::Fixed16;
+constexpr std::uint8_t kNumberType = 1;  // blob format: fixed16
+const unsigned char* const kBlob = blob_trained_fixed;
+const unsigned int& kBlobLen = blob_trained_fixed_len;
+#endif
+
+constexpr std::uint32_t kFirmwareVersion = 1;
+constexpr std::uint32_t kBaud = 115200;
+
+imbrt::CartpoleNetworks<Scalar> nets;
+
+}  // namespace
+
+int main() {
+  const std::span<const std::byte> bytes{reinterpret_cast<const std::byte*>(kBlob), kBlobLen};
+  if (imbrt::load_cartpole_networks(bytes, nets) != imbrt::Status::ok) {
+    mps2::write("fw_link_loop: blob failed to load\n");
+    return 2;
+  }
+  const imbrt::ControlConfig cfg = imbrt::apply_strategy(
+      imbrt::configure_from_blob(imbrt::ControlConfig{}, nets.metadata), imbrt::Strategy::ve_bridging);
+  imbrt::CartpoleControlStep<Scalar> step(nets.actor, nets.ve, nets.fallback, cfg);
+
+  mps2::CmsdkUart uart;
+  uart.init(kBaud);
+  using Nets = imbrt::CartpoleNetworks<Scalar>;
+  imbrt::link::LinkDevice device(
+      uart, step,
+      imbrt::link::device_hello<decltype(Nets::actor), decltype(Nets::ve), decltype(Nets::fallback)>(
+          kNumberType, nets.metadata, kFirmwareVersion));
+  device.announce();
+  for (;;) device.poll();
+}

@@ -1,0 +1,182 @@
+#pragma once
+// The device end of the link protocol in lockstep mode (docs/link-protocol.md,
+// HEARTBEAT): samples arrive as SENSOR_SAMPLE frames, each host HEARTBEAT is
+// one control period at its tick — run_cycle over the HAL ports below — and
+// is answered with ACTUATOR_COMMAND, TELEMETRY and the HEARTBEAT echo.
+// Generic over the byte link and the control step, header-only and heap-free,
+// so the firmware runs it on the UART and host tests on a byte queue.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+#include "core/blob/blob_view.hpp"
+#include "core/control/control_step.hpp"
+#include "core/control/sample.hpp"
+#include "core/link/link_receiver.hpp"
+#include "core/link/link_sender.hpp"
+#include "core/link/messages.hpp"
+#include "hal/byte_link.hpp"
+#include "hal/run_cycle.hpp"
+
+namespace imbrt::link {
+
+// The period's clock: the tick of the heartbeat being served.
+struct HeartbeatClock {
+  Tick tick = 0;
+  Tick now() const { return tick; }
+};
+
+// The newest sample accepted since the last period; consumed by read().
+struct StagedSensorPort {
+  SensorSample staged{};
+  void read(SensorSample& out) {
+    out = staged;
+    staged = SensorSample{};
+  }
+};
+
+// The actuator is on the far side of the link: a command handed to the link
+// counts as acknowledged (losses show up on the host, which holds the last one).
+struct LinkActuatorPort {
+  float last = 0;
+  bool write(float command) {
+    last = command;
+    return true;
+  }
+};
+
+struct LastHealthTelemetry {
+  HealthRecord health{};
+  void publish(const HealthRecord& h, const StepOutput&) { health = h; }
+};
+
+template <hal::ByteLink Link, class Step>
+class LinkDevice {
+ public:
+  LinkDevice(Link& link, Step& step, const HelloMsg& hello) : link_(link), step_(step), hello_(hello) {
+    hello_.role = Role::device;
+  }
+
+  // The boot announcement (session 0): tells the host to open a session.
+  void announce() {
+    tx_.start(0);
+    send(hello_);
+  }
+
+  // Serves whatever bytes have arrived; returns after each one.
+  void poll() {
+    std::byte b;
+    if (link_.read(b)) on_byte(b);
+  }
+
+  void on_byte(std::byte b) {
+    const LinkEvent e = rx_.push(b);
+    if (e == LinkEvent::session_opened) {
+      tx_.start(rx_.session());
+      sensor_ = StagedSensorPort{};
+      step_started_ = false;
+      send(hello_);
+      return;
+    }
+    if (e != LinkEvent::frame) return;
+    const RawFrame& f = rx_.frame();
+    switch (f.header.type) {
+      case MsgType::hello: send(hello_); break;  // a retransmission: our answer was lost
+      case MsgType::sensor_sample: stage(f); break;
+      case MsgType::heartbeat: serve_period(f); break;
+      default: send(NackMsg{static_cast<std::uint8_t>(f.header.type), NackReason::unsupported, f.header.sequence, 0});
+    }
+  }
+
+  const LinkCounters& counters() const { return rx_.counters(); }
+  std::uint32_t periods() const { return periods_; }
+
+ private:
+  void stage(const RawFrame& f) {
+    SensorSampleMsg m;
+    if (decode_message(f, m) != DecodeStatus::ok) return;
+    sensor_.staged.present = true;
+    sensor_.staged.sequence = f.header.sequence;
+    sensor_.staged.stamp = m.stamp;
+    sensor_.staged.value = m.value;
+  }
+
+  void serve_period(const RawFrame& f) {
+    HeartbeatMsg hb;
+    if (decode_message(f, hb) != DecodeStatus::ok) return;
+    clock_.tick = hb.tick;
+    if (!step_started_) step_.reset(hb.tick);  // each session is a run of its own
+    step_started_ = true;
+    const bool used = sensor_.staged.present;
+    const std::uint16_t used_sequence = static_cast<std::uint16_t>(sensor_.staged.sequence);
+    const StepOutput out = hal::run_cycle(clock_, sensor_, step_, actuator_, telemetry_);
+    ++periods_;
+
+    ActuatorCommandMsg cmd;
+    cmd.tick = hb.tick;
+    cmd.sample_used = used;
+    cmd.sample_sequence = used_sequence;
+    cmd.mode = static_cast<std::uint8_t>(out.mode);
+    cmd.command = actuator_.last;
+    send(cmd);
+    send(telemetry());
+    send(HeartbeatMsg{hb.tick, periods_});
+  }
+
+  TelemetryMsg telemetry() const {
+    const HealthRecord& h = telemetry_.health;
+    TelemetryMsg t;
+    t.mode = static_cast<std::uint8_t>(h.mode);
+    t.last_verdict = static_cast<std::uint8_t>(h.last_verdict);
+    t.steps = h.steps;
+    t.fallback_activations = h.fallback_activations;
+    t.safe_stop_activations = h.safe_stop_activations;
+    t.commands_sanitised = h.commands_sanitised;
+    t.frames_accepted = rx_.counters().frames_accepted;
+    t.idle_delimiters = rx_.counters().idle_delimiters;
+    t.frames_dropped = rx_.counters().dropped;
+    return t;
+  }
+
+  template <class M>
+  void send(const M& m) {
+    EncodedFrame out;
+    const std::size_t n = encode_message(tx_, m, out);
+    if (n != 0) link_.write(std::span<const std::byte>(out.data(), n));
+  }
+
+  Link& link_;
+  Step& step_;
+  HelloMsg hello_;
+  LinkReceiver rx_{Role::device};
+  LinkSender tx_{};
+  HeartbeatClock clock_{};
+  StagedSensorPort sensor_{};
+  LinkActuatorPort actuator_{};
+  LastHealthTelemetry telemetry_{};
+  bool step_started_ = false;
+  std::uint32_t periods_ = 0;
+};
+
+// HELLO for a cart-pole firmware running networks of scalar S loaded from a blob.
+template <class Actor, class Ve, class Fallback>
+HelloMsg device_hello(std::uint8_t number_type, const BlobMetadata& meta, std::uint32_t firmware_version) {
+  HelloMsg h;
+  h.role = Role::device;
+  h.number_type = number_type;
+  h.control_period_us = meta.control_period_us;
+  h.networks = {shape_of<Actor>(static_cast<std::uint8_t>(imbrt::Role::actor)),
+                shape_of<Ve>(static_cast<std::uint8_t>(imbrt::Role::ve)),
+                shape_of<Fallback>(static_cast<std::uint8_t>(imbrt::Role::fallback))};
+  std::memcpy(h.plant_id.data(), meta.plant_id.data(), h.plant_id.size());
+  h.firmware_version = firmware_version;
+  return h;
+}
+
+static_assert(hal::MonotonicClock<HeartbeatClock>);
+static_assert(hal::SensorPort<StagedSensorPort>);
+static_assert(hal::ActuatorPort<LinkActuatorPort>);
+static_assert(hal::Telemetry<LastHealthTelemetry>);
+
+}  // namespace imbrt::link

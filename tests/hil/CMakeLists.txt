@@ -1,0 +1,31 @@
+# Host-in-the-loop: the lockstep protocol in one process (test_hil), and a
+# 300-step episode with the real firmware under QEMU on each mps2 board
+# (test_hil_qemu; the firmware is cross-built first by scripts/hil_firmware.sh).
+add_executable(test_hil test_hil_lockstep.cpp)
+target_compile_options(test_hil PRIVATE ${IMBRT_WARNINGS})
+target_link_libraries(test_hil PRIVATE imbrt_hil GTest::gtest_main)
+target_compile_definitions(test_hil PRIVATE IMBRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+gtest_discover_tests(test_hil)
+
+find_program(ARM_GXX arm-none-eabi-g++)
+find_program(QEMU_ARM qemu-system-arm)
+if(ARM_GXX AND QEMU_ARM AND TARGET imb)
+  add_executable(test_hil_qemu test_hil_qemu.cpp)
+  target_compile_options(test_hil_qemu PRIVATE ${IMBRT_WARNINGS})
+  target_link_libraries(test_hil_qemu PRIVATE imbrt_hil GTest::gtest_main)
+  foreach(board mps2-an386:m4 mps2-an385:m3)
+    string(REPLACE ":" ";" parts ${board})
+    list(GET parts 0 machine)
+    list(GET parts 1 cpu)
+    set(fw_build ${CMAKE_BINARY_DIR}/hil-firmware/${cpu})
+    add_test(NAME hil_firmware_${cpu}
+             COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/hil_firmware.sh ${cpu} ${fw_build} $<TARGET_FILE:imb>)
+    set_tests_properties(hil_firmware_${cpu} PROPERTIES FIXTURES_SETUP hil_fw_${cpu} LABELS embedded TIMEOUT 600)
+    add_test(NAME hil_episode_${machine} COMMAND test_hil_qemu)
+    set_tests_properties(hil_episode_${machine} PROPERTIES
+      FIXTURES_REQUIRED hil_fw_${cpu} LABELS embedded TIMEOUT 300
+      ENVIRONMENT "IMBRT_HIL_FIRMWARE=${fw_build}/bin/fw_link_loop.elf;IMBRT_HIL_MACHINE=${machine}")
+  endforeach()
+else()
+  message(WARNING "arm-none-eabi-g++, qemu-system-arm or imb missing: host-in-the-loop QEMU tests not added")
+endif()
