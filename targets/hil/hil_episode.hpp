@@ -1,20 +1,36 @@
 #pragma once
 // A host-in-the-loop episode in lockstep (docs/link-protocol.md, HEARTBEAT):
 // the cart-pole plant runs here, the control step on the device at the far
-// end of a byte link. Per period: send the plant's state as SENSOR_SAMPLE and
-// the period's HEARTBEAT, wait for the device's HEARTBEAT echo, apply the
-// ACTUATOR_COMMAND that came with it (none: the actuator holds the last),
-// step the plant. Deterministic: the device's only clock is the heartbeat.
+// end of a byte link. Per period: the plant's state through the scenario's
+// sensor injectors, as SENSOR_SAMPLE through the downlink injector, then the
+// period's HEARTBEAT; the device's frames until its HEARTBEAT echo, its
+// ACTUATOR_COMMAND through the uplink injector; apply the command of this
+// period to the actuator (none: it holds the last), step the plant, and tell
+// the device in the next period which command the actuator took (ACK), so its
+// VE predicts with what was really applied. Heartbeats, ACKs and telemetry
+// are never faulted: they are the simulation's clock, the actuator's
+// feedback and the probe.
+// Deterministic: the device's only clock is the heartbeat, and the injectors
+// draw a fixed number of times per period. The seeds are the in-process
+// campaign's (sensor stream 1, link stream 2, actuator stream 3), so a
+// scenario's sensor, downlink and actuator faults are the same faults there
+// and here.
 // Generic over the link: QemuLink, or a test's in-process device.
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <string>
+#include <vector>
 
+#include "core/link/frame_decoder.hpp"
 #include "core/link/link_receiver.hpp"
 #include "core/link/link_sender.hpp"
 #include "core/link/messages.hpp"
 #include "targets/fault_host/episode.hpp"
+#include "targets/fault_host/host_ports.hpp"
+#include "targets/fault_host/link_injector.hpp"
+#include "targets/fault_host/sensor_injector.hpp"
 #include "tools/plant/cartpole.hpp"
 
 namespace imb::hil {
@@ -26,7 +42,11 @@ struct HilOptions {
   imbrt::Tick start_tick = 0xFFF00000u;  // wraps early on purpose, like the campaign
   int reply_timeout_ms = 10000;          // real time: a device that hangs fails the episode
   int hello_attempts = 3;
+  fault::Scenario scenario{};  // its sensor and actuator faults, and its link faults on the downlink (samples)
+  fault::LinkFaults uplink{};  // faults on the device's commands
 };
+
+using WireFrame = std::vector<std::byte>;  // one encoded frame, both delimiters included
 
 struct HilResult {
   std::string error;  // empty: the episode ran to its end (or the pole fell)
@@ -35,11 +55,15 @@ struct HilResult {
   double worst_theta = 0, worst_x = 0;
   int commands_applied = 0;
   int commands_missing = 0;  // periods without an ACTUATOR_COMMAND of that tick
+  int commands_lost_at_actuator = 0;  // arrived, but the scenario's actuator lost them
   int nonfinite_commands = 0;
   imbrt::link::HelloMsg device_hello{};
   bool announced = false;  // the device's boot announcement was seen
   imbrt::link::TelemetryMsg device{};  // the last telemetry
   imbrt::link::LinkCounters host{};    // the host receiver's counters
+  int samples_sent = 0;                // sensor frames the host sent (before the downlink's faults)
+  int downlink_faulted = 0;            // periods whose sample the downlink injector lost, corrupted, duplicated or held
+  int uplink_faulted = 0;              // the same for the device's commands
 };
 
 template <class Link>
@@ -56,27 +80,48 @@ class HilHost {
     plant::CartPole cartpole(params);
     std::mt19937_64 reset_rng(fault::derive_seed(o_.seed, 0));
     cartpole.reset(reset_rng);
-    double applied = 0;
+    fault::SensorInjector sensor(o_.scenario.sensor, fault::derive_seed(o_.seed, 1));
+    fault::BasicLinkInjector<WireFrame> downlink(o_.scenario.link, fault::derive_seed(o_.seed, 2));
+    uplink_.emplace(o_.uplink, fault::derive_seed(o_.seed, 4));
+    fault::LossyActuatorPort actuator(o_.scenario.actuator.loss_probability, fault::derive_seed(o_.seed, 3));
+    std::optional<imbrt::Tick> acked;  // the command the actuator took last period
     for (int k = 0; k < o_.steps; ++k) {
       const imbrt::Tick tick = o_.start_tick + static_cast<std::uint32_t>(k) * period;
-      const plant::CartPoleState& s = cartpole.state();
-      imbrt::link::SensorSampleMsg sample;
-      sample.stamp = tick;
-      sample.value = {static_cast<float>(s.x), static_cast<float>(s.x_dot), static_cast<float>(s.theta),
-                      static_cast<float>(s.theta_dot)};
-      send(sample);
-      send(imbrt::link::HeartbeatMsg{tick, static_cast<std::uint32_t>(k)});
+      if (acked) {
+        link_.write(wire_frame(imbrt::link::AckMsg{static_cast<std::uint8_t>(imbrt::link::MsgType::actuator_command),
+                                                   imbrt::link::NackReason::none, 0, *acked}));
+        acked.reset();
+      }
+      const fault::SensorEmission e = sensor.emit(k, fault::to_sample(cartpole.state()), tick);
+      std::optional<WireFrame> frame;
+      if (e.sent) {
+        imbrt::link::SensorSampleMsg sample;
+        sample.stamp = e.stamp;
+        sample.value = e.value;
+        frame = wire_frame(sample);
+        ++r.samples_sent;
+      }
+      const fault::BasicLinkDelivery<WireFrame> down = downlink.transmit(frame);
+      if (down.faults != 0) ++r.downlink_faulted;
+      for (const WireFrame& f : down.frames) link_.write(f);
+      link_.write(wire_frame(imbrt::link::HeartbeatMsg{tick, static_cast<std::uint32_t>(k)}));
+      uplink_used_ = false;
       bool commanded = false;
       float command = 0;
       if (!await_period(tick, commanded, command, r)) break;
+      if (!uplink_used_ && uplink_->transmit(std::nullopt).faults != 0) ++r.uplink_faulted;  // one draw set a period
       if (commanded) {
         ++r.commands_applied;
         if (!std::isfinite(command)) ++r.nonfinite_commands;
-        applied = command;
+        if (actuator.write(command)) {
+          acked = tick;
+        } else {
+          ++r.commands_lost_at_actuator;
+        }
       } else {
         ++r.commands_missing;
       }
-      const plant::StepResult sr = cartpole.step(applied);
+      const plant::StepResult sr = cartpole.step(actuator.applied());
       r.worst_theta = std::max(r.worst_theta, std::fabs(cartpole.state().theta));
       r.worst_x = std::max(r.worst_x, std::fabs(cartpole.state().x));
       r.steps = k + 1;
@@ -98,7 +143,7 @@ class HilHost {
     for (int attempt = 0; attempt < o_.hello_attempts; ++attempt) {
       imbrt::link::HelloMsg hello;
       hello.role = imbrt::link::Role::host;
-      send(hello);
+      link_.write(wire_frame(hello));
       if (next_event(o_.reply_timeout_ms, r, [&](imbrt::link::LinkEvent e) {
             return e == imbrt::link::LinkEvent::frame && rx_.frame().header.type == imbrt::link::MsgType::hello;
           })) {
@@ -112,11 +157,12 @@ class HilHost {
     return false;
   }
 
-  // Reads until the device's HEARTBEAT echo of `tick`.
+  // Reads until the device's HEARTBEAT echo of `tick`; the device's command
+  // passes the uplink injector on its way.
   bool await_period(imbrt::Tick tick, bool& commanded, float& command, HilResult& r) {
     using imbrt::link::LinkEvent;
     using imbrt::link::MsgType;
-    return next_event(o_.reply_timeout_ms, r, [&](LinkEvent e) {
+    return next_frame_event(o_.reply_timeout_ms, r, [&](LinkEvent e) {
       if (e == LinkEvent::announced) {
         r.announced = true;
         r.error = "the device restarted mid-episode";
@@ -140,6 +186,45 @@ class HilHost {
     }) && r.error.empty();
   }
 
+  // Like next_event, but cuts the byte stream into frames first, so that an
+  // ACTUATOR_COMMAND (recognised by a probe decoder) goes through the uplink
+  // injector before the receiver sees it, in its place in the stream.
+  template <class Done>
+  bool next_frame_event(int timeout_ms, HilResult& r, Done done) {
+    for (;;) {
+      std::byte b;
+      while (link_.read(b)) {
+        cut_.push_back(b);
+        if (b != std::byte{0}) continue;
+        WireFrame f = std::move(cut_);
+        cut_ = {std::byte{0}};
+        if (f.size() <= 2) continue;  // idle fill
+        for (const WireFrame& g : through_uplink(f, r))
+          for (std::byte x : g) {
+            const imbrt::link::LinkEvent e = rx_.push(x);
+            if (e == imbrt::link::LinkEvent::announced) r.announced = true;
+            if (e != imbrt::link::LinkEvent::none && done(e)) return true;
+          }
+      }
+      if (!link_.wait_readable(timeout_ms)) {
+        r.error = "no answer from the device within " + std::to_string(timeout_ms) + " ms";
+        return false;
+      }
+    }
+  }
+
+  std::vector<WireFrame> through_uplink(const WireFrame& f, HilResult& r) {
+    bool is_command = false;
+    for (std::byte x : f)
+      if (probe_.push(x).step == imbrt::link::FrameStep::frame)
+        is_command = probe_.frame().header.type == imbrt::link::MsgType::actuator_command;
+    if (!is_command || uplink_used_) return {f};
+    uplink_used_ = true;
+    fault::BasicLinkDelivery<WireFrame> d = uplink_->transmit(f);
+    if (d.faults != 0) ++r.uplink_faulted;
+    return std::move(d.frames);
+  }
+
   // Feeds received bytes to the receiver until `done(event)` or the timeout.
   template <class Done>
   bool next_event(int timeout_ms, HilResult& r, Done done) {
@@ -158,16 +243,20 @@ class HilHost {
   }
 
   template <class M>
-  void send(const M& m) {
+  WireFrame wire_frame(const M& m) {
     imbrt::link::EncodedFrame out;
     const std::size_t n = imbrt::link::encode_message(tx_, m, out);
-    link_.write(std::span<const std::byte>(out.data(), n));
+    return WireFrame(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(n));
   }
 
   Link& link_;
   HilOptions o_;
   imbrt::link::LinkReceiver rx_{imbrt::link::Role::host};
   imbrt::link::LinkSender tx_{};
+  imbrt::link::FrameDecoder probe_{imbrt::link::Role::host};  // classifies frames for the uplink injector
+  WireFrame cut_{std::byte{0}};  // the frame being cut from the stream (with a leading delimiter)
+  std::optional<fault::BasicLinkInjector<WireFrame>> uplink_;
+  bool uplink_used_ = false;  // this period's command went through the uplink injector
 };
 
 template <class Link>

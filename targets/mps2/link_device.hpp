@@ -2,7 +2,11 @@
 // The device end of the link protocol in lockstep mode (docs/link-protocol.md,
 // HEARTBEAT): samples arrive as SENSOR_SAMPLE frames, each host HEARTBEAT is
 // one control period at its tick — run_cycle over the HAL ports below — and
-// is answered with ACTUATOR_COMMAND, TELEMETRY and the HEARTBEAT echo.
+// is answered with ACTUATOR_COMMAND, TELEMETRY and the HEARTBEAT echo. The
+// host ACKs (detail = its tick) each command the actuator took; a command
+// not acked by the next period was not applied, and the step is told so
+// before it runs again (acknowledge(false): its VE predicts with the action
+// the actuator really holds).
 // Generic over the byte link and the control step, header-only and heap-free,
 // so the firmware runs it on the UART and host tests on a byte queue.
 #include <array>
@@ -36,8 +40,8 @@ struct StagedSensorPort {
   }
 };
 
-// The actuator is on the far side of the link: a command handed to the link
-// counts as acknowledged (losses show up on the host, which holds the last one).
+// The actuator is on the far side of the link: whether it took the command
+// is known only from the host's ACK in the next period (LinkDevice).
 struct LinkActuatorPort {
   float last = 0;
   bool write(float command) {
@@ -85,6 +89,7 @@ class LinkDevice {
       case MsgType::hello: send(hello_); break;  // a retransmission: our answer was lost
       case MsgType::sensor_sample: stage(f); break;
       case MsgType::heartbeat: serve_period(f); break;
+      case MsgType::ack: take_ack(f); break;
       default: send(NackMsg{static_cast<std::uint8_t>(f.header.type), NackReason::unsupported, f.header.sequence, 0});
     }
   }
@@ -102,12 +107,23 @@ class LinkDevice {
     sensor_.staged.value = m.value;
   }
 
+  void take_ack(const RawFrame& f) {
+    AckMsg a;
+    if (decode_message(f, a) != DecodeStatus::ok) return;
+    if (a.acked_type == static_cast<std::uint8_t>(MsgType::actuator_command) && commanded_ && a.detail == command_tick_)
+      command_acked_ = true;
+  }
+
   void serve_period(const RawFrame& f) {
     HeartbeatMsg hb;
     if (decode_message(f, hb) != DecodeStatus::ok) return;
     clock_.tick = hb.tick;
-    if (!step_started_) step_.reset(hb.tick);  // each session is a run of its own
+    if (!step_started_) {
+      step_.reset(hb.tick);  // each session is a run of its own
+      commanded_ = false;
+    }
     step_started_ = true;
+    if (commanded_ && !command_acked_) step_.acknowledge(false);  // the actuator still holds the one before
     const bool used = sensor_.staged.present;
     const std::uint16_t used_sequence = static_cast<std::uint16_t>(sensor_.staged.sequence);
     const StepOutput out = hal::run_cycle(clock_, sensor_, step_, actuator_, telemetry_);
@@ -120,6 +136,9 @@ class LinkDevice {
     cmd.mode = static_cast<std::uint8_t>(out.mode);
     cmd.command = actuator_.last;
     send(cmd);
+    commanded_ = true;
+    command_acked_ = false;
+    command_tick_ = hb.tick;
     send(telemetry());
     send(HeartbeatMsg{hb.tick, periods_});
   }
@@ -156,6 +175,9 @@ class LinkDevice {
   LinkActuatorPort actuator_{};
   LastHealthTelemetry telemetry_{};
   bool step_started_ = false;
+  bool commanded_ = false;      // a command was sent in this session
+  bool command_acked_ = false;  // … and the host acked it
+  Tick command_tick_ = 0;
   std::uint32_t periods_ = 0;
 };
 

@@ -105,6 +105,94 @@ TEST_F(Lockstep, CleanLinkEpisodeEqualsTheInProcessOne) {
   EXPECT_EQ(in_process.worst_x, r.worst_x);
 }
 
+// Sensor, downlink and actuator faults are drawn from the in-process
+// campaign's seeds, every corrupted, duplicated or overtaken frame is dropped
+// on both paths, and the device learns of a lost command from the missing
+// ACK before its next step, as the in-process step does from its actuator
+// port: so the episodes agree bit for bit there too. (Not under `combined`:
+// there a sample held back one period while the next one is lost arrives
+// alone; in-process it is newer than the last accepted sample and taken,
+// here the period's HEARTBEAT, newer by sequence, came before it and it is
+// dropped as replayed. One sequence space per sender, docs/link-protocol.md.)
+TEST_F(Lockstep, FaultyDownlinkEpisodesEqualTheInProcessOnes) {
+  for (const char* name : {"packet_loss_20", "gilbert_elliott", "duplicate_reorder", "bit_flips", "blackout_025",
+                           "sensor_loss_20", "noise", "stuck", "actuator_loss"}) {
+    SCOPED_TRACE(name);
+    const imb::fault::Scenario s = imb::fault::load_scenario(std::string(IMBRT_SCENARIO_DIR) + "/" + name + ".toml");
+    to_device.clear();
+    to_host.clear();
+    boot();
+    imb::hil::HilOptions o;
+    o.steps = 500;
+    o.seed = 21;
+    o.scenario = s;
+    const imb::hil::HilResult r = imb::hil::run_hil_episode(host_end, o);
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    imb::fault::EpisodeOptions eo;
+    eo.seed = 21;
+    eo.steps = 500;
+    const imb::fault::EpisodeResult in_process = imb::fault::run_episode(*nets, cfg, s, eo);
+    EXPECT_EQ(in_process.steps, r.steps);
+    EXPECT_EQ(in_process.survived, r.survived);
+    EXPECT_EQ(in_process.worst_theta, r.worst_theta);
+    EXPECT_EQ(in_process.worst_x, r.worst_x);
+    EXPECT_EQ(r.uplink_faulted, 0);
+    // Every faulted sample frame is accounted for: lost, or dropped by a reason.
+    const imbrt::link::LinkCounters& c = device->counters();
+    EXPECT_EQ(c.frames_seen, c.frames_accepted + c.dropped_total());
+    if (s.link.bit_flip_probability > 0) {
+      EXPECT_GT(c.dropped_total(), 0u);
+    }
+    if (s.link.duplicate_probability > 0) {
+      EXPECT_GT(c.dropped_by(imbrt::link::DropReason::replayed), 0u);
+    }
+  }
+}
+
+TEST_F(Lockstep, CombinedFaultsSurviveAsInProcess) {
+  const imb::fault::Scenario s = imb::fault::load_scenario(std::string(IMBRT_SCENARIO_DIR) + "/combined.toml");
+  for (std::uint64_t seed : {21u, 22u, 23u}) {
+    to_device.clear();
+    to_host.clear();
+    boot();
+    imb::hil::HilOptions o;
+    o.steps = 1000;
+    o.seed = seed;
+    o.scenario = s;
+    const imb::hil::HilResult r = imb::hil::run_hil_episode(host_end, o);
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    imb::fault::EpisodeOptions eo;
+    eo.seed = seed;
+    eo.steps = 1000;
+    EXPECT_EQ(imb::fault::run_episode(*nets, cfg, s, eo).survived, r.survived) << seed;
+  }
+}
+
+TEST_F(Lockstep, UplinkFaultsHoldTheLastCommand) {
+  imb::hil::HilOptions o;
+  o.steps = 300;
+  o.uplink.loss_probability = 0.10;
+  o.uplink.duplicate_probability = 0.05;
+  o.uplink.reorder_probability = 0.05;
+  o.uplink.bit_flip_probability = 0.05;
+  const imb::hil::HilResult r = imb::hil::run_hil_episode(host_end, o);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_GT(r.uplink_faulted, 0);
+  EXPECT_GT(r.commands_missing, 0);
+  EXPECT_EQ(r.commands_applied + r.commands_missing, r.steps);
+  EXPECT_GT(r.host.dropped_by(imbrt::link::DropReason::replayed), 0u);  // duplicates and overtaken commands
+  EXPECT_EQ(r.host.frames_seen, r.host.frames_accepted + r.host.dropped_total());
+  // The same seed and faults give the same episode.
+  to_device.clear();
+  to_host.clear();
+  step = std::make_unique<Step>(nets->actor, nets->ve, nets->fallback, cfg);
+  boot();
+  const imb::hil::HilResult again = imb::hil::run_hil_episode(host_end, o);
+  EXPECT_EQ(again.steps, r.steps);
+  EXPECT_EQ(again.worst_theta, r.worst_theta);
+  EXPECT_EQ(again.commands_missing, r.commands_missing);
+}
+
 TEST_F(Lockstep, DeviceRestartMidEpisodeIsReported) {
   host_end.reboot_after_bytes = 4000;
   host_end.reboot = [&] {

@@ -47,8 +47,9 @@ TEST(HilQemu, CleanLinkEpisodeSurvivesWithCleanCounters) {
   EXPECT_EQ(r.device.steps, 300u);
   for (std::size_t i = 0; i < r.device.frames_dropped.size(); ++i)
     EXPECT_EQ(r.device.frames_dropped[i], 0u) << to_string(static_cast<imbrt::link::DropReason>(i + 1));
-  // The last telemetry was sent while serving the last heartbeat: HELLO + sample + heartbeat a period.
-  EXPECT_EQ(r.device.frames_accepted, 1u + 2u * 300u);
+  // The last telemetry was sent while serving the last heartbeat: HELLO, a
+  // sample and a heartbeat a period, and the ACK of every command but the last.
+  EXPECT_EQ(r.device.frames_accepted, 1u + 2u * 300u + 299u);
   // The firmware reports what it was compiled for.
   const bool fixed = machine == "mps2-an385";
   EXPECT_EQ(r.device_hello.number_type, fixed ? 1 : 0);
