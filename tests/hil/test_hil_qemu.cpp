@@ -18,15 +18,19 @@ std::string env(const char* name) {
   return v ? v : "";
 }
 
-TEST(HilQemu, CleanLinkEpisodeSurvivesWithCleanCounters) {
-  const std::string firmware = env("IMBRT_HIL_FIRMWARE");
-  const std::string machine = env("IMBRT_HIL_MACHINE");
-  ASSERT_FALSE(firmware.empty() || machine.empty()) << "set IMBRT_HIL_FIRMWARE and IMBRT_HIL_MACHINE";
+imb::hil::QemuOptions qemu_options() {
   imb::hil::QemuOptions q;
-  q.machine = machine;
-  q.cpu = imb::hil::cpu_for_machine(machine);
-  q.firmware = firmware;
-  imb::hil::QemuLink link(q);
+  q.machine = env("IMBRT_HIL_MACHINE");
+  q.firmware = env("IMBRT_HIL_FIRMWARE");
+  q.cpu = imb::hil::cpu_for_machine(q.machine);
+  return q;
+}
+
+TEST(HilQemu, CleanLinkEpisodeSurvivesWithCleanCounters) {
+  ASSERT_FALSE(env("IMBRT_HIL_FIRMWARE").empty() || env("IMBRT_HIL_MACHINE").empty())
+      << "set IMBRT_HIL_FIRMWARE and IMBRT_HIL_MACHINE";
+  const std::string machine = env("IMBRT_HIL_MACHINE");
+  imb::hil::QemuLink link(qemu_options());
 
   imb::hil::HilOptions o;
   o.steps = 300;
@@ -57,6 +61,35 @@ TEST(HilQemu, CleanLinkEpisodeSurvivesWithCleanCounters) {
   EXPECT_EQ(r.device_hello.networks[1], imbrt::link::shape_of<imbrt::CartpoleVe<float>>(2));
   EXPECT_EQ(r.device_hello.networks[2], imbrt::link::shape_of<imbrt::CartpoleFallback<float>>(3));
   EXPECT_STREQ(r.device_hello.plant_id.data(), "cartpole");
+}
+
+// The goal scenario, on a short episode: 10 % frame loss in both
+// directions and a 0.5 s sensor blackout every 4 s (one in 300 steps).
+TEST(HilQemu, LossBothWaysAndBlackoutSurvive) {
+  imb::hil::QemuLink link(qemu_options());
+  imb::hil::HilOptions o;
+  o.steps = 300;
+  o.seed = 12;
+  o.scenario.link.loss_probability = 0.10;
+  o.scenario.sensor.blackout = {100, 25, 200};
+  o.uplink.loss_probability = 0.10;
+  const imb::hil::HilResult r = imb::hil::run_hil_episode(link, o);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  std::cout << env("IMBRT_HIL_MACHINE") << ": steps=" << r.steps << " worst_theta=" << r.worst_theta
+            << " samples_sent=" << r.samples_sent << " downlink_faulted=" << r.downlink_faulted
+            << " uplink_faulted=" << r.uplink_faulted << " commands_missing=" << r.commands_missing
+            << " fallback_activations=" << r.device.fallback_activations << "\n";
+  EXPECT_TRUE(r.survived) << "fell at step " << r.steps;
+  EXPECT_GT(r.downlink_faulted, 0);
+  EXPECT_GT(r.uplink_faulted, 0);
+  EXPECT_EQ(r.commands_missing, r.uplink_faulted);  // loss only: each faulted command is a missing one
+  EXPECT_EQ(r.samples_sent, 300 - 25);
+  // Lost frames never reach a decoder: nothing is dropped, on either side.
+  EXPECT_EQ(r.host.dropped_total(), 0u);
+  std::uint32_t device_drops = 0;
+  for (std::uint32_t d : r.device.frames_dropped) device_drops += d;
+  EXPECT_EQ(device_drops, 0u);
+  EXPECT_EQ(r.device.steps, 300u);
 }
 
 }  // namespace
