@@ -28,7 +28,7 @@ struct LinkCounters {
 enum class LinkEvent : std::uint8_t {
   none,            // mid-frame
   frame,           // an accepted frame of the current session: frame()
-  session_opened,  // device: a new session began with this HELLO: frame()
+  session_opened,  // device: this HELLO opened another session: frame()
   announced,       // host: the device (re)booted and announced itself: frame()
   dropped,         // last_drop() says why
 };

@@ -12,8 +12,8 @@ namespace imbrt::link {
 
 enum class SessionVerdict : std::uint8_t {
   accepted,        // a frame of the current session, newer than the last
-  session_opened,  // device: a host HELLO of a new session (now current)
-  announced,       // host: a device's boot HELLO (session 0): open a new session
+  session_opened,  // device: a host HELLO opened another session (now current)
+  announced,       // host: a device boot HELLO (session 0): open another session
   dropped,         // see `reason`
 };
 
