@@ -31,6 +31,17 @@ std::string cpu_for_machine(const std::string& machine) {
 }
 
 QemuLink::QemuLink(const QemuOptions& o) {
+  try {
+    start(o);
+  } catch (...) {
+    stop();  // a half-started QEMU must not outlive the failure
+    throw;
+  }
+}
+
+QemuLink::~QemuLink() { stop(); }
+
+void QemuLink::start(const QemuOptions& o) {
   if (!std::filesystem::is_regular_file(o.firmware))
     throw std::runtime_error("hil: firmware not found: " + o.firmware.string());
   char tmpl[] = "/tmp/imb-hil-XXXXXX";  // fixed prefix: QEMU's option parser splits paths at commas
@@ -80,17 +91,22 @@ QemuLink::QemuLink(const QemuOptions& o) {
   }
 }
 
-QemuLink::~QemuLink() {
+void QemuLink::stop() {
   if (fd_ >= 0) close(fd_);
   if (listen_fd_ >= 0) close(listen_fd_);
+  fd_ = listen_fd_ = -1;
   if (pid_ > 0 && exit_status() < 0) {
     kill(pid_, SIGTERM);
     int st = 0;
     while (waitpid(pid_, &st, 0) < 0 && errno == EINTR) {
     }
   }
-  std::error_code ec;
-  std::filesystem::remove_all(dir_, ec);
+  pid_ = -1;
+  if (!dir_.empty()) {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+    dir_.clear();
+  }
 }
 
 int QemuLink::exit_status() {

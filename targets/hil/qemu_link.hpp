@@ -46,6 +46,8 @@ class QemuLink {
   int exit_status();
 
  private:
+  void start(const QemuOptions& options);
+  void stop();  // closes the sockets, ends QEMU, removes the folder
   std::vector<std::string> argv_;
   std::filesystem::path dir_;
   int listen_fd_ = -1;

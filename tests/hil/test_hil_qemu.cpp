@@ -63,6 +63,28 @@ TEST(HilQemu, CleanLinkEpisodeSurvivesWithCleanCounters) {
   EXPECT_STREQ(r.device_hello.plant_id.data(), "cartpole");
 }
 
+TEST(HilQemu, MissingFirmwareIsNamed) {
+  imb::hil::QemuOptions q = qemu_options();
+  q.firmware = "/nonexistent/fw.elf";
+  try {
+    imb::hil::QemuLink link(q);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/fw.elf"), std::string::npos) << e.what();
+  }
+}
+
+TEST(HilQemu, QemuThatCannotLoadTheFirmwareIsReported) {
+  imb::hil::QemuOptions q = qemu_options();
+  q.firmware = IMBRT_HIL_NOT_FIRMWARE;  // a text file: QEMU refuses it and exits
+  try {
+    imb::hil::QemuLink link(q);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("exited with status"), std::string::npos) << e.what();
+  }
+}
+
 // The goal scenario, on a short episode: 10 % frame loss in both
 // directions and a 0.5 s sensor blackout every 4 s (one in 300 steps).
 TEST(HilQemu, LossBothWaysAndBlackoutSurvive) {
