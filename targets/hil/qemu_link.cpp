@@ -116,15 +116,20 @@ int QemuLink::exit_status() {
   return status_;
 }
 
-bool QemuLink::read(std::byte& out) {
-  if (in_at_ == in_.size()) {
-    in_.clear();
-    in_at_ = 0;
-    std::byte buf[4096];
-    const ssize_t n = recv(fd_, buf, sizeof buf, MSG_DONTWAIT);
-    if (n <= 0) return false;
-    in_.assign(buf, buf + n);
+bool QemuLink::fill(int flags) {
+  std::byte buf[4096];
+  ssize_t n;
+  while ((n = recv(fd_, buf, sizeof buf, flags)) < 0 && errno == EINTR) {
   }
+  if (n == 0) closed_ = true;  // QEMU has gone
+  if (n <= 0) return false;
+  in_.assign(buf, buf + n);
+  in_at_ = 0;
+  return true;
+}
+
+bool QemuLink::read(std::byte& out) {
+  if (in_at_ == in_.size() && (closed_ || !fill(MSG_DONTWAIT))) return false;
   out = in_[in_at_++];
   return true;
 }
@@ -142,11 +147,12 @@ bool QemuLink::write(std::span<const std::byte> bytes) {
 
 bool QemuLink::wait_readable(int timeout_ms) {
   if (in_at_ < in_.size()) return true;
+  if (closed_) return false;
   pollfd p{fd_, POLLIN, 0};
   int rc;
   while ((rc = poll(&p, 1, timeout_ms)) < 0 && errno == EINTR) {
   }
-  return rc > 0 && (p.revents & POLLIN) != 0;
+  return rc > 0 && fill(MSG_DONTWAIT);  // readable with nothing to read: the end of the stream
 }
 
 }  // namespace imb::hil

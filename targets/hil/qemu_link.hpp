@@ -48,6 +48,7 @@ class QemuLink {
  private:
   void start(const QemuOptions& options);
   void stop();  // closes the sockets, ends QEMU, removes the folder
+  bool fill(int recv_flags);  // replaces the drained input buffer; false on nothing or the end
   std::vector<std::string> argv_;
   std::filesystem::path dir_;
   int listen_fd_ = -1;
@@ -56,6 +57,7 @@ class QemuLink {
   int status_ = -1;
   std::vector<std::byte> in_;
   std::size_t in_at_ = 0;
+  bool closed_ = false;  // the stream has ended
 };
 
 static_assert(imbrt::hal::ByteLink<QemuLink>);

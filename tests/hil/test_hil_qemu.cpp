@@ -74,15 +74,31 @@ TEST(HilQemu, MissingFirmwareIsNamed) {
   }
 }
 
-TEST(HilQemu, QemuThatCannotLoadTheFirmwareIsReported) {
+TEST(HilQemu, MissingQemuIsNamed) {
   imb::hil::QemuOptions q = qemu_options();
-  q.firmware = IMBRT_HIL_NOT_FIRMWARE;  // a text file: QEMU refuses it and exits
+  q.qemu = "/nonexistent/qemu-system-arm";
   try {
     imb::hil::QemuLink link(q);
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("exited with status"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot start /nonexistent/qemu-system-arm"), std::string::npos) << e.what();
   }
+}
+
+// QEMU that gives up (a CPU the board does not have) ends the episode with an
+// error at once instead of hanging it.
+TEST(HilQemu, QemuThatExitsEndsTheEpisodeWithAnError) {
+  imb::hil::QemuOptions q = qemu_options();
+  q.cpu = "cortex-a9";
+  imb::hil::HilResult r;
+  try {
+    imb::hil::QemuLink link(q);
+    r = imb::hil::run_hil_episode(link, imb::hil::HilOptions{});
+  } catch (const std::runtime_error& e) {
+    r.error = e.what();
+  }
+  EXPECT_FALSE(r.error.empty());
+  EXPECT_FALSE(r.survived);
 }
 
 // The goal scenario, on a short episode: 10 % frame loss in both
