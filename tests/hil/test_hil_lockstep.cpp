@@ -193,6 +193,47 @@ TEST_F(Lockstep, UplinkFaultsHoldTheLastCommand) {
   EXPECT_EQ(again.commands_missing, r.commands_missing);
 }
 
+// A host that restarts (a new process, a new nonce) finds the device
+// running: the device adopts the new session, starts a fresh run, and the
+// new episode is a fresh in-process episode, bit for bit; the old session's
+// frames still in flight are refused.
+TEST_F(Lockstep, HostRestartOpensAFreshRunOnTheRunningDevice) {
+  imb::hil::HilOptions first;
+  first.steps = 120;
+  first.seed = 5;
+  first.session_nonce = 0xAAAA0001u;
+  ASSERT_TRUE(imb::hil::run_hil_episode(host_end, first).error.empty());
+  // A frame of the old session, sent just before the host died, arrives late.
+  imbrt::link::LinkSender old_host;
+  old_host.start(first.session_nonce);
+  imbrt::link::EncodedFrame scratch;
+  for (int i = 0; i < 1000; ++i) old_host.encode(imbrt::link::MsgType::heartbeat, {}, scratch);  // its sequence is far ahead
+  const imbrt::link::SensorSampleMsg late{};
+  imbrt::link::EncodedFrame late_frame;
+  const std::size_t n = imbrt::link::encode_message(old_host, late, late_frame);
+
+  imb::hil::HilOptions second;
+  second.steps = 300;
+  second.seed = 11;
+  second.session_nonce = 0xBBBB0002u;
+  const imb::hil::HilResult r = imb::hil::run_hil_episode(host_end, second);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_FALSE(r.announced);  // the device did not restart
+  const std::uint32_t wrong_before = device->counters().dropped_by(imbrt::link::DropReason::wrong_session);
+  to_device.insert(to_device.end(), late_frame.begin(), late_frame.begin() + static_cast<std::ptrdiff_t>(n));
+  while (!to_device.empty()) device->poll();
+  EXPECT_EQ(device->counters().dropped_by(imbrt::link::DropReason::wrong_session), wrong_before + 1);
+
+  imb::fault::EpisodeOptions eo;
+  eo.seed = 11;
+  eo.steps = 300;
+  const imb::fault::EpisodeResult in_process = imb::fault::run_episode(*nets, cfg, imb::fault::Scenario{}, eo);
+  EXPECT_EQ(in_process.steps, r.steps);
+  EXPECT_EQ(in_process.worst_theta, r.worst_theta);
+  EXPECT_EQ(in_process.worst_x, r.worst_x);
+  EXPECT_EQ(r.device.steps, 300u);  // the health record restarted with the run
+}
+
 TEST_F(Lockstep, DeviceRestartMidEpisodeIsReported) {
   host_end.reboot_after_bytes = 4000;
   host_end.reboot = [&] {
