@@ -13,7 +13,7 @@
 #include <limits>
 #include <span>
 
-#include "core/control/cartpole_runtime.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 #include "core/control/strategy.hpp"
 #include "targets/mps2/semihosting.hpp"
 #include "targets/mps2/stack_paint.hpp"
@@ -79,9 +79,9 @@ void write_kv(const char* key, long long value) {
   mps2::write(" ");
 }
 
-imbrt::SensorSample make_sample(Feed feed, const imbrt::StateVector& state, int k, imbrt::Tick now,
-                                const imbrt::ControlConfig& cfg) {
-  imbrt::SensorSample sample;
+imbrt::cartpole::SensorSample make_sample(Feed feed, const imbrt::cartpole::StateVector& state, int k, imbrt::Tick now,
+                                const imbrt::cartpole::ControlConfig& cfg) {
+  imbrt::cartpole::SensorSample sample;
   sample.present = feed != Feed::missing;
   sample.sequence = static_cast<std::uint32_t>(k);
   sample.stamp = feed == Feed::stale ? now - 2 * cfg.validator.max_age_ticks : now;
@@ -97,18 +97,18 @@ std::uint32_t measure_baseline() {
   return (before - after) & 0x00FFFFFFu;
 }
 
-int run(const imbrt::ControlConfig& cfg) {
+int run(const imbrt::cartpole::ControlConfig& cfg) {
   imbrt::CartpoleControlStep<Scalar> control(nets.actor, nets.ve, nets.fallback, cfg);
-  imbrt::StateVector plant{0.02f, 0.0f, 0.01f, 0.0f};
+  imbrt::cartpole::StateVector plant{0.02f, 0.0f, 0.01f, 0.0f};
   imbrt::Tick now = 1000;
   control.reset(now);
   int k = 0;
   for (const Phase& phase : kScript) {
     int remaining = phase.steps;
     for (int n = 0; n < kMaxBlackout && remaining > 0; ++n, ++k) {
-      const imbrt::SensorSample sample = make_sample(phase.feed, plant, k, now, cfg);
+      const imbrt::cartpole::SensorSample sample = make_sample(phase.feed, plant, k, now, cfg);
       const std::uint32_t before = *kSystCvr;
-      const imbrt::StepOutput out = control.step(sample, now);
+      const imbrt::cartpole::StepOutput out = control.step(sample, now);
       const std::uint32_t ticks = (before - *kSystCvr) & 0x00FFFFFFu;
       spans[static_cast<int>(out.mode)][static_cast<int>(out.verdict)].add(ticks);
       plant = out.prediction;  // the VE's prediction from the previous estimate and action
@@ -131,8 +131,8 @@ int main() {
     return 1;
   }
   const std::uint32_t stack_load = mps2::stack_high_water();  // painted at reset
-  const imbrt::ControlConfig cfg = imbrt::apply_strategy(
-      imbrt::configure_from_blob(imbrt::ControlConfig{}, nets.metadata), imbrt::Strategy::ve_bridging);
+  const imbrt::cartpole::ControlConfig cfg = imbrt::apply_strategy(
+      imbrt::configure_from_blob(imbrt::cartpole::ControlConfig{}, nets.metadata), imbrt::Strategy::ve_bridging);
 
   mps2::paint_stack();
   const int steps = run(cfg);

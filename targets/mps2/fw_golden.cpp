@@ -10,7 +10,7 @@
 #include "blob_fixed.h"
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
-#include "core/models/cartpole.hpp"
+#include "core/plants/cartpole/profile.hpp"
 #include "golden_fixed16.h"  // kGoldenActor, kGoldenVe, from tests/data/golden_fixed16.csv
 #include "targets/mps2/semihosting.hpp"
 #include "tests/embedded/golden_inputs.hpp"

@@ -11,12 +11,13 @@
 #include <string>
 #include <vector>
 
-#include "core/control/cartpole_runtime.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 #include "core/control/strategy.hpp"
-#include "tools/plant/cartpole.hpp"
+#include "sim/cartpole.hpp"
 
 namespace imbrt {
 namespace {
+using namespace cartpole;  // the plant this test runs
 
 constexpr int kSteps = 2000;
 constexpr int kBlackoutEvery = 200;

@@ -21,11 +21,12 @@
 
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
-#include "core/models/cartpole.hpp"
+#include "core/plants/cartpole/profile.hpp"
 #include "tests/embedded/golden_inputs.hpp"
 
 namespace imbrt {
 namespace {
+using namespace cartpole;  // the plant these vectors are for
 
 std::vector<std::byte> read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
