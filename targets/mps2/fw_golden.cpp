@@ -1,5 +1,5 @@
 // Fixed16 bit for bit on the microcontroller: the example blob's actor and VE
-// on the golden inputs (tests/embedded/golden_inputs.hpp) must give exactly
+// on the golden inputs (targets/mps2/golden_inputs.hpp) must give exactly
 // the outputs committed in tests/data/golden_fixed16.csv, which the host and
 // aarch64 check too (tests/embedded/test_golden_vectors.cpp).
 #include <array>
@@ -13,7 +13,7 @@
 #include "core/plants/cartpole/profile.hpp"
 #include "golden_fixed16.h"  // kGoldenActor, kGoldenVe, from tests/data/golden_fixed16.csv
 #include "targets/mps2/semihosting.hpp"
-#include "tests/embedded/golden_inputs.hpp"
+#include "targets/mps2/golden_inputs.hpp"
 
 namespace {
 

@@ -22,7 +22,7 @@
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
 #include "core/plants/cartpole/profile.hpp"
-#include "tests/embedded/golden_inputs.hpp"
+#include "targets/mps2/golden_inputs.hpp"
 
 namespace imbrt {
 namespace {
@@ -105,7 +105,7 @@ TEST(GoldenVectors, Fixed16OutputsEqualTheCommittedFile) {
   if (dir) {
     write_atomically(std::string(dir) + "/golden_fixed16.csv",
                      "# network,vector,outputs (Q16.16) of tests/data/example_actor_fixed.imb on "
-                     "tests/embedded/golden_inputs.hpp",
+                     "targets/mps2/golden_inputs.hpp",
                      computed);
   }
   const auto expected = read_lines(std::string(IMBRT_TEST_DATA_DIR) + "/golden_fixed16.csv");

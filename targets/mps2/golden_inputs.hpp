@@ -1,5 +1,5 @@
 #pragma once
-// The inputs of the Fixed16 golden vectors (tests/data/golden_fixed16.csv):
+// The inputs of the Fixed16 golden vectors (with the firmware, which may not include tests/) (tests/data/golden_fixed16.csv):
 // Q16.16 physical values from a fixed integer recurrence, so that every
 // architecture derives the same inputs without floating point. Each vector
 // is one forward_q16 of the example blob's actor (4 inputs) or VE (5).
