@@ -10,7 +10,7 @@
 #include "core/base/crc32.hpp"
 #include "core/link/cobs.hpp"
 #include "core/link/link_format.hpp"
-#include "core/link/wire.hpp"
+#include "core/base/byte_io.hpp"
 
 namespace imbrt::link {
 
@@ -19,12 +19,12 @@ namespace imbrt::link {
 inline std::size_t seal_frame(const FrameHeader& h, std::span<const std::byte> payload, std::span<std::byte> out) {
   const std::size_t n = kHeaderBytes + payload.size() + kCrcBytes;
   if (n > kMaxFrameBytes || out.size() < n) return 0;
-  wire::put_u8(out, 0, h.version);
-  wire::put_u8(out, 1, static_cast<std::uint8_t>(h.type));
-  wire::put_u16(out, 2, h.sequence);
-  wire::put_u32(out, 4, h.session);
+  le::put_u8(out, 0, h.version);
+  le::put_u8(out, 1, static_cast<std::uint8_t>(h.type));
+  le::put_u16(out, 2, h.sequence);
+  le::put_u32(out, 4, h.session);
   for (std::size_t i = 0; i < payload.size(); ++i) out[kHeaderBytes + i] = payload[i];
-  wire::put_u32(out, n - kCrcBytes, crc32(out.first(n - kCrcBytes)));
+  le::put_u32(out, n - kCrcBytes, crc32(out.first(n - kCrcBytes)));
   return n;
 }
 

@@ -14,7 +14,7 @@
 #include "core/link/frame_decoder.hpp"
 #include "core/link/link_format.hpp"
 #include "core/link/link_sender.hpp"
-#include "core/link/wire.hpp"
+#include "core/base/byte_io.hpp"
 
 namespace imbrt::link {
 
@@ -60,18 +60,18 @@ struct HelloMsg {
   std::uint32_t firmware_version = 0;
 
   std::size_t write(std::span<std::byte> p) const {
-    wire::put_u8(p, 0, static_cast<std::uint8_t>(role));
-    wire::put_u8(p, 1, number_type);
-    wire::put_u16(p, 2, max_frame_bytes);
-    wire::put_u32(p, 4, control_period_us);
+    le::put_u8(p, 0, static_cast<std::uint8_t>(role));
+    le::put_u8(p, 1, number_type);
+    le::put_u16(p, 2, max_frame_bytes);
+    le::put_u32(p, 4, control_period_us);
     for (std::size_t n = 0; n < networks.size(); ++n) {
       const std::size_t at = kShapesAt + n * kShapeBytes;
-      wire::put_u8(p, at, networks[n].role);
-      wire::put_u8(p, at + 1, networks[n].layer_count);
-      for (std::size_t d = 0; d < networks[n].dims.size(); ++d) wire::put_u16(p, at + 2 + 2 * d, networks[n].dims[d]);
+      le::put_u8(p, at, networks[n].role);
+      le::put_u8(p, at + 1, networks[n].layer_count);
+      for (std::size_t d = 0; d < networks[n].dims.size(); ++d) le::put_u16(p, at + 2 + 2 * d, networks[n].dims[d]);
     }
-    for (std::size_t i = 0; i < plant_id.size(); ++i) wire::put_u8(p, kPlantAt + i, static_cast<std::uint8_t>(plant_id[i]));
-    wire::put_u32(p, kVersionAt, firmware_version);
+    for (std::size_t i = 0; i < plant_id.size(); ++i) le::put_u8(p, kPlantAt + i, static_cast<std::uint8_t>(plant_id[i]));
+    le::put_u32(p, kVersionAt, firmware_version);
     return kPayloadBytes;
   }
   static bool read(std::span<const std::byte> p, HelloMsg& m) {
@@ -101,8 +101,8 @@ struct SensorSampleMsg {
   std::array<float, kWireStateDim> value{};
 
   std::size_t write(std::span<std::byte> p) const {
-    wire::put_u32(p, 0, stamp);
-    for (int i = 0; i < kWireStateDim; ++i) wire::put_f32(p, 4 + 4 * static_cast<std::size_t>(i), value[i]);
+    le::put_u32(p, 0, stamp);
+    for (int i = 0; i < kWireStateDim; ++i) le::put_f32(p, 4 + 4 * static_cast<std::size_t>(i), value[i]);
     return kPayloadBytes;
   }
   static bool read(std::span<const std::byte> p, SensorSampleMsg& m) {
@@ -124,11 +124,11 @@ struct ActuatorCommandMsg {
   float command = 0;
 
   std::size_t write(std::span<std::byte> p) const {
-    wire::put_u32(p, 0, tick);
-    wire::put_u16(p, 4, sample_used ? sample_sequence : 0);
-    wire::put_u8(p, 6, sample_used ? 1 : 0);
-    wire::put_u8(p, 7, mode);
-    wire::put_f32(p, 8, command);
+    le::put_u32(p, 0, tick);
+    le::put_u16(p, 4, sample_used ? sample_sequence : 0);
+    le::put_u8(p, 6, sample_used ? 1 : 0);
+    le::put_u8(p, 7, mode);
+    le::put_f32(p, 8, command);
     return kPayloadBytes;
   }
   static bool read(std::span<const std::byte> p, ActuatorCommandMsg& m) {
@@ -150,8 +150,8 @@ struct HeartbeatMsg {
   std::uint32_t count = 0;
 
   std::size_t write(std::span<std::byte> p) const {
-    wire::put_u32(p, 0, tick);
-    wire::put_u32(p, 4, count);
+    le::put_u32(p, 0, tick);
+    le::put_u32(p, 4, count);
     return kPayloadBytes;
   }
   static bool read(std::span<const std::byte> p, HeartbeatMsg& m) {
@@ -178,16 +178,16 @@ struct TelemetryMsg {
   std::array<std::uint32_t, kDropReasonCount> frames_dropped{};  // by DropReason code − 1
 
   std::size_t write(std::span<std::byte> p) const {
-    wire::put_u8(p, 0, mode);
-    wire::put_u8(p, 1, last_verdict);
-    wire::put_u16(p, 2, 0);
-    wire::put_u32(p, 4, steps);
-    wire::put_u32(p, 8, fallback_activations);
-    wire::put_u32(p, 12, safe_stop_activations);
-    wire::put_u32(p, 16, commands_sanitised);
-    wire::put_u32(p, 20, frames_accepted);
-    wire::put_u32(p, 24, idle_delimiters);
-    for (std::size_t i = 0; i < frames_dropped.size(); ++i) wire::put_u32(p, 28 + 4 * i, frames_dropped[i]);
+    le::put_u8(p, 0, mode);
+    le::put_u8(p, 1, last_verdict);
+    le::put_u16(p, 2, 0);
+    le::put_u32(p, 4, steps);
+    le::put_u32(p, 8, fallback_activations);
+    le::put_u32(p, 12, safe_stop_activations);
+    le::put_u32(p, 16, commands_sanitised);
+    le::put_u32(p, 20, frames_accepted);
+    le::put_u32(p, 24, idle_delimiters);
+    for (std::size_t i = 0; i < frames_dropped.size(); ++i) le::put_u32(p, 28 + 4 * i, frames_dropped[i]);
     return kPayloadBytes;
   }
   static bool read(std::span<const std::byte> p, TelemetryMsg& m) {
@@ -214,9 +214,9 @@ struct BlobBeginMsg {
   std::uint8_t slot = 0;
 
   std::size_t write(std::span<std::byte> p) const {
-    wire::put_u32(p, 0, total_length);
-    wire::put_u32(p, 4, blob_crc);
-    wire::put_u32(p, 8, slot);  // slot and three reserved zero bytes
+    le::put_u32(p, 0, total_length);
+    le::put_u32(p, 4, blob_crc);
+    le::put_u32(p, 8, slot);  // slot and three reserved zero bytes
     return kPayloadBytes;
   }
   static bool read(std::span<const std::byte> p, BlobBeginMsg& m) {
@@ -240,10 +240,10 @@ struct BlobChunkMsg {
   // Returns 0 if the data is empty or longer than kMaxChunkData.
   std::size_t write(std::span<std::byte> p) const {
     if (data.empty() || data.size() > kMaxChunkData || p.size() < kChunkHeaderBytes + data.size()) return 0;
-    wire::put_u32(p, 0, offset);
-    wire::put_u16(p, 4, static_cast<std::uint16_t>(data.size()));
-    wire::put_u16(p, 6, 0);
-    wire::put_u32(p, 8, chunk_crc);
+    le::put_u32(p, 0, offset);
+    le::put_u16(p, 4, static_cast<std::uint16_t>(data.size()));
+    le::put_u16(p, 6, 0);
+    le::put_u32(p, 8, chunk_crc);
     for (std::size_t i = 0; i < data.size(); ++i) p[kChunkHeaderBytes + i] = data[i];
     return kChunkHeaderBytes + data.size();
   }
@@ -266,8 +266,8 @@ struct BlobCommitMsg {
   std::uint32_t blob_crc = 0;
 
   std::size_t write(std::span<std::byte> p) const {
-    wire::put_u32(p, 0, total_length);
-    wire::put_u32(p, 4, blob_crc);
+    le::put_u32(p, 0, total_length);
+    le::put_u32(p, 4, blob_crc);
     return kPayloadBytes;
   }
   static bool read(std::span<const std::byte> p, BlobCommitMsg& m) {
@@ -303,10 +303,10 @@ struct AckLikeMsg {
   std::uint32_t detail = 0;
 
   std::size_t write(std::span<std::byte> p) const {
-    wire::put_u8(p, 0, acked_type);
-    wire::put_u8(p, 1, static_cast<std::uint8_t>(reason));
-    wire::put_u16(p, 2, acked_sequence);
-    wire::put_u32(p, 4, detail);
+    le::put_u8(p, 0, acked_type);
+    le::put_u8(p, 1, static_cast<std::uint8_t>(reason));
+    le::put_u16(p, 2, acked_sequence);
+    le::put_u32(p, 4, detail);
     return kPayloadBytes;
   }
   static bool read(std::span<const std::byte> p, AckLikeMsg& m) {

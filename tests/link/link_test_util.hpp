@@ -36,11 +36,11 @@ inline Bytes raw_frame(std::uint8_t version, std::uint8_t type, std::uint16_t se
   Bytes f(kHeaderBytes + payload.size() + kCrcBytes);
   f[0] = static_cast<std::byte>(version);
   f[1] = static_cast<std::byte>(type);
-  wire::put_u16(f, 2, seq);
-  wire::put_u32(f, 4, session);
+  imbrt::le::put_u16(f, 2, seq);
+  imbrt::le::put_u32(f, 4, session);
   for (std::size_t i = 0; i < payload.size(); ++i) f[kHeaderBytes + i] = payload[i];
   const std::uint32_t crc = imbrt::crc32(std::span<const std::byte>(f.data(), f.size() - kCrcBytes));
-  wire::put_u32(f, f.size() - kCrcBytes, break_crc ? ~crc : crc);
+  imbrt::le::put_u32(f, f.size() - kCrcBytes, break_crc ? ~crc : crc);
   return f;
 }
 

@@ -89,7 +89,7 @@ TEST(LinkDecoder, OverLongFrame) {
   Device d;
   // One byte past the largest frame: a blob chunk of 257 data bytes.
   Bytes payload(kChunkHeaderBytes + kMaxChunkData + 1, std::byte{0x22});
-  wire::put_u16(payload, 4, static_cast<std::uint16_t>(kMaxChunkData + 1));
+  imbrt::le::put_u16(payload, 4, static_cast<std::uint16_t>(kMaxChunkData + 1));
   const Bytes raw = raw_frame(1, static_cast<std::uint8_t>(MsgType::blob_chunk), d.seq(), kSession, payload);
   ASSERT_EQ(raw.size(), kMaxFrameBytes + 1);
   expect_dropped_then_recovers(d, cobs(raw), DropReason::too_long);
@@ -128,7 +128,7 @@ TEST(LinkDecoder, WrongLengthForType) {
   expect_dropped_then_recovers(d, cobs(raw_frame(1, kSample, d.seq(), kSession, shorter)), DropReason::bad_length);
   // A blob chunk whose length field disagrees with its payload.
   Bytes chunk(kChunkHeaderBytes + 10, std::byte{0x01});
-  wire::put_u16(chunk, 4, 11);
+  imbrt::le::put_u16(chunk, 4, 11);
   expect_dropped_then_recovers(
       d, cobs(raw_frame(1, static_cast<std::uint8_t>(MsgType::blob_chunk), d.seq(), kSession, chunk)),
       DropReason::bad_length);
