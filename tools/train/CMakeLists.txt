@@ -11,6 +11,7 @@ add_library(imb_train STATIC
   train_config.cpp
   train_run.cpp
   trainer.cpp
+  ve_ensemble.cpp
   virtual_env.cpp)
 target_compile_options(imb_train PRIVATE ${IMBRT_WARNINGS})
 # The trainer's kernels are the hot path of every run: optimise them fully.

@@ -11,7 +11,8 @@ ReplayBuffer::ReplayBuffer(std::size_t capacity)
       action_(capacity),
       reward_(capacity),
       terminal_(capacity),
-      simulated_(capacity) {
+      simulated_(capacity),
+      validation_(capacity) {
   if (capacity == 0) throw std::invalid_argument("ReplayBuffer: capacity must be > 0");
 }
 
@@ -25,6 +26,9 @@ void ReplayBuffer::add(const Transition& t) {
   reward_[i] = t.reward;
   terminal_[i] = t.terminal ? 1 : 0;
   simulated_[i] = t.simulated ? 1 : 0;
+  if (size_ == capacity_ && validation_[i] != 0) --validation_size_;  // overwritten
+  validation_[i] = t.validation ? 1 : 0;
+  if (t.validation) ++validation_size_;
   next_ = (next_ + 1) % capacity_;
   if (size_ < capacity_) ++size_;
 }
@@ -73,6 +77,18 @@ void sample_into(const ReplayBuffer& buf, const ObsNormaliser& norm, std::mt1993
   std::uniform_int_distribution<std::size_t> pick(0, buf.size() - 1);
   for (int c = first; c < first + count; ++c) {
     copy_column(buf, norm, pick(rng), c, out);
+  }
+}
+
+void sample_training_into(const ReplayBuffer& buf, const ObsNormaliser& norm, std::mt19937_64& rng,
+                          int first, int count, Batch& out) {
+  if (count <= 0) return;
+  if (buf.size() <= buf.validation_size()) throw std::logic_error("sample_training_into: no training transition");
+  std::uniform_int_distribution<std::size_t> pick(0, buf.size() - 1);
+  for (int c = first; c < first + count; ++c) {
+    std::size_t i = pick(rng);
+    while (buf.validation(i)) i = pick(rng);
+    copy_column(buf, norm, i, c, out);
   }
 }
 

@@ -20,6 +20,7 @@ struct Transition {
   float next_obs[kObsDim];  // physical units
   bool terminal;            // true terminal state (no bootstrap); never a time limit
   bool simulated;           // produced by the VE
+  bool validation = false;  // held out of every VE member's training (ve.validation_share)
 };
 
 class ReplayBuffer {
@@ -35,13 +36,15 @@ class ReplayBuffer {
   float reward(std::size_t i) const { return reward_[i]; }
   bool terminal(std::size_t i) const { return terminal_[i] != 0; }
   bool simulated(std::size_t i) const { return simulated_[i] != 0; }
+  bool validation(std::size_t i) const { return validation_[i] != 0; }
+  std::size_t validation_size() const { return validation_size_; }  // held-out transitions stored
   // Storage index of the k-th most recent transition (k = 0: the newest); k < size().
   std::size_t recent(std::size_t k) const { return (next_ + capacity_ - 1 - k) % capacity_; }
 
  private:
-  std::size_t capacity_, size_ = 0, next_ = 0;
+  std::size_t capacity_, size_ = 0, next_ = 0, validation_size_ = 0;
   std::vector<float> obs_, next_obs_, action_, reward_;
-  std::vector<std::uint8_t> terminal_, simulated_;
+  std::vector<std::uint8_t> terminal_, simulated_, validation_;
 };
 
 // Observation normalisation with fixed, known ranges: n = (s - offset) * scale.
@@ -70,5 +73,9 @@ void recent_into(const ReplayBuffer& buf, const ObsNormaliser& norm, int count, 
 // replacement) from `buf`. `buf` must be non-empty when count > 0.
 void sample_into(const ReplayBuffer& buf, const ObsNormaliser& norm, std::mt19937_64& rng,
                  int first, int count, Batch& out);
+// The same, skipping held-out (validation) transitions by drawing again: with
+// none stored it draws exactly as sample_into. `buf` must hold a training one.
+void sample_training_into(const ReplayBuffer& buf, const ObsNormaliser& norm, std::mt19937_64& rng,
+                          int first, int count, Batch& out);
 
 }  // namespace imb::train

@@ -15,6 +15,10 @@ inline constexpr const char* kEpisodesHeader =
 inline constexpr const char* kGateHeader =
     "real_index,deployed_generation,gate_learner,gate_deployed,deployed_learner,restored_best,"
     "ve_heldout,model_share,updates";
+// Appended to kGateHeader when the run holds out a validation split (ensemble
+// variants with ve.validation_share > 0): the members' mean loss (7) on it, and
+// each member's, separated by ';'. Without a split the file is as before.
+inline constexpr const char* kGateValidationColumns = ",ve_val_error,ve_val_error_members";
 
 // summary.json "final_eval": the end-of-run test of one exported blob,
 // noise-free episodes on the plant.

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 
 namespace imb::train {
@@ -26,11 +27,15 @@ std::string episode_csv_row(const EpisodeRecord& r) {
   return s + buf;
 }
 
-std::string gate_csv_row(const EpisodeRecord& r) {
+std::string gate_csv_row(const EpisodeRecord& r, bool with_validation) {
+  std::string members;
+  for (double e : r.ve_val_members) members += (members.empty() ? "" : ";") + num(e);
+  const std::string validation =
+      with_validation ? "," + num(r.ve_val_error) + "," + (members.empty() ? "nan" : members) : "";
   return std::to_string(r.real_index) + "," + std::to_string(r.deployed_generation) + "," +
          num(r.gate_learner) + "," + num(r.gate_deployed) + "," + (r.deployed_learner ? "1," : "0,") +
          (r.restored_best ? "1," : "0,") + num(r.ve_heldout) + "," + num(r.model_share) + "," +
-         std::to_string(r.updates);
+         std::to_string(r.updates) + validation;
 }
 
 EpisodeCsv::EpisodeCsv(const std::filesystem::path& file, const char* header) {
@@ -64,9 +69,30 @@ std::vector<ReachLevel> reach_levels(const std::vector<EpisodeRecord>& rows) {
   return out;
 }
 
+namespace {
+nlohmann::ordered_json calibration_json(const std::optional<VeCalibration>& c) {
+  if (!c) return nullptr;
+  auto finite_or_null = [](double x) { return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr); };
+  auto list = [&](const std::array<double, kObsDim>& v) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (double x : v) a.push_back(finite_or_null(x));
+    return a;
+  };
+  nlohmann::ordered_json j;
+  j["members"] = c->members;
+  j["transitions"] = c->transitions;
+  j["quantile"] = c->quantile;
+  j["factor"] = list(c->factor);
+  j["factor_all"] = finite_or_null(c->factor_all);
+  j["error_p99"] = list(c->error_p99);
+  j["error_p999"] = list(c->error_p999);
+  return j;
+}
+}  // namespace
+
 std::string summary_json(const Trainer& t, const std::vector<EpisodeRecord>& rows, double wall_s,
                          const std::string& config_file, const std::string& commit,
-                         const FinalEval& eval) {
+                         const FinalEval& eval, const std::optional<VeCalibration>& calibration) {
   nlohmann::ordered_json j;
   const auto& c = t.config();
   j["variant"] = c.variant;
@@ -86,9 +112,12 @@ std::string summary_json(const Trainer& t, const std::vector<EpisodeRecord>& row
   j["stopped_by_time"] = t.stopped_by_time();
   j["pt_entries"] = t.pt().entries();
   if (t.ve() != nullptr) {
-    j["ve_trained_samples"] = t.ve()->trained_samples();
-    j["ve_trained_simulated_samples"] = t.ve()->trained_simulated_samples();
+    j["ve_members"] = t.ve_ensemble()->size();
+    j["ve_trained_samples"] = t.ve_ensemble()->trained_samples();
+    j["ve_trained_simulated_samples"] = t.ve_ensemble()->trained_simulated_samples();
+    j["disagreement_cuts"] = t.disagreement_cuts();
   }
+  j["ve_calibration"] = calibration_json(calibration);
   nlohmann::ordered_json reach;
   for (const auto& l : reach_levels(rows)) {
     nlohmann::ordered_json p;

@@ -7,6 +7,7 @@
 //   final.imb, best.imb, summary.json (written last: its presence marks a finished run)
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,7 +18,7 @@ namespace imb::train {
 
 std::string episode_csv_row(const EpisodeRecord& r);
 
-std::string gate_csv_row(const EpisodeRecord& r);
+std::string gate_csv_row(const EpisodeRecord& r, bool with_validation = false);
 
 struct FinalEval {
   BlobEval best, final;
@@ -46,9 +47,10 @@ struct ReachLevel {
 // Tracks the first real episode at which avg40_real reached each level.
 std::vector<ReachLevel> reach_levels(const std::vector<EpisodeRecord>& rows);
 
+// calibration: summary.json "ve_calibration" (null without a held-out split).
 std::string summary_json(const Trainer& t, const std::vector<EpisodeRecord>& rows,
                          double wall_s, const std::string& config_file, const std::string& commit,
-                         const FinalEval& eval);
+                         const FinalEval& eval, const std::optional<VeCalibration>& calibration = std::nullopt);
 
 void write_text(const std::filesystem::path& file, const std::string& text);
 

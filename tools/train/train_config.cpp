@@ -18,7 +18,7 @@ namespace imb::train {
 
 namespace {
 std::vector<Variant> all_variants() {
-  // name, ve, sr, seb, pt, gate, rollouts, td3, per_real_step, matched
+  // name, ve, sr, seb, pt, gate, rollouts, td3, per_real_step, matched, ensemble
   return {
       {"ddpg", false, SrKind::none, false, false},
       {"mb-const", true, SrKind::constant, false, false},
@@ -32,6 +32,7 @@ std::vector<Variant> all_variants() {
       {"gated-mbpo-nogate", true, SrKind::none, false, false, false, true, true, true},
       {"gated-mbpo-norollout", true, SrKind::none, false, false, true, false, true, true},
       {"gated-mbpo-notd3", true, SrKind::none, false, false, true, true, false, true},
+      {"imb-ens", true, SrKind::variable, true, true, true, false, false, false, false, true},
   };
 }
 }  // namespace
@@ -141,6 +142,8 @@ void for_each_key(Config& c, Visit&& key) {
   key("ve.batch", c.ve_batch);
   key("ve.train_steps", c.ve_train_steps);
   key("ve.min_transitions", c.ve_min_transitions);
+  key("ve.ensemble", c.ve_ensemble);
+  key("ve.validation_share", c.ve_validation_share);
   key("sim.horizon", c.sim_horizon);
   key("sim.start", c.sim_start);
   key("sr.constant", c.sr.constant);
@@ -163,6 +166,7 @@ void for_each_key(Config& c, Visit&& key) {
   key("rollout.max_share", c.rollout.max_share);
   key("rollout.error_good", c.rollout.error_good);
   key("rollout.error_bad", c.rollout.error_bad);
+  key("rollout.max_disagreement", c.rollout.max_disagreement);
   key("budget.updates_per_real_step", c.budget.updates_per_real_step);
   key("budget.hold_episodes", c.budget.hold_episodes);
   key("budget.hold_fraction", c.budget.hold_fraction);
@@ -457,6 +461,9 @@ void check_values(const TrainConfig& c) {
   need(c.buffer_capacity >= 1000, "ddpg.buffer_capacity must be >= 1000");
   need(c.noise.sigma >= 0, "noise.sigma must be >= 0");
   need(c.ve_train_steps >= 0 && c.ve_min_transitions >= 1, "ve.train_steps >= 0, ve.min_transitions >= 1");
+  need(c.ve_ensemble >= 1 && c.ve_ensemble <= 16, "ve.ensemble in 1..16");
+  need(c.ve_validation_share >= 0 && c.ve_validation_share <= 0.5, "ve.validation_share in [0, 0.5]");
+  need(c.rollout.max_disagreement > 0, "rollout.max_disagreement must be > 0");
   need(c.sim_horizon >= 1, "sim.horizon must be >= 1");
   need(c.sim_start == "buffer" || c.sim_start == "reset", "sim.start must be buffer or reset");
   need(c.sr.constant >= 0 && c.sr.constant < 1, "sr.constant must be in [0, 1)");

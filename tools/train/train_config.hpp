@@ -30,6 +30,7 @@ struct Variant {
   bool td3 = false;            // twin critics, target smoothing, delayed actor
   bool per_real_step = false;  // updates = budget.updates_per_real_step x real steps
   bool matched = false;        // per-episode budget x budget.matched_factor (ddpg-matched)
+  bool ensemble = false;       // ve.ensemble members, a held-out split, the disagreement cut
 };
 
 // One of variant_names(); throws std::invalid_argument otherwise.
@@ -54,6 +55,9 @@ struct RolloutParams {
   double max_share = 0.5;         // largest share of model data in a batch
   double error_good = 1e-4;       // held-out VE error at which the share is max_share
   double error_bad = 1e-2;        // ... and at which it is 0 (log-linear between)
+  // Ensemble variants: a simulated episode or rollout ends before a step whose
+  // members' disagreement (max over dims of their std, normalised delta units) exceeds this.
+  double max_disagreement = 0.05;
 };
 
 // [budget] Updates per real step, independent of episode length.
@@ -114,6 +118,9 @@ struct TrainConfig {
   int ve_batch = 256;
   int ve_train_steps = 200;           // Adam steps after every real episode
   int ve_min_transitions = 500;       // no simulated episode before this many real transitions
+  // Ensemble variants only (the others run one VE and hold nothing out):
+  int ve_ensemble = 5;                // members
+  double ve_validation_share = 0.1;   // share of real transitions held out of VE training
   // [sim]
   int sim_horizon = 200;              // simulated-episode length bound (VE validity)
   std::string sim_start = "buffer";   // buffer: start from a stored real state; reset: plant reset

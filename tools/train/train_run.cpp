@@ -67,6 +67,16 @@ void print_progress_header() {
                "avg40", "SR", "PT", "deploy", "steps/s");
 }
 
+void print_calibration(const VeCalibration& c) {
+  std::fprintf(stderr,
+               "imb train: VE ensemble (%d members) on %d held-out transitions: error <= c x disagreement for "
+               "%.0f%% with c = %.3g %.3g %.3g %.3g (all dims at once %.3g); one-step error p99 %.3g %.3g %.3g "
+               "%.3g, p99.9 %.3g %.3g %.3g %.3g (x, x_dot, theta, theta_dot per step)\n",
+               c.members, c.transitions, 100 * c.quantile, c.factor[0], c.factor[1], c.factor[2], c.factor[3],
+               c.factor_all, c.error_p99[0], c.error_p99[1], c.error_p99[2], c.error_p99[3], c.error_p999[0],
+               c.error_p999[1], c.error_p999[2], c.error_p999[3]);
+}
+
 }  // namespace
 
 TrainingResult run_training(const ResolvedConfig& resolved, const RunOptions& opt) {
@@ -81,7 +91,9 @@ TrainingResult run_training(const ResolvedConfig& resolved, const RunOptions& op
 
   // Closed before summary.json is written: summary.json marks a finished run.
   auto csv = std::make_unique<EpisodeCsv>(opt.out_dir / "episodes.csv", kEpisodesHeader);
-  auto gate_csv = std::make_unique<EpisodeCsv>(opt.out_dir / "gate.csv", kGateHeader);
+  const bool with_validation = trainer.ve_validation() != nullptr;
+  const std::string gate_header = std::string(kGateHeader) + (with_validation ? kGateValidationColumns : "");
+  auto gate_csv = std::make_unique<EpisodeCsv>(opt.out_dir / "gate.csv", gate_header.c_str());
   std::vector<EpisodeRecord> rows;
   const auto start = std::chrono::steady_clock::now();
   auto last_print = start;
@@ -89,7 +101,7 @@ TrainingResult run_training(const ResolvedConfig& resolved, const RunOptions& op
   int printed_lines = 0;
   trainer.run([&](const EpisodeRecord& r) {
     csv->write(r);
-    if (r.real) gate_csv->write_row(gate_csv_row(r));
+    if (r.real) gate_csv->write_row(gate_csv_row(r, with_validation));
     rows.push_back(r);
     if (!opt.progress) return;
     const auto now = std::chrono::steady_clock::now();
@@ -120,9 +132,11 @@ TrainingResult run_training(const ResolvedConfig& resolved, const RunOptions& op
   const std::filesystem::path deployed = opt.out_dir / "deployed.imb";
   std::filesystem::remove(deployed);
   if (!eval.deployed.empty()) std::filesystem::copy_file(opt.out_dir / eval.deployed, deployed);
+  const std::optional<VeCalibration> calibration = trainer.ve_calibration();
+  if (calibration && opt.progress) print_calibration(*calibration);
   write_text(opt.out_dir / "summary.json",
              summary_json(trainer, rows, cfg.record_wall_time ? wall : 0.0, opt.config_file,
-                          build_commit(), eval));
+                          build_commit(), eval, calibration));
   TrainingResult s;
   s.final_avg40 = trainer.avg40();
   s.best_avg40 = trainer.best_avg40();

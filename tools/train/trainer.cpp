@@ -37,6 +37,28 @@ bool finite(const plant::CartPoleState& s) {
   return std::isfinite(s.x) && std::isfinite(s.x_dot) && std::isfinite(s.theta) &&
          std::isfinite(s.theta_dot);
 }
+// The held-out split keeps the most recent this many validation transitions:
+// at a 0.1 share that is the last ~25 2000-step episodes, and evaluating K
+// members on them after each real episode stays cheap.
+constexpr std::size_t kValidationKept = 5000;
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+std::unique_ptr<VeEnsemble> make_ensemble(const TrainConfig& c, int members, const ObsNormaliser& norm,
+                                          std::mt19937_64& init_rng) {
+  std::vector<std::mt19937_64> init, batch;
+  for (int m = 1; m < members; ++m) {
+    init.push_back(stream(c.seed, 100 + static_cast<std::uint32_t>(m)));
+    batch.push_back(stream(c.seed, 200 + static_cast<std::uint32_t>(m)));
+  }
+  return std::make_unique<VeEnsemble>(c.ve, norm, init_rng, std::move(init), std::move(batch));
+}
+
 DdpgParams agent_params(const TrainConfig& c, const Variant& v) {
   DdpgParams p = c.ddpg;
   if (v.td3) {
@@ -68,7 +90,12 @@ Trainer::Trainer(const ResolvedConfig& resolved)
       rollout_rng_(stream(cfg_.seed, 7)),
       gate_rng_(stream(cfg_.seed, 8)),
       acting_(agent_.actor()) {
-  if (variant_.ve) ve_ = std::make_unique<VirtualEnv>(cfg_.ve, norm_, init_rng_);
+  if (variant_.ve) ve_ = make_ensemble(cfg_, variant_.ensemble ? cfg_.ve_ensemble : 1, norm_, init_rng_);
+  member_rng_ = stream(cfg_.seed, 9);
+  if (variant_.ensemble && cfg_.ve_validation_share > 0) {
+    validation_share_ = cfg_.ve_validation_share;
+    validation_ = std::make_unique<ReplayBuffer>(kValidationKept);
+  }
   if (variant_.seb) {
     const auto cap = static_cast<std::size_t>(
         std::max(1.0, std::round(cfg_.seb_capacity_fraction * cfg_.buffer_capacity)));
@@ -106,7 +133,7 @@ double Trainer::avg40() const {
 Snapshot Trainer::snapshot() const {
   Snapshot s;
   s.actor.assign(agent_.actor().params(), agent_.actor().params() + agent_.actor().param_count());
-  if (ve_) s.ve.assign(ve_->net().params(), ve_->net().params() + ve_->net().param_count());
+  if (ve_) s.ve.assign(ve()->net().params(), ve()->net().params() + ve()->net().param_count());
   return s;
 }
 
@@ -153,18 +180,39 @@ void Trainer::train_agent(int updates) {
   }
 }
 
-// The VE learns from the real buffer D only; without a SEB, D also holds the
-// simulated transitions (the paper's bootstrapping problem, section 3-3).
+// The VE learns from the real buffer D only (never its held-out split);
+// without a SEB, D also holds the simulated transitions (the paper's
+// bootstrapping problem, section 3-3). Every member trains on its own draws.
 double Trainer::train_ve() {
-  if (!ve_ || static_cast<int>(real_buf_.size()) < cfg_.ve_batch) return last_ve_loss_;
-  double loss = 0;
-  for (int i = 0; i < cfg_.ve_train_steps; ++i) {
-    ve_batch_.simulated = 0;
-    sample_into(real_buf_, norm_, sample_rng_, 0, cfg_.ve_batch, ve_batch_);
-    loss = ve_->train_step(ve_batch_);
-  }
+  if (!ve_ || static_cast<int>(real_buf_.size() - real_buf_.validation_size()) < cfg_.ve_batch)
+    return last_ve_loss_;
+  const double loss = ve_->train(real_buf_, norm_, sample_rng_, cfg_.ve_batch, cfg_.ve_train_steps);
   if (cfg_.ve_train_steps > 0) last_ve_loss_ = loss;
   return last_ve_loss_;
+}
+
+bool Trainer::held_out(std::int64_t real_step) const {
+  if (validation_share_ <= 0) return false;
+  const double u = static_cast<double>(splitmix64(static_cast<std::uint64_t>(real_step)) >> 11) * 0x1p-53;
+  return u < validation_share_;
+}
+
+// Each member's error on the held-out split, after this episode's VE training.
+void Trainer::validate_ve(EpisodeRecord& rec) {
+  if (!validation_ || validation_->size() == 0) return;
+  Batch b;
+  recent_into(*validation_, norm_, static_cast<int>(validation_->size()), b);
+  rec.ve_val_members = ve_->validation_errors(b);
+  double sum = 0;
+  for (double e : rec.ve_val_members) sum += e;
+  rec.ve_val_error = sum / static_cast<double>(rec.ve_val_members.size());
+}
+
+std::optional<VeCalibration> Trainer::ve_calibration() {
+  if (!validation_ || validation_->size() == 0) return std::nullopt;
+  Batch b;
+  recent_into(*validation_, norm_, static_cast<int>(validation_->size()), b);
+  return ve_->calibrate(b);
 }
 
 plant::CartPoleState Trainer::sim_start_state() {
@@ -203,7 +251,12 @@ void Trainer::branch_rollouts(int real_steps) {
     for (int k = 0; k < cfg_.rollout.length; ++k) {
       normalise(s, obs_n);
       const double a = plant::clamp_action(agent_.act(obs_n) + noise.sample(rollout_rng_));
-      const plant::CartPoleState s2 = ve_->predict(s, a);
+      const VeEnsemble::Step step = ve_->step(s, a, member_rng_);
+      if (step.disagreement > cfg_.rollout.max_disagreement) {
+        ++disagreement_cuts_;
+        break;
+      }
+      const plant::CartPoleState s2 = step.next;
       if (!finite(s2)) break;
       const bool failed = plant::cartpole_out_of_bounds(cfg_.plant, s2);
       fill(t, s, a, reward_of(s2), s2, failed, true);
@@ -215,10 +268,11 @@ void Trainer::branch_rollouts(int real_steps) {
   }
 }
 
-// Mean length of gate.episodes VE episodes of `actor` with the training
-// noise, from the plant's reset distribution; the seed fixes starts and noise
-// so that two actors are compared on the same episodes.
-double Trainer::ve_score(const Mlp& actor, std::uint64_t seed) const {
+// Mean length of gate.episodes VE episodes of `actor` in ensemble member
+// `member`, with the training noise, from the plant's reset distribution; the
+// seed fixes starts and noise so that two actors are compared on the same episodes.
+double Trainer::ve_score(const Mlp& actor, std::uint64_t seed, int member) const {
+  const VirtualEnv& ve = ve_->member(member);
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-cfg_.plant.reset_range, cfg_.plant.reset_range);
   ExplorationNoise noise(cfg_.noise);
@@ -237,7 +291,7 @@ double Trainer::ve_score(const Mlp& actor, std::uint64_t seed) const {
       normalise(s, obs_n);
       float a = 0;
       actor.forward_one(obs_n, &a);
-      const plant::CartPoleState s2 = ve_->predict(s, plant::clamp_action(a + noise.sample(rng)));
+      const plant::CartPoleState s2 = ve.predict(s, plant::clamp_action(a + noise.sample(rng)));
       ++steps;
       if (!finite(s2) || plant::cartpole_out_of_bounds(cfg_.plant, s2)) break;
       s = s2;
@@ -260,7 +314,7 @@ void Trainer::score_acting_actor(EpisodeRecord& rec) {
     if (rec.steps >= best_score_) {
       best_score_ = rec.steps;
       best_.actor.assign(acting_.params(), acting_.params() + acting_.param_count());
-      if (ve_) best_.ve.assign(ve_->net().params(), ve_->net().params() + ve_->net().param_count());
+      if (ve_) best_.ve.assign(ve()->net().params(), ve()->net().params() + ve()->net().param_count());
       best_weights_ = deployed_weights_;
     }
     if (variant_.gate && rec.steps >= cfg_.gate.arm_score) {
@@ -285,7 +339,7 @@ void Trainer::score_acting_actor(EpisodeRecord& rec) {
     best_generation_ = generation_;
     best_weights_ = deployed_weights_;
     best_.actor = deployed_weights_.actor;
-    if (ve_) best_.ve.assign(ve_->net().params(), ve_->net().params() + ve_->net().param_count());
+    if (ve_) best_.ve.assign(ve()->net().params(), ve()->net().params() + ve()->net().param_count());
   }
   if (best_generation_ != generation_ && rec.steps < cfg_.gate.restore_below * best_score_) {
     agent_.set_weights(best_weights_);
@@ -301,13 +355,21 @@ void Trainer::score_acting_actor(EpisodeRecord& rec) {
 }
 
 // After the updates: the learner replaces the deployed actor only if its VE
-// score is at least the deployed actor's on the same episodes.
+// score is at least the deployed actor's on the same episodes, in every
+// ensemble member (each member plays both actors' episodes; the first member
+// where the learner scores lower refuses it, and the rest are not played).
+// The recorded scores are the minima over the members played.
 void Trainer::gate_after_updates(EpisodeRecord& rec) {
   if (!gate_armed_) return;
   const std::uint64_t seed = gate_rng_();
-  rec.gate_learner = ve_score(agent_.actor(), seed);
-  rec.gate_deployed = ve_score(acting_, seed);
-  if (rec.gate_learner < rec.gate_deployed) return;
+  bool passed = true;
+  for (int m = 0; m < ve_->size() && passed; ++m) {
+    const double learner = ve_score(agent_.actor(), seed, m), deployed = ve_score(acting_, seed, m);
+    rec.gate_learner = m == 0 ? learner : std::min(rec.gate_learner, learner);
+    rec.gate_deployed = m == 0 ? deployed : std::min(rec.gate_deployed, deployed);
+    passed = learner >= deployed;
+  }
+  if (!passed) return;
   acting_ = agent_.actor();
   deployed_weights_ = agent_.weights();
   deployed_ve_score_ = rec.gate_learner;
@@ -339,7 +401,9 @@ EpisodeRecord Trainer::play_real_episode() {
     const auto r = plant_.step(a);
     const plant::CartPoleState s2 = plant_.state();
     fill(t, s, a, reward_of(s2), s2, r.terminated, false);
+    t.validation = held_out(real_steps_);
     real_buf_.add(t);
+    if (t.validation) validation_->add(t);
     ++rec.steps;
     ++real_steps_;
     rec.reward += r.reward;
@@ -353,9 +417,13 @@ EpisodeRecord Trainer::play_real_episode() {
   if (ve_ && static_cast<int>(real_buf_.size()) >= cfg_.ve_batch + rec.steps) {
     Batch heldout;
     recent_into(real_buf_, norm_, rec.steps, heldout);  // not trained on yet
-    rec.ve_heldout = ve_->loss(heldout);
+    const std::vector<double> errors = ve_->validation_errors(heldout);
+    double sum = 0;
+    for (double e : errors) sum += e;
+    rec.ve_heldout = sum / static_cast<double>(errors.size());
   }
   rec.ve_loss = train_ve();
+  validate_ve(rec);
   if (pool_ && std::isfinite(rec.ve_heldout)) {
     const double good = std::log(cfg_.rollout.error_good), bad = std::log(cfg_.rollout.error_bad);
     const double level = std::clamp((bad - std::log(std::max(rec.ve_heldout, 1e-30))) / (bad - good), 0.0, 1.0);
@@ -382,7 +450,12 @@ EpisodeRecord Trainer::play_sim_episode() {
   for (int k = 0; k < cfg_.sim_horizon; ++k) {
     normalise(s, obs_n);
     const double a = plant::clamp_action(agent_.act(obs_n) + noise_.sample(noise_rng_));
-    const plant::CartPoleState s2 = ve_->predict(s, a);
+    const VeEnsemble::Step step = ve_->step(s, a, member_rng_);
+    if (step.disagreement > cfg_.rollout.max_disagreement) {  // beyond what the data support: a truncation
+      ++disagreement_cuts_;
+      break;
+    }
+    const plant::CartPoleState s2 = step.next;
     // Reward and termination from the predicted state, by the plant's rules.
     failed = !finite(s2) || plant::cartpole_out_of_bounds(cfg_.plant, s2);
     if (!finite(s2)) break;

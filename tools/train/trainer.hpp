@@ -31,6 +31,7 @@
 #include "tools/train/replay_buffer.hpp"
 #include "tools/train/schedule.hpp"
 #include "tools/train/train_config.hpp"
+#include "tools/train/ve_ensemble.hpp"
 #include "tools/train/virtual_env.hpp"
 
 namespace imb::train {
@@ -57,6 +58,10 @@ struct EpisodeRecord {
   double ve_heldout = std::numeric_limits<double>::quiet_NaN();  // VE loss on this episode before training on it
   double model_share = 0;             // share of model data in the next batches
   int updates = 0;                    // gradient updates after this episode
+  // Held-out split (ensemble variants): each member's loss (7) on the
+  // validation transitions after this episode's VE training, and their mean.
+  double ve_val_error = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> ve_val_members;
 };
 
 struct Snapshot {
@@ -78,7 +83,16 @@ class Trainer {
   const Variant& variant() const { return variant_; }
   const Ddpg& agent() const { return agent_; }
   Ddpg& agent() { return agent_; }
-  const VirtualEnv* ve() const { return ve_.get(); }
+  // The VE (ensemble member 0: the one exported); nullptr without a VE.
+  const VirtualEnv* ve() const { return ve_ ? &ve_->member(0) : nullptr; }
+  const VeEnsemble* ve_ensemble() const { return ve_.get(); }
+  // Real transitions held out of VE training (the last kValidationKept), or nullptr.
+  const ReplayBuffer* ve_validation() const { return validation_.get(); }
+  // Is the real step with this 0-based index held out? (a hash of the index: no rng)
+  bool held_out(std::int64_t real_step) const;
+  // The ensemble's disagreement bound on the held-out split; empty without one.
+  std::optional<VeCalibration> ve_calibration();
+  std::int64_t disagreement_cuts() const { return disagreement_cuts_; }
   const ReplayBuffer& real_buffer() const { return real_buf_; }
   const ReplayBuffer* seb() const { return seb_.get(); }
   const ObsNormaliser& normaliser() const { return norm_; }
@@ -111,7 +125,8 @@ class Trainer {
   int update_budget(int steps, bool real) const;
   void train_agent(int updates);
   void branch_rollouts(int real_steps);
-  double ve_score(const Mlp& actor, std::uint64_t seed) const;
+  double ve_score(const Mlp& actor, std::uint64_t seed, int member) const;
+  void validate_ve(EpisodeRecord& rec);
   void gate_after_updates(EpisodeRecord& rec);
   void score_acting_actor(EpisodeRecord& rec);
   double train_ve();
@@ -124,7 +139,11 @@ class Trainer {
   std::mt19937_64 init_rng_, env_rng_, noise_rng_, sample_rng_, kind_rng_, sim_rng_;
   plant::CartPole plant_;
   Ddpg agent_;
-  std::unique_ptr<VirtualEnv> ve_;
+  std::unique_ptr<VeEnsemble> ve_;
+  std::unique_ptr<ReplayBuffer> validation_;  // copies of the held-out real transitions
+  double validation_share_ = 0;
+  std::mt19937_64 member_rng_;                // TS1: the member of each simulated step
+  std::int64_t disagreement_cuts_ = 0;
   ReplayBuffer real_buf_;
   std::unique_ptr<ReplayBuffer> seb_;
   ExplorationNoise noise_;

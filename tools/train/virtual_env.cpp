@@ -40,17 +40,39 @@ float VirtualEnv::train_step(const Batch& b) {
   return loss;
 }
 
-plant::CartPoleState VirtualEnv::predict(const plant::CartPoleState& s, double action) const {
+void VirtualEnv::predict_delta(const plant::CartPoleState& s, double action, float* delta) const {
   const double phys[kObsDim] = {s.x, s.x_dot, s.theta, s.theta_dot};
   float in[kObsDim + 1];
   for (int k = 0; k < kObsDim; ++k)
     in[k] = (static_cast<float>(phys[k]) - norm_.offset[k]) * norm_.scale[k];
   in[kObsDim] = static_cast<float>(plant::clamp_action(action));
-  float delta[kObsDim];
   net_.forward_one(in, delta);
+}
+
+plant::CartPoleState VirtualEnv::advance(const plant::CartPoleState& s, const float* delta) const {
+  const double phys[kObsDim] = {s.x, s.x_dot, s.theta, s.theta_dot};
   double next[kObsDim];
   for (int k = 0; k < kObsDim; ++k) next[k] = phys[k] + delta[k] / p_.delta_scale[k];
   return {next[0], next[1], next[2], next[3]};
+}
+
+plant::CartPoleState VirtualEnv::predict(const plant::CartPoleState& s, double action) const {
+  float delta[kObsDim];
+  predict_delta(s, action, delta);
+  return advance(s, delta);
+}
+
+const Matrix& VirtualEnv::predict_delta(const Batch& b) {
+  in_.resize(kObsDim + 1, b.size());
+  in_.topRows(kObsDim) = b.obs;
+  in_.row(kObsDim) = b.action;
+  return net_.forward(in_);
+}
+
+void VirtualEnv::true_delta(const Batch& b, Matrix& out) const {
+  out.resize(kObsDim, b.size());
+  for (int k = 0; k < kObsDim; ++k)
+    out.row(k) = (b.next_obs.row(k) - b.obs.row(k)) * (p_.delta_scale[k] / norm_.scale[k]);
 }
 
 }  // namespace imb::train

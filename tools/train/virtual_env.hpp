@@ -35,6 +35,14 @@ class VirtualEnv {
   float loss(const Batch& b);
   // s' for one physical state and action.
   plant::CartPoleState predict(const plant::CartPoleState& s, double action) const;
+  // The network's output for one state and action: the predicted change in
+  // normalised delta units ((s' - s) * delta_scale), and s' from such a change.
+  void predict_delta(const plant::CartPoleState& s, double action, float* delta) const;
+  plant::CartPoleState advance(const plant::CartPoleState& s, const float* delta) const;
+  // Batched: predicted and true changes of a batch, in normalised delta units
+  // (kObsDim x batch); the prediction is valid until the next call.
+  const Matrix& predict_delta(const Batch& b);
+  void true_delta(const Batch& b, Matrix& out) const;
 
   const Mlp& net() const { return net_; }
   const VeParams& params() const { return p_; }
