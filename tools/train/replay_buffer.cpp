@@ -59,6 +59,7 @@ void copy_column(const ReplayBuffer& buf, const ObsNormaliser& norm, std::size_t
   out.reward(0, c) = buf.reward(i);
   out.not_done(0, c) = buf.terminal(i) ? 0.0f : 1.0f;
   out.simulated += buf.simulated(i) ? 1 : 0;
+  out.validation += buf.validation(i) ? 1 : 0;
 }
 }  // namespace
 
@@ -67,6 +68,7 @@ void recent_into(const ReplayBuffer& buf, const ObsNormaliser& norm, int count, 
     throw std::logic_error("recent_into: count out of range");
   out.resize(count);
   out.simulated = 0;
+  out.validation = 0;
   for (int c = 0; c < count; ++c) copy_column(buf, norm, buf.recent(static_cast<std::size_t>(count - 1 - c)), c, out);
 }
 

@@ -61,6 +61,7 @@ struct Batch {
   Matrix next_obs;  // kObsDim x B, normalised
   Matrix not_done;  // 1 x B: 0 for terminal transitions, else 1
   int simulated = 0;  // how many of the B columns came from simulated transitions
+  int validation = 0;  // ... and from held-out (validation) ones
   void resize(int b);
   int size() const { return static_cast<int>(obs.cols()); }
 };

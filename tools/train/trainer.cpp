@@ -33,10 +33,6 @@ void fill(Transition& t, const plant::CartPoleState& s, double a, double r,
   t.simulated = simulated;
 }
 
-bool finite(const plant::CartPoleState& s) {
-  return std::isfinite(s.x) && std::isfinite(s.x_dot) && std::isfinite(s.theta) &&
-         std::isfinite(s.theta_dot);
-}
 // The held-out split keeps the most recent this many validation transitions:
 // at a 0.1 share that is the last ~25 2000-step episodes, and evaluating K
 // members on them after each real episode stays cheap.
@@ -244,27 +240,21 @@ void Trainer::branch_rollouts(int real_steps) {
   ExplorationNoise noise(cfg_.noise);
   Transition t{};
   float obs_n[kObsDim];
+  const auto act = [&](const plant::CartPoleState& x) {
+    normalise(x, obs_n);
+    return plant::clamp_action(agent_.act(obs_n) + noise.sample(rollout_rng_));
+  };
+  const auto store = [&](const plant::CartPoleState& x, double a, const plant::CartPoleState& x2, bool failed) {
+    fill(t, x, a, reward_of(x2), x2, failed, true);
+    pool_->add(t);
+    ++sim_steps_;
+  };
   for (int i = 0; i < n; ++i) {
     const float* start = real_buf_.obs(pick(rollout_rng_));
-    plant::CartPoleState s{start[0], start[1], start[2], start[3]};
     noise.reset();
-    for (int k = 0; k < cfg_.rollout.length; ++k) {
-      normalise(s, obs_n);
-      const double a = plant::clamp_action(agent_.act(obs_n) + noise.sample(rollout_rng_));
-      const VeEnsemble::Step step = ve_->step(s, a, member_rng_);
-      if (step.disagreement > cfg_.rollout.max_disagreement) {
-        ++disagreement_cuts_;
-        break;
-      }
-      const plant::CartPoleState s2 = step.next;
-      if (!finite(s2)) break;
-      const bool failed = plant::cartpole_out_of_bounds(cfg_.plant, s2);
-      fill(t, s, a, reward_of(s2), s2, failed, true);
-      pool_->add(t);
-      ++sim_steps_;
-      if (failed) break;
-      s = s2;
-    }
+    const RolloutEnd end = roll_out(*ve_, cfg_.plant, {start[0], start[1], start[2], start[3]}, cfg_.rollout.length,
+                                    cfg_.rollout.max_disagreement, member_rng_, act, store);
+    disagreement_cuts_ += end.cut ? 1 : 0;
   }
 }
 
@@ -293,7 +283,7 @@ double Trainer::ve_score(const Mlp& actor, std::uint64_t seed, int member) const
       actor.forward_one(obs_n, &a);
       const plant::CartPoleState s2 = ve.predict(s, plant::clamp_action(a + noise.sample(rng)));
       ++steps;
-      if (!finite(s2) || plant::cartpole_out_of_bounds(cfg_.plant, s2)) break;
+      if (!finite_state(s2) || plant::cartpole_out_of_bounds(cfg_.plant, s2)) break;
       s = s2;
     }
     total += steps;
@@ -444,31 +434,24 @@ EpisodeRecord Trainer::play_sim_episode() {
   noise_.reset();
   Transition t{};
   float obs_n[kObsDim];
-  plant::CartPoleState s = sim_start_state();
   ReplayBuffer& dest = seb_ ? *seb_ : real_buf_;
-  bool failed = false;
-  for (int k = 0; k < cfg_.sim_horizon; ++k) {
-    normalise(s, obs_n);
-    const double a = plant::clamp_action(agent_.act(obs_n) + noise_.sample(noise_rng_));
-    const VeEnsemble::Step step = ve_->step(s, a, member_rng_);
-    if (step.disagreement > cfg_.rollout.max_disagreement) {  // beyond what the data support: a truncation
-      ++disagreement_cuts_;
-      break;
-    }
-    const plant::CartPoleState s2 = step.next;
-    // Reward and termination from the predicted state, by the plant's rules.
-    failed = !finite(s2) || plant::cartpole_out_of_bounds(cfg_.plant, s2);
-    if (!finite(s2)) break;
-    fill(t, s, a, reward_of(s2), s2, failed, true);
+  const auto act = [&](const plant::CartPoleState& x) {
+    normalise(x, obs_n);
+    return plant::clamp_action(agent_.act(obs_n) + noise_.sample(noise_rng_));
+  };
+  // Reward and termination from the predicted state, by the plant's rules.
+  const auto store = [&](const plant::CartPoleState& x, double a, const plant::CartPoleState& x2, bool failed) {
+    fill(t, x, a, reward_of(x2), x2, failed, true);
     dest.add(t);
     ++rec.steps;
     ++sim_steps_;
     rec.reward += 1.0;
-    s = s2;
-    if (failed) break;
-  }
+  };
+  const RolloutEnd end =
+      roll_out(*ve_, cfg_.plant, sim_start_state(), cfg_.sim_horizon, cfg_.rollout.max_disagreement, member_rng_, act, store);
+  disagreement_cuts_ += end.cut ? 1 : 0;  // beyond what the data support: a truncation
   ++sim_episodes_;
-  rec.reached_horizon = !failed && rec.steps == cfg_.sim_horizon;
+  rec.reached_horizon = !end.failed && rec.steps == cfg_.sim_horizon;
   rec.ve_loss = last_ve_loss_;
   rec.updates = update_budget(rec.steps, false);
   train_agent(rec.updates);

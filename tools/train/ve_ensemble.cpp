@@ -57,6 +57,7 @@ double VeEnsemble::train(const ReplayBuffer& buf, const ObsNormaliser& norm, std
     double loss = 0;
     for (int i = 0; i < steps; ++i) {
       batch_.simulated = 0;
+      batch_.validation = 0;
       sample_training_into(buf, norm, rng, 0, batch, batch_);
       loss = members_[static_cast<std::size_t>(m)]->train_step(batch_);
     }

@@ -10,6 +10,7 @@
 // K = 1 is the single VE of the paper, bit for bit: member 0 is initialised
 // and fed from the trainer's own streams, and nothing else draws.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <random>
@@ -79,5 +80,43 @@ class VeEnsemble {
   std::vector<std::mt19937_64> batch_rng_;  // members 1..K-1
   Batch batch_;
 };
+
+inline bool finite_state(const plant::CartPoleState& s) {
+  return std::isfinite(s.x) && std::isfinite(s.x_dot) && std::isfinite(s.theta) && std::isfinite(s.theta_dot);
+}
+
+// How a simulated rollout ended.
+struct RolloutEnd {
+  int steps = 0;       // transitions stored
+  bool cut = false;    // stopped before a step whose disagreement exceeded the bound
+  bool failed = false; // the last stored step left the plant's limits (terminal)
+};
+
+// Plays up to max_steps simulated steps from s: action = policy(s), the next
+// state from one member (TS1). Stops before a step whose disagreement exceeds
+// max_disagreement (a truncation, nothing stored) or whose prediction is not
+// finite; after a stored step outside `limits` (terminal). store(s, a, s2, failed)
+// receives every step kept. Simulated episodes and branched rollouts both run here.
+template <class Policy, class Store>
+RolloutEnd roll_out(const VeEnsemble& ve, const plant::CartPoleParams& limits, plant::CartPoleState s,
+                    int max_steps, double max_disagreement, std::mt19937_64& member_rng, Policy&& policy,
+                    Store&& store) {
+  RolloutEnd end;
+  for (int k = 0; k < max_steps; ++k) {
+    const double a = policy(s);
+    const VeEnsemble::Step step = ve.step(s, a, member_rng);
+    if (step.disagreement > max_disagreement) {
+      end.cut = true;
+      break;
+    }
+    if (!finite_state(step.next)) break;
+    end.failed = plant::cartpole_out_of_bounds(limits, step.next);
+    store(s, a, step.next, end.failed);
+    ++end.steps;
+    if (end.failed) break;
+    s = step.next;
+  }
+  return end;
+}
 
 }  // namespace imb::train

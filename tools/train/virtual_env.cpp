@@ -37,6 +37,7 @@ float VirtualEnv::train_step(const Batch& b) {
   opt_.step(net_.params(), net_.grads());
   trained_samples_ += n;
   trained_simulated_ += b.simulated;
+  trained_validation_ += b.validation;
   return loss;
 }
 

@@ -45,10 +45,12 @@ class VirtualEnv {
   void true_delta(const Batch& b, Matrix& out) const;
 
   const Mlp& net() const { return net_; }
+  Mlp& net() { return net_; }
   const VeParams& params() const { return p_; }
   const ObsNormaliser& normaliser() const { return norm_; }
   std::int64_t trained_samples() const { return trained_samples_; }
   std::int64_t trained_simulated_samples() const { return trained_simulated_; }
+  std::int64_t trained_validation_samples() const { return trained_validation_; }  // held-out ones: must stay 0
 
  private:
   VeParams p_;
@@ -58,7 +60,7 @@ class VirtualEnv {
   float residual(const Batch& b);  // fills d_out_, returns the loss
 
   Matrix in_, d_out_;
-  std::int64_t trained_samples_ = 0, trained_simulated_ = 0;
+  std::int64_t trained_samples_ = 0, trained_simulated_ = 0, trained_validation_ = 0;
 };
 
 }  // namespace imb::train
