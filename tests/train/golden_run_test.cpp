@@ -81,14 +81,14 @@ std::string blob_without_provenance(const fs::path& file) {
   return {clean.begin(), clean.end()};
 }
 
-std::string digest_of_run(const std::string& variant) {
+std::string digest_of_run(const TrainConfig& config) {
   // Per process: two test runs at once (say, one under QEMU) must not share it.
-  const fs::path dir = fs::temp_directory_path() / ("imb_golden_" + variant + "_" + std::to_string(::getpid()));
+  const fs::path dir = fs::temp_directory_path() / ("imb_golden_" + config.variant + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   RunOptions o;
   o.progress = false;
   o.out_dir = dir;
-  run_training(golden_config(variant), o);
+  run_training(config, o);
   std::uint64_t h = 1469598103934665603ULL;
   for (const char* f : {"episodes.csv", "gate.csv"}) h = fnv1a(slurp(dir / f), h);
   for (const char* f : {"final.imb", "best.imb"}) h = fnv1a(blob_without_provenance(dir / f), h);
@@ -120,7 +120,7 @@ TEST_P(GoldenRun, RunFolderDigestMatchesTheCommittedOne) {
   // in the Release suite.
   GTEST_SKIP() << "golden digests belong to the Release build";
 #endif
-  const std::string got = digest_of_run(GetParam());
+  const std::string got = digest_of_run(golden_config(GetParam()));
   if (std::getenv("IMB_WRITE_GOLDEN") != nullptr) {
     auto m = committed();
     m[GetParam()] = got;
@@ -135,7 +135,21 @@ TEST_P(GoldenRun, RunFolderDigestMatchesTheCommittedOne) {
   EXPECT_EQ(got, m.at(GetParam())) << "the trainer's output changed (or differs on this CPU)";
 }
 
-INSTANTIATE_TEST_SUITE_P(Variants, GoldenRun, ::testing::Values("imb", "imb-gated", "ddpg-gated", "ddpg-matched", "gated-mbpo"),
+// The ensemble with one member and no held-out split is the single VE, bit
+// for bit: imb-ens then writes exactly imb-gated's run folder.
+TEST(GoldenRunEnsemble, OneMemberWithoutSplitIsImbGatedExactly) {
+#if IMBRT_SANITIZED
+  GTEST_SKIP() << "golden digests belong to the Release build";
+#endif
+  TrainConfig c = golden_config("imb-ens");
+  c.ve_ensemble = 1;
+  c.ve_validation_share = 0;
+  const auto m = committed();
+  ASSERT_TRUE(m.count("imb-gated"));
+  EXPECT_EQ(digest_of_run(c), m.at("imb-gated"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, GoldenRun, ::testing::Values("imb", "imb-gated", "ddpg-gated", "ddpg-matched", "gated-mbpo", "imb-ens"),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& ch : n)
