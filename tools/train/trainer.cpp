@@ -102,7 +102,6 @@ Trainer::Trainer(const ResolvedConfig& resolved)
     pool_ = std::make_unique<ReplayBuffer>(static_cast<std::size_t>(std::max(1.0, std::round(cap))));
   }
   batch_.resize(cfg_.batch);
-  ve_batch_.resize(cfg_.ve_batch);
   best_ = snapshot();
   deployed_weights_ = agent_.weights();
   best_weights_ = deployed_weights_;

@@ -16,6 +16,9 @@
 // which only a VE-validated learner replaces.
 // best() is always an actor that acted on the plant, never a snapshot taken
 // after untested updates.
+// The VE is an ensemble (ve_ensemble.hpp): one member for every variant but
+// imb-ens, where the gate must pass in every member, simulated steps are cut
+// where members disagree, and a hashed share of real steps is held out.
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -148,7 +151,7 @@ class Trainer {
   std::unique_ptr<ReplayBuffer> seb_;
   ExplorationNoise noise_;
   PerformanceThreshold pt_;
-  Batch batch_, ve_batch_;
+  Batch batch_;
   std::deque<int> last40_;
   int episodes_ = 0, real_episodes_ = 0, sim_episodes_ = 0;
   std::int64_t real_steps_ = 0, sim_steps_ = 0, updates_ = 0, agent_simulated_samples_ = 0;
