@@ -38,13 +38,6 @@ void fill(Transition& t, const plant::CartPoleState& s, double a, double r,
 // members on them after each real episode stays cheap.
 constexpr std::size_t kValidationKept = 5000;
 
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 std::unique_ptr<VeEnsemble> make_ensemble(const TrainConfig& c, int members, const ObsNormaliser& norm,
                                           std::mt19937_64& init_rng) {
   std::vector<std::mt19937_64> init, batch;
@@ -186,11 +179,7 @@ double Trainer::train_ve() {
   return last_ve_loss_;
 }
 
-bool Trainer::held_out(std::int64_t real_step) const {
-  if (validation_share_ <= 0) return false;
-  const double u = static_cast<double>(splitmix64(static_cast<std::uint64_t>(real_step)) >> 11) * 0x1p-53;
-  return u < validation_share_;
-}
+bool Trainer::held_out(std::int64_t real_step) const { return held_out_step(real_step, validation_share_); }
 
 // Each member's error on the held-out split, after this episode's VE training.
 void Trainer::validate_ve(EpisodeRecord& rec) {

@@ -7,6 +7,15 @@
 
 namespace imb::train {
 
+bool held_out_step(std::int64_t real_step, double share) {
+  if (share <= 0) return false;
+  std::uint64_t x = static_cast<std::uint64_t>(real_step) + 0x9e3779b97f4a7c15ULL;  // splitmix64
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  x ^= x >> 31;
+  return static_cast<double>(x >> 11) * 0x1p-53 < share;
+}
+
 double quantile_at_least(std::vector<double>& values, double q) {
   if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
   const auto n = static_cast<double>(values.size());

@@ -39,6 +39,10 @@ VeCalibration calibrate_disagreement(const std::vector<std::array<double, kObsDi
                                      const std::vector<std::array<double, kObsDim>>& disagreement,
                                      const float (&delta_scale)[kObsDim], int members);
 
+// Is the real step with this 0-based index in the held-out split of this
+// share? splitmix64 of the index below share x 2^64: a hash, no rng, so no other stream shifts.
+bool held_out_step(std::int64_t real_step, double share);
+
 // The smallest value v with at least q of `values` <= v (values are reordered).
 double quantile_at_least(std::vector<double>& values, double q);
 
