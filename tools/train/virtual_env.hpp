@@ -35,12 +35,22 @@ class VirtualEnv {
   float loss(const Batch& b);
   // s' for one physical state and action.
   plant::CartPoleState predict(const plant::CartPoleState& s, double action) const;
+  // The network's output for one state and action: the predicted change in
+  // normalised delta units ((s' - s) * delta_scale), and s' from such a change.
+  void predict_delta(const plant::CartPoleState& s, double action, float* delta) const;
+  plant::CartPoleState advance(const plant::CartPoleState& s, const float* delta) const;
+  // Batched: predicted and true changes of a batch, in normalised delta units
+  // (kObsDim x batch); the prediction is valid until the next call.
+  const Matrix& predict_delta(const Batch& b);
+  void true_delta(const Batch& b, Matrix& out) const;
 
   const Mlp& net() const { return net_; }
+  Mlp& net() { return net_; }
   const VeParams& params() const { return p_; }
   const ObsNormaliser& normaliser() const { return norm_; }
   std::int64_t trained_samples() const { return trained_samples_; }
   std::int64_t trained_simulated_samples() const { return trained_simulated_; }
+  std::int64_t trained_validation_samples() const { return trained_validation_; }  // held-out ones: must stay 0
 
  private:
   VeParams p_;
@@ -50,7 +60,7 @@ class VirtualEnv {
   float residual(const Batch& b);  // fills d_out_, returns the loss
 
   Matrix in_, d_out_;
-  std::int64_t trained_samples_ = 0, trained_simulated_ = 0;
+  std::int64_t trained_samples_ = 0, trained_simulated_ = 0, trained_validation_ = 0;
 };
 
 }  // namespace imb::train
