@@ -7,6 +7,7 @@
 // Header-only so that the trainer, the fault-injection target and tests can
 // all use it without another library.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -32,6 +33,10 @@ struct CartPoleParams {
 struct CartPoleState {
   double x = 0, x_dot = 0, theta = 0, theta_dot = 0;
 };
+
+// The state as (x, x_dot, theta, theta_dot), the order of the runtime's
+// profile (core/plants/cartpole/profile.hpp): the host's one conversion.
+inline std::array<double, 4> as_array(const CartPoleState& s) { return {s.x, s.x_dot, s.theta, s.theta_dot}; }
 
 struct StepResult {
   double reward;    // +1 for every step taken, including the terminating one (Gym)

@@ -27,7 +27,8 @@ struct LinearModel {
 };
 
 inline Eigen::Vector4d to_vector(const CartPoleState& s) {
-  return {s.x, s.x_dot, s.theta, s.theta_dot};
+  const std::array<double, 4> a = as_array(s);
+  return {a[0], a[1], a[2], a[3]};
 }
 
 inline CartPoleState to_state(const Eigen::Vector4d& v) { return {v[0], v[1], v[2], v[3]}; }

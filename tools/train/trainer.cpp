@@ -21,8 +21,8 @@ ObsNormaliser make_normaliser(const TrainConfig& c) {
 
 void fill(Transition& t, const plant::CartPoleState& s, double a, double r,
           const plant::CartPoleState& s2, bool terminal, bool simulated) {
-  const double p[kObsDim] = {s.x, s.x_dot, s.theta, s.theta_dot};
-  const double q[kObsDim] = {s2.x, s2.x_dot, s2.theta, s2.theta_dot};
+  const std::array<double, kObsDim> p = plant::as_array(s);
+  const std::array<double, kObsDim> q = plant::as_array(s2);
   for (int k = 0; k < kObsDim; ++k) {
     t.obs[k] = static_cast<float>(p[k]);
     t.next_obs[k] = static_cast<float>(q[k]);
@@ -102,7 +102,7 @@ Trainer::Trainer(const ResolvedConfig& resolved)
 }
 
 void Trainer::normalise(const plant::CartPoleState& s, float* out) const {
-  const double p[kObsDim] = {s.x, s.x_dot, s.theta, s.theta_dot};
+  const std::array<double, kObsDim> p = plant::as_array(s);
   for (int k = 0; k < kObsDim; ++k)
     out[k] = (static_cast<float>(p[k]) - norm_.offset[k]) * norm_.scale[k];
 }

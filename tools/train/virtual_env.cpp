@@ -42,7 +42,7 @@ float VirtualEnv::train_step(const Batch& b) {
 }
 
 void VirtualEnv::predict_delta(const plant::CartPoleState& s, double action, float* delta) const {
-  const double phys[kObsDim] = {s.x, s.x_dot, s.theta, s.theta_dot};
+  const std::array<double, kObsDim> phys = plant::as_array(s);
   float in[kObsDim + 1];
   for (int k = 0; k < kObsDim; ++k)
     in[k] = (static_cast<float>(phys[k]) - norm_.offset[k]) * norm_.scale[k];
@@ -51,7 +51,7 @@ void VirtualEnv::predict_delta(const plant::CartPoleState& s, double action, flo
 }
 
 plant::CartPoleState VirtualEnv::advance(const plant::CartPoleState& s, const float* delta) const {
-  const double phys[kObsDim] = {s.x, s.x_dot, s.theta, s.theta_dot};
+  const std::array<double, kObsDim> phys = plant::as_array(s);
   double next[kObsDim];
   for (int k = 0; k < kObsDim; ++k) next[k] = phys[k] + delta[k] / p_.delta_scale[k];
   return {next[0], next[1], next[2], next[3]};
