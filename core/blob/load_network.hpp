@@ -9,7 +9,6 @@
 //   Status s = load_network(view, Role::actor, actor);                   // one network
 //   Status t = load_networks(view, LoadTarget{Role::actor, actor},       // several, all or nothing
 //                            LoadTarget{Role::ve, ve}, LoadTarget{Role::fallback, fb});
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
@@ -59,15 +58,14 @@ bool make_fixed_normalisation(const NetworkView& n, NormalisationT<Fixed16, In, 
   q.input_frac_bits = n.input_frac_bits;
   const int last_frac = n.layers[n.layer_count - 1].output_frac_bits;
   for (int i = 0; i < In; ++i) {
-    const double scale = le::f32_at(n.input_scale, i);
     if (!fx::make_q16(le::f32_at(n.input_offset, i), q.input_offset_q16[i])) return false;
-    if (!fx::make_multiplier(scale * std::ldexp(1.0, n.input_frac_bits - fx::kPhysicalFracBits), q.input_multiplier[i]))
+    if (!fx::make_multiplier(le::f32_at(n.input_scale, i), n.input_frac_bits - fx::kPhysicalFracBits,
+                             q.input_multiplier[i]))
       return false;
   }
   for (int j = 0; j < Out; ++j) {
-    const double scale = le::f32_at(n.output_scale, j);
     if (!fx::make_q16(le::f32_at(n.output_offset, j), q.output_offset_q16[j])) return false;
-    if (!fx::make_multiplier(scale * std::ldexp(1.0, fx::kPhysicalFracBits - last_frac), q.output_multiplier[j]))
+    if (!fx::make_multiplier(le::f32_at(n.output_scale, j), fx::kPhysicalFracBits - last_frac, q.output_multiplier[j]))
       return false;
   }
   return true;

@@ -4,10 +4,10 @@
 //   normalised_i = (physical_i - input_offset_i) · input_scale_i
 //   physical_j   = y_j · output_scale_j + output_offset_j  (+ physical_in_j if residual)
 // The float form keeps the blob's f32 values. The Fixed16 form holds them as
-// integer multipliers computed once at load time, so inference on Q16.16
-// physical values is integer-only.
+// integer multipliers computed once at load time, in integer arithmetic from
+// the f32 bits, so neither loading nor inference needs double on the target.
 #include <array>
-#include <cmath>
+#include <bit>
 #include <cstdint>
 
 #include "core/nn/fixed16.hpp"
@@ -43,19 +43,46 @@ struct NormalisationT<Fixed16, In, Out> {
 
 namespace fx {
 
-// Load time only (uses floating point): r ≈ mantissa · 2^-shift. Returns
-// false when |r| >= 2^30, which no Q16.16 or int16 result could represent, or
-// when |r| < 2^-63, which would round to a zero multiplier.
-inline bool make_multiplier(double r, QMultiplier& out) {
-  if (!std::isfinite(r) || r == 0.0) return false;
-  int exponent = 0;
-  const double fraction = std::frexp(r, &exponent);  // r = fraction · 2^exponent, 0.5 <= |fraction| < 1
-  long long mantissa = std::llround(fraction * 2147483648.0);
-  if (mantissa == 2147483648LL) {
-    mantissa = 1LL << 30;
-    ++exponent;
+// A finite binary32 value as sign · significand · 2^exponent with the
+// significand's top bit at bit 23 (subnormals normalised); integer-only, so
+// loading a fixed-point blob needs no (soft) double arithmetic.
+struct F32Parts {
+  bool negative = false;
+  std::int32_t significand = 0;  // [2^23, 2^24), or 0 for ±0
+  int exponent = 0;              // value = ±significand · 2^exponent
+};
+constexpr bool decompose_f32(float v, F32Parts& out) {
+  const std::uint32_t bits = std::bit_cast<std::uint32_t>(v);
+  const int biased = static_cast<int>((bits >> 23) & 0xFFu);
+  if (biased == 0xFF) return false;  // inf or NaN
+  std::int32_t sig = static_cast<std::int32_t>(bits & 0x7FFFFFu);
+  int exponent = biased - 150;
+  if (biased == 0) {
+    exponent = -149;
+    while (sig != 0 && sig < (1 << 23)) {
+      sig <<= 1;
+      --exponent;
+    }
+  } else {
+    sig |= 1 << 23;
   }
-  int shift = 31 - exponent;
+  out = F32Parts{(bits >> 31) != 0, sig, exponent};
+  return true;
+}
+
+// Load time: the multiplier of the real factor r = scale · 2^exp2
+// (docs/blob-format.md "Load time: offsets and multipliers"): r = f · 2^e with
+// 0.5 <= |f| < 1, m = f · 2^31 (exact: f has <= 24 significant bits), s = 31 - e.
+// False when |r| >= 2^30, which no Q16.16 or int16 result could represent, or
+// when the factor rounds to a zero mantissa at the largest shift (62).
+constexpr bool make_multiplier(float scale, int exp2, QMultiplier& out) {
+  F32Parts p;
+  if (!decompose_f32(scale, p) || p.significand == 0) return false;
+  // r = sig · 2^(exponent + exp2) with sig in [2^23, 2^24): f = sig / 2^24, e = exponent + exp2 + 24.
+  const int e = p.exponent + exp2 + 24;
+  std::int64_t mantissa = std::int64_t{p.significand} << 7;  // f · 2^31
+  if (p.negative) mantissa = -mantissa;
+  int shift = 31 - e;
   if (shift < 1) return false;
   if (shift > 62) {  // tiny multiplier: give up mantissa bits; refuse if none remain
     mantissa = shift - 62 >= 32 ? 0 : rounding_shift(mantissa, shift - 62);
@@ -67,10 +94,21 @@ inline bool make_multiplier(double r, QMultiplier& out) {
   return true;
 }
 
-// Load time only: a physical offset in Q16.16; false if outside ±32768.
-inline bool make_q16(double v, std::int32_t& out) {
-  if (!std::isfinite(v) || v >= 32768.0 || v <= -32768.0) return false;
-  out = static_cast<std::int32_t>(std::llround(v * 65536.0));
+// Load time: a physical offset in Q16.16, llround(v · 65536) (ties away from
+// zero), in integers; false if not finite or outside (-32768, 32768).
+constexpr bool make_q16(float v, std::int32_t& out) {
+  F32Parts p;
+  if (!decompose_f32(v, p)) return false;
+  const int e = p.exponent + kPhysicalFracBits;  // v · 2^16 = ±sig · 2^e
+  std::int64_t magnitude = 0;
+  if (e >= 0) {
+    if (e > 7) return false;  // sig · 2^e >= 2^31: |v| >= 32768
+    magnitude = std::int64_t{p.significand} << e;
+  } else if (-e < 26) {
+    magnitude = (std::int64_t{p.significand} + (std::int64_t{1} << (-e - 1))) >> -e;  // half away from zero
+  }
+  if (magnitude >= (std::int64_t{1} << 31)) return false;
+  out = static_cast<std::int32_t>(p.negative ? -magnitude : magnitude);
   return true;
 }
 

@@ -11,6 +11,7 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "core/blob/blob_reader.hpp"
@@ -219,17 +220,57 @@ TEST(BlobFormatSpec, WholeFixedPointNetworksMatchThePageBitForBit) {
 }
 
 TEST(BlobFormatSpec, LoadTimeMultipliersFollowThePage) {
-  // core refuses exactly the factors the page refuses.
-  for (double r : {0x1p29, 0x1.fffffep29, 0x1p30, -0x1p30, 0x1p-63, 0x1p-64, 0x1.8p-64, 0x1p-94, 0x1p-95, 1e-30, 0.75}) {
+  // core refuses exactly the factors the page refuses (r = scale · 2^exp2).
+  const std::pair<float, int> factors[] = {{1.0f, 29},  {0x1.fffffep0f, 29}, {1.0f, 30},     {-1.0f, 30},
+                                           {1.0f, -63}, {1.0f, -64},         {1.5f, -64},    {1.0f, -94},
+                                           {1.0f, -95}, {1e-30f, 0},         {0.75f, 0},     {0x1p-149f, 16},
+                                           {0x1p-149f, -16}, {-0x1.8p-140f, 0}, {3.4e38f, -100}};
+  for (const auto& [scale, exp2] : factors) {
     fx::QMultiplier got;
-    const bool ok = fx::make_multiplier(r, got);
-    const SpecMultiplier want = spec_multiplier(r);
-    ASSERT_EQ(ok, want.ok) << r;
+    const bool ok = fx::make_multiplier(scale, exp2, got);
+    const SpecMultiplier want = spec_multiplier(static_cast<double>(scale) * std::ldexp(1.0, exp2));
+    ASSERT_EQ(ok, want.ok) << scale << " * 2^" << exp2;
     if (ok) {
-      EXPECT_EQ(got.mantissa, want.m) << r;
-      EXPECT_EQ(got.shift, want.s) << r;
+      EXPECT_EQ(got.mantissa, want.m) << scale << " * 2^" << exp2;
+      EXPECT_EQ(got.shift, want.s) << scale << " * 2^" << exp2;
     }
   }
+}
+
+// The loader computes multipliers and offsets from the f32 bits in integers
+// (no soft double on the target); the page computes them in binary64. Random
+// bit patterns (normal, subnormal, both signs) and the loader's exponent range.
+TEST(BlobFormatSpec, IntegerLoadTimeConversionEqualsBinary64) {
+  std::mt19937 rng(11);
+  for (int n = 0; n < 400000; ++n) {
+    std::uint32_t bits = rng();
+    if (n % 4 == 1) bits &= 0x807FFFFFu;                               // subnormals and zeros
+    if (n % 4 == 2) bits = (bits & 0x80FFFFFFu) | (0x3Fu << 24);       // near 1
+    if (n % 4 == 3) bits = (bits & 0x81FFFFFFu) | (0x46u << 24);       // near ±32768
+    const float v = std::bit_cast<float>(bits);
+    if (!std::isfinite(v)) continue;
+    const int exp2 = static_cast<int>(rng() % 33) - 16;
+    fx::QMultiplier got;
+    const SpecMultiplier want = v == 0.0f ? SpecMultiplier{} : spec_multiplier(static_cast<double>(v) * std::ldexp(1.0, exp2));
+    ASSERT_EQ(fx::make_multiplier(v, exp2, got), want.ok) << v << " * 2^" << exp2;
+    if (want.ok) {
+      ASSERT_EQ(got.mantissa, want.m) << v << " * 2^" << exp2;
+      ASSERT_EQ(got.shift, want.s) << v << " * 2^" << exp2;
+    }
+    std::int32_t q = 0;
+    const bool in_range = v < 32768.0f && v > -32768.0f;
+    ASSERT_EQ(fx::make_q16(v, q), in_range) << v;
+    if (in_range) {
+      ASSERT_EQ(q, std::llround(static_cast<double>(v) * 65536.0)) << v;
+    }
+  }
+  std::int32_t q = 0;
+  EXPECT_FALSE(fx::make_q16(std::numeric_limits<float>::infinity(), q));
+  EXPECT_FALSE(fx::make_q16(std::numeric_limits<float>::quiet_NaN(), q));
+  ASSERT_TRUE(fx::make_q16(0x1.fffffep14f, q));
+  EXPECT_EQ(q, std::llround(0x1.fffffep14 * 65536.0));
+  ASSERT_TRUE(fx::make_q16(-0x1p-17f, q));  // -0.5 LSB: ties away from zero
+  EXPECT_EQ(q, -1);
 }
 
 }  // namespace
