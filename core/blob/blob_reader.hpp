@@ -1,6 +1,7 @@
 #pragma once
-// parse_blob: validates a whole weight blob (format v1, docs/blob-format.md)
-// in the order the spec gives and fills a BlobView of spans into the buffer.
+// validate_blob / parse_blob: validates a whole weight blob (format v1,
+// docs/blob-format.md) in the order the spec gives; parse_blob also fills a
+// BlobView of spans into the buffer, find_network one network's view.
 // Nothing is copied and nothing is allocated; a failed parse leaves `out` in
 // an unspecified state (callers keep using their previously loaded models).
 #include <cmath>
@@ -142,27 +143,69 @@ inline Status check_metadata(std::span<const std::byte> metadata_block, const Bl
   return Status::ok;
 }
 
-// Step 8's value checks, after every record's structure is known to be sound.
-inline Status check_values(const BlobView& v) {
-  for (int i = 0; i < v.network_count; ++i) {
-    const NetworkView& n = v.networks[i];
-    if (!normalisation_ok(n)) return Status::non_finite;
-    if (v.number_type == NumberType::float32) {
-      for (int k = 0; k < n.layer_count; ++k)
-        if (!all_finite(n.layers[k].weight) || !all_finite(n.layers[k].bias)) return Status::non_finite;
+// Reads the record at `at` into `n` (structure only: role, dimensions, chain,
+// activations, Q-formats, size) and sets `next` to the record after it.
+inline Status read_record(std::span<const std::byte> b, NumberType type, std::size_t at, unsigned& seen_roles,
+                          NetworkView& n, std::size_t& next) {
+  const std::size_t crc_at = b.size() - kCrcSize;  // framing checked: b.size() == total_size
+  n = NetworkView{};
+  if (crc_at - at < kNetworkHeaderSize) return Status::truncated;
+  std::uint32_t declared = 0;
+  if (Status s = parse_network_header(b, at, seen_roles, n, declared); s != Status::ok) return s;
+  if (crc_at - at < kNetworkHeaderSize + kLayerDescriptorSize * n.layer_count) return Status::truncated;
+  if (Status s = parse_layer_descriptors(b, at + kNetworkHeaderSize, type, n); s != Status::ok) return s;
+  const std::uint64_t expected = record_size(type, n.input_dim, n.output_dim, n.layers.data(), n.layer_count);
+  if (declared != expected || expected > crc_at - at) return Status::truncated;
+  assign_payload_spans(b.subspan(at, declared), type, n);
+  next = at + declared;
+  return Status::ok;
+}
+
+// One pass over all records with one NetworkView of scratch (so validating
+// needs a few hundred bytes of stack, not a view of every network): calls
+// check(n) after each record and returns the first failure.
+template <class Check>
+Status for_each_record(std::span<const std::byte> b, const BlobSummary& summary, NetworkView& n, Check check) {
+  std::size_t at = kFirstRecord;
+  unsigned seen_roles = 0;
+  for (int i = 0; i < summary.network_count; ++i) {
+    if (Status s = read_record(b, summary.number_type, at, seen_roles, n, at); s != Status::ok) return s;
+    if (Status s = check(i, n); s != Status::ok) return s;
+  }
+  if (at != b.size() - kCrcSize) return Status::size_mismatch;
+  return Status::ok;
+}
+
+// Steps 8 and 9: every record's structure, then the values of all records,
+// then (fixed point) the overflow rule of every row.
+inline Status check_records(std::span<const std::byte> b, const BlobSummary& summary) {
+  NetworkView n;
+  auto structure = [](int, const NetworkView&) { return Status::ok; };
+  auto values = [&summary](int, const NetworkView& v) {
+    if (!normalisation_ok(v)) return Status::non_finite;
+    if (summary.number_type == NumberType::float32) {
+      for (int k = 0; k < v.layer_count; ++k)
+        if (!all_finite(v.layers[k].weight) || !all_finite(v.layers[k].bias)) return Status::non_finite;
     }
-  }
-  if (v.number_type == NumberType::fixed16) {
-    for (int i = 0; i < v.network_count; ++i)
-      for (int k = 0; k < v.networks[i].layer_count; ++k)
-        if (!accumulator_headroom_ok(v.networks[i].layers[k])) return Status::bad_q_format;
-  }
+    return Status::ok;
+  };
+  auto headroom = [](int, const NetworkView& v) {
+    for (int k = 0; k < v.layer_count; ++k)
+      if (!accumulator_headroom_ok(v.layers[k])) return Status::bad_q_format;
+    return Status::ok;
+  };
+  if (Status s = for_each_record(b, summary, n, structure); s != Status::ok) return s;
+  if (Status s = for_each_record(b, summary, n, values); s != Status::ok) return s;
+  if (summary.number_type == NumberType::fixed16) return for_each_record(b, summary, n, headroom);
   return Status::ok;
 }
 
 }  // namespace blob
 
-inline Status parse_blob(std::span<const std::byte> b, BlobView& out) {
+// Validates a whole blob (every step of docs/blob-format.md "Validation") and
+// fills `out` with its header and metadata; the networks stay in the buffer
+// (find_network). Needs one NetworkView of stack, whatever the network count.
+inline Status validate_blob(std::span<const std::byte> b, BlobSummary& out) {
   using namespace blob;
   // 1-5: framing and integrity.
   if (b.size() < kMinSize) return Status::truncated;
@@ -196,25 +239,31 @@ inline Status parse_blob(std::span<const std::byte> b, BlobView& out) {
     m.provenance[i] = static_cast<char>(meta[metadata::kProvenance + i]);
   // 7: metadata ranges and text.
   if (Status s = check_metadata(meta, m); s != Status::ok) return s;
+  // 8-9: network records, structure first, then values.
+  return check_records(b, out);
+}
 
-  // 8: network records, structure first.
-  std::size_t at = kFirstRecord;
+// The view of network `role` of a blob validate_blob accepted (`summary` is
+// what it filled); missing_network if the blob has none.
+inline Status find_network(std::span<const std::byte> validated, const BlobSummary& summary, Role role, NetworkView& n) {
+  std::size_t at = blob::kFirstRecord;
   unsigned seen_roles = 0;
-  for (int i = 0; i < network_count; ++i) {
-    NetworkView& n = out.networks[i];
-    n = NetworkView{};
-    if (crc_at - at < kNetworkHeaderSize) return Status::truncated;
-    std::uint32_t declared = 0;
-    if (Status s = parse_network_header(b, at, seen_roles, n, declared); s != Status::ok) return s;
-    if (crc_at - at < kNetworkHeaderSize + kLayerDescriptorSize * n.layer_count) return Status::truncated;
-    if (Status s = parse_layer_descriptors(b, at + kNetworkHeaderSize, out.number_type, n); s != Status::ok) return s;
-    const std::uint64_t expected = record_size(out.number_type, n.input_dim, n.output_dim, n.layers.data(), n.layer_count);
-    if (declared != expected || expected > crc_at - at) return Status::truncated;
-    assign_payload_spans(b.subspan(at, declared), out.number_type, n);
-    at += declared;
+  for (int i = 0; i < summary.network_count; ++i) {
+    if (Status s = blob::read_record(validated, summary.number_type, at, seen_roles, n, at); s != Status::ok) return s;
+    if (n.role == role) return Status::ok;
   }
-  if (at != crc_at) return Status::size_mismatch;
-  return check_values(out);
+  return Status::missing_network;
+}
+
+// validate_blob, then a view of every network (host tools, tests: a BlobView
+// of 8 networks is ~2.8 KB; firmware loads through validate_blob/find_network).
+inline Status parse_blob(std::span<const std::byte> b, BlobView& out) {
+  if (Status s = validate_blob(b, out); s != Status::ok) return s;
+  NetworkView n;
+  return blob::for_each_record(b, out, n, [&out](int i, const NetworkView& v) {
+    out.networks[i] = v;
+    return Status::ok;
+  });
 }
 
 }  // namespace imbrt

@@ -43,10 +43,15 @@ struct BlobMetadata {
   std::array<char, blob::metadata::kProvenanceSize> provenance{};  // NUL-padded, may be full
 };
 
-struct BlobView {
+// Header and metadata of a validated blob (validate_blob).
+struct BlobSummary {
   NumberType number_type = NumberType::float32;
   int network_count = 0;
   BlobMetadata metadata{};
+};
+
+// A summary plus a view of every network (parse_blob).
+struct BlobView : BlobSummary {
   std::array<NetworkView, kMaxNetworks> networks{};
 
   const NetworkView* find(Role role) const {

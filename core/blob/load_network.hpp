@@ -11,6 +11,7 @@
 //                            LoadTarget{Role::ve, ve}, LoadTarget{Role::fallback, fb});
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <type_traits>
 #include <utility>
 
@@ -102,18 +103,16 @@ void commit_layers(const NetworkView& n, Model& model, std::index_sequence<I...>
 
 }  // namespace detail
 
-// Validates network `role` of `blob` against Model's compiled shape without
-// touching any model. On success `*found` points at the network's view.
+// Validates network view `n` (nullptr: the blob has none) of a blob of
+// number type `type` against Model's compiled shape, touching no model.
 template <class Model>
-Status check_network(const BlobView& blob, Role role, const NetworkView** found = nullptr) {
-  const NetworkView* n = blob.find(role);
+Status check_network(NumberType type, const NetworkView* n) {
   if (n == nullptr) return Status::missing_network;
-  if (blob.number_type != detail::number_type_of<Model>()) return Status::number_type_mismatch;
+  if (type != detail::number_type_of<Model>()) return Status::number_type_mismatch;
   if (n->layer_count != Model::kLayers || n->input_dim != Model::kIn || n->output_dim != Model::kOut ||
       n->residual != Model::kResidual)
     return Status::shape_mismatch;
-  if (Status s = detail::check_layers<Model>(*n, blob.number_type, std::make_index_sequence<Model::kLayers>{});
-      s != Status::ok)
+  if (Status s = detail::check_layers<Model>(*n, type, std::make_index_sequence<Model::kLayers>{}); s != Status::ok)
     return s;
   if (n->input_offset.size() != 4u * Model::kIn || n->input_scale.size() != 4u * Model::kIn ||
       n->output_scale.size() != 4u * Model::kOut || n->output_offset.size() != 4u * Model::kOut)
@@ -124,6 +123,15 @@ Status check_network(const BlobView& blob, Role role, const NetworkView** found 
     NormalisationT<Fixed16, Model::kIn, Model::kOut> probe;
     if (!detail::make_fixed_normalisation(*n, probe)) return Status::bad_q_format;
   }
+  return Status::ok;
+}
+
+// Validates network `role` of `blob` against Model's compiled shape without
+// touching any model. On success `*found` points at the network's view.
+template <class Model>
+Status check_network(const BlobView& blob, Role role, const NetworkView** found = nullptr) {
+  const NetworkView* n = blob.find(role);
+  if (Status s = check_network<Model>(blob.number_type, n); s != Status::ok) return s;
   if (found != nullptr) *found = n;
   return Status::ok;
 }
@@ -171,6 +179,19 @@ Status load_networks(const BlobView& blob, LoadTarget<Models>... targets) {
   ((s = (s == Status::ok ? check_network<Models>(blob, targets.role) : s)), ...);
   if (s != Status::ok) return s;
   (commit_network(*blob.find(targets.role), targets.model), ...);
+  return Status::ok;
+}
+
+// The same from a blob validate_blob accepted, reading one network view at a
+// time (find_network) so the stack holds one NetworkView, not a BlobView.
+template <class... Models>
+Status load_networks(std::span<const std::byte> validated, const BlobSummary& summary, LoadTarget<Models>... targets) {
+  NetworkView n;
+  auto view_of = [&](Role role) { return find_network(validated, summary, role, n) == Status::ok ? &n : nullptr; };
+  Status s = Status::ok;
+  ((s = (s == Status::ok ? check_network<Models>(summary.number_type, view_of(targets.role)) : s)), ...);
+  if (s != Status::ok) return s;
+  ((view_of(targets.role), commit_network(n, targets.model)), ...);
   return Status::ok;
 }
 

@@ -49,13 +49,13 @@ using CartpoleControlStep = cartpole::ControlStep<CartpoleActor<S>, CartpoleVe<S
 // Parses and loads actor, VE and fallback all-or-nothing.
 template <class S>
 Status load_cartpole_networks(std::span<const std::byte> blob, CartpoleNetworks<S>& out) {
-  BlobView view;
-  if (Status s = parse_blob(blob, view); s != Status::ok) return s;
-  if (Status s = load_networks(view, LoadTarget{Role::actor, out.actor}, LoadTarget{Role::ve, out.ve},
+  BlobSummary summary;  // not a BlobView: one network view at a time keeps the loader's stack small
+  if (Status s = validate_blob(blob, summary); s != Status::ok) return s;
+  if (Status s = load_networks(blob, summary, LoadTarget{Role::actor, out.actor}, LoadTarget{Role::ve, out.ve},
                                LoadTarget{Role::fallback, out.fallback});
       s != Status::ok)
     return s;
-  out.metadata = view.metadata;
+  out.metadata = summary.metadata;
   return Status::ok;
 }
 

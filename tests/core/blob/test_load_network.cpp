@@ -166,12 +166,25 @@ TEST(LoadNetwork, FixedRoundTripIsBitExactAndDeterministic) {
 
 // ---- a refused load leaves the previous model in place --------------------
 
+// How a test loads a blob: through a BlobView of every network (host tools),
+// or validate_blob + one network view at a time (load_cartpole_networks, firmware).
+enum class LoadPath { blob_view, summary };
+
 template <class S>
 struct Models {
   CartpoleActor<S> actor;
   CartpoleVe<S> ve;
   CartpoleFallback<S> fallback;
-  Status load(const BlobView& v) {
+  LoadPath path = LoadPath::blob_view;
+  Status load(std::span<const std::byte> bytes) {
+    if (path == LoadPath::summary) {
+      BlobSummary summary;
+      if (Status s = validate_blob(bytes, summary); s != Status::ok) return s;
+      return load_networks(bytes, summary, LoadTarget{Role::actor, actor}, LoadTarget{Role::ve, ve},
+                           LoadTarget{Role::fallback, fallback});
+    }
+    BlobView v;
+    if (Status s = parse_blob(bytes, v); s != Status::ok) return s;
     return load_networks(v, LoadTarget{Role::actor, actor}, LoadTarget{Role::ve, ve},
                          LoadTarget{Role::fallback, fallback});
   }
@@ -193,10 +206,11 @@ struct Models {
 };
 
 template <class S>
-void refused_loads_change_nothing() {
+void refused_loads_change_nothing(LoadPath path) {
   static Models<S> m;
+  m.path = path;
   Parsed first(cartpole_blob<S>(20));
-  ASSERT_EQ(m.load(first.view), Status::ok);
+  ASSERT_EQ(m.load(test::as_span(first.bytes)), Status::ok);
   const std::vector<float> before = m.outputs();
 
   // The actor and VE of this blob are fine and different; only the fallback is wrong.
@@ -207,15 +221,15 @@ void refused_loads_change_nothing() {
   wrong_fallback.networks[2] = fb;
   Parsed p1(wrong_fallback);
   ASSERT_EQ(p1.status, Status::ok);
-  EXPECT_EQ(m.load(p1.view), Status::shape_mismatch);
+  EXPECT_EQ(m.load(test::as_span(p1.bytes)), Status::shape_mismatch);
 
   TestBlob no_fallback = cartpole_blob<S>(22);
   no_fallback.networks.pop_back();
   Parsed p2(no_fallback);
-  EXPECT_EQ(m.load(p2.view), Status::missing_network);
+  EXPECT_EQ(m.load(test::as_span(p2.bytes)), Status::missing_network);
 
   Parsed other_type(cartpole_blob<std::conditional_t<std::is_same_v<S, float>, Fixed16, float>>(23));
-  EXPECT_EQ(m.load(other_type.view), Status::number_type_mismatch);
+  EXPECT_EQ(m.load(test::as_span(other_type.bytes)), Status::number_type_mismatch);
   EXPECT_EQ(load_network(other_type.view, Role::actor, m.actor), Status::number_type_mismatch);
 
   // A corrupted byte behind a recomputed CRC: the reader accepts it (a valid
@@ -231,15 +245,50 @@ void refused_loads_change_nothing() {
   test::reseal(corrupted);
   BlobView scratch;
   ASSERT_EQ(parse_blob(test::as_span(corrupted), scratch), Status::ok) << "the reader must not be what refuses it";
-  EXPECT_EQ(m.load(scratch), Status::shape_mismatch);
+  EXPECT_EQ(m.load(test::as_span(corrupted)), Status::shape_mismatch);
 
   EXPECT_EQ(m.outputs(), before) << "a refused load changed a model";
-  ASSERT_EQ(m.load(good.view), Status::ok);
+  ASSERT_EQ(m.load(test::as_span(good.bytes)), Status::ok);
   EXPECT_NE(m.outputs(), before) << "a successful load must replace the models";
 }
 
-TEST(LoadAllOrNothing, RefusedFloatLoadsLeaveTheOldModelsInPlace) { refused_loads_change_nothing<float>(); }
-TEST(LoadAllOrNothing, RefusedFixedLoadsLeaveTheOldModelsInPlace) { refused_loads_change_nothing<Fixed16>(); }
+TEST(LoadAllOrNothing, RefusedFloatLoadsLeaveTheOldModelsInPlace) {
+  refused_loads_change_nothing<float>(LoadPath::blob_view);
+}
+TEST(LoadAllOrNothing, RefusedFixedLoadsLeaveTheOldModelsInPlace) {
+  refused_loads_change_nothing<Fixed16>(LoadPath::blob_view);
+}
+TEST(LoadAllOrNothing, RefusedFloatLoadsThroughTheSummaryLeaveTheOldModelsInPlace) {
+  refused_loads_change_nothing<float>(LoadPath::summary);
+}
+TEST(LoadAllOrNothing, RefusedFixedLoadsThroughTheSummaryLeaveTheOldModelsInPlace) {
+  refused_loads_change_nothing<Fixed16>(LoadPath::summary);
+}
+
+// find_network on a validated blob yields the same view parse_blob does, for every role.
+TEST(FindNetwork, EqualsTheBlobViewsNetworks) {
+  for (const TestBlob& t : {test::cartpole_float_blob(30), test::cartpole_fixed_blob(31)}) {
+    Parsed p(t);
+    ASSERT_EQ(p.status, Status::ok);
+    BlobSummary summary;
+    ASSERT_EQ(validate_blob(test::as_span(p.bytes), summary), Status::ok);
+    EXPECT_EQ(summary.network_count, p.view.network_count);
+    for (Role role : {Role::actor, Role::ve, Role::fallback, Role::critic}) {
+      NetworkView n;
+      const NetworkView* want = p.view.find(role);
+      ASSERT_EQ(find_network(test::as_span(p.bytes), summary, role, n), want ? Status::ok : Status::missing_network);
+      if (want == nullptr) continue;
+      EXPECT_EQ(n.input_dim, want->input_dim);
+      EXPECT_EQ(n.layer_count, want->layer_count);
+      EXPECT_EQ(n.input_scale.data(), want->input_scale.data());
+      for (int k = 0; k < n.layer_count; ++k) {
+        EXPECT_EQ(n.layers[k].weight.data(), want->layers[k].weight.data());
+        EXPECT_EQ(n.layers[k].weight.size(), want->layers[k].weight.size());
+        EXPECT_EQ(n.layers[k].bias.data(), want->layers[k].bias.data());
+      }
+    }
+  }
+}
 
 // The host twin of the firmware self-test's second corruption
 // (targets/mps2/fw_core_selftest.cpp): the same helper, the same expectations.
