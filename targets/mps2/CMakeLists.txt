@@ -89,8 +89,8 @@ if(IMBRT_HOST_IMB)
   # the linker (mps2.ld), the stack by the static call graph (a ctest) and by
   # painting at run time (the image fails if its high-water mark exceeds it).
   set(ram_budget_float 40960)   # measured 38,128 B (.data + .bss, weights in RAM)
-  set(ram_budget_fixed 24576)   # measured 20,900 B
-  set(stack_budget 5120)        # measured worst case 4,344 B (static = painted)
+  set(ram_budget_fixed 24576)   # measured 20,800 B
+  set(stack_budget 2560)        # measured worst case 2,264 B (M3 float; static = painted)
   foreach(kind float fixed)
     imbrt_firmware(fw_cost_${kind} fw_cost.cpp ${gen}/blob_trained_${kind}.c)
     target_include_directories(fw_cost_${kind} PRIVATE ${gen})
