@@ -33,6 +33,10 @@ struct ControlConfigT {
   ValidatorConfigT<Plant> validator{};
   MissingPolicy missing = MissingPolicy::predict;
   bool failsafe_enabled = true;
+  // Latency: a sample stamped whole periods ago is propagated to now through
+  // the VE with the actions applied since (up to Plant::kMaxLagPeriods;
+  // older is stale), and validated and used as that propagated state.
+  bool compensate_latency = true;
   FailsafeConfig failsafe = failsafe_defaults(Plant::kControlPeriodUs);
   EnvelopeConfigT<Plant> envelope{};
   ActuatorConfig actuator{};

@@ -2,6 +2,7 @@
 // One control period: sensor sample in, actuator command out.
 //
 //   predict  (VE on the last estimate and the last APPLIED action; every cycle)
+//   bring the sample to now (latency: VE through the actions applied since its stamp)
 //   validate (finite, range, fresh, frozen, rate, VE residual)
 //   estimate (the measurement, or per MissingPolicy the prediction / last good)
 //   failsafe (pure state machine, time passed in)
@@ -48,8 +49,14 @@ class ControlStepT {
   static_assert(Actor::kIn == kStateDim && Actor::kOut == 1, "actor: state → action");
   static_assert(Ve::kIn == kStateDim + 1 && Ve::kOut == kStateDim, "VE: (state, action) → state");
   static_assert(Fallback::kIn == kStateDim && Fallback::kOut == 1, "fallback: state → action");
+  static_assert(Plant::kMaxLagPeriods >= 0, "latency history: whole periods, ≥ 0");
 
  public:
+  // VE evaluations in every step: one prediction plus the latency history's
+  // length (bring_to_now always runs all of them).
+  static constexpr int kLagHistory = Plant::kMaxLagPeriods;
+  static constexpr int kVeEvaluationsPerStep = 1 + kLagHistory;
+
   ControlStepT(const Actor& actor, const Ve& ve, const Fallback& fallback, const ControlConfig& cfg)
       : actor_(actor), ve_(ve), fallback_(fallback), cfg_(cfg) {}
 
@@ -64,6 +71,7 @@ class ControlStepT {
     have_estimate_ = false;
     applied_ = 0;
     applied_before_ = 0;
+    applied_history_ = {};
     blend_ = 0;
     health_ = {};
   }
@@ -71,18 +79,20 @@ class ControlStepT {
   StepOutput step(const SensorSample& sample, Tick now) {
     if (!started_) reset(now);
     StepOutput out;
+    remember_applied();
     out.prediction = predict();
+    const StateVector now_value = bring_to_now(sample, now);
 
     const std::uint32_t since_good = elapsed_ticks(now, failsafe_.last_good_tick);
     const std::uint32_t periods =
         (since_good + cfg_.period_ticks / 2) / (cfg_.period_ticks == 0 ? 1 : cfg_.period_ticks);
-    const auto checked =
-        validator_.check(cfg_.validator, sample, out.prediction, periods < 1 ? 1 : periods, now);
+    const auto checked = validator_.check(cfg_.validator, sample, now_value, lag_beyond_history(sample, now),
+                                          out.prediction, periods < 1 ? 1 : periods, now);
     out.verdict = checked.verdict;
     const bool good = checked.verdict == Verdict::good;
     if (sample.present) health_.last_residual = checked.residual_max;
 
-    update_estimate(good, sample.value, out.prediction);
+    update_estimate(good, now_value, out.prediction);
     out.estimate = estimate_;
 
     const Mode before = failsafe_.mode;
@@ -131,6 +141,48 @@ class ControlStepT {
     StateVector next{};
     ve_.forward(in, next);
     return next;
+  }
+
+  // applied_history_[j] = the action applied j + 1 periods ago (applied_ as
+  // acknowledged: the previous step's final word).
+  void remember_applied() {
+    for (int j = kLagHistory - 1; j > 0; --j) applied_history_[j] = applied_history_[j - 1];
+    if constexpr (kLagHistory > 0) applied_history_[0] = applied_;
+  }
+
+  // Whole periods between the sample's stamp and now; 0 when latency is not
+  // compensated (the baselines have no model), so the sample is taken as current.
+  std::uint32_t lag_periods(const SensorSample& s, Tick now) const {
+    if (!cfg_.compensate_latency) return 0;
+    return elapsed_ticks(now, s.stamp) / (cfg_.period_ticks == 0 ? 1 : cfg_.period_ticks);
+  }
+  // Older than the history can bring to now: late, whatever max_age says.
+  bool lag_beyond_history(const SensorSample& s, Tick now) const {
+    return s.present && lag_periods(s, now) > static_cast<std::uint32_t>(kLagHistory);
+  }
+
+  // The sample propagated from its stamp to now: the VE steps it through the
+  // actions applied in the `lag` periods since, oldest first. Always
+  // kLagHistory VE evaluations (only the last `lag` of them move the state),
+  // so the work per step is constant. A non-finite result keeps the raw sample.
+  StateVector bring_to_now(const SensorSample& s, Tick now) {
+    const std::uint32_t lag = lag_periods(s, now);
+    StateVector x = s.value;
+    for (int j = kLagHistory - 1; j >= 0; --j) {
+      std::array<float, kStateDim + 1> in{};
+      for (int i = 0; i < kStateDim; ++i) in[i] = x[i];
+      in[kStateDim] = applied_history_[j];
+      StateVector next{};
+      ve_.forward(in, next);
+      if (static_cast<std::uint32_t>(j) < lag) x = next;
+    }
+    bool finite = true;
+    for (float v : x) finite = finite && std::isfinite(v);
+    bool raw_finite = true;
+    for (float v : s.value) raw_finite = raw_finite && std::isfinite(v);
+    if (finite) return x;
+    if (s.present && raw_finite) count_up(health_.predictions_invalid);
+    return s.value;
   }
 
   void update_estimate(bool good, const StateVector& measured, StateVector prediction) {
@@ -199,6 +251,7 @@ class ControlStepT {
   bool have_estimate_ = false;
   float applied_ = 0;
   float applied_before_ = 0;
+  std::array<float, (kLagHistory > 0 ? kLagHistory : 1)> applied_history_{};
   float blend_ = 0;  // 0 = actor, 1 = fallback
   HealthRecord health_{};
   bool started_ = false;  // reset() has set the run's start tick

@@ -44,7 +44,7 @@ struct ValidatorConfigT {
   using StateVector = typename Plant::State;
   bool enabled = true;          // false: every sample that arrives is "good" (no detection)
   bool check_residual = true;   // needs a VE prediction
-  std::uint32_t max_age_ticks = 30000;           // > one period of transport delay is late
+  std::uint32_t max_age_ticks = Plant::kMaxSampleAgeUs;  // > one period of transport delay is late
   StateVector range_abs = Plant::kSensorRangeAbs;  // sensor's physical measuring range
   StateVector max_step = Plant::kMaxStep;          // plausible change per period
   StateVector residual_abs = Plant::kResidualAbs;  // one-step VE residual bound
@@ -77,6 +77,14 @@ class SampleValidatorT {
   // good sample was taken (1 in steady state).
   Result check(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& prediction,
                std::uint32_t periods_since_good, Tick now) {
+    return check(cfg, s, s.value, false, prediction, periods_since_good, now);
+  }
+  // `value` is the sample brought to now (latency compensation, control_step.hpp):
+  // the rate, residual and drift checks, and the accepted state, use it; the
+  // finite, range and frozen checks use what the sensor reported.
+  // `beyond_history`: too old to be brought to now, so stale.
+  Result check(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& value, bool beyond_history,
+               const StateVector& prediction, std::uint32_t periods_since_good, Tick now) {
     Result r;
     if (!s.present) {
       r.verdict = Verdict::missing;
@@ -88,13 +96,14 @@ class SampleValidatorT {
     have_previous_ = true;
     if (!cfg.enabled) {
       r.verdict = Verdict::good;
-      accept(s.value);
+      accept(value);
       return r;
     }
     StateVector drift = drift_;
-    r.verdict = classify(cfg, s, prediction, periods_since_good, now, r.residual_max, drift);
+    r.verdict = beyond_history ? Verdict::stale
+                               : classify(cfg, s, value, prediction, periods_since_good, now, r.residual_max, drift);
     if (r.verdict == Verdict::good) {
-      accept(s.value);
+      accept(value);
       drift_ = drift;
     } else {
       drift_ = {};  // restart the sum from the next accepted sample
@@ -107,7 +116,8 @@ class SampleValidatorT {
   void reset() { *this = SampleValidatorT{}; }
 
  private:
-  Verdict classify(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& prediction,
+  Verdict classify(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& value,
+                   const StateVector& prediction,
                    std::uint32_t periods_since_good, Tick now, float& residual_max,
                    StateVector& drift) const {
     if (elapsed_ticks(now, s.stamp) > cfg.max_age_ticks) return Verdict::stale;
@@ -117,9 +127,9 @@ class SampleValidatorT {
     const float widen = 1.0f + cfg.residual_growth * (gap > 1.0f ? gap - 1.0f : 0.0f);
     const bool consecutive = periods_since_good <= 1;
     for (int i = 0; i < kStateDim; ++i) {
-      const float z = s.value[i];
-      finite = finite && std::isfinite(z);
-      in_range = in_range && std::fabs(z) <= cfg.range_abs[i];
+      finite = finite && std::isfinite(s.value[i]);
+      in_range = in_range && std::fabs(s.value[i]) <= cfg.range_abs[i];
+      const float z = value[i];
       if (have_good_) rate_ok = rate_ok && std::fabs(z - last_good_[i]) <= cfg.max_step[i] * gap;
       const float bound = cfg.residual_abs[i] * widen;
       const float ratio = std::fabs(z - prediction[i]) / bound;

@@ -40,6 +40,11 @@ struct Profile {
   static constexpr int kBrakeIndex = kXDot;
   static constexpr std::uint32_t kControlPeriodUs = 20000;  // 50 Hz, the plant's integration step
   static constexpr const char* kPlantId = "cartpole";
+  // Staleness limit (default max_age): a sample older than this is late.
+  static constexpr std::uint32_t kMaxSampleAgeUs = 30000;
+  // Latency compensation: a sample up to this many whole periods old is
+  // propagated to now through the VE (the applied-action history's length).
+  static constexpr int kMaxLagPeriods = static_cast<int>(kMaxSampleAgeUs / kControlPeriodUs);
 
   // Boxes around the upright equilibrium, |component| ≤ bound. Velocity bounds
   // that should not trigger are simply large.
