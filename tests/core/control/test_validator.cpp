@@ -39,6 +39,24 @@ TEST_F(ValidatorTest, ConsistentSampleIsGood) {
   EXPECT_EQ(check(z, z), Verdict::good);
 }
 
+// Latency compensation hands the validator the sample brought to now: the
+// model checks and the accepted state use it, the sensor checks the raw one.
+TEST_F(ValidatorTest, ResidualIsCheckedOnTheSampleBroughtToNow) {
+  const StateVector raw{0.101f, 0.2f, 0.01f, -0.05f};
+  StateVector now_value = raw;
+  now_value[1] += 0.5f;  // far from the raw sample, equal to the prediction
+  EXPECT_EQ(v.check(cfg, sample(raw), now_value, false, now_value, 1, kNow).verdict, Verdict::good);
+  EXPECT_EQ(v.last_good()[1], now_value[1]);
+  EXPECT_EQ(v.check(cfg, sample(raw), raw, false, now_value, 1, kNow).verdict, Verdict::residual);
+}
+
+TEST_F(ValidatorTest, SensorChecksUseTheRawSample) {
+  StateVector raw = base;
+  raw[0] = cfg.range_abs[0] * 2;  // beyond the sensor's range, however it propagates
+  EXPECT_EQ(v.check(cfg, sample(raw), base, false, base, 1, kNow).verdict, Verdict::out_of_range);
+  EXPECT_EQ(v.check(cfg, sample(base), base, true, base, 1, kNow).verdict, Verdict::stale);  // beyond the history
+}
+
 TEST_F(ValidatorTest, NothingArrivedIsMissing) {
   EXPECT_EQ(v.check(cfg, SensorSample{}, base, 1, kNow).verdict, Verdict::missing);
 }
