@@ -2,7 +2,7 @@
 # The include arrows point one way (docs/architecture.md):
 #   tools/ -> sim/, core/ ;  targets/ -> hal/, core/, sim/ (fault_host also tools/common) ;  hal/ -> core/ ;  sim/ -> core/
 #   inside core/: plants/ -> control/, blob/, nn/, base/ ; control/, blob/, nn/ -> base/ ; base/ -> nothing
-#   inside tools/: common <- blob <- train <- experiments; campaign on top
+#   inside tools/: common <- blob <- train <- experiments; campaign on top, hil over campaign
 # and core/ uses none of the constructs that allocate, throw or need an OS.
 # Prints each violation and exits 1. Optional argument: the tree to check
 # (default: this repository), so a test can check a tree with a planted error.
@@ -23,7 +23,7 @@ forbid core '(hal|targets|tools|sim|tests|bench)/' "core/ includes a layer above
 forbid hal '(targets|tools|sim|tests)/' "hal/ includes a layer above it"
 forbid sim '(hal|targets|tools|tests)/' "sim/ includes a layer above it"
 forbid targets/mps2 '(tools|tests)/' "the firmware includes host code"
-forbid targets '(tools/(blob|train|experiments|campaign|imb)|tests)/' "targets/ include host tools (tools/common's host helpers are allowed on the host target)"
+forbid targets '(tools/(blob|train|experiments|campaign|hil|imb)|tests)/' "targets/ include host tools (tools/common's host helpers are allowed on the host target)"
 for generic in core/base core/nn core/blob core/control; do
   forbid "$generic" 'core/plants/' "$generic is generic: it may not name a plant"
 done
@@ -40,10 +40,11 @@ tools_arrow() {  # FOLDER FORBIDDEN-AREAS-REGEX
   hits=$(grep -rnE "#\s*include\s*\"tools/($2)/" "tools/$1" 2>/dev/null)
   [ -n "$hits" ] && report "tools/$1 includes tools/{$2}, an area that builds on it" "$hits"
 }
-tools_arrow common 'imb|blob|train|experiments|campaign'
-tools_arrow blob 'train|experiments|campaign'
-tools_arrow train 'experiments|campaign'
-tools_arrow experiments 'campaign'
+tools_arrow common 'imb|blob|train|experiments|campaign|hil'
+tools_arrow blob 'train|experiments|campaign|hil'
+tools_arrow train 'experiments|campaign|hil'
+tools_arrow experiments 'campaign|hil'
+tools_arrow campaign 'hil'
 
 [ $status -eq 0 ] && echo "layering: ok ($(find core -name '*.hpp' | wc -l) core headers checked)"
 exit $status

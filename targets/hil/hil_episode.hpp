@@ -42,6 +42,8 @@ struct HilOptions {
   imbrt::Tick start_tick = 0xFFF00000u;  // wraps early on purpose, like the campaign
   int reply_timeout_ms = 10000;          // real time: a device that hangs fails the episode
   int hello_attempts = 3;
+  int announce_timeout_ms = -1;  // wait for the boot announcement; < 0: reply_timeout_ms (0: the device already runs)
+  std::vector<fault::TracePoint>* trace = nullptr;  // if set: the true state per step (the estimate stays on the device: NaN)
   fault::Scenario scenario{};  // its sensor and actuator faults, and its link faults on the downlink (samples)
   fault::LinkFaults uplink{};  // faults on the device's commands
 };
@@ -125,6 +127,16 @@ class HilHost {
       r.worst_theta = std::max(r.worst_theta, std::fabs(cartpole.state().theta));
       r.worst_x = std::max(r.worst_x, std::fabs(cartpole.state().x));
       r.steps = k + 1;
+      if (o_.trace) {
+        fault::TracePoint p;
+        p.step = k;
+        p.x = cartpole.state().x;
+        p.theta = cartpole.state().theta;
+        p.estimate_x = p.estimate_theta = std::nanf("");
+        p.faults = e.faults;
+        p.command = command;
+        o_.trace->push_back(p);
+      }
       if (sr.terminated) break;
     }
     r.survived = r.error.empty() && r.steps == o_.steps && !plant::cartpole_out_of_bounds(params, cartpole.state());
@@ -136,7 +148,8 @@ class HilHost {
   // Waits for the device's announcement (it may already be past), opens the
   // session and waits for the device's HELLO in it.
   bool handshake(HilResult& r) {
-    next_event(o_.reply_timeout_ms, r, [&](imbrt::link::LinkEvent e) { return e == imbrt::link::LinkEvent::announced; });
+    next_event(o_.announce_timeout_ms < 0 ? o_.reply_timeout_ms : o_.announce_timeout_ms, r,
+               [&](imbrt::link::LinkEvent e) { return e == imbrt::link::LinkEvent::announced; });
     r.error.clear();
     tx_.start(o_.session_nonce);
     rx_.open_session(o_.session_nonce);

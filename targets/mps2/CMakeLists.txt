@@ -66,7 +66,10 @@ if(IMBRT_HOST_IMB)
   imbrt_firmware(fw_core_selftest fw_core_selftest.cpp ${gen}/blob_float.c ${gen}/blob_fixed.c)
   target_include_directories(fw_core_selftest PRIVATE ${gen})
   # The trained blob and its fixed-point twin (quantised here by the host imb).
-  set(trained ${PROJECT_SOURCE_DIR}/tests/data/trained_cartpole.imb)
+  # `imb hil --blob B` builds with B, in a folder of its own.
+  set(IMBRT_TRAINED_BLOB ${PROJECT_SOURCE_DIR}/tests/data/trained_cartpole.imb CACHE FILEPATH
+      "float blob the blob-carrying control firmware embeds")
+  set(trained ${IMBRT_TRAINED_BLOB})
   add_custom_command(OUTPUT ${gen}/trained_fixed.imb
     COMMAND ${IMBRT_HOST_IMB} blob quantize ${trained} ${gen}/trained_fixed.imb
     DEPENDS ${trained} ${IMBRT_HOST_IMB} VERBATIM)

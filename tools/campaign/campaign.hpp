@@ -98,6 +98,18 @@ std::uint64_t parse_seed(const std::string& text);
 // Runs everything; throws std::runtime_error with a clear message on bad input.
 CampaignResult run_campaign(const CampaignOptions& opt);
 
+// Episode e of a cell runs with this seed, for every strategy (and `imb hil`).
+inline std::uint64_t episode_seed(std::uint64_t seed, int episode) {
+  return seed * 1000003ull + static_cast<std::uint64_t>(episode);
+}
+
+// The scenarios of --scenario files (a *_set.toml lists scenario files; none:
+// the default set); throws std::runtime_error naming the file and key.
+std::vector<fault::Scenario> load_scenarios(const std::vector<std::string>& files);
+
+// campaign.csv: one row a (scenario, strategy) cell (also `imb hil`'s).
+std::string campaign_csv(const CampaignResult& r);
+
 // Before the run: the output folder can be created and written, and gnuplot
 // runs; throws std::runtime_error otherwise, so a bad --out fails in seconds.
 void check_outputs_possible(const CampaignOptions& opt);

@@ -32,6 +32,8 @@ const CellStats* find(const CampaignResult& r, const std::string& scenario, cons
   return nullptr;
 }
 
+}  // namespace
+
 std::string campaign_csv(const CampaignResult& r) {
   std::ostringstream f;
   f << "scenario,strategy,episodes,survived,survival,mean_steps_to_failure,worst_abs_theta,worst_abs_x,"
@@ -46,6 +48,8 @@ std::string campaign_csv(const CampaignResult& r) {
   }
   return f.str();
 }
+
+namespace {
 
 std::string sweep_csv(const CampaignResult& r) {
   std::ostringstream f;

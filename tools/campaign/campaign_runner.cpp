@@ -34,10 +34,6 @@ void CellStats::add(const fault::EpisodeResult& r) {
 
 namespace {
 
-std::uint64_t episode_seed(std::uint64_t seed, int episode) {
-  return seed * 1000003ull + static_cast<std::uint64_t>(episode);
-}
-
 fault::Scenario single_blackout(int length) {
   fault::Scenario s;
   s.name = "single_blackout_" + std::to_string(length);
@@ -143,19 +139,25 @@ void run_all(const std::vector<std::uint8_t>& bytes, const CampaignOptions& opt,
 
 }  // namespace
 
-CampaignResult run_campaign(const CampaignOptions& opt) {
-  validate_options(opt);
-  CampaignResult r;
-  std::vector<std::string> files = opt.scenario_files;
+std::vector<fault::Scenario> load_scenarios(const std::vector<std::string>& scenario_files) {
+  std::vector<fault::Scenario> scenarios;
+  std::vector<std::string> files = scenario_files;
   if (files.empty()) files = fault::load_scenario_set(std::string(IMBRT_SCENARIO_DIR) + "/default_set.toml");
   for (const auto& f : files) {
     // A set file lists scenarios; anything else is one scenario.
     if (f.size() >= 9 && f.compare(f.size() - 9, 9, "_set.toml") == 0) {
-      for (const auto& g : fault::load_scenario_set(f)) r.scenarios.push_back(fault::load_scenario(g));
+      for (const auto& g : fault::load_scenario_set(f)) scenarios.push_back(fault::load_scenario(g));
     } else {
-      r.scenarios.push_back(fault::load_scenario(f));
+      scenarios.push_back(fault::load_scenario(f));
     }
   }
+  return scenarios;
+}
+
+CampaignResult run_campaign(const CampaignOptions& opt) {
+  validate_options(opt);
+  CampaignResult r;
+  r.scenarios = load_scenarios(opt.scenario_files);
 
   const std::vector<std::uint8_t> bytes = read_file(opt.blob_path);
   imbrt::BlobView view;

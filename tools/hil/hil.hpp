@@ -1,0 +1,84 @@
+#pragma once
+// `imb hil`: the firmware (fw_link_loop, with the user's blob embedded) under
+// QEMU, the plant on the host, each scenario's faults on the link in both
+// directions; the same survival table as `imb campaign`, plus a comparison
+// with the in-process campaign on the same scenarios and seeds.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tools/campaign/campaign.hpp"
+
+namespace imb::hil_cli {
+
+inline constexpr int kMaxEpisodes = 100'000;
+inline constexpr int kMaxSteps = 1'000'000;
+
+struct Board {
+  std::string machine;  // QEMU machine: mps2-an386 | mps2-an385
+  std::string cpu;      // toolchain / build folder suffix: m4 | m3
+  std::string number_type;  // the firmware's networks: float32 (M4F) | fixed16 (M3, no FPU)
+};
+// Throws cli::UsageError naming the known boards for anything else.
+Board board_for(const std::string& machine);
+
+struct HilRunOptions {
+  std::string target = "mps2-an386";
+  std::string blob_path;
+  std::vector<std::string> scenario_files;  // empty: nominal + the default host-in-the-loop scenario
+  int episodes = 20;
+  int steps = 2000;
+  std::uint64_t seed = 1;
+  std::string out_dir;
+  std::string build_dir;  // empty: <source>/build/hil-firmware/<cpu>-<blob crc>
+  bool build_firmware = true;  // false: a missing firmware is an error naming the command that builds it
+  std::string command_line;
+};
+
+struct Firmware {
+  std::filesystem::path elf;
+  std::filesystem::path blob_on_target;  // the blob the firmware embeds (the Fixed16 twin on the M3)
+  std::uint32_t blob_crc = 0;            // CRC-32 of --blob's file
+  std::uint32_t target_blob_crc = 0;     // CRC-32 of blob_on_target
+  bool built_now = false;
+};
+
+// Finds the firmware built for this blob and board, or builds it (cmake
+// through run_program, never a shell); throws std::runtime_error naming the
+// command to run when it cannot.
+Firmware prepare_firmware(const HilRunOptions& opt, const Board& board);
+
+// One scenario on both sides, paired by seed.
+struct Comparison {
+  std::string scenario;
+  int episodes = 0;
+  int hil_survived = 0;
+  int inprocess_survived = 0;
+  int outcomes_differ = 0;  // episodes (same seed) that one side survived and the other not
+  std::int64_t uplink_faulted = 0;  // commands the uplink faulted (no in-process counterpart)
+};
+
+struct HilRunResult {
+  Board board;
+  Firmware firmware;
+  std::vector<std::string> qemu_argv;
+  campaign::CampaignResult table;  // cells of strategy "ve-bridging (hil)", the traced episode
+  std::vector<Comparison> comparisons;
+  std::int64_t device_frames_dropped = 0, host_frames_dropped = 0;
+  double wall_seconds = 0;
+};
+
+void validate_options(const HilRunOptions& opt);  // throws cli::UsageError
+HilRunResult run_hil(const HilRunOptions& opt);
+void check_outputs_possible(const HilRunOptions& opt);
+// hil.md, campaign.csv, comparison.md, comparison.csv, blackout.dat/.gp/.png, all or nothing.
+void write_hil_outputs(const HilRunOptions& opt, const HilRunResult& r);
+
+// Wilson score interval of k successes in n at 95 % (z = 1.96).
+struct Interval {
+  double low = 0, high = 0;
+};
+Interval wilson(int k, int n);
+
+}  // namespace imb::hil_cli

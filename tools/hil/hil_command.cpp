@@ -1,0 +1,74 @@
+// imb hil --target mps2-an386|mps2-an385 --blob FILE [--scenario FILE]... --episodes N --out DIR
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "tools/campaign/campaign.hpp"
+#include "tools/common/cli_error.hpp"
+#include "tools/hil/hil.hpp"
+#include "tools/imb/commands.hpp"
+
+namespace imb {
+
+void register_hil_commands(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<hil_cli::HilRunOptions>();
+  auto seed_text = std::make_shared<std::string>(std::to_string(opt->seed));
+  auto no_build = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand(
+      "hil", "Host-in-the-loop campaign: the firmware under QEMU, the plant here, faults on the link both ways");
+  cmd->add_option("--target", opt->target, "Board: mps2-an386 (Cortex-M4F, float) or mps2-an385 (Cortex-M3, Fixed16)")
+      ->capture_default_str();
+  cmd->add_option("--blob", opt->blob_path, "Float blob with actor, VE and fallback (embedded in the firmware)")
+      ->required();
+  cmd->add_option("--scenario", opt->scenario_files,
+                  "Scenario TOML file(s) or a *_set.toml (default: nominal + hil_default)");
+  cmd->add_option("--episodes", opt->episodes, "Episodes per scenario")->capture_default_str();
+  cmd->add_option("--steps", opt->steps, "Steps per episode (survival = reaching them)")->capture_default_str();
+  cmd->add_option("--seed", *seed_text, "Base seed, a decimal integer in [0, 2^64-1]")->capture_default_str();
+  cmd->add_option("--build-dir", opt->build_dir,
+                  "Firmware build folder (default: build/hil-firmware/<cpu>-<blob CRC> in the source tree)");
+  cmd->add_flag("--no-build", *no_build, "Do not build the firmware; fail if it is missing");
+  cmd->add_option("--out", opt->out_dir, "Output directory")->required();
+  cmd->callback([opt, seed_text, no_build, &exit_code]() {
+    exit_code = cli::run_reported("hil", [&] {
+      try {
+        opt->seed = campaign::parse_seed(*seed_text);
+      } catch (const std::invalid_argument& e) {
+        throw cli::UsageError(std::string("--seed: ") + e.what());
+      }
+      opt->build_firmware = !*no_build;
+      hil_cli::validate_options(*opt);
+      const std::string given_scenarios = [&] {
+        std::string s;
+        for (const auto& f : opt->scenario_files) s += " --scenario " + f;
+        return s;
+      }();
+      if (opt->scenario_files.empty())
+        opt->scenario_files = {std::string(IMBRT_SCENARIO_DIR) + "/nominal.toml",
+                               std::string(IMBRT_SCENARIO_DIR) + "/hil_default.toml"};
+      try {
+        campaign::load_scenarios(opt->scenario_files);  // a bad scenario is a usage error, found before QEMU starts
+      } catch (const std::runtime_error& e) {
+        throw cli::UsageError(e.what());
+      }
+      std::ostringstream line;
+      line << "imb hil --target " << opt->target << " --blob " << opt->blob_path << given_scenarios << " --episodes "
+           << opt->episodes << " --steps " << opt->steps << " --seed " << opt->seed << " --out " << opt->out_dir;
+      opt->command_line = line.str();
+      hil_cli::check_outputs_possible(*opt);
+      const hil_cli::HilRunResult r = hil_cli::run_hil(*opt);
+      hil_cli::write_hil_outputs(*opt, r);
+      std::fprintf(stderr, "imb hil: wrote %s/hil.md, campaign.csv, comparison.md, comparison.csv%s\n",
+                   opt->out_dir.c_str(), r.table.plot_trace.empty() ? "" : ", blackout.png");
+      std::int64_t nonfinite = 0;
+      for (const auto& c : r.table.cells) nonfinite += c.nonfinite_commands;
+      if (nonfinite != 0) {
+        cli::print_error("hil", std::to_string(nonfinite) + " non-finite commands reached the actuator");
+        return cli::kExitFailure;
+      }
+      return cli::kExitSuccess;
+    });
+  });
+}
+
+}  // namespace imb

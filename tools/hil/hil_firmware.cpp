@@ -1,0 +1,83 @@
+// The firmware for `imb hil`: one build folder a (board, blob), so a blob's
+// firmware is built once and every other blob keeps its own.
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "core/base/crc32.hpp"
+#include "tools/blob/blob_codec.hpp"
+#include "tools/common/cli_error.hpp"
+#include "tools/common/run_program.hpp"
+#include "tools/hil/hil.hpp"
+
+namespace imb::hil_cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::uint32_t file_crc(const fs::path& p) {
+  const std::vector<std::uint8_t> bytes = read_file(p.string());
+  return imbrt::crc32(std::as_bytes(std::span(bytes)));
+}
+
+std::string hex8(std::uint32_t v) {
+  char b[9];
+  std::snprintf(b, sizeof b, "%08x", v);
+  return b;
+}
+
+std::string joined(const std::vector<std::string>& argv) {
+  std::string s;
+  for (const auto& a : argv) s += (s.empty() ? "" : " ") + a;
+  return s;
+}
+
+void run_or_throw(const std::vector<std::string>& argv) {
+  const ProgramRun run = run_program(argv, {}, /*capture_output=*/true);
+  if (!run.started) throw std::runtime_error("cannot run " + argv[0] + " (needed to build the firmware): install it");
+  if (run.exit_status != 0)
+    throw std::runtime_error("building the firmware failed (exit " + std::to_string(run.exit_status) + "): " +
+                             joined(argv) + "\n" + run.output);
+}
+
+}  // namespace
+
+Board board_for(const std::string& machine) {
+  if (machine == "mps2-an386") return {machine, "m4", "float32"};
+  if (machine == "mps2-an385") return {machine, "m3", "fixed16"};
+  throw cli::UsageError("--target '" + machine + "' is not a board the firmware is built for (mps2-an386, mps2-an385)");
+}
+
+Firmware prepare_firmware(const HilRunOptions& opt, const Board& board) {
+  Firmware fw;
+  const fs::path blob = fs::absolute(opt.blob_path);
+  fw.blob_crc = file_crc(blob);
+  const fs::path source = IMBRT_SOURCE_DIR;
+  const fs::path build = !opt.build_dir.empty()
+                             ? fs::absolute(opt.build_dir)
+                             : source / "build" / "hil-firmware" / (board.cpu + "-" + hex8(fw.blob_crc));
+  fw.elf = build / "bin" / "fw_link_loop.elf";
+  const fs::path generated = build / "targets" / "mps2" / "generated";
+  fw.blob_on_target = board.number_type == "fixed16" ? generated / "trained_fixed.imb" : blob;
+  const std::vector<std::string> configure = {
+      "cmake", "-S", source.string(), "-B", build.string(), "-G", "Ninja",
+      "-DCMAKE_TOOLCHAIN_FILE=" + (source / "toolchains" / ("arm-none-eabi-cortex-" + board.cpu + ".cmake")).string(),
+      "-DEigen3_DIR=/usr/share/eigen3/cmake", "-DIMBRT_HOST_IMB=" + fs::read_symlink("/proc/self/exe").string(),
+      "-DIMBRT_TRAINED_BLOB=" + blob.string()};
+  const std::vector<std::string> compile = {"cmake", "--build", build.string(), "--target", "fw_link_loop"};
+  if (!opt.build_firmware) {
+    if (!fs::exists(fw.elf) || !fs::exists(fw.blob_on_target))
+      throw std::runtime_error("no firmware for this blob at " + fw.elf.string() + " (--no-build): build it with `" +
+                               joined(configure) + " && " + joined(compile) + "`");
+  } else {
+    std::fprintf(stderr, "imb hil: firmware for %s (blob CRC %s) in %s\n", board.machine.c_str(),
+                 hex8(fw.blob_crc).c_str(), build.string().c_str());
+    fw.built_now = !fs::exists(fw.elf);
+    if (!fs::exists(build / "CMakeCache.txt")) run_or_throw(configure);
+    run_or_throw(compile);  // a no-op when the image is up to date
+  }
+  fw.target_blob_crc = file_crc(fw.blob_on_target);
+  return fw;
+}
+
+}  // namespace imb::hil_cli
