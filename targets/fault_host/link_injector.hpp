@@ -1,12 +1,14 @@
 #pragma once
 // Packet-link injectors between the sensor and the runtime: Bernoulli loss,
 // Gilbert–Elliott burst loss, bit flips (which the frame CRC must catch),
-// duplication and reordering (a frame held back behind the next one).
+// duplication, reordering (a frame held back behind the next one) and a
+// constant delay of k periods (not counted as a fault: it is latency).
 // Seeded, with a fixed number of draws per step. Generic over the frame: the
 // in-process target's 28-byte sensor frames, and the host-in-the-loop
 // target's encoded link frames (targets/hil/), in either direction.
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <random>
 #include <vector>
@@ -74,6 +76,14 @@ class BasicLinkInjector {
       }
     }
     if (previous_held) d.frames.push_back(*previous_held);  // arrives after the newer frame
+    if (cfg_.delay_periods > 0) {  // constant latency: what left now arrives delay_periods transmits later
+      delay_line_.push_back(std::move(d.frames));
+      d.frames.clear();
+      if (static_cast<int>(delay_line_.size()) > cfg_.delay_periods) {
+        d.frames = std::move(delay_line_.front());
+        delay_line_.pop_front();
+      }
+    }
     return d;
   }
   bool in_bad_state() const { return bad_; }
@@ -84,6 +94,7 @@ class BasicLinkInjector {
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   bool bad_ = false;  // Gilbert–Elliott channel state
   std::optional<Frame> held_;
+  std::deque<std::vector<Frame>> delay_line_;  // the last delay_periods periods' deliveries, oldest first
 };
 
 using LinkDelivery = BasicLinkDelivery<imbrt::cartpole::SensorFrameBytes>;

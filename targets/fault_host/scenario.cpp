@@ -196,7 +196,7 @@ void read_sensor(const Reader& r, const toml::table& s, SensorFaults& f) {
 }
 
 void read_link(const Reader& r, const toml::table& s, LinkFaults& f) {
-  r.only(s, "link", {"loss", "gilbert_elliott", "bit_flip", "duplicate", "reorder"});
+  r.only(s, "link", {"loss", "gilbert_elliott", "bit_flip", "duplicate", "reorder", "delay"});
   if (auto* t = r.table(s, "link", "loss")) {
     r.only(*t, "link.loss", {"probability"});
     f.loss_probability = r.number(*t, "link.loss", "probability", 0, 0, 1);
@@ -222,6 +222,11 @@ void read_link(const Reader& r, const toml::table& s, LinkFaults& f) {
   if (auto* t = r.table(s, "link", "reorder")) {
     r.only(*t, "link.reorder", {"probability"});
     f.reorder_probability = r.number(*t, "link.reorder", "probability", 0, 0, 1);
+  }
+  if (auto* t = r.table(s, "link", "delay")) {
+    r.only(*t, "link.delay", {"periods"});
+    // At most the staleness limit `sensor.late` allows too (docs/scenarios.md).
+    f.delay_periods = static_cast<int>(r.integer(*t, "link.delay", "periods", 1, 1, 15));
   }
 }
 

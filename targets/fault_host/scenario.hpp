@@ -42,6 +42,7 @@ struct LinkFaults {
   int bit_flips = 1;
   double duplicate_probability = 0;
   double reorder_probability = 0;  // the frame is held back and delivered after the next one
+  int delay_periods = 0;           // constant latency: every frame arrives this many periods late (0: none)
 };
 
 struct ActuatorFaults {

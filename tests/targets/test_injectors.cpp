@@ -143,6 +143,42 @@ TEST(LinkInjector, BernoulliLossRateMatches) {
   EXPECT_NEAR(static_cast<double>(lost) / kSteps, 0.1, 0.005);
 }
 
+// A constant delay of k periods: nothing for the first k, then each period
+// the frame sent k periods before, in order; not counted as a fault.
+TEST(LinkInjector, DelayDeliversEachFrameKPeriodsLate) {
+  LinkFaults f;
+  f.delay_periods = 3;
+  LinkInjector link(f, 11);
+  for (int k = 0; k < 50; ++k) {
+    const LinkDelivery d = link.transmit(frame(k));
+    EXPECT_EQ(d.faults, 0u);
+    if (k < 3) {
+      EXPECT_TRUE(d.frames.empty()) << k;
+    } else {
+      ASSERT_EQ(d.frames.size(), 1u) << k;
+      EXPECT_EQ(d.frames[0], frame(static_cast<std::uint32_t>(k - 3))) << k;
+    }
+  }
+}
+
+// The delay keeps the injector's draws: loss on top of a delay loses the
+// same frames as without it, k periods later.
+TEST(LinkInjector, DelayKeepsTheOtherFaultsDraws) {
+  LinkFaults f;
+  f.loss_probability = 0.3;
+  LinkInjector plain(f, 5);
+  f.delay_periods = 2;
+  LinkInjector delayed(f, 5);
+  std::vector<std::size_t> sizes;
+  for (int k = 0; k < 200; ++k) {
+    sizes.push_back(plain.transmit(frame(k)).frames.size());
+    const LinkDelivery d = delayed.transmit(frame(k));
+    if (k >= 2) {
+      EXPECT_EQ(d.frames.size(), sizes[k - 2]) << k;
+    }
+  }
+}
+
 TEST(LinkInjector, GilbertElliottLossRateAndBurstLengthMatch) {
   LinkFaults f;
   f.gilbert_elliott = true;

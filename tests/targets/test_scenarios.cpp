@@ -72,6 +72,13 @@ TEST(Scenarios, OutOfRangeProbabilityIsRefused) {
   EXPECT_NE(what.find("imbrt_test_range.toml"), std::string::npos) << "the file is named: " << what;
 }
 
+TEST(Scenarios, LinkDelayIsReadAndBounded) {
+  EXPECT_EQ(load_scenario(kDir + "/latency_1.toml").link.delay_periods, 1);
+  const std::string what = refusal("delay", "[link.delay]\nperiods = 16\n");
+  EXPECT_NE(what.find("periods"), std::string::npos) << what;
+  EXPECT_NE(refusal("delay0", "[link.delay]\nperiods = 0\n"), "");
+}
+
 TEST(Scenarios, WindowLongerThanItsPeriodIsRefused) {
   const std::string what = refusal("window", "[sensor.blackout]\nlength = 200\nevery = 100\n");
   EXPECT_NE(what.find("sensor.blackout"), std::string::npos) << "the window is named: " << what;

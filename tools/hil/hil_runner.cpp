@@ -76,6 +76,7 @@ void require_float_blob(const std::string& path) {
 // The uplink carries the scenario's link faults too, but for the delay, which is the sensor path's.
 fault::LinkFaults uplink_faults(const fault::Scenario& sc) {
   fault::LinkFaults up = sc.link;
+  up.delay_periods = 0;  // a late command misses its period: the delay fault is the sensor path's latency
   return up;
 }
 
