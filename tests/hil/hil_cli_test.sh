@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# `imb hil` end to end on a short run (one scenario, one 300-step episode) with
+# the firmware the hil_firmware fixture built, and its usage errors (exit 2).
+#   tests/hil/hil_cli_test.sh IMB FIRMWARE_BUILD_DIR
+set -uo pipefail
+imb=$1 fw_build=$2
+root=$(cd "$(dirname "$0")/../.." && pwd)
+blob=$root/tests/data/trained_cartpole.imb
+scenario=$root/targets/fault_host/scenarios/hil_default.toml
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+# expect_usage_error NEEDLE ARGS...: exit 2 and an error line containing NEEDLE.
+expect_usage_error() {
+  local needle=$1; shift
+  "$imb" hil "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  [ $rc -eq 2 ] || fail "imb hil $* exited $rc, not 2: $(cat "$tmp/err")"
+  grep -q "imb hil: error: .*$needle" "$tmp/err" || fail "imb hil $*: no error naming '$needle': $(cat "$tmp/err")"
+}
+expect_usage_error "mps2-an999" --target mps2-an999 --blob "$blob" --out "$tmp/o1"
+expect_usage_error "nope.imb" --blob "$tmp/nope.imb" --out "$tmp/o2"
+printf 'name = "bad"\n[link.loss]\nprobabilty = 0.1\n' >"$tmp/bad.toml"
+expect_usage_error "probabilty" --blob "$blob" --scenario "$tmp/bad.toml" --out "$tmp/o3"
+[ ! -e "$tmp/o1" ] && [ ! -e "$tmp/o3" ] || fail "a refused command created its output folder"
+
+# No firmware and --no-build: a failure (1) that names the command to run.
+"$imb" hil --blob "$blob" --build-dir "$tmp/nofw" --no-build --episodes 1 --steps 10 --out "$tmp/o4" 2>"$tmp/err"
+rc=$?
+[ $rc -eq 1 ] || fail "missing firmware exited $rc, not 1"
+grep -q "cmake --build" "$tmp/err" || fail "missing firmware: the command to build it is not named: $(cat "$tmp/err")"
+
+# The short run.
+"$imb" hil --target mps2-an386 --blob "$blob" --scenario "$scenario" --episodes 1 --steps 300 \
+  --build-dir "$fw_build" --no-build --out "$tmp/run" 2>"$tmp/err"
+rc=$?
+[ $rc -eq 0 ] || fail "imb hil exited $rc: $(cat "$tmp/err")"
+for f in hil.md campaign.csv comparison.md comparison.csv blackout.png; do
+  [ -s "$tmp/run/$f" ] || fail "$f missing or empty"
+done
+grep -q "episode 1/1" "$tmp/err" || fail "no progress on stderr"
+grep -q '^hil_default,ve-bridging,1,1,1.0000,' "$tmp/run/campaign.csv" || fail "campaign.csv: $(cat "$tmp/run/campaign.csv")"
+grep -q '^hil_default,1,1,' "$tmp/run/comparison.csv" || fail "comparison.csv: $(cat "$tmp/run/comparison.csv")"
+crc=$(python3 -c 'import sys, zlib; print("%08x" % zlib.crc32(open(sys.argv[1], "rb").read()))' "$blob")
+grep -q "CRC-32 \*\*0x$crc\*\*" "$tmp/run/hil.md" || fail "hil.md does not name the blob's CRC $crc"
+echo "hil_cli: ok"
