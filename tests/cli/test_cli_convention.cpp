@@ -107,6 +107,7 @@ const std::vector<CommandCase>& command_cases() {
       {"sweep", "--out DIR/sweep", "--episodes some --out DIR/sweep", "--config MISSING --out DIR/sweep"},
       {"report", "DIR", "DIR --title", "MISSING"},
       {"campaign", "--blob BLOB --out DIR/c", "--episodes some --blob BLOB --out DIR/c", "--blob MISSING --out DIR/c"},
+      {"hil", "--blob BLOB --out DIR/h", "--episodes some --blob BLOB --out DIR/h", "--blob MISSING --out DIR/h"},
   };
   return cases;
 }

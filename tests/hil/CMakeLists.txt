@@ -26,7 +26,7 @@ if(ARM_GXX AND QEMU_ARM AND TARGET imb)
       FIXTURES_REQUIRED hil_fw_${cpu} LABELS embedded TIMEOUT 300
       ENVIRONMENT "IMBRT_HIL_FIRMWARE=${fw_build}/bin/fw_link_loop.elf;IMBRT_HIL_MACHINE=${machine}")
   endforeach()
-  # `imb hil` itself: a short run on the M4F, and its usage errors.
+  # `imb hil` itself: a short run on the M4F, and its errors.
   add_test(NAME hil_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_cli_test.sh $<TARGET_FILE:imb>
            ${CMAKE_BINARY_DIR}/hil-firmware/m4)
   set_tests_properties(hil_cli PROPERTIES FIXTURES_REQUIRED hil_fw_m4 LABELS embedded TIMEOUT 300)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `imb hil` end to end on a short run (one scenario, one 300-step episode) with
-# the firmware the hil_firmware fixture built, and its usage errors (exit 2).
+# the firmware the hil_firmware fixture built, and its errors (exit 2: usage; 1: a bad file).
 #   tests/hil/hil_cli_test.sh IMB FIRMWARE_BUILD_DIR
 set -uo pipefail
 imb=$1 fw_build=$2
@@ -11,19 +11,21 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
-# expect_usage_error NEEDLE ARGS...: exit 2 and an error line containing NEEDLE.
-expect_usage_error() {
-  local needle=$1; shift
+# expect_exit CODE NEEDLE ARGS...: exit CODE and an error line containing NEEDLE.
+expect_exit() {
+  local code=$1 needle=$2; shift 2
   "$imb" hil "$@" >"$tmp/out" 2>"$tmp/err"
   local rc=$?
-  [ $rc -eq 2 ] || fail "imb hil $* exited $rc, not 2: $(cat "$tmp/err")"
+  [ $rc -eq "$code" ] || fail "imb hil $* exited $rc, not $code: $(cat "$tmp/err")"
   grep -q "imb hil: error: .*$needle" "$tmp/err" || fail "imb hil $*: no error naming '$needle': $(cat "$tmp/err")"
 }
-expect_usage_error "mps2-an999" --target mps2-an999 --blob "$blob" --out "$tmp/o1"
-expect_usage_error "nope.imb" --blob "$tmp/nope.imb" --out "$tmp/o2"
+# docs/cli.md: the command line alone wrong is 2; a missing or refused file is 1.
+expect_exit 2 "mps2-an999" --target mps2-an999 --blob "$blob" --out "$tmp/o1"
+expect_exit 2 "episodes" --episodes 0 --blob "$blob" --out "$tmp/o1"
+expect_exit 1 "nope.imb" --blob "$tmp/nope.imb" --out "$tmp/o2"
 printf 'name = "bad"\n[link.loss]\nprobabilty = 0.1\n' >"$tmp/bad.toml"
-expect_usage_error "probabilty" --blob "$blob" --scenario "$tmp/bad.toml" --out "$tmp/o3"
-[ ! -e "$tmp/o1" ] && [ ! -e "$tmp/o3" ] || fail "a refused command created its output folder"
+expect_exit 1 "bad.toml.*probabilty" --blob "$blob" --scenario "$tmp/bad.toml" --out "$tmp/o3"
+[ ! -e "$tmp/o1" ] && [ ! -e "$tmp/o2" ] && [ ! -e "$tmp/o3" ] || fail "a refused command created its output folder"
 
 # No firmware and --no-build: a failure (1) that names the command to run.
 "$imb" hil --blob "$blob" --build-dir "$tmp/nofw" --no-build --episodes 1 --steps 10 --out "$tmp/o4" 2>"$tmp/err"

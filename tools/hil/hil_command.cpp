@@ -46,11 +46,7 @@ void register_hil_commands(CLI::App& app, int& exit_code) {
       if (opt->scenario_files.empty())
         opt->scenario_files = {std::string(IMBRT_SCENARIO_DIR) + "/nominal.toml",
                                std::string(IMBRT_SCENARIO_DIR) + "/hil_default.toml"};
-      try {
-        campaign::load_scenarios(opt->scenario_files);  // a bad scenario is a usage error, found before QEMU starts
-      } catch (const std::runtime_error& e) {
-        throw cli::UsageError(e.what());
-      }
+      campaign::load_scenarios(opt->scenario_files);  // a bad scenario file fails here, before QEMU starts
       std::ostringstream line;
       line << "imb hil --target " << opt->target << " --blob " << opt->blob_path << given_scenarios << " --episodes "
            << opt->episodes << " --steps " << opt->steps << " --seed " << opt->seed << " --out " << opt->out_dir;

@@ -90,10 +90,8 @@ void validate_options(const HilRunOptions& opt) {
   if (opt.steps < 1 || opt.steps > kMaxSteps)
     throw cli::UsageError("--steps " + std::to_string(opt.steps) + " is outside [1, " + std::to_string(kMaxSteps) +
                           "]");
-  if (!std::filesystem::is_regular_file(opt.blob_path))
-    throw cli::UsageError("--blob " + opt.blob_path + ": no such file");
-  for (const auto& s : opt.scenario_files)
-    if (!std::filesystem::is_regular_file(s)) throw cli::UsageError("--scenario " + s + ": no such file");
+  // A missing or refused file is a failure (1), not a usage error (docs/cli.md); found before QEMU starts.
+  if (!std::filesystem::is_regular_file(opt.blob_path)) throw std::runtime_error(opt.blob_path + ": no such file (--blob)");
 }
 
 HilRunResult run_hil(const HilRunOptions& opt) {
