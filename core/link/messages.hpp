@@ -289,7 +289,32 @@ enum class NackReason : std::uint8_t {
   bad_plant,
   busy,
   unsupported,
+  too_large,    // BLOB_BEGIN: the blob does not fit a slot
+  no_previous,  // ROLLBACK: no earlier valid blob than the running one but the built-in
 };
+
+constexpr const char* to_string(NackReason r) {
+  switch (r) {
+    case NackReason::none: return "none";
+    case NackReason::no_session: return "no_session";
+    case NackReason::bad_chunk_crc: return "bad_chunk_crc";
+    case NackReason::bad_offset: return "bad_offset";
+    case NackReason::bad_blob_crc: return "bad_blob_crc";
+    case NackReason::truncated: return "truncated";
+    case NackReason::bad_shape: return "bad_shape";
+    case NackReason::bad_plant: return "bad_plant";
+    case NackReason::busy: return "busy";
+    case NackReason::unsupported: return "unsupported";
+    case NackReason::too_large: return "too_large";
+    case NackReason::no_previous: return "no_previous";
+  }
+  return "unknown";
+}
+
+// BLOB_COMMIT with total_length 0 and blob_crc 0 is ROLLBACK (docs/link-protocol.md).
+constexpr bool is_rollback(std::uint32_t total_length, std::uint32_t blob_crc) {
+  return total_length == 0 && blob_crc == 0;
+}
 
 // ACK and NACK share one layout; NACK carries a reason.
 template <MsgType T>

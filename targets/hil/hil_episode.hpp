@@ -18,6 +18,7 @@
 // Generic over the link: QemuLink, or a test's in-process device.
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <random>
 #include <string>
@@ -44,6 +45,10 @@ struct HilOptions {
   int hello_attempts = 3;
   fault::Scenario scenario{};  // its sensor and actuator faults, and its link faults on the downlink (samples)
   fault::LinkFaults uplink{};  // faults on the device's commands
+  // Runs before period k's frames (the plant stands still): e.g. a deploy on
+  // the session's sender and receiver (targets/hil/deploy_host.hpp). A
+  // non-empty return ends the episode with that error.
+  std::function<std::string(int k, imbrt::link::LinkSender&, imbrt::link::LinkReceiver&)> between_periods{};
 };
 
 using WireFrame = std::vector<std::byte>;  // one encoded frame, both delimiters included
@@ -64,6 +69,7 @@ struct HilResult {
   int samples_sent = 0;                // sensor frames the host sent (before the downlink's faults)
   int downlink_faulted = 0;            // periods whose sample the downlink injector lost, corrupted, duplicated or held
   int uplink_faulted = 0;              // the same for the device's commands
+  std::vector<float> commands;         // per period, the device's command as received (NaN: none arrived)
 };
 
 template <class Link>
@@ -87,6 +93,10 @@ class HilHost {
     std::optional<imbrt::Tick> acked;  // the command the actuator took last period
     for (int k = 0; k < o_.steps; ++k) {
       const imbrt::Tick tick = o_.start_tick + static_cast<std::uint32_t>(k) * period;
+      if (o_.between_periods) {
+        r.error = o_.between_periods(k, tx_, rx_);
+        if (!r.error.empty()) break;
+      }
       if (acked) {
         link_.write(wire_frame(imbrt::link::AckMsg{static_cast<std::uint8_t>(imbrt::link::MsgType::actuator_command),
                                                    imbrt::link::NackReason::none, 0, *acked}));
@@ -109,6 +119,7 @@ class HilHost {
       bool commanded = false;
       float command = 0;
       if (!await_period(tick, commanded, command, r)) break;
+      r.commands.push_back(commanded ? command : std::nanf(""));
       if (!uplink_used_ && uplink_->transmit(std::nullopt).faults != 0) ++r.uplink_faulted;  // one draw set a period
       if (commanded) {
         ++r.commands_applied;

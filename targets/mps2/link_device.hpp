@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "core/blob/blob_view.hpp"
 #include "core/control/control_step.hpp"
@@ -58,14 +59,21 @@ struct LastHealthTelemetry {
   void publish(const HealthRecord& h, const StepOutputT<Plant>&) { health = h; }
 };
 
+// A device that takes no deploys: BLOB_* frames are NACKed `unsupported`.
+struct NoDeploy {};
+
 // Plant is the step's plant profile; its sample is the wire's (checked here).
-template <class Plant, hal::ByteLink Link, class Step>
+// Deploy (targets/mps2/deploy_receiver.hpp) answers the BLOB_* frames.
+template <class Plant, hal::ByteLink Link, class Step, class Deploy = NoDeploy>
 class LinkDevice {
   static_assert(Plant::kStateDim == kWireStateDim, "the link protocol v1 carries 4 states");
 
  public:
   LinkDevice(Link& link, Step& step, const HelloMsg& hello) : link_(link), step_(step), hello_(hello) {
     hello_.role = Role::device;
+  }
+  LinkDevice(Link& link, Step& step, const HelloMsg& hello, Deploy& deploy) : LinkDevice(link, step, hello) {
+    deploy_ = &deploy;
   }
 
   // The boot announcement (session 0): tells the host to open a session.
@@ -86,6 +94,7 @@ class LinkDevice {
       tx_.start(rx_.session());
       sensor_ = StagedSensorPort<Plant>{};
       step_started_ = false;
+      if constexpr (!std::is_same_v<Deploy, NoDeploy>) deploy_->abandon();  // a transfer does not outlive its session
       send(hello_);
       return;
     }
@@ -96,6 +105,14 @@ class LinkDevice {
       case MsgType::sensor_sample: stage(f); break;
       case MsgType::heartbeat: serve_period(f); break;
       case MsgType::ack: take_ack(f); break;
+      case MsgType::blob_begin:
+      case MsgType::blob_chunk:
+      case MsgType::blob_commit:
+        if constexpr (!std::is_same_v<Deploy, NoDeploy>) {
+          answer(deploy_->on_frame(f));
+          break;
+        }
+        [[fallthrough]];
       default: send(NackMsg{static_cast<std::uint8_t>(f.header.type), NackReason::unsupported, f.header.sequence, 0});
     }
   }
@@ -164,6 +181,16 @@ class LinkDevice {
     return t;
   }
 
+  template <class Reply>
+  void answer(const Reply& r) {
+    const auto type = static_cast<std::uint8_t>(r.acked_type);
+    if (r.reason == NackReason::none) {
+      send(AckMsg{type, NackReason::none, r.acked_sequence, r.detail});
+    } else {
+      send(NackMsg{type, r.reason, r.acked_sequence, r.detail});
+    }
+  }
+
   template <class M>
   void send(const M& m) {
     EncodedFrame out;
@@ -185,6 +212,7 @@ class LinkDevice {
   bool command_acked_ = false;  // … and the host acked it
   Tick command_tick_ = 0;
   std::uint32_t periods_ = 0;
+  Deploy* deploy_ = nullptr;
 };
 
 // HELLO for a cart-pole firmware running networks of scalar S loaded from a blob.

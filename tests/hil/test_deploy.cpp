@@ -1,0 +1,400 @@
+// Deploying blobs over the link, in one process over byte queues: the host
+// end (targets/hil/deploy_host.hpp) inside a lockstep episode against the
+// device end (targets/mps2/link_device.hpp + deploy_receiver.hpp) on two
+// RAM-backed slots (targets/mps2/blob_slots.hpp). A good blob switches
+// between two periods with no period missed; every refusal names its
+// reason and the running blob keeps controlling; a power loss at any point
+// of a transfer leaves a slot set the boot selection runs from.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <deque>
+#include <fstream>
+#include <iterator>
+#include <vector>
+
+#include "targets/hil/deploy_host.hpp"
+#include "targets/hil/hil_episode.hpp"
+#include "targets/mps2/blob_slots.hpp"
+#include "targets/mps2/cartpole_blob_target.hpp"
+#include "targets/mps2/deploy_receiver.hpp"
+#include "targets/mps2/link_device.hpp"
+#include "tests/hil/hil_test_util.hpp"
+#include "tools/blob/blob_codec.hpp"
+
+namespace {
+
+using imbrt::link::NackReason;
+using Queue = std::deque<std::byte>;
+using Step = imbrt::CartpoleControlStep<float>;
+using Target = imbrt::deploy::CartpoleBlobTarget<float>;
+using Receiver = imbrt::deploy::DeployReceiver<Target>;
+using Bytes = std::vector<std::byte>;
+
+struct QueueLink {
+  Queue& in;
+  Queue& out;
+  bool read(std::byte& b) {
+    if (in.empty()) return false;
+    b = in.front();
+    in.pop_front();
+    return true;
+  }
+  bool write(std::span<const std::byte> bytes) {
+    out.insert(out.end(), bytes.begin(), bytes.end());
+    return true;
+  }
+};
+using Device = imbrt::link::LinkDevice<imbrt::cartpole::Profile, QueueLink, Step, Receiver>;
+
+// The host's link: waiting runs the device on what the host sent; a power
+// cut after `cut_after_bytes` device-read bytes stops the device for good.
+struct HostLink {
+  Queue& in;
+  Queue& out;
+  Device* device = nullptr;
+  long cut_after_bytes = -1;
+  bool read(std::byte& b) { return QueueLink{in, out}.read(b); }
+  bool write(std::span<const std::byte> bytes) { return QueueLink{in, out}.write(bytes); }
+  bool wait_readable(int) {
+    while (in.empty() && !out.empty()) {
+      if (cut_after_bytes == 0) return false;  // the device is off
+      if (cut_after_bytes > 0) --cut_after_bytes;
+      device->poll();
+    }
+    return !in.empty();
+  }
+};
+
+Bytes read_bytes(const char* path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<char> c((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  Bytes b(c.size());
+  std::memcpy(b.data(), c.data(), c.size());
+  return b;
+}
+
+Bytes encode(const imb::HostBlob& h) {
+  const std::vector<std::uint8_t> v = imb::encode_blob(h);
+  Bytes b(v.size());
+  std::memcpy(b.data(), v.data(), v.size());
+  return b;
+}
+
+imb::HostBlob decode(const Bytes& b) {
+  imb::HostBlob h;
+  EXPECT_EQ(imb::decode_blob(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(b.data()), b.size()), h),
+            imbrt::Status::ok);
+  return h;
+}
+
+imb::HostNetwork& network(imb::HostBlob& h, imb::Role r) {
+  for (auto& n : h.networks)
+    if (n.role == r) return n;
+  ADD_FAILURE() << "no network";
+  return h.networks.front();
+}
+
+class Deploy : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    builtin = read_bytes(hil_test::kTrainedBlob);
+    ASSERT_FALSE(builtin.empty()) << hil_test::kTrainedBlob;
+    // The new blob: the trained one with a different actor (its output bias moved).
+    imb::HostBlob h = decode(builtin);
+    network(h, imb::Role::actor).layers.back().bias[0] += 0.05f;
+    good = encode(h);
+    region.assign(2 * 48 * 1024, std::byte{0xFF});  // never-written memory: no valid header
+    boot();
+  }
+
+  // Power-on: the boot selection over the slots, then a fresh device.
+  void boot() {
+    to_device.clear();
+    to_host.clear();
+    nets = std::make_unique<imbrt::CartpoleNetworks<float>>();
+    slots = std::make_unique<imbrt::deploy::BlobSlots>(region);
+    target = std::make_unique<Target>(*nets, builtin);
+    ASSERT_EQ(imbrt::load_cartpole_networks<float>(builtin, *nets), imbrt::Status::ok);
+    boot_slot = imbrt::deploy::select_boot_slot(*slots, [&](std::span<const std::byte> b) {
+      return target->check(b) == NackReason::none;
+    });
+    if (boot_slot >= 0) target->activate(slots->slot(boot_slot));
+    cfg = hil_test::firmware_config(nets->metadata);
+    step = std::make_unique<Step>(nets->actor, nets->ve, nets->fallback, cfg);
+    receiver = std::make_unique<Receiver>(*slots, *target, boot_slot);
+    device = std::make_unique<Device>(
+        device_end, *step,
+        imbrt::link::device_hello<imbrt::CartpoleActor<float>, imbrt::CartpoleVe<float>, imbrt::CartpoleFallback<float>>(
+            0, nets->metadata, 1),
+        *receiver);
+    device->announce();
+    host_end.device = device.get();
+    host_end.cut_after_bytes = -1;
+  }
+
+  // An episode of `steps` periods with `deploy(tx, rx)` before period `at`.
+  template <class Fn>
+  imb::hil::HilResult episode(int steps, int at, Fn deploy, std::uint32_t nonce = 0x1D5EEDu) {
+    imb::hil::HilOptions o;
+    o.steps = steps;
+    o.seed = 11;
+    o.session_nonce = nonce;
+    o.between_periods = [&](int k, imbrt::link::LinkSender& tx, imbrt::link::LinkReceiver& rx) -> std::string {
+      if (k != at) return {};
+      imb::hil::DeploySender<HostLink> sender(host_end, tx, rx);
+      deploy(sender);
+      return {};
+    };
+    return imb::hil::run_hil_episode(host_end, o);
+  }
+
+  // The refused deploy leaves the episode identical to one without a deploy.
+  void expect_unchanged_by(const imb::hil::HilResult& r) {
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    EXPECT_EQ(r.commands_missing, 0);
+    EXPECT_EQ(r.device.steps, static_cast<std::uint32_t>(r.steps));
+    boot();
+    const imb::hil::HilResult plain = episode(r.steps, -1, [](auto&) {});
+    ASSERT_EQ(plain.commands.size(), r.commands.size());
+    for (std::size_t k = 0; k < r.commands.size(); ++k) ASSERT_EQ(plain.commands[k], r.commands[k]) << k;
+    EXPECT_EQ(receiver->switches(), 0u);
+  }
+
+  Bytes builtin, good, region;
+  Queue to_device, to_host;
+  QueueLink device_end{to_device, to_host};
+  HostLink host_end{to_host, to_device};
+  std::unique_ptr<imbrt::CartpoleNetworks<float>> nets;
+  std::unique_ptr<imbrt::deploy::BlobSlots> slots;
+  std::unique_ptr<Target> target;
+  int boot_slot = -1;
+  imbrt::cartpole::ControlConfig cfg;
+  std::unique_ptr<Step> step;
+  std::unique_ptr<Receiver> receiver;
+  std::unique_ptr<Device> device;
+};
+
+TEST_F(Deploy, GoodBlobSwitchesBetweenTwoPeriodsWithNoneMissed) {
+  imb::hil::DeployOutcome out;
+  const imb::hil::HilResult r = episode(300, 150, [&](auto& s) { out = s.deploy(good); });
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  ASSERT_TRUE(out.ok) << imbrt::link::to_string(out.reason) << " " << out.error;
+  EXPECT_EQ(out.running_crc, imbrt::crc32(std::span<const std::byte>(good)));
+  EXPECT_TRUE(r.survived);
+  EXPECT_EQ(r.commands_missing, 0);
+  EXPECT_EQ(r.device.steps, 300u);  // every heartbeat served: no period missed
+  EXPECT_EQ(receiver->switches(), 1u);
+  EXPECT_EQ(receiver->running_slot(), 0);
+  // Before the switch the old actor's commands, after it the new one's.
+  boot();
+  region.assign(region.size(), std::byte{0xFF});
+  boot();
+  const imb::hil::HilResult plain = episode(300, -1, [](auto&) {});
+  for (int k = 0; k < 150; ++k) ASSERT_EQ(plain.commands[k], r.commands[k]) << k;
+  EXPECT_NE(plain.commands[150], r.commands[150]);
+}
+
+TEST_F(Deploy, TheNewestValidSlotRunsAtBootAndRollbackReturnsToThePrevious) {
+  imb::hil::DeployOutcome out;
+  episode(20, 5, [&](auto& s) { out = s.deploy(good); });
+  ASSERT_TRUE(out.ok);
+  boot();
+  EXPECT_EQ(boot_slot, 0);
+  // A second blob goes to the other slot; rollback returns to the first, then to the built-in one.
+  imb::HostBlob h = decode(builtin);
+  network(h, imb::Role::actor).layers.back().bias[0] -= 0.05f;
+  const Bytes third = encode(h);
+  episode(20, 5, [&](auto& s) { out = s.deploy(third); }, 0x2222u);
+  ASSERT_TRUE(out.ok);
+  EXPECT_EQ(receiver->running_slot(), 1);
+  boot();
+  EXPECT_EQ(boot_slot, 1);
+  episode(20, 5, [&](auto& s) { out = s.rollback(); }, 0x3333u);
+  ASSERT_TRUE(out.ok);
+  EXPECT_EQ(out.running_crc, imbrt::crc32(std::span<const std::byte>(good)));
+  EXPECT_EQ(receiver->running_slot(), 0);
+  boot();
+  EXPECT_EQ(boot_slot, 0);  // the rollback persists
+  episode(20, 5, [&](auto& s) { out = s.rollback(); }, 0x4444u);
+  ASSERT_TRUE(out.ok);
+  EXPECT_EQ(out.running_crc, imbrt::crc32(std::span<const std::byte>(builtin)));
+  EXPECT_EQ(receiver->running_slot(), -1);
+  episode(20, 5, [&](auto& s) { out = s.rollback(); }, 0x5555u);
+  EXPECT_FALSE(out.ok);
+  EXPECT_EQ(out.reason, NackReason::no_previous);
+}
+
+// Each refusal: its reason, no switch, and the old blob's commands throughout.
+TEST_F(Deploy, WrongShapeIsRefused) {
+  imb::HostBlob h = decode(builtin);
+  auto& layers = network(h, imb::Role::actor).layers;
+  layers.erase(layers.begin() + 1);  // 4 → 64 → 1: a valid blob, not the compiled actor
+  const Bytes wrong = encode(h);
+  imb::hil::DeployOutcome out;
+  const imb::hil::HilResult r = episode(200, 100, [&](auto& s) { out = s.deploy(wrong); });
+  EXPECT_EQ(out.reason, NackReason::bad_shape);
+  expect_unchanged_by(r);
+}
+
+TEST_F(Deploy, WrongPlantIsRefused) {
+  imb::HostBlob h = decode(builtin);
+  h.plant_id = "acrobot";
+  const Bytes wrong = encode(h);
+  imb::hil::DeployOutcome out;
+  const imb::hil::HilResult r = episode(200, 100, [&](auto& s) { out = s.deploy(wrong); });
+  EXPECT_EQ(out.reason, NackReason::bad_plant);
+  expect_unchanged_by(r);
+}
+
+TEST_F(Deploy, TooLargeIsRefused) {
+  Bytes big(slots->capacity() + 1, std::byte{1});
+  imb::hil::DeployOutcome out;
+  const imb::hil::HilResult r = episode(200, 100, [&](auto& s) { out = s.deploy(big); });
+  EXPECT_EQ(out.reason, NackReason::too_large);
+  expect_unchanged_by(r);
+}
+
+// The host's frames built by hand: a chunk with a wrong CRC, a transfer cut
+// short, a whole-blob CRC that does not match, a session that ends mid-transfer.
+struct Manual {
+  template <class S>
+  static imb::hil::DeployAnswer begin(S& s, const Bytes& b, std::uint32_t crc, imb::hil::DeployOutcome& o) {
+    imbrt::link::BlobBeginMsg m;
+    m.total_length = static_cast<std::uint32_t>(b.size());
+    m.blob_crc = crc;
+    return s.exchange_raw(m, o);
+  }
+  template <class S>
+  static imb::hil::DeployAnswer chunk(S& s, const Bytes& b, std::size_t at, imb::hil::DeployOutcome& o, std::uint32_t flip = 0) {
+    imbrt::link::BlobChunkMsg c;
+    c.offset = static_cast<std::uint32_t>(at);
+    c.data = std::span<const std::byte>(b).subspan(at, std::min<std::size_t>(256, b.size() - at));
+    c.chunk_crc = imbrt::crc32(c.data) ^ flip;
+    return s.exchange_raw(c, o);
+  }
+  template <class S>
+  static imb::hil::DeployAnswer commit(S& s, const Bytes& b, std::uint32_t crc, imb::hil::DeployOutcome& o) {
+    imbrt::link::BlobCommitMsg m;
+    m.total_length = static_cast<std::uint32_t>(b.size());
+    m.blob_crc = crc;
+    return s.exchange_raw(m, o);
+  }
+};
+
+TEST_F(Deploy, BadChunkCrcIsRefusedAndTheRetryIsTaken) {
+  imb::hil::DeployOutcome o;
+  imb::hil::DeployAnswer bad, retry, done;
+  const std::uint32_t crc = imbrt::crc32(std::span<const std::byte>(good));
+  const imb::hil::HilResult r = episode(200, 100, [&](auto& s) {
+    Manual::begin(s, good, crc, o);
+    bad = Manual::chunk(s, good, 0, o, 1);
+    retry = Manual::chunk(s, good, 0, o);
+    for (std::size_t at = 256; at < good.size(); at += 256) Manual::chunk(s, good, at, o, at == 512 ? 4 : 0);
+    done = Manual::commit(s, good, crc, o);  // chunk 512 was refused and not retried, so the rest was out of order
+  });
+  EXPECT_EQ(bad.reply.reason, NackReason::bad_chunk_crc);
+  EXPECT_EQ(retry.reply.reason, NackReason::none);
+  EXPECT_EQ(retry.reply.detail, 256u);
+  EXPECT_EQ(done.reply.reason, NackReason::truncated);
+  expect_unchanged_by(r);
+}
+
+TEST_F(Deploy, TruncatedIsRefused) {
+  imb::hil::DeployAnswer done;
+  imb::hil::DeployOutcome o;
+  const std::uint32_t crc = imbrt::crc32(std::span<const std::byte>(good));
+  const imb::hil::HilResult r = episode(200, 100, [&](auto& s) {
+    Manual::begin(s, good, crc, o);
+    for (std::size_t at = 0; at + 256 < good.size(); at += 256) Manual::chunk(s, good, at, o);  // the last one never comes
+    done = Manual::commit(s, good, crc, o);
+  });
+  EXPECT_EQ(done.reply.reason, NackReason::truncated);
+  expect_unchanged_by(r);
+}
+
+TEST_F(Deploy, BadWholeCrcIsRefused) {
+  imb::hil::DeployAnswer done;
+  imb::hil::DeployOutcome o;
+  Bytes altered = good;
+  altered[1000] ^= std::byte{0x10};  // every chunk intact as sent, the blob not the one announced
+  const std::uint32_t crc = imbrt::crc32(std::span<const std::byte>(good));
+  const imb::hil::HilResult r = episode(200, 100, [&](auto& s) {
+    Manual::begin(s, altered, crc, o);
+    for (std::size_t at = 0; at < altered.size(); at += 256) Manual::chunk(s, altered, at, o);
+    done = Manual::commit(s, altered, crc, o);
+  });
+  EXPECT_EQ(done.reply.reason, NackReason::bad_blob_crc);
+  expect_unchanged_by(r);
+}
+
+TEST_F(Deploy, InterruptedByANewSessionIsRefused) {
+  imb::hil::DeployOutcome o;
+  const std::uint32_t crc = imbrt::crc32(std::span<const std::byte>(good));
+  episode(50, 20, [&](auto& s) {
+    Manual::begin(s, good, crc, o);
+    for (std::size_t at = 0; at < good.size() / 2; at += 256) Manual::chunk(s, good, at, o);
+  });
+  // The host restarts (a new session) and sends the rest and the commit.
+  imb::hil::DeployAnswer rest, done;
+  const imb::hil::HilResult r = episode(200, 100, [&](auto& s) {
+    rest = Manual::chunk(s, good, (good.size() / 2 / 256 + 1) * 256, o);
+    done = Manual::commit(s, good, crc, o);
+  }, 0x7777u);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_EQ(rest.reply.reason, NackReason::bad_offset);
+  EXPECT_EQ(done.reply.reason, NackReason::bad_offset);
+  EXPECT_EQ(receiver->switches(), 0u);
+  EXPECT_EQ(receiver->running_slot(), -1);
+  EXPECT_EQ(r.commands_missing, 0);
+}
+
+// Power lost at many points of a transfer onto a set that already holds a
+// committed blob: every restart boots the committed blob (or, with no slot
+// committed yet, the built-in one) and controls a full episode.
+TEST_F(Deploy, PowerLossAtAnyPointLeavesABootableControllingTarget) {
+  imb::hil::DeployOutcome out;
+  episode(20, 5, [&](auto& s) { out = s.deploy(good); });
+  ASSERT_TRUE(out.ok);
+  imb::HostBlob h = decode(builtin);
+  network(h, imb::Role::actor).layers.back().bias[0] -= 0.05f;
+  const Bytes next = encode(h);
+  for (long cut : {1L, 40L, 300L, 5000L, 20000L, 38000L, 41000L, 41500L}) {
+    SCOPED_TRACE(cut);
+    boot();
+    ASSERT_EQ(boot_slot, 0);
+    imb::hil::DeployOutcome interrupted;
+    episode(10, 5, [&](auto& s) {
+      host_end.cut_after_bytes = cut;
+      interrupted = s.deploy(next);
+    });
+    boot();  // power back
+    EXPECT_GE(boot_slot, 0);
+    const int booted = boot_slot;
+    const imb::hil::HilResult r = episode(300, -1, [](auto&) {}, 0x9000u + static_cast<std::uint32_t>(cut));
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    EXPECT_TRUE(r.survived);
+    if (booted == 1) {  // the commit landed before the cut: put the set back for the next cut
+      EXPECT_TRUE(interrupted.ok || !interrupted.error.empty());
+      region.assign(region.size(), std::byte{0xFF});
+      boot();
+      episode(20, 5, [&](auto& s) { out = s.deploy(good); });
+      ASSERT_TRUE(out.ok);
+    }
+  }
+}
+
+// The wire cost of the 37 KB cart-pole blob: bytes sent, and the time they
+// take at 115,200 baud (10 bits a byte) — the lockstep link here, like
+// QEMU's UART, is not rate-limited, so the time is computed from the bytes.
+TEST_F(Deploy, TheCartpoleBlobFitsInFiveSecondsAt115200Baud) {
+  imb::hil::DeployOutcome out;
+  episode(20, 5, [&](auto& s) { out = s.deploy(good); });
+  ASSERT_TRUE(out.ok);
+  const double seconds = static_cast<double>(out.wire_bytes) * 10.0 / 115200.0;
+  std::printf("deploy of %zu bytes: %d frames, %zu bytes down (%.2f s at 115200 baud)\n", good.size(), out.frames,
+              out.wire_bytes, seconds);
+  EXPECT_LT(seconds, 5.0);
+}
+
+}  // namespace
