@@ -225,6 +225,21 @@ TEST_F(Deploy, TheNewestValidSlotRunsAtBootAndRollbackReturnsToThePrevious) {
   EXPECT_EQ(out.reason, NackReason::no_previous);
 }
 
+TEST_F(Deploy, BootPicksTheNewestGenerationWhicheverSlotItIsIn) {
+  imb::HostBlob h = decode(builtin);
+  network(h, imb::Role::actor).layers.back().bias[0] -= 0.05f;
+  const Bytes third = encode(h);
+  imb::hil::DeployOutcome out;
+  std::uint32_t nonce = 0x100;
+  for (const Bytes* b : {&good, &third, &good}) {  // slot 0 (generation 1), slot 1 (2), slot 0 again (3)
+    episode(10, 5, [&](auto& s) { out = s.deploy(*b); }, ++nonce);
+    ASSERT_TRUE(out.ok);
+    boot();
+  }
+  EXPECT_EQ(boot_slot, 0);
+  EXPECT_EQ(imbrt::crc32(slots->slot(0)), imbrt::crc32(std::span<const std::byte>(good)));
+}
+
 // Each refusal: its reason, no switch, and the old blob's commands throughout.
 TEST_F(Deploy, WrongShapeIsRefused) {
   imb::HostBlob h = decode(builtin);
@@ -314,7 +329,7 @@ TEST_F(Deploy, TruncatedIsRefused) {
 }
 
 TEST_F(Deploy, BadWholeCrcIsRefused) {
-  imb::hil::DeployAnswer done;
+  imb::hil::DeployAnswer done, announced_wrong;
   imb::hil::DeployOutcome o;
   Bytes altered = good;
   altered[1000] ^= std::byte{0x10};  // every chunk intact as sent, the blob not the one announced
@@ -323,8 +338,13 @@ TEST_F(Deploy, BadWholeCrcIsRefused) {
     Manual::begin(s, altered, crc, o);
     for (std::size_t at = 0; at < altered.size(); at += 256) Manual::chunk(s, altered, at, o);
     done = Manual::commit(s, altered, crc, o);
+    // A valid blob under a wrong whole CRC: only the link's whole-blob check sees it.
+    Manual::begin(s, good, crc ^ 1u, o);
+    for (std::size_t at = 0; at < good.size(); at += 256) Manual::chunk(s, good, at, o);
+    announced_wrong = Manual::commit(s, good, crc ^ 1u, o);
   });
   EXPECT_EQ(done.reply.reason, NackReason::bad_blob_crc);
+  EXPECT_EQ(announced_wrong.reply.reason, NackReason::bad_blob_crc);
   expect_unchanged_by(r);
 }
 
