@@ -231,7 +231,8 @@ TEST_F(Deploy, BootPicksTheNewestGenerationWhicheverSlotItIsIn) {
   const Bytes third = encode(h);
   imb::hil::DeployOutcome out;
   std::uint32_t nonce = 0x100;
-  for (const Bytes* b : {&good, &third, &good}) {  // slot 0 (generation 1), slot 1 (2), slot 0 again (3)
+  const Bytes* const in_order[] = {&good, &third, &good};  // slot 0 (generation 1), slot 1 (2), slot 0 again (3)
+  for (const Bytes* b : in_order) {
     episode(10, 5, [&](auto& s) { out = s.deploy(*b); }, ++nonce);
     ASSERT_TRUE(out.ok);
     boot();
