@@ -2,8 +2,11 @@
 // core/'s control step, fed over UART0 by the link protocol in lockstep
 // (targets/mps2/link_device.hpp); the plant runs on the host
 // (targets/hil/). Float networks on the Cortex-M4F, fixed point on the
-// FPU-less Cortex-M3. Runs until QEMU is stopped; a blob that fails to load
-// exits with status 2.
+// FPU-less Cortex-M3. At boot it runs the newest fully valid deploy slot
+// (targets/mps2/blob_slots.hpp, the linker script's SLOTS region), else the
+// built-in blob; deploys over the link switch it between two periods
+// (targets/mps2/deploy_receiver.hpp). Runs until QEMU is stopped; a built-in
+// blob that fails to load exits with status 2.
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -12,6 +15,9 @@
 #include "blob_trained_float.h"
 #include "core/plants/cartpole/runtime.hpp"
 #include "core/control/strategy.hpp"
+#include "targets/mps2/blob_slots.hpp"
+#include "targets/mps2/cartpole_blob_target.hpp"
+#include "targets/mps2/deploy_receiver.hpp"
 #include "targets/mps2/link_device.hpp"
 #include "targets/mps2/semihosting.hpp"
 #include "targets/mps2/uart_cmsdk.hpp"
@@ -37,12 +43,23 @@ imbrt::CartpoleNetworks<Scalar> nets;
 
 }  // namespace
 
+extern "C" std::byte __imbrt_blob_slots_start[];  // mps2.ld
+extern "C" const char __imbrt_blob_slots_size[];   // an absolute symbol: its address is the size
+
 int main() {
   const std::span<const std::byte> bytes{reinterpret_cast<const std::byte*>(kBlob), kBlobLen};
   if (imbrt::load_cartpole_networks(bytes, nets) != imbrt::Status::ok) {
     mps2::write("fw_link_loop: blob failed to load\n");
     return 2;
   }
+  imbrt::deploy::BlobSlots slots(
+      std::span<std::byte>(__imbrt_blob_slots_start, reinterpret_cast<std::size_t>(__imbrt_blob_slots_size)));
+  using Target = imbrt::deploy::CartpoleBlobTarget<Scalar>;
+  Target target(nets, bytes);
+  const int boot_slot = imbrt::deploy::select_boot_slot(
+      slots, [&](std::span<const std::byte> b) { return target.check(b) == imbrt::link::NackReason::none; });
+  if (boot_slot >= 0) target.activate(slots.slot(boot_slot));
+  imbrt::deploy::DeployReceiver<Target> deploy(slots, target, boot_slot);
   const imbrt::cartpole::ControlConfig cfg = imbrt::apply_strategy(
       imbrt::configure_from_blob(imbrt::cartpole::ControlConfig{}, nets.metadata), imbrt::Strategy::ve_bridging);
   imbrt::CartpoleControlStep<Scalar> step(nets.actor, nets.ve, nets.fallback, cfg);
@@ -50,10 +67,13 @@ int main() {
   mps2::CmsdkUart uart;
   uart.init(kBaud);
   using Nets = imbrt::CartpoleNetworks<Scalar>;
-  imbrt::link::LinkDevice<imbrt::cartpole::Profile, mps2::CmsdkUart, imbrt::CartpoleControlStep<Scalar>> device(
+  imbrt::link::LinkDevice<imbrt::cartpole::Profile, mps2::CmsdkUart, imbrt::CartpoleControlStep<Scalar>,
+                          imbrt::deploy::DeployReceiver<Target>>
+      device(
       uart, step,
       imbrt::link::device_hello<decltype(Nets::actor), decltype(Nets::ve), decltype(Nets::fallback)>(
-          kNumberType, nets.metadata, kFirmwareVersion));
+          kNumberType, nets.metadata, kFirmwareVersion),
+      deploy);
   device.announce();
   for (;;) device.poll();
 }

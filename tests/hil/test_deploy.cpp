@@ -20,7 +20,7 @@
 #include "targets/mps2/deploy_receiver.hpp"
 #include "targets/mps2/link_device.hpp"
 #include "tests/hil/hil_test_util.hpp"
-#include "tools/blob/blob_codec.hpp"
+#include "tests/hil/deploy_test_util.hpp"
 
 namespace {
 
@@ -29,7 +29,6 @@ using Queue = std::deque<std::byte>;
 using Step = imbrt::CartpoleControlStep<float>;
 using Target = imbrt::deploy::CartpoleBlobTarget<float>;
 using Receiver = imbrt::deploy::DeployReceiver<Target>;
-using Bytes = std::vector<std::byte>;
 
 struct QueueLink {
   Queue& in;
@@ -66,34 +65,7 @@ struct HostLink {
   }
 };
 
-Bytes read_bytes(const char* path) {
-  std::ifstream in(path, std::ios::binary);
-  std::vector<char> c((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  Bytes b(c.size());
-  std::memcpy(b.data(), c.data(), c.size());
-  return b;
-}
-
-Bytes encode(const imb::HostBlob& h) {
-  const std::vector<std::uint8_t> v = imb::encode_blob(h);
-  Bytes b(v.size());
-  std::memcpy(b.data(), v.data(), v.size());
-  return b;
-}
-
-imb::HostBlob decode(const Bytes& b) {
-  imb::HostBlob h;
-  EXPECT_EQ(imb::decode_blob(std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(b.data()), b.size()), h),
-            imbrt::Status::ok);
-  return h;
-}
-
-imb::HostNetwork& network(imb::HostBlob& h, imb::Role r) {
-  for (auto& n : h.networks)
-    if (n.role == r) return n;
-  ADD_FAILURE() << "no network";
-  return h.networks.front();
-}
+using namespace deploy_test;
 
 class Deploy : public ::testing::Test {
  protected:
@@ -101,9 +73,7 @@ class Deploy : public ::testing::Test {
     builtin = read_bytes(hil_test::kTrainedBlob);
     ASSERT_FALSE(builtin.empty()) << hil_test::kTrainedBlob;
     // The new blob: the trained one with a different actor (its output bias moved).
-    imb::HostBlob h = decode(builtin);
-    network(h, imb::Role::actor).layers.back().bias[0] += 0.05f;
-    good = encode(h);
+    good = with_actor_bias_moved(builtin, 0.05f);
     region.assign(2 * 48 * 1024, std::byte{0xFF});  // never-written memory: no valid header
     boot();
   }
@@ -202,9 +172,7 @@ TEST_F(Deploy, TheNewestValidSlotRunsAtBootAndRollbackReturnsToThePrevious) {
   boot();
   EXPECT_EQ(boot_slot, 0);
   // A second blob goes to the other slot; rollback returns to the first, then to the built-in one.
-  imb::HostBlob h = decode(builtin);
-  network(h, imb::Role::actor).layers.back().bias[0] -= 0.05f;
-  const Bytes third = encode(h);
+  const Bytes third = with_actor_bias_moved(builtin, -0.05f);
   episode(20, 5, [&](auto& s) { out = s.deploy(third); }, 0x2222u);
   ASSERT_TRUE(out.ok);
   EXPECT_EQ(receiver->running_slot(), 1);
@@ -226,9 +194,7 @@ TEST_F(Deploy, TheNewestValidSlotRunsAtBootAndRollbackReturnsToThePrevious) {
 }
 
 TEST_F(Deploy, BootPicksTheNewestGenerationWhicheverSlotItIsIn) {
-  imb::HostBlob h = decode(builtin);
-  network(h, imb::Role::actor).layers.back().bias[0] -= 0.05f;
-  const Bytes third = encode(h);
+  const Bytes third = with_actor_bias_moved(builtin, -0.05f);
   imb::hil::DeployOutcome out;
   std::uint32_t nonce = 0x100;
   const Bytes* const in_order[] = {&good, &third, &good};  // slot 0 (generation 1), slot 1 (2), slot 0 again (3)
@@ -243,10 +209,7 @@ TEST_F(Deploy, BootPicksTheNewestGenerationWhicheverSlotItIsIn) {
 
 // Each refusal: its reason, no switch, and the old blob's commands throughout.
 TEST_F(Deploy, WrongShapeIsRefused) {
-  imb::HostBlob h = decode(builtin);
-  auto& layers = network(h, imb::Role::actor).layers;
-  layers.erase(layers.begin() + 1);  // 4 → 64 → 1: a valid blob, not the compiled actor
-  const Bytes wrong = encode(h);
+  const Bytes wrong = with_actor_layer_dropped(builtin);
   imb::hil::DeployOutcome out;
   const imb::hil::HilResult r = episode(200, 100, [&](auto& s) { out = s.deploy(wrong); });
   EXPECT_EQ(out.reason, NackReason::bad_shape);
@@ -254,9 +217,7 @@ TEST_F(Deploy, WrongShapeIsRefused) {
 }
 
 TEST_F(Deploy, WrongPlantIsRefused) {
-  imb::HostBlob h = decode(builtin);
-  h.plant_id = "acrobot";
-  const Bytes wrong = encode(h);
+  const Bytes wrong = with_plant(builtin, "acrobot");
   imb::hil::DeployOutcome out;
   const imb::hil::HilResult r = episode(200, 100, [&](auto& s) { out = s.deploy(wrong); });
   EXPECT_EQ(out.reason, NackReason::bad_plant);
@@ -377,9 +338,7 @@ TEST_F(Deploy, PowerLossAtAnyPointLeavesABootableControllingTarget) {
   imb::hil::DeployOutcome out;
   episode(20, 5, [&](auto& s) { out = s.deploy(good); });
   ASSERT_TRUE(out.ok);
-  imb::HostBlob h = decode(builtin);
-  network(h, imb::Role::actor).layers.back().bias[0] -= 0.05f;
-  const Bytes next = encode(h);
+  const Bytes next = with_actor_bias_moved(builtin, -0.05f);
   for (long cut : {1L, 40L, 300L, 5000L, 20000L, 38000L, 41000L, 41500L}) {
     SCOPED_TRACE(cut);
     boot();
