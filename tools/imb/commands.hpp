@@ -9,4 +9,5 @@ void register_blob_commands(CLI::App& app, int& exit_code);      // imb blob …
 void register_train_commands(CLI::App& app, int& exit_code);       // imb train
 void register_experiment_commands(CLI::App& app, int& exit_code);  // imb eval, sweep, report
 void register_campaign_commands(CLI::App& app, int& exit_code);  // imb campaign
+void register_deploy_commands(CLI::App& app, int& exit_code);    // imb deploy
 }  // namespace imb

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   imb::register_train_commands(app, exit_code);
   imb::register_experiment_commands(app, exit_code);
   imb::register_campaign_commands(app, exit_code);
+  imb::register_deploy_commands(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,138 @@
+// imb deploy: sends a blob to the emulated MCU over the link while a
+// host-in-the-loop episode runs (targets/hil/hil_episode.hpp, deploy_host.hpp):
+// QEMU starts with the firmware, the plant runs in lockstep, the blob goes
+// over between two periods, and the episode carries on under the new blob.
+// QEMU's memory does not outlive its process, so each run starts from the
+// firmware's built-in blob; --rollback returns from the deployed blob later
+// in the same run (alone, it finds nothing to return to: no_previous).
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "targets/hil/deploy_host.hpp"
+#include "targets/hil/hil_episode.hpp"
+#include "targets/hil/qemu_link.hpp"
+#include "tools/blob/blob_codec.hpp"
+#include "tools/common/cli_error.hpp"
+#include "tools/imb/commands.hpp"
+
+namespace imb {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct DeployCliOptions {
+  std::string target;
+  std::string blob;
+  std::string firmware;  // default: next to the imb binary's build (scripts/hil_firmware.sh)
+  bool rollback = false;
+  int steps = 300;
+  int at = -1;  // the period before which the blob goes over; default steps / 3
+};
+
+fs::path default_firmware(const std::string& machine) {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const std::string cpu = machine == "mps2-an385" ? "m3" : "m4";
+  return exe.parent_path().parent_path() / "hil-firmware" / cpu / "bin" / "fw_link_loop.elf";
+}
+
+void print_outcome(const char* what, int period, const hil::DeployOutcome& d) {
+  const double seconds = static_cast<double>(d.wire_bytes) * 10.0 / 115200.0;
+  std::printf("%s before period %d: %s", what, period,
+              d.ok ? "switched" : (d.error.empty() ? "refused" : "failed"));
+  if (!d.ok && d.error.empty()) std::printf(" (%s)", imbrt::link::to_string(d.reason));
+  if (!d.error.empty()) std::printf(" (%s)", d.error.c_str());
+  if (d.ok) std::printf(", running blob CRC %08x", d.running_crc);
+  std::printf("\n  %d frames, %d retries, %zu bytes down: %.2f s at 115,200 baud (8N1, computed from the bytes)\n",
+              d.frames, d.retries, d.wire_bytes, seconds);
+  std::fflush(stdout);  // before any error line on stderr
+}
+
+int run_deploy(const DeployCliOptions& o) {
+  if (o.blob.empty() && !o.rollback) throw cli::UsageError("give a BLOB, --rollback, or both");
+  std::vector<std::byte> blob;
+  if (!o.blob.empty()) {
+    const std::vector<std::uint8_t> raw = cli::naming_file(o.blob, [&] { return read_file(o.blob); });
+    HostBlob check;
+    if (const imbrt::Status s = decode_blob(raw, check); s != imbrt::Status::ok)
+      throw std::runtime_error(o.blob + ": not a valid blob (" + imbrt::to_string(s) + ")");
+    blob.resize(raw.size());
+    std::memcpy(blob.data(), raw.data(), raw.size());
+  }
+  hil::QemuOptions q;
+  q.machine = o.target;
+  q.cpu = hil::cpu_for_machine(o.target);
+  q.firmware = o.firmware.empty() ? default_firmware(o.target) : fs::path(o.firmware);
+  if (!fs::exists(q.firmware))
+    throw std::runtime_error(q.firmware.string() + ": no firmware (build it: scripts/hil_firmware.sh m4|m3 DIR imb)");
+  hil::QemuLink link(q);
+
+  const int deploy_at = o.at >= 0 ? o.at : o.steps / 3;
+  const int rollback_at = blob.empty() ? deploy_at : deploy_at + (o.steps - deploy_at) / 2;
+  hil::DeployOutcome deployed, rolled;
+  bool failed = false;
+  hil::HilOptions h;
+  h.steps = o.steps;
+  h.between_periods = [&](int k, imbrt::link::LinkSender& tx, imbrt::link::LinkReceiver& rx) -> std::string {
+    hil::DeployOptions d;
+    int last_tenth = -1;
+    d.progress = [&](std::size_t done, std::size_t total) {
+      const int tenth = static_cast<int>(done * 10 / total);
+      if (tenth == last_tenth) return;
+      last_tenth = tenth;
+      std::fprintf(stderr, "imb deploy: %3d %% (%zu / %zu bytes)\n", tenth * 10, done, total);
+    };
+    hil::DeploySender<hil::QemuLink> sender(link, tx, rx, d);
+    if (!blob.empty() && k == deploy_at) {
+      deployed = sender.deploy(blob);
+      print_outcome("deploy", k, deployed);
+      failed = failed || !deployed.ok;
+    }
+    if (o.rollback && k == rollback_at) {
+      rolled = sender.rollback();
+      print_outcome("rollback", k, rolled);
+      failed = failed || !rolled.ok;
+    }
+    return (deployed.error.empty() && rolled.error.empty()) ? std::string() : "the device stopped answering";
+  };
+  const hil::HilResult r = hil::run_hil_episode(link, h);
+  std::printf("episode on %s: %d of %d periods, %s, %d commands missing, device control steps %u\n", o.target.c_str(),
+              r.steps, o.steps, r.survived ? "pole up" : "pole down", r.commands_missing, r.device.steps);
+  if (!r.error.empty()) throw std::runtime_error("host-in-the-loop episode: " + r.error);
+  if (failed) {
+    cli::print_error("deploy", "the device refused: " +
+                                   std::string(imbrt::link::to_string(deployed.ok || blob.empty() ? rolled.reason
+                                                                                                   : deployed.reason)) +
+                                   "; the running blob keeps controlling");
+    return cli::kExitFailure;
+  }
+  if (r.device.steps != static_cast<std::uint32_t>(r.steps) || r.commands_missing != 0) {
+    cli::print_error("deploy", "control periods were missed");
+    return cli::kExitFailure;
+  }
+  return cli::kExitSuccess;
+}
+
+}  // namespace
+
+void register_deploy_commands(CLI::App& app, int& exit_code) {
+  auto o = std::make_shared<DeployCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "deploy", "Deploy a blob to the emulated MCU over the link, mid-way through a host-in-the-loop episode");
+  cmd->add_option("BLOB", o->blob, "Blob to deploy (actor, VE, fallback; the firmware's number type and plant)");
+  cmd->add_option("--target", o->target, "Emulated board")
+      ->required()
+      ->check(CLI::IsMember({"mps2-an386", "mps2-an385"}));
+  cmd->add_flag("--rollback", o->rollback, "Return to the previous blob (after BLOB, later in the same episode)");
+  cmd->add_option("--firmware", o->firmware, "fw_link_loop.elf (default: BUILD/hil-firmware/m4|m3/bin/)");
+  cmd->add_option("--steps", o->steps, "Control periods of the episode")->capture_default_str()->check(CLI::Range(2, 100000));
+  cmd->add_option("--at", o->at, "Deploy before this period (default: a third of the way)")->check(CLI::Range(0, 100000));
+  cli::report_into(*cmd, "deploy", exit_code, [o] { return run_deploy(*o); });
+}
+
+}  // namespace imb
