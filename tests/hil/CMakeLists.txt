@@ -39,6 +39,20 @@ if(ARM_GXX AND QEMU_ARM AND TARGET imb)
     else()
       set(builtin_blob ${fw_build}/targets/mps2/generated/trained_fixed.imb)
     endif()
+    # imb deploy: exit 0 for the firmware's own blob (deploy, then rollback);
+    # exit 1 for a blob of the other number type (refused: bad_shape).
+    if(cpu STREQUAL "m4")
+      set(other_blob ${fw_build}/targets/mps2/generated/trained_fixed.imb)
+    else()
+      set(other_blob ${PROJECT_SOURCE_DIR}/tests/data/trained_cartpole.imb)
+    endif()
+    add_test(NAME imb_deploy_${machine} COMMAND imb deploy --target ${machine} --firmware ${fw_build}/bin/fw_link_loop.elf
+             --steps 120 --rollback ${builtin_blob})
+    add_test(NAME imb_deploy_refused_${machine} COMMAND imb deploy --target ${machine}
+             --firmware ${fw_build}/bin/fw_link_loop.elf --steps 120 ${other_blob})
+    set_tests_properties(imb_deploy_${machine} imb_deploy_refused_${machine} PROPERTIES
+      FIXTURES_REQUIRED hil_fw_${cpu} LABELS embedded TIMEOUT 300)
+    set_tests_properties(imb_deploy_refused_${machine} PROPERTIES WILL_FAIL TRUE)
     add_test(NAME deploy_${machine} COMMAND test_deploy_qemu)
     set_tests_properties(deploy_${machine} PROPERTIES
       FIXTURES_REQUIRED hil_fw_${cpu} LABELS embedded TIMEOUT 300

@@ -5,6 +5,7 @@
 // QEMU's memory does not outlive its process, so each run starts from the
 // firmware's built-in blob; --rollback returns from the deployed blob later
 // in the same run (alone, it finds nothing to return to: no_previous).
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -41,15 +42,16 @@ fs::path default_firmware(const std::string& machine) {
   return exe.parent_path().parent_path() / "hil-firmware" / cpu / "bin" / "fw_link_loop.elf";
 }
 
-void print_outcome(const char* what, int period, const hil::DeployOutcome& d) {
+void print_outcome(const char* what, int period, const hil::DeployOutcome& d, double wall_s) {
   const double seconds = static_cast<double>(d.wire_bytes) * 10.0 / 115200.0;
   std::printf("%s before period %d: %s", what, period,
               d.ok ? "switched" : (d.error.empty() ? "refused" : "failed"));
   if (!d.ok && d.error.empty()) std::printf(" (%s)", imbrt::link::to_string(d.reason));
   if (!d.error.empty()) std::printf(" (%s)", d.error.c_str());
   if (d.ok) std::printf(", running blob CRC %08x", d.running_crc);
-  std::printf("\n  %d frames, %d retries, %zu bytes down: %.2f s at 115,200 baud (8N1, computed from the bytes)\n",
-              d.frames, d.retries, d.wire_bytes, seconds);
+  std::printf("\n  %d frames, %d retries, %zu bytes down: %.2f s at 115,200 baud (8N1, computed from the bytes;"
+              " QEMU's UART is not rate-limited: %.2f s wall)\n",
+              d.frames, d.retries, d.wire_bytes, seconds, wall_s);
   std::fflush(stdout);  // before any error line on stderr
 }
 
@@ -89,13 +91,15 @@ int run_deploy(const DeployCliOptions& o) {
     };
     hil::DeploySender<hil::QemuLink> sender(link, tx, rx, d);
     if (!blob.empty() && k == deploy_at) {
+      const auto t0 = std::chrono::steady_clock::now();
       deployed = sender.deploy(blob);
-      print_outcome("deploy", k, deployed);
+      print_outcome("deploy", k, deployed, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       failed = failed || !deployed.ok;
     }
     if (o.rollback && k == rollback_at) {
+      const auto t0 = std::chrono::steady_clock::now();
       rolled = sender.rollback();
-      print_outcome("rollback", k, rolled);
+      print_outcome("rollback", k, rolled, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       failed = failed || !rolled.ok;
     }
     return (deployed.error.empty() && rolled.error.empty()) ? std::string() : "the device stopped answering";
