@@ -30,7 +30,7 @@ struct DeployOutcome {
   bool ok = false;
   imbrt::link::NackReason reason = imbrt::link::NackReason::none;  // the device's refusal
   std::string error;                 // empty if the device answered (ok or refused)
-  std::uint32_t running_crc = 0;     // ACK of commit / rollback: the CRC of the blob now running
+  std::uint32_t running_blob = 0;    // ACK of commit / rollback: the running blob's CRC-32 trailer (its identity)
   int frames = 0, retries = 0;
   std::size_t wire_bytes = 0;        // encoded bytes sent, delimiters included
 };
@@ -114,7 +114,7 @@ class DeploySender {
       return false;
     }
     out.ok = M::kType == imbrt::link::MsgType::blob_commit;
-    out.running_crc = a.reply.detail;
+    out.running_blob = a.reply.detail;
     return true;
   }
 

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <span>
 
+#include "core/base/byte_io.hpp"
 #include "core/base/crc32.hpp"
 #include "core/link/frame_decoder.hpp"
 #include "core/link/messages.hpp"
@@ -22,12 +23,19 @@
 
 namespace imbrt::deploy {
 
+// A blob's identity in ACKs: its CRC-32 trailer (the CRC of all bytes before
+// it, docs/blob-format.md). The CRC-32 of a whole valid blob says nothing:
+// it is always the CRC-32 residue 0x2144DF1C.
+inline std::uint32_t blob_identity(std::span<const std::byte> blob) {
+  return blob.size() >= 4 ? le::u32(blob, blob.size() - 4) : 0;
+}
+
 // One answer: an ACK when reason is none, else a NACK.
 struct DeployReply {
   link::MsgType acked_type = link::MsgType::blob_begin;
   link::NackReason reason = link::NackReason::none;
   std::uint16_t acked_sequence = 0;
-  std::uint32_t detail = 0;  // chunks: the next expected offset; commit/rollback: the running blob's CRC
+  std::uint32_t detail = 0;  // chunks: the next expected offset; commit/rollback: blob_identity of the running blob
 };
 
 // Target: `link::NackReason check(std::span<const std::byte>)` (none = valid),
@@ -116,7 +124,7 @@ class DeployReceiver {
     target_.activate(blob);
     running_ = slot;
     ++switches_;
-    r.detail = crc32(blob);
+    r.detail = blob_identity(blob);
   }
 
   // The slot to overwrite: not the running one; running the built-in blob,

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/base/byte_io.hpp"
 #include "tools/blob/blob_codec.hpp"
 
 namespace deploy_test {
@@ -44,6 +45,9 @@ inline imb::HostNetwork& network(imb::HostBlob& h, imb::Role r) {
   ADD_FAILURE() << "no network";
   return h.networks.front();
 }
+
+// A blob's identity as the device reports it: its CRC-32 trailer.
+inline std::uint32_t blob_id(const Bytes& b) { return imbrt::le::u32(std::span<const std::byte>(b), b.size() - 4); }
 
 // The blob with its actor's output bias moved (so its commands differ), float or fixed point.
 inline Bytes with_actor_bias_moved(const Bytes& blob, float delta) {

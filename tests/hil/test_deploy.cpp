@@ -150,7 +150,7 @@ TEST_F(Deploy, GoodBlobSwitchesBetweenTwoPeriodsWithNoneMissed) {
   const imb::hil::HilResult r = episode(300, 150, [&](auto& s) { out = s.deploy(good); });
   ASSERT_TRUE(r.error.empty()) << r.error;
   ASSERT_TRUE(out.ok) << imbrt::link::to_string(out.reason) << " " << out.error;
-  EXPECT_EQ(out.running_crc, imbrt::crc32(std::span<const std::byte>(good)));
+  EXPECT_EQ(out.running_blob, blob_id(good));
   EXPECT_TRUE(r.survived);
   EXPECT_EQ(r.commands_missing, 0);
   EXPECT_EQ(r.device.steps, 300u);  // every heartbeat served: no period missed
@@ -180,13 +180,13 @@ TEST_F(Deploy, TheNewestValidSlotRunsAtBootAndRollbackReturnsToThePrevious) {
   EXPECT_EQ(boot_slot, 1);
   episode(20, 5, [&](auto& s) { out = s.rollback(); }, 0x3333u);
   ASSERT_TRUE(out.ok);
-  EXPECT_EQ(out.running_crc, imbrt::crc32(std::span<const std::byte>(good)));
+  EXPECT_EQ(out.running_blob, blob_id(good));
   EXPECT_EQ(receiver->running_slot(), 0);
   boot();
   EXPECT_EQ(boot_slot, 0);  // the rollback persists
   episode(20, 5, [&](auto& s) { out = s.rollback(); }, 0x4444u);
   ASSERT_TRUE(out.ok);
-  EXPECT_EQ(out.running_crc, imbrt::crc32(std::span<const std::byte>(builtin)));
+  EXPECT_EQ(out.running_blob, blob_id(builtin));
   EXPECT_EQ(receiver->running_slot(), -1);
   episode(20, 5, [&](auto& s) { out = s.rollback(); }, 0x5555u);
   EXPECT_FALSE(out.ok);
@@ -204,7 +204,7 @@ TEST_F(Deploy, BootPicksTheNewestGenerationWhicheverSlotItIsIn) {
     boot();
   }
   EXPECT_EQ(boot_slot, 0);
-  EXPECT_EQ(imbrt::crc32(slots->slot(0)), imbrt::crc32(std::span<const std::byte>(good)));
+  EXPECT_EQ(imbrt::le::u32(slots->slot(0), slots->slot(0).size() - 4), blob_id(good));
 }
 
 // Each refusal: its reason, no switch, and the old blob's commands throughout.

@@ -74,7 +74,7 @@ TEST_F(DeployQemu, GoodBlobSwitchesMidEpisodeWithNoPeriodMissed) {
   ASSERT_TRUE(out.ok) << imbrt::link::to_string(out.reason) << " " << out.error;
   std::cout << env("IMBRT_HIL_MACHINE") << ": deployed " << good.size() << " bytes in " << out.frames << " frames, "
             << out.wire_bytes << " bytes down, " << out.retries << " retries\n";
-  EXPECT_EQ(out.running_crc, imbrt::crc32(std::span<const std::byte>(good)));
+  EXPECT_EQ(out.running_blob, blob_id(good));
   EXPECT_TRUE(r.survived);
   EXPECT_EQ(r.commands_missing, 0);
   EXPECT_EQ(r.device.steps, 300u);  // one control step per heartbeat, none missed

@@ -48,7 +48,7 @@ void print_outcome(const char* what, int period, const hil::DeployOutcome& d, do
               d.ok ? "switched" : (d.error.empty() ? "refused" : "failed"));
   if (!d.ok && d.error.empty()) std::printf(" (%s)", imbrt::link::to_string(d.reason));
   if (!d.error.empty()) std::printf(" (%s)", d.error.c_str());
-  if (d.ok) std::printf(", running blob CRC %08x", d.running_crc);
+  if (d.ok) std::printf(", running the blob with CRC trailer %08x", d.running_blob);
   std::printf("\n  %d frames, %d retries, %zu bytes down: %.2f s at 115,200 baud (8N1, computed from the bytes;"
               " QEMU's UART is not rate-limited: %.2f s wall)\n",
               d.frames, d.retries, d.wire_bytes, seconds, wall_s);
