@@ -107,6 +107,7 @@ const std::vector<CommandCase>& command_cases() {
       {"sweep", "--out DIR/sweep", "--episodes some --out DIR/sweep", "--config MISSING --out DIR/sweep"},
       {"report", "DIR", "DIR --title", "MISSING"},
       {"campaign", "--blob BLOB --out DIR/c", "--episodes some --blob BLOB --out DIR/c", "--blob MISSING --out DIR/c"},
+      {"deploy", "--target mps2-an386 BLOB", "--target mps2-an999 BLOB", "--target mps2-an386 MISSING"},
   };
   return cases;
 }
