@@ -133,7 +133,7 @@ void register_deploy_commands(CLI::App& app, int& exit_code) {
       ->required()
       ->check(CLI::IsMember({"mps2-an386", "mps2-an385"}));
   cmd->add_flag("--rollback", o->rollback, "Return to the previous blob (after BLOB, later in the same episode)");
-  cmd->add_option("--firmware", o->firmware, "fw_link_loop.elf (default: BUILD/hil-firmware/m4|m3/bin/)");
+  cmd->add_option("--firmware", o->firmware, "Firmware image fw_link_loop.elf (default: BUILD/hil-firmware/m4|m3/bin/)");
   cmd->add_option("--steps", o->steps, "Control periods of the episode")->capture_default_str()->check(CLI::Range(2, 100000));
   cmd->add_option("--at", o->at, "Deploy before this period (default: a third of the way)")->check(CLI::Range(0, 100000));
   cli::report_into(*cmd, "deploy", exit_code, [o] { return run_deploy(*o); });
