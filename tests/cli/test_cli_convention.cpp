@@ -108,6 +108,7 @@ const std::vector<CommandCase>& command_cases() {
       {"report", "DIR", "DIR --title", "MISSING"},
       {"campaign", "--blob BLOB --out DIR/c", "--episodes some --blob BLOB --out DIR/c", "--blob MISSING --out DIR/c"},
       {"hil", "--blob BLOB --out DIR/h", "--episodes some --blob BLOB --out DIR/h", "--blob MISSING --out DIR/h"},
+      {"deploy", "--target mps2-an386 BLOB", "--target mps2-an999 BLOB", "--target mps2-an386 MISSING"},
   };
   return cases;
 }

@@ -7,12 +7,21 @@ target_link_libraries(test_hil PRIVATE imbrt_hil GTest::gtest_main)
 target_compile_definitions(test_hil PRIVATE IMBRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(test_hil)
 
+add_executable(test_deploy test_deploy.cpp)
+target_compile_options(test_deploy PRIVATE ${IMBRT_WARNINGS})
+target_link_libraries(test_deploy PRIVATE imbrt_hil imb_blob GTest::gtest_main)
+target_compile_definitions(test_deploy PRIVATE IMBRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+gtest_discover_tests(test_deploy)
+
 find_program(ARM_GXX arm-none-eabi-g++)
 find_program(QEMU_ARM qemu-system-arm)
 if(ARM_GXX AND QEMU_ARM AND TARGET imb)
   add_executable(test_hil_qemu test_hil_qemu.cpp)
   target_compile_options(test_hil_qemu PRIVATE ${IMBRT_WARNINGS})
   target_link_libraries(test_hil_qemu PRIVATE imbrt_hil GTest::gtest_main)
+  add_executable(test_deploy_qemu test_deploy_qemu.cpp)
+  target_compile_options(test_deploy_qemu PRIVATE ${IMBRT_WARNINGS})
+  target_link_libraries(test_deploy_qemu PRIVATE imbrt_hil imb_blob GTest::gtest_main)
   foreach(board mps2-an386:m4 mps2-an385:m3)
     string(REPLACE ":" ";" parts ${board})
     list(GET parts 0 machine)
@@ -25,6 +34,29 @@ if(ARM_GXX AND QEMU_ARM AND TARGET imb)
     set_tests_properties(hil_episode_${machine} PROPERTIES
       FIXTURES_REQUIRED hil_fw_${cpu} LABELS embedded TIMEOUT 300
       ENVIRONMENT "IMBRT_HIL_FIRMWARE=${fw_build}/bin/fw_link_loop.elf;IMBRT_HIL_MACHINE=${machine}")
+    if(cpu STREQUAL "m4")
+      set(builtin_blob ${PROJECT_SOURCE_DIR}/tests/data/trained_cartpole.imb)
+    else()
+      set(builtin_blob ${fw_build}/targets/mps2/generated/trained_fixed.imb)
+    endif()
+    # imb deploy: exit 0 for the firmware's own blob (deploy, then rollback);
+    # exit 1 for a blob of the other number type (refused: bad_shape).
+    if(cpu STREQUAL "m4")
+      set(other_blob ${fw_build}/targets/mps2/generated/trained_fixed.imb)
+    else()
+      set(other_blob ${PROJECT_SOURCE_DIR}/tests/data/trained_cartpole.imb)
+    endif()
+    add_test(NAME imb_deploy_${machine} COMMAND imb deploy --target ${machine} --firmware ${fw_build}/bin/fw_link_loop.elf
+             --steps 120 --rollback ${builtin_blob})
+    add_test(NAME imb_deploy_refused_${machine} COMMAND imb deploy --target ${machine}
+             --firmware ${fw_build}/bin/fw_link_loop.elf --steps 120 ${other_blob})
+    set_tests_properties(imb_deploy_${machine} imb_deploy_refused_${machine} PROPERTIES
+      FIXTURES_REQUIRED hil_fw_${cpu} LABELS embedded TIMEOUT 300)
+    set_tests_properties(imb_deploy_refused_${machine} PROPERTIES WILL_FAIL TRUE)
+    add_test(NAME deploy_${machine} COMMAND test_deploy_qemu)
+    set_tests_properties(deploy_${machine} PROPERTIES
+      FIXTURES_REQUIRED hil_fw_${cpu} LABELS embedded TIMEOUT 300
+      ENVIRONMENT "IMBRT_HIL_FIRMWARE=${fw_build}/bin/fw_link_loop.elf;IMBRT_HIL_MACHINE=${machine};IMBRT_HIL_BLOB=${builtin_blob}")
   endforeach()
   # `imb hil` itself: a short run on the M4F, and its errors.
   add_test(NAME hil_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_cli_test.sh $<TARGET_FILE:imb>
