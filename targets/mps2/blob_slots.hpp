@@ -14,7 +14,7 @@
 
 #include "core/base/byte_io.hpp"
 #include "core/base/crc32.hpp"
-#include "core/link/wire.hpp"
+#include "core/base/byte_io.hpp"
 #include "hal/blob_storage.hpp"
 
 namespace imbrt::deploy {
@@ -82,12 +82,12 @@ class BlobSlots {
   }
   void write_header(int i, const SlotHeader& h) {
     const std::span<std::byte> out = region_.subspan(static_cast<std::size_t>(i) * slot_bytes(), SlotHeader::kBytes);
-    link::wire::put_u32(out, 0, SlotHeader::kMagic);
-    link::wire::put_u32(out, 4, h.generation);
-    link::wire::put_u32(out, 8, h.length);
-    link::wire::put_u32(out, 12, h.blob_crc);
-    link::wire::put_u32(out, 16, static_cast<std::uint32_t>(h.state));
-    link::wire::put_u32(out, 20, crc32(std::span<const std::byte>(out.first(20))));
+    le::put_u32(out, 0, SlotHeader::kMagic);
+    le::put_u32(out, 4, h.generation);
+    le::put_u32(out, 8, h.length);
+    le::put_u32(out, 12, h.blob_crc);
+    le::put_u32(out, 16, static_cast<std::uint32_t>(h.state));
+    le::put_u32(out, 20, crc32(std::span<const std::byte>(out.first(20))));
   }
 
  private:
