@@ -1,6 +1,7 @@
 #pragma once
 // The trained blob's networks and the firmware's control configuration, for
 // host-side host-in-the-loop tests.
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -30,5 +31,22 @@ inline std::unique_ptr<imbrt::CartpoleNetworks<float>> load_trained() {
 inline imbrt::cartpole::ControlConfig firmware_config(const imbrt::BlobMetadata& m) {
   return imbrt::apply_strategy(imbrt::configure_from_blob(imbrt::cartpole::ControlConfig{}, m), imbrt::Strategy::ve_bridging);
 }
+
+// One end of an in-process byte link: reads what the other end wrote.
+using Queue = std::deque<std::byte>;
+struct QueueLink {
+  Queue& in;
+  Queue& out;
+  bool read(std::byte& b) {
+    if (in.empty()) return false;
+    b = in.front();
+    in.pop_front();
+    return true;
+  }
+  bool write(std::span<const std::byte> bytes) {
+    out.insert(out.end(), bytes.begin(), bytes.end());
+    return true;
+  }
+};
 
 }  // namespace hil_test

@@ -25,25 +25,12 @@
 namespace {
 
 using imbrt::link::NackReason;
-using Queue = std::deque<std::byte>;
+using hil_test::Queue;
 using Step = imbrt::CartpoleControlStep<float>;
 using Target = imbrt::deploy::CartpoleBlobTarget<float>;
 using Receiver = imbrt::deploy::DeployReceiver<Target>;
 
-struct QueueLink {
-  Queue& in;
-  Queue& out;
-  bool read(std::byte& b) {
-    if (in.empty()) return false;
-    b = in.front();
-    in.pop_front();
-    return true;
-  }
-  bool write(std::span<const std::byte> bytes) {
-    out.insert(out.end(), bytes.begin(), bytes.end());
-    return true;
-  }
-};
+using hil_test::QueueLink;
 using Device = imbrt::link::LinkDevice<imbrt::cartpole::Profile, QueueLink, Step, Receiver>;
 
 // The host's link: waiting runs the device on what the host sent; a power

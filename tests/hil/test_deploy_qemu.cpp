@@ -17,6 +17,7 @@
 #include "targets/hil/deploy_host.hpp"
 #include "targets/hil/hil_episode.hpp"
 #include "targets/hil/qemu_link.hpp"
+#include "tests/hil/qemu_test_util.hpp"
 #include "tests/hil/deploy_test_util.hpp"
 
 namespace {
@@ -24,18 +25,8 @@ namespace {
 using imbrt::link::NackReason;
 using namespace deploy_test;
 
-std::string env(const char* name) {
-  const char* v = std::getenv(name);
-  return v ? v : "";
-}
-
-imb::hil::QemuOptions qemu_options() {
-  imb::hil::QemuOptions q;
-  q.machine = env("IMBRT_HIL_MACHINE");
-  q.firmware = env("IMBRT_HIL_FIRMWARE");
-  q.cpu = imb::hil::cpu_for_machine(q.machine);
-  return q;
-}
+using hil_test::env;
+using hil_test::qemu_options;
 
 template <class Fn>
 imb::hil::HilResult episode(imb::hil::QemuLink& link, int steps, int at, Fn fn) {

@@ -15,23 +15,10 @@
 
 namespace {
 
-using Queue = std::deque<std::byte>;
+using hil_test::Queue;
 using Step = imbrt::CartpoleControlStep<float>;
 
-struct DeviceEnd {
-  Queue& in;
-  Queue& out;
-  bool read(std::byte& b) {
-    if (in.empty()) return false;
-    b = in.front();
-    in.pop_front();
-    return true;
-  }
-  bool write(std::span<const std::byte> bytes) {
-    out.insert(out.end(), bytes.begin(), bytes.end());
-    return true;
-  }
-};
+using DeviceEnd = hil_test::QueueLink;
 
 // The host's link: waiting for bytes runs the device on what the host sent.
 struct HostEnd {

@@ -10,21 +10,12 @@
 #include "core/plants/cartpole/profile.hpp"
 #include "targets/hil/hil_episode.hpp"
 #include "targets/hil/qemu_link.hpp"
+#include "tests/hil/qemu_test_util.hpp"
 
 namespace {
 
-std::string env(const char* name) {
-  const char* v = std::getenv(name);
-  return v ? v : "";
-}
-
-imb::hil::QemuOptions qemu_options() {
-  imb::hil::QemuOptions q;
-  q.machine = env("IMBRT_HIL_MACHINE");
-  q.firmware = env("IMBRT_HIL_FIRMWARE");
-  q.cpu = imb::hil::cpu_for_machine(q.machine);
-  return q;
-}
+using hil_test::env;
+using hil_test::qemu_options;
 
 TEST(HilQemu, CleanLinkEpisodeSurvivesWithCleanCounters) {
   ASSERT_FALSE(env("IMBRT_HIL_FIRMWARE").empty() || env("IMBRT_HIL_MACHINE").empty())

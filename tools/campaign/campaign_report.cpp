@@ -14,17 +14,13 @@
 #include "tools/campaign/staged_files.hpp"
 #include "tools/common/gnuplot.hpp"
 #include "tools/common/provenance.hpp"
+#include "tools/common/text_format.hpp"
 
 namespace imb::campaign {
 namespace {
 
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
-std::string pct(double v) { return fmt("%.1f %%", 100.0 * v); }
+using text::fmt;
+using text::pct;
 
 const CellStats* find(const CampaignResult& r, const std::string& scenario, const std::string& strategy) {
   for (const auto& c : r.cells)

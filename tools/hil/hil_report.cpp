@@ -8,17 +8,14 @@
 #include "tools/campaign/staged_files.hpp"
 #include "tools/common/gnuplot.hpp"
 #include "tools/common/provenance.hpp"
+#include "tools/common/text_format.hpp"
 #include "tools/hil/hil.hpp"
 
 namespace imb::hil_cli {
 namespace {
 
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-std::string pct(double v) { return fmt("%.1f %%", 100.0 * v); }
+using text::fmt;
+using text::pct;
 std::string hex8(std::uint32_t v) {
   char b[9];
   std::snprintf(b, sizeof b, "%08x", v);
