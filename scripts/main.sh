@@ -80,8 +80,8 @@ if [ "${IMB_CAMPAIGN:-1}" != 0 ]; then
 fi
 
 step "firmware for $target with the blob, host-in-the-loop under QEMU: $hil_episodes episodes x 2000 steps, fault-free and $(basename "$scenario")"
-echo "(imb deploy is not on this branch: the blob reaches the target embedded in the firmware at build time," \
-     "one firmware build per blob, build/hil-firmware/)"
+echo "(the blob reaches the target embedded in the firmware at build time, one firmware build per blob in" \
+     "build/hil-firmware/; imb deploy sends one over the link instead, but the target's slots do not survive a QEMU restart yet)"
 "$imb" hil --target "$target" --blob "$out/train/deployed.imb" --scenario targets/fault_host/scenarios/nominal.toml \
   --scenario "$scenario" --episodes "$hil_episodes" --steps 2000 --out "$out/hil"
 sed -n '/^## Survival/,/^Per-cell/p' "$out/hil/hil.md" | head -n -1
