@@ -13,10 +13,10 @@
 // sequence, but they carry stamps newer than any frame accepted so far, which
 // no duplicate or replay of an accepted frame can. kResyncFrames such frames
 // in a row, each newer than the one before by sequence and stamp, make the
-// receiver adopt the new sequence: the first kResyncFrames − 1 are dropped
+// receiver adopt the restarted sequence: the first kResyncFrames − 1 are dropped
 // (out_of_order), the next is accepted. From then on a frame stamped before
-// the new session's first frame is refused, so frames of the old session that
-// arrive late are not taken for new ones (docs/runtime.md).
+// the restarted session's first frame is refused, so frames of the old session that
+// arrive late are not taken for current ones (docs/runtime.md).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -93,7 +93,7 @@ class FrameReceiverT {
 
  private:
   // A restart candidate: continues the run (newer by sequence and stamp than
-  // its last frame) or starts a new one. True once the run is long enough.
+  // its last frame) or starts another one. True once the run is long enough.
   bool extends_run(std::uint32_t seq, Tick stamp) {
     const bool continues = run_length_ > 0 && sequence_newer(seq, run_sequence_) && sequence_newer(stamp, run_stamp_);
     if (!continues) {

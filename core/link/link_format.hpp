@@ -40,7 +40,7 @@ enum class MsgType : std::uint8_t {
 };
 
 // The sample carries this many floats in protocol version 1 (docs/link-protocol.md);
-// a plant profile with another state width needs a new protocol version, and
+// a plant profile with another state width needs the next protocol version, and
 // each end checks its profile against it at compile time.
 inline constexpr int kWireStateDim = 4;
 
