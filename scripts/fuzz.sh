@@ -5,12 +5,12 @@
 #   scripts/fuzz.sh [TARGET…]        120 s per target (FUZZ_SECONDS to change)
 #   scripts/fuzz.sh --ci [TARGET…]   short CI run: 10 s per target, 20 s for the
 #                                    blob reader (FUZZ_CI_SECONDS to change)
-# TARGET is a name without the fuzz_ prefix (blob_reader, frame_receiver, …);
+# TARGET is a name without the fuzz_ prefix (blob_reader, link_decoder, …);
 # default: all of them. FUZZ_BUILD_DIR overrides the build directory.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-targets_all=(blob_reader frame_receiver link_decoder control_step csv_reader scenario runtime_overrides train_config)
+targets_all=(blob_reader link_decoder control_step csv_reader scenario runtime_overrides train_config)
 
 ci=0
 if [ "${1:-}" = "--ci" ]; then

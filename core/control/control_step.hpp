@@ -123,7 +123,7 @@ class ControlStepT {
     count_up(health_.commands_unacknowledged);
   }
 
-  // Link-level counters from the frame receiver, so one record holds everything.
+  // Link-level counters from the link receiver, so one record holds everything.
   void count_frame_bad() { count_up(health_.frames_bad); }
   void count_frame_out_of_order() { count_up(health_.frames_out_of_order); }
 

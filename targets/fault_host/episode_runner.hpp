@@ -5,12 +5,15 @@
 #include <optional>
 #include <random>
 
+#include "core/link/link_sender.hpp"
+#include "core/link/messages.hpp"
 #include "core/plants/cartpole/runtime.hpp"
 #include "targets/run_cycle.hpp"
 #include "targets/fault_host/fault_flags.hpp"
 #include "targets/fault_host/host_ports.hpp"
 #include "targets/fault_host/link_injector.hpp"
 #include "targets/fault_host/sensor_injector.hpp"
+#include "targets/fault_host/wire_frame.hpp"
 #include "sim/cartpole.hpp"
 
 namespace imb::fault {
@@ -33,6 +36,9 @@ EpisodeResult run_episode_with(const Actor& actor, const Ve& ve, const Fallback&
   LinkInjector link(scenario.link, derive_seed(opt.seed, 2));
   LossyActuatorPort actuator(scenario.actuator.loss_probability, derive_seed(opt.seed, 3));
   LinkSensorPort port;
+  imbrt::link::LinkSender sensor_link;
+  sensor_link.start(kSensorSession);
+  port.connect(encode_wire_frame(sensor_link, imbrt::link::HelloMsg{}));
   LastRecordTelemetry telemetry;
   SimClock clock(opt.start_tick);
 
@@ -40,13 +46,17 @@ EpisodeResult run_episode_with(const Actor& actor, const Ve& ve, const Fallback&
   step.reset(clock.now());
 
   EpisodeResult r;
-  std::uint32_t sequence = 0;
   if (trace) trace->clear();
   for (int k = 0; k < opt.steps; ++k) {
     const plant::CartPoleState truth = cartpole.state();
     const SensorEmission e = sensor.emit(k, to_sample(truth), clock.now());
-    std::optional<imbrt::cartpole::SensorFrameBytes> frame;
-    if (e.sent) frame = imbrt::encode_sensor_frame(sequence++, e.stamp, e.value);
+    std::optional<WireFrame> frame;
+    if (e.sent) {
+      imbrt::link::SensorSampleMsg sample;
+      sample.stamp = e.stamp;
+      sample.value = e.value;
+      frame = encode_wire_frame(sensor_link, sample);
+    }
     LinkDelivery d = link.transmit(frame);
     port.deliver(std::move(d.frames));
 

@@ -6,6 +6,8 @@
 #include <random>
 #include <vector>
 
+#include "core/link/link_receiver.hpp"
+#include "core/link/messages.hpp"
 #include "core/plants/cartpole/runtime.hpp"
 #include "core/control/health.hpp"
 #include "core/base/tick.hpp"
@@ -13,6 +15,7 @@
 #include "hal/clock.hpp"
 #include "hal/sensor_port.hpp"
 #include "hal/telemetry.hpp"
+#include "targets/fault_host/wire_frame.hpp"
 
 namespace imb::fault {
 
@@ -26,28 +29,55 @@ class SimClock {
   imbrt::Tick now_;
 };
 
-// Frames that arrived this period go through the runtime's frame receiver;
-// the newest accepted one is the period's sample.
+// The in-process sensor link's session nonce (any non-zero value: one session an episode).
+inline constexpr std::uint32_t kSensorSession = 0x5E550001u;
+
+// The period's frames go through the firmware's link receiver
+// (core/link/link_receiver.hpp, role device); the newest SENSOR_SAMPLE it
+// accepts is the period's sample. connect() opens the session with the
+// sender's HELLO, as the device adopts the host's.
 class LinkSensorPort {
  public:
-  void deliver(std::vector<imbrt::cartpole::SensorFrameBytes> frames) { pending_ = std::move(frames); }
+  bool connect(const WireFrame& hello) {
+    bool opened = false;
+    for (std::byte b : hello) opened = rx_.push(b) == imbrt::link::LinkEvent::session_opened || opened;
+    return opened;
+  }
+  void deliver(std::vector<WireFrame> frames) { pending_ = std::move(frames); }
   void read(imbrt::cartpole::SensorSample& out) {
     bad_ = 0;
     out_of_order_ = 0;
     out = imbrt::cartpole::SensorSample{};
-    for (const auto& f : pending_) {
-      const imbrt::FrameVerdict v = receiver_.receive(f, out);
-      if (v == imbrt::FrameVerdict::bad_crc || v == imbrt::FrameVerdict::wrong_size) ++bad_;
-      if (v == imbrt::FrameVerdict::duplicate || v == imbrt::FrameVerdict::out_of_order) ++out_of_order_;
-    }
+    for (const WireFrame& f : pending_)
+      for (std::byte b : f) take(rx_.push(b), out);
     pending_.clear();
   }
   int frames_bad() const { return bad_; }            // this period
   int frames_out_of_order() const { return out_of_order_; }
+  const imbrt::link::LinkCounters& counters() const { return rx_.counters(); }
 
  private:
-  imbrt::cartpole::FrameReceiver receiver_;
-  std::vector<imbrt::cartpole::SensorFrameBytes> pending_;
+  void take(imbrt::link::LinkEvent e, imbrt::cartpole::SensorSample& out) {
+    using imbrt::link::DropReason;
+    if (e == imbrt::link::LinkEvent::dropped) {
+      const DropReason r = rx_.last_drop();
+      // Intact frames outside the session or not newer than its last: duplicates, reordering, replays.
+      const bool order = r == DropReason::replayed || r == DropReason::stale_session ||
+                         r == DropReason::wrong_session || r == DropReason::no_session;
+      ++(order ? out_of_order_ : bad_);
+      return;
+    }
+    if (e != imbrt::link::LinkEvent::frame || rx_.frame().header.type != imbrt::link::MsgType::sensor_sample) return;
+    imbrt::link::SensorSampleMsg m;
+    if (imbrt::link::decode_message(rx_.frame(), m) != imbrt::link::DecodeStatus::ok) return;
+    out.present = true;
+    out.sequence = rx_.frame().header.sequence;
+    out.stamp = m.stamp;
+    out.value = m.value;
+  }
+
+  imbrt::link::LinkReceiver rx_{imbrt::link::Role::device};
+  std::vector<WireFrame> pending_;
   int bad_ = 0;
   int out_of_order_ = 0;
 };

@@ -2,6 +2,6 @@
 
 namespace imb::fault {
 
-template class BasicLinkInjector<imbrt::cartpole::SensorFrameBytes>;
+template class BasicLinkInjector<WireFrame>;
 
 }  // namespace imb::fault

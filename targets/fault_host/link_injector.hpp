@@ -3,9 +3,9 @@
 // Gilbert–Elliott burst loss, bit flips (which the frame CRC must catch),
 // duplication, reordering (a frame held back behind the next one) and a
 // constant delay of k periods (not counted as a fault: it is latency).
-// Seeded, with a fixed number of draws per step. Generic over the frame: the
-// in-process target's 28-byte sensor frames, and the host-in-the-loop
-// target's encoded link frames (targets/hil/), in either direction.
+// Seeded, with a fixed number of draws per step. Generic over the frame; both
+// targets fault encoded link frames (wire_frame.hpp): the in-process target's
+// sensor samples, and host-in-the-loop's in either direction (targets/hil/).
 #include <array>
 #include <cstdint>
 #include <deque>
@@ -13,9 +13,9 @@
 #include <random>
 #include <vector>
 
-#include "core/plants/cartpole/runtime.hpp"
 #include "targets/fault_host/fault_flags.hpp"
 #include "targets/fault_host/scenario.hpp"
+#include "targets/fault_host/wire_frame.hpp"
 
 namespace imb::fault {
 
@@ -97,8 +97,8 @@ class BasicLinkInjector {
   std::deque<std::vector<Frame>> delay_line_;  // the last delay_periods periods' deliveries, oldest first
 };
 
-using LinkDelivery = BasicLinkDelivery<imbrt::cartpole::SensorFrameBytes>;
-using LinkInjector = BasicLinkInjector<imbrt::cartpole::SensorFrameBytes>;
-extern template class BasicLinkInjector<imbrt::cartpole::SensorFrameBytes>;
+using LinkDelivery = BasicLinkDelivery<WireFrame>;
+using LinkInjector = BasicLinkInjector<WireFrame>;
+extern template class BasicLinkInjector<WireFrame>;
 
 }  // namespace imb::fault

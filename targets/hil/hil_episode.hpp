@@ -32,6 +32,7 @@
 #include "targets/fault_host/host_ports.hpp"
 #include "targets/fault_host/link_injector.hpp"
 #include "targets/fault_host/sensor_injector.hpp"
+#include "targets/fault_host/wire_frame.hpp"
 #include "sim/cartpole.hpp"
 
 namespace imb::hil {
@@ -53,7 +54,7 @@ struct HilOptions {
   std::function<std::string(int k, imbrt::link::LinkSender&, imbrt::link::LinkReceiver&)> between_periods{};
 };
 
-using WireFrame = std::vector<std::byte>;  // one encoded frame, both delimiters included
+using fault::WireFrame;  // one encoded frame, both delimiters included
 
 struct HilResult {
   std::string error;  // empty: the episode ran to its end (or the pole fell)
@@ -268,9 +269,7 @@ class HilHost {
 
   template <class M>
   WireFrame wire_frame(const M& m) {
-    imbrt::link::EncodedFrame out;
-    const std::size_t n = imbrt::link::encode_message(tx_, m, out);
-    return WireFrame(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(n));
+    return fault::encode_wire_frame(tx_, m);
   }
 
   Link& link_;

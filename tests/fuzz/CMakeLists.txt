@@ -1,7 +1,6 @@
 # libFuzzer targets (configure with the `fuzz` preset: clang++, -DIMBRT_FUZZ=ON);
 # scripts/fuzz.sh builds and runs them all.
 #   fuzz_blob_reader        arbitrary bytes -> parse_blob, load_network(s), forward passes
-#   fuzz_frame_receiver     sensor frames of any size and content -> FrameReceiver
 #   fuzz_link_decoder       bytes and sealed frames -> the link receiver, either side (counters, no replay)
 #   fuzz_control_step       sample/timestamp sequences -> ControlStep (command invariants)
 #   fuzz_csv_reader         text -> the blob tools' CSV reader
@@ -37,7 +36,6 @@ endfunction()
 
 set(SRC ${PROJECT_SOURCE_DIR})
 imbrt_fuzz_target(fuzz_blob_reader fuzz_blob_reader.cpp)
-imbrt_fuzz_target(fuzz_frame_receiver fuzz_frame_receiver.cpp)
 imbrt_fuzz_target(fuzz_link_decoder fuzz_link_decoder.cpp)
 imbrt_fuzz_target(fuzz_control_step fuzz_control_step.cpp ${SRC}/tests/core/blob/test_blob_builder.cpp)
 imbrt_fuzz_target(fuzz_csv_reader fuzz_csv_reader.cpp ${SRC}/tools/blob/csv_input.cpp)

@@ -1,8 +1,8 @@
-# Fault-injection target: frames, injector statistics, scenario files, and
+# Fault-injection target: the sensor link port, injector statistics, scenario files, and
 # end-to-end episodes (stand-in models, and the trained blob when present),
 # the campaign's outputs and flags, and the runtime overrides.
 add_executable(test_targets
-  test_frame.cpp
+  test_link_sensor_port.cpp
   test_injectors.cpp
   test_scenarios.cpp
   test_episode.cpp

@@ -9,6 +9,7 @@
 #include "targets/fault_host/host_ports.hpp"
 #include "targets/fault_host/link_injector.hpp"
 #include "targets/fault_host/sensor_injector.hpp"
+#include "targets/fault_host/wire_frame.hpp"
 
 namespace imb::fault {
 namespace {
@@ -132,7 +133,30 @@ TEST(SensorInjector, SameSeedSameFaultsOtherSeedOtherFaults) {
   EXPECT_GT(differ, 100);
 }
 
-imbrt::cartpole::SensorFrameBytes frame(std::uint32_t seq) { return imbrt::encode_sensor_frame(seq, 0, kTruth); }
+WireFrame sample_frame(imbrt::link::LinkSender& tx, std::uint32_t stamp) {
+  imbrt::link::SensorSampleMsg m;
+  m.stamp = stamp;
+  m.value = kTruth;
+  return encode_wire_frame(tx, m);
+}
+
+// A sample frame told apart by its stamp (the injector statistics need no session).
+WireFrame frame(int k) {
+  imbrt::link::LinkSender tx;
+  tx.start(kSensorSession);
+  return sample_frame(tx, static_cast<std::uint32_t>(k));
+}
+
+// The in-process target's sensor link: a session opened on the port, then numbered samples.
+struct ConnectedSensor {
+  LinkSensorPort port;
+  imbrt::link::LinkSender tx;
+  ConnectedSensor() {
+    tx.start(kSensorSession);
+    EXPECT_TRUE(port.connect(encode_wire_frame(tx, imbrt::link::HelloMsg{})));
+  }
+  WireFrame next(int k) { return sample_frame(tx, static_cast<std::uint32_t>(k)); }
+};
 
 TEST(LinkInjector, BernoulliLossRateMatches) {
   LinkFaults f;
@@ -199,19 +223,32 @@ TEST(LinkInjector, BitFlipsAreCaughtByTheReceiver) {
   f.bit_flip_probability = 0.2;
   f.bit_flips = 3;
   LinkInjector link(f, 17);
-  LinkSensorPort port;
-  long flipped = 0, bad = 0;
+  ConnectedSensor sensor;
+  long flipped = 0, flipped_with_bad = 0, accepted_flipped = 0;
+  bool previous_flip = false;
   for (int k = 0; k < 20000; ++k) {
-    LinkDelivery d = link.transmit(frame(k));
-    flipped += (d.faults & kBitFlip) != 0;
-    port.deliver(std::move(d.frames));
+    LinkDelivery d = link.transmit(sensor.next(k));
+    const bool flip = (d.faults & kBitFlip) != 0;
+    flipped += flip;
+    sensor.port.deliver(std::move(d.frames));
     imbrt::cartpole::SensorSample s;
-    port.read(s);
-    bad += port.frames_bad();
+    sensor.port.read(s);
+    if (flip) {
+      // ≥ 1: a flip into a delimiter cuts a frame in two. A flip of the
+      // closing delimiter shows one period late, when the next frame's
+      // opening delimiter ends the damaged one (as on a real wire).
+      flipped_with_bad += sensor.port.frames_bad() > 0 || !s.present;
+      accepted_flipped += s.present;
+    } else {
+      EXPECT_TRUE(sensor.port.frames_bad() == 0 || previous_flip) << k;
+      EXPECT_TRUE(s.present && s.stamp == static_cast<std::uint32_t>(k)) << k;
+    }
+    previous_flip = flip;
   }
   EXPECT_NEAR(flipped / 20000.0, 0.2, 0.015);
   // 3 flips could in principle cancel (the same bit twice) into a valid frame; practically never.
-  EXPECT_NEAR(static_cast<double>(bad), static_cast<double>(flipped), flipped * 0.01);
+  EXPECT_NEAR(static_cast<double>(flipped_with_bad), static_cast<double>(flipped), flipped * 0.01);
+  EXPECT_LE(accepted_flipped, flipped / 100);
 }
 
 TEST(LinkInjector, DuplicatesAndReorderingAreCaughtBySequence) {
@@ -219,20 +256,21 @@ TEST(LinkInjector, DuplicatesAndReorderingAreCaughtBySequence) {
   f.duplicate_probability = 0.1;
   f.reorder_probability = 0.1;
   LinkInjector link(f, 19);
-  LinkSensorPort port;
+  ConnectedSensor sensor;
   long dup = 0, reordered = 0, out_of_order = 0;
-  std::uint32_t last_seq = 0;
+  std::uint32_t last_stamp = 0;
   for (int k = 0; k < 20000; ++k) {
-    LinkDelivery d = link.transmit(frame(k));
+    LinkDelivery d = link.transmit(sensor.next(k));
     dup += (d.faults & kDuplicate) != 0;
     reordered += (d.faults & kReorder) != 0;
-    port.deliver(std::move(d.frames));
+    sensor.port.deliver(std::move(d.frames));
     imbrt::cartpole::SensorSample s;
-    port.read(s);
-    out_of_order += port.frames_out_of_order();
+    sensor.port.read(s);
+    out_of_order += sensor.port.frames_out_of_order();
+    EXPECT_EQ(sensor.port.frames_bad(), 0) << k;
     if (s.present) {
-      EXPECT_TRUE(k == 0 || imbrt::sequence_newer(s.sequence, last_seq)) << k;
-      last_seq = s.sequence;
+      EXPECT_TRUE(k == 0 || s.stamp > last_stamp) << k;  // only ever a newer sample
+      last_stamp = s.stamp;
     }
   }
   EXPECT_NEAR(reordered / 20000.0, 0.1 * 0.9, 0.01);  // a held frame blocks the next reorder

@@ -10,7 +10,6 @@
 #include "core/blob/load_network.hpp"
 #include "core/control/control_config.hpp"
 #include "core/control/control_step.hpp"
-#include "core/control/frame.hpp"
 #include "core/control/sample.hpp"
 #include "core/control/validator.hpp"
 #include "core/plants/cartpole/profile.hpp"
@@ -30,9 +29,6 @@ using ControlConfig = ControlConfigT<Profile>;
 using StepOutput = StepOutputT<Profile>;
 template <class Actor, class Ve, class Fallback>
 using ControlStep = ControlStepT<Profile, Actor, Ve, Fallback>;
-inline constexpr std::size_t kSensorFrameBytes = sensor_frame_bytes(kStateDim);
-using SensorFrameBytes = SensorFrameBytesT<kStateDim>;
-using FrameReceiver = FrameReceiverT<Profile>;
 }  // namespace cartpole
 
 template <class S>
