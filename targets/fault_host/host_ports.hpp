@@ -50,6 +50,10 @@ class LinkSensorPort {
     out = imbrt::cartpole::SensorSample{};
     for (const WireFrame& f : pending_)
       for (std::byte b : f) take(rx_.push(b), out);
+    // The line idles until the next period: one more delimiter ends a frame
+    // whose own closing delimiter was corrupted, in this period, as the next
+    // frame's opening delimiter (the HEARTBEAT's under imb hil) does on a real link.
+    take(rx_.push(std::byte{0}), out);
     pending_.clear();
   }
   int frames_bad() const { return bad_; }            // this period

@@ -225,7 +225,6 @@ TEST(LinkInjector, BitFlipsAreCaughtByTheReceiver) {
   LinkInjector link(f, 17);
   ConnectedSensor sensor;
   long flipped = 0, flipped_with_bad = 0, accepted_flipped = 0;
-  bool previous_flip = false;
   for (int k = 0; k < 20000; ++k) {
     LinkDelivery d = link.transmit(sensor.next(k));
     const bool flip = (d.faults & kBitFlip) != 0;
@@ -234,16 +233,12 @@ TEST(LinkInjector, BitFlipsAreCaughtByTheReceiver) {
     imbrt::cartpole::SensorSample s;
     sensor.port.read(s);
     if (flip) {
-      // ≥ 1: a flip into a delimiter cuts a frame in two. A flip of the
-      // closing delimiter shows one period late, when the next frame's
-      // opening delimiter ends the damaged one (as on a real wire).
-      flipped_with_bad += sensor.port.frames_bad() > 0 || !s.present;
+      flipped_with_bad += sensor.port.frames_bad() > 0;  // ≥ 1: a flip into a delimiter cuts a frame in two
       accepted_flipped += s.present;
-    } else {
-      EXPECT_TRUE(sensor.port.frames_bad() == 0 || previous_flip) << k;
+    } else {  // the damage of a flip never spills into the next period
+      EXPECT_EQ(sensor.port.frames_bad(), 0) << k;
       EXPECT_TRUE(s.present && s.stamp == static_cast<std::uint32_t>(k)) << k;
     }
-    previous_flip = flip;
   }
   EXPECT_NEAR(flipped / 20000.0, 0.2, 0.015);
   // 3 flips could in principle cancel (the same bit twice) into a valid frame; practically never.

@@ -1,6 +1,6 @@
 // The in-process target's sensor port: the firmware's link receiver behind a
 // HAL sensor port. Samples arrive with their stamp and value; a corrupted
-// frame is counted bad and dropped at every bit; duplicates, reordering and a
+// frame is counted bad and dropped at every bit, in the period it arrived; duplicates, reordering and a
 // restarted sender's old session are counted out of order and dropped.
 #include <gtest/gtest.h>
 
@@ -59,11 +59,14 @@ TEST(LinkSensorPort, EverySingleBitFlipIsDroppedAndCountedBad) {
   ASSERT_TRUE(port.connect(sensor.hello()));
   std::uint32_t stamp = 10;
   const WireFrame good = sensor.sample(stamp);
-  for (std::size_t bit = 8; bit + 8 < good.size() * 8; ++bit) {  // not the delimiters themselves
+  for (std::size_t bit = 0; bit < good.size() * 8; ++bit) {  // the delimiters too
     WireFrame f = sensor.sample(++stamp);
     f[bit / 8] ^= static_cast<std::byte>(1u << (bit % 8));
     const imbrt::cartpole::SensorSample s = read_one(port, {f});
     EXPECT_FALSE(s.present) << bit;
+    // A corrupted opening delimiter merges the frame with the idle line
+    // before it; any other flip cuts, garbles or fails the CRC. Either way
+    // the damage is counted in the period it arrived.
     EXPECT_GE(port.frames_bad(), 1) << bit;
     EXPECT_EQ(port.frames_out_of_order(), 0) << bit;
   }
