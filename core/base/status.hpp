@@ -28,6 +28,7 @@ enum class Status : std::uint8_t {
   // Blob parsing, appended so that earlier codes keep their values.
   bad_metadata,  // control_period_us, bridge_horizon_steps or action_scale out of range
   bad_text,      // plant_id / provenance: not NUL-padded, printable UTF-8
+  bad_ve_bound,  // VE error bound: dimension not the VE's, or a value not finite and >= 0
 };
 
 constexpr const char* to_string(Status s) {
@@ -51,6 +52,7 @@ constexpr const char* to_string(Status s) {
     case Status::not_loaded: return "not_loaded";
     case Status::bad_metadata: return "bad_metadata";
     case Status::bad_text: return "bad_text";
+    case Status::bad_ve_bound: return "bad_ve_bound";
   }
   return "unknown";
 }

@@ -130,6 +130,15 @@ inline void assign_payload_spans(std::span<const std::byte> record, NumberType t
   }
 }
 
+// Step 7 for the bound's values (read after check_ve_bound_block): at most
+// kMaxVeBoundDim of them, each finite and >= 0 (-0 included).
+inline bool ve_bound_values_ok(const BlobMetadata& m) {
+  if (m.ve_bound_dim > kMaxVeBoundDim) return false;
+  for (int k = 0; k < m.ve_bound_dim; ++k)
+    if (!std::isfinite(m.ve_bound[k]) || !(m.ve_bound[k] >= 0.0f)) return false;
+  return true;
+}
+
 // Step 7: the metadata ranges. A non-finite action_scale keeps its own
 // status (non_finite); a finite one must be > 0.
 inline Status check_metadata(std::span<const std::byte> metadata_block, const BlobMetadata& m) {
@@ -140,6 +149,18 @@ inline Status check_metadata(std::span<const std::byte> metadata_block, const Bl
   if (!text_field_ok(metadata_block.subspan(metadata::kPlantId, metadata::kPlantIdSize), 1) ||
       !text_field_ok(metadata_block.subspan(metadata::kProvenance, metadata::kProvenanceSize), 0))
     return Status::bad_text;
+  return ve_bound_values_ok(m) ? Status::ok : Status::bad_ve_bound;
+}
+
+// Step 6 for the VE bound block: metadata_size must be what ve_bound_dim
+// implies (bad_header), the block must end before the CRC (truncated), and
+// its padding must be zero (bad_header).
+inline Status check_ve_bound_block(std::span<const std::byte> b, std::uint16_t dim) {
+  const std::size_t size = metadata_size(dim);
+  if (le::u32(b, header::kMetadataSize) != size) return Status::bad_header;
+  if (kHeaderSize + size > b.size() - kCrcSize) return Status::truncated;
+  for (std::size_t i = metadata::kVeBound + 4u * dim; i < size; ++i)
+    if (le::u8(b, kHeaderSize + i) != 0) return Status::bad_header;
   return Status::ok;
 }
 
@@ -166,7 +187,7 @@ inline Status read_record(std::span<const std::byte> b, NumberType type, std::si
 // check(n) after each record and returns the first failure.
 template <class Check>
 Status for_each_record(std::span<const std::byte> b, const BlobSummary& summary, NetworkView& n, Check check) {
-  std::size_t at = kFirstRecord;
+  std::size_t at = first_record(summary.metadata.ve_bound_dim);
   unsigned seen_roles = 0;
   for (int i = 0; i < summary.network_count; ++i) {
     if (Status s = read_record(b, summary.number_type, at, seen_roles, n, at); s != Status::ok) return s;
@@ -180,7 +201,6 @@ Status for_each_record(std::span<const std::byte> b, const BlobSummary& summary,
 // then (fixed point) the overflow rule of every row.
 inline Status check_records(std::span<const std::byte> b, const BlobSummary& summary) {
   NetworkView n;
-  auto structure = [](int, const NetworkView&) { return Status::ok; };
   auto values = [&summary](int, const NetworkView& v) {
     if (!normalisation_ok(v)) return Status::non_finite;
     if (summary.number_type == NumberType::float32) {
@@ -194,7 +214,15 @@ inline Status check_records(std::span<const std::byte> b, const BlobSummary& sum
       if (!accumulator_headroom_ok(v.layers[k])) return Status::bad_q_format;
     return Status::ok;
   };
+  int ve_output_dim = 0;
+  auto structure = [&ve_output_dim](int, const NetworkView& v) {
+    if (v.role == Role::ve) ve_output_dim = v.output_dim;
+    return Status::ok;
+  };
   if (Status s = for_each_record(b, summary, n, structure); s != Status::ok) return s;
+  // A bound is per VE output: it needs a VE of exactly that dimension.
+  const int bound_dim = summary.metadata.ve_bound_dim;
+  if (bound_dim != 0 && bound_dim != ve_output_dim) return Status::bad_ve_bound;
   if (Status s = for_each_record(b, summary, n, values); s != Status::ok) return s;
   if (summary.number_type == NumberType::fixed16) return for_each_record(b, summary, n, headroom);
   return Status::ok;
@@ -221,16 +249,20 @@ inline Status validate_blob(std::span<const std::byte> b, BlobSummary& out) {
   // 6: header and metadata fields.
   const std::uint8_t number_type = le::u8(b, header::kNumberType);
   const std::uint8_t network_count = le::u8(b, header::kNetworkCount);
-  bool reserved_zero = le::u16(b, header::kReserved0) == 0 && le::u16(b, kHeaderSize + metadata::kReserved0) == 0 &&
-                       le::u32(b, kHeaderSize + metadata::kReserved1) == 0;
+  bool reserved_zero = le::u16(b, header::kReserved0) == 0 && le::u32(b, kHeaderSize + metadata::kReserved1) == 0;
   for (std::size_t w = 0; w < header::kReserved1Words; ++w) reserved_zero &= le::u32(b, header::kReserved1 + 4 * w) == 0;
-  if (le::u16(b, header::kHeaderSize) != kHeaderSize || le::u32(b, header::kMetadataSize) != kMetadataSize ||
-      !is_valid_number_type(number_type) || network_count < 1 || network_count > kMaxNetworks || !reserved_zero)
+  if (le::u16(b, header::kHeaderSize) != kHeaderSize || !is_valid_number_type(number_type) || network_count < 1 ||
+      network_count > kMaxNetworks || !reserved_zero)
     return Status::bad_header;
+  const std::uint16_t bound_dim = le::u16(b, kHeaderSize + metadata::kVeBoundDim);
+  if (Status s = check_ve_bound_block(b, bound_dim); s != Status::ok) return s;
   out.number_type = static_cast<NumberType>(number_type);
   out.network_count = network_count;
   BlobMetadata& m = out.metadata;
-  const std::span<const std::byte> meta = b.subspan(kHeaderSize, kMetadataSize);
+  const std::span<const std::byte> meta = b.subspan(kHeaderSize, metadata_size(bound_dim));
+  m.ve_bound_dim = bound_dim;
+  m.ve_bound = {};
+  for (int k = 0; k < bound_dim && k < kMaxVeBoundDim; ++k) m.ve_bound[k] = le::f32(meta, metadata::kVeBound + 4u * k);
   for (std::size_t i = 0; i < m.plant_id.size(); ++i) m.plant_id[i] = static_cast<char>(meta[metadata::kPlantId + i]);
   m.control_period_us = le::u32(meta, metadata::kControlPeriodUs);
   m.bridge_horizon_steps = le::u16(meta, metadata::kBridgeHorizonSteps);
@@ -246,7 +278,7 @@ inline Status validate_blob(std::span<const std::byte> b, BlobSummary& out) {
 // The view of network `role` of a blob validate_blob accepted (`summary` is
 // what it filled); missing_network if the blob has none.
 inline Status find_network(std::span<const std::byte> validated, const BlobSummary& summary, Role role, NetworkView& n) {
-  std::size_t at = blob::kFirstRecord;
+  std::size_t at = blob::first_record(summary.metadata.ve_bound_dim);
   unsigned seen_roles = 0;
   for (int i = 0; i < summary.network_count; ++i) {
     if (Status s = blob::read_record(validated, summary.number_type, at, seen_roles, n, at); s != Status::ok) return s;

@@ -41,6 +41,10 @@ struct BlobMetadata {
   std::uint16_t bridge_horizon_steps = 0;
   float action_scale = 0.0f;
   std::array<char, blob::metadata::kProvenanceSize> provenance{};  // NUL-padded, may be full
+  // The VE's calibrated one-step error bound per state dimension, physical
+  // units; 0 entries = no calibration (blobs without one: ve_bound_dim 0).
+  std::uint16_t ve_bound_dim = 0;
+  std::array<float, blob::kMaxVeBoundDim> ve_bound{};
 };
 
 // Header and metadata of a validated blob (validate_blob).

@@ -37,12 +37,12 @@ namespace blob {
 inline constexpr std::array<std::uint8_t, 4> kMagic = {0x49, 0x4D, 0x42, 0x52};  // "IMBR"
 inline constexpr std::uint16_t kFormatVersion = 1;
 
-// Block sizes: header, metadata, trailer; records follow the metadata.
+// Block sizes: header, metadata (its fixed part; the VE bound extends it),
+// trailer; records follow the metadata.
 inline constexpr std::size_t kHeaderSize = 32;
 inline constexpr std::size_t kMetadataSize = 128;
 inline constexpr std::size_t kCrcSize = 4;
-inline constexpr std::size_t kFirstRecord = kHeaderSize + kMetadataSize;
-inline constexpr std::size_t kMinSize = kFirstRecord + kCrcSize;  // 164
+inline constexpr std::size_t kMinSize = kHeaderSize + kMetadataSize + kCrcSize;  // 164
 inline constexpr std::size_t kNetworkHeaderSize = 16;
 inline constexpr std::size_t kLayerDescriptorSize = 8;
 
@@ -55,7 +55,7 @@ inline constexpr std::size_t kTotalSize = 8;      // u32, whole blob including t
 inline constexpr std::size_t kNumberType = 12;    // u8, NumberType
 inline constexpr std::size_t kNetworkCount = 13;  // u8, 1..kMaxNetworks
 inline constexpr std::size_t kReserved0 = 14;     // u16, zero
-inline constexpr std::size_t kMetadataSize = 16;  // u32, = blob::kMetadataSize
+inline constexpr std::size_t kMetadataSize = 16;  // u32, = blob::metadata_size(ve_bound_dim)
 inline constexpr std::size_t kReserved1 = 20;     // u32 × 3, zero
 inline constexpr std::size_t kReserved1Words = 3;
 }  // namespace header
@@ -66,13 +66,31 @@ inline constexpr std::size_t kPlantId = 0;            // char[16], NUL-padded, 1
 inline constexpr std::size_t kPlantIdSize = 16;
 inline constexpr std::size_t kControlPeriodUs = 16;   // u32
 inline constexpr std::size_t kBridgeHorizonSteps = 20;  // u16
-inline constexpr std::size_t kReserved0 = 22;         // u16, zero
+inline constexpr std::size_t kVeBoundDim = 22;        // u16, 0 (no bound) or the VE's output_dim
 inline constexpr std::size_t kActionScale = 24;       // f32
 inline constexpr std::size_t kReserved1 = 28;         // u32, zero
 inline constexpr std::size_t kProvenance = 32;        // char[96], NUL-padded, 0..96 bytes
 inline constexpr std::size_t kProvenanceSize = 96;
 static_assert(kProvenance + kProvenanceSize == kMetadataSize);
+// The VE's calibrated one-step error bound: f32 ve_bound[ve_bound_dim] right
+// after the fixed part, then zero padding to a multiple of 16 bytes, so the
+// records start as aligned as they do without it.
+inline constexpr std::size_t kVeBound = kMetadataSize;
+inline constexpr std::size_t kVeBoundAlign = 16;
 }  // namespace metadata
+
+// At most this many bound entries (the state dimension of the plant; the
+// BlobMetadata copy of the bound is this size on the firmware's stack).
+inline constexpr int kMaxVeBoundDim = 16;
+
+// Bytes of the bound block with its padding, of the whole metadata block, and
+// where the first network record starts: derived from ve_bound_dim alone.
+constexpr std::size_t ve_bound_bytes(std::size_t dim) {
+  return (4 * dim + metadata::kVeBoundAlign - 1) / metadata::kVeBoundAlign * metadata::kVeBoundAlign;
+}
+constexpr std::size_t metadata_size(std::size_t ve_bound_dim) { return kMetadataSize + ve_bound_bytes(ve_bound_dim); }
+constexpr std::size_t first_record(std::size_t ve_bound_dim) { return kHeaderSize + metadata_size(ve_bound_dim); }
+static_assert(first_record(0) == 160 && first_record(4) == 176 && first_record(kMaxVeBoundDim) % 16 == 0);
 
 // Network record header (offsets from the start of the record).
 namespace record {

@@ -162,6 +162,33 @@ TEST(CliInspect, InvalidUtf8OrOutOfRangeMetadataIsRefusedWithValidJson) {
   }
 }
 
+// The float example blob with a VE error bound: shown by inspect (text and
+// JSON); a NaN entry (CRC made valid) is refused as bad_ve_bound.
+TEST(CliInspect, ShowsTheVeBoundAndRefusesABadOne) {
+  const auto dir = blobtest::temp_dir("CliInspectVeBound");
+  imb::HostBlob b;
+  ASSERT_EQ(imb::decode_blob(imb::read_file(kFloatBlob), b), imbrt::Status::ok);
+  const CliRun none = imb("blob inspect '" + kFloatBlob + "'", dir);
+  EXPECT_TRUE(contains(none.out, "VE error bound: none")) << none.out;
+  b.ve_bound = {1.5e-4f, 2e-3f, 0.0f, 3e-4f};
+  const auto good = imb::encode_blob(b);
+  const auto path = write_bytes(dir, "bound.imb", good);
+  const CliRun r = imb("blob inspect '" + path + "'", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "VE error bound (one step, per state dimension): [0.00015, 0.002, 0, 0.0003]")) << r.out;
+  const CliRun j = imb("blob inspect --json '" + path + "'", dir);
+  ASSERT_EQ(j.exit_code, 0) << j.err;
+  const auto parsed = nlohmann::json::parse(j.out);
+  ASSERT_EQ(parsed["metadata"]["ve_bound"].size(), 4u);
+  EXPECT_FLOAT_EQ(parsed["metadata"]["ve_bound"][1].get<float>(), 2e-3f);
+  auto bad = good;
+  for (int i = 0; i < 4; ++i) bad[32 + 128 + 4 + i] = std::array<std::uint8_t, 4>{0x00, 0x00, 0xC0, 0x7F}[i];  // NaN
+  const auto bad_path = write_bytes(dir, "bad_bound.imb", with_fixed_crc(bad));
+  const CliRun refused = imb("blob inspect '" + bad_path + "'", dir);
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_TRUE(contains(refused.err, "check failed: bad_ve_bound")) << refused.err;
+}
+
 TEST(CliInspect, MissingFileExitsOne) {
   const auto dir = blobtest::temp_dir("CliInspectMissing");
   const CliRun r = imb("blob inspect '" + dir + "/nope.imb'", dir);

@@ -1,6 +1,7 @@
 // encode_blob → core parse_blob round trips, decode_blob, framing and errors.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -191,6 +192,44 @@ TEST(ExampleData, CommittedBlobsAreValidAndTheFloatOneIsSeedOne) {
   HostBlob fixed_decoded;
   ASSERT_EQ(imb::decode_blob(fixed, fixed_decoded), imbrt::Status::ok);
   EXPECT_EQ(fixed_decoded.number_type, NumberType::fixed16);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(EncodeBlob, VeBoundRoundTripsThroughCore) {
+  for (NumberType type : {NumberType::float32, NumberType::fixed16}) {
+    HostBlob b = blobtest::make_small_blob(type);
+    b.ve_bound = {1e-4f, 0.0f, 2.5e-3f};  // the small VE has 3 outputs
+    const auto bytes = imb::encode_blob(b);
+    imbrt::BlobView v;
+    ASSERT_EQ(parse(bytes, v), imbrt::Status::ok);
+    expect_view_matches(v, b);
+    ASSERT_EQ(v.metadata.ve_bound_dim, 3);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(v.metadata.ve_bound[k], b.ve_bound[k]);
+    HostBlob decoded;
+    ASSERT_EQ(imb::decode_blob(bytes, decoded), imbrt::Status::ok);
+    EXPECT_EQ(decoded.ve_bound, b.ve_bound);
+    EXPECT_EQ(imb::encode_blob(decoded), bytes);
+  }
+}
+
+TEST(EncodeBlob, RefusesABoundTheReaderWouldRefuse) {
+  auto with_bound = [](std::vector<float> bound, bool keep_ve = true) {
+    HostBlob b = blobtest::make_small_blob(NumberType::float32);
+    if (!keep_ve) b.networks.erase(b.networks.begin() + 1);
+    b.ve_bound = std::move(bound);
+    return b;
+  };
+  EXPECT_THROW(imb::encode_blob(with_bound({1e-4f, 1e-4f})), std::invalid_argument);                // not the VE's 3
+  EXPECT_THROW(imb::encode_blob(with_bound({1e-4f, -1e-4f, 1e-4f})), std::invalid_argument);       // negative
+  EXPECT_THROW(imb::encode_blob(with_bound({1e-4f, std::nanf(""), 1e-4f})), std::invalid_argument);  // NaN
+  EXPECT_NO_THROW(imb::encode_blob(with_bound({1e-4f, 1e-4f, 1e-4f})));
+  HostBlob no_ve = with_bound({1e-4f, 1e-4f, 1e-4f});
+  no_ve.networks.erase(no_ve.networks.begin() + 1);
+  ASSERT_EQ(no_ve.find(imbrt::Role::ve), nullptr);
+  EXPECT_THROW(imb::encode_blob(no_ve), std::invalid_argument);
 }
 
 }  // namespace

@@ -14,11 +14,13 @@ foreach(src nn/test_nn_forward nn/test_fixed_point blob/test_blob_reader blob/te
   gtest_discover_tests(${name})
 endforeach()
 
-add_executable(test_blob_metadata blob/test_blob_metadata.cpp)
-target_compile_options(test_blob_metadata PRIVATE ${IMBRT_WARNINGS})
-target_compile_definitions(test_blob_metadata PRIVATE IMBRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
-target_link_libraries(test_blob_metadata PRIVATE core_test_support imbrt_core GTest::gtest_main)
-gtest_discover_tests(test_blob_metadata)
+foreach(name test_blob_metadata test_blob_ve_bound)
+  add_executable(${name} blob/${name}.cpp)
+  target_compile_options(${name} PRIVATE ${IMBRT_WARNINGS})
+  target_compile_definitions(${name} PRIVATE IMBRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+  target_link_libraries(${name} PRIVATE core_test_support imbrt_core GTest::gtest_main)
+  gtest_discover_tests(${name})
+endforeach()
 
 # Counts every allocation (allocation_counter.cpp replaces glibc's malloc
 # family), so it lives in its own executable; test_control_no_alloc uses it too.

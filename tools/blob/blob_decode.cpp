@@ -62,6 +62,7 @@ imbrt::Status decode_blob(std::span<const std::uint8_t> bytes, HostBlob& out) {
   blob.bridge_horizon_steps = view.metadata.bridge_horizon_steps;
   blob.action_scale = view.metadata.action_scale;
   blob.provenance = text(view.metadata.provenance.data(), view.metadata.provenance.size());
+  blob.ve_bound.assign(view.metadata.ve_bound.begin(), view.metadata.ve_bound.begin() + view.metadata.ve_bound_dim);
   for (int n = 0; n < view.network_count; ++n) {
     const imbrt::NetworkView& nv = view.networks[static_cast<std::size_t>(n)];
     HostNetwork net;

@@ -131,20 +131,30 @@ void check_metadata(const HostBlob& blob) {
   if (!text_ok(blob.provenance, fmt::metadata::kProvenanceSize, 0))
     fail("provenance must be at most " + std::to_string(fmt::metadata::kProvenanceSize) +
          " bytes of UTF-8 without control characters");
+  if (blob.ve_bound.empty()) return;
+  const HostNetwork* ve = blob.find(Role::ve);
+  if (ve == nullptr || static_cast<int>(blob.ve_bound.size()) != ve->output_dim())
+    fail("ve_bound has " + std::to_string(blob.ve_bound.size()) + " entries; it needs a VE network with as many outputs");
+  if (blob.ve_bound.size() > static_cast<std::size_t>(b::kMaxVeBoundDim))
+    fail("ve_bound has more than " + std::to_string(b::kMaxVeBoundDim) + " entries");
+  for (float v : blob.ve_bound)
+    if (!std::isfinite(v) || !(v >= 0.0f)) fail("ve_bound entry " + std::to_string(v) + " must be finite and >= 0");
 }
 
 void write_header_and_metadata(ByteWriter& w, const HostBlob& blob) {
   namespace hdr = fmt::header;
   namespace meta = fmt::metadata;
   using namespace imbrt::le;
-  Block<fmt::kFirstRecord> b{};
+  Block<fmt::first_record(fmt::kMaxVeBoundDim)> block{};  // the largest metadata block, zero padding included
+  const std::size_t bound_dim = blob.ve_bound.size();
+  const std::span<std::byte> b = std::span(block).first(fmt::first_record(bound_dim));
   for (std::size_t i = 0; i < fmt::kMagic.size(); ++i) put_u8(b, hdr::kMagic + i, fmt::kMagic[i]);
   put_u16(b, hdr::kVersion, fmt::kFormatVersion);
   put_u16(b, hdr::kHeaderSize, static_cast<std::uint16_t>(fmt::kHeaderSize));
   put_u8(b, hdr::kNumberType, static_cast<std::uint8_t>(blob.number_type));
   put_u8(b, hdr::kNetworkCount, static_cast<std::uint8_t>(blob.networks.size()));
-  put_u32(b, hdr::kMetadataSize, static_cast<std::uint32_t>(fmt::kMetadataSize));
-  const std::span<std::byte> m = std::span(b).subspan(fmt::kHeaderSize, fmt::kMetadataSize);
+  put_u32(b, hdr::kMetadataSize, static_cast<std::uint32_t>(fmt::metadata_size(bound_dim)));
+  const std::span<std::byte> m = b.subspan(fmt::kHeaderSize, fmt::metadata_size(bound_dim));
   auto put_text = [&](std::size_t at, const std::string& t) {  // lengths checked, NUL padding already there
     for (std::size_t i = 0; i < t.size(); ++i) m[at + i] = static_cast<std::byte>(t[i]);
   };
@@ -153,6 +163,8 @@ void write_header_and_metadata(ByteWriter& w, const HostBlob& blob) {
   put_u16(m, meta::kBridgeHorizonSteps, blob.bridge_horizon_steps);
   put_f32(m, meta::kActionScale, blob.action_scale);
   put_text(meta::kProvenance, blob.provenance);
+  put_u16(m, meta::kVeBoundDim, static_cast<std::uint16_t>(bound_dim));
+  for (std::size_t k = 0; k < bound_dim; ++k) put_f32(m, meta::kVeBound + 4 * k, blob.ve_bound[k]);
   w.bytes(b);  // total_size patched by the caller
 }
 

@@ -43,7 +43,8 @@ json report(const std::string& file, const std::vector<std::uint8_t>& bytes, con
                  {"number_type", fixed ? "fixed16" : "float32"}, {"network_count", blob.networks.size()}};
   r["metadata"] = {{"plant_id", blob.plant_id}, {"control_period_us", blob.control_period_us},
                    {"bridge_horizon_steps", blob.bridge_horizon_steps},
-                   {"action_scale", blob.action_scale}, {"provenance", blob.provenance}};
+                   {"action_scale", blob.action_scale}, {"provenance", blob.provenance},
+                   {"ve_bound", blob.ve_bound}};
   const std::uint32_t stored = le32(bytes, bytes.size() - imbrt::blob::kCrcSize);
   char crc[16];
   std::snprintf(crc, sizeof crc, "0x%08x", stored);
@@ -91,6 +92,10 @@ void print_text(const json& r) {
               m["plant_id"].get<std::string>().c_str(), m["control_period_us"].get<unsigned>(),
               m["bridge_horizon_steps"].get<int>(), m["action_scale"].get<double>());
   std::printf("provenance: %s\n", m["provenance"].get<std::string>().c_str());
+  if (m["ve_bound"].empty())
+    std::printf("VE error bound: none (the runtime keeps its default residual bound)\n");
+  else
+    std::printf("VE error bound (one step, per state dimension): %s\n", vec_text(m["ve_bound"]).c_str());
   for (const auto& n : r["networks"]) {
     std::printf("\nnetwork %s: %d -> %d%s", n["role"].get<std::string>().c_str(), n["input_dim"].get<int>(),
                 n["output_dim"].get<int>(), n["residual"].get<bool>() ? ", residual" : "");

@@ -50,6 +50,9 @@ struct HostBlob {
   std::uint16_t bridge_horizon_steps = 0;
   float action_scale = 10.0f;
   std::string provenance;
+  // The VE's calibrated one-step error bound per output (state) dimension,
+  // physical units; empty = none (docs/blob-format.md, "VE error bound").
+  std::vector<float> ve_bound;
   std::vector<HostNetwork> networks;
   const HostNetwork* find(Role r) const {
     for (const auto& n : networks)

@@ -56,6 +56,12 @@ struct Profile {
   static constexpr State kSensorRangeAbs{4.8f, 20.0f, 1.6f, 30.0f};      // sensor's physical measuring range
   static constexpr State kMaxStep{0.3f, 0.6f, 0.15f, 1.0f};              // plausible change per period
   static constexpr State kResidualAbs{0.02f, 0.08f, 0.02f, 0.08f};       // one-step VE residual bound
+  // With a blob that carries the VE's calibrated one-step error bound (its
+  // held-out 99.9th percentile), the residual bound is kVeBoundSafety × that,
+  // at least kResidualFloorAbs (configure_from_blob, docs/runtime.md): the
+  // calibration saw noise-free simulated steps, not sensor noise.
+  static constexpr float kVeBoundSafety = 4.0f;
+  static constexpr State kResidualFloorAbs{0.005f, 0.02f, 0.005f, 0.02f};
   static constexpr State kDriftAbs{0.06f, 0.25f, 0.03f, 0.25f};          // bound on the leaky residual sum
 
   template <class S>

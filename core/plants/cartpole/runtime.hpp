@@ -59,7 +59,25 @@ Status load_cartpole_networks(std::span<const std::byte> blob, CartpoleNetworks<
   return Status::ok;
 }
 
-// The blob decides the control period and the bridging horizon; 0 steps
+// The validator's one-step residual bound from the blob's calibrated VE
+// error bound: Profile::kVeBoundSafety × bound, at least the profile's floor,
+// per dimension; an entry of 0 (not calibrated), or a bound of another
+// dimension (refused by the loader anyway), keeps the configured bound.
+constexpr cartpole::StateVector residual_bound_from_blob(const cartpole::StateVector& configured, const BlobMetadata& m) {
+  using cartpole::Profile;
+  cartpole::StateVector out = configured;
+  if (m.ve_bound_dim != Profile::kStateDim) return out;
+  for (int k = 0; k < Profile::kStateDim; ++k) {
+    const float b = m.ve_bound[k];
+    if (!(b > 0.0f) || !(b < 1e30f)) continue;  // also NaN/Inf from metadata that skipped the reader
+    const float scaled = Profile::kVeBoundSafety * b;
+    out[k] = scaled > Profile::kResidualFloorAbs[k] ? scaled : Profile::kResidualFloorAbs[k];
+  }
+  return out;
+}
+
+// The blob decides the control period, the bridging horizon and (when it
+// carries a calibrated VE bound) the one-step residual bound; 0 steps
 // means no bridging (a missing sample hands straight to the fallback).
 // The stop horizon keeps its distance beyond the bridging horizon.
 // parse_blob's metadata ranges keep period × horizon far below 2^32; the
@@ -75,6 +93,7 @@ constexpr cartpole::ControlConfig configure_from_blob(cartpole::ControlConfig cf
   const std::uint64_t bridge = std::uint64_t{m.bridge_horizon_steps} * cfg.period_ticks;
   cfg.failsafe.bridge_horizon_ticks = saturated(bridge);
   cfg.failsafe.stop_horizon_ticks = saturated(bridge + extra);
+  cfg.validator.residual_abs = residual_bound_from_blob(cfg.validator.residual_abs, m);
   return cfg;
 }
 

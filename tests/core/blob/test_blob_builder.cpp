@@ -60,11 +60,15 @@ Bytes encode(const TestBlob& blob) {
   w.text("IMBR", 4);
   w.u16(1), w.u16(32), w.u32(0);
   w.u8(static_cast<unsigned>(blob.number_type)), w.u8(static_cast<unsigned>(blob.networks.size())), w.u16(0);
-  w.u32(128), w.u32(0), w.u32(0), w.u32(0);
+  const std::size_t bound_block = (4 * blob.ve_bound.size() + 15) / 16 * 16;  // padded to 16 bytes
+  w.u32(static_cast<std::uint32_t>(128 + bound_block)), w.u32(0), w.u32(0), w.u32(0);
   w.text(blob.plant_id, 16);
-  w.u32(blob.control_period_us), w.u16(blob.bridge_horizon_steps), w.u16(0);
+  w.u32(blob.control_period_us), w.u16(blob.bridge_horizon_steps);
+  w.u16(static_cast<std::uint16_t>(blob.ve_bound.size()));
   w.f32(blob.action_scale), w.u32(0);
   w.text(blob.provenance, 96);
+  for (float v : blob.ve_bound) w.f32(v);
+  for (std::size_t i = 4 * blob.ve_bound.size(); i < bound_block; ++i) w.u8(0);
   for (const auto& n : blob.networks) {
     w.u8(static_cast<unsigned>(n.role)), w.u8(static_cast<unsigned>(n.layers.size()));
     w.u8(n.residual ? 1 : 0), w.u8(static_cast<std::uint8_t>(static_cast<std::int8_t>(n.input_frac_bits)));
@@ -100,7 +104,7 @@ void reseal(Bytes& b) { put_u32(b, b.size() - 4, crc32_bitwise(b.data(), b.size(
 std::span<const std::byte> as_span(const Bytes& b) { return std::as_bytes(std::span<const std::uint8_t>(b)); }
 
 std::size_t record_offset(const TestBlob& blob, int index) {
-  std::size_t at = 160;
+  std::size_t at = 160 + (4 * blob.ve_bound.size() + 15) / 16 * 16;
   for (int i = 0; i < index; ++i) at += record_size(blob.networks[i], blob.number_type == NumberType::fixed16);
   return at;
 }

@@ -40,6 +40,7 @@ struct TestBlob {
   std::uint16_t bridge_horizon_steps = 5;
   float action_scale = 10.0f;
   std::string provenance = "tests/core builder";
+  std::vector<float> ve_bound;  // written as given (the dimension is not checked here)
   std::vector<TestNetwork> networks;
 };
 

@@ -160,7 +160,7 @@ TEST(BlobValidation, HeaderAndReservedFields) {
       {"header reserved u32 #0", {}, [](Bytes& b) { b[20] = 1; }, true, Status::bad_header},
       {"header reserved u32 #1", {}, [](Bytes& b) { b[25] = 1; }, true, Status::bad_header},
       {"header reserved u32 #2", {}, [](Bytes& b) { b[31] = 1; }, true, Status::bad_header},
-      {"metadata reserved u16", {}, [](Bytes& b) { b[32 + 23] = 1; }, true, Status::bad_header},
+      {"ve_bound_dim without its block", {}, [](Bytes& b) { b[32 + 23] = 1; }, true, Status::bad_header},
       {"metadata reserved u32", {}, [](Bytes& b) { b[32 + 28] = 1; }, true, Status::bad_header},
       {"network flags reserved bit", {}, [](Bytes& b) { b[kRec0 + 2] |= 2; }, true, Status::bad_header},
       {"network reserved u32", {}, [](Bytes& b) { b[kRec0 + 14] = 1; }, true, Status::bad_header},
