@@ -189,6 +189,23 @@ TEST(CliInspect, ShowsTheVeBoundAndRefusesABadOne) {
   EXPECT_TRUE(contains(refused.err, "check failed: bad_ve_bound")) << refused.err;
 }
 
+// quantize carries the float blob's VE bound over, widened by the Fixed16
+// VE's measured error, so the bound still covers the network the blob holds.
+TEST(CliQuantize, WidensTheVeBoundByTheQuantisationError) {
+  const auto dir = blobtest::temp_dir("CliQuantizeVeBound");
+  imb::HostBlob b;
+  ASSERT_EQ(imb::decode_blob(imb::read_file(kFloatBlob), b), imbrt::Status::ok);
+  b.ve_bound = {1e-4f, 2e-4f, 0.0f, 3e-4f};
+  const auto in = write_bytes(dir, "bound.imb", imb::encode_blob(b));
+  const CliRun r = imb("blob quantize '" + in + "' '" + dir + "/q.imb'", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "VE error bound, widened")) << r.out;
+  imb::HostBlob q;
+  ASSERT_EQ(imb::decode_blob(imb::read_file(dir + "/q.imb"), q), imbrt::Status::ok);
+  ASSERT_EQ(q.ve_bound.size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_GT(q.ve_bound[k], b.ve_bound[k]) << k;  // Fixed16 is never exact
+}
+
 TEST(CliInspect, MissingFileExitsOne) {
   const auto dir = blobtest::temp_dir("CliInspectMissing");
   const CliRun r = imb("blob inspect '" + dir + "/nope.imb'", dir);

@@ -70,13 +70,17 @@ TrainConfig golden_config(const std::string& variant) {
   return c;
 }
 
-// The blob's bytes with the provenance text (which names the build's commit) cleared.
+// The blob's bytes with the provenance text (which names the build's commit)
+// and the VE bound cleared: the bound is measured after training, from the
+// trained networks and the held-out split, so the digest stays one of the
+// training itself (test_ve_bound_export checks the bound).
 std::string blob_without_provenance(const fs::path& file) {
   const std::string bytes = slurp(file);
   imb::HostBlob blob;
   const std::vector<std::uint8_t> raw(bytes.begin(), bytes.end());
   if (imb::decode_blob(raw, blob) != imbrt::Status::ok) return "undecodable";
   blob.provenance.clear();
+  blob.ve_bound.clear();
   const auto clean = imb::encode_blob(blob);
   return {clean.begin(), clean.end()};
 }

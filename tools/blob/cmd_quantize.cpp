@@ -42,6 +42,11 @@ void print_report(const QuantizeOptions& opt, const HostBlob& fixed, std::size_t
               opt.headroom_bits,
               csv ? (opt.calibration_csv + ", " + std::to_string(csv->rows.size()) + " rows").c_str()
                   : (std::to_string(opt.samples) + " uniform samples in the normalisation range").c_str());
+  if (!fixed.ve_bound.empty()) {
+    std::printf("VE error bound, widened by the Fixed16 VE's worst error:");
+    for (float v : fixed.ve_bound) std::printf(" %.3g", v);
+    std::printf("\n");
+  }
   for (std::size_t i = 0; i < fixed.networks.size(); ++i) {
     const HostNetwork& n = fixed.networks[i];
     std::printf("\n%s: input Q%d, layers", to_string(n.role), n.input_frac_bits);
@@ -62,6 +67,25 @@ void print_report(const QuantizeOptions& opt, const HostBlob& fixed, std::size_t
         std::printf("no %% of range: the outputs did not vary over the calibration inputs\n");
     }
   }
+}
+
+// The float VE's calibrated bound does not cover the Fixed16 VE's own
+// error: add the worst quantisation error measured on the calibration inputs
+// (docs/blob-format.md, "VE error bound"). False when there is no bound.
+bool widen_ve_bound(HostBlob& fixed, const std::vector<NetworkReport>& reports) {
+  if (fixed.ve_bound.empty()) return false;
+  for (std::size_t i = 0; i < fixed.networks.size(); ++i) {
+    if (fixed.networks[i].role != Role::ve) continue;
+    const auto& errors = reports[i].errors;
+    if (errors.size() != fixed.ve_bound.size()) throw std::runtime_error("VE error measurement has the wrong size");
+    for (std::size_t k = 0; k < errors.size(); ++k) {
+      const double widened = static_cast<double>(fixed.ve_bound[k]) + errors[k].worst_abs;
+      float f = static_cast<float>(widened);
+      if (static_cast<double>(f) < widened) f = std::nextafter(f, INFINITY);
+      fixed.ve_bound[k] = f;
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -87,7 +111,7 @@ int run_quantize(const QuantizeOptions& opt) {
   HostBlob fixed = quantize_blob(src, calibration, opt.headroom_bits);
   if (!fixed.provenance.empty() && fixed.provenance.size() + 12 <= imbrt::blob::metadata::kProvenanceSize)
     fixed.provenance += " +quantized";
-  const auto out_bytes = encode_blob(fixed);
+  auto out_bytes = encode_blob(fixed);
   HostBlob check;
   if (const imbrt::Status st = decode_blob(out_bytes, check); st != imbrt::Status::ok)
     throw std::runtime_error(std::string("quantized blob fails core validation: ") + imbrt::to_string(st));
@@ -98,6 +122,7 @@ int run_quantize(const QuantizeOptions& opt) {
     if (n.role == Role::critic) continue;
     reports[i] = {true, measure_quantization_error(in_bytes, out_bytes, n.role, n.residual, calibration[i])};
   }
+  if (widen_ve_bound(fixed, reports)) out_bytes = encode_blob(fixed);
   write_file(opt.out, out_bytes);
   print_report(opt, fixed, out_bytes.size(), csv.get(), reports);
   return 0;

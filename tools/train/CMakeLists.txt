@@ -11,6 +11,7 @@ add_library(imb_train STATIC
   train_config.cpp
   train_run.cpp
   trainer.cpp
+  ve_bound.cpp
   ve_ensemble.cpp
   virtual_env.cpp)
 target_compile_options(imb_train PRIVATE ${IMBRT_WARNINGS})

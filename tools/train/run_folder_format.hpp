@@ -4,6 +4,7 @@
 // (tools/experiments/run_folder.hpp).
 #include <optional>
 #include <string>
+#include <vector>
 #include <string_view>
 
 namespace imb::train {
@@ -27,6 +28,7 @@ struct BlobEval {
   int episodes = 0, balanced = 0;
   double mean_steps = 0, worst_abs_theta = 0, rms_theta = 0, worst_abs_x = 0;
   bool passed = false;
+  std::vector<float> ve_bound;  // the blob's calibrated VE bound (empty: none)
 };
 
 // The performance threshold's state (episodes.csv column pt_mode).

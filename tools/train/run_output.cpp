@@ -140,6 +140,7 @@ std::string summary_json(const Trainer& t, const std::vector<EpisodeRecord>& row
     e["rms_theta"] = b->rms_theta;
     e["worst_abs_x"] = b->worst_abs_x;
     e["passed"] = b->passed;
+    e["ve_bound"] = b->ve_bound.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(b->ve_bound);
     ev[b->file] = e;
   }
   ev["deployed"] = eval.deployed.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(eval.deployed);

@@ -11,6 +11,7 @@
 #include "tools/train/export_blob.hpp"
 #include "tools/train/run_output.hpp"
 #include "tools/train/trainer.hpp"
+#include "tools/train/ve_bound.hpp"
 
 namespace imb::train {
 
@@ -35,7 +36,14 @@ void write_blob(const Trainer& t, const Snapshot& snap, const std::filesystem::p
   in.action_scale = static_cast<float>(c.plant.force_mag);
   in.provenance = "imb train variant=" + c.variant + " seed=" + std::to_string(c.seed) +
                   " episodes=" + std::to_string(t.real_episodes()) + " commit=" + build_commit();
-  const auto bytes = encode_blob(make_cartpole_blob(in));
+  HostBlob blob = make_cartpole_blob(in);
+  auto bytes = encode_blob(blob);
+  // With a held-out split (ensemble variants), the exported VE's own error on
+  // it is the blob's calibrated bound; without one the blob carries none.
+  if (in.ve != nullptr && t.ve_validation() != nullptr) {
+    blob.ve_bound = measure_ve_bound(bytes, *t.ve_validation());
+    if (!blob.ve_bound.empty()) bytes = encode_blob(blob);
+  }
   write_file(file.string(), bytes);
 }
 
@@ -45,12 +53,15 @@ BlobEval evaluate_exported(const std::filesystem::path& file, const TrainConfig&
   BlobEval b;
   b.file = file.filename().string();
   b.episodes = c.final_eval.episodes;
+  HostBlob blob;
+  const auto bytes = read_file(file.string());
+  if (decode_blob(bytes, blob) == imbrt::Status::ok) b.ve_bound = blob.ve_bound;
   if (b.episodes == 0) return b;
   EvalOptions o;
   o.episodes = b.episodes;
   o.seed = 1000003ULL + static_cast<std::uint64_t>(c.seed);  // not the training resets
   o.friction = c.plant.friction;
-  const EvalResult r = evaluate_blob(read_file(file.string()), o);
+  const EvalResult r = evaluate_blob(bytes, o);
   b.balanced = r.balanced();
   double sum = 0;
   for (int n : r.lengths) sum += n;
