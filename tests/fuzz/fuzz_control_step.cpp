@@ -53,6 +53,9 @@ ControlConfig config_from(FuzzedDataProvider& in) {
   BlobMetadata m;
   m.control_period_us = cfg.period_ticks;
   m.bridge_horizon_steps = in.ConsumeIntegralInRange<std::uint16_t>(0, blob::kMaxBridgeHorizonSteps);
+  // A VE bound of any bits (configure_from_blob must not trust it to be valid).
+  m.ve_bound_dim = in.ConsumeBool() ? static_cast<std::uint16_t>(kStateDim) : 0;
+  for (int k = 0; k < kStateDim; ++k) m.ve_bound[k] = std::bit_cast<float>(in.ConsumeIntegral<std::uint32_t>());
   return configure_from_blob(cfg, m);
 }
 

@@ -25,10 +25,13 @@ int main(int argc, char** argv) {
   small_float.networks = {small_float.networks[2]};
   test::TestBlob small_fixed = test::cartpole_fixed_blob(2);
   small_fixed.networks = {small_fixed.networks[2]};
+  test::TestBlob with_bound = test::cartpole_fixed_blob(3);  // the metadata's VE bound block
+  with_bound.ve_bound = {1e-4f, 3e-4f, 8e-5f, 7e-4f};
   const bool ok = write(dir + "/cartpole_float.imb", test::encode(test::cartpole_float_blob(1))) &&
                   write(dir + "/cartpole_fixed.imb", test::encode(test::cartpole_fixed_blob(1))) &&
                   write(dir + "/fallback_float.imb", test::encode(small_float)) &&
-                  write(dir + "/fallback_fixed.imb", test::encode(small_fixed));
+                  write(dir + "/fallback_fixed.imb", test::encode(small_fixed)) &&
+                  write(dir + "/cartpole_fixed_ve_bound.imb", test::encode(with_bound));
   if (!ok) {
     std::fprintf(stderr, "make_fuzz_seeds: error: cannot write into %s\n", dir.c_str());
     return 1;
