@@ -30,7 +30,7 @@ struct DeployOutcome {
   bool ok = false;
   imbrt::link::NackReason reason = imbrt::link::NackReason::none;  // the device's refusal
   std::string error;                 // empty if the device answered (ok or refused)
-  std::uint32_t running_blob = 0;    // ACK of commit / rollback: the running blob's CRC-32 trailer (its identity)
+  std::uint32_t running_blob = 0;    // answer to commit / rollback: the running blob's CRC-32 trailer (its identity)
   int frames = 0, retries = 0;
   std::size_t wire_bytes = 0;        // encoded bytes sent, delimiters included
 };
@@ -77,6 +77,21 @@ class DeploySender {
     return out;
   }
 
+  // Which blob the device runs: a BLOB_COMMIT outside a transfer, NACKed
+  // bad_offset with the running blob's identity (ok: that answer came).
+  // Right after a session opens no transfer is open; inside one it would close it.
+  DeployOutcome query_running() {
+    DeployOutcome out;
+    imbrt::link::BlobCommitMsg probe;
+    probe.total_length = 0xFFFFFFFFu;  // never a transfer's length (nor ROLLBACK's 0)
+    const DeployAnswer a = exchange_raw(probe, out);
+    if (!a.answered) return fail(out, "no answer from the device");
+    out.reason = a.reply.reason;
+    out.ok = a.reply.reason == imbrt::link::NackReason::bad_offset;
+    out.running_blob = a.reply.detail;
+    return out;
+  }
+
   DeployOutcome rollback() {
     DeployOutcome out;
     exchange(imbrt::link::BlobCommitMsg{}, out);  // length 0, CRC 0: ROLLBACK
@@ -109,12 +124,12 @@ class DeploySender {
       fail(out, "no answer from the device");
       return false;
     }
+    if constexpr (M::kType == imbrt::link::MsgType::blob_commit) out.running_blob = a.reply.detail;  // ACK or NACK
     if (a.reply.reason != imbrt::link::NackReason::none) {
       refused(out, a);
       return false;
     }
     out.ok = M::kType == imbrt::link::MsgType::blob_commit;
-    out.running_blob = a.reply.detail;
     return true;
   }
 

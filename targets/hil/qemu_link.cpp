@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -29,6 +30,39 @@ std::string cpu_for_machine(const std::string& machine) {
   if (machine == "mps2-an385") return "cortex-m3";
   throw std::invalid_argument("hil: unknown machine '" + machine + "' (mps2-an386 or mps2-an385)");
 }
+
+void prepare_flash_file(const std::filesystem::path& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(path, ec)) {
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (ec || !fs::is_regular_file(path) || size != kFlashImageBytes)
+      throw std::runtime_error("hil: " + path.string() + ": not a flash image (a file of exactly " +
+                               std::to_string(kFlashImageBytes) + " bytes)");
+    return;
+  }
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (f == nullptr) throw failure("cannot create the flash image " + tmp.string());
+    std::fclose(f);
+  }
+  fs::resize_file(tmp, kFlashImageBytes, ec);  // all zeros, sparse: blank slots
+  if (!ec) fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp);
+    throw std::runtime_error("hil: cannot create the flash image " + path.string() + ": " + ec.message());
+  }
+}
+
+namespace {
+// QEMU's option parser splits at commas; a doubled comma is a literal one.
+std::string qemu_escaped(const std::string& s) {
+  std::string out;
+  for (const char c : s) out += c == ',' ? std::string(",,") : std::string(1, c);
+  return out;
+}
+}  // namespace
 
 QemuLink::QemuLink(const QemuOptions& o) {
   try {
@@ -60,6 +94,14 @@ void QemuLink::start(const QemuOptions& o) {
   argv_ = {o.qemu, "-M", o.machine, "-cpu", o.cpu, "-display", "none", "-monitor", "none",
            "-chardev", "socket,id=uart0,path=" + sock, "-serial", "chardev:uart0",
            "-semihosting-config", "enable=on,target=native"};
+  if (!o.flash.empty()) {
+    prepare_flash_file(o.flash);
+    argv_.insert(argv_.end(), {"-object",
+                               "memory-backend-file,id=imbflash,size=" + std::to_string(kFlashImageBytes) +
+                                   ",mem-path=" + qemu_escaped(std::filesystem::absolute(o.flash).string()) +
+                                   (o.flash_read_only ? ",share=off" : ",share=on"),
+                               "-machine", "memory-backend=imbflash"});
+  }
   if (o.icount_shift >= 0) {
     argv_.push_back("-icount");
     argv_.push_back("shift=" + std::to_string(o.icount_shift));
@@ -107,6 +149,21 @@ void QemuLink::stop() {
     std::filesystem::remove_all(dir_, ec);
     dir_.clear();
   }
+}
+
+void QemuLink::kill_now() {
+  if (pid_ > 0 && exit_status() < 0) {
+    kill(pid_, SIGKILL);
+    int st = 0;
+    while (waitpid(pid_, &st, 0) < 0 && errno == EINTR) {
+    }
+    status_ = 128 + SIGKILL;
+  }
+  if (fd_ >= 0) close(fd_);
+  fd_ = -1;
+  closed_ = true;
+  in_.clear();
+  in_at_ = 0;
 }
 
 int QemuLink::exit_status() {

@@ -3,6 +3,10 @@
 // firmware, its UART0 on a Unix socket this process listens on, and offers
 // the socket as a hal::ByteLink. Started with posix_spawn and an argv array,
 // never through a shell; stopped (SIGTERM, then waited for) on destruction.
+// With a flash file, the board's machine RAM (the 16 MiB PSRAM at 0x21000000
+// that holds the deploy slots, targets/mps2/mps2.ld) is that file, mapped
+// shared: each byte the firmware stores is in the file at once, so killing
+// QEMU at any point is a power loss that keeps what was written.
 #include <sys/types.h>
 
 #include <cstddef>
@@ -23,7 +27,18 @@ struct QemuOptions {
   std::filesystem::path firmware;
   int icount_shift = 10;  // -icount shift=N (instructions at 2^N ns); negative: no -icount
   int connect_timeout_ms = 10000;
+  // Empty: the slots live in QEMU's own memory and end with it. Else the
+  // machine RAM file (created blank, kFlashImageBytes, if missing).
+  std::filesystem::path flash;
+  bool flash_read_only = false;  // map it private: the firmware boots from it, its writes are not kept
 };
+
+// QEMU's mps2 machine RAM: a flash file is exactly this long (QEMU refuses any other size).
+inline constexpr std::uintmax_t kFlashImageBytes = 16u << 20;
+
+// Makes `path` a blank flash image if it does not exist (whole or not at all);
+// throws std::runtime_error naming the file if it exists with another size.
+void prepare_flash_file(const std::filesystem::path& path);
 
 // The QEMU machines the firmware is built for, and their CPUs.
 std::string cpu_for_machine(const std::string& machine);  // throws std::invalid_argument if unknown
@@ -44,6 +59,8 @@ class QemuLink {
   const std::vector<std::string>& argv() const { return argv_; }
   // QEMU's exit status if it has ended (128 + signal), else -1.
   int exit_status();
+  // Power loss: SIGKILL, no chance to clean up; the link is closed.
+  void kill_now();
 
  private:
   void start(const QemuOptions& options);

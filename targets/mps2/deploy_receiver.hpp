@@ -7,7 +7,9 @@
 // (Target::activate). Every frame is answered with one ACK or NACK; a NACK
 // leaves the running blob untouched. ROLLBACK (a BLOB_COMMIT of length 0,
 // CRC 0) revokes the running slot and switches to the newest valid one left,
-// or to the built-in blob.
+// or to the built-in blob. Every answer to a BLOB_COMMIT, ACK or NACK, names
+// the blob running after it (detail), so a BLOB_COMMIT outside a transfer
+// (NACK bad_offset) asks the device which blob it runs.
 // The switch happens inside the poll loop while a frame is handled, so it
 // always falls between two control periods (LinkDevice serves a period whole
 // on its HEARTBEAT).
@@ -35,7 +37,7 @@ struct DeployReply {
   link::MsgType acked_type = link::MsgType::blob_begin;
   link::NackReason reason = link::NackReason::none;
   std::uint16_t acked_sequence = 0;
-  std::uint32_t detail = 0;  // chunks: the next expected offset; commit/rollback: blob_identity of the running blob
+  std::uint32_t detail = 0;  // chunks: the next expected offset; commit/rollback: blob_identity of the running blob, ACK or NACK
 };
 
 // Target: `link::NackReason check(std::span<const std::byte>)` (none = valid),
@@ -62,6 +64,7 @@ class DeployReceiver {
   }
 
   int running_slot() const { return running_; }  // -1: the built-in blob
+  std::span<const std::byte> running_blob() const { return running_ >= 0 ? slots_.slot(running_) : target_.builtin(); }
   std::uint32_t switches() const { return switches_; }
 
  private:
@@ -94,6 +97,7 @@ class DeployReceiver {
 
   void commit(const link::RawFrame& f, DeployReply& r) {
     link::BlobCommitMsg m;
+    r.detail = blob_identity(running_blob());  // a refusal: the blob that keeps running
     if (link::decode_message(f, m) != link::DecodeStatus::ok) return refuse(r, link::NackReason::unsupported);
     if (link::is_rollback(m.total_length, m.blob_crc)) return rollback(r);
     if (!receiving_) return refuse(r, link::NackReason::bad_offset);
@@ -108,6 +112,7 @@ class DeployReceiver {
 
   void rollback(DeployReply& r) {
     receiving_ = false;
+    r.detail = blob_identity(running_blob());
     if (running_ < 0) return refuse(r, link::NackReason::no_previous);
     SlotHeader h;
     slots_.header(running_, h);
@@ -120,9 +125,9 @@ class DeployReceiver {
   }
 
   void switch_to(int slot, DeployReply& r) {
-    const std::span<const std::byte> blob = slot >= 0 ? slots_.slot(slot) : target_.builtin();
-    target_.activate(blob);
     running_ = slot;
+    const std::span<const std::byte> blob = running_blob();
+    target_.activate(blob);
     ++switches_;
     r.detail = blob_identity(blob);
   }

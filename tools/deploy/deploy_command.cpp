@@ -2,9 +2,11 @@
 // host-in-the-loop episode runs (targets/hil/hil_episode.hpp, deploy_host.hpp):
 // QEMU starts with the firmware, the plant runs in lockstep, the blob goes
 // over between two periods, and the episode carries on under the new blob.
-// QEMU's memory does not outlive its process, so each run starts from the
-// firmware's built-in blob; --rollback returns from the deployed blob later
-// in the same run (alone, it finds nothing to return to: no_previous).
+// Without --flash the slots are QEMU's memory and end with it, so each run
+// starts from the firmware's built-in blob; with --flash FILE they are that
+// file (targets/hil/qemu_link.hpp), the target boots from it, and a deploy or
+// a rollback lasts to the next run. The blob running at boot and at the end
+// is asked of the device and printed.
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -30,6 +32,7 @@ struct DeployCliOptions {
   std::string target;
   std::string blob;
   std::string firmware;  // default: next to the imb binary's build (scripts/hil_firmware.sh)
+  std::string flash;     // empty: slots in QEMU's memory only
   bool rollback = false;
   int steps = 300;
   int at = -1;  // the period before which the blob goes over; default steps / 3
@@ -55,6 +58,14 @@ void print_outcome(const char* what, int period, const hil::DeployOutcome& d, do
   std::fflush(stdout);  // before any error line on stderr
 }
 
+void print_running(const char* when, const hil::DeployOutcome& q) {
+  if (q.ok)
+    std::printf("running %s: the blob with CRC trailer %08x\n", when, q.running_blob);
+  else
+    std::printf("running %s: unknown (%s)\n", when, q.error.empty() ? imbrt::link::to_string(q.reason) : q.error.c_str());
+  std::fflush(stdout);
+}
+
 int run_deploy(const DeployCliOptions& o) {
   if (o.blob.empty() && !o.rollback) throw cli::UsageError("give a BLOB, --rollback, or both");
   std::vector<std::byte> blob;
@@ -72,6 +83,7 @@ int run_deploy(const DeployCliOptions& o) {
   q.firmware = o.firmware.empty() ? default_firmware(o.target) : fs::path(o.firmware);
   if (!fs::exists(q.firmware))
     throw std::runtime_error(q.firmware.string() + ": no firmware (build it: scripts/hil_firmware.sh m4|m3 DIR imb)");
+  q.flash = o.flash;
   hil::QemuLink link(q);
 
   const int deploy_at = o.at >= 0 ? o.at : o.steps / 3;
@@ -90,6 +102,7 @@ int run_deploy(const DeployCliOptions& o) {
       std::fprintf(stderr, "imb deploy: %3d %% (%zu / %zu bytes)\n", tenth * 10, done, total);
     };
     hil::DeploySender<hil::QemuLink> sender(link, tx, rx, d);
+    if (k == 0) print_running("at boot", sender.query_running());
     if (!blob.empty() && k == deploy_at) {
       const auto t0 = std::chrono::steady_clock::now();
       deployed = sender.deploy(blob);
@@ -102,6 +115,7 @@ int run_deploy(const DeployCliOptions& o) {
       print_outcome("rollback", k, rolled, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       failed = failed || !rolled.ok;
     }
+    if (k == o.steps - 1) print_running("at the end", sender.query_running());
     return (deployed.error.empty() && rolled.error.empty()) ? std::string() : "the device stopped answering";
   };
   const hil::HilResult r = hil::run_hil_episode(link, h);
@@ -134,6 +148,8 @@ void register_deploy_commands(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"mps2-an386", "mps2-an385"}));
   cmd->add_flag("--rollback", o->rollback, "Return to the previous blob (after BLOB, later in the same episode)");
   cmd->add_option("--firmware", o->firmware, "Firmware image fw_link_loop.elf (default: BUILD/hil-firmware/m4|m3/bin/)");
+  cmd->add_option("--flash", o->flash,
+                  "Flash image holding the deploy slots across runs (created blank if missing; 16 MiB)");
   cmd->add_option("--steps", o->steps, "Control periods of the episode")->capture_default_str()->check(CLI::Range(2, 100000));
   cmd->add_option("--at", o->at, "Deploy before this period (default: a third of the way)")->check(CLI::Range(0, 100000));
   cli::report_into(*cmd, "deploy", exit_code, [o] { return run_deploy(*o); });
