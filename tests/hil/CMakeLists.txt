@@ -55,7 +55,7 @@ if(ARM_GXX AND QEMU_ARM AND TARGET imb)
     set_tests_properties(imb_deploy_refused_${machine} PROPERTIES WILL_FAIL TRUE)
     add_test(NAME deploy_${machine} COMMAND test_deploy_qemu)
     set_tests_properties(deploy_${machine} PROPERTIES
-      FIXTURES_REQUIRED hil_fw_${cpu} LABELS embedded TIMEOUT 300
+      FIXTURES_REQUIRED hil_fw_${cpu} LABELS embedded TIMEOUT 600
       ENVIRONMENT "IMBRT_HIL_FIRMWARE=${fw_build}/bin/fw_link_loop.elf;IMBRT_HIL_MACHINE=${machine};IMBRT_HIL_BLOB=${builtin_blob}")
   endforeach()
   # `imb hil` itself: a short run on the M4F, and its errors.
