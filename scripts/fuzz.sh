@@ -10,7 +10,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-targets_all=(blob_reader frame_receiver link_decoder control_step csv_reader scenario runtime_overrides train_config)
+targets_all=(blob_reader frame_receiver link_decoder control_step csv_reader scenario runtime_overrides train_config
+  deploy_receiver)
 
 ci=0
 if [ "${1:-}" = "--ci" ]; then

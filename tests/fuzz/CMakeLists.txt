@@ -8,6 +8,7 @@
 #   fuzz_scenario           TOML -> fault scenario and scenario-set parsers
 #   fuzz_runtime_overrides  TOML -> `imb campaign` runtime overrides
 #   fuzz_train_config       TOML / key=value -> the trainer's configuration
+#   fuzz_deploy_receiver    BLOB_* frame sequences, session ends, torn power losses -> DeployReceiver (slot invariants)
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "IMBRT_FUZZ needs clang++ (libFuzzer): use the `fuzz` preset")
 endif()
@@ -45,6 +46,7 @@ imbrt_fuzz_target(fuzz_scenario fuzz_scenario.cpp ${SRC}/targets/fault_host/scen
 imbrt_fuzz_target(fuzz_runtime_overrides fuzz_runtime_overrides.cpp ${SRC}/tools/campaign/runtime_overrides.cpp
                   $<TARGET_OBJECTS:fuzz_toml>)
 imbrt_fuzz_target(fuzz_train_config fuzz_train_config.cpp ${SRC}/tools/train/train_config.cpp $<TARGET_OBJECTS:fuzz_toml>)
+imbrt_fuzz_target(fuzz_deploy_receiver fuzz_deploy_receiver.cpp)
 
 # Seed blobs, written at build time by the tests' blob builder: valid float and
 # fixed blobs, cart-pole and small shapes. (scripts/fuzz.sh seeds the text
