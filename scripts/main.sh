@@ -24,6 +24,8 @@
 #   IMB_CAMPAIGN=0         skip the in-process campaign (step 4)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/phase_timing.sh
+phase "setup and build (host preset)"
 bash scripts/setup.sh
 cmake --preset host >/dev/null
 cmake --build --preset host
@@ -36,7 +38,7 @@ scenario=${IMB_SCENARIO:-targets/fault_host/scenarios/hil_default.toml}
 hil_episodes=${IMB_HIL_EPISODES:-5}
 mkdir -p "$out"
 
-step() { printf '\n== [%s] %s\n' "$(date +%H:%M:%S)" "$*"; }
+step() { phase "$@"; }
 # survival_of CSV SCENARIO: its ve-bridging survival; at_least FRACTION VALUE: VALUE >= FRACTION.
 survival_of() { awk -F, -v s="$2" '$1 == s && $2 == "ve-bridging" { print $5 }' "$1"; }
 at_least() { awk -v s="${2:-0}" -v t="$1" 'BEGIN { exit !(s >= t) }'; }
@@ -95,6 +97,7 @@ fi
 step "deployable artefacts"
 "$imb" blob to-c "$out/deployed_fixed.imb" --name imbrt_policy --out "$out/imbrt_policy.c"
 "$imb" blob inspect "$out/deployed_fixed.imb" | head -n 12
+phase_summary
 cat <<DONE
 
 Done. Results in $out/:
