@@ -1,19 +1,29 @@
 #!/usr/bin/env bash
 # The main job, end to end on sensible defaults:
-#   1. set up and build (host preset),
+#   1. set up and build `imb` (host preset),
 #   2. train the default variant (ddpg-gated: DDPG whose plant only ever runs
 #      an actor validated in the virtual environment) on the paper's cart-pole
 #      (seed 10, 150 real episodes); `imb train` tests best.imb and final.imb
 #      on the plant (100 noise-free episodes) and keeps the one that passed as
-#      deployed.imb, or exits non-zero when none did,
+#      deployed.imb, or exits non-zero when none did; meanwhile the firmware
+#      (fw_link_loop, Cortex-M4F by default) is cross-built, once: it does not
+#      depend on the trained blob, which reaches it over the link,
 #   3. evaluate the deployed blob on the plant, float and quantised to fixed point,
 #   4. run the in-process fault-injection campaign on it (every scenario x every strategy),
-#   5. build the firmware with the blob (Cortex-M4F by default) and run it host-in-the-loop
-#      under QEMU (`imb hil`): the plant here, 10 % frame loss both ways and a 0.5 s sensor
-#      blackout every 4 s (targets/fault_host/scenarios/hil_default.toml), plus the fault-free case,
+#      and at the same time (it needs no CPU of its own most of the time: it waits on the link)
+#   5. deploy the blob to the firmware under QEMU over the emulated UART (`imb deploy
+#      --flash`: the target's deploy slots are a flash image file that outlives QEMU), then
+#      run host-in-the-loop (`imb hil`) with the target booting the deployed blob from that
+#      image (it is asked which blob it runs): the plant here, 10 % frame loss both ways and
+#      a 0.5 s sensor blackout every 4 s (targets/fault_host/scenarios/hil_default.toml),
+#      plus the fault-free case, episodes shared by two QEMUs (same results as one),
 #   6. embed the fixed-point blob as a C array for firmware.
-# It fails (exit 1, a plain message) when training produced no blob that passed, or when the
-# fault-free survival, in-process or host-in-the-loop, is below 95 %.
+# It fails (exit 1, a plain message) when training produced no blob that passed, when the
+# device refused the deploy, or when the fault-free survival, in-process or host-in-the-loop,
+# is below 95 %. A blob whose control configuration (period, bridging horizon) differs from
+# the firmware's built-in one is refused by the device (`unsupported`); then, and only then,
+# the firmware is built with the blob embedded instead (`imb hil --blob`, one build a blob).
+# Each phase prints its wall and CPU time, and a summary at the end.
 # Options (environment variables):
 #   IMB_OUT=DIR            results (default runs/main)
 #   IMB_BLOB=FILE          your own float blob: skips training (step 2)
@@ -21,6 +31,7 @@
 #   IMB_TARGET=BOARD       mps2-an386 (Cortex-M4F, float; default) or mps2-an385 (Cortex-M3, Fixed16)
 #   IMB_SCENARIO=FILE      the host-in-the-loop fault scenario (default hil_default.toml)
 #   IMB_HIL_EPISODES=N     host-in-the-loop episodes per scenario (default 5; 2000 steps each)
+#   IMB_HIL_JOBS=N         QEMUs sharing them (default 2)
 #   IMB_CAMPAIGN=0         skip the in-process campaign (step 4)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,7 +39,7 @@ source scripts/phase_timing.sh
 phase "setup and build (host preset)"
 bash scripts/setup.sh
 cmake --preset host >/dev/null
-cmake --build --preset host
+cmake --build --preset host --target imb  # all the job runs; the tests are scripts/test.sh's
 imb=build/host/bin/imb
 out=${IMB_OUT:-runs/main}
 episodes=${IMB_EPISODES:-150}
@@ -36,6 +47,10 @@ variant=${IMB_VARIANT:-ddpg-gated}
 target=${IMB_TARGET:-mps2-an386}
 scenario=${IMB_SCENARIO:-targets/fault_host/scenarios/hil_default.toml}
 hil_episodes=${IMB_HIL_EPISODES:-5}
+hil_jobs=${IMB_HIL_JOBS:-2}
+case "$target" in mps2-an385) cpu=m3 ;; *) cpu=m4 ;; esac
+# The firmware's folder next to imb's build: imb deploy's default, and the ctest fixture's.
+fw_build=build/host/hil-firmware/$cpu
 mkdir -p "$out"
 
 step() { phase "$@"; }
@@ -43,12 +58,15 @@ step() { phase "$@"; }
 survival_of() { awk -F, -v s="$2" '$1 == s && $2 == "ve-bridging" { print $5 }' "$1"; }
 at_least() { awk -v s="${2:-0}" -v t="$1" 'BEGIN { exit !(s >= t) }'; }
 
+# Cross-built while the next phase runs (an up-to-date build is a no-op).
+background firmware "$out/firmware-build.log" bash scripts/hil_firmware.sh "$cpu" "$fw_build" "$PWD/$imb"
+
 if [ -n "${IMB_BLOB:-}" ]; then
   step "your blob $IMB_BLOB (IMB_BLOB set: no training)"
   mkdir -p "$out/train"
   cp "$IMB_BLOB" "$out/train/deployed.imb"
 else
-  step "train: $variant, seed 10, $episodes real episodes -> $out/train"
+  step "train: $variant, seed 10, $episodes real episodes -> $out/train (the firmware builds meanwhile)"
   if ! "$imb" train --variant "$variant" --seed 10 --episodes "$episodes" --out "$out/train" --require-pass; then
     cat >&2 <<FAILED
 
@@ -70,8 +88,40 @@ step "quantise to fixed point (int16, Q-formats from calibration) and evaluate"
 "$imb" eval "$out/deployed_fixed.imb" --episodes 20
 
 if [ "${IMB_CAMPAIGN:-1}" != 0 ]; then
-  step "in-process fault-injection campaign (sensor loss, blackouts, stuck, NaN, packet loss, ...)"
-  "$imb" campaign --blob "$out/train/deployed.imb" --episodes 20 --out "$out/campaign"
+  # In the background: its output goes to the log and is shown when it is done.
+  background campaign "$out/campaign.log" "$imb" campaign --blob "$out/train/deployed.imb" --episodes 20 \
+    --out "$out/campaign"
+fi
+
+blob_on_target=$out/train/deployed.imb
+[ "$cpu" = m3 ] && blob_on_target=$out/deployed_fixed.imb  # the M3 runs Fixed16
+step "deploy $(basename "$blob_on_target") over the link to the $target firmware (flash image $out/flash.img)"
+if [ "${IMB_CAMPAIGN:-1}" != 0 ]; then
+  echo "(the in-process campaign runs meanwhile: sensor loss, blackouts, stuck, NaN, packet loss, ...)"
+fi
+await firmware
+rm -f "$out/flash.img"  # a blank flash: the run does not depend on an earlier one
+hil_source=(--blob "$blob_on_target" --firmware "$fw_build/bin/fw_link_loop.elf" --flash "$out/flash.img")
+if ! "$imb" deploy --target "$target" --firmware "$fw_build/bin/fw_link_loop.elf" --flash "$out/flash.img" \
+     --steps 150 "$blob_on_target" 2> >(tee "$out/deploy.err" >&2); then
+  if ! grep -q "the device refused: unsupported" "$out/deploy.err"; then
+    echo "FAILED: the deploy over the link did not complete ($out/deploy.err); nothing is handed over." >&2
+    exit 1
+  fi
+  echo "(the blob's control configuration is not the firmware's built-in one: building a firmware with it embedded)"
+  hil_source=(--blob "$out/train/deployed.imb")
+fi
+
+step "host-in-the-loop under QEMU on $target: $hil_episodes episodes x 2000 steps, fault-free and" \
+     "$(basename "$scenario"), $hil_jobs QEMUs"
+"$imb" hil --target "$target" "${hil_source[@]}" --scenario targets/fault_host/scenarios/nominal.toml \
+  --scenario "$scenario" --episodes "$hil_episodes" --steps 2000 --jobs "$hil_jobs" --out "$out/hil"
+sed -n '/^## Survival/,/^Per-cell/p' "$out/hil/hil.md" | head -n -1
+
+if [ "${IMB_CAMPAIGN:-1}" != 0 ]; then
+  step "in-process fault-injection campaign: its output"
+  await campaign || { cat "$out/campaign.log"; echo "FAILED: imb campaign failed ($out/campaign.log)" >&2; exit 1; }
+  cat "$out/campaign.log"
   # A controller that does not survive the fault-free case is no result to hand over.
   nominal=$(survival_of "$out/campaign/campaign.csv" nominal)
   if ! at_least 0.95 "$nominal"; then
@@ -80,13 +130,6 @@ if [ "${IMB_CAMPAIGN:-1}" != 0 ]; then
     exit 1
   fi
 fi
-
-step "firmware for $target with the blob, host-in-the-loop under QEMU: $hil_episodes episodes x 2000 steps, fault-free and $(basename "$scenario")"
-echo "(the blob reaches the target embedded in the firmware at build time, one firmware build per blob in" \
-     "build/hil-firmware/; imb deploy sends one over the link instead, but the target's slots do not survive a QEMU restart yet)"
-"$imb" hil --target "$target" --blob "$out/train/deployed.imb" --scenario targets/fault_host/scenarios/nominal.toml \
-  --scenario "$scenario" --episodes "$hil_episodes" --steps 2000 --out "$out/hil"
-sed -n '/^## Survival/,/^Per-cell/p' "$out/hil/hil.md" | head -n -1
 nominal=$(survival_of "$out/hil/campaign.csv" nominal)
 if ! at_least 0.95 "$nominal"; then
   echo "FAILED: on $target the firmware kept the pole up in only ${nominal:-?} of the fault-free" \
@@ -104,6 +147,7 @@ Done. Results in $out/:
   train/episodes.csv, train/summary.json   learning curve and summary
   train/deployed.imb, deployed_fixed.imb    the tested float blob and its fixed-point twin (actor + VE + LQR fallback)
   campaign/campaign.md, campaign/*.png      in-process fault campaign table and the bridged-blackout plot
+  flash.img                                 the target's flash image: the deployed blob in its slot
   hil/hil.md, hil/comparison.md, hil/*.png  host-in-the-loop survival on $target, vs in-process, the traced blackout
   imbrt_policy.c/.h                         the fixed-point blob as a const array for firmware
 DONE

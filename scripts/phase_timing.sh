@@ -1,6 +1,8 @@
 # Phase timings for a job's progress output (sourced by scripts/main.sh):
 #   phase "what"     ends the running phase (prints its times) and starts the next
 #   phase_summary    ends the last phase and prints every phase's times
+#   background NAME LOG CMD...   runs CMD in the background, its output into LOG
+#   await NAME       waits for it (its exit status), prints its own times; if it failed, its log
 # Wall time, and CPU time (user + sys) of the phase's finished child
 # processes: on a shared, loaded machine the CPU time is the steadier figure.
 _phase_name='' _phase_wall0=0 _phase_cpu0=0 _phase_rows=() _phase_times=$(mktemp)
@@ -32,11 +34,33 @@ phase() {
   printf '\n== [%s] %s\n' "$(date +%H:%M:%S)" "$*"
 }
 
+declare -A _bg_pid _bg_log
+background() {
+  local name=$1 log=$2
+  shift 2
+  ( TIMEFORMAT="%R s wall, %U s user + %S s sys CPU"; time "$@" ) >"$log" 2>&1 &
+  _bg_pid[$name]=$!
+  _bg_log[$name]=$log
+  printf '(%s: in the background, output in %s)\n' "$name" "$log"
+}
+
+await() {
+  local name=$1 rc=0
+  wait "${_bg_pid[$name]}" || rc=$?
+  printf -- '-- background job %s took %s\n' "$name" "$(tail -n 1 "${_bg_log[$name]}")"
+  _phase_rows+=("$(tail -n 1 "${_bg_log[$name]}" | awk -v n="$name" '{ printf "%8s %8.1f  (background: %s, its CPU also in the phase that waited for it)", "(" $1 ")", $4 + $8, n }')")
+  if [ $rc != 0 ]; then
+    cat "${_bg_log[$name]}" >&2
+    echo "FAILED: $name (exit $rc; log ${_bg_log[$name]})" >&2
+  fi
+  return $rc
+}
+
 phase_summary() {
   _phase_end
   local total_wall total_cpu
   printf '\nPhase times (wall s, CPU s = user + sys of the phase'"'"'s processes):\n'
   printf '%s\n' "${_phase_rows[@]}"
-  total_wall=$(printf '%s\n' "${_phase_rows[@]}" | awk '{ w += $1; c += $2 } END { printf "%8.1f %8.1f", w, c }')
+  total_wall=$(printf '%s\n' "${_phase_rows[@]}" | awk '$1 !~ /^\(/ { w += $1; c += $2 } END { printf "%8.1f %8.1f", w, c }')
   printf '%s  total\n' "$total_wall"
 }

@@ -44,6 +44,19 @@ done
 grep -q "episode 1/1" "$tmp/err" || fail "no progress on stderr"
 grep -q '^hil_default,ve-bridging,1,1,1.0000,' "$tmp/run/campaign.csv" || fail "campaign.csv: $(cat "$tmp/run/campaign.csv")"
 grep -q '^hil_default,1,1,' "$tmp/run/comparison.csv" || fail "comparison.csv: $(cat "$tmp/run/comparison.csv")"
-crc=$(python3 -c 'import sys, zlib; print("%08x" % zlib.crc32(open(sys.argv[1], "rb").read()))' "$blob")
-grep -q "CRC-32 \*\*0x$crc\*\*" "$tmp/run/hil.md" || fail "hil.md does not name the blob's CRC $crc"
+crc=$(python3 -c 'import sys, struct; print("%08x" % struct.unpack("<I", open(sys.argv[1], "rb").read()[-4:])[0])' "$blob")
+grep -q "CRC-32 trailer \*\*0x$crc\*\*" "$tmp/run/hil.md" || fail "hil.md does not name the blob's CRC-32 trailer $crc"
+
+# A firmware built once (--firmware): the target must run --blob; --flash needs --firmware.
+expect_exit 2 "flash needs --firmware" --blob "$blob" --flash "$tmp/none.img" --out "$tmp/o5"
+expect_exit 1 "none.img" --blob "$blob" --firmware "$fw_build/bin/fw_link_loop.elf" --flash "$tmp/none.img" --out "$tmp/o5"
+python3 - "$blob" "$tmp/moved.imb" <<'MOVE'
+import struct, sys, zlib
+b = bytearray(open(sys.argv[1], "rb").read())
+b[len(b) // 2] ^= 1  # one weight's lowest mantissa bit: another valid blob
+b[-4:] = struct.pack("<I", zlib.crc32(bytes(b[:-4])))
+open(sys.argv[2], "wb").write(b)
+MOVE
+expect_exit 1 "runs the blob with CRC trailer $crc, not" --blob "$tmp/moved.imb" \
+  --firmware "$fw_build/bin/fw_link_loop.elf" --episodes 1 --steps 10 --out "$tmp/o6"
 echo "hil_cli: ok"

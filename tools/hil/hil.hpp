@@ -14,6 +14,7 @@ namespace imb::hil_cli {
 
 inline constexpr int kMaxEpisodes = 100'000;
 inline constexpr int kMaxSteps = 1'000'000;
+inline constexpr int kMaxJobs = 16;
 
 struct Board {
   std::string machine;  // QEMU machine: mps2-an386 | mps2-an385
@@ -30,17 +31,24 @@ struct HilRunOptions {
   int episodes = 20;
   int steps = 2000;
   std::uint64_t seed = 1;
+  int jobs = 1;  // QEMUs sharing the episodes (the results do not depend on it)
   std::string out_dir;
-  std::string build_dir;  // empty: <source>/build/hil-firmware/<cpu>-<blob crc>
+  std::string build_dir;  // empty: <source>/build/hil-firmware/<cpu>-<blob identity>
   bool build_firmware = true;  // false: a missing firmware is an error naming the command that builds it
+  // A firmware image built once (fw_link_loop.elf, any built-in blob) instead
+  // of one built with --blob: the target must then run --blob (of the board's
+  // number type), from its flash image (`imb deploy --flash`); checked over the link.
+  std::string firmware;
+  std::string flash;  // the flash image it boots from, mapped read-only (copy-on-write)
   std::string command_line;
 };
 
 struct Firmware {
   std::filesystem::path elf;
+  bool deployed = false;                 // --firmware: the blob came over the link, not in the build
   std::filesystem::path blob_on_target;  // the blob the firmware embeds (the Fixed16 twin on the M3)
-  std::uint32_t blob_crc = 0;            // CRC-32 of --blob's file
-  std::uint32_t target_blob_crc = 0;     // CRC-32 of blob_on_target
+  std::uint32_t blob_crc = 0;            // --blob's identity: its CRC-32 trailer
+  std::uint32_t target_blob_crc = 0;     // blob_on_target's
   bool built_now = false;
 };
 

@@ -24,10 +24,16 @@ void register_hil_commands(CLI::App& app, int& exit_code) {
                   "Scenario TOML file(s) or a *_set.toml (default: nominal + hil_default)");
   cmd->add_option("--episodes", opt->episodes, "Episodes per scenario")->capture_default_str();
   cmd->add_option("--steps", opt->steps, "Steps per episode (survival = reaching them)")->capture_default_str();
+  cmd->add_option("--jobs", opt->jobs, "QEMUs running episodes at once (the results do not depend on it)")
+      ->capture_default_str();
   cmd->add_option("--seed", *seed_text, "Base seed, a decimal integer in [0, 2^64-1]")->capture_default_str();
   cmd->add_option("--build-dir", opt->build_dir,
                   "Firmware build folder (default: build/hil-firmware/<cpu>-<blob CRC> in the source tree)");
   cmd->add_flag("--no-build", *no_build, "Do not build the firmware; fail if it is missing");
+  cmd->add_option("--firmware", opt->firmware,
+                  "A firmware image built once (fw_link_loop.elf): no build; the target must run --blob, deployed "
+                  "to its --flash image (imb deploy --flash)");
+  cmd->add_option("--flash", opt->flash, "Flash image the target boots from (read-only here; needs --firmware)");
   cmd->add_option("--out", opt->out_dir, "Output directory")->required();
   cmd->callback([opt, seed_text, no_build, &exit_code]() {
     exit_code = cli::run_reported("hil", [&] {
@@ -48,7 +54,10 @@ void register_hil_commands(CLI::App& app, int& exit_code) {
                                std::string(IMBRT_SCENARIO_DIR) + "/hil_default.toml"};
       campaign::load_scenarios(opt->scenario_files);  // a bad scenario file fails here, before QEMU starts
       std::ostringstream line;
-      line << "imb hil --target " << opt->target << " --blob " << opt->blob_path << given_scenarios << " --episodes "
+      line << "imb hil --target " << opt->target << " --blob " << opt->blob_path
+           << (opt->firmware.empty() ? "" : " --firmware " + opt->firmware)
+           << (opt->flash.empty() ? "" : " --flash " + opt->flash)
+           << (opt->jobs == 1 ? "" : " --jobs " + std::to_string(opt->jobs)) << given_scenarios << " --episodes "
            << opt->episodes << " --steps " << opt->steps << " --seed " << opt->seed << " --out " << opt->out_dir;
       opt->command_line = line.str();
       hil_cli::check_outputs_possible(*opt);

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "core/base/crc32.hpp"
+#include "core/base/byte_io.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/common/run_program.hpp"
@@ -15,9 +15,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::uint32_t file_crc(const fs::path& p) {
+// A blob's identity: its CRC-32 trailer, the one the device reports
+// (docs/link-protocol.md). The CRC-32 of a whole valid blob file is always the
+// residue 0x2144DF1C, so it would name every blob's firmware folder alike.
+std::uint32_t blob_identity_of(const fs::path& p) {
   const std::vector<std::uint8_t> bytes = read_file(p.string());
-  return imbrt::crc32(std::as_bytes(std::span(bytes)));
+  const std::span<const std::byte> b = std::as_bytes(std::span(bytes));
+  return b.size() >= 4 ? imbrt::le::u32(b, b.size() - 4) : 0;
 }
 
 std::string hex8(std::uint32_t v) {
@@ -51,7 +55,17 @@ Board board_for(const std::string& machine) {
 Firmware prepare_firmware(const HilRunOptions& opt, const Board& board) {
   Firmware fw;
   const fs::path blob = fs::absolute(opt.blob_path);
-  fw.blob_crc = file_crc(blob);
+  fw.blob_crc = blob_identity_of(blob);
+  if (!opt.firmware.empty()) {  // built once; --blob is on the target's flash (checked when QEMU runs)
+    fw.elf = fs::absolute(opt.firmware);
+    if (!fs::is_regular_file(fw.elf))
+      throw std::runtime_error(opt.firmware + ": no firmware (--firmware; build it: scripts/hil_firmware.sh " +
+                               board.cpu + " DIR imb)");
+    fw.deployed = true;
+    fw.blob_on_target = blob;
+    fw.target_blob_crc = fw.blob_crc;
+    return fw;
+  }
   const fs::path source = IMBRT_SOURCE_DIR;
   const fs::path build = !opt.build_dir.empty()
                              ? fs::absolute(opt.build_dir)
@@ -76,7 +90,7 @@ Firmware prepare_firmware(const HilRunOptions& opt, const Board& board) {
     if (!fs::exists(build / "CMakeCache.txt")) run_or_throw(configure);
     run_or_throw(compile);  // a no-op when the image is up to date
   }
-  fw.target_blob_crc = file_crc(fw.blob_on_target);
+  fw.target_blob_crc = blob_identity_of(fw.blob_on_target);
   return fw;
 }
 

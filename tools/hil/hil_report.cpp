@@ -66,11 +66,15 @@ void md_provenance(std::ostream& md, const HilRunOptions& opt, const HilRunResul
   md << "- commit: `" << build_commit() << "`; CPU: " << cpu_model() << "\n";
   md << "- board: " << r.board.machine << " (" << r.board.cpu << ", networks " << r.board.number_type
      << "), firmware `" << r.firmware.elf.string() << "`\n";
-  md << "- blob: `" << opt.blob_path << "`, CRC-32 **0x" << hex8(r.firmware.blob_crc) << "**";
+  md << "- blob: `" << opt.blob_path << "`, CRC-32 trailer **0x" << hex8(r.firmware.blob_crc) << "**";
   if (r.firmware.blob_on_target != std::filesystem::absolute(opt.blob_path))
-    md << "; on the target its Fixed16 twin `" << r.firmware.blob_on_target.string() << "`, CRC-32 0x"
+    md << "; on the target its Fixed16 twin `" << r.firmware.blob_on_target.string() << "`, CRC-32 trailer 0x"
        << hex8(r.firmware.target_blob_crc);
-  md << "; embedded in the firmware at build time (`imb hil` builds one firmware a blob)\n";
+  if (r.firmware.deployed)
+    md << "; deployed over the link to the firmware's flash image" << (opt.flash.empty() ? "" : " `" + opt.flash + "`")
+       << " (`imb deploy --flash`), and the target said it runs it before the first episode\n";
+  else
+    md << "; embedded in the firmware at build time (`imb hil` builds one firmware a blob)\n";
   md << "- QEMU: `";
   for (std::size_t i = 0; i < r.qemu_argv.size(); ++i) md << (i ? " " : "") << r.qemu_argv[i];
   md << "`\n";
