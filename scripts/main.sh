@@ -10,7 +10,6 @@
 #      depend on the trained blob, which reaches it over the link,
 #   3. evaluate the deployed blob on the plant, float and quantised to fixed point,
 #   4. run the in-process fault-injection campaign on it (every scenario x every strategy),
-#      and at the same time (it needs no CPU of its own most of the time: it waits on the link)
 #   5. deploy the blob to the firmware under QEMU over the emulated UART (`imb deploy
 #      --flash`: the target's deploy slots are a flash image file that outlives QEMU), then
 #      run host-in-the-loop (`imb hil`) with the target booting the deployed blob from that
@@ -88,22 +87,28 @@ step "quantise to fixed point (int16, Q-formats from calibration) and evaluate"
 "$imb" eval "$out/deployed_fixed.imb" --episodes 20
 
 if [ "${IMB_CAMPAIGN:-1}" != 0 ]; then
-  # In the background: its output goes to the log and is shown when it is done.
-  background campaign "$out/campaign.log" "$imb" campaign --blob "$out/train/deployed.imb" --episodes 20 \
-    --out "$out/campaign"
+  step "in-process fault-injection campaign (sensor loss, blackouts, stuck, NaN, packet loss, ...)"
+  "$imb" campaign --blob "$out/train/deployed.imb" --episodes 20 --out "$out/campaign"
+  # A controller that does not survive the fault-free case is no result to hand over.
+  nominal=$(survival_of "$out/campaign/campaign.csv" nominal)
+  if ! at_least 0.95 "$nominal"; then
+    echo "FAILED: the deployed controller survived only ${nominal:-?} of the fault-free campaign episodes" \
+         "($out/campaign/campaign.md); nothing is handed over." >&2
+    exit 1
+  fi
 fi
 
 blob_on_target=$out/train/deployed.imb
-[ "$cpu" = m3 ] && blob_on_target=$out/deployed_fixed.imb  # the M3 runs Fixed16
+if [ "$cpu" = m3 ]; then blob_on_target=$out/deployed_fixed.imb; fi  # the M3 runs Fixed16
 step "deploy $(basename "$blob_on_target") over the link to the $target firmware (flash image $out/flash.img)"
-if [ "${IMB_CAMPAIGN:-1}" != 0 ]; then
-  echo "(the in-process campaign runs meanwhile: sensor loss, blackouts, stuck, NaN, packet loss, ...)"
-fi
 await firmware
 rm -f "$out/flash.img"  # a blank flash: the run does not depend on an earlier one
 hil_source=(--blob "$blob_on_target" --firmware "$fw_build/bin/fw_link_loop.elf" --flash "$out/flash.img")
-if ! "$imb" deploy --target "$target" --firmware "$fw_build/bin/fw_link_loop.elf" --flash "$out/flash.img" \
-     --steps 150 "$blob_on_target" 2> >(tee "$out/deploy.err" >&2); then
+deployed=1
+"$imb" deploy --target "$target" --firmware "$fw_build/bin/fw_link_loop.elf" --flash "$out/flash.img" \
+  --steps 150 "$blob_on_target" 2>"$out/deploy.err" || deployed=0
+grep -v "terminating on signal" "$out/deploy.err" >&2 || true  # its progress and errors (QEMU's stop notice aside)
+if [ $deployed = 0 ]; then
   if ! grep -q "the device refused: unsupported" "$out/deploy.err"; then
     echo "FAILED: the deploy over the link did not complete ($out/deploy.err); nothing is handed over." >&2
     exit 1
@@ -118,18 +123,6 @@ step "host-in-the-loop under QEMU on $target: $hil_episodes episodes x 2000 step
   --scenario "$scenario" --episodes "$hil_episodes" --steps 2000 --jobs "$hil_jobs" --out "$out/hil"
 sed -n '/^## Survival/,/^Per-cell/p' "$out/hil/hil.md" | head -n -1
 
-if [ "${IMB_CAMPAIGN:-1}" != 0 ]; then
-  step "in-process fault-injection campaign: its output"
-  await campaign || { cat "$out/campaign.log"; echo "FAILED: imb campaign failed ($out/campaign.log)" >&2; exit 1; }
-  cat "$out/campaign.log"
-  # A controller that does not survive the fault-free case is no result to hand over.
-  nominal=$(survival_of "$out/campaign/campaign.csv" nominal)
-  if ! at_least 0.95 "$nominal"; then
-    echo "FAILED: the deployed controller survived only ${nominal:-?} of the fault-free campaign episodes" \
-         "($out/campaign/campaign.md); nothing is handed over." >&2
-    exit 1
-  fi
-fi
 nominal=$(survival_of "$out/hil/campaign.csv" nominal)
 if ! at_least 0.95 "$nominal"; then
   echo "FAILED: on $target the firmware kept the pole up in only ${nominal:-?} of the fault-free" \
