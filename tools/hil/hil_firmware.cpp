@@ -84,7 +84,7 @@ Firmware prepare_firmware(const HilRunOptions& opt, const Board& board) {
       throw std::runtime_error("no firmware for this blob at " + fw.elf.string() + " (--no-build): build it with `" +
                                joined(configure) + " && " + joined(compile) + "`");
   } else {
-    std::fprintf(stderr, "imb hil: firmware for %s (blob CRC %s) in %s\n", board.machine.c_str(),
+    std::fprintf(stderr, "imb hil: firmware for %s (blob CRC-32 trailer %s) in %s\n", board.machine.c_str(),
                  hex8(fw.blob_crc).c_str(), build.string().c_str());
     fw.built_now = !fs::exists(fw.elf);
     if (!fs::exists(build / "CMakeCache.txt")) run_or_throw(configure);
