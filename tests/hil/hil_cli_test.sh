@@ -59,4 +59,11 @@ open(sys.argv[2], "wb").write(b)
 MOVE
 expect_exit 1 "runs the blob with CRC trailer $crc, not" --blob "$tmp/moved.imb" \
   --firmware "$fw_build/bin/fw_link_loop.elf" --episodes 1 --steps 10 --out "$tmp/o6"
+# imb deploy --flash: a file of another size than the board's 16 MiB machine RAM is refused (1).
+truncate -s 1M "$tmp/small.img"
+"$imb" deploy --target mps2-an386 --firmware "$fw_build/bin/fw_link_loop.elf" --flash "$tmp/small.img" --rollback \
+  >/dev/null 2>"$tmp/err"
+rc=$?
+[ $rc -eq 1 ] && grep -q "small.img: not a flash image" "$tmp/err" || fail "a 1 MiB flash image: exit $rc, $(cat "$tmp/err")"
+
 echo "hil_cli: ok"
