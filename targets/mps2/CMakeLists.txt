@@ -94,6 +94,14 @@ if(IMBRT_HOST_IMB)
   set(ram_budget_float 40960)   # measured 38,128 B (.data + .bss, weights in RAM)
   set(ram_budget_fixed 24576)   # measured 20,800 B
   set(stack_budget 3072)        # the static worst case plus a margin: bench/results/embedded-cost.md
+  # Constant time: the largest difference in instructions between two control
+  # steps of the mode script (any mode, any verdict), per CPU and number type;
+  # ctest fw_cost_*_step_spread (scripts/step_spread.py, QEMU -icount) fails
+  # above it. Measured values and the reasons for each bound: docs/embedded-cost.md.
+  set(step_spread_cortex-m4_float 559)
+  set(step_spread_cortex-m4_fixed 580)
+  set(step_spread_cortex-m3_float 107828)
+  set(step_spread_cortex-m3_fixed 3706)
   foreach(kind float fixed)
     imbrt_firmware(fw_cost_${kind} fw_cost.cpp ${gen}/blob_trained_${kind}.c)
     target_include_directories(fw_cost_${kind} PRIVATE ${gen})
@@ -106,6 +114,11 @@ if(IMBRT_HOST_IMB)
                      --ci ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/fw_cost_${kind}.dir
                      --ci ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/mps2_startup.dir
                      --root ^reset_handler$ --max ${stack_budget})
+    add_test(NAME fw_cost_${kind}_step_spread
+             COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/step_spread.py $<TARGET_FILE:fw_cost_${kind}>
+                     --machine ${IMBRT_QEMU_MACHINE} --cpu ${IMBRT_QEMU_CPU}
+                     --max-spread ${step_spread_${CMAKE_SYSTEM_PROCESSOR}_${kind}})
+    set_tests_properties(fw_cost_${kind}_step_spread PROPERTIES TIMEOUT 300)
   endforeach()
 
   # Instruction counts need QEMU's -icount: run by scripts/bench_embedded.sh, not ctest.
