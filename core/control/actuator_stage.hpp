@@ -27,15 +27,13 @@ struct ActuatorOutput {
 constexpr float clamp_to(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
 inline ActuatorOutput shape_command(const ActuatorConfig& cfg, float request, float previous) {
+  // Selects, not branches: the same work for a finite request and a NaN.
   ActuatorOutput out;
-  float v = request;
-  if (!std::isfinite(v)) {
-    out.sanitised = true;
-    v = std::isfinite(previous) ? previous : 0.0f;
-  }
+  const float prev = std::isfinite(previous) ? previous : 0.0f;
+  out.sanitised = !std::isfinite(request);
+  const float v = out.sanitised ? prev : request;
   const float ranged = clamp_to(v, -cfg.limit, cfg.limit);
   out.clamped = ranged != v;
-  const float prev = std::isfinite(previous) ? previous : 0.0f;
   const float limited = clamp_to(ranged, prev - cfg.max_delta, prev + cfg.max_delta);
   out.rate_limited = limited != ranged;
   out.command = clamp_to(limited, -cfg.limit, cfg.limit);

@@ -90,7 +90,7 @@ class ControlStepT {
                                           out.prediction, periods < 1 ? 1 : periods, now);
     out.verdict = checked.verdict;
     const bool good = checked.verdict == Verdict::good;
-    if (sample.present) health_.last_residual = checked.residual_max;
+    health_.last_residual = sample.present ? checked.residual_max : health_.last_residual;
 
     update_estimate(good, now_value, out.prediction);
     out.estimate = estimate_;
@@ -98,14 +98,13 @@ class ControlStepT {
     const Mode before = failsafe_.mode;
     failsafe_ = failsafe_update(cfg_.failsafe, failsafe_, envelope_inputs(good), now);
     out.mode = cfg_.failsafe_enabled ? failsafe_.mode : Mode::nominal;
-    if (cfg_.failsafe_enabled && out.mode != before) {
-      if (out.mode == Mode::fallback) count_up(health_.fallback_activations);
-      if (out.mode == Mode::safe_stop) count_up(health_.safe_stop_activations);
-    }
+    const bool changed = cfg_.failsafe_enabled & (out.mode != before);
+    count_if(health_.fallback_activations, changed & (out.mode == Mode::fallback));
+    count_if(health_.safe_stop_activations, changed & (out.mode == Mode::safe_stop));
 
     const float request = select_request(out.mode, good);
     const ActuatorOutput shaped = shape_command(cfg_.actuator, request, applied_);
-    if (shaped.sanitised) count_up(health_.commands_sanitised);
+    count_if(health_.commands_sanitised, shaped.sanitised);
     out.command = shaped.command;
     applied_before_ = applied_;
     applied_ = shaped.command;
@@ -174,31 +173,40 @@ class ControlStepT {
       in[kStateDim] = applied_history_[j];
       StateVector next{};
       ve_.forward(in, next);
-      if (static_cast<std::uint32_t>(j) < lag) x = next;
+      const bool moves = static_cast<std::uint32_t>(j) < lag;
+      for (int i = 0; i < kStateDim; ++i) x[i] = moves ? next[i] : x[i];
     }
-    bool finite = true;
-    for (float v : x) finite = finite && std::isfinite(v);
-    bool raw_finite = true;
-    for (float v : s.value) raw_finite = raw_finite && std::isfinite(v);
-    if (finite) return x;
-    if (s.present && raw_finite) count_up(health_.predictions_invalid);
-    return s.value;
+    const bool finite = all_finite(x);
+    count_if(health_.predictions_invalid, !finite & s.present & all_finite(s.value));
+    StateVector now_value;
+    for (int i = 0; i < kStateDim; ++i) now_value[i] = finite ? x[i] : s.value[i];
+    return now_value;
   }
 
-  void update_estimate(bool good, const StateVector& measured, StateVector prediction) {
-    bool prediction_finite = true;
-    for (float v : prediction) prediction_finite = prediction_finite && std::isfinite(v);
-    if (!prediction_finite) {
-      count_up(health_.predictions_invalid);
-      prediction = estimate_;
+  // `&`, not `&&`: no early exit on the first non-finite component.
+  static bool all_finite(const StateVector& v) {
+    bool finite = true;
+    for (float c : v) finite = finite & std::isfinite(c);
+    return finite;
+  }
+
+  // A good sample becomes the estimate; otherwise, once there is one, the
+  // prediction (or the last good sample, per MissingPolicy) replaces it;
+  // before the first good sample the initial state stays. Selects, not
+  // branches: the same work whatever the verdict.
+  void update_estimate(bool good, const StateVector& measured, const StateVector& prediction) {
+    const bool prediction_finite = all_finite(prediction);
+    count_if(health_.predictions_invalid, !prediction_finite);
+    const bool use_prediction = cfg_.missing == MissingPolicy::predict;
+    const bool replace = good | have_estimate_;
+    const StateVector& last_good = validator_.last_good();
+    for (int i = 0; i < kStateDim; ++i) {
+      const float predicted = prediction_finite ? prediction[i] : estimate_[i];
+      const float bridged = use_prediction ? predicted : last_good[i];
+      const float next = good ? measured[i] : bridged;
+      estimate_[i] = replace ? next : estimate_[i];
     }
-    if (good) {
-      estimate_ = measured;
-      have_estimate_ = true;
-      return;
-    }
-    if (!have_estimate_) return;  // nothing trustworthy yet: keep the initial state
-    estimate_ = cfg_.missing == MissingPolicy::predict ? prediction : validator_.last_good();
+    have_estimate_ = replace;
   }
 
   FailsafeInputs envelope_inputs(bool good) const {
@@ -229,8 +237,8 @@ class ControlStepT {
     blend_ = target > blend_ ? (blend_ + rate < target ? blend_ + rate : target)
                              : (blend_ - rate > target ? blend_ - rate : target);
     const float blended = (1.0f - blend_) * actor_out[0] + blend_ * fallback_out[0];
-    if (!good && cfg_.missing == MissingPolicy::zero_action) return 0.0f;
-    return mode == Mode::safe_stop ? brake : blended;
+    const float request = mode == Mode::safe_stop ? brake : blended;
+    return !good & (cfg_.missing == MissingPolicy::zero_action) ? 0.0f : request;
   }
 
   void record(const StepOutput& out) {

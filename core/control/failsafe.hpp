@@ -13,6 +13,7 @@
 //               controller takes over (Simplex)
 //   safe_stop — no good data for stop_horizon_ticks, or the state is beyond
 //               the plant's limits: brake the cart
+#include <array>
 #include <cstdint>
 
 #include "core/base/tick.hpp"
@@ -74,13 +75,15 @@ struct FailsafeState {
 };
 
 namespace failsafe_detail {
+// Arithmetic and selects rather than branches: the update does the same work
+// in every mode (docs/embedded-cost.md, "Constant time").
 constexpr std::uint16_t bump(std::uint16_t v, bool condition) {
-  if (!condition) return 0;
-  return v == 0xFFFFu ? v : static_cast<std::uint16_t>(v + 1);
+  return static_cast<std::uint16_t>((v + (v != 0xFFFFu)) * condition);
 }
 constexpr Mode more_severe(Mode a, Mode b) {
   return static_cast<std::uint8_t>(a) >= static_cast<std::uint8_t>(b) ? a : b;
 }
+constexpr Mode mode_if(bool condition, Mode m) { return condition ? m : Mode::nominal; }
 }  // namespace failsafe_detail
 
 // `start_tick` seeds last_good_tick so that a runtime that never sees a good
@@ -95,47 +98,38 @@ constexpr FailsafeState failsafe_update(const FailsafeConfig& cfg, const Failsaf
                                         const FailsafeInputs& in, Tick now) {
   using failsafe_detail::bump;
   using failsafe_detail::more_severe;
+  using failsafe_detail::mode_if;
   FailsafeState s = prev;
   s.good_streak = bump(prev.good_streak, in.sample_good);
   s.bad_streak = bump(prev.bad_streak, !in.sample_good);
   s.envelope_streak = bump(prev.envelope_streak, in.outside_envelope);
   s.limit_streak = bump(prev.limit_streak, in.beyond_limits);
-  s.settle_streak = bump(prev.settle_streak, in.inside_recovery && in.sample_good);
-  if (in.sample_good) {
-    s.last_good_tick = now;
-    s.had_good = true;
-  }
+  s.settle_streak = bump(prev.settle_streak, in.inside_recovery & in.sample_good);
+  s.last_good_tick = in.sample_good ? now : prev.last_good_tick;
+  s.had_good = prev.had_good | in.sample_good;
   const std::uint32_t since_good = elapsed_ticks(now, s.last_good_tick);
   const bool trusted = s.good_streak >= cfg.trust_samples;
 
   // Escalation: the most severe condition that holds wins; a mode is never
   // lowered by escalation, only by the explicit recovery rules below.
-  Mode target = Mode::nominal;
-  if (s.bad_streak >= cfg.bridge_debounce) target = Mode::bridging;
-  if (since_good > cfg.bridge_horizon_ticks || s.envelope_streak >= cfg.envelope_debounce)
-    target = Mode::fallback;
-  if (s.limit_streak >= cfg.limit_debounce) s.stop_latched = true;
-  if (since_good > cfg.stop_horizon_ticks || s.stop_latched) target = Mode::safe_stop;
+  s.stop_latched = prev.stop_latched | (s.limit_streak >= cfg.limit_debounce);
+  const Mode target = more_severe(
+      more_severe(mode_if(s.bad_streak >= cfg.bridge_debounce, Mode::bridging),
+                  mode_if((since_good > cfg.bridge_horizon_ticks) | (s.envelope_streak >= cfg.envelope_debounce),
+                          Mode::fallback)),
+      mode_if((since_good > cfg.stop_horizon_ticks) | s.stop_latched, Mode::safe_stop));
   Mode next = more_severe(prev.mode, target);
 
-  // Recovery: trust is restored slowly, one level of evidence per mode.
-  if (next == prev.mode && target < prev.mode) {
-    switch (prev.mode) {
-      case Mode::bridging:
-        if (trusted) next = Mode::nominal;
-        break;
-      case Mode::fallback:
-        if (trusted && s.settle_streak >= cfg.settle_steps) next = Mode::nominal;
-        break;
-      case Mode::safe_stop:
-        // A stop caused by the limits is latched; one caused by lost data
-        // hands back to the simple controller once the data is trusted again.
-        if (trusted) next = Mode::fallback;
-        break;
-      case Mode::nominal:
-        break;
-    }
-  }
+  // Recovery: trust is restored slowly, one level of evidence per mode:
+  // bridging → nominal once trusted; fallback → nominal once trusted and
+  // settled inside the recovery envelope; safe stop → fallback once trusted
+  // (a stop caused by the limits is latched: its target stays safe stop).
+  const bool settled = trusted & (s.settle_streak >= cfg.settle_steps);
+  const std::array<bool, kModeCount> may_lower{false, trusted, settled, trusted};
+  constexpr std::array<Mode, kModeCount> lowered_to{Mode::nominal, Mode::nominal, Mode::nominal, Mode::fallback};
+  const int from = static_cast<int>(prev.mode);
+  const bool recovering = (next == prev.mode) & (target < prev.mode) & may_lower[from];
+  next = recovering ? lowered_to[from] : next;
   s.mode = next;
   return s;
 }

@@ -29,5 +29,10 @@ struct HealthRecord {
 constexpr void count_up(std::uint32_t& c) {
   if (c != 0xFFFFFFFFu) ++c;
 }
+// count_up when `condition` holds, without a branch on it (the control step
+// does the same work whatever happened: docs/embedded-cost.md).
+constexpr void count_if(std::uint32_t& c, bool condition) {
+  c += static_cast<std::uint32_t>(condition & (c != 0xFFFFFFFFu));
+}
 
 }  // namespace imbrt

@@ -4,9 +4,9 @@
 // (a fixed number of components, no data-dependent loops). The first failing
 // check names the verdict, so the health record can count rejections by cause.
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 
 #include "core/control/sample.hpp"
 #include "core/base/tick.hpp"
@@ -83,31 +83,42 @@ class SampleValidatorT {
   // the rate, residual and drift checks, and the accepted state, use it; the
   // finite, range and frozen checks use what the sensor reported.
   // `beyond_history`: too old to be brought to now, so stale.
+  //
+  // Constant time: every check runs on every call, whether a sample arrived,
+  // is refused early or validation is off; the verdict and the memory updates
+  // are selected afterwards (docs/embedded-cost.md, "Constant time").
   Result check(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& value, bool beyond_history,
                const StateVector& prediction, std::uint32_t periods_since_good, Tick now) {
-    Result r;
-    if (!s.present) {
-      r.verdict = Verdict::missing;
-      return r;
-    }
-    const bool same_as_previous = have_previous_ && bit_equal(s.value, previous_);
-    identical_run_ = same_as_previous ? saturating_inc(identical_run_) : 1;
-    previous_ = s.value;
-    have_previous_ = true;
-    if (!cfg.enabled) {
-      r.verdict = Verdict::good;
-      accept(value);
-      return r;
-    }
+    const bool present = s.present;
+    const bool same_as_previous = have_previous_ & bit_equal(s.value, previous_);
+    const std::uint16_t run = same_as_previous ? saturating_inc(identical_run_) : std::uint16_t{1};
+    identical_run_ = present ? run : identical_run_;
+    for (int i = 0; i < kStateDim; ++i) previous_[i] = present ? s.value[i] : previous_[i];
+    have_previous_ = have_previous_ | present;
+
     StateVector drift = drift_;
-    r.verdict = beyond_history ? Verdict::stale
-                               : classify(cfg, s, value, prediction, periods_since_good, now, r.residual_max, drift);
-    if (r.verdict == Verdict::good) {
-      accept(value);
-      drift_ = drift;
-    } else {
-      drift_ = {};  // restart the sum from the next accepted sample
+    float residual_max = 0;
+    const std::uint32_t checks = classify(cfg, s, value, prediction, periods_since_good, now, residual_max, drift);
+    // One bit per failed check at the bit of its verdict; the lowest set bit
+    // names the verdict (the enumerators are in check order), none = good.
+    const std::uint32_t failed = static_cast<std::uint32_t>(!present) << bit(Verdict::missing) |
+                                 static_cast<std::uint32_t>(cfg.enabled) * checks |
+                                 static_cast<std::uint32_t>(cfg.enabled & beyond_history) << bit(Verdict::stale);
+    Result r;
+    r.verdict = verdict_of(failed);
+    // The residual counts only when the checks got that far.
+    const bool residual_computed = cfg.enabled & ((failed & kAgeOrFinite) == 0);
+    r.residual_max = residual_computed ? residual_max : 0.0f;
+
+    const bool good = r.verdict == Verdict::good;
+    const bool refused = present & !good;
+    const bool sum_on = good & cfg.enabled;
+    for (int i = 0; i < kStateDim; ++i) {
+      last_good_[i] = good ? value[i] : last_good_[i];
+      // A refusal restarts the sum from the next accepted sample.
+      drift_[i] = refused ? 0.0f : (sum_on ? drift[i] : drift_[i]);
     }
+    have_good_ = have_good_ | good;
     return r;
   }
 
@@ -116,49 +127,60 @@ class SampleValidatorT {
   void reset() { *this = SampleValidatorT{}; }
 
  private:
-  Verdict classify(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& value,
-                   const StateVector& prediction,
-                   std::uint32_t periods_since_good, Tick now, float& residual_max,
-                   StateVector& drift) const {
-    if (elapsed_ticks(now, s.stamp) > cfg.max_age_ticks) return Verdict::stale;
+  // Verdicts in the order the checks run (the first failure names the verdict).
+  static_assert(static_cast<int>(Verdict::good) == 0 && static_cast<int>(Verdict::missing) == 1 &&
+                    static_cast<int>(Verdict::stale) == 2 && static_cast<int>(Verdict::non_finite) == 3 &&
+                    static_cast<int>(Verdict::out_of_range) == 4 && static_cast<int>(Verdict::rate) == 5 &&
+                    static_cast<int>(Verdict::residual) == 6 && static_cast<int>(Verdict::frozen) == 7,
+                "verdict_of: enumerators in check order");
+  static constexpr int bit(Verdict v) { return static_cast<int>(v); }
+  static constexpr std::uint32_t kAgeOrFinite = 1u << bit(Verdict::missing) | 1u << bit(Verdict::stale) |
+                                                1u << bit(Verdict::non_finite);
+  static Verdict verdict_of(std::uint32_t failed) {
+    // Bit 8 stands for "none failed": countr_zero is then 8, and 8 & 7 = good.
+    return static_cast<Verdict>(std::countr_zero(failed | 1u << 8) & 7);
+  }
+
+  // Every check on every component, no early exit (`&` on bools: no
+  // short-circuit to branch on). Returns bit(v) set for each failed check v.
+  std::uint32_t classify(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& value,
+                         const StateVector& prediction, std::uint32_t periods_since_good, Tick now,
+                         float& residual_max, StateVector& drift) const {
+    const bool fresh = elapsed_ticks(now, s.stamp) <= cfg.max_age_ticks;
     bool finite = true, in_range = true, rate_ok = true, residual_ok = true;
     // Clamp the gap so that the widening factor stays bounded.
     const float gap = static_cast<float>(periods_since_good < 1000u ? periods_since_good : 1000u);
     const float widen = 1.0f + cfg.residual_growth * (gap > 1.0f ? gap - 1.0f : 0.0f);
     const bool consecutive = periods_since_good <= 1;
     for (int i = 0; i < kStateDim; ++i) {
-      finite = finite && std::isfinite(s.value[i]);
-      in_range = in_range && std::fabs(s.value[i]) <= cfg.range_abs[i];
+      finite = finite & std::isfinite(s.value[i]);
+      in_range = in_range & (std::fabs(s.value[i]) <= cfg.range_abs[i]);
       const float z = value[i];
-      if (have_good_) rate_ok = rate_ok && std::fabs(z - last_good_[i]) <= cfg.max_step[i] * gap;
+      rate_ok = rate_ok & (!have_good_ | (std::fabs(z - last_good_[i]) <= cfg.max_step[i] * gap));
       const float bound = cfg.residual_abs[i] * widen;
       const float ratio = std::fabs(z - prediction[i]) / bound;
       // NaN compares false: an unusable prediction does not reject a sample.
-      if (ratio > residual_max) residual_max = ratio;
-      residual_ok = residual_ok && !(ratio > 1.0f);
+      residual_max = ratio > residual_max ? ratio : residual_max;
+      residual_ok = residual_ok & !(ratio > 1.0f);
       // The sum only runs over consecutive samples: after a gap the
       // prediction has been dead-reckoned and its error is not the sensor's.
-      const float d = have_good_ && consecutive ? cfg.drift_decay * drift[i] + (z - prediction[i]) : 0.0f;
+      const float d = have_good_ & consecutive ? cfg.drift_decay * drift[i] + (z - prediction[i]) : 0.0f;
       drift[i] = std::isfinite(d) ? d : 0.0f;
-      residual_ok = residual_ok && !(std::fabs(drift[i]) > cfg.drift_abs[i]);
+      residual_ok = residual_ok & !(std::fabs(drift[i]) > cfg.drift_abs[i]);
     }
-    if (!finite) {
-      residual_max = 0;
-      return Verdict::non_finite;
-    }
-    if (!in_range) return Verdict::out_of_range;
-    if (!rate_ok) return Verdict::rate;
-    if (cfg.check_residual && have_good_ && !residual_ok) return Verdict::residual;
-    if (identical_run_ >= cfg.frozen_samples) return Verdict::frozen;
-    return Verdict::good;
+    return static_cast<std::uint32_t>(!fresh) << bit(Verdict::stale) |
+           static_cast<std::uint32_t>(!finite) << bit(Verdict::non_finite) |
+           static_cast<std::uint32_t>(!in_range) << bit(Verdict::out_of_range) |
+           static_cast<std::uint32_t>(!rate_ok) << bit(Verdict::rate) |
+           static_cast<std::uint32_t>(cfg.check_residual & have_good_ & !residual_ok) << bit(Verdict::residual) |
+           static_cast<std::uint32_t>(identical_run_ >= cfg.frozen_samples) << bit(Verdict::frozen);
   }
 
-  void accept(const StateVector& z) {
-    last_good_ = z;
-    have_good_ = true;
-  }
+  // Compares all the bits of every component (memcmp stops at the first difference).
   static bool bit_equal(const StateVector& a, const StateVector& b) {
-    return std::memcmp(a.data(), b.data(), sizeof(float) * kStateDim) == 0;
+    std::uint32_t differ = 0;
+    for (int i = 0; i < kStateDim; ++i) differ |= std::bit_cast<std::uint32_t>(a[i]) ^ std::bit_cast<std::uint32_t>(b[i]);
+    return differ == 0;
   }
   static std::uint16_t saturating_inc(std::uint16_t v) { return v == 0xFFFFu ? v : static_cast<std::uint16_t>(v + 1); }
 
