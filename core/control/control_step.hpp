@@ -1,9 +1,14 @@
 #pragma once
 // One control period: sensor sample in, actuator command out.
 //
-//   predict  (VE on the last estimate and the last APPLIED action; every cycle)
-//   bring the sample to now (latency: VE through the actions applied since its stamp)
-//   validate (finite, range, fresh, frozen, rate, VE residual)
+//   bring a late sample to the period before now (VE through the older
+//            actions of the history; nothing to do for a one-period history)
+//   validate a late sample there, against the previous step's estimate
+//   one VE pass with the last APPLIED action, from the late sample if it was
+//            accepted, else from the estimate: the prediction and the last
+//            step of the latency propagation in one evaluation
+//   validate a current sample against that prediction (both validations run
+//            every cycle; the one that applies is committed)
 //   estimate (the measurement, or per MissingPolicy the prediction / last good)
 //   failsafe (pure state machine, time passed in)
 //   control  (actor, fallback and brake all evaluated every cycle; the mode selects)
@@ -33,7 +38,7 @@ struct StepOutputT {
   Mode mode = Mode::nominal;
   Verdict verdict = Verdict::missing;
   typename Plant::State estimate{};
-  typename Plant::State prediction{};
+  typename Plant::State prediction{};  // the step's one VE pass: from the previous estimate, or from an accepted late sample
 };
 
 // Plant is a plant profile (core/plants/<plant>/profile.hpp).
@@ -52,10 +57,10 @@ class ControlStepT {
   static_assert(Plant::kMaxLagPeriods >= 0, "latency history: whole periods, ≥ 0");
 
  public:
-  // VE evaluations in every step: one prediction plus the latency history's
-  // length (bring_to_now always runs all of them).
+  // VE evaluations in every step: the propagation through all but the newest
+  // action of the history (always run), then the one pass.
   static constexpr int kLagHistory = Plant::kMaxLagPeriods;
-  static constexpr int kVeEvaluationsPerStep = 1 + kLagHistory;
+  static constexpr int kVeEvaluationsPerStep = kLagHistory > 1 ? kLagHistory : 1;
 
   ControlStepT(const Actor& actor, const Ve& ve, const Fallback& fallback, const ControlConfig& cfg)
       : actor_(actor), ve_(ve), fallback_(fallback), cfg_(cfg) {}
@@ -80,19 +85,39 @@ class ControlStepT {
     if (!started_) reset(now);
     StepOutput out;
     remember_applied();
-    out.prediction = predict();
-    const StateVector now_value = bring_to_now(sample, now);
-
+    const std::uint32_t lag = lag_periods(sample, now);
+    const bool beyond = sample.present & (lag > static_cast<std::uint32_t>(kLagHistory));
+    const bool late = sample.present & (lag >= 1) & !beyond;
     const std::uint32_t since_good = elapsed_ticks(now, failsafe_.last_good_tick);
     const std::uint32_t periods =
         (since_good + cfg_.period_ticks / 2) / (cfg_.period_ticks == 0 ? 1 : cfg_.period_ticks);
-    const auto checked = validator_.check(cfg_.validator, sample, now_value, lag_beyond_history(sample, now),
-                                          out.prediction, periods < 1 ? 1 : periods, now);
+    const std::uint32_t gap = periods < 1 ? 1 : periods;
+
+    // A late sample is judged one period before now, against the estimate
+    // for that period (the previous step's); the one pass then starts from
+    // it if it was accepted. A current sample is judged against the pass
+    // from the estimate. Both judgements run every cycle.
+    const StateVector before_now = bring_to_previous_period(sample, lag);
+    const auto late_check = validator_.evaluate(cfg_.validator, sample, before_now, beyond, estimate_, gap, now);
+    const bool from_sample = late & (late_check.result.verdict == Verdict::good);
+    StateVector start;
+    for (int i = 0; i < kStateDim; ++i) start[i] = from_sample ? before_now[i] : estimate_[i];
+    out.prediction = ve_pass(start);
+    const auto current_check =
+        validator_.evaluate(cfg_.validator, sample, sample.value, beyond, out.prediction, gap, now);
+    const auto& judged = late ? late_check : current_check;
+    const StateVector& judged_value = late ? before_now : sample.value;
+    const auto checked = validator_.commit(cfg_.validator, sample, judged_value, judged);
     out.verdict = checked.verdict;
     const bool good = checked.verdict == Verdict::good;
     health_.last_residual = sample.present ? checked.residual_max : health_.last_residual;
 
-    update_estimate(good, now_value, out.prediction);
+    // A late sample enters the estimate brought to now (the pass); should
+    // the VE fail on it, as reported.
+    const bool pass_finite = all_finite(out.prediction);
+    StateVector measured;
+    for (int i = 0; i < kStateDim; ++i) measured[i] = late & pass_finite ? out.prediction[i] : sample.value[i];
+    update_estimate(good, measured, out.prediction);
     out.estimate = estimate_;
 
     const Mode before = failsafe_.mode;
@@ -133,9 +158,10 @@ class ControlStepT {
   const ControlConfig& config() const { return cfg_; }
 
  private:
-  StateVector predict() const {
+  // The VE one period ahead from `state` with the last applied action.
+  StateVector ve_pass(const StateVector& state) const {
     std::array<float, kStateDim + 1> in{};
-    for (int i = 0; i < kStateDim; ++i) in[i] = estimate_[i];
+    for (int i = 0; i < kStateDim; ++i) in[i] = state[i];
     in[kStateDim] = applied_;
     StateVector next{};
     ve_.forward(in, next);
@@ -155,19 +181,14 @@ class ControlStepT {
     if (!cfg_.compensate_latency) return 0;
     return elapsed_ticks(now, s.stamp) / (cfg_.period_ticks == 0 ? 1 : cfg_.period_ticks);
   }
-  // Older than the history can bring to now: late, whatever max_age says.
-  bool lag_beyond_history(const SensorSample& s, Tick now) const {
-    return s.present && lag_periods(s, now) > static_cast<std::uint32_t>(kLagHistory);
-  }
-
-  // The sample propagated from its stamp to now: the VE steps it through the
-  // actions applied in the `lag` periods since, oldest first. Always
-  // kLagHistory VE evaluations (only the last `lag` of them move the state),
-  // so the work per step is constant. A non-finite result keeps the raw sample.
-  StateVector bring_to_now(const SensorSample& s, Tick now) {
-    const std::uint32_t lag = lag_periods(s, now);
+  // The sample propagated from its stamp to one period before now: the VE
+  // steps it through the actions applied in the `lag` − 1 periods before the
+  // last one, oldest first. Always kLagHistory − 1 VE evaluations (only the
+  // last `lag` − 1 of them move the state), so the work per step is constant.
+  // A non-finite result keeps the raw sample.
+  StateVector bring_to_previous_period(const SensorSample& s, std::uint32_t lag) {
     StateVector x = s.value;
-    for (int j = kLagHistory - 1; j >= 0; --j) {
+    for (int j = kLagHistory - 1; j >= 1; --j) {
       std::array<float, kStateDim + 1> in{};
       for (int i = 0; i < kStateDim; ++i) in[i] = x[i];
       in[kStateDim] = applied_history_[j];
@@ -176,11 +197,15 @@ class ControlStepT {
       const bool moves = static_cast<std::uint32_t>(j) < lag;
       for (int i = 0; i < kStateDim; ++i) x[i] = moves ? next[i] : x[i];
     }
-    const bool finite = all_finite(x);
-    count_if(health_.predictions_invalid, !finite & s.present & all_finite(s.value));
-    StateVector now_value;
-    for (int i = 0; i < kStateDim; ++i) now_value[i] = finite ? x[i] : s.value[i];
-    return now_value;
+    if constexpr (kLagHistory <= 1) {
+      return x;
+    } else {
+      const bool finite = all_finite(x);
+      count_if(health_.predictions_invalid, !finite & s.present & all_finite(s.value));
+      StateVector propagated;
+      for (int i = 0; i < kStateDim; ++i) propagated[i] = finite ? x[i] : s.value[i];
+      return propagated;
+    }
   }
 
   // `&`, not `&&`: no early exit on the first non-finite component.

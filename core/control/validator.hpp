@@ -89,37 +89,56 @@ class SampleValidatorT {
   // are selected afterwards (docs/embedded-cost.md, "Constant time").
   Result check(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& value, bool beyond_history,
                const StateVector& prediction, std::uint32_t periods_since_good, Tick now) {
+    return commit(cfg, s, value, evaluate(cfg, s, value, beyond_history, prediction, periods_since_good, now));
+  }
+
+  // check() in two halves: what it would decide, without touching the memory,
+  // and the memory update for one such decision. The control step evaluates
+  // a sample against two references and commits the one that applies.
+  struct Evaluation {
+    Result result;
+    StateVector drift{};
+    std::uint16_t identical_run = 0;
+  };
+  Evaluation evaluate(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& value,
+                      bool beyond_history, const StateVector& prediction, std::uint32_t periods_since_good,
+                      Tick now) const {
     const bool present = s.present;
+    Evaluation e;
     const bool same_as_previous = have_previous_ & bit_equal(s.value, previous_);
     const std::uint16_t run = same_as_previous ? saturating_inc(identical_run_) : std::uint16_t{1};
-    identical_run_ = present ? run : identical_run_;
-    for (int i = 0; i < kStateDim; ++i) previous_[i] = present ? s.value[i] : previous_[i];
-    have_previous_ = have_previous_ | present;
-
-    StateVector drift = drift_;
+    e.identical_run = present ? run : identical_run_;
+    e.drift = drift_;
     float residual_max = 0;
-    const std::uint32_t checks = classify(cfg, s, value, prediction, periods_since_good, now, residual_max, drift);
+    const std::uint32_t checks =
+        classify(cfg, s, value, prediction, periods_since_good, now, e.identical_run, residual_max, e.drift);
     // One bit per failed check at the bit of its verdict; the lowest set bit
     // names the verdict (the enumerators are in check order), none = good.
     const std::uint32_t failed = static_cast<std::uint32_t>(!present) << bit(Verdict::missing) |
                                  static_cast<std::uint32_t>(cfg.enabled) * checks |
                                  static_cast<std::uint32_t>(cfg.enabled & beyond_history) << bit(Verdict::stale);
-    Result r;
-    r.verdict = verdict_of(failed);
+    e.result.verdict = verdict_of(failed);
     // The residual counts only when the checks got that far.
     const bool residual_computed = cfg.enabled & ((failed & kAgeOrFinite) == 0);
-    r.residual_max = residual_computed ? residual_max : 0.0f;
-
-    const bool good = r.verdict == Verdict::good;
+    e.result.residual_max = residual_computed ? residual_max : 0.0f;
+    return e;
+  }
+  // `value` as given to evaluate(): the state accepted if the verdict is good.
+  Result commit(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& value, const Evaluation& e) {
+    const bool present = s.present;
+    identical_run_ = e.identical_run;
+    have_previous_ = have_previous_ | present;
+    const bool good = e.result.verdict == Verdict::good;
     const bool refused = present & !good;
     const bool sum_on = good & cfg.enabled;
     for (int i = 0; i < kStateDim; ++i) {
+      previous_[i] = present ? s.value[i] : previous_[i];
       last_good_[i] = good ? value[i] : last_good_[i];
       // A refusal restarts the sum from the next accepted sample.
-      drift_[i] = refused ? 0.0f : (sum_on ? drift[i] : drift_[i]);
+      drift_[i] = refused ? 0.0f : (sum_on ? e.drift[i] : drift_[i]);
     }
     have_good_ = have_good_ | good;
-    return r;
+    return e.result;
   }
 
   bool has_good() const { return have_good_; }
@@ -145,7 +164,7 @@ class SampleValidatorT {
   // short-circuit to branch on). Returns bit(v) set for each failed check v.
   std::uint32_t classify(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& value,
                          const StateVector& prediction, std::uint32_t periods_since_good, Tick now,
-                         float& residual_max, StateVector& drift) const {
+                         std::uint16_t identical_run, float& residual_max, StateVector& drift) const {
     const bool fresh = elapsed_ticks(now, s.stamp) <= cfg.max_age_ticks;
     bool finite = true, in_range = true, rate_ok = true, residual_ok = true;
     // Clamp the gap so that the widening factor stays bounded.
@@ -173,7 +192,7 @@ class SampleValidatorT {
            static_cast<std::uint32_t>(!in_range) << bit(Verdict::out_of_range) |
            static_cast<std::uint32_t>(!rate_ok) << bit(Verdict::rate) |
            static_cast<std::uint32_t>(cfg.check_residual & have_good_ & !residual_ok) << bit(Verdict::residual) |
-           static_cast<std::uint32_t>(identical_run_ >= cfg.frozen_samples) << bit(Verdict::frozen);
+           static_cast<std::uint32_t>(identical_run >= cfg.frozen_samples) << bit(Verdict::frozen);
   }
 
   // Compares all the bits of every component (memcmp stops at the first difference).

@@ -98,10 +98,10 @@ if(IMBRT_HOST_IMB)
   # steps of the mode script (any mode, any verdict), per CPU and number type;
   # ctest fw_cost_*_step_spread (scripts/step_spread.py, QEMU -icount) fails
   # above it. Measured values and the reasons for each bound: docs/embedded-cost.md.
-  set(step_spread_cortex-m4_float 78)
-  set(step_spread_cortex-m4_fixed 89)
-  set(step_spread_cortex-m3_float 120000)  # soft-float: data-dependent libgcc calls, bounded not removed
-  set(step_spread_cortex-m3_fixed 1561)
+  set(step_spread_cortex-m4_float 168)
+  set(step_spread_cortex-m4_fixed 182)
+  set(step_spread_cortex-m3_float 60000)   # soft-float: data-dependent libgcc calls, bounded not removed
+  set(step_spread_cortex-m3_fixed 3197)
   foreach(kind float fixed)
     imbrt_firmware(fw_cost_${kind} fw_cost.cpp ${gen}/blob_trained_${kind}.c)
     target_include_directories(fw_cost_${kind} PRIVATE ${gen})

@@ -160,7 +160,10 @@ TEST(Latency, VeWorkPerStepIsTheSameWhateverTheLag) {
   DelayedLoop<LongLagProfile> loop(Strategy::ve_bridging);
   // Fresh, every lag in the history, missing, beyond the history (stale).
   ASSERT_TRUE(loop.run(60, [](int k) { return k % 10 == 9 ? -1 : k % 5; }));
-  static_assert(DelayedLoop<LongLagProfile>::Step::kVeEvaluationsPerStep == 1 + LongLagProfile::kMaxLagPeriods);
+  // Propagation through the older actions of the history, then one pass that
+  // is both the prediction and the last propagation step.
+  static_assert(DelayedLoop<LongLagProfile>::Step::kVeEvaluationsPerStep == LongLagProfile::kMaxLagPeriods);
+  static_assert(DelayedLoop<cartpole::Profile>::Step::kVeEvaluationsPerStep == 1);
   for (std::size_t k = 0; k < loop.evaluations_per_step.size(); ++k)
     EXPECT_EQ(loop.evaluations_per_step[k], DelayedLoop<LongLagProfile>::Step::kVeEvaluationsPerStep) << k;
   EXPECT_GT(loop.step.health().verdicts[static_cast<int>(Verdict::stale)], 0u);
