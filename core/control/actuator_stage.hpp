@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/base/choose.hpp"
+
 namespace imbrt {
 
 struct ActuatorConfig {
@@ -24,14 +26,15 @@ struct ActuatorOutput {
   bool rate_limited = false;
 };
 
-constexpr float clamp_to(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
+// Without a branch on the data (the control step's constant time).
+inline float clamp_to(float v, float lo, float hi) { return choose(v < lo, lo, choose(v > hi, hi, v)); }
 
 inline ActuatorOutput shape_command(const ActuatorConfig& cfg, float request, float previous) {
   // Selects, not branches: the same work for a finite request and a NaN.
   ActuatorOutput out;
-  const float prev = std::isfinite(previous) ? previous : 0.0f;
+  const float prev = choose(std::isfinite(previous), previous, 0.0f);
   out.sanitised = !std::isfinite(request);
-  const float v = out.sanitised ? prev : request;
+  const float v = choose(out.sanitised, prev, request);
   const float ranged = clamp_to(v, -cfg.limit, cfg.limit);
   out.clamped = ranged != v;
   const float limited = clamp_to(ranged, prev - cfg.max_delta, prev + cfg.max_delta);

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/base/choose.hpp"
 #include "core/control/actuator_stage.hpp"
 #include "core/control/control_config.hpp"
 #include "core/control/failsafe.hpp"
@@ -100,9 +101,7 @@ class ControlStepT {
     const StateVector before_now = bring_to_previous_period(sample, lag);
     const auto late_check = validator_.evaluate(cfg_.validator, sample, before_now, beyond, estimate_, gap, now);
     const bool from_sample = late & (late_check.result.verdict == Verdict::good);
-    StateVector start;
-    for (int i = 0; i < kStateDim; ++i) start[i] = from_sample ? before_now[i] : estimate_[i];
-    out.prediction = ve_pass(start);
+    out.prediction = ve_pass(choose(from_sample, before_now, estimate_));
     const auto current_check =
         validator_.evaluate(cfg_.validator, sample, sample.value, beyond, out.prediction, gap, now);
     const auto& judged = late ? late_check : current_check;
@@ -110,14 +109,12 @@ class ControlStepT {
     const auto checked = validator_.commit(cfg_.validator, sample, judged_value, judged);
     out.verdict = checked.verdict;
     const bool good = checked.verdict == Verdict::good;
-    health_.last_residual = sample.present ? checked.residual_max : health_.last_residual;
+    health_.last_residual = choose(sample.present, checked.residual_max, health_.last_residual);
 
     // A late sample enters the estimate brought to now (the pass); should
     // the VE fail on it, as reported.
     const bool pass_finite = all_finite(out.prediction);
-    StateVector measured;
-    for (int i = 0; i < kStateDim; ++i) measured[i] = late & pass_finite ? out.prediction[i] : sample.value[i];
-    update_estimate(good, measured, out.prediction);
+    update_estimate(good, choose(late & pass_finite, out.prediction, sample.value), out.prediction);
     out.estimate = estimate_;
 
     const Mode before = failsafe_.mode;
@@ -195,16 +192,14 @@ class ControlStepT {
       StateVector next{};
       ve_.forward(in, next);
       const bool moves = static_cast<std::uint32_t>(j) < lag;
-      for (int i = 0; i < kStateDim; ++i) x[i] = moves ? next[i] : x[i];
+      x = choose(moves, next, x);
     }
     if constexpr (kLagHistory <= 1) {
       return x;
     } else {
       const bool finite = all_finite(x);
       count_if(health_.predictions_invalid, !finite & s.present & all_finite(s.value));
-      StateVector propagated;
-      for (int i = 0; i < kStateDim; ++i) propagated[i] = finite ? x[i] : s.value[i];
-      return propagated;
+      return choose(finite, x, s.value);
     }
   }
 
@@ -226,10 +221,9 @@ class ControlStepT {
     const bool replace = good | have_estimate_;
     const StateVector& last_good = validator_.last_good();
     for (int i = 0; i < kStateDim; ++i) {
-      const float predicted = prediction_finite ? prediction[i] : estimate_[i];
-      const float bridged = use_prediction ? predicted : last_good[i];
-      const float next = good ? measured[i] : bridged;
-      estimate_[i] = replace ? next : estimate_[i];
+      const float predicted = choose(prediction_finite, prediction[i], estimate_[i]);
+      const float bridged = choose(use_prediction, predicted, last_good[i]);
+      estimate_[i] = choose(replace, choose(good, measured[i], bridged), estimate_[i]);
     }
     have_estimate_ = replace;
   }
@@ -241,13 +235,14 @@ class ControlStepT {
     bool outside = false, beyond = false, inside = true;
     for (int i = 0; i < kStateDim; ++i) {
       const float a = std::fabs(estimate_[i]);
-      outside = outside || !(a <= e.guard_abs[i]);  // NaN counts as outside
-      beyond = beyond || !(a <= e.limit_abs[i]);
-      inside = inside && a < e.recovery_abs[i];
+      // `|`, `&`: every component compared, no early exit.
+      outside = outside | !(a <= e.guard_abs[i]);  // NaN counts as outside
+      beyond = beyond | !(a <= e.limit_abs[i]);
+      inside = inside & (a < e.recovery_abs[i]);
     }
-    in.outside_envelope = have_estimate_ && outside;
-    in.beyond_limits = have_estimate_ && beyond;
-    in.inside_recovery = have_estimate_ && inside;
+    in.outside_envelope = have_estimate_ & outside;
+    in.beyond_limits = have_estimate_ & beyond;
+    in.inside_recovery = have_estimate_ & inside;
     return in;
   }
 
@@ -259,11 +254,12 @@ class ControlStepT {
     // Weight of the fallback, moved one step towards the active controller.
     const float target = mode == Mode::fallback || mode == Mode::safe_stop ? 1.0f : 0.0f;
     const float rate = 1.0f / static_cast<float>(cfg_.handover_steps < 1 ? 1 : cfg_.handover_steps);
-    blend_ = target > blend_ ? (blend_ + rate < target ? blend_ + rate : target)
-                             : (blend_ - rate > target ? blend_ - rate : target);
+    const float up = choose(blend_ + rate < target, blend_ + rate, target);
+    const float down = choose(blend_ - rate > target, blend_ - rate, target);
+    blend_ = choose(target > blend_, up, down);
     const float blended = (1.0f - blend_) * actor_out[0] + blend_ * fallback_out[0];
-    const float request = mode == Mode::safe_stop ? brake : blended;
-    return !good & (cfg_.missing == MissingPolicy::zero_action) ? 0.0f : request;
+    const float request = choose(mode == Mode::safe_stop, brake, blended);
+    return choose(!good & (cfg_.missing == MissingPolicy::zero_action), 0.0f, request);
   }
 
   void record(const StepOutput& out) {

@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 
+#include "core/base/choose.hpp"
 #include "core/base/tick.hpp"
 
 namespace imbrt {
@@ -81,9 +82,12 @@ constexpr std::uint16_t bump(std::uint16_t v, bool condition) {
   return static_cast<std::uint16_t>((v + (v != 0xFFFFu)) * condition);
 }
 constexpr Mode more_severe(Mode a, Mode b) {
-  return static_cast<std::uint8_t>(a) >= static_cast<std::uint8_t>(b) ? a : b;
+  const auto ua = static_cast<std::uint8_t>(a), ub = static_cast<std::uint8_t>(b);
+  return static_cast<Mode>(choose_bits(ua >= ub, ua, ub));
 }
-constexpr Mode mode_if(bool condition, Mode m) { return condition ? m : Mode::nominal; }
+constexpr Mode mode_if(bool condition, Mode m) {
+  return static_cast<Mode>(choose_bits(condition, static_cast<std::uint8_t>(m), 0u));
+}
 }  // namespace failsafe_detail
 
 // `start_tick` seeds last_good_tick so that a runtime that never sees a good
@@ -105,7 +109,7 @@ constexpr FailsafeState failsafe_update(const FailsafeConfig& cfg, const Failsaf
   s.envelope_streak = bump(prev.envelope_streak, in.outside_envelope);
   s.limit_streak = bump(prev.limit_streak, in.beyond_limits);
   s.settle_streak = bump(prev.settle_streak, in.inside_recovery & in.sample_good);
-  s.last_good_tick = in.sample_good ? now : prev.last_good_tick;
+  s.last_good_tick = choose_bits(in.sample_good, now, prev.last_good_tick);
   s.had_good = prev.had_good | in.sample_good;
   const std::uint32_t since_good = elapsed_ticks(now, s.last_good_tick);
   const bool trusted = s.good_streak >= cfg.trust_samples;
@@ -129,7 +133,8 @@ constexpr FailsafeState failsafe_update(const FailsafeConfig& cfg, const Failsaf
   constexpr std::array<Mode, kModeCount> lowered_to{Mode::nominal, Mode::nominal, Mode::nominal, Mode::fallback};
   const int from = static_cast<int>(prev.mode);
   const bool recovering = (next == prev.mode) & (target < prev.mode) & may_lower[from];
-  next = recovering ? lowered_to[from] : next;
+  next = static_cast<Mode>(choose_bits(recovering, static_cast<std::uint8_t>(lowered_to[from]),
+                                       static_cast<std::uint8_t>(next)));
   s.mode = next;
   return s;
 }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/base/choose.hpp"
 #include "core/control/sample.hpp"
 #include "core/base/tick.hpp"
 
@@ -106,8 +107,8 @@ class SampleValidatorT {
     const bool present = s.present;
     Evaluation e;
     const bool same_as_previous = have_previous_ & bit_equal(s.value, previous_);
-    const std::uint16_t run = same_as_previous ? saturating_inc(identical_run_) : std::uint16_t{1};
-    e.identical_run = present ? run : identical_run_;
+    const std::uint32_t run = choose_bits(same_as_previous, saturating_inc(identical_run_), 1u);
+    e.identical_run = static_cast<std::uint16_t>(choose_bits(present, run, identical_run_));
     e.drift = drift_;
     float residual_max = 0;
     const std::uint32_t checks =
@@ -120,7 +121,7 @@ class SampleValidatorT {
     e.result.verdict = verdict_of(failed);
     // The residual counts only when the checks got that far.
     const bool residual_computed = cfg.enabled & ((failed & kAgeOrFinite) == 0);
-    e.result.residual_max = residual_computed ? residual_max : 0.0f;
+    e.result.residual_max = choose(residual_computed, residual_max, 0.0f);
     return e;
   }
   // `value` as given to evaluate(): the state accepted if the verdict is good.
@@ -132,10 +133,10 @@ class SampleValidatorT {
     const bool refused = present & !good;
     const bool sum_on = good & cfg.enabled;
     for (int i = 0; i < kStateDim; ++i) {
-      previous_[i] = present ? s.value[i] : previous_[i];
-      last_good_[i] = good ? value[i] : last_good_[i];
+      previous_[i] = choose(present, s.value[i], previous_[i]);
+      last_good_[i] = choose(good, value[i], last_good_[i]);
       // A refusal restarts the sum from the next accepted sample.
-      drift_[i] = refused ? 0.0f : (sum_on ? e.drift[i] : drift_[i]);
+      drift_[i] = choose(refused, 0.0f, choose(sum_on, e.drift[i], drift_[i]));
     }
     have_good_ = have_good_ | good;
     return e.result;
@@ -179,12 +180,12 @@ class SampleValidatorT {
       const float bound = cfg.residual_abs[i] * widen;
       const float ratio = std::fabs(z - prediction[i]) / bound;
       // NaN compares false: an unusable prediction does not reject a sample.
-      residual_max = ratio > residual_max ? ratio : residual_max;
+      residual_max = choose(ratio > residual_max, ratio, residual_max);
       residual_ok = residual_ok & !(ratio > 1.0f);
       // The sum only runs over consecutive samples: after a gap the
       // prediction has been dead-reckoned and its error is not the sensor's.
-      const float d = have_good_ & consecutive ? cfg.drift_decay * drift[i] + (z - prediction[i]) : 0.0f;
-      drift[i] = std::isfinite(d) ? d : 0.0f;
+      const float d = choose(have_good_ & consecutive, cfg.drift_decay * drift[i] + (z - prediction[i]), 0.0f);
+      drift[i] = choose(std::isfinite(d), d, 0.0f);
       residual_ok = residual_ok & !(std::fabs(drift[i]) > cfg.drift_abs[i]);
     }
     return static_cast<std::uint32_t>(!fresh) << bit(Verdict::stale) |
@@ -201,7 +202,7 @@ class SampleValidatorT {
     for (int i = 0; i < kStateDim; ++i) differ |= std::bit_cast<std::uint32_t>(a[i]) ^ std::bit_cast<std::uint32_t>(b[i]);
     return differ == 0;
   }
-  static std::uint16_t saturating_inc(std::uint16_t v) { return v == 0xFFFFu ? v : static_cast<std::uint16_t>(v + 1); }
+  static std::uint32_t saturating_inc(std::uint16_t v) { return v + static_cast<std::uint32_t>(v != 0xFFFFu); }
 
   StateVector last_good_{};
   StateVector previous_{};

@@ -97,11 +97,16 @@ if(IMBRT_HOST_IMB)
   # Constant time: the largest difference in instructions between two control
   # steps of the mode script (any mode, any verdict), per CPU and number type;
   # ctest fw_cost_*_step_spread (scripts/step_spread.py, QEMU -icount) fails
-  # above it. Measured values and the reasons for each bound: docs/embedded-cost.md.
-  set(step_spread_cortex-m4_float 168)
-  set(step_spread_cortex-m4_fixed 182)
-  set(step_spread_cortex-m3_float 60000)   # soft-float: data-dependent libgcc calls, bounded not removed
-  set(step_spread_cortex-m3_fixed 3197)
+  # above it. On the M4 the bound is what is left, measured: the actor's output
+  # tanh in core/nn (Eigen's clamp for float, tanh_q15's table edges for
+  # Fixed16). The M3 has no FPU: every float operation is a libgcc call whose
+  # cost depends on the operands (the whole step for float, the control logic
+  # for Fixed16), so there the bound is the measured spread plus ~15 %.
+  # Measured values: bench/results/embedded-cost.md; docs/embedded-cost.md.
+  set(step_spread_cortex-m4_float 5)
+  set(step_spread_cortex-m4_fixed 20)
+  set(step_spread_cortex-m3_float 60000)
+  set(step_spread_cortex-m3_fixed 2500)
   foreach(kind float fixed)
     imbrt_firmware(fw_cost_${kind} fw_cost.cpp ${gen}/blob_trained_${kind}.c)
     target_include_directories(fw_cost_${kind} PRIVATE ${gen})
