@@ -54,6 +54,43 @@ def weights(elf):
     return flash, ram, harness
 
 
+# Flash by part, first match wins (demangled names). "harness" is fw_cost.cpp's
+# measurement code and its tables; "loader" validates the blob and copies the
+# weights; "runtime" is the control step with its networks' code and set-up.
+PARTS = (("weights", r"^blob_trained_(float|fixed)$"),
+         ("harness", r"^main$|^\(anonymous namespace\)::(write_kv|kScript|make_sample|run|measure_baseline|spans)\b|"
+                     r"^CSWTCH|^mps2::write"),
+         ("static init of the network objects", r"^_GLOBAL__sub_I_"),
+         ("startup", r"^vector_table$|^reset_handler$|fault_handler|^_init$|^_fini$|^mps2::"),
+         ("loader", r"load_networks|^imbrt::blob::|validate_blob|find_network|commit_network|commit_layer|check_layer|"
+                    r"kCrc32NibbleTable|crc32|load_cartpole|load_network"),
+         ("runtime", r"configure_runtime|imbrt::|Eigen::"),
+         ("C library and libgcc", r"."))
+RAM_START = 0x20000000
+
+
+def flash_parts(elf, flash_bytes):
+    """Bytes of flash per part: every byte in a sized symbol counted once
+    (libgcc's aliases overlap), .data's load image by its RAM symbols; what no
+    symbol covers (alignment, unnamed constants) is "unattributed"."""
+    syms = []
+    for line in run(["arm-none-eabi-nm", "-S", "-C", "-n", elf]).splitlines():
+        parts = line.split(maxsplit=3)
+        if len(parts) == 4 and parts[2] in "tTwWrRvVdD":
+            addr, size, kind, name = int(parts[0], 16), int(parts[1], 16), parts[2], parts[3]
+            if addr < RAM_START or kind in "dD":
+                syms.append((addr, size, name))
+    out, end = {}, 0
+    for addr, size, name in sorted(syms, key=lambda x: (x[0], -x[1])):
+        covered = max(0, min(addr + size, end) - addr) if addr < RAM_START else 0
+        part = next(p for p, rx in PARTS if re.search(rx, name))
+        out[part] = out.get(part, 0) + size - covered
+        if addr < RAM_START:
+            end = max(end, addr + size)
+    out["unattributed"] = flash_bytes - sum(out.values())
+    return out
+
+
 def largest_code(elf, count):
     """The `count` largest functions (demangled, template arguments cut; one
     name per address, the blob left out), bytes."""
@@ -62,7 +99,7 @@ def largest_code(elf, count):
         parts = line.split(maxsplit=3)
         if len(parts) == 4 and parts[2] in "tT" and parts[0] not in seen and not parts[3].startswith("blob_"):
             seen.add(parts[0])
-            rows.append((stack_worst_case.short(parts[3]), int(parts[1], 16)))
+            rows.append((stack_worst_case.short(parts[3].split(" [clone")[0]), int(parts[1], 16)))
     return rows[:count]
 
 
@@ -111,11 +148,19 @@ def main():
                 sys.exit(f"cost: {core} {kind}: stack measured {measured} B exceeds the static worst case {worst} B")
             img = dict(core=core, kind=kind, sec=sec, flash=flash, ram_static=ram_static, w_flash=w_flash,
                        w_ram=w_ram, h_ram=h_ram, largest=largest_code(elf, 6), head=head, steps=steps, static=static, measured=measured)
+            img["parts"] = flash_parts(elf, flash)
             images.append(img)
-            add = lambda metric, value, unit: rows.append((core, kind, metric, value, unit))
+            img["rows"] = []
+            def add(metric, value, unit, core=core, kind=kind, img=img):
+                rows.append((core, kind, metric, value, unit))
+                img["rows"].append((core, kind, metric, value, unit))
             for s, v in sorted(sec.items()):
                 add(f"section{s}", v, "bytes")
             add("flash_total", flash, "bytes")
+            for part, size in img["parts"].items():
+                add(f"flash_part[{part}]", size, "bytes")
+            add("flash_excluding_weights_and_harness",
+                flash - img["parts"].get("weights", 0) - img["parts"].get("harness", 0), "bytes")
             add("flash_weights", w_flash, "bytes")
             add("flash_excluding_weights", flash - w_flash, "bytes")
             add("ram_static_total", ram_static, "bytes")
@@ -131,6 +176,13 @@ def main():
                         key = f"step_instructions[{m}/{v}]"
                         add(key + "_min", instructions(lo, head["baseline_ticks"]), "instructions")
                         add(key + "_max", instructions(hi, head["baseline_ticks"]), "instructions")
+            # Over every (mode, verdict) pair reached, as scripts/step_spread.py checks it.
+            counts = [instructions(c, head["baseline_ticks"]) for _, lo, hi in steps.values() for c in (lo, hi)]
+            add("step_instructions_min", min(counts), "instructions")
+            add("step_instructions_max", max(counts), "instructions")
+            add("step_instructions_spread", max(counts) - min(counts), "instructions")
+            add("step_macs", MACS, "MACs")
+            add("step_instructions_per_mac", f"{max(counts) / MACS:.2f}", "instructions")
     write(root, rows, images, commit, dirty, host_cpu, qemu)
 
 
@@ -172,6 +224,15 @@ def write(root, rows, images, commit, dirty, host_cpu, qemu):
            "harness's semihosting output; the harness's RAM is the table of step counts by (mode, verdict).",
            "Worst-case RAM = static RAM + the static worst-case stack below.",
            "",
+           "Flash by part (bytes; `scripts/cost_report.py` `PARTS`: each byte of a sized symbol once, by name):",
+           "",
+           "| CPU | number type | " + " | ".join(p for p, _ in PARTS) + " | unattributed | without weights or harness |",
+           "|---|---|" + "---:|" * (len(PARTS) + 2)]
+    for i in images:
+        cells = [str(i["parts"].get(p, 0)) for p, _ in PARTS] + [str(i["parts"].get("unattributed", 0))]
+        rest = i["flash"] - i["parts"].get("weights", 0) - i["parts"].get("harness", 0)
+        md.append(f"| {i['core']} | {i['kind']} | " + " | ".join(cells) + f" | {rest} |")
+    md += ["",
            "Largest functions (bytes of code):",
            ""]
     for i in images:
@@ -197,10 +258,10 @@ def write(root, rows, images, commit, dirty, host_cpu, qemu):
            "stale sample, then a blackout through bridging, fallback and safe stop, then recovery). Measurement",
            "overhead (two SysTick reads) subtracted.",
            "",
-           "| CPU | number type | " + " | ".join(l for l, _, _ in MODES) + " | spread (max − min) |",
+           "| CPU | number type | " + " | ".join(l for l, _, _ in MODES) + " | spread (max − min, every pair) |",
            "|---|---|" + "---:|" * (len(MODES) + 1)]
     for i in images:
-        cells, all_counts = [], []
+        cells = []
         for _, mode, verdicts in MODES:
             vals = [(instructions(lo, i["head"]["baseline_ticks"]), instructions(hi, i["head"]["baseline_ticks"]))
                     for (m, v), (_, lo, hi) in i["steps"].items() if v in verdicts and (mode is None or m == mode)]
@@ -208,9 +269,8 @@ def write(root, rows, images, commit, dirty, host_cpu, qemu):
                 cells.append("–")
                 continue
             lo, hi = min(a for a, _ in vals), max(b for _, b in vals)
-            all_counts += [lo, hi]
             cells.append(f"{lo}" if lo == hi else f"{lo}–{hi}")
-        spread = max(all_counts) - min(all_counts)
+        spread = next(v for _, _, m, v, _ in i["rows"] if m == "step_instructions_spread")
         md.append(f"| {i['core']} | {i['kind']} | " + " | ".join(cells) + f" | {spread} |")
     md += ["", "Every (mode, verdict) pair the script reached, with the step count: `embedded-cost.csv`", ""]
     write_atomic(os.path.join(out, "embedded-cost.md"), "\n".join(md))

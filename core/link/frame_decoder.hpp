@@ -90,7 +90,7 @@ class FrameDecoder {
     buf_[len_] = b;
     if (len_ >= kCrcBytes) {
       const std::byte lagged = buf_[len_ - kCrcBytes];
-      crc_ = detail::kCrc32Table[(crc_ ^ static_cast<std::uint32_t>(lagged)) & 0xFFu] ^ (crc_ >> 8);
+      crc_ = detail::crc32_step(crc_, lagged);
     }
     ++len_;
   }

@@ -91,6 +91,17 @@ imbrt::cartpole::SensorSample make_sample(Feed feed, const imbrt::cartpole::Stat
   return sample;
 }
 
+// The product's part of start-up, kept out of main() so that the flash report
+// (scripts/cost_report.py) can tell the loader and the runtime's set-up from
+// the measurement harness by symbol.
+[[gnu::noinline]] imbrt::Status load_networks(std::span<const std::byte> bytes) {
+  return imbrt::load_cartpole_networks(bytes, nets);
+}
+[[gnu::noinline]] imbrt::cartpole::ControlConfig configure_runtime() {
+  return imbrt::apply_strategy(imbrt::configure_from_blob(imbrt::cartpole::ControlConfig{}, nets.metadata),
+                               imbrt::Strategy::ve_bridging);
+}
+
 std::uint32_t measure_baseline() {
   const std::uint32_t before = *kSystCvr;
   const std::uint32_t after = *kSystCvr;
@@ -126,13 +137,12 @@ int main() {
   *kSystCvr = 0;
   *kSystCsr = 0x5;  // processor clock, no interrupt
   const std::span<const std::byte> bytes{reinterpret_cast<const std::byte*>(COST_BLOB), COST_BLOB_LEN};
-  if (imbrt::load_cartpole_networks(bytes, nets) != imbrt::Status::ok) {
+  if (load_networks(bytes) != imbrt::Status::ok) {
     mps2::write("cost: blob failed to load\n");
     return 1;
   }
   const std::uint32_t stack_load = mps2::stack_high_water();  // painted at reset
-  const imbrt::cartpole::ControlConfig cfg = imbrt::apply_strategy(
-      imbrt::configure_from_blob(imbrt::cartpole::ControlConfig{}, nets.metadata), imbrt::Strategy::ve_bridging);
+  const imbrt::cartpole::ControlConfig cfg = configure_runtime();
 
   mps2::paint_stack();
   const int steps = run(cfg);

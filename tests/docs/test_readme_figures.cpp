@@ -10,6 +10,10 @@
 //    lengths, rows are sweep variants, cells survival percentages;
 //  - the training table (first header cell "variant"): rows are variants of
 //    bench/results/training/report.csv, columns say which statistic;
+//  - the embedded-cost table (first header cell names `embedded-cost.csv`):
+//    each row names its metric in backticks, each image column its CPU
+//    ("Cortex-M4F", "Cortex-M3") and number type ("float", "Fixed16") in
+//    bench/results/embedded-cost.csv; other columns (the anchors) are text;
 //  - the prose figures matched by the regexes below, recomputed here.
 #include "tests/common/quiet_system_headers.hpp"
 
@@ -301,6 +305,44 @@ TEST_F(ReadmeFigures, TrainingProseIsTheCommittedReportCsv) {
   EXPECT_TRUE(agrees(*number_in(m[1]), std::stod(imb->at("reach1500_median_episodes")))) << m[0];
   ASSERT_TRUE(std::regex_search(readme, m, std::regex("\\(([0-9]+) after 500\\)")));
   EXPECT_TRUE(agrees(*number_in(m[1]), std::stod(ddpg->at("final_avg40_mean")))) << m[0];
+}
+
+// (cpu, number_type) of embedded-cost.csv that a column header names, if any.
+std::optional<std::pair<std::string, std::string>> image_of(const std::string& header) {
+  const std::string cpu = header.find("Cortex-M4") != std::string::npos   ? "cortex-m4"
+                          : header.find("Cortex-M3") != std::string::npos ? "cortex-m3"
+                                                                           : "";
+  const std::string type = header.find("Fixed16") != std::string::npos ? "fixed"
+                           : header.find("float") != std::string::npos  ? "float"
+                                                                        : "";
+  if (cpu.empty() || type.empty()) return std::nullopt;
+  return std::make_pair(cpu, type);
+}
+
+TEST_F(ReadmeFigures, EmbeddedCostTableIsTheCommittedCostCsv) {
+  const std::vector<CsvRow> cost = read_csv(results + "/embedded-cost.csv");
+  ASSERT_FALSE(cost.empty());
+  int checked = 0;
+  for (const Table& t : tables) {
+    if (t.header.empty() || t.header.front().find("embedded-cost.csv") == std::string::npos) continue;
+    for (const auto& row : t.rows) {
+      const std::string metric = unquote(row.front());
+      ASSERT_FALSE(metric.empty()) << "an embedded-cost row without a `metric`: " << row.front();
+      for (std::size_t i = 1; i < t.header.size() && i < row.size(); ++i) {
+        const auto image = image_of(t.header[i]);
+        if (!image) continue;
+        const CsvRow* r =
+            find_row(cost, {{"cpu", image->first}, {"number_type", image->second}, {"metric", metric}});
+        ASSERT_NE(r, nullptr) << metric << " for " << t.header[i] << " is not in embedded-cost.csv";
+        const auto figure = number_in(row[i]);
+        ASSERT_TRUE(figure) << row[i];
+        EXPECT_TRUE(agrees(*figure, std::stod(r->at("value"))))
+            << "README: " << metric << ", " << t.header[i] << " = " << row[i] << ", embedded-cost.csv: " << r->at("value");
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GE(checked, 20) << "no embedded-cost table (first header cell names embedded-cost.csv) found in the README";
 }
 
 }  // namespace
