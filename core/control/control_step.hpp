@@ -1,9 +1,14 @@
 #pragma once
 // One control period: sensor sample in, actuator command out.
 //
-//   predict  (VE on the last estimate and the last APPLIED action; every cycle)
-//   bring the sample to now (latency: VE through the actions applied since its stamp)
-//   validate (finite, range, fresh, frozen, rate, VE residual)
+//   bring a late sample to the period before now (VE through the older
+//            actions of the history; nothing to do for a one-period history)
+//   validate a late sample there, against the previous step's estimate
+//   one VE pass with the last APPLIED action, from the late sample if it was
+//            accepted, else from the estimate: the prediction and the last
+//            step of the latency propagation in one evaluation
+//   validate a current sample against that prediction (both validations run
+//            every cycle; the one that applies is committed)
 //   estimate (the measurement, or per MissingPolicy the prediction / last good)
 //   failsafe (pure state machine, time passed in)
 //   control  (actor, fallback and brake all evaluated every cycle; the mode selects)
@@ -17,6 +22,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "core/base/choose.hpp"
 #include "core/control/actuator_stage.hpp"
 #include "core/control/control_config.hpp"
 #include "core/control/failsafe.hpp"
@@ -33,7 +39,7 @@ struct StepOutputT {
   Mode mode = Mode::nominal;
   Verdict verdict = Verdict::missing;
   typename Plant::State estimate{};
-  typename Plant::State prediction{};
+  typename Plant::State prediction{};  // the step's one VE pass: from the previous estimate, or from an accepted late sample
 };
 
 // Plant is a plant profile (core/plants/<plant>/profile.hpp).
@@ -52,10 +58,10 @@ class ControlStepT {
   static_assert(Plant::kMaxLagPeriods >= 0, "latency history: whole periods, ≥ 0");
 
  public:
-  // VE evaluations in every step: one prediction plus the latency history's
-  // length (bring_to_now always runs all of them).
+  // VE evaluations in every step: the propagation through all but the newest
+  // action of the history (always run), then the one pass.
   static constexpr int kLagHistory = Plant::kMaxLagPeriods;
-  static constexpr int kVeEvaluationsPerStep = 1 + kLagHistory;
+  static constexpr int kVeEvaluationsPerStep = kLagHistory > 1 ? kLagHistory : 1;
 
   ControlStepT(const Actor& actor, const Ve& ve, const Fallback& fallback, const ControlConfig& cfg)
       : actor_(actor), ve_(ve), fallback_(fallback), cfg_(cfg) {}
@@ -80,32 +86,47 @@ class ControlStepT {
     if (!started_) reset(now);
     StepOutput out;
     remember_applied();
-    out.prediction = predict();
-    const StateVector now_value = bring_to_now(sample, now);
-
+    const std::uint32_t lag = lag_periods(sample, now);
+    const bool beyond = sample.present & (lag > static_cast<std::uint32_t>(kLagHistory));
+    const bool late = sample.present & (lag >= 1) & !beyond;
     const std::uint32_t since_good = elapsed_ticks(now, failsafe_.last_good_tick);
     const std::uint32_t periods =
         (since_good + cfg_.period_ticks / 2) / (cfg_.period_ticks == 0 ? 1 : cfg_.period_ticks);
-    const auto checked = validator_.check(cfg_.validator, sample, now_value, lag_beyond_history(sample, now),
-                                          out.prediction, periods < 1 ? 1 : periods, now);
+    const std::uint32_t gap = periods < 1 ? 1 : periods;
+
+    // A late sample is judged one period before now, against the estimate
+    // for that period (the previous step's); the one pass then starts from
+    // it if it was accepted. A current sample is judged against the pass
+    // from the estimate. Both judgements run every cycle.
+    const StateVector before_now = bring_to_previous_period(sample, lag);
+    const auto late_check = validator_.evaluate(cfg_.validator, sample, before_now, beyond, estimate_, gap, now);
+    const bool from_sample = late & (late_check.result.verdict == Verdict::good);
+    out.prediction = ve_pass(choose(from_sample, before_now, estimate_));
+    const auto current_check =
+        validator_.evaluate(cfg_.validator, sample, sample.value, beyond, out.prediction, gap, now);
+    const auto& judged = late ? late_check : current_check;
+    const StateVector& judged_value = late ? before_now : sample.value;
+    const auto checked = validator_.commit(cfg_.validator, sample, judged_value, judged);
     out.verdict = checked.verdict;
     const bool good = checked.verdict == Verdict::good;
-    if (sample.present) health_.last_residual = checked.residual_max;
+    health_.last_residual = choose(sample.present, checked.residual_max, health_.last_residual);
 
-    update_estimate(good, now_value, out.prediction);
+    // A late sample enters the estimate brought to now (the pass); should
+    // the VE fail on it, as reported.
+    const bool pass_finite = all_finite(out.prediction);
+    update_estimate(good, choose(late & pass_finite, out.prediction, sample.value), out.prediction);
     out.estimate = estimate_;
 
     const Mode before = failsafe_.mode;
     failsafe_ = failsafe_update(cfg_.failsafe, failsafe_, envelope_inputs(good), now);
     out.mode = cfg_.failsafe_enabled ? failsafe_.mode : Mode::nominal;
-    if (cfg_.failsafe_enabled && out.mode != before) {
-      if (out.mode == Mode::fallback) count_up(health_.fallback_activations);
-      if (out.mode == Mode::safe_stop) count_up(health_.safe_stop_activations);
-    }
+    const bool changed = cfg_.failsafe_enabled & (out.mode != before);
+    count_if(health_.fallback_activations, changed & (out.mode == Mode::fallback));
+    count_if(health_.safe_stop_activations, changed & (out.mode == Mode::safe_stop));
 
     const float request = select_request(out.mode, good);
     const ActuatorOutput shaped = shape_command(cfg_.actuator, request, applied_);
-    if (shaped.sanitised) count_up(health_.commands_sanitised);
+    count_if(health_.commands_sanitised, shaped.sanitised);
     out.command = shaped.command;
     applied_before_ = applied_;
     applied_ = shaped.command;
@@ -134,9 +155,10 @@ class ControlStepT {
   const ControlConfig& config() const { return cfg_; }
 
  private:
-  StateVector predict() const {
+  // The VE one period ahead from `state` with the last applied action.
+  StateVector ve_pass(const StateVector& state) const {
     std::array<float, kStateDim + 1> in{};
-    for (int i = 0; i < kStateDim; ++i) in[i] = estimate_[i];
+    for (int i = 0; i < kStateDim; ++i) in[i] = state[i];
     in[kStateDim] = applied_;
     StateVector next{};
     ve_.forward(in, next);
@@ -156,49 +178,54 @@ class ControlStepT {
     if (!cfg_.compensate_latency) return 0;
     return elapsed_ticks(now, s.stamp) / (cfg_.period_ticks == 0 ? 1 : cfg_.period_ticks);
   }
-  // Older than the history can bring to now: late, whatever max_age says.
-  bool lag_beyond_history(const SensorSample& s, Tick now) const {
-    return s.present && lag_periods(s, now) > static_cast<std::uint32_t>(kLagHistory);
-  }
-
-  // The sample propagated from its stamp to now: the VE steps it through the
-  // actions applied in the `lag` periods since, oldest first. Always
-  // kLagHistory VE evaluations (only the last `lag` of them move the state),
-  // so the work per step is constant. A non-finite result keeps the raw sample.
-  StateVector bring_to_now(const SensorSample& s, Tick now) {
-    const std::uint32_t lag = lag_periods(s, now);
+  // The sample propagated from its stamp to one period before now: the VE
+  // steps it through the actions applied in the `lag` − 1 periods before the
+  // last one, oldest first. Always kLagHistory − 1 VE evaluations (only the
+  // last `lag` − 1 of them move the state), so the work per step is constant.
+  // A non-finite result keeps the raw sample.
+  StateVector bring_to_previous_period(const SensorSample& s, std::uint32_t lag) {
     StateVector x = s.value;
-    for (int j = kLagHistory - 1; j >= 0; --j) {
+    for (int j = kLagHistory - 1; j >= 1; --j) {
       std::array<float, kStateDim + 1> in{};
       for (int i = 0; i < kStateDim; ++i) in[i] = x[i];
       in[kStateDim] = applied_history_[j];
       StateVector next{};
       ve_.forward(in, next);
-      if (static_cast<std::uint32_t>(j) < lag) x = next;
+      const bool moves = static_cast<std::uint32_t>(j) < lag;
+      x = choose(moves, next, x);
     }
-    bool finite = true;
-    for (float v : x) finite = finite && std::isfinite(v);
-    bool raw_finite = true;
-    for (float v : s.value) raw_finite = raw_finite && std::isfinite(v);
-    if (finite) return x;
-    if (s.present && raw_finite) count_up(health_.predictions_invalid);
-    return s.value;
+    if constexpr (kLagHistory <= 1) {
+      return x;
+    } else {
+      const bool finite = all_finite(x);
+      count_if(health_.predictions_invalid, !finite & s.present & all_finite(s.value));
+      return choose(finite, x, s.value);
+    }
   }
 
-  void update_estimate(bool good, const StateVector& measured, StateVector prediction) {
-    bool prediction_finite = true;
-    for (float v : prediction) prediction_finite = prediction_finite && std::isfinite(v);
-    if (!prediction_finite) {
-      count_up(health_.predictions_invalid);
-      prediction = estimate_;
+  // `&`, not `&&`: no early exit on the first non-finite component.
+  static bool all_finite(const StateVector& v) {
+    bool finite = true;
+    for (float c : v) finite = finite & std::isfinite(c);
+    return finite;
+  }
+
+  // A good sample becomes the estimate; otherwise, once there is one, the
+  // prediction (or the last good sample, per MissingPolicy) replaces it;
+  // before the first good sample the initial state stays. Selects, not
+  // branches: the same work whatever the verdict.
+  void update_estimate(bool good, const StateVector& measured, const StateVector& prediction) {
+    const bool prediction_finite = all_finite(prediction);
+    count_if(health_.predictions_invalid, !prediction_finite);
+    const bool use_prediction = cfg_.missing == MissingPolicy::predict;
+    const bool replace = good | have_estimate_;
+    const StateVector& last_good = validator_.last_good();
+    for (int i = 0; i < kStateDim; ++i) {
+      const float predicted = choose(prediction_finite, prediction[i], estimate_[i]);
+      const float bridged = choose(use_prediction, predicted, last_good[i]);
+      estimate_[i] = choose(replace, choose(good, measured[i], bridged), estimate_[i]);
     }
-    if (good) {
-      estimate_ = measured;
-      have_estimate_ = true;
-      return;
-    }
-    if (!have_estimate_) return;  // nothing trustworthy yet: keep the initial state
-    estimate_ = cfg_.missing == MissingPolicy::predict ? prediction : validator_.last_good();
+    have_estimate_ = replace;
   }
 
   FailsafeInputs envelope_inputs(bool good) const {
@@ -208,13 +235,14 @@ class ControlStepT {
     bool outside = false, beyond = false, inside = true;
     for (int i = 0; i < kStateDim; ++i) {
       const float a = std::fabs(estimate_[i]);
-      outside = outside || !(a <= e.guard_abs[i]);  // NaN counts as outside
-      beyond = beyond || !(a <= e.limit_abs[i]);
-      inside = inside && a < e.recovery_abs[i];
+      // `|`, `&`: every component compared, no early exit.
+      outside = outside | !(a <= e.guard_abs[i]);  // NaN counts as outside
+      beyond = beyond | !(a <= e.limit_abs[i]);
+      inside = inside & (a < e.recovery_abs[i]);
     }
-    in.outside_envelope = have_estimate_ && outside;
-    in.beyond_limits = have_estimate_ && beyond;
-    in.inside_recovery = have_estimate_ && inside;
+    in.outside_envelope = have_estimate_ & outside;
+    in.beyond_limits = have_estimate_ & beyond;
+    in.inside_recovery = have_estimate_ & inside;
     return in;
   }
 
@@ -226,11 +254,12 @@ class ControlStepT {
     // Weight of the fallback, moved one step towards the active controller.
     const float target = mode == Mode::fallback || mode == Mode::safe_stop ? 1.0f : 0.0f;
     const float rate = 1.0f / static_cast<float>(cfg_.handover_steps < 1 ? 1 : cfg_.handover_steps);
-    blend_ = target > blend_ ? (blend_ + rate < target ? blend_ + rate : target)
-                             : (blend_ - rate > target ? blend_ - rate : target);
+    const float up = choose(blend_ + rate < target, blend_ + rate, target);
+    const float down = choose(blend_ - rate > target, blend_ - rate, target);
+    blend_ = choose(target > blend_, up, down);
     const float blended = (1.0f - blend_) * actor_out[0] + blend_ * fallback_out[0];
-    if (!good && cfg_.missing == MissingPolicy::zero_action) return 0.0f;
-    return mode == Mode::safe_stop ? brake : blended;
+    const float request = choose(mode == Mode::safe_stop, brake, blended);
+    return choose(!good & (cfg_.missing == MissingPolicy::zero_action), 0.0f, request);
   }
 
   void record(const StepOutput& out) {
