@@ -28,6 +28,10 @@ enum class Status : std::uint8_t {
   // Blob parsing, appended so that earlier codes keep their values.
   bad_metadata,  // control_period_us, bridge_horizon_steps or action_scale out of range
   bad_text,      // plant_id / provenance: not NUL-padded, printable UTF-8
+  bad_padding,   // v2: a padding byte (after an array, or a weight row's padding) is not zero
+  // Binding a model to the blob's weights in place (load_network.hpp).
+  needs_v2_layout,  // a v1 blob: no alignment or row padding guarantee, copy-load it or `imb blob upgrade` it
+  misaligned_blob,  // the blob does not start at a multiple of blob::kArrayAlignment bytes
 };
 
 constexpr const char* to_string(Status s) {
@@ -51,6 +55,9 @@ constexpr const char* to_string(Status s) {
     case Status::not_loaded: return "not_loaded";
     case Status::bad_metadata: return "bad_metadata";
     case Status::bad_text: return "bad_text";
+    case Status::bad_padding: return "bad_padding";
+    case Status::needs_v2_layout: return "needs_v2_layout";
+    case Status::misaligned_blob: return "misaligned_blob";
   }
   return "unknown";
 }

@@ -1,5 +1,5 @@
 #pragma once
-// validate_blob / parse_blob: validates a whole weight blob (format v1,
+// validate_blob / parse_blob: validates a whole weight blob (format v1 or v2,
 // docs/blob-format.md) in the order the spec gives; parse_blob also fills a
 // BlobView of spans into the buffer, find_network one network's view.
 // Nothing is copied and nothing is allocated; a failed parse leaves `out` in
@@ -22,9 +22,10 @@ namespace blob {
 inline constexpr std::int64_t kAccumulatorLimit = std::int64_t{1} << 31;
 
 // The record size the spec computes from the dimensions.
-constexpr std::uint64_t record_size(NumberType t, int input_dim, int output_dim, const LayerView* layers, int count) {
-  std::uint64_t size = record_fixed_bytes(input_dim, output_dim, count);
-  for (int k = 0; k < count; ++k) size += layer_payload_bytes(t, layers[k].in, layers[k].out);
+constexpr std::uint64_t record_size(std::uint16_t version, NumberType t, int input_dim, int output_dim,
+                                    const LayerView* layers, int count) {
+  std::uint64_t size = record_fixed_bytes(version, input_dim, output_dim, count);
+  for (int k = 0; k < count; ++k) size += layer_payload_bytes(version, t, layers[k].in, layers[k].out);
   return size;
 }
 
@@ -54,7 +55,7 @@ inline bool accumulator_headroom_ok(const LayerView& l) {
     std::int64_t worst = le::i32_at(l.bias, o);
     if (worst < 0) worst = -worst;
     for (int i = 0; i < l.in; ++i) {
-      const std::int64_t w = le::i16_at(l.weight, static_cast<std::size_t>(o) * l.in + i);
+      const std::int64_t w = le::i16_at(l.weight, static_cast<std::size_t>(o) * l.row_stride + i);
       worst += (w < 0 ? -w : w) * 32767;
     }
     if (worst >= kAccumulatorLimit) return false;
@@ -111,23 +112,39 @@ inline Status parse_layer_descriptors(std::span<const std::byte> b, std::size_t 
   return Status::ok;
 }
 
-// Assigns the normalisation and payload spans of a record of known size.
-inline void assign_payload_spans(std::span<const std::byte> record, NumberType type, NetworkView& n) {
+inline bool all_zero(std::span<const std::byte> b) {
+  for (std::byte x : b)
+    if (x != std::byte{0}) return false;
+  return true;
+}
+
+// Assigns the normalisation and payload spans of a record of known size;
+// false if a padding byte (v2: after an array, or a row's padding) is not zero.
+inline bool assign_payload_spans(std::span<const std::byte> record, NumberType type, NetworkView& n) {
+  const std::uint16_t v = n.format_version;
   std::size_t at = kNetworkHeaderSize + kLayerDescriptorSize * n.layer_count;
-  auto take = [&](std::size_t bytes) {
+  bool zero_padding = true;
+  auto take = [&](std::size_t bytes, std::uint64_t stored) {
     auto s = record.subspan(at, bytes);
-    at += bytes;
+    zero_padding = zero_padding && all_zero(record.subspan(at + bytes, stored - bytes));
+    at += stored;
     return s;
   };
-  n.input_offset = take(kNormValueBytes * n.input_dim);
-  n.input_scale = take(kNormValueBytes * n.input_dim);
-  n.output_scale = take(kNormValueBytes * n.output_dim);
-  n.output_offset = take(kNormValueBytes * n.output_dim);
+  n.input_offset = take(kNormValueBytes * n.input_dim, norm_vector_bytes(v, n.input_dim));
+  n.input_scale = take(kNormValueBytes * n.input_dim, norm_vector_bytes(v, n.input_dim));
+  n.output_scale = take(kNormValueBytes * n.output_dim, norm_vector_bytes(v, n.output_dim));
+  n.output_offset = take(kNormValueBytes * n.output_dim, norm_vector_bytes(v, n.output_dim));
   for (int k = 0; k < n.layer_count; ++k) {
     LayerView& l = n.layers[k];
-    l.weight = take(static_cast<std::size_t>(l.in) * l.out * weight_bytes(type));
-    l.bias = take(kBiasBytes * l.out);
+    l.row_stride = weight_row_stride(v, type, l.in);
+    const std::size_t row_bytes = static_cast<std::size_t>(l.row_stride) * weight_bytes(type);
+    l.weight = take(row_bytes * l.out, weight_array_bytes(v, type, l.in, l.out));
+    for (int o = 0; o < l.out && l.row_stride != l.in; ++o)
+      zero_padding = zero_padding && all_zero(l.weight.subspan(o * row_bytes + l.in * weight_bytes(type),
+                                                               row_bytes - l.in * weight_bytes(type)));
+    l.bias = take(kBiasBytes * l.out, bias_array_bytes(v, l.out));
   }
+  return zero_padding;
 }
 
 // Step 7: the metadata ranges. A non-finite action_scale keeps its own
@@ -145,18 +162,20 @@ inline Status check_metadata(std::span<const std::byte> metadata_block, const Bl
 
 // Reads the record at `at` into `n` (structure only: role, dimensions, chain,
 // activations, Q-formats, size) and sets `next` to the record after it.
-inline Status read_record(std::span<const std::byte> b, NumberType type, std::size_t at, unsigned& seen_roles,
-                          NetworkView& n, std::size_t& next) {
+inline Status read_record(std::span<const std::byte> b, std::uint16_t version, NumberType type, std::size_t at,
+                          unsigned& seen_roles, NetworkView& n, std::size_t& next) {
   const std::size_t crc_at = b.size() - kCrcSize;  // framing checked: b.size() == total_size
   n = NetworkView{};
+  n.format_version = version;
   if (crc_at - at < kNetworkHeaderSize) return Status::truncated;
   std::uint32_t declared = 0;
   if (Status s = parse_network_header(b, at, seen_roles, n, declared); s != Status::ok) return s;
   if (crc_at - at < kNetworkHeaderSize + kLayerDescriptorSize * n.layer_count) return Status::truncated;
   if (Status s = parse_layer_descriptors(b, at + kNetworkHeaderSize, type, n); s != Status::ok) return s;
-  const std::uint64_t expected = record_size(type, n.input_dim, n.output_dim, n.layers.data(), n.layer_count);
+  const std::uint64_t expected =
+      record_size(version, type, n.input_dim, n.output_dim, n.layers.data(), n.layer_count);
   if (declared != expected || expected > crc_at - at) return Status::truncated;
-  assign_payload_spans(b.subspan(at, declared), type, n);
+  if (!assign_payload_spans(b.subspan(at, declared), type, n)) return Status::bad_padding;
   next = at + declared;
   return Status::ok;
 }
@@ -169,7 +188,8 @@ Status for_each_record(std::span<const std::byte> b, const BlobSummary& summary,
   std::size_t at = kFirstRecord;
   unsigned seen_roles = 0;
   for (int i = 0; i < summary.network_count; ++i) {
-    if (Status s = read_record(b, summary.number_type, at, seen_roles, n, at); s != Status::ok) return s;
+    if (Status s = read_record(b, summary.format_version, summary.number_type, at, seen_roles, n, at); s != Status::ok)
+      return s;
     if (Status s = check(i, n); s != Status::ok) return s;
   }
   if (at != b.size() - kCrcSize) return Status::size_mismatch;
@@ -211,7 +231,8 @@ inline Status validate_blob(std::span<const std::byte> b, BlobSummary& out) {
   if (b.size() < kMinSize) return Status::truncated;
   for (std::size_t i = 0; i < kMagic.size(); ++i)
     if (le::u8(b, header::kMagic + i) != kMagic[i]) return Status::bad_magic;
-  if (le::u16(b, header::kVersion) != kFormatVersion) return Status::unsupported_version;
+  const std::uint16_t version = le::u16(b, header::kVersion);
+  if (!is_readable_version(version)) return Status::unsupported_version;
   const std::uint32_t total = le::u32(b, header::kTotalSize);
   if (total > b.size()) return Status::truncated;
   if (total < b.size()) return Status::size_mismatch;
@@ -227,6 +248,7 @@ inline Status validate_blob(std::span<const std::byte> b, BlobSummary& out) {
   if (le::u16(b, header::kHeaderSize) != kHeaderSize || le::u32(b, header::kMetadataSize) != kMetadataSize ||
       !is_valid_number_type(number_type) || network_count < 1 || network_count > kMaxNetworks || !reserved_zero)
     return Status::bad_header;
+  out.format_version = version;
   out.number_type = static_cast<NumberType>(number_type);
   out.network_count = network_count;
   BlobMetadata& m = out.metadata;
@@ -249,7 +271,9 @@ inline Status find_network(std::span<const std::byte> validated, const BlobSumma
   std::size_t at = blob::kFirstRecord;
   unsigned seen_roles = 0;
   for (int i = 0; i < summary.network_count; ++i) {
-    if (Status s = blob::read_record(validated, summary.number_type, at, seen_roles, n, at); s != Status::ok) return s;
+    if (Status s = blob::read_record(validated, summary.format_version, summary.number_type, at, seen_roles, n, at);
+        s != Status::ok)
+      return s;
     if (n.role == role) return Status::ok;
   }
   return Status::missing_network;

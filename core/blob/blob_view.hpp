@@ -17,11 +17,13 @@ struct LayerView {
   Activation activation = Activation::identity;
   int weight_frac_bits = 0;  // fixed point only
   int output_frac_bits = 0;  // fixed point only
-  std::span<const std::byte> weight;  // [out][in], f32 or i16
+  int row_stride = 0;         // values per stored row: in, or more (v2 fixed16 zero padding)
+  std::span<const std::byte> weight;  // [out][row_stride], f32 or i16
   std::span<const std::byte> bias;    // [out], f32 or i32
 };
 
 struct NetworkView {
+  std::uint16_t format_version = 0;  // the blob's: v2 may be viewed in place, v1 only copied
   Role role = Role::actor;
   bool residual = false;
   int input_frac_bits = 0;  // fixed point only
@@ -45,6 +47,7 @@ struct BlobMetadata {
 
 // Header and metadata of a validated blob (validate_blob).
 struct BlobSummary {
+  std::uint16_t format_version = 0;
   NumberType number_type = NumberType::float32;
   int network_count = 0;
   BlobMetadata metadata{};

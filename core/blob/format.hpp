@@ -1,8 +1,11 @@
 #pragma once
-// Weight blob format v1 (docs/blob-format.md): the one owner of the layout.
-// The reader (blob_reader.hpp) and the host encoder (tools/blob/blob_encode.cpp)
-// both take every magic number, size, field offset and wire code from here.
-// All fields are little-endian (core/base/byte_io.hpp), no padding.
+// Weight blob formats v1 and v2 (docs/blob-format.md): the one owner of the
+// layout. The reader (blob_reader.hpp) and the host encoder
+// (tools/blob/blob_encode.cpp) both take every magic number, size, field
+// offset, padding rule and wire code from here. All fields are little-endian
+// (core/base/byte_io.hpp). v1 is packed (no padding); v2 pads every array to
+// kArrayAlignment and every int16 weight row to kFixed16RowMultiple values,
+// so kernels can read the weights in place (32-bit loads of weight pairs).
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -35,7 +38,23 @@ inline constexpr int kMaxDim = 256;
 namespace blob {
 
 inline constexpr std::array<std::uint8_t, 4> kMagic = {0x49, 0x4D, 0x42, 0x52};  // "IMBR"
-inline constexpr std::uint16_t kFormatVersion = 1;
+inline constexpr std::uint16_t kFormatVersion = 2;     // what the encoder writes
+inline constexpr std::uint16_t kOldestFormatVersion = 1;  // still read (copy-loading only)
+constexpr bool is_readable_version(std::uint16_t v) { return v >= kOldestFormatVersion && v <= kFormatVersion; }
+
+// v2 alignment: every array of a record (normalisation vectors, weights,
+// biases) starts at a multiple of kArrayAlignment bytes from the blob's start
+// (zero padding after each array), and int16 weight rows are padded with zero
+// weights to a multiple of kFixed16RowMultiple values (word pairs for SMLAD,
+// blocks of 4 for the kernels). A v2 blob viewed in place must itself start
+// at a multiple of kArrayAlignment (Status::misaligned_blob).
+inline constexpr std::size_t kArrayAlignment = 8;
+inline constexpr int kFixed16RowMultiple = 4;
+constexpr std::size_t array_alignment(std::uint16_t version) { return version >= 2 ? kArrayAlignment : 1; }
+constexpr std::uint64_t padded_bytes(std::uint16_t version, std::uint64_t bytes) {
+  const std::uint64_t a = array_alignment(version);
+  return (bytes + a - 1) / a * a;
+}
 
 // Block sizes: header, metadata, trailer; records follow the metadata.
 inline constexpr std::size_t kHeaderSize = 32;
@@ -89,8 +108,9 @@ inline constexpr std::uint8_t kResidualFlag = 1;
 
 // Layer descriptor (offsets from the start of the descriptor), one per layer
 // after the record header; then f32 input_offset, input_scale [input_dim],
-// output_scale, output_offset [output_dim]; then per layer weight [out][in]
-// (f32 or i16) and bias [out] (f32 or i32).
+// output_scale, output_offset [output_dim]; then per layer weight
+// [out][weight_row_stride] (f32 or i16) and bias [out] (f32 or i32), each
+// array padded per padded_bytes.
 namespace layer {
 inline constexpr std::size_t kIn = 0;              // u16
 inline constexpr std::size_t kOut = 2;             // u16
@@ -116,16 +136,37 @@ constexpr std::size_t weight_bytes(NumberType t) { return t == NumberType::float
 inline constexpr std::size_t kBiasBytes = 4;        // f32 or i32
 inline constexpr std::size_t kNormValueBytes = 4;   // f32
 
+// Values per stored weight row: `in`, or in v2 fixed16 `in` rounded up to
+// kFixed16RowMultiple (the rest of the row is zero weights).
+constexpr int weight_row_stride(std::uint16_t version, NumberType t, int in) {
+  if (version < 2 || t != NumberType::fixed16) return in;
+  return (in + kFixed16RowMultiple - 1) / kFixed16RowMultiple * kFixed16RowMultiple;
+}
+
+// Bytes of each part of a record as stored (padding included).
+constexpr std::uint64_t norm_vector_bytes(std::uint16_t version, int dim) {
+  return padded_bytes(version, kNormValueBytes * static_cast<std::uint64_t>(dim));
+}
+constexpr std::uint64_t weight_array_bytes(std::uint16_t version, NumberType t, int in, int out) {
+  return padded_bytes(version, static_cast<std::uint64_t>(weight_row_stride(version, t, in)) *
+                                   static_cast<std::uint64_t>(out) * weight_bytes(t));
+}
+constexpr std::uint64_t bias_array_bytes(std::uint16_t version, int out) {
+  return padded_bytes(version, kBiasBytes * static_cast<std::uint64_t>(out));
+}
+
 // Bytes of one network record's fixed part (header, descriptors, the four
-// normalisation vectors) and of one layer's payload.
-constexpr std::uint64_t record_fixed_bytes(int input_dim, int output_dim, int layer_count) {
+// normalisation vectors) and of one layer's payload. The header and
+// descriptors are multiples of 8 bytes, so v2 arrays stay aligned.
+constexpr std::uint64_t record_fixed_bytes(std::uint16_t version, int input_dim, int output_dim, int layer_count) {
   return kNetworkHeaderSize + kLayerDescriptorSize * static_cast<std::uint64_t>(layer_count) +
-         kNormValueBytes * (2u * static_cast<std::uint64_t>(input_dim) + 2u * static_cast<std::uint64_t>(output_dim));
+         2u * norm_vector_bytes(version, input_dim) + 2u * norm_vector_bytes(version, output_dim);
 }
-constexpr std::uint64_t layer_payload_bytes(NumberType t, int in, int out) {
-  return static_cast<std::uint64_t>(in) * static_cast<std::uint64_t>(out) * weight_bytes(t) +
-         kBiasBytes * static_cast<std::uint64_t>(out);
+constexpr std::uint64_t layer_payload_bytes(std::uint16_t version, NumberType t, int in, int out) {
+  return weight_array_bytes(version, t, in, out) + bias_array_bytes(version, out);
 }
+static_assert(kFirstRecord % kArrayAlignment == 0 && kNetworkHeaderSize % kArrayAlignment == 0 &&
+              kLayerDescriptorSize % kArrayAlignment == 0);
 
 }  // namespace blob
 }  // namespace imbrt

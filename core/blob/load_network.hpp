@@ -1,7 +1,11 @@
 #pragma once
 // Loading a parsed blob into compiled models (the Prepare half of a
-// Prepare/Eval split): everything is validated first, then copied, so a
+// Prepare/Eval split): everything is validated first, then committed, so a
 // failed load changes nothing and the model already loaded stays usable.
+// Models of DenseT layers get copies of the weights (any readable version);
+// models of DenseViewT layers (core/nn/dense_view.hpp) are bound to the
+// weights in the blob's own bytes, which must then be a v2 blob starting at a
+// multiple of blob::kArrayAlignment, and must outlive the model unchanged.
 //
 //   BlobView view;                               // views into `bytes`
 //   if (parse_blob(bytes, view) != Status::ok) ...
@@ -18,6 +22,7 @@
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/blob_view.hpp"
 #include "core/base/byte_io.hpp"
+#include "core/nn/dense_view.hpp"
 #include "core/nn/fixed16.hpp"
 #include "core/nn/mlp.hpp"
 #include "core/base/status.hpp"
@@ -26,16 +31,46 @@ namespace imbrt {
 
 namespace detail {
 
+template <class Scalar>
+constexpr NumberType number_type_of_scalar() {
+  return std::is_same_v<Scalar, float> ? NumberType::float32 : NumberType::fixed16;
+}
 template <class Model>
 constexpr NumberType number_type_of() {
-  return std::is_same_v<typename Model::ScalarType, float> ? NumberType::float32 : NumberType::fixed16;
+  return number_type_of_scalar<typename Model::ScalarType>();
+}
+
+template <class Model, std::size_t... I>
+constexpr bool in_place_layers(std::index_sequence<I...>) {
+  constexpr bool all = (Model::template Layer<I>::kInPlace && ...);
+  constexpr bool none = (!Model::template Layer<I>::kInPlace && ...);
+  static_assert(all || none, "a model's layers are all in place or all owning");
+  return all;
+}
+// True when Model reads its weights in place from the blob.
+template <class Model>
+constexpr bool is_in_place() {
+  return in_place_layers<Model>(std::make_index_sequence<Model::kLayers>{});
+}
+
+inline bool aligned_for_in_place(std::span<const std::byte> array) {
+  return reinterpret_cast<std::uintptr_t>(array.data()) % blob::kArrayAlignment == 0;
 }
 
 template <class Layer>
 Status check_layer(const LayerView& l, NumberType type) {
   if (l.in != Layer::kIn || l.out != Layer::kOut || l.activation != Layer::kActivation) return Status::shape_mismatch;
   const std::size_t w = blob::weight_bytes(type);
-  if (l.weight.size() != w * Layer::kIn * Layer::kOut || l.bias.size() != 4u * Layer::kOut) return Status::truncated;
+  if (l.weight.size() != w * static_cast<std::size_t>(l.row_stride) * Layer::kOut || l.bias.size() != 4u * Layer::kOut)
+    return Status::truncated;
+  if constexpr (Layer::kInPlace) {
+    // The kernel's row stride is the v2 layout's (checked at compile time),
+    // so a v2 view has the rows the kernel reads; then only the address can be wrong.
+    static_assert(blob::weight_row_stride(2, number_type_of_scalar<typename Layer::Scalar>(), Layer::kIn) ==
+                  Layer::kStride);
+    if (l.row_stride != Layer::kStride) return Status::needs_v2_layout;
+    if (!aligned_for_in_place(l.weight) || !aligned_for_in_place(l.bias)) return Status::misaligned_blob;
+  }
   if (type == NumberType::float32) {
     if (!blob::all_finite(l.weight) || !blob::all_finite(l.bias)) return Status::non_finite;
   } else {
@@ -73,10 +108,10 @@ bool make_fixed_normalisation(const NetworkView& n, NormalisationT<Fixed16, In, 
 }
 
 template <class Layer>
-void commit_layer(const LayerView& l, int in_frac, Layer& layer) {
+void commit_layer_copy(const LayerView& l, int in_frac, Layer& layer) {
   for (int o = 0; o < Layer::kOut; ++o) {
     for (int i = 0; i < Layer::kIn; ++i) {
-      const std::size_t at = static_cast<std::size_t>(o) * Layer::kIn + i;
+      const std::size_t at = static_cast<std::size_t>(o) * l.row_stride + i;
       if constexpr (std::is_same_v<typename Layer::Scalar, float>) {
         layer.weight(o, i) = le::f32_at(l.weight, at);
       } else {
@@ -91,6 +126,20 @@ void commit_layer(const LayerView& l, int in_frac, Layer& layer) {
   }
   if constexpr (!std::is_same_v<typename Layer::Scalar, float>) {
     layer.set_formats(in_frac, l.weight_frac_bits, l.output_frac_bits);
+  }
+}
+
+template <class Layer>
+void commit_layer(const LayerView& l, int in_frac, Layer& layer) {
+  using Scalar = typename Layer::Scalar;
+  if constexpr (Layer::kInPlace) {
+    // check_layer proved v2 rows and alignment; the bytes are little-endian values.
+    using W = std::conditional_t<std::is_same_v<Scalar, float>, float, std::int16_t>;
+    using B = std::conditional_t<std::is_same_v<Scalar, float>, float, std::int32_t>;
+    layer.bind(reinterpret_cast<const W*>(l.weight.data()), reinterpret_cast<const B*>(l.bias.data()));
+    if constexpr (!std::is_same_v<Scalar, float>) layer.set_formats(in_frac, l.weight_frac_bits, l.output_frac_bits);
+  } else {
+    commit_layer_copy(l, in_frac, layer);
   }
 }
 
@@ -109,6 +158,9 @@ template <class Model>
 Status check_network(NumberType type, const NetworkView* n) {
   if (n == nullptr) return Status::missing_network;
   if (type != detail::number_type_of<Model>()) return Status::number_type_mismatch;
+  if constexpr (detail::is_in_place<Model>()) {
+    if (n->format_version < 2) return Status::needs_v2_layout;
+  }
   if (n->layer_count != Model::kLayers || n->input_dim != Model::kIn || n->output_dim != Model::kOut ||
       n->residual != Model::kResidual)
     return Status::shape_mismatch;

@@ -33,6 +33,7 @@ struct DenseF32 {
   static constexpr int kIn = In;
   static constexpr int kOut = Out;
   static constexpr Activation kActivation = Act;
+  static constexpr bool kInPlace = false;  // weights copied in (dense_view.hpp: read from the blob)
   // Eigen requires vectors to have their natural storage order.
   static constexpr int kStorage = (In == 1 && Out != 1)   ? Eigen::ColMajor
                                   : (Out == 1 && In != 1) ? Eigen::RowMajor
@@ -56,7 +57,6 @@ struct DenseF32 {
     activate(y);
   }
 
- private:
   static void activate(OutVec& y) {
     if constexpr (Act == Activation::relu) {
       // A plain loop (vectorised by the compiler): Eigen's cwiseMax trips a
@@ -67,31 +67,12 @@ struct DenseF32 {
     }
   }
 
+ private:
 #if defined(IMBRT_DENSE_F32_VFP)
   // Cortex-M with a single-precision FPU: row-major weights, two rows at a
-  // time (dense_f32_vfp.hpp); inputs past the last multiple of 4 by scalar FMAs.
+  // time (dense_f32_vfp.hpp).
   void forward_vfp(const InVec& x, OutVec& y) const {
-    constexpr int kBlocked = In / 4 * 4;
-    const float* w = weight.data();
-    const float* xp = x.data();
-    // Bias, tail and ReLU per output while the sum is in a register.
-    auto finish = [&](int o, float acc) {
-      for (int i = kBlocked; i < In; ++i) acc = __builtin_fmaf(w[o * In + i], xp[i], acc);
-      if constexpr (Act == Activation::relu) acc = acc > 0.0f ? acc : 0.0f;
-      return acc;
-    };
-    int o = 0;
-    for (; o + 2 <= Out; o += 2) {
-      float a = bias[o], b = bias[o + 1];
-      if constexpr (kBlocked > 0) vfp::mac_two_rows<kBlocked>(w + o * In, w + (o + 1) * In, xp, a, b);
-      y[o] = finish(o, a);
-      y[o + 1] = finish(o + 1, b);
-    }
-    if constexpr (Out % 2 == 1) {
-      float a = bias[o];
-      if constexpr (kBlocked > 0) a = vfp::mac_row<kBlocked>(w + o * In, xp, a);
-      y[o] = finish(o, a);
-    }
+    vfp::dense_rows<In, Out, Act == Activation::relu>(weight.data(), bias.data(), x.data(), y.data());
     if constexpr (Act == Activation::tanh) activate(y);
   }
 #endif

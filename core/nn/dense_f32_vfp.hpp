@@ -93,4 +93,30 @@ inline float mac_row(const float* w, const float* x, float acc) {
   return acc;
 }
 
+// A whole layer over row-major weights w [Out][In] (In floats a row, word
+// aligned): y = b + W·x, two rows at a time, inputs past the last multiple of
+// 4 by scalar FMAs, ReLU while each sum is in a register (Relu); other
+// activations are the caller's. Used by the owning and the in-place layer.
+template <int In, int Out, bool Relu>
+inline void dense_rows(const float* w, const float* bias, const float* x, float* y) {
+  constexpr int kBlocked = In / 4 * 4;
+  auto finish = [&](int o, float acc) {
+    for (int i = kBlocked; i < In; ++i) acc = __builtin_fmaf(w[o * In + i], x[i], acc);
+    if constexpr (Relu) acc = acc > 0.0f ? acc : 0.0f;
+    return acc;
+  };
+  int o = 0;
+  for (; o + 2 <= Out; o += 2) {
+    float a = bias[o], b = bias[o + 1];
+    if constexpr (kBlocked > 0) mac_two_rows<kBlocked>(w + o * In, w + (o + 1) * In, x, a, b);
+    y[o] = finish(o, a);
+    y[o + 1] = finish(o + 1, b);
+  }
+  if constexpr (Out % 2 == 1) {
+    float a = bias[o];
+    if constexpr (kBlocked > 0) a = mac_row<kBlocked>(w + o * In, x, a);
+    y[o] = finish(o, a);
+  }
+}
+
 }  // namespace imbrt::vfp

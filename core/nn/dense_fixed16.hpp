@@ -52,8 +52,50 @@ namespace imbrt {
 template <class Scalar, int In, int Out, Activation Act>
 struct DenseT;
 
-template <int In, int Out, Activation Act>
-struct DenseT<Fixed16, In, Out, Act> {
+namespace fx {
+// Rows are padded to a multiple of 4 inputs with zero weights: short odd
+// rows (the VE's 5 inputs) otherwise vectorise badly (measured 5x slower),
+// and the DSP kernel reads blocks of 4. A v2 blob stores rows the same way
+// (blob::weight_row_stride; the loader checks the two agree).
+constexpr int fixed16_row_stride(int in) { return (in + 3) / 4 * 4; }
+}  // namespace fx
+
+// The weights of a Fixed16 layer inside the object (copied in by the loader).
+template <int In, int Out>
+struct OwnedFixed16Weights {
+  static constexpr bool kInPlace = false;
+  static constexpr int kStride = fx::fixed16_row_stride(In);
+  alignas(64) std::array<std::int16_t, kStride * Out> weight{};  // [out][kStride], padding stays 0
+  std::array<std::int32_t, Out> bias{};
+
+  const std::int16_t* weight_data() const { return weight.data(); }
+  const std::int32_t* bias_data() const { return bias.data(); }
+  std::int16_t weight_at(int o, int i) const { return weight[o * kStride + i]; }
+  void set_weight(int o, int i, std::int16_t w) { weight[o * kStride + i] = w; }
+};
+
+// The weights of a Fixed16 layer read in place from a validated v2 blob
+// (load_network.hpp binds them): [out][kStride] int16, word-aligned, zero
+// row padding; int32 biases. The blob must outlive the layer.
+template <int In, int Out>
+struct BlobFixed16Weights {
+  static constexpr bool kInPlace = true;
+  static constexpr int kStride = fx::fixed16_row_stride(In);
+  const std::int16_t* weight = nullptr;
+  const std::int32_t* bias = nullptr;
+
+  const std::int16_t* weight_data() const { return weight; }
+  const std::int32_t* bias_data() const { return bias; }
+  std::int16_t weight_at(int o, int i) const { return weight[o * kStride + i]; }
+  void bind(const std::int16_t* w, const std::int32_t* b) {
+    weight = w;
+    bias = b;
+  }
+};
+
+// One kernel over either storage.
+template <int In, int Out, Activation Act, class Weights>
+struct DenseFixed16 : Weights {
   static_assert(In >= 1 && In <= 256 && Out >= 1 && Out <= 256, "blob format limits dims to 1..256");
   using Scalar = Fixed16;
   static constexpr int kIn = In;
@@ -61,23 +103,15 @@ struct DenseT<Fixed16, In, Out, Act> {
   static constexpr Activation kActivation = Act;
   using InVec = std::array<std::int16_t, In>;
   using OutVec = std::array<std::int16_t, Out>;
+  using Weights::kStride;
 
   // Q-format of the value the activation sees.
   static constexpr int pre_activation_frac(int out_frac) {
     return Act == Activation::tanh ? fx::kTanhInFracBits : out_frac;
   }
 
-  // Rows are padded to a multiple of 4 inputs with zero weights: short odd
-  // rows (the VE's 5 inputs) otherwise vectorise badly (measured 5x slower).
-  static constexpr int kStride = (In + 3) / 4 * 4;
-
-  alignas(64) std::array<std::int16_t, kStride * Out> weight{};  // [out][kStride], padding stays 0
-  std::array<std::int32_t, Out> bias{};
   int acc_shift = 0;  // Q(in_frac + w_frac) -> pre-activation Q
   int act_shift = 0;  // tanh only: Q15 -> Q(out_frac)
-
-  std::int16_t weight_at(int o, int i) const { return weight[o * kStride + i]; }
-  void set_weight(int o, int i, std::int16_t w) { weight[o * kStride + i] = w; }
 
   // Formats must be in 0..15 (checked by the loader).
   void set_formats(int in_frac, int weight_frac, int out_frac) {
@@ -97,6 +131,8 @@ struct DenseT<Fixed16, In, Out, Act> {
  private:
   template <bool Fast>
   void forward_with(const InVec& x, OutVec& y) const {
+    const std::int16_t* const wts = this->weight_data();
+    const std::int32_t* const biases = this->bias_data();
 #if defined(__ARM_FEATURE_DSP)
     // The DSP kernel loads input pairs with LDM/LDRD: word-aligned, padded,
     // and a copy when y is x (outputs are written while inputs are still read).
@@ -112,28 +148,28 @@ struct DenseT<Fixed16, In, Out, Act> {
       std::uint32_t xw[kStride / 2];
       std::memcpy(xw, xp, sizeof xw);
       for (; o + 2 <= Out; o += 2) {
-        std::int32_t a = bias[o], b = bias[o + 1];
-        dsp::mac_two_short_rows<kStride>(weight.data() + o * kStride, xw, a, b);
+        std::int32_t a = biases[o], b = biases[o + 1];
+        dsp::mac_two_short_rows<kStride>(wts + o * kStride, xw, a, b);
         y[o] = finish<Fast>(a);
         y[o + 1] = finish<Fast>(b);
       }
     } else {
       for (; o + 2 <= Out; o += 2) {
-        std::int32_t a = bias[o], b = bias[o + 1];
-        dsp::mac_two_rows<kStride>(weight.data() + o * kStride, xp, a, b);
+        std::int32_t a = biases[o], b = biases[o + 1];
+        dsp::mac_two_rows<kStride>(wts + o * kStride, xp, a, b);
         y[o] = finish<Fast>(a);
         y[o + 1] = finish<Fast>(b);
       }
     }
-    if constexpr (Out % 2 == 1) y[o] = finish<Fast>(dsp::mac_row<kStride>(weight.data() + o * kStride, xp, bias[o]));
+    if constexpr (Out % 2 == 1) y[o] = finish<Fast>(dsp::mac_row<kStride>(wts + o * kStride, xp, biases[o]));
 #else
     std::array<std::int32_t, Out> acc;
     if constexpr (kStride == In) {
-      accumulate(x.data(), acc);
+      accumulate(wts, biases, x.data(), acc);
     } else {
       std::array<std::int16_t, kStride> padded{};
       for (int i = 0; i < In; ++i) padded[i] = x[i];
-      accumulate(padded.data(), acc);
+      accumulate(wts, biases, padded.data(), acc);
     }
     // Every input was read above, so y may alias x.
     for (int o = 0; o < Out; ++o) y[o] = finish<Fast>(acc[o]);
@@ -160,10 +196,11 @@ struct DenseT<Fixed16, In, Out, Act> {
   }
 
   // Portable: bias + sum row[i]·x[i] over kStride int16 pairs per row.
-  void accumulate(const std::int16_t* x, std::array<std::int32_t, Out>& acc) const {
+  static void accumulate(const std::int16_t* wts, const std::int32_t* biases, const std::int16_t* x,
+                         std::array<std::int32_t, Out>& acc) {
     for (int o = 0; o < Out; ++o) {
-      const std::int16_t* row = weight.data() + o * kStride;
-      std::int32_t a = bias[o];
+      const std::int16_t* row = wts + o * kStride;
+      std::int32_t a = biases[o];
 #if defined(__arm__)
       // Cortex-M3 and other cores without DSP: one MLA per MAC, unrolled.
 #pragma GCC unroll 8
@@ -183,5 +220,8 @@ struct DenseT<Fixed16, In, Out, Act> {
     }
   }
 };
+
+template <int In, int Out, Activation Act>
+struct DenseT<Fixed16, In, Out, Act> : DenseFixed16<In, Out, Act, OwnedFixed16Weights<In, Out>> {};
 
 }  // namespace imbrt

@@ -1,10 +1,16 @@
 #pragma once
 // What a deploy may switch the cart-pole firmware to (DeployReceiver's
 // Target): a blob that parses, whose three networks fit the compiled shapes
-// and number type, whose plant id is the firmware's, and whose control
-// configuration (period, bridging horizon) is the running one's — the
-// control step keeps its configuration and state across a switch; only
-// its networks' weights change, in place, between two periods.
+// and number type and can be read in place (format v2, aligned), whose plant
+// id is the firmware's, and whose control configuration (period, bridging
+// horizon) is the running one's — the control step keeps its configuration
+// and state across a switch; only the networks' weight pointers change, in
+// place, between two periods.
+// The networks read their weights from the blob they were activated with
+// (CartpoleNetworksInPlace): that blob (the built-in array, or a committed
+// slot) must stay unchanged while it runs. DeployReceiver guarantees it for
+// slots: it only ever writes the slot that is not running, and a rollback
+// activates another blob before the revoked slot can be reused.
 #include <cstddef>
 #include <cstring>
 #include <span>
@@ -19,34 +25,44 @@ namespace imbrt::deploy {
 template <class S>
 class CartpoleBlobTarget {
  public:
-  // `nets` are the networks the control step runs; `builtin` the blob compiled in.
-  CartpoleBlobTarget(CartpoleNetworks<S>& nets, std::span<const std::byte> builtin) : nets_(nets), builtin_(builtin) {}
+  using Networks = CartpoleNetworksInPlace<S>;
 
+  // `nets` are the networks the control step runs; `builtin` the blob compiled in.
+  CartpoleBlobTarget(Networks& nets, std::span<const std::byte> builtin) : nets_(nets), builtin_(builtin) {}
+
+  // Validates with one network view of stack (validate_blob, find_network).
   link::NackReason check(std::span<const std::byte> blob) const {
-    BlobView view;
-    const Status parsed = parse_blob(blob, view);
+    BlobSummary summary;
+    const Status parsed = validate_blob(blob, summary);
     if (parsed == Status::crc_mismatch) return link::NackReason::bad_blob_crc;
     if (parsed == Status::truncated || parsed == Status::size_mismatch) return link::NackReason::truncated;
     if (parsed != Status::ok) return link::NackReason::bad_shape;
-    if (check_network<CartpoleActor<S>>(view, Role::actor) != Status::ok ||
-        check_network<CartpoleVe<S>>(view, Role::ve) != Status::ok ||
-        check_network<CartpoleFallback<S>>(view, Role::fallback) != Status::ok)
-      return link::NackReason::bad_shape;
-    if (std::memcmp(view.metadata.plant_id.data(), nets_.metadata.plant_id.data(), view.metadata.plant_id.size()) != 0)
+    NetworkView n;
+    auto view = [&](Role role) { return find_network(blob, summary, role, n) == Status::ok ? &n : nullptr; };
+    Status fits = check_network<decltype(Networks::actor)>(summary.number_type, view(Role::actor));
+    if (fits == Status::ok) fits = check_network<decltype(Networks::ve)>(summary.number_type, view(Role::ve));
+    if (fits == Status::ok)
+      fits = check_network<decltype(Networks::fallback)>(summary.number_type, view(Role::fallback));
+    // A valid v1 blob (or one at an odd address) the firmware cannot read in place.
+    if (fits == Status::needs_v2_layout || fits == Status::misaligned_blob) return link::NackReason::unsupported;
+    if (fits != Status::ok) return link::NackReason::bad_shape;
+    const BlobMetadata& m = summary.metadata;
+    if (std::memcmp(m.plant_id.data(), nets_.metadata.plant_id.data(), m.plant_id.size()) != 0)
       return link::NackReason::bad_plant;
-    if (view.metadata.control_period_us != nets_.metadata.control_period_us ||
-        view.metadata.bridge_horizon_steps != nets_.metadata.bridge_horizon_steps)
+    if (m.control_period_us != nets_.metadata.control_period_us ||
+        m.bridge_horizon_steps != nets_.metadata.bridge_horizon_steps)
       return link::NackReason::unsupported;
     return link::NackReason::none;
   }
 
-  // Checked by check(): loads all-or-nothing, so it cannot fail here.
+  // Checked by check(): binds all-or-nothing, so it cannot fail here. From
+  // now on the networks read `blob`.
   void activate(std::span<const std::byte> blob) { load_cartpole_networks(blob, nets_); }
 
   std::span<const std::byte> builtin() const { return builtin_; }
 
  private:
-  CartpoleNetworks<S>& nets_;
+  Networks& nets_;
   std::span<const std::byte> builtin_;
 };
 

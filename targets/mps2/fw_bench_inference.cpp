@@ -49,16 +49,17 @@ void report(const char* name, std::uint32_t ticks) {
 
 template <class... Models>
 bool load(const unsigned char* data, unsigned int len, imbrt::LoadTarget<Models>... targets) {
-  imbrt::BlobView view;
+  imbrt::BlobSummary summary;
   const std::span<const std::byte> bytes{reinterpret_cast<const std::byte*>(data), len};
-  return imbrt::parse_blob(bytes, view) == imbrt::Status::ok &&
-         imbrt::load_networks(view, targets...) == imbrt::Status::ok;
+  return imbrt::validate_blob(bytes, summary) == imbrt::Status::ok &&
+         imbrt::load_networks(bytes, summary, targets...) == imbrt::Status::ok;
 }
 
-imbrt::CartpoleActor<float> actor_f;
-imbrt::CartpoleVe<float> ve_f;
-imbrt::CartpoleActor<Fixed16> actor_q;
-imbrt::CartpoleVe<Fixed16> ve_q;
+// What the firmware runs: weights read in place from the blobs in flash.
+imbrt::CartpoleActor<float, imbrt::DenseViewT> actor_f;
+imbrt::CartpoleVe<float, imbrt::DenseViewT> ve_f;
+imbrt::CartpoleActor<Fixed16, imbrt::DenseViewT> actor_q;
+imbrt::CartpoleVe<Fixed16, imbrt::DenseViewT> ve_q;
 std::array<float, 4> state{0.1f, -0.2f, 0.03f, 0.1f};
 std::array<float, 5> state_action{0.1f, -0.2f, 0.03f, 0.1f, 0.5f};
 volatile float sink;

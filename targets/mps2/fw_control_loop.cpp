@@ -36,7 +36,7 @@ void write_kv(const char* key, long long value) {
 }
 
 template <class S>
-int run_episode(const char* name, const unsigned char* blob, unsigned int len, imbrt::CartpoleNetworks<S>& nets) {
+int run_episode(const char* name, const unsigned char* blob, unsigned int len, imbrt::CartpoleNetworksInPlace<S>& nets) {
   const std::span<const std::byte> bytes{reinterpret_cast<const std::byte*>(blob), len};
   if (imbrt::load_cartpole_networks(bytes, nets) != imbrt::Status::ok) {
     mps2::write("control: blob failed to load\n");
@@ -44,7 +44,7 @@ int run_episode(const char* name, const unsigned char* blob, unsigned int len, i
   }
   const imbrt::cartpole::ControlConfig cfg = imbrt::apply_strategy(
       imbrt::configure_from_blob(imbrt::cartpole::ControlConfig{}, nets.metadata), imbrt::Strategy::ve_bridging);
-  imbrt::CartpoleControlStep<S> control(nets.actor, nets.ve, nets.fallback, cfg);
+  imbrt::CartpoleControlStep<S, imbrt::DenseViewT> control(nets.actor, nets.ve, nets.fallback, cfg);
 
   imb::plant::CartPole plant;
   plant.reset(imb::plant::CartPoleState{0.05, 0.0, 0.03, 0.0});
@@ -88,8 +88,9 @@ int run_episode(const char* name, const unsigned char* blob, unsigned int len, i
   return ok ? 0 : 1;
 }
 
-imbrt::CartpoleNetworks<float> nets_float;
-imbrt::CartpoleNetworks<imbrt::Fixed16> nets_fixed;
+// Read in place from the blobs in flash.
+imbrt::CartpoleNetworksInPlace<float> nets_float;
+imbrt::CartpoleNetworksInPlace<imbrt::Fixed16> nets_fixed;
 
 }  // namespace
 

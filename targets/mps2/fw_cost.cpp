@@ -70,7 +70,9 @@ struct Span {
 // Step ticks by (mode, verdict).
 std::array<std::array<Span, imbrt::kVerdictCount>, imbrt::kModeCount> spans;
 
-imbrt::CartpoleNetworks<Scalar> nets;  // the weights, copied into RAM by the loader
+// Bound to the blob in flash: the weights are read in place, only pointers,
+// Q-formats and the normalisation are in RAM.
+imbrt::CartpoleNetworksInPlace<Scalar> nets;
 
 void write_kv(const char* key, long long value) {
   mps2::write(key);
@@ -98,7 +100,7 @@ std::uint32_t measure_baseline() {
 }
 
 int run(const imbrt::cartpole::ControlConfig& cfg) {
-  imbrt::CartpoleControlStep<Scalar> control(nets.actor, nets.ve, nets.fallback, cfg);
+  imbrt::CartpoleControlStep<Scalar, imbrt::DenseViewT> control(nets.actor, nets.ve, nets.fallback, cfg);
   imbrt::cartpole::StateVector plant{0.02f, 0.0f, 0.01f, 0.0f};
   imbrt::Tick now = 1000;
   control.reset(now);

@@ -17,8 +17,11 @@
 
 namespace {
 
+// Copied into RAM and read in place: both must give the golden bits.
 imbrt::CartpoleActor<imbrt::Fixed16> actor;
 imbrt::CartpoleVe<imbrt::Fixed16> ve;
+imbrt::CartpoleActor<imbrt::Fixed16, imbrt::DenseViewT> actor_in_place;
+imbrt::CartpoleVe<imbrt::Fixed16, imbrt::DenseViewT> ve_in_place;
 
 template <class Net, std::size_t N>
 int mismatches(const Net& net, const std::array<std::array<std::int32_t, Net::kOut>, N>& golden, const char* name) {
@@ -45,12 +48,16 @@ int main() {
   const std::span<const std::byte> bytes{reinterpret_cast<const std::byte*>(blob_fixed), blob_fixed_len};
   if (imbrt::parse_blob(bytes, view) != imbrt::Status::ok ||
       imbrt::load_networks(view, imbrt::LoadTarget{imbrt::Role::actor, actor},
-                           imbrt::LoadTarget{imbrt::Role::ve, ve}) != imbrt::Status::ok) {
+                           imbrt::LoadTarget{imbrt::Role::ve, ve}) != imbrt::Status::ok ||
+      imbrt::load_networks(view, imbrt::LoadTarget{imbrt::Role::actor, actor_in_place},
+                           imbrt::LoadTarget{imbrt::Role::ve, ve_in_place}) != imbrt::Status::ok) {
     mps2::write("golden: blob failed to load\n");
     return 1;
   }
   static_assert(kGoldenActor.size() == imbrt::golden::kVectors && kGoldenVe.size() == imbrt::golden::kVectors);
-  const int bad = mismatches(actor, kGoldenActor, "actor") + mismatches(ve, kGoldenVe, "ve");
-  mps2::write(bad == 0 ? "golden: ok (64 vectors bit for bit)\n" : "golden: FAILED\n");
+  const int bad = mismatches(actor, kGoldenActor, "actor") + mismatches(ve, kGoldenVe, "ve") +
+                  mismatches(actor_in_place, kGoldenActor, "actor in place") +
+                  mismatches(ve_in_place, kGoldenVe, "ve in place");
+  mps2::write(bad == 0 ? "golden: ok (64 vectors bit for bit, copied and in place)\n" : "golden: FAILED\n");
   return bad == 0 ? 0 : 1;
 }

@@ -39,7 +39,8 @@ const unsigned int& kBlobLen = blob_trained_fixed_len;
 constexpr std::uint32_t kFirmwareVersion = 1;
 constexpr std::uint32_t kBaud = 115200;
 
-imbrt::CartpoleNetworks<Scalar> nets;
+// Read in place from the built-in blob or the running deploy slot.
+imbrt::CartpoleNetworksInPlace<Scalar> nets;
 
 }  // namespace
 
@@ -62,13 +63,13 @@ int main() {
   imbrt::deploy::DeployReceiver<Target> deploy(slots, target, boot_slot);
   const imbrt::cartpole::ControlConfig cfg = imbrt::apply_strategy(
       imbrt::configure_from_blob(imbrt::cartpole::ControlConfig{}, nets.metadata), imbrt::Strategy::ve_bridging);
-  imbrt::CartpoleControlStep<Scalar> step(nets.actor, nets.ve, nets.fallback, cfg);
+  using ControlStep = imbrt::CartpoleControlStep<Scalar, imbrt::DenseViewT>;
+  ControlStep step(nets.actor, nets.ve, nets.fallback, cfg);
 
   mps2::CmsdkUart uart;
   uart.init(kBaud);
-  using Nets = imbrt::CartpoleNetworks<Scalar>;
-  imbrt::link::LinkDevice<imbrt::cartpole::Profile, mps2::CmsdkUart, imbrt::CartpoleControlStep<Scalar>,
-                          imbrt::deploy::DeployReceiver<Target>>
+  using Nets = imbrt::CartpoleNetworksInPlace<Scalar>;
+  imbrt::link::LinkDevice<imbrt::cartpole::Profile, mps2::CmsdkUart, ControlStep, imbrt::deploy::DeployReceiver<Target>>
       device(
       uart, step,
       imbrt::link::device_hello<decltype(Nets::actor), decltype(Nets::ve), decltype(Nets::fallback)>(

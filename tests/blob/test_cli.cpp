@@ -358,7 +358,7 @@ TEST(CliToC, RefusesACorruptBlobAndWritesSourceAndHeader) {
   EXPECT_TRUE(contains(c.err, "crc_mismatch")) << c.err;
   const CliRun ok = imb("blob to-c '" + kFixedBlob + "' --name fw_blob --out '" + dir + "/fw.c'", dir);
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
-  EXPECT_TRUE(contains(slurp(dir + "/fw.c"), "alignas(4) const unsigned char fw_blob[19652]"));
+  EXPECT_TRUE(contains(slurp(dir + "/fw.c"), "alignas(8) const unsigned char fw_blob[20068]"));
   EXPECT_TRUE(contains(slurp(dir + "/fw.h"), "extern const unsigned int fw_blob_len;"));
   const CliRun bad_name = imb("blob to-c '" + kFixedBlob + "' --name 9x", dir);
   EXPECT_EQ(bad_name.exit_code, 2);  // a usage error (docs/cli.md)

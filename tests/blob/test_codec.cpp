@@ -67,8 +67,13 @@ void expect_view_matches(const imbrt::BlobView& v, const HostBlob& b) {
       }
       EXPECT_EQ(vl.weight_frac_bits, hl.weight_frac_bits);
       EXPECT_EQ(vl.output_frac_bits, hl.output_frac_bits);
-      ASSERT_EQ(vl.weight.size(), hl.weight_q.size() * 2);
-      for (std::size_t i = 0; i < hl.weight_q.size(); ++i) EXPECT_EQ(imbrt::le::i16_at(vl.weight, i), hl.weight_q[i]);
+      // v2 rows: `in` weights, then zeros up to row_stride (a multiple of 4).
+      ASSERT_EQ(vl.row_stride, (hl.in + 3) / 4 * 4);
+      ASSERT_EQ(vl.weight.size(), static_cast<std::size_t>(vl.row_stride) * hl.out * 2);
+      for (int o = 0; o < hl.out; ++o)
+        for (int i = 0; i < vl.row_stride; ++i)
+          EXPECT_EQ(imbrt::le::i16_at(vl.weight, static_cast<std::size_t>(o) * vl.row_stride + i),
+                    i < hl.in ? hl.weight_q[static_cast<std::size_t>(o) * hl.in + i] : 0);
       ASSERT_EQ(vl.bias.size(), hl.bias_q.size() * 4);
       for (std::size_t i = 0; i < hl.bias_q.size(); ++i) EXPECT_EQ(imbrt::le::i32_at(vl.bias, i), hl.bias_q[i]);
     }
@@ -98,7 +103,7 @@ TEST(EncodeBlob, FixedBlobParsesInCoreWithEveryField) {
 
 TEST(EncodeBlob, HeaderFramingAndSizeFormula) {
   const HostBlob b = blobtest::make_small_blob(NumberType::float32);
-  const auto bytes = imb::encode_blob(b);
+  const auto bytes = imb::encode_blob(b, 1);
   const auto span = std::as_bytes(std::span(bytes));
   EXPECT_EQ(std::memcmp(bytes.data(), "IMBR", 4), 0);
   EXPECT_EQ(imbrt::le::u16(span, 4), 1);
@@ -111,12 +116,53 @@ TEST(EncodeBlob, HeaderFramingAndSizeFormula) {
   EXPECT_EQ(imbrt::le::u32(span, bytes.size() - 4), imbrt::crc32(std::as_bytes(std::span(bytes).first(bytes.size() - 4))));
 }
 
+// v2: every array padded to 8 bytes, int16 rows to a multiple of 4 values
+// (docs/blob-format.md, "Alignment and padding (v2)"), written out by hand.
+TEST(EncodeBlob, V2SizeFormulaWithPadding) {
+  auto p8 = [](std::size_t n) { return (n + 7) / 8 * 8; };
+  const auto f = imb::encode_blob(blobtest::make_small_blob(NumberType::float32));
+  const auto q = imb::encode_blob(blobtest::make_small_blob(NumberType::fixed16));
+  EXPECT_EQ(imbrt::le::u16(std::as_bytes(std::span(f)), 4), 2);
+  // actor 3 -> 5 -> 2, VE 4 -> 3 (make_small_blob).
+  const std::size_t actor_f = 16 + 8 * 2 + 2 * p8(12) + 2 * p8(8) + p8(3 * 5 * 4) + p8(5 * 4) + p8(5 * 2 * 4) + p8(2 * 4);
+  const std::size_t ve_f = 16 + 8 * 1 + 2 * p8(16) + 2 * p8(12) + p8(4 * 3 * 4) + p8(3 * 4);
+  EXPECT_EQ(f.size(), 160 + actor_f + ve_f + 4);
+  // Fixed point: rows of 3 and 5 weights stored as 4 and 8.
+  const std::size_t actor_q = 16 + 8 * 2 + 2 * p8(12) + 2 * p8(8) + p8(4 * 5 * 2) + p8(5 * 4) + p8(8 * 2 * 2) + p8(2 * 4);
+  const std::size_t ve_q = 16 + 8 * 1 + 2 * p8(16) + 2 * p8(12) + p8(4 * 3 * 2) + p8(3 * 4);
+  EXPECT_EQ(q.size(), 160 + actor_q + ve_q + 4);
+  EXPECT_EQ(imbrt::le::u32(std::as_bytes(std::span(q)), 160 + 8), actor_q);
+  EXPECT_EQ(actor_q % 8, 0u);
+}
+
+TEST(UpgradeBlob, V1BecomesTheV2EncodingWithTheSameValues) {
+  for (NumberType type : {NumberType::float32, NumberType::fixed16}) {
+    const HostBlob b = blobtest::make_small_blob(type);
+    const auto v1 = imb::encode_blob(b, 1);
+    const auto v2 = imb::encode_blob(b);
+    ASSERT_NE(v1, v2);
+    EXPECT_EQ(imb::upgrade_blob(v1, "v1"), v2);
+    EXPECT_EQ(imb::upgrade_blob(v2, "v2"), v2);  // already current: unchanged
+    HostBlob from_v1, from_v2;
+    ASSERT_EQ(imb::decode_blob(v1, from_v1), imbrt::Status::ok);
+    ASSERT_EQ(imb::decode_blob(v2, from_v2), imbrt::Status::ok);
+    EXPECT_TRUE(imb::same_contents(from_v1, from_v2));
+    from_v2.networks[0].layers[0].bias[0] += 1.0f;
+    EXPECT_FALSE(imb::same_contents(from_v1, from_v2));  // the comparison can fail
+  }
+  auto broken = imb::encode_blob(blobtest::make_small_blob(NumberType::float32), 1);
+  broken[200] ^= 1;
+  EXPECT_THROW(imb::upgrade_blob(broken, "broken"), std::runtime_error);
+}
+
 TEST(DecodeBlob, RoundTripsToIdenticalBytes) {
   for (NumberType type : {NumberType::float32, NumberType::fixed16}) {
-    const auto bytes = imb::encode_blob(blobtest::make_small_blob(type));
-    HostBlob decoded;
-    ASSERT_EQ(imb::decode_blob(bytes, decoded), imbrt::Status::ok);
-    EXPECT_EQ(imb::encode_blob(decoded), bytes);
+    for (std::uint16_t version : {1, 2}) {
+      const auto bytes = imb::encode_blob(blobtest::make_small_blob(type), version);
+      HostBlob decoded;
+      ASSERT_EQ(imb::decode_blob(bytes, decoded), imbrt::Status::ok);
+      EXPECT_EQ(imb::encode_blob(decoded, version), bytes);
+    }
   }
 }
 

@@ -25,8 +25,8 @@ inline Bytes read_bytes(const std::string& path) {
   return b;
 }
 
-inline Bytes encode(const imb::HostBlob& h) {
-  const std::vector<std::uint8_t> v = imb::encode_blob(h);
+inline Bytes encode(const imb::HostBlob& h, std::uint16_t version = imbrt::blob::kFormatVersion) {
+  const std::vector<std::uint8_t> v = imb::encode_blob(h, version);
   Bytes b(v.size());
   std::memcpy(b.data(), v.data(), v.size());
   return b;
@@ -45,6 +45,9 @@ inline imb::HostNetwork& network(imb::HostBlob& h, imb::Role r) {
   ADD_FAILURE() << "no network";
   return h.networks.front();
 }
+
+// The same blob in format v1: valid, but not readable in place.
+inline Bytes as_v1(const Bytes& blob) { return encode(decode(blob), 1); }
 
 // A blob's identity as the device reports it: its CRC-32 trailer.
 inline std::uint32_t blob_id(const Bytes& b) { return imbrt::le::u32(std::span<const std::byte>(b), b.size() - 4); }

@@ -7,6 +7,9 @@
 // of a transfer leaves a slot set the boot selection runs from.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <tuple>
+
 #include <cmath>
 #include <deque>
 #include <fstream>
@@ -26,8 +29,9 @@ namespace {
 
 using imbrt::link::NackReason;
 using hil_test::Queue;
-using Step = imbrt::CartpoleControlStep<float>;
+using Step = imbrt::CartpoleControlStep<float, imbrt::DenseViewT>;  // the firmware's: weights read in place
 using Target = imbrt::deploy::CartpoleBlobTarget<float>;
+using Networks = Target::Networks;
 using Receiver = imbrt::deploy::DeployReceiver<Target>;
 
 using hil_test::QueueLink;
@@ -69,7 +73,7 @@ class Deploy : public ::testing::Test {
   void boot() {
     to_device.clear();
     to_host.clear();
-    nets = std::make_unique<imbrt::CartpoleNetworks<float>>();
+    nets = std::make_unique<Networks>();
     slots = std::make_unique<imbrt::deploy::BlobSlots>(region);
     target = std::make_unique<Target>(*nets, builtin);
     ASSERT_EQ(imbrt::load_cartpole_networks<float>(builtin, *nets), imbrt::Status::ok);
@@ -82,7 +86,7 @@ class Deploy : public ::testing::Test {
     receiver = std::make_unique<Receiver>(*slots, *target, boot_slot);
     device = std::make_unique<Device>(
         device_end, *step,
-        imbrt::link::device_hello<imbrt::CartpoleActor<float>, imbrt::CartpoleVe<float>, imbrt::CartpoleFallback<float>>(
+        imbrt::link::device_hello<decltype(Networks::actor), decltype(Networks::ve), decltype(Networks::fallback)>(
             0, nets->metadata, 1),
         *receiver);
     device->announce();
@@ -118,11 +122,27 @@ class Deploy : public ::testing::Test {
     EXPECT_EQ(receiver->switches(), 0u);
   }
 
+  // Every layer of the running networks reads its weights from `blob`.
+  bool bound_to(std::span<const std::byte> blob) const {
+    auto in = [&](const void* p) {
+      const auto* b = static_cast<const std::byte*>(p);
+      return !blob.empty() && b >= blob.data() && b < blob.data() + blob.size();
+    };
+    bool all = true;
+    auto layers_in = [&](const auto& model) {
+      std::apply([&](const auto&... l) { ((all = all && in(l.weight) && in(l.bias)), ...); }, model.layers);
+    };
+    layers_in(nets->actor);
+    layers_in(nets->ve);
+    layers_in(nets->fallback);
+    return all;
+  }
+
   Bytes builtin, good, region;
   Queue to_device, to_host;
   QueueLink device_end{to_device, to_host};
   HostLink host_end{to_host, to_device};
-  std::unique_ptr<imbrt::CartpoleNetworks<float>> nets;
+  std::unique_ptr<Networks> nets;
   std::unique_ptr<imbrt::deploy::BlobSlots> slots;
   std::unique_ptr<Target> target;
   int boot_slot = -1;
@@ -178,6 +198,44 @@ TEST_F(Deploy, TheNewestValidSlotRunsAtBootAndRollbackReturnsToThePrevious) {
   episode(20, 5, [&](auto& s) { out = s.rollback(); }, 0x5555u);
   EXPECT_FALSE(out.ok);
   EXPECT_EQ(out.reason, NackReason::no_previous);
+}
+
+// The networks read their weights in place: they point into the running
+// blob, and no deploy, refused or not, ever writes that blob.
+TEST_F(Deploy, TheRunningBlobIsNeverWrittenWhileTheNetworksReadIt) {
+  EXPECT_TRUE(bound_to(builtin));
+  imb::hil::DeployOutcome out;
+  episode(20, 5, [&](auto& s) { out = s.deploy(good); });
+  ASSERT_TRUE(out.ok);
+  ASSERT_EQ(receiver->running_slot(), 0);
+  EXPECT_TRUE(bound_to(slots->slot(0)));
+  const Bytes running(slots->slot(0).begin(), slots->slot(0).end());
+  // A refused transfer goes to the other slot; the running one keeps its bytes.
+  episode(20, 5, [&](auto& s) { out = s.deploy(with_actor_layer_dropped(builtin)); }, 0x2222u);
+  EXPECT_FALSE(out.ok);
+  ASSERT_EQ(receiver->running_slot(), 0);
+  EXPECT_TRUE(bound_to(slots->slot(0)));
+  EXPECT_TRUE(std::equal(running.begin(), running.end(), slots->slot(0).begin()));
+  // The next good blob lands in slot 1 and the networks move there at the switch.
+  const Bytes third = with_actor_bias_moved(builtin, -0.05f);
+  episode(20, 5, [&](auto& s) { out = s.deploy(third); }, 0x3333u);
+  ASSERT_TRUE(out.ok);
+  ASSERT_EQ(receiver->running_slot(), 1);
+  EXPECT_TRUE(bound_to(slots->slot(1)));
+  EXPECT_FALSE(bound_to(slots->data(0)));
+  // Rollback: bound to slot 0 again before slot 1 (revoked) can be rewritten.
+  episode(20, 5, [&](auto& s) { out = s.rollback(); }, 0x4444u);
+  ASSERT_TRUE(out.ok);
+  ASSERT_EQ(receiver->running_slot(), 0);
+  EXPECT_TRUE(bound_to(slots->slot(0)));
+}
+
+TEST_F(Deploy, AV1BlobIsRefusedAsUnsupported) {
+  const Bytes v1 = as_v1(good);  // valid, same values, but no alignment guarantee
+  imb::hil::DeployOutcome out;
+  const imb::hil::HilResult r = episode(200, 100, [&](auto& s) { out = s.deploy(v1); });
+  EXPECT_EQ(out.reason, NackReason::unsupported);
+  expect_unchanged_by(r);
 }
 
 TEST_F(Deploy, BootPicksTheNewestGenerationWhicheverSlotItIsIn) {

@@ -2,6 +2,7 @@
 add_library(imb_blob STATIC
   blob_encode.cpp
   blob_decode.cpp
+  blob_upgrade.cpp
   file_io.cpp
   csv_input.cpp
   host_forward.cpp
@@ -13,6 +14,7 @@ add_library(imb_blob STATIC
   cmd_inspect.cpp
   cmd_quantize.cpp
   cmd_to_c.cpp
+  cmd_upgrade.cpp
   cmd_infer.cpp
   cmd_example.cpp
   blob_commands.cpp

@@ -33,6 +33,11 @@ struct ToCOptions {
 };
 int run_to_c(const ToCOptions& opt);
 
+struct UpgradeOptions {
+  std::string in, out;
+};
+int run_upgrade(const UpgradeOptions& opt);
+
 struct InferOptions {
   std::string blob;
   std::string input = "-";  // CSV path or "-" for stdin

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/base/status.hpp"
+#include "core/blob/format.hpp"
 #include "tools/blob/host_blob.hpp"
 
 namespace imb {
@@ -17,13 +18,26 @@ namespace imb {
 // std::invalid_argument naming the field when the HostBlob is inconsistent
 // (vector sizes, layer chain, counts, text lengths, Q-format range) — that is
 // a programming error in the producer, not a property of a file.
-std::vector<std::uint8_t> encode_blob(const HostBlob& blob);
+// `version`: the current format (v2: aligned, in-place readable) unless a
+// test or an older reader needs v1.
+std::vector<std::uint8_t> encode_blob(const HostBlob& blob, std::uint16_t version = imbrt::blob::kFormatVersion);
 
 // Validates `bytes` with imbrt::parse_blob and fills `out`. For fixed16 blobs
 // both weight_q/bias_q and the dequantised float weight/bias are filled (the
 // floats are what `inspect` reports statistics on). On failure `out` is left
 // unchanged and the core Status says which check failed.
 imbrt::Status decode_blob(std::span<const std::uint8_t> bytes, HostBlob& out);
+
+// The format version in a blob's header (0 if too short to have one).
+std::uint16_t blob_version(std::span<const std::uint8_t> bytes);
+
+// Every field, weight and Q-format equal, floats bit for bit.
+bool same_contents(const HostBlob& a, const HostBlob& b);
+
+// A valid blob in the current format version: the same bytes if it already
+// is, else re-encoded and checked to decode to the same contents. Throws
+// std::runtime_error naming `name` when the input is not a valid blob.
+std::vector<std::uint8_t> upgrade_blob(std::span<const std::uint8_t> bytes, const std::string& name);
 
 // Whole-file helpers; throw std::runtime_error "cannot open/read/write PATH: reason".
 std::vector<std::uint8_t> read_file(const std::string& path);

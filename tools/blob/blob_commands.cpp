@@ -1,4 +1,4 @@
-// Registers `imb blob inspect|quantize|to-c|example` and `imb infer`.
+// Registers `imb blob inspect|quantize|to-c|upgrade|example` and `imb infer`.
 #include <cstdio>
 #include <exception>
 #include <functional>
@@ -40,6 +40,12 @@ void register_blob_commands(CLI::App& app, int& exit_code) {
   tc->add_option("--name", to_c->name, "Array name (default: from the file name)");
   tc->add_option("--out", to_c->out_path, "Source file to write (header: same name, .h); default stdout");
   cli::report_into(*tc, "blob to-c", exit_code, [to_c] { return run_to_c(*to_c); });
+
+  auto upgrade = std::make_shared<UpgradeOptions>();
+  auto* up = blob->add_subcommand("upgrade", "Rewrite a blob in the current format version (same values, bit for bit)");
+  up->add_option("IN", upgrade->in, "Blob file (any readable version)")->required();
+  up->add_option("OUT", upgrade->out, "Output blob path (may equal IN)")->required();
+  cli::report_into(*up, "blob upgrade", exit_code, [upgrade] { return run_upgrade(*upgrade); });
 
   auto example = std::make_shared<ExampleOptions>();
   auto* ex = blob->add_subcommand("example", "Write a seeded, untrained example blob (cart-pole shapes)");

@@ -32,12 +32,13 @@ HostLayer copy_layer(const imbrt::LayerView& lv, bool fixed, int in_frac) {
   }
   l.weight_frac_bits = lv.weight_frac_bits;
   l.output_frac_bits = lv.output_frac_bits;
-  l.weight_q.resize(lv.weight.size() / 2);
+  l.weight_q.resize(static_cast<std::size_t>(lv.in) * lv.out);
   l.bias_q.resize(lv.bias.size() / 4);
   l.weight.resize(l.weight_q.size());
   l.bias.resize(l.bias_q.size());
   for (std::size_t i = 0; i < l.weight_q.size(); ++i) {
-    l.weight_q[i] = imbrt::le::i16_at(lv.weight, i);
+    const std::size_t row = i / lv.in, col = i % lv.in;  // stored rows may be padded (v2)
+    l.weight_q[i] = imbrt::le::i16_at(lv.weight, row * lv.row_stride + col);
     l.weight[i] = static_cast<float>(std::ldexp(l.weight_q[i], -l.weight_frac_bits));
   }
   for (std::size_t i = 0; i < l.bias_q.size(); ++i) {

@@ -1,4 +1,5 @@
-// encode_blob: HostBlob -> bytes, exactly per docs/blob-format.md.
+// encode_blob: HostBlob -> bytes, exactly per docs/blob-format.md (v2 by
+// default; v1 on request, for tests and older readers).
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -68,7 +69,7 @@ void check_network(const HostNetwork& net, NumberType type, const std::string& n
 template <std::size_t N>
 using Block = std::array<std::byte, N>;
 
-void write_network(ByteWriter& w, const HostNetwork& net, NumberType type) {
+void write_network(ByteWriter& w, const HostNetwork& net, NumberType type, std::uint16_t version) {
   namespace rec = fmt::record;
   namespace lay = fmt::layer;
   using imbrt::le::put_u16;
@@ -92,17 +93,28 @@ void write_network(ByteWriter& w, const HostNetwork& net, NumberType type) {
     put_u8(d, lay::kOutputFracBits, static_cast<std::uint8_t>(fixed ? l.output_frac_bits : 0));
     w.bytes(d);
   }
-  for (float v : net.input_offset) w.f32(v);
-  for (float v : net.input_scale) w.f32(v);
-  for (float v : net.output_scale) w.f32(v);
-  for (float v : net.output_offset) w.f32(v);
+  // Arrays start at the version's alignment (the record starts aligned), rows at its stride.
+  const std::size_t align = fmt::array_alignment(version);
+  auto f32s = [&](const std::vector<float>& values) {
+    for (float v : values) w.f32(v);
+    w.pad_to(align);
+  };
+  f32s(net.input_offset);
+  f32s(net.input_scale);
+  f32s(net.output_scale);
+  f32s(net.output_offset);
   for (const HostLayer& l : net.layers) {
     if (fixed) {
-      for (std::int16_t v : l.weight_q) w.i16(v);
+      const int stride = fmt::weight_row_stride(version, type, l.in);
+      for (int o = 0; o < l.out; ++o)
+        for (int i = 0; i < stride; ++i)
+          w.i16(i < l.in ? l.weight_q[static_cast<std::size_t>(o) * l.in + i] : std::int16_t{0});
+      w.pad_to(align);
       for (std::int32_t v : l.bias_q) w.i32(v);
+      w.pad_to(align);
     } else {
-      for (float v : l.weight) w.f32(v);
-      for (float v : l.bias) w.f32(v);
+      f32s(l.weight);
+      f32s(l.bias);
     }
   }
   w.patch_u32(start + rec::kRecordSize, static_cast<std::uint32_t>(w.size() - start));
@@ -133,13 +145,13 @@ void check_metadata(const HostBlob& blob) {
          " bytes of UTF-8 without control characters");
 }
 
-void write_header_and_metadata(ByteWriter& w, const HostBlob& blob) {
+void write_header_and_metadata(ByteWriter& w, const HostBlob& blob, std::uint16_t version) {
   namespace hdr = fmt::header;
   namespace meta = fmt::metadata;
   using namespace imbrt::le;
   Block<fmt::kFirstRecord> b{};
   for (std::size_t i = 0; i < fmt::kMagic.size(); ++i) put_u8(b, hdr::kMagic + i, fmt::kMagic[i]);
-  put_u16(b, hdr::kVersion, fmt::kFormatVersion);
+  put_u16(b, hdr::kVersion, version);
   put_u16(b, hdr::kHeaderSize, static_cast<std::uint16_t>(fmt::kHeaderSize));
   put_u8(b, hdr::kNumberType, static_cast<std::uint8_t>(blob.number_type));
   put_u8(b, hdr::kNetworkCount, static_cast<std::uint8_t>(blob.networks.size()));
@@ -158,7 +170,8 @@ void write_header_and_metadata(ByteWriter& w, const HostBlob& blob) {
 
 }  // namespace
 
-std::vector<std::uint8_t> encode_blob(const HostBlob& blob) {
+std::vector<std::uint8_t> encode_blob(const HostBlob& blob, std::uint16_t version) {
+  if (!fmt::is_readable_version(version)) fail("format version " + std::to_string(version) + " unknown");
   const auto count = blob.networks.size();
   if (count < 1 || count > kMaxNetworks)
     fail("network count " + std::to_string(count) + " not in 1.." + std::to_string(kMaxNetworks));
@@ -170,8 +183,8 @@ std::vector<std::uint8_t> encode_blob(const HostBlob& blob) {
 
   std::vector<std::uint8_t> bytes;
   ByteWriter w(bytes);
-  write_header_and_metadata(w, blob);
-  for (const HostNetwork& net : blob.networks) write_network(w, net, blob.number_type);
+  write_header_and_metadata(w, blob, version);
+  for (const HostNetwork& net : blob.networks) write_network(w, net, blob.number_type, version);
   w.patch_u32(fmt::header::kTotalSize, static_cast<std::uint32_t>(bytes.size() + fmt::kCrcSize));
   w.u32(imbrt::crc32(std::as_bytes(std::span(bytes))));
   return bytes;

@@ -1,6 +1,6 @@
 #pragma once
 // Appends little-endian fields to a byte vector through core's byte_io (the
-// blob format fixes little-endian, no padding), so encoder and reader share
+// blob format fixes little-endian; padding is explicit, pad_to), so encoder and reader share
 // one definition of every field's bytes.
 #include <cstdint>
 #include <span>
@@ -23,6 +23,10 @@ class ByteWriter {
   // A block filled in place by the caller (fixed-layout headers).
   void bytes(std::span<const std::byte> b) {
     for (std::byte x : b) out_.push_back(static_cast<std::uint8_t>(x));
+  }
+  // Zero bytes up to the next multiple of `alignment` of the whole output.
+  void pad_to(std::size_t alignment) {
+    while (out_.size() % alignment != 0) out_.push_back(0);
   }
   std::size_t size() const { return out_.size(); }
   void patch_u32(std::size_t at, std::uint32_t v) { imbrt::le::put_u32(std::as_writable_bytes(std::span(out_)), at, v); }

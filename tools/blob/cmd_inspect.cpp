@@ -34,12 +34,34 @@ std::uint32_t le32(const std::vector<std::uint8_t>& b, std::size_t at) {
   return imbrt::le::u32(std::as_bytes(std::span(b)), at);
 }
 
+std::uint16_t version_of(const std::vector<std::uint8_t>& b) {
+  return imbrt::le::u16(std::as_bytes(std::span(b)), imbrt::blob::header::kVersion);
+}
+
+// What the layout allows (docs/blob-format.md, "Versions").
+std::string layout_text(std::uint16_t version) {
+  if (version >= 2) return "aligned: weights can be read in place";
+  return "packed (v1): copy-load only; firmware needs v2 (imb blob upgrade)";
+}
+
+// A sentence for the checks whose name alone does not say what to do.
+std::string status_hint(imbrt::Status st, const std::vector<std::uint8_t>& bytes) {
+  switch (st) {
+    case imbrt::Status::unsupported_version:
+      return " (format version " + std::to_string(version_of(bytes)) + "; this imb reads " +
+             std::to_string(imbrt::blob::kOldestFormatVersion) + ".." + std::to_string(imbrt::blob::kFormatVersion) + ")";
+    case imbrt::Status::bad_padding: return " (a v2 padding byte, after an array or in a weight row, is not zero)";
+    default: return "";
+  }
+}
+
 json report(const std::string& file, const std::vector<std::uint8_t>& bytes, const HostBlob& blob) {
   const bool fixed = blob.number_type == NumberType::fixed16;
   json r;
   r["file"] = file;
   r["size"] = bytes.size();
-  r["header"] = {{"format_version", imbrt::blob::kFormatVersion}, {"total_size", le32(bytes, imbrt::blob::header::kTotalSize)},
+  r["header"] = {{"format_version", version_of(bytes)}, {"layout", layout_text(version_of(bytes))},
+                 {"total_size", le32(bytes, imbrt::blob::header::kTotalSize)},
                  {"number_type", fixed ? "fixed16" : "float32"}, {"network_count", blob.networks.size()}};
   r["metadata"] = {{"plant_id", blob.plant_id}, {"control_period_us", blob.control_period_us},
                    {"bridge_horizon_steps", blob.bridge_horizon_steps},
@@ -83,14 +105,15 @@ std::string vec_text(const json& v) {
 void print_text(const json& r) {
   const auto& h = r["header"];
   const auto& m = r["metadata"];
-  std::printf("%s: imbrt blob v1, %zu bytes, %s, %d network(s), CRC %s %s\n",
-              r["file"].get<std::string>().c_str(), r["size"].get<std::size_t>(),
+  std::printf("%s: imbrt blob v%d, %zu bytes, %s, %d network(s), CRC %s %s\n", r["file"].get<std::string>().c_str(),
+              h["format_version"].get<int>(), r["size"].get<std::size_t>(),
               h["number_type"].get<std::string>().c_str(), h["network_count"].get<int>(),
               r["crc"]["stored"].get<std::string>().c_str(), r["crc"]["ok"].get<bool>() ? "ok" : "MISMATCH");
   std::printf("plant %s, control period %u us, bridge horizon %d steps, action scale %g\n",
               m["plant_id"].get<std::string>().c_str(), m["control_period_us"].get<unsigned>(),
               m["bridge_horizon_steps"].get<int>(), m["action_scale"].get<double>());
   std::printf("provenance: %s\n", m["provenance"].get<std::string>().c_str());
+  std::printf("layout: %s\n", h["layout"].get<std::string>().c_str());
   for (const auto& n : r["networks"]) {
     std::printf("\nnetwork %s: %d -> %d%s", n["role"].get<std::string>().c_str(), n["input_dim"].get<int>(),
                 n["output_dim"].get<int>(), n["residual"].get<bool>() ? ", residual" : "");
@@ -121,7 +144,7 @@ int run_inspect(const InspectOptions& opt) {
   HostBlob blob;
   const imbrt::Status st = decode_blob(bytes, blob);
   if (st != imbrt::Status::ok) {
-    std::string detail;
+    std::string detail = status_hint(st, bytes);
     if (st == imbrt::Status::crc_mismatch && bytes.size() >= imbrt::blob::kCrcSize) {
       char buf[64];
       std::snprintf(buf, sizeof buf, " (stored 0x%08x, computed 0x%08x)", le32(bytes, bytes.size() - imbrt::blob::kCrcSize),

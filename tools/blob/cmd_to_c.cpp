@@ -1,5 +1,6 @@
 // imb blob to-c FILE [--name NAME] [--out FILE.c]: embeds a validated blob
-// as a const byte array (source + header) for firmware without a filesystem.
+// as a const byte array (source + header) for firmware without a filesystem,
+// in the current format version (an older blob is upgraded, same values).
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -12,12 +13,15 @@
 namespace imb {
 
 int run_to_c(const ToCOptions& opt) {
-  const auto bytes = read_file(opt.file);
+  const auto file_bytes = read_file(opt.file);
   HostBlob parsed;
-  const imbrt::Status st = decode_blob(bytes, parsed);
+  const imbrt::Status st = decode_blob(file_bytes, parsed);
   if (st != imbrt::Status::ok)
     throw std::runtime_error(opt.file + ": invalid blob (" + imbrt::to_string(st) +
                              "); refusing to embed it");
+  // The firmware reads the weights in place, which needs the current (v2)
+  // layout: an older blob is upgraded here, its values unchanged.
+  const auto bytes = upgrade_blob(file_bytes, opt.file);
   const std::string name = opt.name.empty() ? c_identifier_from_path(opt.file) : opt.name;
   if (!is_c_identifier(name)) throw cli::UsageError("--name '" + name + "' is not a C identifier");
   const std::string origin = std::filesystem::path(opt.file).filename().string();

@@ -6,28 +6,31 @@
 #include <cstdint>
 
 #include "core/nn/dense.hpp"
+#include "core/nn/dense_view.hpp"
 #include "core/nn/mlp.hpp"
 
 namespace imbrt {
 
 // The compiled network shapes the cart-pole product ships
-// (docs/architecture.md, "core/ contracts"). S is float or Fixed16.
+// (docs/architecture.md, "core/ contracts"). S is float or Fixed16; L is the
+// layer kind: DenseT (weights copied into the model) or DenseViewT (weights
+// read in place from the blob, core/nn/dense_view.hpp).
 
 // 4 (x, x_dot, theta, theta_dot) -> 64 ReLU -> 64 ReLU -> 1 tanh: action in
 // [-1, 1]; force = action_scale · action.
-template <class S>
-using CartpoleActor = MlpT<S, DenseT<S, 4, 64, Activation::relu>, DenseT<S, 64, 64, Activation::relu>,
-                           DenseT<S, 64, 1, Activation::tanh>>;
+template <class S, template <class, int, int, Activation> class L = DenseT>
+using CartpoleActor = MlpT<S, L<S, 4, 64, Activation::relu>, L<S, 64, 64, Activation::relu>,
+                           L<S, 64, 1, Activation::tanh>>;
 
 // 5 (x, x_dot, theta, theta_dot, a) -> 64 ReLU -> 64 ReLU -> 4 identity,
 // residual: predicts s' = s + delta.
-template <class S>
-using CartpoleVe = ResidualMlpT<S, DenseT<S, 5, 64, Activation::relu>, DenseT<S, 64, 64, Activation::relu>,
-                                DenseT<S, 64, 4, Activation::identity>>;
+template <class S, template <class, int, int, Activation> class L = DenseT>
+using CartpoleVe = ResidualMlpT<S, L<S, 5, 64, Activation::relu>, L<S, 64, 64, Activation::relu>,
+                                L<S, 64, 4, Activation::identity>>;
 
 // 4 -> 1 identity: linear state feedback (LQR gains), output in action units.
-template <class S>
-using CartpoleFallback = MlpT<S, DenseT<S, 4, 1, Activation::identity>>;
+template <class S, template <class, int, int, Activation> class L = DenseT>
+using CartpoleFallback = MlpT<S, L<S, 4, 1, Activation::identity>>;
 
 namespace cartpole {
 

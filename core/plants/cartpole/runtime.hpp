@@ -35,20 +35,27 @@ using SensorFrameBytes = SensorFrameBytesT<kStateDim>;
 using FrameReceiver = FrameReceiverT<Profile>;
 }  // namespace cartpole
 
-template <class S>
+// L = DenseT: the weights are copied into these objects; L = DenseViewT
+// (CartpoleNetworksInPlace): they point into the blob they were loaded
+// from, which must stay valid and unchanged for as long as they are used.
+template <class S, template <class, int, int, Activation> class L = DenseT>
 struct CartpoleNetworks {
-  CartpoleActor<S> actor;
-  CartpoleVe<S> ve;
-  CartpoleFallback<S> fallback;
+  CartpoleActor<S, L> actor;
+  CartpoleVe<S, L> ve;
+  CartpoleFallback<S, L> fallback;
   BlobMetadata metadata{};
 };
-
 template <class S>
-using CartpoleControlStep = cartpole::ControlStep<CartpoleActor<S>, CartpoleVe<S>, CartpoleFallback<S>>;
+using CartpoleNetworksInPlace = CartpoleNetworks<S, DenseViewT>;
 
-// Parses and loads actor, VE and fallback all-or-nothing.
-template <class S>
-Status load_cartpole_networks(std::span<const std::byte> blob, CartpoleNetworks<S>& out) {
+template <class S, template <class, int, int, Activation> class L = DenseT>
+using CartpoleControlStep = cartpole::ControlStep<CartpoleActor<S, L>, CartpoleVe<S, L>, CartpoleFallback<S, L>>;
+
+// Parses and loads actor, VE and fallback all-or-nothing: on any failure
+// `out` is unchanged. In place (L = DenseViewT), `blob` must be a v2 blob at
+// an aligned address and outlive `out`'s use (see CartpoleNetworks).
+template <class S, template <class, int, int, Activation> class L>
+Status load_cartpole_networks(std::span<const std::byte> blob, CartpoleNetworks<S, L>& out) {
   BlobSummary summary;  // not a BlobView: one network view at a time keeps the loader's stack small
   if (Status s = validate_blob(blob, summary); s != Status::ok) return s;
   if (Status s = load_networks(blob, summary, LoadTarget{Role::actor, out.actor}, LoadTarget{Role::ve, out.ve},

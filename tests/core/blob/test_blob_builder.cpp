@@ -33,9 +33,15 @@ void put_u32(Bytes& b, std::size_t at, std::uint32_t v) {
   for (int k = 0; k < 4; ++k) b[at + k] = static_cast<std::uint8_t>(v >> (8 * k));
 }
 
-std::size_t record_size(const TestNetwork& n, bool fixed) {
-  std::size_t s = 16 + 8 * n.layers.size() + 4 * (2 * n.input_dim() + 2 * n.output_dim());
-  for (const auto& l : n.layers) s += static_cast<std::size_t>(l.in) * l.out * (fixed ? 2 : 4) + 4 * l.out;
+// v2 layout, written out here independently of core/blob/format.hpp.
+std::size_t pad8(std::size_t bytes, int version) { return version >= 2 ? (bytes + 7) / 8 * 8 : bytes; }
+int row_stride(int in, bool fixed, int version) { return version >= 2 && fixed ? (in + 3) / 4 * 4 : in; }
+
+std::size_t record_size(const TestNetwork& n, bool fixed, int version) {
+  std::size_t s = 16 + 8 * n.layers.size() + 2 * pad8(4 * n.input_dim(), version) + 2 * pad8(4 * n.output_dim(), version);
+  for (const auto& l : n.layers)
+    s += pad8(static_cast<std::size_t>(row_stride(l.in, fixed, version)) * l.out * (fixed ? 2 : 4), version) +
+         pad8(4 * l.out, version);
   return s;
 }
 
@@ -58,7 +64,9 @@ Bytes encode(const TestBlob& blob) {
   Bytes b;
   Writer w{b};
   w.text("IMBR", 4);
-  w.u16(1), w.u16(32), w.u32(0);
+  const int v = blob.format_version;
+  auto pad = [&] { while (v >= 2 && b.size() % 8 != 0) w.u8(0); };
+  w.u16(static_cast<unsigned>(v)), w.u16(32), w.u32(0);
   w.u8(static_cast<unsigned>(blob.number_type)), w.u8(static_cast<unsigned>(blob.networks.size())), w.u16(0);
   w.u32(128), w.u32(0), w.u32(0), w.u32(0);
   w.text(blob.plant_id, 16);
@@ -69,24 +77,30 @@ Bytes encode(const TestBlob& blob) {
     w.u8(static_cast<unsigned>(n.role)), w.u8(static_cast<unsigned>(n.layers.size()));
     w.u8(n.residual ? 1 : 0), w.u8(static_cast<std::uint8_t>(static_cast<std::int8_t>(n.input_frac_bits)));
     w.u16(n.input_dim()), w.u16(n.output_dim());
-    w.u32(static_cast<std::uint32_t>(record_size(n, fixed))), w.u32(0);
+    w.u32(static_cast<std::uint32_t>(record_size(n, fixed, v))), w.u32(0);
     for (const auto& l : n.layers) {
       w.u16(l.in), w.u16(l.out), w.u8(static_cast<unsigned>(l.activation));
       w.u8(static_cast<std::uint8_t>(static_cast<std::int8_t>(l.weight_frac_bits)));
       w.u8(static_cast<std::uint8_t>(static_cast<std::int8_t>(l.output_frac_bits))), w.u8(0);
     }
-    for (float v : n.input_offset) w.f32(v);
-    for (float v : n.input_scale) w.f32(v);
-    for (float v : n.output_scale) w.f32(v);
-    for (float v : n.output_offset) w.f32(v);
+    for (const auto* vec : {&n.input_offset, &n.input_scale, &n.output_scale, &n.output_offset}) {
+      for (float x : *vec) w.f32(x);
+      pad();
+    }
     for (const auto& l : n.layers) {
       if (fixed) {
-        for (auto v : l.weight_q) w.u16(static_cast<std::uint16_t>(v));
-        for (auto v : l.bias_q) w.u32(static_cast<std::uint32_t>(v));
+        const int stride = row_stride(l.in, fixed, v);
+        for (int o = 0; o < l.out; ++o)
+          for (int i = 0; i < stride; ++i)
+            w.u16(i < l.in ? static_cast<std::uint16_t>(l.weight_q[static_cast<std::size_t>(o) * l.in + i]) : 0u);
+        pad();
+        for (auto x : l.bias_q) w.u32(static_cast<std::uint32_t>(x));
       } else {
-        for (float v : l.weight) w.f32(v);
-        for (float v : l.bias) w.f32(v);
+        for (float x : l.weight) w.f32(x);
+        pad();
+        for (float x : l.bias) w.f32(x);
       }
+      pad();
     }
   }
   w.u32(0);  // CRC placeholder
@@ -101,7 +115,8 @@ std::span<const std::byte> as_span(const Bytes& b) { return std::as_bytes(std::s
 
 std::size_t record_offset(const TestBlob& blob, int index) {
   std::size_t at = 160;
-  for (int i = 0; i < index; ++i) at += record_size(blob.networks[i], blob.number_type == NumberType::fixed16);
+  for (int i = 0; i < index; ++i)
+    at += record_size(blob.networks[i], blob.number_type == NumberType::fixed16, blob.format_version);
   return at;
 }
 

@@ -34,6 +34,9 @@ struct TestNetwork {
 };
 
 struct TestBlob {
+  // 1: packed (the byte-crafting tests' offsets assume it); 2: every array
+  // padded to 8 bytes, int16 rows to a multiple of 4 values (docs/blob-format.md).
+  int format_version = 1;
   NumberType number_type = NumberType::float32;
   std::string plant_id = "cartpole";
   std::uint32_t control_period_us = 20000;

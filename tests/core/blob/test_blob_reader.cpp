@@ -138,7 +138,7 @@ TEST(BlobValidation, FramingFailures) {
       {"empty", {}, [](Bytes& b) { b.clear(); }, false, Status::truncated},
       {"bad magic", {}, [](Bytes& b) { b[0] = 'X'; }, false, Status::bad_magic},
       {"bad magic last byte", {}, [](Bytes& b) { b[3] = 'r'; }, false, Status::bad_magic},
-      {"version 2", {}, [](Bytes& b) { put16(b, 4, 2); }, false, Status::unsupported_version},
+      {"version 3", {}, [](Bytes& b) { put16(b, 4, 3); }, false, Status::unsupported_version},
       {"version 0", {}, [](Bytes& b) { put16(b, 4, 0); }, false, Status::unsupported_version},
       {"total_size beyond buffer", {}, [](Bytes& b) { put32(b, 8, static_cast<std::uint32_t>(b.size() + 1)); }, false,
        Status::truncated},
