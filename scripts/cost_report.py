@@ -37,8 +37,9 @@ def sections(elf):
 
 
 def weights(elf):
-    """(flash bytes of the blob arrays, RAM bytes of the loaded network objects,
-    RAM bytes of the measurement harness)."""
+    """(flash bytes of the blob arrays, RAM bytes of the network objects bound
+    to the blob -- weight pointers, Q-formats, normalisation; the weights
+    themselves are read in place from flash --, RAM bytes of the measurement harness)."""
     flash = ram = harness = 0
     for line in run(["arm-none-eabi-nm", "-S", "-C", elf]).splitlines():
         parts = line.split(maxsplit=3)
@@ -47,7 +48,7 @@ def weights(elf):
         size, kind, name = int(parts[1], 16), parts[2], parts[3]
         if re.fullmatch(r"blob_trained_(float|fixed)", name):
             flash += size
-        elif name.endswith("::nets") and kind in "bB":
+        elif name.endswith("::nets") and kind in "bBdD":
             ram += size
         elif name.endswith("::spans") and kind in "bBdD":
             harness += size
@@ -119,12 +120,13 @@ def main():
             add("flash_weights", w_flash, "bytes")
             add("flash_excluding_weights", flash - w_flash, "bytes")
             add("ram_static_total", ram_static, "bytes")
-            add("ram_weights", w_ram, "bytes")
-            add("ram_static_excluding_weights", ram_static - w_ram, "bytes")
+            add("ram_network_objects", w_ram, "bytes")
+            add("ram_static_excluding_network_objects", ram_static - w_ram, "bytes")
             add("ram_measurement_harness", h_ram, "bytes")
             add("stack_static_worst_case", worst, "bytes")
             add("stack_measured_load", head["stack_load"], "bytes")
             add("stack_measured_step", head["stack_step"], "bytes")
+            add("ram_worst_case_excluding_harness", ram_static - h_ram + worst, "bytes")
             for label, mode, verdicts in MODES:
                 for (m, v), (count, lo, hi) in sorted(steps.items()):
                     if v in verdicts and (mode is None or m == mode):
@@ -154,23 +156,26 @@ def write(root, rows, images, commit, dirty, host_cpu, qemu):
         "Images: `targets/mps2/fw_cost.cpp`, one per number type, -O2, `toolchains/arm-none-eabi-cortex-m4.cmake`",
         "(mps2-an386, FPU) and `-cortex-m3.cmake` (mps2-an385, no FPU), the trained blob in flash",
         "(`tests/data/trained_cartpole.imb`, its Fixed16 twin quantised by `imb blob quantize`).",
-        "Weights: flash = the blob array; RAM = the network objects the loader copies the weights into.",
+        "Weights: flash = the blob array, which the networks read in place (`CartpoleNetworksInPlace`, blob format v2);",
+        "RAM holds only the network objects bound to it: weight pointers, Q-formats and the normalisation.",
         "",
         "## Flash and RAM (bytes)",
         "",
-        "| CPU | number type | .text | .rodata etc. in flash | .data | .bss | flash total | of it weights (blob) | flash without weights | static RAM | of it weights | of it measurement harness | static RAM without weights or harness |",
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
+        "| CPU | number type | .text | .rodata etc. in flash | .data | .bss | flash total | of it weights (blob) | flash without weights | static RAM | of it network objects | of it measurement harness | static RAM without networks or harness | worst-case RAM without harness (static + stack) |",
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for i in images:
         s = i["sec"]
         other = i["flash"] - s.get(".text", 0) - s.get(".data", 0)
         md.append(f"| {i['core']} | {i['kind']} | {s.get('.text', 0)} | {other} | {s.get('.data', 0)} | {s.get('.bss', 0)} "
                   f"| {i['flash']} | {i['w_flash']} | {i['flash'] - i['w_flash']} | {i['ram_static']} | {i['w_ram']} "
-                  f"| {i['h_ram']} | {i['ram_static'] - i['w_ram'] - i['h_ram']} |")
+                  f"| {i['h_ram']} | {i['ram_static'] - i['w_ram'] - i['h_ram']} "
+                  f"| {i['ram_static'] - i['h_ram'] + i['static'][0][1]} |")
     md += ["", "`.text` includes `.rodata` (one output section in `targets/mps2/mps2.ld`), so the blob is inside `.text`.",
            "Flash without weights still holds the loader and validator of the blob, newlib/libgcc helpers and the",
            "harness's semihosting output; the harness's RAM is the table of step counts by (mode, verdict).",
-           "Worst-case RAM = static RAM + the static worst-case stack below.",
+           "Worst-case RAM = static RAM (without the harness's table) + the static worst-case stack below;",
+           "the goal (issue 11) is at most 4 KiB with the weights in flash.",
            "",
            "Largest functions (bytes of code):",
            ""]

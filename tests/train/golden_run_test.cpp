@@ -70,14 +70,17 @@ TrainConfig golden_config(const std::string& variant) {
   return c;
 }
 
-// The blob's bytes with the provenance text (which names the build's commit) cleared.
+// The blob's bytes with the provenance text (which names the build's commit)
+// cleared, re-encoded in format v1 as the committed digests were made: the
+// digest covers the trained values, not the container's layout (v2 only adds
+// alignment padding, docs/blob-format.md).
 std::string blob_without_provenance(const fs::path& file) {
   const std::string bytes = slurp(file);
   imb::HostBlob blob;
   const std::vector<std::uint8_t> raw(bytes.begin(), bytes.end());
   if (imb::decode_blob(raw, blob) != imbrt::Status::ok) return "undecodable";
   blob.provenance.clear();
-  const auto clean = imb::encode_blob(blob);
+  const auto clean = imb::encode_blob(blob, 1);
   return {clean.begin(), clean.end()};
 }
 

@@ -35,6 +35,7 @@ int run_to_c(const ToCOptions& opt);
 
 struct UpgradeOptions {
   std::string in, out;
+  int format_version = 2;  // imbrt::blob::kFormatVersion; 1 only for readers that predate v2
 };
 int run_upgrade(const UpgradeOptions& opt);
 

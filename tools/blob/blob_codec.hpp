@@ -34,10 +34,12 @@ std::uint16_t blob_version(std::span<const std::uint8_t> bytes);
 // Every field, weight and Q-format equal, floats bit for bit.
 bool same_contents(const HostBlob& a, const HostBlob& b);
 
-// A valid blob in the current format version: the same bytes if it already
-// is, else re-encoded and checked to decode to the same contents. Throws
-// std::runtime_error naming `name` when the input is not a valid blob.
-std::vector<std::uint8_t> upgrade_blob(std::span<const std::uint8_t> bytes, const std::string& name);
+// A valid blob in format `version` (default the current one): the same bytes
+// if it already is, else re-encoded and checked to decode to the same
+// contents. Throws std::runtime_error naming `name` when the input is not a
+// valid blob, std::invalid_argument for an unknown version.
+std::vector<std::uint8_t> upgrade_blob(std::span<const std::uint8_t> bytes, const std::string& name,
+                                       std::uint16_t version = imbrt::blob::kFormatVersion);
 
 // Whole-file helpers; throw std::runtime_error "cannot open/read/write PATH: reason".
 std::vector<std::uint8_t> read_file(const std::string& path);

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "core/blob/format.hpp"
 #include "tools/blob/blob_cli.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/imb/commands.hpp"
@@ -45,6 +46,10 @@ void register_blob_commands(CLI::App& app, int& exit_code) {
   auto* up = blob->add_subcommand("upgrade", "Rewrite a blob in the current format version (same values, bit for bit)");
   up->add_option("IN", upgrade->in, "Blob file (any readable version)")->required();
   up->add_option("OUT", upgrade->out, "Output blob path (may equal IN)")->required();
+  up->add_option("--format-version", upgrade->format_version,
+                 "Version to write (1 only for readers that predate v2: no in-place weights)")
+      ->capture_default_str()
+      ->check(CLI::Range(static_cast<int>(imbrt::blob::kOldestFormatVersion), static_cast<int>(imbrt::blob::kFormatVersion)));
   cli::report_into(*up, "blob upgrade", exit_code, [upgrade] { return run_upgrade(*upgrade); });
 
   auto example = std::make_shared<ExampleOptions>();

@@ -1,5 +1,5 @@
 // upgrade_blob: a valid blob of any readable version re-encoded in the
-// current one, checked to carry exactly the same values (bit for bit).
+// current one (or another readable one), checked to carry exactly the same values (bit for bit).
 #include <bit>
 #include <cstring>
 #include <stdexcept>
@@ -54,12 +54,13 @@ std::uint16_t blob_version(std::span<const std::uint8_t> bytes) {
              : 0;
 }
 
-std::vector<std::uint8_t> upgrade_blob(std::span<const std::uint8_t> bytes, const std::string& name) {
+std::vector<std::uint8_t> upgrade_blob(std::span<const std::uint8_t> bytes, const std::string& name,
+                                       std::uint16_t version) {
   HostBlob old_contents;
   if (const imbrt::Status st = decode_blob(bytes, old_contents); st != imbrt::Status::ok)
     throw std::runtime_error(name + ": invalid blob (" + std::string(imbrt::to_string(st)) + ")");
-  if (blob_version(bytes) == imbrt::blob::kFormatVersion) return {bytes.begin(), bytes.end()};
-  std::vector<std::uint8_t> upgraded = encode_blob(old_contents);
+  if (blob_version(bytes) == version) return {bytes.begin(), bytes.end()};
+  std::vector<std::uint8_t> upgraded = encode_blob(old_contents, version);
   HostBlob new_contents;
   if (decode_blob(upgraded, new_contents) != imbrt::Status::ok || !same_contents(old_contents, new_contents))
     throw std::logic_error(name + ": the re-encoded blob does not read back the same values");
