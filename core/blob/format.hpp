@@ -52,8 +52,8 @@ inline constexpr std::size_t kArrayAlignment = 8;
 inline constexpr int kFixed16RowMultiple = 4;
 constexpr std::size_t array_alignment(std::uint16_t version) { return version >= 2 ? kArrayAlignment : 1; }
 constexpr std::uint64_t padded_bytes(std::uint16_t version, std::uint64_t bytes) {
-  const std::uint64_t a = array_alignment(version);
-  return (bytes + a - 1) / a * a;
+  const std::uint64_t a = array_alignment(version);  // a power of two: a mask, no 64-bit division
+  return (bytes + a - 1) & ~(a - 1);
 }
 
 // Block sizes: header, metadata, trailer; records follow the metadata.

@@ -136,11 +136,12 @@ struct DenseFixed16 : Weights {
 #if defined(__ARM_FEATURE_DSP)
     // The DSP kernel loads input pairs with LDM/LDRD: word-aligned, padded,
     // and a copy when y is x (outputs are written while inputs are still read).
-    alignas(8) std::array<std::int16_t, kStride> xs{};
+    alignas(8) std::array<std::int16_t, kStride> xs;  // filled only when used: no memset a call
     const std::int16_t* xp = x.data();
     if (kStride != In || reinterpret_cast<std::uintptr_t>(xp) % 4 != 0 ||
         static_cast<const void*>(xp) == static_cast<const void*>(y.data())) {
       for (int i = 0; i < In; ++i) xs[i] = x[i];
+      for (int i = In; i < kStride; ++i) xs[i] = 0;
       xp = xs.data();
     }
     int o = 0;

@@ -2,8 +2,8 @@
 // The Fixed16 MAC kernel for cores with the DSP extension (Cortex-M4/M7):
 // two rows at a time, acc = bias + sum_i w[o][i]·x[i] with SMLAD (two 16×16
 // MACs an instruction) on word pairs; each block of 8 inputs is one LDM of
-// the inputs, one LDM of row a's 8 weights and two LDRDs of row b's, so
-// 8 inputs × 2 rows cost 4 loads and 8 SMLADs for 16 MACs. Inline assembly because GCC 12
+// the inputs and one LDM of each row's 8 weights, so 8 inputs × 2 rows cost
+// 3 loads and 8 SMLADs for 16 MACs. Inline assembly because GCC 12
 // neither forms LDM nor emits SMLAD from a plain loop. The sums are exact, so
 // the bits equal the portable loop's whatever the order.
 #include <cstdint>
@@ -12,43 +12,42 @@ namespace imbrt::dsp {
 
 // Adds row a (at w) and row b (the next row, at w + Stride) times x, Stride
 // int16 each (a multiple of 4), to acc_a and acc_b. w and x must be
-// word-aligned (LDM, LDRD). Row b is reached by LDRD offsets from row a's
-// pointer, and r7 is left alone (Thumb's frame pointer), so the asm needs
-// four free registers besides its eight scratch ones in any caller.
+// word-aligned (LDM, LDRD). Each row has its own pointer, so row b's block is
+// one LDM too (3 loads and 8 SMLADs per 16 MACs); r7 is left alone (Thumb's
+// frame pointer) and lr is one of the eight scratch registers, so the asm
+// needs five free registers in any caller.
 template <int Stride>
 inline void mac_two_rows(const std::int16_t* w, const std::int16_t* x, std::int32_t& acc_a, std::int32_t& acc_b) {
   static_assert(Stride % 4 == 0, "rows are padded to a multiple of 4 inputs");
-  static_assert(Stride * 2 <= 1020, "LDRD offsets reach 1020 bytes");
-  constexpr int kNext = Stride * 2 - 16;  // row b's block, after row a's pointer moved past its own
   std::int32_t a = acc_a, b = acc_b;
+  const std::int16_t* wb = w + Stride;
 #pragma GCC unroll 32
   for (int i = 0; i + 8 <= Stride; i += 8) {
     asm("ldmia %[x]!, {r4, r5, r6, r8}\n\t"
-        "ldmia %[w]!, {r9, r10, r11, r12}\n\t"
+        "ldmia %[w]!, {r9, r10, r11, lr}\n\t"
         "smlad %[a], r9, r4, %[a]\n\t"
         "smlad %[a], r10, r5, %[a]\n\t"
         "smlad %[a], r11, r6, %[a]\n\t"
-        "smlad %[a], r12, r8, %[a]\n\t"
-        "ldrd r9, r10, [%[w], %[n0]]\n\t"
-        "ldrd r11, r12, [%[w], %[n1]]\n\t"
+        "smlad %[a], lr, r8, %[a]\n\t"
+        "ldmia %[wb]!, {r9, r10, r11, lr}\n\t"
         "smlad %[b], r9, r4, %[b]\n\t"
         "smlad %[b], r10, r5, %[b]\n\t"
         "smlad %[b], r11, r6, %[b]\n\t"
-        "smlad %[b], r12, r8, %[b]"
-        : [a] "+r"(a), [b] "+r"(b), [x] "+r"(x), [w] "+r"(w)
-        : [n0] "n"(kNext), [n1] "n"(kNext + 8)
-        : "r4", "r5", "r6", "r8", "r9", "r10", "r11", "r12", "memory");
+        "smlad %[b], lr, r8, %[b]"
+        : [a] "+r"(a), [b] "+r"(b), [x] "+r"(x), [w] "+r"(w), [wb] "+r"(wb)
+        :
+        : "r4", "r5", "r6", "r8", "r9", "r10", "r11", "lr", "memory");
   }
   if constexpr (Stride % 8 == 4) {
     asm("ldrd r4, r5, [%[x]]\n\t"
         "ldrd r9, r10, [%[w]]\n\t"
         "smlad %[a], r9, r4, %[a]\n\t"
         "smlad %[a], r10, r5, %[a]\n\t"
-        "ldrd r9, r10, [%[w], %[n0]]\n\t"
+        "ldrd r9, r10, [%[wb]]\n\t"
         "smlad %[b], r9, r4, %[b]\n\t"
         "smlad %[b], r10, r5, %[b]"
         : [a] "+r"(a), [b] "+r"(b)
-        : [x] "r"(x), [w] "r"(w), [n0] "n"(Stride * 2)
+        : [x] "r"(x), [w] "r"(w), [wb] "r"(wb)
         : "r4", "r5", "r9", "r10", "memory");
   }
   acc_a = a;

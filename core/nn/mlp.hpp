@@ -78,7 +78,7 @@ class BasicMlpT {
   void forward_q16(const std::array<std::int32_t, kIn>& physical_in, std::array<std::int32_t, kOut>& physical_out) const
     requires std::is_same_v<Scalar, Fixed16>
   {
-    typename First::InVec x;
+    alignas(8) alignas(typename First::InVec) typename First::InVec x;
     for (int i = 0; i < kIn; ++i) {
       const std::int32_t centred = fx::saturate32(std::int64_t{physical_in[i]} - norm.input_offset_q16[i]);
       x[i] = fx::saturate16(norm.input_multiplier[i].apply(centred));
@@ -98,7 +98,8 @@ class BasicMlpT {
     if constexpr (I + 1 == sizeof...(Layers)) {
       std::get<I>(layers).forward(x, y);
     } else {
-      typename Layer<I>::OutVec h;
+      // Word-aligned, so the Cortex-M DSP kernel loads it in place (no copy).
+      alignas(8) alignas(typename Layer<I>::OutVec) typename Layer<I>::OutVec h;
       std::get<I>(layers).forward(x, h);
       run_layers<I + 1>(h, y);
     }

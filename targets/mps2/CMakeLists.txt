@@ -91,9 +91,11 @@ if(IMBRT_HOST_IMB)
   # growth fails the build; the goals are far lower. Static RAM is checked by
   # the linker (mps2.ld), the stack by the static call graph (a ctest) and by
   # painting at run time (the image fails if its high-water mark exceeds it).
-  set(ram_budget_float 40960)   # measured 38,128 B (.data + .bss, weights in RAM)
-  set(ram_budget_fixed 24576)   # measured 20,800 B
-  set(stack_budget 3072)        # the static worst case plus a margin: bench/results/embedded-cost.md
+  # Weights are read in place from flash (CartpoleNetworksInPlace): RAM holds
+  # the network objects (pointers, Q-formats, normalisation) and the harness.
+  set(ram_budget_float 768)     # measured 716 B (.data + .bss; 38,128 B when the weights were copied)
+  set(ram_budget_fixed 896)     # measured 860 B (20,800 B copied)
+  set(stack_budget 2432)        # the static worst case (2,352 B, Cortex-M3 float) plus a margin: bench/results/embedded-cost.md
   foreach(kind float fixed)
     imbrt_firmware(fw_cost_${kind} fw_cost.cpp ${gen}/blob_trained_${kind}.c)
     target_include_directories(fw_cost_${kind} PRIVATE ${gen})
