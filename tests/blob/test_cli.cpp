@@ -110,6 +110,22 @@ TEST(CliInspect, JsonIsMachineReadable) {
   EXPECT_EQ(j["networks"][2]["role"], "fallback");
   EXPECT_DOUBLE_EQ(j["networks"][2]["layers"][0]["weight"]["max"].get<double>(), 18.0);
   EXPECT_EQ(j["networks"][0]["layers"][2]["activation"], "tanh");
+  EXPECT_EQ(j["header"]["format_version"], 2);
+  EXPECT_TRUE(contains(j["header"]["layout"].get<std::string>(), "in place"));
+}
+
+TEST(CliUpgrade, AV1BlobBecomesV2WithTheSameOutputs) {
+  const auto dir = blobtest::temp_dir("CliUpgrade");
+  const CliRun down = imb("blob upgrade --format-version 1 '" + kFloatBlob + "' '" + dir + "/v1.imb'", dir);
+  ASSERT_EQ(down.exit_code, 0) << down.err;
+  const CliRun v1 = imb("blob inspect --json '" + dir + "/v1.imb'", dir);
+  ASSERT_EQ(v1.exit_code, 0) << v1.err;
+  EXPECT_EQ(nlohmann::json::parse(v1.out)["header"]["format_version"], 1);
+  EXPECT_TRUE(contains(nlohmann::json::parse(v1.out)["header"]["layout"].get<std::string>(), "copy-load only"));
+  const CliRun up = imb("blob upgrade '" + dir + "/v1.imb' '" + dir + "/v2.imb'", dir);
+  ASSERT_EQ(up.exit_code, 0) << up.err;
+  EXPECT_TRUE(contains(up.out, "format v1 -> v2")) << up.out;
+  EXPECT_EQ(imb::read_file(dir + "/v2.imb"), imb::read_file(kFloatBlob));  // the round trip is exact
 }
 
 TEST(CliInspect, CorruptBlobsExitOneAndNameTheCheck) {
@@ -121,12 +137,18 @@ TEST(CliInspect, CorruptBlobsExitOneAndNameTheCheck) {
   bad_header[14] = 1;  // reserved field, CRC recomputed so the header check is reached
   auto bad_activation = good;
   bad_activation[160 + 16 + 4] = 7;  // actor layer 0 activation
+  auto bad_padding = good;
+  bad_padding[160 + 16 + 3 * 8 + 2 * 16 + 4] = 1;  // v2: the padding after the actor's 1-value output_scale
+  auto future_version = good;
+  future_version[4] = 3;
   const std::pair<std::vector<std::uint8_t>, std::string> cases[] = {
       {blobtest::with_byte_flipped(good, 5000), "crc_mismatch"},
       {std::vector<std::uint8_t>(good.begin(), good.end() - 10), "truncated"},
       {bad_magic, "bad_magic"},
       {with_fixed_crc(bad_header), "bad_header"},
       {with_fixed_crc(bad_activation), "bad_activation"},
+      {with_fixed_crc(bad_padding), "bad_padding"},
+      {with_fixed_crc(future_version), "unsupported_version"},
   };
   for (const auto& [bytes, check] : cases) {
     const auto path = write_bytes(dir, check + ".imb", bytes);
