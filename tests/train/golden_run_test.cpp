@@ -71,9 +71,11 @@ TrainConfig golden_config(const std::string& variant) {
 }
 
 // The blob's bytes with the provenance text (which names the build's commit)
-// and the VE bound cleared: the bound is measured after training, from the
-// trained networks and the held-out split, so the digest stays one of the
-// training itself (test_ve_bound_export checks the bound).
+// and the VE bound cleared, re-encoded in format v1 as the committed digests
+// were made: the bound is measured after training, from the trained networks
+// and the held-out split (test_ve_bound_export checks it), and v2 only adds
+// alignment padding (docs/blob-format.md), so the digest covers the trained
+// values, not the container's layout.
 std::string blob_without_provenance(const fs::path& file) {
   const std::string bytes = slurp(file);
   imb::HostBlob blob;
@@ -81,7 +83,7 @@ std::string blob_without_provenance(const fs::path& file) {
   if (imb::decode_blob(raw, blob) != imbrt::Status::ok) return "undecodable";
   blob.provenance.clear();
   blob.ve_bound.clear();
-  const auto clean = imb::encode_blob(blob);
+  const auto clean = imb::encode_blob(blob, 1);
   return {clean.begin(), clean.end()};
 }
 

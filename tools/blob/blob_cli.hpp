@@ -33,6 +33,12 @@ struct ToCOptions {
 };
 int run_to_c(const ToCOptions& opt);
 
+struct UpgradeOptions {
+  std::string in, out;
+  int format_version = 2;  // imbrt::blob::kFormatVersion; 1 only for readers that predate v2
+};
+int run_upgrade(const UpgradeOptions& opt);
+
 struct InferOptions {
   std::string blob;
   std::string input = "-";  // CSV path or "-" for stdin
