@@ -183,8 +183,8 @@ constexpr std::uint64_t record_fixed_bytes(std::uint16_t version, int input_dim,
 constexpr std::uint64_t layer_payload_bytes(std::uint16_t version, NumberType t, int in, int out) {
   return weight_array_bytes(version, t, in, out) + bias_array_bytes(version, out);
 }
-static_assert(kFirstRecord % kArrayAlignment == 0 && kNetworkHeaderSize % kArrayAlignment == 0 &&
-              kLayerDescriptorSize % kArrayAlignment == 0);
+static_assert(first_record(0) % kArrayAlignment == 0 && metadata::kVeBoundAlign % kArrayAlignment == 0 &&
+              kNetworkHeaderSize % kArrayAlignment == 0 && kLayerDescriptorSize % kArrayAlignment == 0);
 
 }  // namespace blob
 }  // namespace imbrt

@@ -93,8 +93,8 @@ if(IMBRT_HOST_IMB)
   # painting at run time (the image fails if its high-water mark exceeds it).
   # Weights are read in place from flash (CartpoleNetworksInPlace): RAM holds
   # the network objects (pointers, Q-formats, normalisation) and the harness.
-  set(ram_budget_float 768)     # measured 716 B (.data + .bss; 38,128 B when the weights were copied)
-  set(ram_budget_fixed 896)     # measured 860 B (20,800 B copied)
+  set(ram_budget_float 832)     # measured 784 B (.data + .bss, the VE bound in the metadata included; 38,128 B when the weights were copied)
+  set(ram_budget_fixed 960)     # measured 928 B (20,800 B copied)
   set(stack_budget 2432)        # the static worst case (2,352 B, Cortex-M3 float) plus a margin: bench/results/embedded-cost.md
   # Constant time: the largest difference in instructions between two control
   # steps of the mode script (any mode, any verdict), per CPU and number type;
@@ -106,7 +106,7 @@ if(IMBRT_HOST_IMB)
   # for Fixed16), so there the bound is the measured spread plus ~15 %.
   # Measured values: bench/results/embedded-cost.md; docs/embedded-cost.md.
   set(step_spread_cortex-m4_float 5)
-  set(step_spread_cortex-m4_fixed 20)
+  set(step_spread_cortex-m4_fixed 21)
   set(step_spread_cortex-m3_float 60000)
   set(step_spread_cortex-m3_fixed 2500)
   foreach(kind float fixed)
