@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tools/train/trainer.hpp"
+#include "tests/train/small_run_config.hpp"
 #include "tools/train/ve_ensemble.hpp"
 
 namespace {
@@ -18,13 +19,7 @@ namespace {
 using namespace imb::train;
 
 TrainConfig small_ensemble_run() {
-  TrainConfig c;
-  c.variant = "imb-ens";
-  c.seed = 5;
-  c.episodes = 25;
-  c.learning_starts = 64;
-  c.ve_min_transitions = 64;
-  c.ve_batch = 64;
+  TrainConfig c = small_test_run("imb-ens", 5, 25);
   c.ve_train_steps = 20;
   c.sr.ep_min = -100;
   c.sr.ep_max = 100;  // SR ~ 0.6 throughout: simulated episodes from the start

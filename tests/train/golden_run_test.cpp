@@ -17,6 +17,7 @@
 #include <string>
 
 #include "tools/blob/blob_codec.hpp"
+#include "tests/train/small_run_config.hpp"
 #include "tools/train/train_run.hpp"
 
 namespace {
@@ -45,14 +46,8 @@ std::string slurp(const fs::path& p) {
 
 // 20 real episodes, small budgets: every component of the variant runs.
 TrainConfig golden_config(const std::string& variant) {
-  TrainConfig c;
-  c.variant = variant;
-  c.seed = 10;
-  c.episodes = 20;
+  TrainConfig c = small_test_run(variant, 10, 20);
   c.record_wall_time = false;
-  c.learning_starts = 64;
-  c.ve_min_transitions = 64;
-  c.ve_batch = 64;
   c.ve_train_steps = 20;
   c.batch = 64;
   c.sr.ep_min = -100;

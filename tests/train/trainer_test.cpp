@@ -11,6 +11,7 @@
 #include "tools/train/run_output.hpp"
 #include "tools/train/train_run.hpp"
 #include "tools/train/trainer.hpp"
+#include "tests/train/small_run_config.hpp"
 
 namespace {
 
@@ -18,13 +19,7 @@ using namespace imb::train;
 
 // Many simulated episodes early: SR eq. (8) moved to the first episodes.
 TrainConfig sim_heavy(const std::string& variant) {
-  TrainConfig c;
-  c.variant = variant;
-  c.seed = 5;
-  c.episodes = 25;
-  c.learning_starts = 64;
-  c.ve_min_transitions = 64;
-  c.ve_batch = 64;
+  TrainConfig c = small_test_run(variant, 5, 25);
   c.ve_train_steps = 20;
   c.sr.ep_min = -100;
   c.sr.ep_max = 100;  // SR ~ psi = 0.6 throughout

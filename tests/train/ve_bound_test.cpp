@@ -11,6 +11,7 @@
 
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/core_inference.hpp"
+#include "tests/train/small_run_config.hpp"
 #include "tools/train/export_blob.hpp"
 #include "tools/train/train_run.hpp"
 #include "tools/train/trainer.hpp"
@@ -22,14 +23,8 @@ using namespace imb::train;
 namespace fs = std::filesystem;
 
 TrainConfig tiny_config(const std::string& variant) {
-  TrainConfig c;
-  c.variant = variant;
-  c.seed = 4;
-  c.episodes = 12;
+  TrainConfig c = small_test_run(variant, 4, 12);
   c.record_wall_time = false;
-  c.learning_starts = 64;
-  c.ve_min_transitions = 64;
-  c.ve_batch = 64;
   c.ve_train_steps = 10;
   c.batch = 64;
   c.max_updates_per_episode = 20;
