@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "tools/train/trainer.hpp"
-#include "tests/train/small_run_config.hpp"
+#include "tests/train/train_test_util.hpp"
 #include "tools/train/ve_ensemble.hpp"
 
 namespace {

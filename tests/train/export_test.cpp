@@ -12,6 +12,7 @@
 #include "core/plants/cartpole/profile.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/train/export_blob.hpp"
+#include "tests/train/train_test_util.hpp"
 #include "tools/train/trainer.hpp"
 
 namespace {
@@ -32,12 +33,7 @@ TrainConfig short_config() {
 }
 
 std::vector<std::uint8_t> export_bytes(const Trainer& t) {
-  ExportInputs in;
-  in.actor = &t.agent().actor();
-  in.ve = &t.ve()->net();
-  in.ve_params = t.ve()->params();
-  in.obs_norm = t.normaliser();
-  in.lqr_gains = imb::plant::lqr_gains(t.config().plant);
+  ExportInputs in = current_export_inputs(t);
   in.provenance = "export_test";
   return imb::encode_blob(make_cartpole_blob(in));
 }

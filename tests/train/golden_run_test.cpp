@@ -17,7 +17,7 @@
 #include <string>
 
 #include "tools/blob/blob_codec.hpp"
-#include "tests/train/small_run_config.hpp"
+#include "tests/train/train_test_util.hpp"
 #include "tools/train/train_run.hpp"
 
 namespace {

@@ -11,7 +11,7 @@
 #include "tools/train/run_output.hpp"
 #include "tools/train/train_run.hpp"
 #include "tools/train/trainer.hpp"
-#include "tests/train/small_run_config.hpp"
+#include "tests/train/train_test_util.hpp"
 
 namespace {
 

@@ -11,7 +11,7 @@
 
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/core_inference.hpp"
-#include "tests/train/small_run_config.hpp"
+#include "tests/train/train_test_util.hpp"
 #include "tools/train/export_blob.hpp"
 #include "tools/train/train_run.hpp"
 #include "tools/train/trainer.hpp"
@@ -35,12 +35,7 @@ TrainConfig tiny_config(const std::string& variant) {
 
 TEST(VeBound, IsTheQuantileOfTheBlobsOwnVeError) {
   Trainer t(tiny_config("imb"));
-  ExportInputs in;
-  in.actor = &t.agent().actor();
-  in.ve = &t.ve()->net();
-  in.ve_params = t.ve()->params();
-  in.obs_norm = t.normaliser();
-  in.lqr_gains = imb::plant::lqr_gains(t.config().plant);
+  const ExportInputs in = current_export_inputs(t);
   const auto bytes = imb::encode_blob(make_cartpole_blob(in));
   // 1000 transitions whose next state is the VE's own prediction plus a known
   // error of +-(i + 1) · step[k] on dimension k.

@@ -1,0 +1,40 @@
+#pragma once
+// Shared by the train tests: the starting configuration, and the export of a
+// trainer's current networks.
+#include <cstdint>
+#include <string>
+
+#include "sim/lqr.hpp"
+#include "tools/train/export_blob.hpp"
+#include "tools/train/train_config.hpp"
+#include "tools/train/trainer.hpp"
+
+namespace imb::train {
+
+// A short run on small batches whose buffers fill and whose VE trains within
+// its first episodes. Each test sets what it is about on top (budgets, SR,
+// horizons, evaluation).
+inline TrainConfig small_test_run(const std::string& variant, std::int64_t seed, int episodes) {
+  TrainConfig c;
+  c.variant = variant;
+  c.seed = seed;
+  c.episodes = episodes;
+  c.learning_starts = 64;
+  c.ve_min_transitions = 64;
+  c.ve_batch = 64;
+  return c;
+}
+
+// The trainer's current actor and VE as export inputs (imb train exports
+// snapshots instead: tools/train/train_run.cpp).
+inline ExportInputs current_export_inputs(const Trainer& t) {
+  ExportInputs in;
+  in.actor = &t.agent().actor();
+  in.ve = &t.ve()->net();
+  in.ve_params = t.ve()->params();
+  in.obs_norm = t.normaliser();
+  in.lqr_gains = imb::plant::lqr_gains(t.config().plant);
+  return in;
+}
+
+}  // namespace imb::train
