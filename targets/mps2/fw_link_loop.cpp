@@ -76,5 +76,8 @@ int main() {
           kNumberType, nets.metadata, kFirmwareVersion),
       deploy);
   device.announce();
-  for (;;) device.poll();
+  for (;;) {
+    uart.wait_for_byte();  // asleep between bytes: QEMU idles instead of spinning on the UART
+    device.poll();
+  }
 }
