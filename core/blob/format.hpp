@@ -40,6 +40,9 @@ namespace blob {
 inline constexpr std::array<std::uint8_t, 4> kMagic = {0x49, 0x4D, 0x42, 0x52};  // "IMBR"
 inline constexpr std::uint16_t kFormatVersion = 2;     // what the encoder writes
 inline constexpr std::uint16_t kOldestFormatVersion = 1;  // still read (copy-loading only)
+// The first version with aligned arrays and padded int16 rows: what reading in place needs.
+inline constexpr std::uint16_t kFirstAlignedFormatVersion = 2;
+constexpr bool has_aligned_layout(std::uint16_t v) { return v >= kFirstAlignedFormatVersion; }
 constexpr bool is_readable_version(std::uint16_t v) { return v >= kOldestFormatVersion && v <= kFormatVersion; }
 
 // v2 alignment: every array of a record (normalisation vectors, weights,
@@ -50,7 +53,7 @@ constexpr bool is_readable_version(std::uint16_t v) { return v >= kOldestFormatV
 // at a multiple of kArrayAlignment (Status::misaligned_blob).
 inline constexpr std::size_t kArrayAlignment = 8;
 inline constexpr int kFixed16RowMultiple = 4;
-constexpr std::size_t array_alignment(std::uint16_t version) { return version >= 2 ? kArrayAlignment : 1; }
+constexpr std::size_t array_alignment(std::uint16_t version) { return has_aligned_layout(version) ? kArrayAlignment : 1; }
 constexpr std::uint64_t padded_bytes(std::uint16_t version, std::uint64_t bytes) {
   const std::uint64_t a = array_alignment(version);  // a power of two: a mask, no 64-bit division
   return (bytes + a - 1) & ~(a - 1);
@@ -157,7 +160,7 @@ inline constexpr std::size_t kNormValueBytes = 4;   // f32
 // Values per stored weight row: `in`, or in v2 fixed16 `in` rounded up to
 // kFixed16RowMultiple (the rest of the row is zero weights).
 constexpr int weight_row_stride(std::uint16_t version, NumberType t, int in) {
-  if (version < 2 || t != NumberType::fixed16) return in;
+  if (!has_aligned_layout(version) || t != NumberType::fixed16) return in;
   return (in + kFixed16RowMultiple - 1) / kFixed16RowMultiple * kFixed16RowMultiple;
 }
 

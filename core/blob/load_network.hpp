@@ -159,7 +159,7 @@ Status check_network(NumberType type, const NetworkView* n) {
   if (n == nullptr) return Status::missing_network;
   if (type != detail::number_type_of<Model>()) return Status::number_type_mismatch;
   if constexpr (detail::is_in_place<Model>()) {
-    if (n->format_version < 2) return Status::needs_v2_layout;
+    if (!blob::has_aligned_layout(n->format_version)) return Status::needs_v2_layout;
   }
   if (n->layer_count != Model::kLayers || n->input_dim != Model::kIn || n->output_dim != Model::kOut ||
       n->residual != Model::kResidual)

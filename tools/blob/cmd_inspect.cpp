@@ -40,7 +40,7 @@ std::uint16_t version_of(const std::vector<std::uint8_t>& b) {
 
 // What the layout allows (docs/blob-format.md, "Versions").
 std::string layout_text(std::uint16_t version) {
-  if (version >= 2) return "aligned: weights can be read in place";
+  if (imbrt::blob::has_aligned_layout(version)) return "aligned: weights can be read in place";
   return "packed (v1): copy-load only; firmware needs v2 (imb blob upgrade)";
 }
 
