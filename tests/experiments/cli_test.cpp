@@ -19,6 +19,7 @@ TEST(EvalCli, PrintsLengthsAndWritesTheTrace) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("episode 2: "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("2 episodes: mean"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("control quality: worst |theta| "), std::string::npos) << r.output;
   EXPECT_TRUE(fs::file_size(dir / "t.csv") > 100);
 }
 

@@ -177,14 +177,16 @@ TEST(Eval, FixedPointTwinRunsTheFixed16ActorCloseToTheFloatOne) {
 }
 
 TEST(Eval, TheCommittedTrainedBlobBalancesForTheWholeEpisode) {
-  // tests/data/TRAINED.md: this actor held the pole for 2000 steps in 50/50 episodes.
+  // tests/data/TRAINED.md: this actor held the pole for 2000 steps in 100/100 episodes, within
+  // 0.05 rad of upright (issue 9's control-quality goal; the limit is 0.2095).
   const fs::path blob = fs::path(IMB_TEST_DATA_DIR) / "trained_cartpole.imb";
-  if (!fs::exists(blob)) GTEST_SKIP() << "no trained blob committed yet";
   EvalOptions o;
-  o.episodes = 5;
+  o.episodes = 10;
   o.seed = 3;
   const EvalResult r = evaluate_blob(read_file(blob.string()), o);
   for (int length : r.lengths) EXPECT_EQ(length, plant::CartPoleParams{}.max_steps);
+  EXPECT_LT(r.worst_abs_theta, 0.07);
+  EXPECT_LT(r.worst_abs_x, 1.0);
 }
 
 std::string error_of(const std::vector<std::uint8_t>& blob, const EvalOptions& o) {

@@ -41,6 +41,8 @@ void print_eval_summary(const EvalResult& r, const EvalOptions& o) {
               r.lengths.size(), static_cast<double>(sum) / static_cast<double>(r.lengths.size()), lo, hi, full,
               r.lengths.size(), limit, r.fixed_point ? "fixed16" : "float32", static_cast<double>(r.action_scale),
               o.friction, static_cast<unsigned long long>(o.seed));
+  std::printf("control quality: worst |theta| %.4f rad, RMS theta %.4f rad, worst |x| %.3f m\n", r.worst_abs_theta,
+              r.rms_theta, r.worst_abs_x);
 }
 
 }  // namespace
