@@ -259,7 +259,10 @@ class ControlStepT {
     blend_ = choose(target > blend_, up, down);
     const float blended = (1.0f - blend_) * actor_out[0] + blend_ * fallback_out[0];
     const float request = choose(mode == Mode::safe_stop, brake, blended);
-    return choose(!good & (cfg_.missing == MissingPolicy::zero_action), 0.0f, request);
+    // Before the first good sample the estimate is a placeholder, not a state:
+    // nothing may act on it, whatever the strategy.
+    const bool no_state = !have_estimate_;
+    return choose(no_state | (!good & (cfg_.missing == MissingPolicy::zero_action)), 0.0f, request);
   }
 
   void record(const StepOutput& out) {

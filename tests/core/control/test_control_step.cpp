@@ -114,6 +114,25 @@ TEST(ControlStep, ZeroActionRampsToZeroWhileTheSampleIsMissing) {
   EXPECT_EQ(loop.last.command, 0.0f);
 }
 
+// A run whose first samples are lost (a blackout from power-up) has no state
+// to act on: an actor with a bias must not push the cart on the zero
+// placeholder. Every strategy commands 0 until the first good sample, then
+// acts on it.
+TEST(ControlStep, NothingIsCommandedBeforeTheFirstGoodSample) {
+  for (Strategy s : {Strategy::ve_bridging, Strategy::hold_last, Strategy::zero_action,
+                     Strategy::no_detection}) {
+    Loop loop(s);
+    loop.actor.bias = 0.5f;
+    loop.fallback.bias = 0.5f;
+    for (int k = 0; k < 8; ++k) {
+      ASSERT_TRUE(loop.run(1, [](int, SensorSample&) { return false; }));
+      EXPECT_EQ(loop.last.command, 0.0f) << to_string(s) << ", step " << k;
+    }
+    ASSERT_TRUE(loop.run(1, always));
+    EXPECT_NE(loop.last.command, 0.0f) << to_string(s);
+  }
+}
+
 TEST(ControlStep, LongBlackoutHandsOverToTheFallback) {
   ControlConfig base;
   base.failsafe.bridge_horizon_ticks = 10 * 20000;
