@@ -90,7 +90,9 @@ int run_train(CLI::App& cmd, const TrainArgs& a) {
 void register_train_commands(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<TrainArgs>();
   CLI::App* cmd = app.add_subcommand("train", "Train a cart-pole controller (DDPG / IMB-DDPG variants)");
-  cmd->add_option("--variant", args->variant, "Variant: ddpg, mb-const, mb-var, mb-var-seb, imb (the paper), imb-gated, ddpg-matched, gated-mbpo[-nogate|-norollout|-notd3] (default imb)");
+  std::string variants;
+  for (const std::string& name : train::variant_names()) variants += (variants.empty() ? "" : ", ") + name;
+  cmd->add_option("--variant", args->variant, "Variant (docs/trainer.md): " + variants + " (default imb, the paper's)");
   cmd->add_option("--seed", args->seed, "Random seed (default 10)");
   cmd->add_option("--episodes", args->episodes, "Real episodes (default 500)");
   cmd->add_option("--out", args->out, "Run folder (default runs/<variant>-s<seed>)");
