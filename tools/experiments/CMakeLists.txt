@@ -4,6 +4,7 @@ add_library(imb_experiments STATIC
   experiment_commands.cpp
   eval_command.cpp
   report_command.cpp
+  report_head_to_head.cpp
   run_folder.cpp
   run_set.cpp
   slurm_backend.cpp

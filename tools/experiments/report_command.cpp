@@ -13,6 +13,7 @@
 #include "tools/common/provenance.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/experiments/report_commands.hpp"
+#include "tools/experiments/report_head_to_head.hpp"
 #include "tools/train/train_config.hpp"
 #include "tools/experiments/run_set.hpp"
 
@@ -245,7 +246,9 @@ void write_markdown(const fs::path& file, const ReportOptions& o, const std::vec
     else
       out << "— | — | — | — | — | — |\n";
   }
-  out << "\nPaper's reference (IMB-DDPG paper, cart-pole, Fig. 8): IMB-DDPG reaches a last-40 "
+  out << '\n';
+  write_head_to_head_markdown(out, head_to_head(runs));
+  out << "Paper's reference (IMB-DDPG paper, cart-pole, Fig. 8): IMB-DDPG reaches a last-40 "
          "average of 1500 at ~310 real episodes; plain DDPG stays below 1000 after 500 episodes.\n\n";
   out << "Against real steps, each variant's curve ends where its shortest run ends, so every point "
          "averages all of its seeds.\n\n";
@@ -422,6 +425,7 @@ void write_report(const ReportOptions& o) {
   const fs::path out = o.out.empty() ? o.dirs.front() : o.out;
   fs::create_directories(out);
   write_csv(out / "report.csv", stats);
+  write_head_to_head_csv(out / "head_to_head.csv", head_to_head(runs));
   write_markdown(out / "report.md", o, stats, runs);
   append_run_set_section(out / "report.md", run_set);
   write_plots(out, o, stats);
