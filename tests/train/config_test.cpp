@@ -164,3 +164,36 @@ TEST(Config, ResolvedConfigCarriesTheVariant) {
 }
 
 }  // namespace
+
+namespace {
+
+// TD3 and the per-real-step budget are options for every variant: the key
+// wins over the variant table, "variant" keeps the table's choice.
+TEST(Config, Td3AndThePerRealStepBudgetSwitchOnOrOffForAnyVariant) {
+  TrainConfig c;
+  c.variant = "ddpg";
+  EXPECT_FALSE(ResolvedConfig(c).variant().td3);
+  set_config_value(c, "td3.enabled", "true");
+  set_config_value(c, "budget.per_real_step", "true");
+  EXPECT_TRUE(ResolvedConfig(c).variant().td3);
+  EXPECT_TRUE(ResolvedConfig(c).variant().per_real_step);
+  c.variant = "gated-mbpo";  // runs both by default
+  set_config_value(c, "td3.enabled", "false");
+  set_config_value(c, "budget.per_real_step", "variant");
+  EXPECT_FALSE(ResolvedConfig(c).variant().td3);
+  EXPECT_TRUE(ResolvedConfig(c).variant().per_real_step);
+  EXPECT_NE(refusal([&] { set_config_value(c, "td3.enabled", "maybe"); }).find("td3.enabled"), std::string::npos);
+
+  const auto file = std::filesystem::temp_directory_path() / "imb_train_switch.toml";
+  std::ofstream(file) << "[td3]\nenabled = true\n[budget]\nper_real_step = \"variant\"\n";
+  TrainConfig f;
+  load_config_file(f, file.string());
+  EXPECT_EQ(f.td3.enabled, VariantSwitch::on);
+  EXPECT_EQ(f.budget.per_real_step, VariantSwitch::by_variant);
+  std::ofstream(file) << "[td3]\n\nenabled = \"yes\"\n";
+  EXPECT_NE(refusal([&] { load_config_file(f, file.string()); }).find("imb_train_switch.toml:3: td3.enabled"),
+            std::string::npos);
+  std::filesystem::remove(file);
+}
+
+}  // namespace

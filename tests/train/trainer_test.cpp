@@ -223,3 +223,31 @@ TEST(Gate, BestIsAnActorThatActedOnThePlant) {
 }
 
 }  // namespace
+
+namespace {
+
+// The keys reach the run: TD3's twin critics in the agent, and the
+// per-real-step budget's update count (budget.updates_per_real_step x real
+// steps, no floor, none after a simulated episode) for plain DDPG.
+TEST(Trainer, Td3AndThePerRealStepBudgetWorkOnPlainDdpg) {
+  TrainConfig c = small_test_run("ddpg", 3, 6);
+  c.min_updates_per_episode = 0;
+  EXPECT_FALSE(Trainer(ResolvedConfig(c)).agent().params().twin_critics);
+  c.td3.enabled = VariantSwitch::on;
+  c.budget.per_real_step = VariantSwitch::on;
+  c.budget.updates_per_real_step = 0.5;
+  Trainer t{ResolvedConfig(c)};
+  EXPECT_TRUE(t.agent().params().twin_critics);
+  EXPECT_EQ(t.agent().params().policy_delay, c.td3.policy_delay);
+  std::int64_t expected = 0;
+  std::int64_t seen_real = 0;
+  t.run([&](const EpisodeRecord&) {
+    const std::int64_t steps = t.real_steps() - seen_real;
+    seen_real = t.real_steps();
+    if (t.real_steps() >= c.learning_starts) expected += std::lround(0.5 * static_cast<double>(steps));
+  });
+  EXPECT_GT(t.updates(), 0);
+  EXPECT_EQ(t.updates(), expected);
+}
+
+}  // namespace

@@ -167,10 +167,12 @@ void for_each_key(Config& c, Visit&& key) {
   key("rollout.error_good", c.rollout.error_good);
   key("rollout.error_bad", c.rollout.error_bad);
   key("rollout.max_disagreement", c.rollout.max_disagreement);
+  key("budget.per_real_step", c.budget.per_real_step);
   key("budget.updates_per_real_step", c.budget.updates_per_real_step);
   key("budget.hold_episodes", c.budget.hold_episodes);
   key("budget.hold_fraction", c.budget.hold_fraction);
   key("budget.matched_factor", c.budget.matched_factor);
+  key("td3.enabled", c.td3.enabled);
   key("td3.target_noise", c.td3.target_noise);
   key("td3.target_noise_clip", c.td3.target_noise_clip);
   key("td3.policy_delay", c.td3.policy_delay);
@@ -236,6 +238,21 @@ template <class T>
 void from_text(const std::string& key, const std::string& v, T& out) {
   out = static_cast<T>(parse_f64(key, v));
 }
+constexpr const char* kByVariant = "variant";
+void from_text(const std::string& key, const std::string& v, VariantSwitch& out) {
+  const std::string t = trim(v);
+  if (t == kByVariant) {
+    out = VariantSwitch::by_variant;
+    return;
+  }
+  bool on = false;
+  try {
+    from_text(key, t, on);
+  } catch (const std::invalid_argument&) {
+    bad(key, v, "true, false or \"variant\"");
+  }
+  out = on ? VariantSwitch::on : VariantSwitch::off;
+}
 void from_text(const std::string&, const std::string& v, NoiseKind& out) {
   out = parse_noise_kind(trim(v));
 }
@@ -274,6 +291,9 @@ std::string to_text(T v) {
 std::string to_text(double v) { return fmt(v); }
 std::string to_text(float v) { return fmt(v); }
 std::string to_text(NoiseKind k) { return to_text(std::string(noise_kind_name(k))); }
+std::string to_text(VariantSwitch v) {
+  return v == VariantSwitch::by_variant ? to_text(std::string(kByVariant)) : to_text(v == VariantSwitch::on);
+}
 template <class Range>
 std::string list_text(const Range& r) {
   std::string s = "[";
@@ -335,6 +355,14 @@ struct NodeReader {
     requires std::is_floating_point_v<T>
   void read(T& out) const {
     out = static_cast<T>(number(node));
+  }
+  void read(VariantSwitch& out) const {
+    if (node.is_boolean()) {
+      out = node.as_boolean()->get() ? VariantSwitch::on : VariantSwitch::off;
+      return;
+    }
+    if (!node.is_string() || node.as_string()->get() != kByVariant) fail("true, false or \"variant\"");
+    out = VariantSwitch::by_variant;
   }
   void read(NoiseKind& out) const {
     std::string name;
@@ -505,8 +533,16 @@ void validate_config(const TrainConfig& c) {
   check_values(c);
 }
 
+namespace {
+bool switched(VariantSwitch s, bool by_variant) {
+  return s == VariantSwitch::by_variant ? by_variant : s == VariantSwitch::on;
+}
+}  // namespace
+
 ResolvedConfig::ResolvedConfig(TrainConfig c) : variant_(variant_by_name(c.variant)) {
   check_values(c);
+  variant_.td3 = switched(c.td3.enabled, variant_.td3);
+  variant_.per_real_step = switched(c.budget.per_real_step, variant_.per_real_step);
   c.sr.kind = variant_.sr;
   c.pt.enabled = variant_.pt;
   config_ = std::move(c);

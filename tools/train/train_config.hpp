@@ -33,6 +33,10 @@ struct Variant {
   bool ensemble = false;       // ve.ensemble members, a held-out split, the disagreement cut
 };
 
+// A component the variant table switches, turned on or off for any variant by
+// a key (td3.enabled, budget.per_real_step); `by_variant` keeps the table's choice.
+enum class VariantSwitch { by_variant, on, off };
+
 // One of variant_names(); throws std::invalid_argument otherwise.
 Variant variant_by_name(const std::string& name);
 const std::vector<std::string>& variant_names();
@@ -62,6 +66,7 @@ struct RolloutParams {
 
 // [budget] Updates per real step, independent of episode length.
 struct BudgetParams {
+  VariantSwitch per_real_step = VariantSwitch::by_variant;  // on: this rule instead of the per-episode one
   double updates_per_real_step = 2.0;
   int hold_episodes = 5;          // once the deployed actor held max_steps this many real episodes in a row
   double hold_fraction = 0.25;    // ... updates per real step are scaled by this
@@ -72,6 +77,7 @@ struct BudgetParams {
 
 // [td3]
 struct Td3Params {
+  VariantSwitch enabled = VariantSwitch::by_variant;
   float target_noise = 0.2f;
   float target_noise_clip = 0.5f;
   int policy_delay = 2;
