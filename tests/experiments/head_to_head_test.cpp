@@ -15,15 +15,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::SyntheticRun;
 
-std::vector<RunFolder> write_and_read(const fs::path& root, const std::vector<SyntheticRun>& runs) {
-  std::vector<RunFolder> out;
-  for (const SyntheticRun& r : runs) {
-    const fs::path dir = root / (r.variant + "-s" + std::to_string(r.seed));
-    test::write_synthetic_run(dir, r);
-    out.push_back(read_run_folder(dir));
-  }
-  return out;
-}
+using test::write_and_read_runs;
 
 // Slope s for n episodes, flat at `cap` once reached (a run that never gets higher).
 std::vector<int> capped_ramp(int slope, int n, int cap) {
@@ -37,7 +29,7 @@ TEST(HeadToHead, CountsSeedsWithFewerRealStepsPerLevelAgainstEachBaseline) {
   // Seed 2: the variant (50) equals ddpg (50): never fewer; against ddpg-matched (100), more.
   // Seed 3: ddpg never passes 700, the variant (30) reaches every level: fewer at ≥1000 and up
   //         only where ddpg did not reach; at ≥500 ddpg (capped ramp, slope 100) is faster.
-  const auto runs = write_and_read(
+  const auto runs = write_and_read_runs(
       test::fresh_dir("h2h"),
       {{"gated", 1, capped_ramp(100, 120, 2000)},  {"ddpg", 1, capped_ramp(50, 120, 2000)},
        {"ddpg-matched", 1, capped_ramp(40, 120, 2000)},
@@ -71,7 +63,7 @@ TEST(HeadToHead, CountsSeedsWithFewerRealStepsPerLevelAgainstEachBaseline) {
 }
 
 TEST(HeadToHead, NothingWithoutABaseline) {
-  const auto runs = write_and_read(test::fresh_dir("h2h_none"), {{"imb", 1, capped_ramp(50, 60, 2000)}});
+  const auto runs = write_and_read_runs(test::fresh_dir("h2h_none"), {{"imb", 1, capped_ramp(50, 60, 2000)}});
   EXPECT_TRUE(head_to_head(runs).empty());
   std::ostringstream md;
   write_head_to_head_markdown(md, {});

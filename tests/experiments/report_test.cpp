@@ -17,15 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::SyntheticRun;
 
-std::vector<RunFolder> write_and_read(const fs::path& root, const std::vector<SyntheticRun>& runs) {
-  std::vector<RunFolder> out;
-  for (const SyntheticRun& r : runs) {
-    const fs::path dir = root / (r.variant + "-s" + std::to_string(r.seed));
-    test::write_synthetic_run(dir, r);
-    out.push_back(read_run_folder(dir));
-  }
-  return out;
-}
+using test::write_and_read_runs;
 
 // Brute force, from the lengths: first 1-based episode whose last-40 mean ≥ level.
 std::optional<int> expected_reach(const std::vector<int>& lengths, double level) {
@@ -54,7 +46,7 @@ const std::vector<SyntheticRun> kRuns{
 };
 
 TEST(Report, GroupsVariantsInThePapersOrderThenOthersAlphabetically) {
-  const auto stats = aggregate_runs(write_and_read(test::fresh_dir("order"), kRuns));
+  const auto stats = aggregate_runs(write_and_read_runs(test::fresh_dir("order"), kRuns));
   ASSERT_EQ(stats.size(), 4u);
   EXPECT_EQ(stats[0].variant, "ddpg");
   EXPECT_EQ(stats[1].variant, "imb");
@@ -64,7 +56,7 @@ TEST(Report, GroupsVariantsInThePapersOrderThenOthersAlphabetically) {
 }
 
 TEST(Report, ReachCountsAndMediansMatchABruteForceComputation) {
-  const auto stats = aggregate_runs(write_and_read(test::fresh_dir("reach"), kRuns));
+  const auto stats = aggregate_runs(write_and_read_runs(test::fresh_dir("reach"), kRuns));
   for (const VariantStats& v : stats) {
     std::vector<const SyntheticRun*> members;
     for (const SyntheticRun& r : kRuns)
@@ -93,7 +85,7 @@ TEST(Report, ReachCountsAndMediansMatchABruteForceComputation) {
 TEST(Report, KnownAnswersForRamps) {
   // Worked by hand: ramp slope s, episode k > 40 has last-40 mean s·(k − 19.5),
   // k ≤ 40 has s·(k + 1)/2. Level 500: s=20 → k=45, s=10 → k=70, s=40 → k=24 (k ≤ 40).
-  const auto stats = aggregate_runs(write_and_read(test::fresh_dir("known"), kRuns));
+  const auto stats = aggregate_runs(write_and_read_runs(test::fresh_dir("known"), kRuns));
   const VariantStats& imb = stats[1];
   EXPECT_EQ(imb.levels[0].seeds_reaching, 3);
   EXPECT_EQ(*imb.levels[0].median_episodes, 45);
@@ -112,7 +104,7 @@ TEST(Report, KnownAnswersForRamps) {
 }
 
 TEST(Report, LearningCurveIsTheMeanAndSpreadOverSeedsPerRealEpisode) {
-  const auto stats = aggregate_runs(write_and_read(test::fresh_dir("curve"), kRuns));
+  const auto stats = aggregate_runs(write_and_read_runs(test::fresh_dir("curve"), kRuns));
   const VariantStats& ddpg = stats[0];  // seeds of 90 and 100 real episodes
   ASSERT_EQ(ddpg.by_episode.size(), 100u);
   for (int i : {1, 17, 40, 41, 90}) {
@@ -132,7 +124,7 @@ TEST(Report, LearningCurveIsTheMeanAndSpreadOverSeedsPerRealEpisode) {
 }
 
 TEST(Report, RealStepsCurveStopsAtTheShortestRunAndAveragesAllSeeds) {
-  const auto stats = aggregate_runs(write_and_read(test::fresh_dir("steps"), kRuns), 7);
+  const auto stats = aggregate_runs(write_and_read_runs(test::fresh_dir("steps"), kRuns), 7);
   const VariantStats& ddpg = stats[0];
   const auto short_run = test::ramp(3, 90), long_run = test::ramp(5, 100);
   const double shortest = steps_until(short_run, 90);
@@ -176,7 +168,7 @@ TEST(Report, MediansCountNonReachingSeedsAndSharesCountEpisodes) {
       {"ddpg", 2, std::vector<int>(150, 10), 0},    // never reaches 500
       {"ddpg", 3, std::vector<int>(150, 10), 0},    // never reaches 500
   };
-  const auto stats = aggregate_runs(write_and_read(test::fresh_dir("censor"), runs));
+  const auto stats = aggregate_runs(write_and_read_runs(test::fresh_dir("censor"), runs));
   ASSERT_EQ(stats.size(), 1u);
   const LevelStats& l500 = stats[0].levels[0];
   EXPECT_EQ(l500.seeds_reaching, 1);
@@ -193,14 +185,14 @@ TEST(Report, MediansCountNonReachingSeedsAndSharesCountEpisodes) {
       {"imb", 2, std::vector<int>(100, 2000), 0},
       {"imb", 3, std::vector<int>(100, 10), 0},
   };
-  const auto s2 = aggregate_runs(write_and_read(test::fresh_dir("censor2"), two_of_three));
+  const auto s2 = aggregate_runs(write_and_read_runs(test::fresh_dir("censor2"), two_of_three));
   ASSERT_TRUE(s2[0].levels[3].median_all_episodes.has_value());
   EXPECT_DOUBLE_EQ(*s2[0].levels[3].median_all_episodes, 1.0);
 }
 
 TEST(Report, WritesTheTablesAndThePlots) {
   const fs::path root = test::fresh_dir("write");
-  const auto runs = write_and_read(root / "sweep", kRuns);
+  const auto runs = write_and_read_runs(root / "sweep", kRuns);
   ReportOptions o;
   o.dirs = {root / "sweep"};
   o.out = root / "out";
@@ -237,7 +229,7 @@ TEST(Report, WritesTheTablesAndThePlots) {
 
 TEST(Report, OutDefaultsToTheFirstFolderAndBadFoldersFail) {
   const fs::path root = test::fresh_dir("default_out");
-  write_and_read(root, {kRuns[0]});
+  write_and_read_runs(root, {kRuns[0]});
   ReportOptions o;
   o.dirs = {root};
   o.render = false;

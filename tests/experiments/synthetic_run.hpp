@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "tools/experiments/run_folder.hpp"
+
 namespace imb::test {
 
 struct SyntheticRun {
@@ -99,6 +101,19 @@ inline std::filesystem::path fresh_dir(const std::string& name) {
   std::filesystem::create_directories(dir);
   created.dirs.push_back(dir);
   return dir;
+}
+
+// Writes each run into root/<variant>-s<seed> and reads it back with the
+// harness's reader.
+inline std::vector<RunFolder> write_and_read_runs(const std::filesystem::path& root,
+                                                  const std::vector<SyntheticRun>& runs) {
+  std::vector<RunFolder> out;
+  for (const SyntheticRun& r : runs) {
+    const std::filesystem::path dir = root / (r.variant + "-s" + std::to_string(r.seed));
+    write_synthetic_run(dir, r);
+    out.push_back(read_run_folder(dir));
+  }
+  return out;
 }
 
 }  // namespace imb::test
