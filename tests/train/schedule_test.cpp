@@ -34,6 +34,30 @@ TEST(SimulationRate, ConstantAndNone) {
   EXPECT_EQ(simulation_rate(p, 100), 0.0);
 }
 
+TEST(SimulationRate, ErrorLevelIsLogLinearBetweenBadAndGood) {
+  EXPECT_EQ(error_level(1e-4, 1e-4, 1e-2), 1.0);
+  EXPECT_EQ(error_level(1e-6, 1e-4, 1e-2), 1.0);
+  EXPECT_EQ(error_level(1e-2, 1e-4, 1e-2), 0.0);
+  EXPECT_EQ(error_level(1.0, 1e-4, 1e-2), 0.0);
+  EXPECT_NEAR(error_level(1e-3, 1e-4, 1e-2), 0.5, 1e-12);  // the geometric middle
+  EXPECT_EQ(error_level(std::nan(""), 1e-4, 1e-2), 0.0);   // no error measured yet
+}
+
+// Gated on the error, the rise no longer waits for EPmin: a good VE at episode
+// 10 gives almost psi, an untrained one 0; the fall after EPmax stays.
+TEST(SimulationRate, ErrorGatedRisesWithTheVesErrorNotTheEpisodeCount) {
+  SrParams p;
+  p.error_gated = true;
+  EXPECT_NEAR(simulation_rate(p, 10, 1.0), 0.6, 1e-6);
+  EXPECT_LT(simulation_rate(SrParams{}, 10, 1.0), 0.02);  // eq. (8) alone: ~0.011 at episode 30
+  EXPECT_EQ(simulation_rate(p, 10, 0.0), 0.0);
+  EXPECT_NEAR(simulation_rate(p, 10, 0.5), 0.3, 1e-6);
+  EXPECT_NEAR(simulation_rate(p, 150, 1.0), 0.3, 1e-6);    // half height at EPmax
+  EXPECT_LT(simulation_rate(p, 300, 1.0), 1e-3);
+  p.kind = SrKind::constant;
+  EXPECT_EQ(simulation_rate(p, 10, 0.0), p.constant);      // the gate belongs to eq. (8)
+}
+
 TEST(PerformanceThreshold, ArmsOnlyAboveThenSwitchesOnlyBelow) {
   PtParams p;
   p.enabled = true;

@@ -12,6 +12,7 @@
 //    re-arms only once avg40 exceeds the threshold again (edge-triggered), so
 //    an average still depressed by the collapse does not bounce the agent
 //    straight back into the VE.
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -27,16 +28,29 @@ struct SrParams {
   SrKind kind = SrKind::variable;
   double constant = 0.2;
   double psi = 0.6, eta = 0.1, ep_min = 50, ep_max = 150;
+  // Eq. (8)'s rise gated on the VE's error instead of the episode count:
+  // SR = psi · error_level · (1 − tanh(eta (N − ep_max))) / 2 (docs/trainer.md).
+  bool error_gated = false;
 };
 
-inline double simulation_rate(const SrParams& p, int real_episodes_done) {
+// 1 at `good` or below, 0 at `bad` or above, log-linear between: how far a
+// model error (loss 7) has fallen from unusable to good. NaN (no error yet) is 0.
+inline double error_level(double error, double good, double bad) {
+  if (!(error == error)) return 0.0;
+  const double lg = det::log(good), lb = det::log(bad);  // det::: the same bits on every CPU
+  return std::clamp((lb - det::log(std::max(error, 1e-30))) / (lb - lg), 0.0, 1.0);
+}
+
+// `ve_error_level`: error_level of the VE's newest held-out error; used only
+// with error_gated.
+inline double simulation_rate(const SrParams& p, int real_episodes_done, double ve_error_level = 0.0) {
+  const double n = real_episodes_done;
   switch (p.kind) {
     case SrKind::none: return 0.0;
     case SrKind::constant: return p.constant;
-    case SrKind::variable: {
-      const double n = real_episodes_done;
+    case SrKind::variable:
+      if (p.error_gated) return p.psi * ve_error_level * (1.0 - det::tanh(p.eta * (n - p.ep_max))) / 2.0;
       return p.psi * (det::tanh(p.eta * (n - p.ep_min)) - det::tanh(p.eta * (n - p.ep_max))) / 2.0;
-    }
   }
   return 0.0;
 }

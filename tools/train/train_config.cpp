@@ -151,6 +151,7 @@ void for_each_key(Config& c, Visit&& key) {
   key("sr.eta", c.sr.eta);
   key("sr.ep_min", c.sr.ep_min);
   key("sr.ep_max", c.sr.ep_max);
+  key("sr.error_gated", c.sr.error_gated);
   key("seb.capacity_fraction", c.seb_capacity_fraction);
   key("seb.max_batch_fraction", c.seb_max_batch_fraction);
   key("pt.threshold", c.pt.threshold);

@@ -48,6 +48,12 @@ std::unique_ptr<VeEnsemble> make_ensemble(const TrainConfig& c, int members, con
   return std::make_unique<VeEnsemble>(c.ve, norm, init_rng, std::move(init), std::move(batch));
 }
 
+// The VE's newest error on data it has not trained on: the held-out split's
+// when the run keeps one, else the episode just played, before training on it.
+double newest_ve_error(const EpisodeRecord& rec) {
+  return std::isfinite(rec.ve_val_error) ? rec.ve_val_error : rec.ve_heldout;
+}
+
 DdpgParams agent_params(const TrainConfig& c, const Variant& v) {
   DdpgParams p = c.ddpg;
   if (v.td3) {
@@ -402,11 +408,9 @@ EpisodeRecord Trainer::play_real_episode() {
   }
   rec.ve_loss = train_ve();
   validate_ve(rec);
-  if (pool_ && std::isfinite(rec.ve_heldout)) {
-    const double good = std::log(cfg_.rollout.error_good), bad = std::log(cfg_.rollout.error_bad);
-    const double level = std::clamp((bad - std::log(std::max(rec.ve_heldout, 1e-30))) / (bad - good), 0.0, 1.0);
-    model_share_ = cfg_.rollout.max_share * level;
-  }
+  if (std::isfinite(newest_ve_error(rec)))
+    ve_error_level_ = error_level(newest_ve_error(rec), cfg_.rollout.error_good, cfg_.rollout.error_bad);
+  if (pool_ && std::isfinite(rec.ve_heldout)) model_share_ = cfg_.rollout.max_share * ve_error_level_;
   rec.model_share = model_share_;
   if (model_share_ > 0) branch_rollouts(rec.steps);
   rec.updates = update_budget(rec.steps, true);
@@ -464,13 +468,13 @@ bool Trainer::next_is_simulated() {
   if (pt_.mode() == PtMode::ve_training) return true;
   if (variant_.sr == SrKind::none) return false;
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  return u(kind_rng_) < simulation_rate(cfg_.sr, real_episodes_);
+  return u(kind_rng_) < simulation_rate(cfg_.sr, real_episodes_, ve_error_level_);
 }
 
 void Trainer::run(const std::function<void(const EpisodeRecord&)>& on_episode) {
   start_ = std::chrono::steady_clock::now();
   while (real_episodes_ < cfg_.episodes) {
-    const double sr = ve_ ? simulation_rate(cfg_.sr, real_episodes_) : 0.0;
+    const double sr = ve_ ? simulation_rate(cfg_.sr, real_episodes_, ve_error_level_) : 0.0;
     const bool sim = episodes_ > 0 && next_is_simulated();
     EpisodeRecord rec = play_episode(!sim);
     rec.sr = sr;

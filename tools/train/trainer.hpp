@@ -169,6 +169,7 @@ class Trainer {
   double gen_real_sum_ = 0;
   int gen_real_count_ = 0;
   double model_share_ = 0;
+  double ve_error_level_ = 0;  // error_level of the newest held-out VE error (schedule.hpp)
   double best_score_ = -1;
   std::chrono::steady_clock::time_point start_;
 };
