@@ -197,3 +197,22 @@ TEST(Config, Td3AndThePerRealStepBudgetSwitchOnOrOffForAnyVariant) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Config, ImbGatedEarlyIsImbGatedWithTheErrorGatedSr) {
+  TrainConfig c;
+  c.variant = "imb-gated-early";
+  const ResolvedConfig early(c);
+  EXPECT_TRUE(early.config().sr.error_gated);
+  EXPECT_TRUE(early.variant().gate && early.variant().seb && early.variant().pt);
+  c.variant = "imb-gated";
+  EXPECT_FALSE(ResolvedConfig(c).config().sr.error_gated);
+  set_config_value(c, "sr.error_gated", "true");
+  EXPECT_TRUE(ResolvedConfig(c).config().sr.error_gated);
+  c.variant = "imb-gated-early";
+  set_config_value(c, "sr.error_gated", "false");
+  EXPECT_FALSE(ResolvedConfig(c).config().sr.error_gated);
+}
+
+}  // namespace

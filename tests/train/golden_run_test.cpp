@@ -150,7 +150,8 @@ TEST(GoldenRunEnsemble, OneMemberWithoutSplitIsImbGatedExactly) {
   EXPECT_EQ(digest_of_run(c), m.at("imb-gated"));
 }
 
-INSTANTIATE_TEST_SUITE_P(Variants, GoldenRun, ::testing::Values("imb", "imb-gated", "ddpg-gated", "ddpg-matched", "gated-mbpo", "imb-ens"),
+INSTANTIATE_TEST_SUITE_P(Variants, GoldenRun, ::testing::Values("imb", "imb-gated", "ddpg-gated", "ddpg-matched", "gated-mbpo", "imb-ens",
+                                           "imb-gated-early"),
                          [](const auto& info) {
                            std::string n = info.param;
                            for (char& ch : n)

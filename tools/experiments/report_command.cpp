@@ -277,8 +277,9 @@ std::string variant_colour(const std::string& v, std::size_t index) {
   static const std::map<std::string, std::string> fixed{{"ddpg", "#d62728"},   {"mb-const", "#ff7f0e"},
                                                         {"mb-var", "#2ca02c"}, {"mb-var-seb", "#9467bd"},
                                                         {"imb", "#1f77b4"},    {"imb-gated", "#17becf"},
-                                                        {"ddpg-gated", "#000000"}, {"ddpg-matched", "#e377c2"}};
-  static const char* others[] = {"#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+                                                        {"ddpg-gated", "#000000"}, {"ddpg-matched", "#e377c2"},
+                                                        {"imb-ens", "#8c564b"}, {"imb-gated-early", "#bcbd22"}};
+  static const char* others[] = {"#7f7f7f", "#393b79", "#637939", "#8c6d31", "#843c39"};
   const auto it = fixed.find(v);
   return it != fixed.end() ? it->second : others[index % 5];
 }

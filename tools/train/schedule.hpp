@@ -30,6 +30,7 @@ struct SrParams {
   double psi = 0.6, eta = 0.1, ep_min = 50, ep_max = 150;
   // Eq. (8)'s rise gated on the VE's error instead of the episode count:
   // SR = psi · error_level · (1 − tanh(eta (N − ep_max))) / 2 (docs/trainer.md).
+  // Set from the variant (or sr.error_gated) when the config is resolved.
   bool error_gated = false;
 };
 

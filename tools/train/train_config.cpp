@@ -18,7 +18,7 @@ namespace imb::train {
 
 namespace {
 std::vector<Variant> all_variants() {
-  // name, ve, sr, seb, pt, gate, rollouts, td3, per_real_step, matched, ensemble
+  // name, ve, sr, seb, pt, gate, rollouts, td3, per_real_step, matched, ensemble, error_sr
   return {
       {"ddpg", false, SrKind::none, false, false},
       {"mb-const", true, SrKind::constant, false, false},
@@ -33,6 +33,7 @@ std::vector<Variant> all_variants() {
       {"gated-mbpo-norollout", true, SrKind::none, false, false, true, false, true, true},
       {"gated-mbpo-notd3", true, SrKind::none, false, false, true, true, false, true},
       {"imb-ens", true, SrKind::variable, true, true, true, false, false, false, false, true},
+      {"imb-gated-early", true, SrKind::variable, true, true, true, false, false, false, false, false, true},
   };
 }
 }  // namespace
@@ -151,7 +152,7 @@ void for_each_key(Config& c, Visit&& key) {
   key("sr.eta", c.sr.eta);
   key("sr.ep_min", c.sr.ep_min);
   key("sr.ep_max", c.sr.ep_max);
-  key("sr.error_gated", c.sr.error_gated);
+  key("sr.error_gated", c.sr_error_gated);
   key("seb.capacity_fraction", c.seb_capacity_fraction);
   key("seb.max_batch_fraction", c.seb_max_batch_fraction);
   key("pt.threshold", c.pt.threshold);
@@ -545,6 +546,8 @@ ResolvedConfig::ResolvedConfig(TrainConfig c) : variant_(variant_by_name(c.varia
   variant_.td3 = switched(c.td3.enabled, variant_.td3);
   variant_.per_real_step = switched(c.budget.per_real_step, variant_.per_real_step);
   c.sr.kind = variant_.sr;
+  variant_.error_sr = switched(c.sr_error_gated, variant_.error_sr);
+  c.sr.error_gated = variant_.error_sr;
   c.pt.enabled = variant_.pt;
   config_ = std::move(c);
 }

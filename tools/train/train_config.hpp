@@ -31,6 +31,7 @@ struct Variant {
   bool per_real_step = false;  // updates = budget.updates_per_real_step x real steps
   bool matched = false;        // per-episode budget x budget.matched_factor (ddpg-matched)
   bool ensemble = false;       // ve.ensemble members, a held-out split, the disagreement cut
+  bool error_sr = false;       // eq. (8)'s rise gated on the VE's error (sr.error_gated)
 };
 
 // A component the variant table switches, turned on or off for any variant by
@@ -130,8 +131,9 @@ struct TrainConfig {
   // [sim]
   int sim_horizon = 200;              // simulated-episode length bound (VE validity)
   std::string sim_start = "buffer";   // buffer: start from a stored real state; reset: plant reset
-  // [sr] (kind comes from the variant)
+  // [sr] (kind comes from the variant; error_gated from the variant or sr_error_gated)
   SrParams sr;
+  VariantSwitch sr_error_gated = VariantSwitch::by_variant;
   // [seb]
   double seb_capacity_fraction = 0.15;  // of buffer_capacity
   double seb_max_batch_fraction = 0.25;
