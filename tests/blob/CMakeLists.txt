@@ -8,7 +8,7 @@ target_link_libraries(blob_test_support PUBLIC imb_blob)
 target_compile_definitions(blob_test_support PUBLIC
   IMB_TEST_DATA_DIR="${IMB_BLOB_TEST_DATA}" IMB_TEST_TMP_DIR="${IMB_BLOB_TEST_TMP}")
 
-foreach(name test_codec test_quantizer test_csv_input test_file_io)
+foreach(name test_codec test_quantizer test_csv_input)
   add_executable(${name} ${name}.cpp)
   target_compile_options(${name} PRIVATE ${IMBRT_WARNINGS})
   target_link_libraries(${name} PRIVATE blob_test_support GTest::gtest_main)

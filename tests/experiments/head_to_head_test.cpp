@@ -59,9 +59,8 @@ TEST(HeadToHead, CountsSeedsWithFewerRealStepsPerLevelAgainstEachBaseline) {
   std::ostringstream md;
   write_head_to_head_markdown(md, rows);
   EXPECT_NE(md.str().find("| gated | ddpg | 1/3 | 2/3 | 2/3 | 2/3 | 1/3 |"), std::string::npos) << md.str();
-  const fs::path csv = test::fresh_dir("h2h_csv") / "head_to_head.csv";
-  write_head_to_head_csv(csv, rows);
-  std::ifstream in(csv);
+  std::stringstream in;
+  write_head_to_head_csv(in, rows);
   std::string header, first;
   std::getline(in, header);
   std::getline(in, first);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -116,11 +117,9 @@ TEST(RunSet, NamesFailedAndUnstartedRunsOfASweepManifest) {
   ASSERT_EQ(c.missing.size(), 1u);
   EXPECT_NE(c.missing[0].find("ddpg seed 3: not started"), std::string::npos) << c.missing[0];
 
-  const fs::path md = out / "report.md";
-  test::write_text_file(md, "# report\n");
-  append_run_set_section(md, c);
-  std::ifstream in(md);
-  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  std::ostringstream section;
+  write_run_set_section(section, c);
+  const std::string text = section.str();
   EXPECT_NE(text.find("- failed: ddpg-s2 failed"), std::string::npos) << text;
   EXPECT_NE(text.find("- missing: ddpg seed 3"), std::string::npos) << text;
   EXPECT_NE(text.find("`abc`"), std::string::npos) << text;

@@ -168,7 +168,8 @@ TEST(Campaign, FailedPlotLeavesNoOutputBehind) {
   const CampaignResult r = run_campaign(opt);
   const fs::path bin = fs::path(opt.out_dir).parent_path() / "bin";
   fs::create_directories(bin);
-  std::ofstream(bin / "gnuplot") << "#!/bin/sh\necho half > .blackout.png.tmp\nexit 3\n";
+  // Half a PNG under the name the script asks for, then a failure.
+  std::ofstream(bin / "gnuplot") << "#!/bin/sh\necho half > \"$(sed -n \"s/^set output '\\(.*\\)'$/\\1/p\" \"$1\")\"\nexit 3\n";
   fs::permissions(bin / "gnuplot", fs::perms::owner_all);
   {
     PathOverride path(bin.string() + ":/usr/bin:/bin");

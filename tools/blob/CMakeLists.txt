@@ -20,4 +20,4 @@ add_library(imb_blob STATIC
   blob_commands.cpp
 )
 target_compile_options(imb_blob PRIVATE ${IMBRT_WARNINGS})
-target_link_libraries(imb_blob PUBLIC imbrt_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(imb_blob PUBLIC imbrt_core imb_common CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -42,17 +42,8 @@ std::vector<std::uint8_t> upgrade_blob(std::span<const std::uint8_t> bytes, cons
                                        std::uint16_t version = imbrt::blob::kFormatVersion);
 
 // Whole-file helpers; throw std::runtime_error "cannot open/read/write PATH: reason".
+// write_file is atomic (tools/common/atomic_file.hpp, which also stages several files).
 std::vector<std::uint8_t> read_file(const std::string& path);
-
-struct OutputFile {
-  std::string path;
-  std::span<const std::uint8_t> bytes;
-};
-// Writes every file to a temporary name next to it, then renames them all
-// into place; on any failure the temporaries are removed and no target is
-// touched (a rename failing after an earlier one succeeded is the one case
-// that can leave a subset renamed: each renamed file is still complete).
-void write_files_atomically(const std::vector<OutputFile>& files);
-void write_file(const std::string& path, std::span<const std::uint8_t> bytes);  // one file, atomically
+void write_file(const std::string& path, std::span<const std::uint8_t> bytes);
 
 }  // namespace imb

@@ -9,6 +9,7 @@
 #include "tools/blob/blob_cli.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/c_array_writer.hpp"
+#include "tools/common/atomic_file.hpp"
 
 namespace imb {
 
@@ -39,11 +40,11 @@ int run_to_c(const ToCOptions& opt) {
   if (header_path == std::filesystem::path(opt.out_path))
     throw cli::UsageError("--out must not end in .h (the header is written next to it)");
   const CArraySources c = render_c_array(bytes, name, header_path.filename().string(), origin);
-  auto as_bytes = [](const std::string& s) {
-    return std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(s.data()), s.size());
-  };
   // Both or neither: a source without its header (or an old header) would not build.
-  write_files_atomically({{opt.out_path, as_bytes(c.source)}, {header_path.string(), as_bytes(c.header)}});
+  StagedFiles out;
+  out.write(opt.out_path, c.source);
+  out.write(header_path, c.header);
+  out.commit();
   std::printf("wrote %s and %s (%s, %zu bytes)\n", opt.out_path.c_str(),
               header_path.string().c_str(), name.c_str(), bytes.size());
   return 0;

@@ -5,7 +5,6 @@ add_library(imb_campaign STATIC
   campaign_report.cpp
   campaign_plot.cpp
   campaign_options.cpp
-  staged_files.cpp
   runtime_overrides.cpp)
 target_compile_options(imb_campaign PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(imb_campaign PUBLIC imbrt_fault_host imb_blob imb_common CLI11::CLI11 PkgConfig::TOMLPP)

@@ -71,10 +71,10 @@ void stage_blackout_plot(StagedFiles& out, const std::filesystem::path& dir, con
   out.write("blackout.gp", blackout_script(r, "blackout.dat", "blackout.png"));
   // Rendered from the staged data into the staged PNG by a throw-away script.
   StagedFiles render(dir);
-  render.write("blackout.render.gp", blackout_script(r, StagedFiles::temporary_name("blackout.dat"),
-                                                     StagedFiles::temporary_name("blackout.png")));
+  render.write("blackout.render.gp", blackout_script(r, StagedFiles::temporary_name("blackout.dat").string(),
+                                                     StagedFiles::temporary_name("blackout.png").string()));
   out.adopt("blackout.png");
-  gnuplot::render(StagedFiles::temporary_name("blackout.render.gp"), dir,
+  gnuplot::render(StagedFiles::temporary_name("blackout.render.gp").string(), dir,
                   " rendering the blackout plot in " + dir.string());
 }
 

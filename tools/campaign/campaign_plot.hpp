@@ -6,7 +6,7 @@
 #include <string>
 
 #include "tools/campaign/campaign.hpp"
-#include "tools/campaign/staged_files.hpp"
+#include "tools/common/atomic_file.hpp"
 
 namespace imb::campaign {
 

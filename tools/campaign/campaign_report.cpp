@@ -1,5 +1,5 @@
 // campaign.md / campaign.csv / sweep.csv / the blackout plot from a
-// CampaignResult, staged and renamed together (tools/campaign/staged_files.hpp).
+// CampaignResult, staged and renamed together (tools/common/atomic_file.hpp).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,7 +11,7 @@
 
 #include "tools/campaign/campaign.hpp"
 #include "tools/campaign/campaign_plot.hpp"
-#include "tools/campaign/staged_files.hpp"
+#include "tools/common/atomic_file.hpp"
 #include "tools/common/gnuplot.hpp"
 #include "tools/common/provenance.hpp"
 #include "tools/common/text_format.hpp"

@@ -1,6 +1,7 @@
 # imb_common: helpers shared by every host command (no subcommands of their
-# own): the error convention, running programs without a shell (gnuplot,
-# git), the strict TOML reader, provenance (build commit, CPU), plotting.
+# own): the error convention, whole-or-nothing output files, running programs
+# without a shell (gnuplot, git), the strict TOML reader, provenance (build
+# commit, CPU), plotting.
 set(IMB_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_custom_target(imb_build_commit
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${IMB_GENERATED}/imb_build_commit.hpp
@@ -8,7 +9,7 @@ add_custom_target(imb_build_commit
   BYPRODUCTS ${IMB_GENERATED}/imb_build_commit.hpp
   COMMENT "Recording the build's commit")
 
-add_library(imb_common STATIC run_program.cpp provenance.cpp gnuplot.cpp)
+add_library(imb_common STATIC atomic_file.cpp run_program.cpp provenance.cpp gnuplot.cpp)
 add_dependencies(imb_common imb_build_commit)
 target_include_directories(imb_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(imb_common PRIVATE ${IMB_GENERATED})

@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "tools/common/atomic_file.hpp"
 #include "tools/common/gnuplot.hpp"
 #include "tools/common/provenance.hpp"
 #include "tools/common/cli_error.hpp"
@@ -170,14 +171,7 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-std::ofstream open_out(const fs::path& file) {
-  std::ofstream out(file);
-  if (!out) throw std::runtime_error(file.string() + ": cannot write");
-  return out;
-}
-
-void write_csv(const fs::path& file, const std::vector<VariantStats>& stats) {
-  auto out = open_out(file);
+void write_csv(std::ostream& out, const std::vector<VariantStats>& stats) {
   out << "variant,seeds,final_avg40_mean,final_avg40_std";
   for (int level : kReachLevels)
     out << ",reach" << level << "_seeds,reach" << level << "_median_episodes,reach" << level
@@ -201,9 +195,8 @@ void write_csv(const fs::path& file, const std::vector<VariantStats>& stats) {
   }
 }
 
-void write_markdown(const fs::path& file, const ReportOptions& o, const std::vector<VariantStats>& stats,
+void write_markdown(std::ostream& out, const ReportOptions& o, const std::vector<VariantStats>& stats,
                     const std::vector<RunFolder>& runs) {
-  auto out = open_out(file);
   out << "# " << o.title << "\n\n";
   std::int64_t most_steps = 0;
   for (const RunFolder& r : runs) most_steps = std::max(most_steps, r.summary.real_steps_total);
@@ -283,11 +276,12 @@ std::string variant_colour(const std::string& v, std::size_t index) {
   return it != fixed.end() ? it->second : others[index % 5];
 }
 
-void write_curve(const fs::path& file, const std::vector<CurvePoint>& curve) {
-  auto out = open_out(file);
+std::string curve_data(const std::vector<CurvePoint>& curve) {
+  std::ostringstream out;
   out << "# x mean std n\n";
   for (const CurvePoint& p : curve)
     out << fmt("%.10g", p.x) << ' ' << fmt("%.10g", p.mean) << ' ' << fmt("%.10g", p.stddev) << ' ' << p.n << '\n';
+  return out.str();
 }
 
 // Variant names come from summary.json: keep data file names to a safe alphabet.
@@ -305,8 +299,9 @@ std::string gp_escape(const std::string& s) {
 
 // Data files and script are written next to the PNGs, with relative names,
 // so `gnuplot learning_curves.gp` in the out dir re-renders them.
-void write_plots(const fs::path& dir, const ReportOptions& o, const std::vector<VariantStats>& stats) {
-  auto gp = open_out(dir / "learning_curves.gp");
+void stage_plots(StagedFiles& files, const fs::path& dir, const ReportOptions& o,
+                 const std::vector<VariantStats>& stats) {
+  std::ostringstream gp;
   gp << "# Re-render with: cd " << dir.string() << " && gnuplot learning_curves.gp\n"
      << "set terminal pngcairo size 1100,650 noenhanced font 'DejaVu Sans,11'\n"
      << "set key left top\nset grid\nset yrange [0:2100]\nset ylabel 'last-40 average of real episodes (steps)'\n"
@@ -324,14 +319,14 @@ void write_plots(const fs::path& dir, const ReportOptions& o, const std::vector<
     gp << "plot ";
     for (std::size_t i = 0; i < stats.size(); ++i) {
       const std::string data = "curve_" + std::string(axis) + "_" + file_safe(stats[i].variant) + ".dat";
-      write_curve(dir / data, by_episode ? stats[i].by_episode : stats[i].by_real_steps);
+      files.write(data, curve_data(by_episode ? stats[i].by_episode : stats[i].by_real_steps));
       const std::string colour = variant_colour(stats[i].variant, i);
       gp << (i ? ", \\\n     " : "");
       if (by_episode)
         for (std::size_t k = 0; k < stats[i].per_seed.size(); ++k) {
           const std::string seed_data = "curve_seed_" + file_safe(stats[i].variant) + "_" +
                                         std::to_string(stats[i].seeds[k]) + ".dat";
-          write_curve(dir / seed_data, stats[i].per_seed[k]);
+          files.write(seed_data, curve_data(stats[i].per_seed[k]));
           gp << "'" << gp_escape(seed_data) << "' using 1:2 with lines lw 0.6 lc rgb '" << colour
              << "' notitle, ";
         }
@@ -341,6 +336,14 @@ void write_plots(const fs::path& dir, const ReportOptions& o, const std::vector<
     }
     gp << "\nset format x '%g'\n";
   }
+  files.write("learning_curves.gp", gp.str());
+}
+
+template <typename Writer>
+std::string text_of(Writer&& write) {
+  std::ostringstream out;
+  write(out);
+  return out.str();
 }
 
 // The report derives reach points from episodes.csv; the trainer's own copy in
@@ -424,11 +427,15 @@ void write_report(const ReportOptions& o) {
   const std::vector<VariantStats> stats = aggregate_runs(runs);
   const fs::path out = o.out.empty() ? o.dirs.front() : o.out;
   fs::create_directories(out);
-  write_csv(out / "report.csv", stats);
-  write_head_to_head_csv(out / "head_to_head.csv", head_to_head(runs));
-  write_markdown(out / "report.md", o, stats, runs);
-  append_run_set_section(out / "report.md", run_set);
-  write_plots(out, o, stats);
+  StagedFiles files(out);  // the tables, report.md and the plot inputs appear together
+  files.write("report.csv", text_of([&](std::ostream& os) { write_csv(os, stats); }));
+  files.write("head_to_head.csv", text_of([&](std::ostream& os) { write_head_to_head_csv(os, head_to_head(runs)); }));
+  files.write("report.md", text_of([&](std::ostream& os) {
+                write_markdown(os, o, stats, runs);
+                write_run_set_section(os, run_set);
+              }));
+  stage_plots(files, out, o, stats);
+  files.commit();
   if (o.render) {
     gnuplot::render("learning_curves.gp", out, "; data and learning_curves.gp are in " + out.string());
   }

@@ -1,10 +1,8 @@
 #include "tools/experiments/report_head_to_head.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <map>
 #include <optional>
-#include <stdexcept>
 
 namespace imb {
 namespace {
@@ -78,9 +76,7 @@ void write_head_to_head_markdown(std::ostream& out, const std::vector<HeadToHead
   out << '\n';
 }
 
-void write_head_to_head_csv(const std::filesystem::path& file, const std::vector<HeadToHead>& rows) {
-  std::ofstream out(file);
-  if (!out) throw std::runtime_error("cannot write " + file.string());
+void write_head_to_head_csv(std::ostream& out, const std::vector<HeadToHead>& rows) {
   out << "variant,baseline,seeds";
   for (int level : kReachLevels) out << ",fewer_real_steps_to_" << level;
   out << ",fewer_at_every_level\n";
@@ -89,7 +85,6 @@ void write_head_to_head_csv(const std::filesystem::path& file, const std::vector
     for (int n : h.fewer) out << ',' << n;
     out << ',' << h.fewer_at_every_level << '\n';
   }
-  if (!out.flush()) throw std::runtime_error("write error on " + file.string());
 }
 
 }  // namespace imb

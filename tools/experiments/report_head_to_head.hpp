@@ -32,8 +32,8 @@ struct HeadToHead {
 std::vector<HeadToHead> head_to_head(const std::vector<RunFolder>& runs,
                                      const std::vector<std::string>& baselines = kHeadToHeadBaselines);
 
-// The markdown section (nothing when `rows` is empty) and head_to_head.csv.
+// The markdown section (nothing when `rows` is empty) and head_to_head.csv's text.
 void write_head_to_head_markdown(std::ostream& out, const std::vector<HeadToHead>& rows);
-void write_head_to_head_csv(const std::filesystem::path& file, const std::vector<HeadToHead>& rows);
+void write_head_to_head_csv(std::ostream& out, const std::vector<HeadToHead>& rows);
 
 }  // namespace imb

@@ -99,16 +99,6 @@ void check_sequence(const EpisodeRow& r, const EpisodeRow* prev, const fs::path&
     fail(file, line, "avg40_real of a real episode is not finite");
 }
 
-// nlohmann writes a NaN as null; read it back as NaN rather than refuse the run.
-double number_or_nan(const nlohmann::json& j) {
-  return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>();
-}
-
-std::optional<std::int64_t> optional_int(const nlohmann::json& j) {
-  if (j.is_null()) return std::nullopt;
-  return j.get<std::int64_t>();
-}
-
 }  // namespace
 
 std::vector<EpisodeRow> read_episodes_csv(const fs::path& file) {
@@ -146,62 +136,52 @@ RunSummary read_summary_json(const fs::path& file) {
   } catch (const nlohmann::json::exception& e) {
     fail(file, 0, e.what());
   }
+  namespace k = train::summary_key;
+  using train::number_or_nan;
   RunSummary s;
-  const char* key = "";
+  std::string key;  // the key being read, for the message of a wrong type
   try {
     if (!j.is_object()) fail(file, 0, "top level is not a JSON object");
-    auto field = [&](const char* k) -> const nlohmann::json& {
-      key = k;
-      if (!j.contains(k)) fail(file, 0, std::string("missing key '") + k + "'");
-      return j.at(k);
+    auto field = [&](const char* name) -> const nlohmann::json& {
+      key = name;
+      if (!j.contains(name)) fail(file, 0, "missing key '" + key + "'");
+      return j.at(name);
     };
-    s.variant = field("variant").get<std::string>();
-    s.seed = field("seed").get<int>();
-    s.episodes = field("episodes").get<int>();
-    s.final_avg40 = number_or_nan(field("final_avg40"));
-    s.best_avg40 = number_or_nan(field("best_avg40"));
-    s.real_steps_total = field("real_steps_total").get<std::int64_t>();
-    s.sim_episodes = field("sim_episodes").get<int>();
-    s.wall_s = number_or_nan(field("wall_s"));
-    s.steps_per_s = number_or_nan(field("steps_per_s"));
-    s.config_file = field("config_file").get<std::string>();
-    const nlohmann::json& reach = field("reach");
+    s.variant = field(k::kVariant).get<std::string>();
+    s.seed = field(k::kSeed).get<int>();
+    s.episodes = field(k::kEpisodes).get<int>();
+    s.final_avg40 = number_or_nan(field(k::kFinalAvg40));
+    s.best_avg40 = number_or_nan(field(k::kBestAvg40));
+    s.real_steps_total = field(k::kRealStepsTotal).get<std::int64_t>();
+    s.sim_episodes = field(k::kSimEpisodes).get<int>();
+    s.wall_s = number_or_nan(field(k::kWallS));
+    s.steps_per_s = number_or_nan(field(k::kStepsPerS));
+    s.config_file = field(k::kConfigFile).get<std::string>();
+    const nlohmann::json& reach = field(k::kReach);
     for (const int level : kReachLevels) {
       const std::string name = std::to_string(level);
-      key = "reach";
-      if (!reach.contains(name)) fail(file, 0, "reach: missing level '" + name + "'");
-      const nlohmann::json& point = reach.at(name);
-      if (!point.contains("episode") || !point.contains("real_steps"))
-        fail(file, 0, "reach." + name + ": needs 'episode' and 'real_steps'");
-      ReachPoint& p = s.reach[level];
-      if (const auto episode = optional_int(point.at("episode"))) p.episode = static_cast<int>(*episode);
-      p.real_steps = optional_int(point.at("real_steps"));
+      if (!reach.contains(name)) fail(file, 0, std::string(k::kReach) + ": missing level '" + name + "'");
+      key = std::string(k::kReach) + "." + name;
+      s.reach[level] = reach.at(name).get<ReachPoint>();
     }
-    key = "updates";
-    if (j.contains("updates")) s.updates = j.at("updates").get<std::int64_t>();
-    key = "final_eval";
-    if (j.contains("final_eval")) {
-      const nlohmann::json& ev = j.at("final_eval");
+    key = k::kUpdates;
+    if (j.contains(key)) s.updates = j.at(key).get<std::int64_t>();
+    key = k::kFinalEval;
+    if (j.contains(key)) {
+      const nlohmann::json& ev = j.at(key);
       auto blob = [&](const char* name) -> std::optional<train::BlobEval> {
         if (!ev.contains(name)) return std::nullopt;
-        const nlohmann::json& b = ev.at(name);
-        train::BlobEval e;
+        key = std::string(k::kFinalEval) + "." + name;
+        train::BlobEval e = ev.at(name).get<train::BlobEval>();
         e.file = name;
-        if (b.contains("mean_steps")) e.mean_steps = number_or_nan(b.at("mean_steps"));
-        if (b.contains("passed")) e.passed = b.at("passed").get<bool>();
-        e.episodes = b.at("episodes").get<int>();
-        e.balanced = b.at("balanced").get<int>();
-        e.worst_abs_theta = number_or_nan(b.at("worst_abs_theta"));
-        e.rms_theta = number_or_nan(b.at("rms_theta"));
-        e.worst_abs_x = number_or_nan(b.at("worst_abs_x"));
         return e;
       };
       s.eval_best = blob("best.imb");
       s.eval_final = blob("final.imb");
-      s.deployed = ev.contains("deployed") && !ev.at("deployed").is_null();
+      s.deployed = ev.contains(k::kDeployed) && !ev.at(k::kDeployed).is_null();
     }
   } catch (const nlohmann::json::exception& e) {
-    fail(file, 0, std::string("key '") + key + "': " + e.what());
+    fail(file, 0, "key '" + key + "': " + e.what());
   }
   if (s.variant.empty()) fail(file, 0, "key 'variant' is empty");
   return s;

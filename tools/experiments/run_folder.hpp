@@ -17,8 +17,7 @@
 
 namespace imb {
 
-// The last-40 averages the report tracks (the paper's Fig. 8 levels, and 1900 ≈ solved).
-inline constexpr std::array<int, 4> kReachLevels{500, 1000, 1500, 1900};
+using train::kReachLevels;  // the levels summary.json "reach" records
 
 // Thrown for any unreadable or malformed run-folder file; what() is
 // "<file>:<line>: <problem>" (line omitted when the problem is not on one line).
@@ -44,11 +43,7 @@ struct EpisodeRow {
   double wall_s = 0;
 };
 
-// When a run's last-40 average first reached a level; both empty if it never did.
-struct ReachPoint {
-  std::optional<int> episode;             // real-episode index (real_index)
-  std::optional<std::int64_t> real_steps; // real environment steps by then
-};
+using train::ReachPoint;
 
 // summary.json as the harness reads it (written by tools/train/run_output.cpp).
 struct RunSummary {

@@ -21,7 +21,8 @@ std::string key_text(const RunKey& k) { return k.first + " seed " + std::to_stri
 std::string commit_of(const RunFolder& r) {
   std::ifstream in(r.dir / "summary.json");
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  return j.is_object() && j.contains("commit") && j["commit"].is_string() ? j["commit"].get<std::string>() : "";
+  const char* key = train::summary_key::kCommit;
+  return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : "";
 }
 
 // config.toml as "section.key" → value, without the keys that differ by design
@@ -157,9 +158,7 @@ void print_run_set_check(const RunSetCheck& check) {
     std::fprintf(stderr, "imb report: warning: %s\n", "mixed commits or configurations, reported together (--allow-mixed)");
 }
 
-void append_run_set_section(const fs::path& report_md, const RunSetCheck& check) {
-  std::ofstream out(report_md, std::ios::app);
-  if (!out) throw std::runtime_error(report_md.string() + ": cannot write");
+void write_run_set_section(std::ostream& out, const RunSetCheck& check) {
   out << "\n## Completeness and provenance\n\n";
   if (check.missing.empty() && check.failed.empty()) out << "No run is missing or failed.\n";
   for (const std::string& f : check.failed) out << "- failed: " << f << '\n';

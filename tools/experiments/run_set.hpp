@@ -5,6 +5,7 @@
 // missing or failed (docs/sweep.md).
 #include <filesystem>
 #include <map>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -32,8 +33,8 @@ struct RunSetCheck {
 RunSetCheck check_run_set(const std::vector<std::filesystem::path>& args, const std::vector<RunFolder>& runs,
                           const std::vector<std::filesystem::path>& unfinished, bool allow_mixed);
 
-// The check as lines on stderr, and as a section appended to report.md.
+// The check as lines on stderr, and as report.md's last section.
 void print_run_set_check(const RunSetCheck& check);
-void append_run_set_section(const std::filesystem::path& report_md, const RunSetCheck& check);
+void write_run_set_section(std::ostream& out, const RunSetCheck& check);
 
 }  // namespace imb

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <stdexcept>
 #include <thread>
 
+#include "tools/common/atomic_file.hpp"
 #include "tools/common/run_program.hpp"
 
 namespace imb {
@@ -90,12 +90,7 @@ std::string submit_sweep(SweepPlan& plan, const std::vector<int>& tasks, const S
   const fs::path dir = plan.out / ".slurm";
   fs::create_directories(dir);
   const fs::path script = dir / "sweep.sbatch";
-  {
-    std::ofstream out(script.string() + ".tmp");
-    out << job_script_text(plan);
-    if (!out.flush()) throw std::runtime_error(script.string() + ": cannot write");
-  }
-  fs::rename(script.string() + ".tmp", script);
+  write_file_atomically(script, job_script_text(plan));
   fs::permissions(script, fs::perms::owner_exec, fs::perm_options::add);
   // sbatch's own error message reaches the user's stderr directly.
   const ProgramRun r = run_program(sbatch_argv(plan, tasks, o, script), {}, /*capture_output=*/true);

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tools/common/atomic_file.hpp"
 #include "tools/common/run_program.hpp"
 
 namespace imb {
@@ -28,16 +29,6 @@ void check_variant_name(const std::string& v) {
   const bool plain = !v.empty() && v.front() != '.' && v.find_first_not_of(
       "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") == std::string::npos;
   if (!plain) throw std::runtime_error("variant '" + v + "': only letters, digits, '.', '_' and '-' are allowed");
-}
-
-void write_file_atomically(const fs::path& file, const std::string& text) {
-  const fs::path tmp = file.string() + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out.flush()) throw std::runtime_error(tmp.string() + ": cannot write");
-  }
-  fs::rename(tmp, file);
 }
 
 std::string read_text(const fs::path& file) {

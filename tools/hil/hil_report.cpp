@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "tools/campaign/campaign_plot.hpp"
-#include "tools/campaign/staged_files.hpp"
+#include "tools/common/atomic_file.hpp"
 #include "tools/common/gnuplot.hpp"
 #include "tools/common/provenance.hpp"
 #include "tools/common/text_format.hpp"
@@ -142,15 +142,15 @@ Interval wilson(int k, int n) {
 }
 
 void check_outputs_possible(const HilRunOptions& opt) {
-  campaign::check_folder_writable(opt.out_dir);
+  check_folder_writable(opt.out_dir);
   if (!gnuplot::available())
     throw std::runtime_error("cannot run gnuplot (needed for blackout.png): install it or put it on PATH");
 }
 
 void write_hil_outputs(const HilRunOptions& opt, const HilRunResult& r) {
   const std::filesystem::path dir(opt.out_dir);
-  campaign::check_folder_writable(dir);
-  campaign::StagedFiles out(dir);
+  check_folder_writable(dir);
+  StagedFiles out(dir);
   out.write("campaign.csv", campaign::campaign_csv(r.table));
   out.write("comparison.csv", comparison_csv(r));
   out.write("comparison.md", comparison_markdown(opt, r));

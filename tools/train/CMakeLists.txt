@@ -6,6 +6,7 @@ add_library(imb_train STATIC
   export_blob.cpp
   mlp.cpp
   replay_buffer.cpp
+  run_folder_format.cpp
   run_output.cpp
   train_commands.cpp
   train_config.cpp

@@ -2,10 +2,14 @@
 // The run folder's vocabulary, owned here once: `imb train` writes it
 // (tools/train/run_output.hpp) and the experiment harness reads it
 // (tools/experiments/run_folder.hpp).
+#include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
-#include <vector>
 #include <string_view>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
 
 namespace imb::train {
 
@@ -21,15 +25,59 @@ inline constexpr const char* kGateHeader =
 // each member's, separated by ';'. Without a split the file is as before.
 inline constexpr const char* kGateValidationColumns = ",ve_val_error,ve_val_error_members";
 
+// summary.json's top-level keys that the harness reads back; the rest are
+// the trainer's own record, spelled only where it writes them.
+namespace summary_key {
+inline constexpr const char kVariant[] = "variant";
+inline constexpr const char kSeed[] = "seed";
+inline constexpr const char kEpisodes[] = "episodes";
+inline constexpr const char kFinalAvg40[] = "final_avg40";
+inline constexpr const char kBestAvg40[] = "best_avg40";
+inline constexpr const char kRealStepsTotal[] = "real_steps_total";
+inline constexpr const char kSimEpisodes[] = "sim_episodes";
+inline constexpr const char kUpdates[] = "updates";
+inline constexpr const char kWallS[] = "wall_s";
+inline constexpr const char kStepsPerS[] = "steps_per_s";
+inline constexpr const char kConfigFile[] = "config_file";
+inline constexpr const char kCommit[] = "commit";
+inline constexpr const char kReach[] = "reach";            // level (as text) → ReachPoint
+inline constexpr const char kFinalEval[] = "final_eval";   // blob file → BlobEval, plus kDeployed
+inline constexpr const char kDeployed[] = "deployed";      // file name of the deployed blob, or null
+}  // namespace summary_key
+
+// The last-40 averages summary.json "reach" records and the report tracks
+// (the paper's Fig. 8 levels, and 1900 ≈ solved).
+inline constexpr std::array<int, 4> kReachLevels{500, 1000, 1500, 1900};
+
+// When a run's last-40 average of real episodes first reached a level; both
+// empty if it never did (null in summary.json).
+struct ReachPoint {
+  std::optional<int> episode;             // real-episode index (real_index)
+  std::optional<std::int64_t> real_steps; // real environment steps by then
+};
+
 // summary.json "final_eval": the end-of-run test of one exported blob,
 // noise-free episodes on the plant.
 struct BlobEval {
-  std::string file;
+  std::string file;  // the key it is stored under, not part of the object
   int episodes = 0, balanced = 0;
   double mean_steps = 0, worst_abs_theta = 0, rms_theta = 0, worst_abs_x = 0;
   bool passed = false;
   std::vector<float> ve_bound;  // the blob's calibrated VE bound (empty: none)
 };
+
+// The one spelling of both objects, for nlohmann's `j = value` / `j.get<T>()`:
+// the trainer writes ordered JSON (its key order is the file's), the harness
+// reads plain JSON. from_json throws nlohmann::json::exception for a missing
+// key or a wrong type; keys older runs lack (BlobEval mean_steps, passed,
+// ve_bound) keep their defaults.
+void to_json(nlohmann::ordered_json& j, const ReachPoint& p);
+void from_json(const nlohmann::json& j, ReachPoint& p);
+void to_json(nlohmann::ordered_json& j, const BlobEval& e);
+void from_json(const nlohmann::json& j, BlobEval& e);
+
+// nlohmann writes a NaN as null; this reads it back as NaN rather than refuse the run.
+double number_or_nan(const nlohmann::json& j);
 
 // The performance threshold's state (episodes.csv column pt_mode).
 enum class PtMode { off, armed, ve_training };

@@ -56,15 +56,13 @@ void EpisodeCsv::write_row(const std::string& row) {
 
 void EpisodeCsv::write(const EpisodeRecord& r) { write_row(episode_csv_row(r)); }
 
-std::vector<ReachLevel> reach_levels(const std::vector<EpisodeRecord>& rows) {
-  std::vector<ReachLevel> out{{500}, {1000}, {1500}, {1900}};
+std::map<int, ReachPoint> reach_points(const std::vector<EpisodeRecord>& rows) {
+  std::map<int, ReachPoint> out;
+  for (const int level : kReachLevels) out[level] = {};
   for (const auto& r : rows) {
     if (!r.real) continue;
-    for (auto& l : out)
-      if (l.episode < 0 && r.avg40_real >= l.level) {
-        l.episode = r.real_index;
-        l.real_steps = r.real_steps_total;
-      }
+    for (auto& [level, p] : out)
+      if (!p.episode && r.avg40_real >= level) p = {r.real_index, r.real_steps_total};
   }
   return out;
 }
@@ -95,20 +93,20 @@ std::string summary_json(const Trainer& t, const std::vector<EpisodeRecord>& row
                          const FinalEval& eval, const std::optional<VeCalibration>& calibration) {
   nlohmann::ordered_json j;
   const auto& c = t.config();
-  j["variant"] = c.variant;
-  j["seed"] = c.seed;
-  j["episodes"] = t.real_episodes();
+  j[summary_key::kVariant] = c.variant;
+  j[summary_key::kSeed] = c.seed;
+  j[summary_key::kEpisodes] = t.real_episodes();
   j["episodes_requested"] = c.episodes;
-  j["final_avg40"] = t.avg40();
-  j["best_avg40"] = t.best_avg40() < 0 ? 0.0 : t.best_avg40();
-  j["real_steps_total"] = t.real_steps();
-  j["sim_episodes"] = t.sim_episodes();
+  j[summary_key::kFinalAvg40] = t.avg40();
+  j[summary_key::kBestAvg40] = t.best_avg40() < 0 ? 0.0 : t.best_avg40();
+  j[summary_key::kRealStepsTotal] = t.real_steps();
+  j[summary_key::kSimEpisodes] = t.sim_episodes();
   j["sim_steps_total"] = t.sim_steps();
-  j["updates"] = t.updates();
-  j["wall_s"] = wall_s;
-  j["steps_per_s"] = wall_s > 0 ? static_cast<double>(t.real_steps() + t.sim_steps()) / wall_s : 0.0;
-  j["config_file"] = config_file;
-  j["commit"] = commit;
+  j[summary_key::kUpdates] = t.updates();
+  j[summary_key::kWallS] = wall_s;
+  j[summary_key::kStepsPerS] = wall_s > 0 ? static_cast<double>(t.real_steps() + t.sim_steps()) / wall_s : 0.0;
+  j[summary_key::kConfigFile] = config_file;
+  j[summary_key::kCommit] = commit;
   j["stopped_by_time"] = t.stopped_by_time();
   j["pt_entries"] = t.pt().entries();
   if (t.ve() != nullptr) {
@@ -119,46 +117,17 @@ std::string summary_json(const Trainer& t, const std::vector<EpisodeRecord>& row
   }
   j["ve_calibration"] = calibration_json(calibration);
   nlohmann::ordered_json reach;
-  for (const auto& l : reach_levels(rows)) {
-    nlohmann::ordered_json p;
-    p["episode"] = l.episode < 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(l.episode);
-    p["real_steps"] =
-        l.real_steps < 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(l.real_steps);
-    reach[std::to_string(l.level)] = p;
-  }
-  j["reach"] = reach;
+  for (const auto& [level, point] : reach_points(rows)) reach[std::to_string(level)] = point;
+  j[summary_key::kReach] = reach;
   j["deployments"] = t.deployments();
   j["restores"] = t.restores();
   j["best_score"] = t.best_score();
   nlohmann::ordered_json ev;
-  for (const BlobEval* b : {&eval.best, &eval.final}) {
-    nlohmann::ordered_json e;
-    e["episodes"] = b->episodes;
-    e["balanced"] = b->balanced;
-    e["mean_steps"] = b->mean_steps;
-    e["worst_abs_theta"] = b->worst_abs_theta;
-    e["rms_theta"] = b->rms_theta;
-    e["worst_abs_x"] = b->worst_abs_x;
-    e["passed"] = b->passed;
-    e["ve_bound"] = b->ve_bound.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(b->ve_bound);
-    ev[b->file] = e;
-  }
-  ev["deployed"] = eval.deployed.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(eval.deployed);
-  j["final_eval"] = ev;
+  for (const BlobEval* b : {&eval.best, &eval.final}) ev[b->file] = *b;
+  ev[summary_key::kDeployed] =
+      eval.deployed.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(eval.deployed);
+  j[summary_key::kFinalEval] = ev;
   return j.dump(2) + "\n";
-}
-
-// Whole or not at all: a temporary name in the same folder, then rename.
-void write_text(const std::filesystem::path& file, const std::string& text) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  std::FILE* f = std::fopen(tmp.string().c_str(), "w");
-  if (f == nullptr) throw std::runtime_error("cannot write " + file.string());
-  const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !wrote) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error("cannot write " + file.string());
-  }
-  std::filesystem::rename(tmp, file);
 }
 
 }  // namespace imb::train

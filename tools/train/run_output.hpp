@@ -7,6 +7,7 @@
 //   final.imb, best.imb, summary.json (written last: its presence marks a finished run)
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -38,20 +39,12 @@ class EpisodeCsv {
   std::FILE* f_ = nullptr;
 };
 
-struct ReachLevel {
-  int level;
-  int episode = -1;  // real_index, -1 = never
-  std::int64_t real_steps = -1;
-};
-
-// Tracks the first real episode at which avg40_real reached each level.
-std::vector<ReachLevel> reach_levels(const std::vector<EpisodeRecord>& rows);
+// The first real episode at which avg40_real reached each of kReachLevels.
+std::map<int, ReachPoint> reach_points(const std::vector<EpisodeRecord>& rows);
 
 // calibration: summary.json "ve_calibration" (null without a held-out split).
 std::string summary_json(const Trainer& t, const std::vector<EpisodeRecord>& rows,
                          double wall_s, const std::string& config_file, const std::string& commit,
                          const FinalEval& eval, const std::optional<VeCalibration>& calibration = std::nullopt);
-
-void write_text(const std::filesystem::path& file, const std::string& text);
 
 }  // namespace imb::train

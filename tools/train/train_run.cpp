@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "tools/blob/blob_codec.hpp"
+#include "tools/common/atomic_file.hpp"
 #include "tools/common/provenance.hpp"
 #include "tools/train/blob_eval.hpp"
 #include "tools/train/export_blob.hpp"
@@ -95,7 +96,7 @@ TrainingResult run_training(const ResolvedConfig& resolved, const RunOptions& op
   std::filesystem::create_directories(opt.out_dir);
   // A finished run is marked by summary.json: a re-run never leaves an old one beside new files.
   std::filesystem::remove(opt.out_dir / "summary.json");
-  write_text(opt.out_dir / "config.toml", config_to_toml(cfg));
+  write_file_atomically(opt.out_dir / "config.toml", config_to_toml(cfg));
   Trainer trainer(resolved);
   // Refuse unexportable shapes before spending the training time.
   write_blob(trainer, trainer.snapshot(), opt.out_dir / "final.imb");
@@ -145,9 +146,9 @@ TrainingResult run_training(const ResolvedConfig& resolved, const RunOptions& op
   if (!eval.deployed.empty()) std::filesystem::copy_file(opt.out_dir / eval.deployed, deployed);
   const std::optional<VeCalibration> calibration = trainer.ve_calibration();
   if (calibration && opt.progress) print_calibration(*calibration);
-  write_text(opt.out_dir / "summary.json",
-             summary_json(trainer, rows, cfg.record_wall_time ? wall : 0.0, opt.config_file,
-                          build_commit(), eval, calibration));
+  write_file_atomically(opt.out_dir / "summary.json",
+                        summary_json(trainer, rows, cfg.record_wall_time ? wall : 0.0, opt.config_file,
+                                     build_commit(), eval, calibration));
   TrainingResult s;
   s.final_avg40 = trainer.avg40();
   s.best_avg40 = trainer.best_avg40();
