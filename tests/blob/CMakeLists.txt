@@ -40,7 +40,7 @@ if(IMB_HOST_CC)
             -c ${IMB_TO_C_OUT}/example_blob_embedded.cpp -o ${CMAKE_CURRENT_BINARY_DIR}/example_blob_embedded_c.o)
 endif()
 
-add_executable(test_blob_cli test_cli.cpp)
+add_executable(test_blob_cli test_cli.cpp test_cli_infer_quantize.cpp)
 add_dependencies(test_blob_cli imb)
 target_compile_options(test_blob_cli PRIVATE ${IMBRT_WARNINGS})
 target_compile_definitions(test_blob_cli PRIVATE IMB_EXECUTABLE="$<TARGET_FILE:imb>")
