@@ -2,9 +2,10 @@
 // exploration noise (tools/train/blob_eval.hpp), and reports episode lengths.
 #include <cstdio>
 #include <memory>
-#include <stdexcept>
+#include <string>
 
 #include "tools/blob/blob_codec.hpp"
+#include "tools/common/atomic_file.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/experiments/report_commands.hpp"
 #include "sim/cartpole.hpp"
@@ -12,14 +13,15 @@
 namespace imb {
 
 void write_trace_csv(const std::filesystem::path& file, const std::vector<TraceRow>& trace) {
-  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(file.c_str(), "w"), &std::fclose);
-  if (!f) throw std::runtime_error("cannot write " + file.string());
-  std::fputs("episode,step,x,x_dot,theta,theta_dot,force_n\n", f.get());
+  std::string csv = "episode,step,x,x_dot,theta,theta_dot,force_n\n";
+  char row[256];
   // %.17g: every double comes back bit for bit from strtod.
-  for (const TraceRow& r : trace)
-    std::fprintf(f.get(), "%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g\n", r.episode, r.step, r.x, r.x_dot, r.theta,
-                 r.theta_dot, r.force_n);
-  if (std::fflush(f.get()) != 0 || std::ferror(f.get())) throw std::runtime_error("write error on " + file.string());
+  for (const TraceRow& r : trace) {
+    std::snprintf(row, sizeof row, "%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g\n", r.episode, r.step, r.x, r.x_dot,
+                  r.theta, r.theta_dot, r.force_n);
+    csv += row;
+  }
+  write_file_atomically(file, csv);
 }
 
 namespace {

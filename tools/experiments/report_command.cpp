@@ -2,7 +2,6 @@
 // learning curves (gnuplot, pngcairo). Aggregation is separate from writing so
 // the tests can check the numbers without a plot.
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -12,9 +11,11 @@
 #include "tools/common/atomic_file.hpp"
 #include "tools/common/gnuplot.hpp"
 #include "tools/common/provenance.hpp"
+#include "tools/common/text_format.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/experiments/report_commands.hpp"
 #include "tools/experiments/report_head_to_head.hpp"
+#include "tools/experiments/report_plots.hpp"
 #include "tools/train/train_config.hpp"
 #include "tools/experiments/run_set.hpp"
 
@@ -158,11 +159,7 @@ void add_window_and_eval_stats(const std::vector<const RunFolder*>& members, Var
   }
 }
 
-std::string fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
+using text::fmt;
 std::string fmt_opt(const std::optional<double>& v) { return v ? fmt("%.6g", *v) : ""; }
 
 std::string shell_quote(const std::string& s) {
@@ -266,79 +263,6 @@ void write_markdown(std::ostream& out, const ReportOptions& o, const std::vector
       << ".\n";
 }
 
-std::string variant_colour(const std::string& v, std::size_t index) {
-  static const std::map<std::string, std::string> fixed{{"ddpg", "#d62728"},   {"mb-const", "#ff7f0e"},
-                                                        {"mb-var", "#2ca02c"}, {"mb-var-seb", "#9467bd"},
-                                                        {"imb", "#1f77b4"},    {"imb-gated", "#17becf"},
-                                                        {"ddpg-gated", "#000000"}, {"ddpg-matched", "#e377c2"}};
-  static const char* others[] = {"#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
-  const auto it = fixed.find(v);
-  return it != fixed.end() ? it->second : others[index % 5];
-}
-
-std::string curve_data(const std::vector<CurvePoint>& curve) {
-  std::ostringstream out;
-  out << "# x mean std n\n";
-  for (const CurvePoint& p : curve)
-    out << fmt("%.10g", p.x) << ' ' << fmt("%.10g", p.mean) << ' ' << fmt("%.10g", p.stddev) << ' ' << p.n << '\n';
-  return out.str();
-}
-
-// Variant names come from summary.json: keep data file names to a safe alphabet.
-std::string file_safe(const std::string& s) {
-  std::string f;
-  for (char c : s) f += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' ? c : '_';
-  return f;
-}
-
-std::string gp_escape(const std::string& s) {
-  std::string e;
-  for (char c : s) e += c == '\'' ? std::string("''") : std::string(1, c);
-  return e;
-}
-
-// Data files and script are written next to the PNGs, with relative names,
-// so `gnuplot learning_curves.gp` in the out dir re-renders them.
-void stage_plots(StagedFiles& files, const fs::path& dir, const ReportOptions& o,
-                 const std::vector<VariantStats>& stats) {
-  std::ostringstream gp;
-  gp << "# Re-render with: cd " << dir.string() << " && gnuplot learning_curves.gp\n"
-     << "set terminal pngcairo size 1100,650 noenhanced font 'DejaVu Sans,11'\n"
-     << "set key left top\nset grid\nset yrange [0:2100]\nset ylabel 'last-40 average of real episodes (steps)'\n"
-     << "set style fill transparent solid 0.18 noborder\n";
-  for (const char* axis : {"episode", "steps"}) {
-    const bool by_episode = std::string(axis) == "episode";
-    gp << "\nset output '" << (by_episode ? "learning_curves.png" : "real_steps.png") << "'\n"
-       << "set title '" << gp_escape(o.title) << "'\n"
-       << "set xlabel '" << (by_episode ? "real episode" : "real environment steps") << "'\n";
-    if (by_episode)
-      gp << "set label 1 'paper: IMB-DDPG 1500 at ~310' at 310,1500 point pt 7 ps 1.2 offset 1,-1\n"
-         << "set label 2 'paper: DDPG < 1000 at 500' at 500,1000 point pt 6 ps 1.2 right offset -1,-1\n";
-    else
-      gp << "unset label 1\nunset label 2\nset format x '%.0s%c'\n";
-    gp << "plot ";
-    for (std::size_t i = 0; i < stats.size(); ++i) {
-      const std::string data = "curve_" + std::string(axis) + "_" + file_safe(stats[i].variant) + ".dat";
-      files.write(data, curve_data(by_episode ? stats[i].by_episode : stats[i].by_real_steps));
-      const std::string colour = variant_colour(stats[i].variant, i);
-      gp << (i ? ", \\\n     " : "");
-      if (by_episode)
-        for (std::size_t k = 0; k < stats[i].per_seed.size(); ++k) {
-          const std::string seed_data = "curve_seed_" + file_safe(stats[i].variant) + "_" +
-                                        std::to_string(stats[i].seeds[k]) + ".dat";
-          files.write(seed_data, curve_data(stats[i].per_seed[k]));
-          gp << "'" << gp_escape(seed_data) << "' using 1:2 with lines lw 0.6 lc rgb '" << colour
-             << "' notitle, ";
-        }
-      gp << "'" << gp_escape(data) << "' using 1:($2-$3):($2+$3) with filledcurves lc rgb '"
-         << colour << "' notitle, '' using 1:2 with lines lw 2 lc rgb '" << colour << "' title '"
-         << gp_escape(stats[i].variant) << " (" << stats[i].seeds.size() << " seeds)'";
-    }
-    gp << "\nset format x '%g'\n";
-  }
-  files.write("learning_curves.gp", gp.str());
-}
-
 template <typename Writer>
 std::string text_of(Writer&& write) {
   std::ostringstream out;
@@ -434,7 +358,7 @@ void write_report(const ReportOptions& o) {
                 write_markdown(os, o, stats, runs);
                 write_run_set_section(os, run_set);
               }));
-  stage_plots(files, out, o, stats);
+  stage_learning_curves(files, out, o, stats);
   files.commit();
   if (o.render) {
     gnuplot::render("learning_curves.gp", out, "; data and learning_curves.gp are in " + out.string());

@@ -143,7 +143,7 @@ TrainingResult run_training(const ResolvedConfig& resolved, const RunOptions& op
   else if (eval.final.passed) eval.deployed = eval.final.file;
   const std::filesystem::path deployed = opt.out_dir / "deployed.imb";
   std::filesystem::remove(deployed);
-  if (!eval.deployed.empty()) std::filesystem::copy_file(opt.out_dir / eval.deployed, deployed);
+  if (!eval.deployed.empty()) write_file(deployed.string(), read_file((opt.out_dir / eval.deployed).string()));
   const std::optional<VeCalibration> calibration = trainer.ve_calibration();
   if (calibration && opt.progress) print_calibration(*calibration);
   write_file_atomically(opt.out_dir / "summary.json",
