@@ -176,8 +176,8 @@ RunSummary read_summary_json(const fs::path& file) {
         e.file = name;
         return e;
       };
-      s.eval_best = blob("best.imb");
-      s.eval_final = blob("final.imb");
+      s.eval_best = blob(train::kBestBlob);
+      s.eval_final = blob(train::kFinalBlob);
       s.deployed = ev.contains(k::kDeployed) && !ev.at(k::kDeployed).is_null();
     }
   } catch (const nlohmann::json::exception& e) {
@@ -190,14 +190,14 @@ RunSummary read_summary_json(const fs::path& file) {
 RunFolder read_run_folder(const fs::path& dir) {
   RunFolder run;
   run.dir = dir;
-  run.episodes = read_episodes_csv(dir / "episodes.csv");
-  run.summary = read_summary_json(dir / "summary.json");
+  run.episodes = read_episodes_csv(dir / train::kEpisodesCsv);
+  run.summary = read_summary_json(dir / train::kSummaryJson);
   return run;
 }
 
 bool is_run_folder(const fs::path& dir) {
   std::error_code ec;
-  return fs::is_regular_file(dir / "episodes.csv", ec);
+  return fs::is_regular_file(dir / train::kEpisodesCsv, ec);
 }
 
 std::vector<fs::path> find_run_folders(const std::vector<fs::path>& args, std::vector<fs::path>& skipped) {
@@ -214,7 +214,7 @@ std::vector<fs::path> find_run_folders(const std::vector<fs::path>& args, std::v
       // Hidden folders are sweep attempts in progress or failed (.partial-*), never results.
       if (entry.path().filename().string().front() == '.') continue;
       if (!entry.is_directory() || !is_run_folder(entry.path())) continue;
-      if (fs::exists(entry.path() / "summary.json")) inside.push_back(entry.path());
+      if (fs::exists(entry.path() / train::kSummaryJson)) inside.push_back(entry.path());
       else skipped.push_back(entry.path());
     }
     if (inside.empty())

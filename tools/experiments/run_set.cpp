@@ -19,7 +19,7 @@ std::string key_text(const RunKey& k) { return k.first + " seed " + std::to_stri
 
 // summary.json's "commit", or "" when the run does not record one.
 std::string commit_of(const RunFolder& r) {
-  std::ifstream in(r.dir / "summary.json");
+  std::ifstream in(r.dir / train::kSummaryJson);
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
   const char* key = train::summary_key::kCommit;
   return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : "";
@@ -29,7 +29,7 @@ std::string commit_of(const RunFolder& r) {
 // between the runs of one sweep (run.variant, run.seed). Empty when absent.
 std::map<std::string, std::string> config_of(const RunFolder& r) {
   std::map<std::string, std::string> values;
-  std::ifstream in(r.dir / "config.toml");
+  std::ifstream in(r.dir / train::kConfigToml);
   std::string section;
   for (std::string line; std::getline(in, line);) {
     if (line.empty() || line[0] == '#') continue;

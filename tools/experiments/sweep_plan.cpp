@@ -14,6 +14,7 @@
 
 #include "tools/common/atomic_file.hpp"
 #include "tools/common/run_program.hpp"
+#include "tools/train/run_folder_format.hpp"
 
 namespace imb {
 namespace fs = std::filesystem;
@@ -176,7 +177,7 @@ fs::path run_dir(const SweepPlan& plan, const SweepRunSpec& run) { return plan.o
 
 bool run_is_done(const SweepPlan& plan, const SweepRunSpec& run) {
   std::error_code ec;
-  return fs::is_regular_file(run_dir(plan, run) / "summary.json", ec);
+  return fs::is_regular_file(run_dir(plan, run) / train::kSummaryJson, ec);
 }
 
 fs::path begin_attempt(const SweepPlan& plan, const SweepRunSpec& run, const std::string& attempt) {
@@ -202,7 +203,7 @@ std::vector<std::string> train_argv(const SweepPlan& plan, const SweepRunSpec& r
 std::optional<std::string> finish_attempt(const SweepPlan& plan, const SweepRunSpec& run, const fs::path& partial,
                                           int wait_status) {
   const bool exited_ok = WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == 0;
-  if (!exited_ok || !fs::exists(partial / "summary.json")) {
+  if (!exited_ok || !fs::exists(partial / train::kSummaryJson)) {
     const std::string why = run.name() + " failed: " +
                             (exited_ok ? std::string("no summary.json") : describe_wait_status(wait_status)) +
                             ", see " + (partial / "train.log").string();

@@ -13,6 +13,16 @@
 
 namespace imb::train {
 
+// The run folder's files (docs/architecture.md); summary.json is written
+// last, so its presence marks a finished run.
+inline constexpr const char kConfigToml[] = "config.toml";
+inline constexpr const char kEpisodesCsv[] = "episodes.csv";
+inline constexpr const char kGateCsv[] = "gate.csv";
+inline constexpr const char kFinalBlob[] = "final.imb";
+inline constexpr const char kBestBlob[] = "best.imb";
+inline constexpr const char kDeployedBlob[] = "deployed.imb";  // a copy of the one that passed, if any
+inline constexpr const char kSummaryJson[] = "summary.json";
+
 // The header episodes.csv starts with, exactly.
 inline constexpr const char* kEpisodesHeader =
     "episode,kind,real_index,steps,reward,avg40_real,sr,pt_mode,ve_loss,real_steps_total,wall_s";

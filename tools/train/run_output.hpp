@@ -1,6 +1,7 @@
 #pragma once
 // Writes the run folder of `imb train` (names fixed by docs/architecture.md
-// and read by tools/experiments/run_folder.hpp; headers and PtMode in run_folder_format.hpp):
+// and read by tools/experiments/run_folder.hpp; file names, headers, summary.json
+// keys and PtMode in run_folder_format.hpp):
 //   config.toml   resolved configuration
 //   episodes.csv  one row per episode (header kEpisodesHeader)
 //   gate.csv      per real episode: deployment gate, VE held-out error, model share, updates

@@ -95,17 +95,17 @@ TrainingResult run_training(const ResolvedConfig& resolved, const RunOptions& op
   const TrainConfig& cfg = resolved.config();
   std::filesystem::create_directories(opt.out_dir);
   // A finished run is marked by summary.json: a re-run never leaves an old one beside new files.
-  std::filesystem::remove(opt.out_dir / "summary.json");
-  write_file_atomically(opt.out_dir / "config.toml", config_to_toml(cfg));
+  std::filesystem::remove(opt.out_dir / kSummaryJson);
+  write_file_atomically(opt.out_dir / kConfigToml, config_to_toml(cfg));
   Trainer trainer(resolved);
   // Refuse unexportable shapes before spending the training time.
-  write_blob(trainer, trainer.snapshot(), opt.out_dir / "final.imb");
+  write_blob(trainer, trainer.snapshot(), opt.out_dir / kFinalBlob);
 
   // Closed before summary.json is written: summary.json marks a finished run.
-  auto csv = std::make_unique<EpisodeCsv>(opt.out_dir / "episodes.csv", kEpisodesHeader);
+  auto csv = std::make_unique<EpisodeCsv>(opt.out_dir / kEpisodesCsv, kEpisodesHeader);
   const bool with_validation = trainer.ve_validation() != nullptr;
   const std::string gate_header = std::string(kGateHeader) + (with_validation ? kGateValidationColumns : "");
-  auto gate_csv = std::make_unique<EpisodeCsv>(opt.out_dir / "gate.csv", gate_header.c_str());
+  auto gate_csv = std::make_unique<EpisodeCsv>(opt.out_dir / kGateCsv, gate_header.c_str());
   std::vector<EpisodeRecord> rows;
   const auto start = std::chrono::steady_clock::now();
   auto last_print = start;
@@ -134,19 +134,19 @@ TrainingResult run_training(const ResolvedConfig& resolved, const RunOptions& op
   csv.reset();
   gate_csv.reset();
 
-  write_blob(trainer, trainer.snapshot(), opt.out_dir / "final.imb");
-  write_blob(trainer, trainer.best(), opt.out_dir / "best.imb");
+  write_blob(trainer, trainer.snapshot(), opt.out_dir / kFinalBlob);
+  write_blob(trainer, trainer.best(), opt.out_dir / kBestBlob);
   FinalEval eval;
-  eval.best = evaluate_exported(opt.out_dir / "best.imb", cfg);
-  eval.final = evaluate_exported(opt.out_dir / "final.imb", cfg);
+  eval.best = evaluate_exported(opt.out_dir / kBestBlob, cfg);
+  eval.final = evaluate_exported(opt.out_dir / kFinalBlob, cfg);
   if (eval.best.passed) eval.deployed = eval.best.file;
   else if (eval.final.passed) eval.deployed = eval.final.file;
-  const std::filesystem::path deployed = opt.out_dir / "deployed.imb";
+  const std::filesystem::path deployed = opt.out_dir / kDeployedBlob;
   std::filesystem::remove(deployed);
   if (!eval.deployed.empty()) write_file(deployed.string(), read_file((opt.out_dir / eval.deployed).string()));
   const std::optional<VeCalibration> calibration = trainer.ve_calibration();
   if (calibration && opt.progress) print_calibration(*calibration);
-  write_file_atomically(opt.out_dir / "summary.json",
+  write_file_atomically(opt.out_dir / kSummaryJson,
                         summary_json(trainer, rows, cfg.record_wall_time ? wall : 0.0, opt.config_file,
                                      build_commit(), eval, calibration));
   TrainingResult s;
