@@ -2,18 +2,20 @@
 // learning curves (gnuplot, pngcairo). Aggregation is separate from writing so
 // the tests can check the numbers without a plot.
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
 
+#include "tools/common/atomic_file.hpp"
 #include "tools/common/gnuplot.hpp"
 #include "tools/common/provenance.hpp"
+#include "tools/common/text_format.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/experiments/report_commands.hpp"
 #include "tools/experiments/report_head_to_head.hpp"
+#include "tools/experiments/report_plots.hpp"
 #include "tools/train/train_config.hpp"
 #include "tools/experiments/run_set.hpp"
 
@@ -157,11 +159,7 @@ void add_window_and_eval_stats(const std::vector<const RunFolder*>& members, Var
   }
 }
 
-std::string fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
+using text::fmt;
 std::string fmt_opt(const std::optional<double>& v) { return v ? fmt("%.6g", *v) : ""; }
 
 std::string shell_quote(const std::string& s) {
@@ -170,14 +168,7 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-std::ofstream open_out(const fs::path& file) {
-  std::ofstream out(file);
-  if (!out) throw std::runtime_error(file.string() + ": cannot write");
-  return out;
-}
-
-void write_csv(const fs::path& file, const std::vector<VariantStats>& stats) {
-  auto out = open_out(file);
+void write_csv(std::ostream& out, const std::vector<VariantStats>& stats) {
   out << "variant,seeds,final_avg40_mean,final_avg40_std";
   for (int level : kReachLevels)
     out << ",reach" << level << "_seeds,reach" << level << "_median_episodes,reach" << level
@@ -201,9 +192,8 @@ void write_csv(const fs::path& file, const std::vector<VariantStats>& stats) {
   }
 }
 
-void write_markdown(const fs::path& file, const ReportOptions& o, const std::vector<VariantStats>& stats,
+void write_markdown(std::ostream& out, const ReportOptions& o, const std::vector<VariantStats>& stats,
                     const std::vector<RunFolder>& runs) {
-  auto out = open_out(file);
   out << "# " << o.title << "\n\n";
   std::int64_t most_steps = 0;
   for (const RunFolder& r : runs) most_steps = std::max(most_steps, r.summary.real_steps_total);
@@ -273,75 +263,11 @@ void write_markdown(const fs::path& file, const ReportOptions& o, const std::vec
       << ".\n";
 }
 
-std::string variant_colour(const std::string& v, std::size_t index) {
-  static const std::map<std::string, std::string> fixed{{"ddpg", "#d62728"},   {"mb-const", "#ff7f0e"},
-                                                        {"mb-var", "#2ca02c"}, {"mb-var-seb", "#9467bd"},
-                                                        {"imb", "#1f77b4"},    {"imb-gated", "#17becf"},
-                                                        {"ddpg-gated", "#000000"}, {"ddpg-matched", "#e377c2"},
-                                                        {"imb-ens", "#8c564b"}, {"imb-gated-early", "#bcbd22"}};
-  static const char* others[] = {"#7f7f7f", "#393b79", "#637939", "#8c6d31", "#843c39"};
-  const auto it = fixed.find(v);
-  return it != fixed.end() ? it->second : others[index % 5];
-}
-
-void write_curve(const fs::path& file, const std::vector<CurvePoint>& curve) {
-  auto out = open_out(file);
-  out << "# x mean std n\n";
-  for (const CurvePoint& p : curve)
-    out << fmt("%.10g", p.x) << ' ' << fmt("%.10g", p.mean) << ' ' << fmt("%.10g", p.stddev) << ' ' << p.n << '\n';
-}
-
-// Variant names come from summary.json: keep data file names to a safe alphabet.
-std::string file_safe(const std::string& s) {
-  std::string f;
-  for (char c : s) f += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' ? c : '_';
-  return f;
-}
-
-std::string gp_escape(const std::string& s) {
-  std::string e;
-  for (char c : s) e += c == '\'' ? std::string("''") : std::string(1, c);
-  return e;
-}
-
-// Data files and script are written next to the PNGs, with relative names,
-// so `gnuplot learning_curves.gp` in the out dir re-renders them.
-void write_plots(const fs::path& dir, const ReportOptions& o, const std::vector<VariantStats>& stats) {
-  auto gp = open_out(dir / "learning_curves.gp");
-  gp << "# Re-render with: cd " << dir.string() << " && gnuplot learning_curves.gp\n"
-     << "set terminal pngcairo size 1100,650 noenhanced font 'DejaVu Sans,11'\n"
-     << "set key left top\nset grid\nset yrange [0:2100]\nset ylabel 'last-40 average of real episodes (steps)'\n"
-     << "set style fill transparent solid 0.18 noborder\n";
-  for (const char* axis : {"episode", "steps"}) {
-    const bool by_episode = std::string(axis) == "episode";
-    gp << "\nset output '" << (by_episode ? "learning_curves.png" : "real_steps.png") << "'\n"
-       << "set title '" << gp_escape(o.title) << "'\n"
-       << "set xlabel '" << (by_episode ? "real episode" : "real environment steps") << "'\n";
-    if (by_episode)
-      gp << "set label 1 'paper: IMB-DDPG 1500 at ~310' at 310,1500 point pt 7 ps 1.2 offset 1,-1\n"
-         << "set label 2 'paper: DDPG < 1000 at 500' at 500,1000 point pt 6 ps 1.2 right offset -1,-1\n";
-    else
-      gp << "unset label 1\nunset label 2\nset format x '%.0s%c'\n";
-    gp << "plot ";
-    for (std::size_t i = 0; i < stats.size(); ++i) {
-      const std::string data = "curve_" + std::string(axis) + "_" + file_safe(stats[i].variant) + ".dat";
-      write_curve(dir / data, by_episode ? stats[i].by_episode : stats[i].by_real_steps);
-      const std::string colour = variant_colour(stats[i].variant, i);
-      gp << (i ? ", \\\n     " : "");
-      if (by_episode)
-        for (std::size_t k = 0; k < stats[i].per_seed.size(); ++k) {
-          const std::string seed_data = "curve_seed_" + file_safe(stats[i].variant) + "_" +
-                                        std::to_string(stats[i].seeds[k]) + ".dat";
-          write_curve(dir / seed_data, stats[i].per_seed[k]);
-          gp << "'" << gp_escape(seed_data) << "' using 1:2 with lines lw 0.6 lc rgb '" << colour
-             << "' notitle, ";
-        }
-      gp << "'" << gp_escape(data) << "' using 1:($2-$3):($2+$3) with filledcurves lc rgb '"
-         << colour << "' notitle, '' using 1:2 with lines lw 2 lc rgb '" << colour << "' title '"
-         << gp_escape(stats[i].variant) << " (" << stats[i].seeds.size() << " seeds)'";
-    }
-    gp << "\nset format x '%g'\n";
-  }
+template <typename Writer>
+std::string text_of(Writer&& write) {
+  std::ostringstream out;
+  write(out);
+  return out.str();
 }
 
 // The report derives reach points from episodes.csv; the trainer's own copy in
@@ -425,11 +351,15 @@ void write_report(const ReportOptions& o) {
   const std::vector<VariantStats> stats = aggregate_runs(runs);
   const fs::path out = o.out.empty() ? o.dirs.front() : o.out;
   fs::create_directories(out);
-  write_csv(out / "report.csv", stats);
-  write_head_to_head_csv(out / "head_to_head.csv", head_to_head(runs));
-  write_markdown(out / "report.md", o, stats, runs);
-  append_run_set_section(out / "report.md", run_set);
-  write_plots(out, o, stats);
+  StagedFiles files(out);  // the tables, report.md and the plot inputs appear together
+  files.write("report.csv", text_of([&](std::ostream& os) { write_csv(os, stats); }));
+  files.write("head_to_head.csv", text_of([&](std::ostream& os) { write_head_to_head_csv(os, head_to_head(runs)); }));
+  files.write("report.md", text_of([&](std::ostream& os) {
+                write_markdown(os, o, stats, runs);
+                write_run_set_section(os, run_set);
+              }));
+  stage_learning_curves(files, out, o, stats);
+  files.commit();
   if (o.render) {
     gnuplot::render("learning_curves.gp", out, "; data and learning_curves.gp are in " + out.string());
   }

@@ -19,16 +19,17 @@ std::string key_text(const RunKey& k) { return k.first + " seed " + std::to_stri
 
 // summary.json's "commit", or "" when the run does not record one.
 std::string commit_of(const RunFolder& r) {
-  std::ifstream in(r.dir / "summary.json");
+  std::ifstream in(r.dir / train::kSummaryJson);
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  return j.is_object() && j.contains("commit") && j["commit"].is_string() ? j["commit"].get<std::string>() : "";
+  const char* key = train::summary_key::kCommit;
+  return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : "";
 }
 
 // config.toml as "section.key" → value, without the keys that differ by design
 // between the runs of one sweep (run.variant, run.seed). Empty when absent.
 std::map<std::string, std::string> config_of(const RunFolder& r) {
   std::map<std::string, std::string> values;
-  std::ifstream in(r.dir / "config.toml");
+  std::ifstream in(r.dir / train::kConfigToml);
   std::string section;
   for (std::string line; std::getline(in, line);) {
     if (line.empty() || line[0] == '#') continue;
@@ -157,9 +158,7 @@ void print_run_set_check(const RunSetCheck& check) {
     std::fprintf(stderr, "imb report: warning: %s\n", "mixed commits or configurations, reported together (--allow-mixed)");
 }
 
-void append_run_set_section(const fs::path& report_md, const RunSetCheck& check) {
-  std::ofstream out(report_md, std::ios::app);
-  if (!out) throw std::runtime_error(report_md.string() + ": cannot write");
+void write_run_set_section(std::ostream& out, const RunSetCheck& check) {
   out << "\n## Completeness and provenance\n\n";
   if (check.missing.empty() && check.failed.empty()) out << "No run is missing or failed.\n";
   for (const std::string& f : check.failed) out << "- failed: " << f << '\n';

@@ -12,7 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tools/common/atomic_file.hpp"
 #include "tools/common/run_program.hpp"
+#include "tools/train/run_folder_format.hpp"
 
 namespace imb {
 namespace fs = std::filesystem;
@@ -28,16 +30,6 @@ void check_variant_name(const std::string& v) {
   const bool plain = !v.empty() && v.front() != '.' && v.find_first_not_of(
       "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") == std::string::npos;
   if (!plain) throw std::runtime_error("variant '" + v + "': only letters, digits, '.', '_' and '-' are allowed");
-}
-
-void write_file_atomically(const fs::path& file, const std::string& text) {
-  const fs::path tmp = file.string() + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out.flush()) throw std::runtime_error(tmp.string() + ": cannot write");
-  }
-  fs::rename(tmp, file);
 }
 
 std::string read_text(const fs::path& file) {
@@ -185,7 +177,7 @@ fs::path run_dir(const SweepPlan& plan, const SweepRunSpec& run) { return plan.o
 
 bool run_is_done(const SweepPlan& plan, const SweepRunSpec& run) {
   std::error_code ec;
-  return fs::is_regular_file(run_dir(plan, run) / "summary.json", ec);
+  return fs::is_regular_file(run_dir(plan, run) / train::kSummaryJson, ec);
 }
 
 fs::path begin_attempt(const SweepPlan& plan, const SweepRunSpec& run, const std::string& attempt) {
@@ -211,7 +203,7 @@ std::vector<std::string> train_argv(const SweepPlan& plan, const SweepRunSpec& r
 std::optional<std::string> finish_attempt(const SweepPlan& plan, const SweepRunSpec& run, const fs::path& partial,
                                           int wait_status) {
   const bool exited_ok = WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == 0;
-  if (!exited_ok || !fs::exists(partial / "summary.json")) {
+  if (!exited_ok || !fs::exists(partial / train::kSummaryJson)) {
     const std::string why = run.name() + " failed: " +
                             (exited_ok ? std::string("no summary.json") : describe_wait_status(wait_status)) +
                             ", see " + (partial / "train.log").string();
