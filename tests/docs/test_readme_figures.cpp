@@ -239,18 +239,28 @@ TEST_F(ReadmeFigures, BlackoutSweepIsTheCommittedSweepCsv) {
 
 // Which report.csv column a training-table header cell shows.
 struct TrainingColumn {
-  std::string value, seeds;  // report.csv columns; seeds: "k/n" counts
+  std::string value, seeds;  // report.csv columns; seeds: "k/n" counts ("k" of the `seeds` column)
   bool mean_std = false;
+  std::string seeds_of = "seeds";  // the column k is out of
 };
+// "median real episodes to 1900" (reaching seeds, with their "k/n"); "... to
+// 1900, all seeds" (non-reaching seeds counted as not reached: "> N" when the
+// median seed did not reach it, an empty cell in report.csv).
 std::optional<TrainingColumn> training_column(const std::string& header) {
   std::smatch m;
+  const bool all = header.find("all seeds") != std::string::npos;
   if (header.find("mean ± std") != std::string::npos) return TrainingColumn{"final_avg40_mean", "", true};
   if (std::regex_search(header, m, std::regex("median real episodes to ([0-9]+)")))
-    return TrainingColumn{"reach" + m[1].str() + "_median_episodes", "reach" + m[1].str() + "_seeds"};
+    return all ? TrainingColumn{"reach" + m[1].str() + "_median_episodes_all", ""}
+               : TrainingColumn{"reach" + m[1].str() + "_median_episodes", "reach" + m[1].str() + "_seeds"};
   if (std::regex_search(header, m, std::regex("median real steps to ([0-9]+)")))
-    return TrainingColumn{"reach" + m[1].str() + "_median_real_steps", ""};
+    return TrainingColumn{"reach" + m[1].str() + "_median_real_steps" + (all ? "_all" : ""), ""};
   if (std::regex_search(header, m, std::regex("seeds reaching ([0-9]+)")))
     return TrainingColumn{"", "reach" + m[1].str() + "_seeds"};
+  if (header.find("301–500, worst seed") != std::string::npos) return TrainingColumn{"avg40_301_500_min", ""};
+  if (header.find("301–500") != std::string::npos) return TrainingColumn{"avg40_301_500_mean", ""};
+  if (header.find("test: seeds all balanced") != std::string::npos)
+    return TrainingColumn{"", "eval_all_balanced_seeds", false, "eval_seeds"};
   return std::nullopt;
 }
 
@@ -263,11 +273,16 @@ void expect_cell(const std::string& cell, const CsvRow& r, const TrainingColumn&
     return;
   }
   if (!c.value.empty()) {
-    EXPECT_TRUE(agrees(*number_in(cell), std::stod(r.at(c.value)))) << cell << " vs " << c.value << " " << r.at(c.value);
+    if (r.at(c.value).empty()) {
+      EXPECT_NE(cell.find("> "), std::string::npos) << cell << ": " << c.value << " is not reached in report.csv";
+    } else {
+      ASSERT_EQ(cell.find("> "), std::string::npos) << cell << " vs " << c.value << " " << r.at(c.value);
+      EXPECT_TRUE(agrees(*number_in(cell), std::stod(r.at(c.value)))) << cell << " vs " << c.value << " " << r.at(c.value);
+    }
   }
   if (!c.seeds.empty()) {
     ASSERT_TRUE(std::regex_search(cell, m, std::regex("([0-9]+)/([0-9]+)"))) << cell;
-    EXPECT_EQ(m[1].str() + "/" + m[2].str(), r.at(c.seeds) + "/" + r.at("seeds")) << cell;
+    EXPECT_EQ(m[1].str() + "/" + m[2].str(), r.at(c.seeds) + "/" + r.at(c.seeds_of)) << cell;
   }
 }
 
@@ -291,20 +306,29 @@ TEST_F(ReadmeFigures, TrainingTableIsTheCommittedReportCsv) {
   EXPECT_GE(checked, 4) << "no training table (first header cell \"variant\") found in the README";
 }
 
+// Sentences such as "`imb-gated` ... a median of 92 real episodes to 1900"
+// (the all-seeds median) and "`ddpg` ... ends at a mean last-40 average of
+// 1084 over 301–500".
 TEST_F(ReadmeFigures, TrainingProseIsTheCommittedReportCsv) {
   const std::vector<CsvRow> report = read_csv(results + "/training/report.csv");
-  const CsvRow* ddpg = find_row(report, {{"variant", "ddpg"}});
-  const CsvRow* imb = find_row(report, {{"variant", "imb"}});
-  ASSERT_TRUE(ddpg && imb);
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(readme, m, std::regex("([0-9]+) % fewer real steps than our DDPG")));
-  const double fewer = 100.0 * (1.0 - std::stod(imb->at("reach1500_median_real_steps")) /
-                                          std::stod(ddpg->at("reach1500_median_real_steps")));
-  EXPECT_TRUE(agrees(*number_in(m[1]), fewer)) << m[0] << " vs " << fewer;
-  ASSERT_TRUE(std::regex_search(readme, m, std::regex("median of ([0-9]+) real episodes")));
-  EXPECT_TRUE(agrees(*number_in(m[1]), std::stod(imb->at("reach1500_median_episodes")))) << m[0];
-  ASSERT_TRUE(std::regex_search(readme, m, std::regex("\\(([0-9]+) after 500\\)")));
-  EXPECT_TRUE(agrees(*number_in(m[1]), std::stod(ddpg->at("final_avg40_mean")))) << m[0];
+  int checked = 0;
+  const std::regex median("`([a-z0-9-]+)`[^.`]*?a median of\\s+([0-9]+)\\s+real episodes to ([0-9]+)");
+  for (std::sregex_iterator it(readme.begin(), readme.end(), median), end; it != end; ++it) {
+    const CsvRow* r = find_row(report, {{"variant", (*it)[1]}});
+    ASSERT_NE(r, nullptr) << (*it)[0];
+    const std::string column = "reach" + (*it)[3].str() + "_median_episodes_all";
+    ASSERT_FALSE(r->at(column).empty()) << (*it)[0] << ": not reached in report.csv";
+    EXPECT_TRUE(agrees(*number_in((*it)[2]), std::stod(r->at(column)))) << (*it)[0] << " vs " << r->at(column);
+    ++checked;
+  }
+  const std::regex late("`([a-z0-9-]+)`[^.`]*?a mean last-40 average of\\s+([0-9,]+)\\s+over 301–500");
+  for (std::sregex_iterator it(readme.begin(), readme.end(), late), end; it != end; ++it) {
+    const CsvRow* r = find_row(report, {{"variant", (*it)[1]}});
+    ASSERT_NE(r, nullptr) << (*it)[0];
+    EXPECT_TRUE(agrees(*number_in((*it)[2]), std::stod(r->at("avg40_301_500_mean")))) << (*it)[0];
+    ++checked;
+  }
+  EXPECT_GE(checked, 2) << "no training sentence the test can check found in the README";
 }
 
 // (cpu, number_type) of embedded-cost.csv that a column header names, if any.
