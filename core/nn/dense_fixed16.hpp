@@ -30,7 +30,7 @@
 // Kernels: a plain int32 MAC loop over int16 rows (GCC vectorises it on x86,
 // vpdpwssd with AVX-512 VNNI); on cores with the DSP extension (Cortex-M4/M7)
 // dense_fixed16_dsp.hpp, SMLAD on word pairs, two rows sharing each input
-// load. Integer sums are exact and cannot overflow (headroom rule above), so
+// load, ReLU layers fused with their requantisation. Integer sums are exact and cannot overflow (headroom rule above), so
 // both give the same bits in any order; tests/embedded/test_golden_vectors.cpp
 // checks the outputs on every architecture against one committed file.
 #include <array>
@@ -121,49 +121,68 @@ struct DenseFixed16 : Weights {
 
   void forward(const InVec& x, OutVec& y) const {
     // The fast requantisation needs shift >= 2 (the usual case); chosen once a call.
+#if defined(__ARM_FEATURE_DSP)
+    if (acc_shift >= 2) {
+      forward_dsp(x, y);
+    } else {
+      forward_with<false>(x, y);  // rare formats: the plain loop, the same bits
+    }
+#else
     if (acc_shift >= 2) {
       forward_with<true>(x, y);
     } else {
       forward_with<false>(x, y);
     }
+#endif
   }
 
  private:
+#if defined(__ARM_FEATURE_DSP)
+  // Words of the inputs that a row's weights can meet (the rest is padding).
+  static constexpr int kInputWords = (In + 1) / 2;
+  static constexpr bool kShortRelu =
+      Act == Activation::relu && Out % 2 == 0 && ((kStride == 4) || (kStride == 8 && kInputWords <= 3));
+
+  void forward_dsp(const InVec& x, OutVec& y) const {
+    const std::int16_t* const wts = this->weight_data();
+    const std::int32_t* const biases = this->bias_data();
+    const auto shift_m1 = static_cast<std::uint32_t>(acc_shift - 1);
+    if constexpr (kShortRelu) {
+      std::uint32_t xw[3] = {0, 0, 0};  // inputs in registers: y may alias x
+      for (int i = 0; i < In; ++i) xw[i / 2] |= std::uint32_t{static_cast<std::uint16_t>(x[i])} << (16 * (i % 2));
+      dsp::relu_rows_short<kStride, kInputWords, Out>(wts, biases, xw, y.data(), shift_m1);
+    } else {
+      // LDM/LDRD want word-aligned, padded inputs, and a copy when y is x
+      // (outputs are written while inputs are still read).
+      alignas(8) std::array<std::int16_t, kStride> xs;  // filled only when used: no memset a call
+      const std::int16_t* xp = x.data();
+      if (kStride != In || reinterpret_cast<std::uintptr_t>(xp) % 4 != 0 ||
+          static_cast<const void*>(xp) == static_cast<const void*>(y.data())) {
+        for (int i = 0; i < In; ++i) xs[i] = x[i];
+        for (int i = In; i < kStride; ++i) xs[i] = 0;
+        xp = xs.data();
+      }
+      int o = 0;
+      if constexpr (Act == Activation::relu && Out >= 2) {
+        dsp::relu_rows_long<kStride, Out>(wts, biases, xp, y.data(), shift_m1);
+        o = Out / 2 * 2;
+      } else {
+        for (; o + 2 <= Out; o += 2) {
+          std::int32_t a = biases[o], b = biases[o + 1];
+          dsp::mac_two_rows<kStride>(wts + o * kStride, xp, a, b);
+          y[o] = finish<true>(a);
+          y[o + 1] = finish<true>(b);
+        }
+      }
+      if constexpr (Out % 2 == 1) y[o] = finish<true>(dsp::mac_row<kStride>(wts + o * kStride, xp, biases[o]));
+    }
+  }
+#endif
+
   template <bool Fast>
   void forward_with(const InVec& x, OutVec& y) const {
     const std::int16_t* const wts = this->weight_data();
     const std::int32_t* const biases = this->bias_data();
-#if defined(__ARM_FEATURE_DSP)
-    // The DSP kernel loads input pairs with LDM/LDRD: word-aligned, padded,
-    // and a copy when y is x (outputs are written while inputs are still read).
-    alignas(8) std::array<std::int16_t, kStride> xs;  // filled only when used: no memset a call
-    const std::int16_t* xp = x.data();
-    if (kStride != In || reinterpret_cast<std::uintptr_t>(xp) % 4 != 0 ||
-        static_cast<const void*>(xp) == static_cast<const void*>(y.data())) {
-      for (int i = 0; i < In; ++i) xs[i] = x[i];
-      for (int i = In; i < kStride; ++i) xs[i] = 0;
-      xp = xs.data();
-    }
-    int o = 0;
-    if constexpr (kStride <= 8) {
-      std::uint32_t xw[kStride / 2];
-      std::memcpy(xw, xp, sizeof xw);
-      for (; o + 2 <= Out; o += 2) {
-        std::int32_t a = biases[o], b = biases[o + 1];
-        dsp::mac_two_short_rows<kStride>(wts + o * kStride, xw, a, b);
-        y[o] = finish<Fast>(a);
-        y[o + 1] = finish<Fast>(b);
-      }
-    } else {
-      for (; o + 2 <= Out; o += 2) {
-        std::int32_t a = biases[o], b = biases[o + 1];
-        dsp::mac_two_rows<kStride>(wts + o * kStride, xp, a, b);
-        y[o] = finish<Fast>(a);
-        y[o + 1] = finish<Fast>(b);
-      }
-    }
-    if constexpr (Out % 2 == 1) y[o] = finish<Fast>(dsp::mac_row<kStride>(wts + o * kStride, xp, biases[o]));
-#else
     std::array<std::int32_t, Out> acc;
     if constexpr (kStride == In) {
       accumulate(wts, biases, x.data(), acc);
@@ -174,7 +193,6 @@ struct DenseFixed16 : Weights {
     }
     // Every input was read above, so y may alias x.
     for (int o = 0; o < Out; ++o) y[o] = finish<Fast>(acc[o]);
-#endif
   }
 
   // Requantisation and activation of one accumulator. The fast form is
@@ -202,7 +220,7 @@ struct DenseFixed16 : Weights {
     for (int o = 0; o < Out; ++o) {
       const std::int16_t* row = wts + o * kStride;
       std::int32_t a = biases[o];
-#if defined(__arm__)
+#if defined(__arm__) && !defined(__ARM_FEATURE_DSP)
       // Cortex-M3 and other cores without DSP: one MLA per MAC, unrolled.
 #pragma GCC unroll 8
 #endif
