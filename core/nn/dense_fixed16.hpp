@@ -166,6 +166,10 @@ struct DenseFixed16 : Weights {
       if constexpr (Act == Activation::relu && Out >= 2) {
         dsp::relu_rows_long<kStride, Out>(wts, biases, xp, y.data(), shift_m1);
         o = Out / 2 * 2;
+      } else if constexpr (Out >= 2 && kStride >= 8) {
+        std::array<std::int32_t, Out / 2 * 2> acc;
+        dsp::relu_rows_long<kStride, Out, false>(wts, biases, xp, acc.data(), shift_m1);
+        for (; o < Out / 2 * 2; ++o) y[o] = finish<true>(acc[o]);
       } else {
         for (; o + 2 <= Out; o += 2) {
           std::int32_t a = biases[o], b = biases[o + 1];
@@ -210,7 +214,7 @@ struct DenseFixed16 : Weights {
       return static_cast<std::int16_t>(r < 0 ? 0 : r > fx::kQ16Max ? fx::kQ16Max : r);
 #endif
     } else {
-      return activate(fx::saturate16(fx::round_shift_fast(acc, acc_shift)));
+      return activate(fx::saturate16_i32(fx::round_shift_fast(acc, acc_shift)));
     }
   }
 
@@ -233,7 +237,10 @@ struct DenseFixed16 : Weights {
     if constexpr (Act == Activation::relu) {
       return pre > 0 ? pre : std::int16_t{0};
     } else if constexpr (Act == Activation::tanh) {
-      return fx::saturate16(fx::rounding_shift(fx::tanh_q15(pre), act_shift));
+      // act_shift is 0..15 and |tanh_q15| <= 32767: rounding_shift in 32
+      // bits, without its sign test ((1 << 0) >> 1 is 0), cannot leave int16.
+      const std::int32_t t = fx::tanh_q15(pre);
+      return fx::saturate16_i32((t + ((1 << act_shift) >> 1)) >> act_shift);
     } else {
       return pre;
     }

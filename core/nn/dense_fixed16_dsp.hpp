@@ -8,6 +8,7 @@
 // state around such blocks. The sums are exact, so the bits equal the
 // portable loop's whatever the order.
 #include <cstdint>
+#include <type_traits>
 
 namespace imbrt::dsp {
 
@@ -99,9 +100,11 @@ inline constexpr std::uint32_t loop_word(int pairs, std::uint32_t shift_m1) {
 // matrix without adjustment; the bias/output pointers and the counter live on
 // the stack while all 13 free registers serve the MACs. Out/2 pairs; an odd
 // last row is the caller's. x (Stride int16, word-aligned) must not alias y.
-template <int Stride, int Out>
+// Relu false: y is int32, the accumulators unchanged (other activations
+// finish in C++; shift_m1 is then unused).
+template <int Stride, int Out, bool Relu = true>
 [[gnu::noinline]] void relu_rows_long(const std::int16_t* w, const std::int32_t* bias, const std::int16_t* x,
-                                      std::int16_t* y, std::uint32_t shift_m1) {
+                                      std::conditional_t<Relu, std::int16_t, std::int32_t>* y, std::uint32_t shift_m1) {
   static_assert(Stride % 4 == 0 && Stride >= 8 && Out >= 2, "long rows, at least one pair");
   constexpr int kPairs = Out / 2;
   register const std::int16_t* xp asm("r0") = x;
@@ -110,7 +113,7 @@ template <int Stride, int Out>
   register std::int32_t a asm("r3") = bias[0];
   register std::int32_t b asm("r12") = bias[kPairs];
   register const std::int32_t* bp asm("r4") = bias + 1;
-  register std::int16_t* yp asm("r5") = y;
+  register decltype(y) yp asm("r5") = y;
   register std::uint32_t loop asm("r6") = loop_word(kPairs, shift_m1);
   asm volatile(
       "push {r4, r5, r6, r8}\n"
@@ -139,6 +142,7 @@ template <int Stride, int Out>
       ".endif\n\t"
       "sub r0, r0, %[row_bytes]\n\t"
       "ldm sp, {r4, r5, r6}\n\t"
+      ".if %c[relu]\n\t"
       "asr r3, r3, r6\n\t"
       "add r3, r3, #1\n\t"
       "usat r3, #15, r3, asr #1\n\t"
@@ -147,6 +151,10 @@ template <int Stride, int Out>
       "usat r12, #15, r12, asr #1\n\t"
       "strh r12, [r5, %[y_half]]\n\t"
       "strh r3, [r5], #2\n\t"
+      ".else\n\t"
+      "str r12, [r5, %[b_half]]\n\t"
+      "str r3, [r5], #4\n\t"
+      ".endif\n\t"
       "subs r6, r6, #256\n\t"
       "itt pl\n\t"
       "ldrpl r12, [r4, %[b_half]]\n\t"
@@ -156,13 +164,14 @@ template <int Stride, int Out>
       "add sp, sp, #16"
       : "+r"(xp), "+r"(wa), "+r"(wb), "+r"(a), "+r"(b), "+r"(bp), "+r"(yp), "+r"(loop)
       : [blocks] "i"(Stride / 8), [tail] "i"(Stride % 8 == 4 ? 1 : 0), [row_bytes] "i"(Stride * 2),
-        [y_half] "i"(kPairs * 2), [b_half] "i"(kPairs * 4)
+        [y_half] "i"(kPairs * 2), [b_half] "i"(kPairs * 4), [relu] "i"(Relu ? 1 : 0)
       : "r8", "r9", "r10", "r11", "lr", "cc", "memory");
 }
 
 // Short rows (Stride 4 with In <= 4, Stride 8 with In <= 6): the Words words
 // that hold inputs stay in registers for every row (the rest of a row is zero
-// padding, so it is not multiplied); rows o and o + 1 a pass. Out even.
+// padding, so it is not multiplied); rows o and o + 1 a pair, two pairs a
+// loop pass when they divide Out. Out even.
 template <int Stride, int Words, int Out>
 [[gnu::noinline]] void relu_rows_short(const std::int16_t* w, const std::int32_t* bias, const std::uint32_t (&xw)[3],
                                        std::int16_t* y, std::uint32_t shift_m1) {
@@ -174,9 +183,11 @@ template <int Stride, int Words, int Out>
   register std::uint32_t x0 asm("r4") = xw[0];
   register std::uint32_t x1 asm("r5") = xw[1];
   register std::uint32_t x2 asm("lr") = xw[2];
-  register std::uint32_t loop asm("r6") = loop_word(Out / 2, shift_m1);
+  constexpr int kUnroll = Out % 4 == 0 ? 2 : 1;  // pairs a loop pass
+  register std::uint32_t loop asm("r6") = loop_word(Out / 2 / kUnroll, shift_m1);
   asm volatile(
       "1:\n\t"
+      ".rept %c[unroll]\n\t"
       "ldrd r3, r12, [r2], #8\n\t"
       "ldmia r1!, {r8, r9, r10, r11}\n\t"
       ".if %c[stride] == 4\n\t"
@@ -211,10 +222,11 @@ template <int Stride, int Words, int Out>
       "usat r12, #15, r12, asr #1\n\t"
       "strh r3, [r0], #2\n\t"
       "strh r12, [r0], #2\n\t"
+      ".endr\n\t"
       "subs r6, r6, #256\n\t"
       "bpl 1b"
       : "+r"(yp), "+r"(wp), "+r"(bp), "+r"(loop)
-      : "r"(x0), "r"(x1), "r"(x2), [stride] "i"(Stride), [words] "i"(Words)
+      : "r"(x0), "r"(x1), "r"(x2), [stride] "i"(Stride), [words] "i"(Words), [unroll] "i"(kUnroll)
       : "r3", "r8", "r9", "r10", "r11", "r12", "cc", "memory");
 }
 

@@ -6,6 +6,9 @@
 // inference path runs on a microcontroller without an FPU.
 #include <cstdint>
 #include <limits>
+#if defined(__ARM_FEATURE_DSP)
+#include <arm_acle.h>
+#endif
 
 namespace imbrt {
 
@@ -26,6 +29,12 @@ constexpr std::int16_t saturate16(std::int64_t v) {
   if (v > kQ16Max) return kQ16Max;
   if (v < -kQ16Max) return -kQ16Max;
   return static_cast<std::int16_t>(v);
+}
+
+// saturate16 of a 32-bit value: two compare-and-selects, no branch on ARM.
+constexpr std::int16_t saturate16_i32(std::int32_t v) {
+  v = v < -kQ16Max ? -kQ16Max : v;
+  return static_cast<std::int16_t>(v > kQ16Max ? kQ16Max : v);
 }
 
 constexpr std::int32_t saturate32(std::int64_t v) {
@@ -62,7 +71,36 @@ struct QMultiplier {
   constexpr std::int64_t apply(std::int32_t x) const {
     return rounding_shift(static_cast<std::int64_t>(x) * mantissa, shift);
   }
+  // floor(x · mantissa / 2^(shift-1)): apply() is (that + 1) >> 1 for the
+  // loader's shifts (1..62; the never-loaded 0 has mantissa 0, so any shift
+  // gives 0), without the general rounding_shift's sign test and 64-bit addend.
+  constexpr std::int64_t half_step(std::int32_t x) const {
+    const std::int64_t p = static_cast<std::int64_t>(x) * mantissa;
+    const int k = (shift - 1) & 63;
+    // A shift past the low word needs only the high one: a 32-bit shift on
+    // 32-bit cores (which way is the blob's, the same every call).
+    if (k >= 32) return static_cast<std::int32_t>(p >> 32) >> (k - 32);
+    return p >> k;
+  }
 };
+
+// saturate16(q.apply(x)), cheaper: (t + 1) >> 1 leaves [-32767, 32767]
+// exactly when t = q.half_step(x) leaves [-65535, 65534], so t is clamped
+// there first, in 32 bits.
+constexpr std::int16_t apply_saturate16(const QMultiplier& q, std::int32_t x) {
+  const std::int64_t t = q.half_step(x);
+  const std::int32_t c = t > 65534 ? 65534 : t < -65535 ? -65535 : static_cast<std::int32_t>(t);
+  return static_cast<std::int16_t>((c + 1) >> 1);
+}
+
+// saturate32(int64(a) - b): one QSUB with the DSP extension.
+inline std::int32_t sub_saturate32(std::int32_t a, std::int32_t b) {
+#if defined(__ARM_FEATURE_DSP)
+  return __qsub(a, b);
+#else
+  return saturate32(std::int64_t{a} - b);
+#endif
+}
 
 }  // namespace fx
 }  // namespace imbrt

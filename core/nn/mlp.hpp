@@ -80,13 +80,13 @@ class BasicMlpT {
   {
     alignas(8) alignas(typename First::InVec) typename First::InVec x;
     for (int i = 0; i < kIn; ++i) {
-      const std::int32_t centred = fx::saturate32(std::int64_t{physical_in[i]} - norm.input_offset_q16[i]);
-      x[i] = fx::saturate16(norm.input_multiplier[i].apply(centred));
+      const std::int32_t centred = fx::sub_saturate32(physical_in[i], norm.input_offset_q16[i]);
+      x[i] = fx::apply_saturate16(norm.input_multiplier[i], centred);
     }
     typename Last::OutVec y;
     run_layers<0>(x, y);
     for (int j = 0; j < kOut; ++j) {
-      std::int64_t p = norm.output_multiplier[j].apply(y[j]) + norm.output_offset_q16[j];
+      std::int64_t p = ((norm.output_multiplier[j].half_step(y[j]) + 1) >> 1) + norm.output_offset_q16[j];
       if constexpr (Residual) p += physical_in[j];
       physical_out[j] = fx::saturate32(p);
     }

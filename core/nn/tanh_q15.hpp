@@ -57,17 +57,17 @@ inline constexpr std::array<std::int16_t, kTanhKnots> kTanhTable = make_tanh_tab
 constexpr std::int16_t tanh_q15(std::int16_t x_q12) {
   using detail::kTanhKnotShift;
   using detail::kTanhTable;
-  const std::int32_t a = x_q12 < 0 ? -std::int32_t{x_q12} : std::int32_t{x_q12};
+  // The last two knots are both 32767 (asserted below), so interpolating in
+  // the last interval gives the value at x = 8 too: |x| = 32768 is clamped
+  // into it instead of a branch, and every input costs the same.
+  static_assert(kTanhTable[detail::kTanhKnots - 2] == kTanhTable[detail::kTanhKnots - 1]);
+  const std::int32_t magnitude = x_q12 < 0 ? -std::int32_t{x_q12} : std::int32_t{x_q12};
+  const std::int32_t a = magnitude > 32767 ? 32767 : magnitude;
   const std::int32_t idx = a >> kTanhKnotShift;
-  std::int32_t y;
-  if (idx >= detail::kTanhKnots - 1) {
-    y = kTanhTable[detail::kTanhKnots - 1];
-  } else {
-    const std::int32_t frac = a & ((1 << kTanhKnotShift) - 1);
-    const std::int32_t y0 = kTanhTable[idx];
-    const std::int32_t dy = kTanhTable[idx + 1] - y0;
-    y = y0 + ((dy * frac + (1 << (kTanhKnotShift - 1))) >> kTanhKnotShift);
-  }
+  const std::int32_t frac = a & ((1 << kTanhKnotShift) - 1);
+  const std::int32_t y0 = kTanhTable[idx];
+  const std::int32_t dy = kTanhTable[idx + 1] - y0;
+  const std::int32_t y = y0 + ((dy * frac + (1 << (kTanhKnotShift - 1))) >> kTanhKnotShift);
   return static_cast<std::int16_t>(x_q12 < 0 ? -y : y);
 }
 

@@ -2,6 +2,7 @@
 // dense kernel's exact semantics, fixed vs float accuracy, and saturation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -58,6 +59,34 @@ TEST(FixedHelpers, FastRoundingShiftEqualsRoundingShift) {
       ASSERT_EQ(fx::round_shift_fast(tie, shift), fx::rounding_shift(tie, shift)) << tie << " >> " << shift;
     }
   }
+}
+
+TEST(FixedHelpers, CheapMultiplierFormsEqualTheReference) {
+  // apply_saturate16 and half_step (mlp.hpp's normalisation) against
+  // saturate16(apply()) / apply() for every shift the loader allows, random
+  // operands and the clamp's edges.
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<std::int32_t> any(std::numeric_limits<std::int32_t>::min(),
+                                                  std::numeric_limits<std::int32_t>::max());
+  std::uniform_int_distribution<std::int32_t> mantissa(1 << 30, std::numeric_limits<std::int32_t>::max());
+  int clamped = 0;
+  for (int shift = 1; shift <= 62; ++shift) {
+    for (int n = 0; n < 4000; ++n) {
+      const fx::QMultiplier q{n % 2 ? mantissa(rng) : -mantissa(rng), shift};
+      // Mostly operands near the saturation edge of this multiplier, some anywhere.
+      const double edge = 32767.0 * std::ldexp(1.0, shift) / std::abs(static_cast<double>(q.mantissa));
+      const std::int32_t x = n % 4 == 0 ? any(rng)
+                             : static_cast<std::int32_t>(std::clamp(edge * (n % 3 ? 1 : -1) + (n % 41) - 20, -2147483647.0, 2147483647.0));
+      ASSERT_EQ(fx::apply_saturate16(q, x), fx::saturate16(q.apply(x))) << x << " · " << q.mantissa << " >> " << shift;
+      ASSERT_EQ((q.half_step(x) + 1) >> 1, q.apply(x)) << x << " · " << q.mantissa << " >> " << shift;
+      clamped += std::abs(q.apply(x)) > 32767;
+    }
+  }
+  EXPECT_GT(clamped, 1000);  // the saturating branch was exercised
+  EXPECT_EQ(fx::apply_saturate16(fx::QMultiplier{}, 12345), 0);  // never-loaded default
+  EXPECT_EQ(fx::sub_saturate32(std::numeric_limits<std::int32_t>::min(), 1), std::numeric_limits<std::int32_t>::min());
+  EXPECT_EQ(fx::sub_saturate32(std::numeric_limits<std::int32_t>::max(), -1), std::numeric_limits<std::int32_t>::max());
+  EXPECT_EQ(fx::sub_saturate32(5, 7), -2);
 }
 
 TEST(FixedHelpers, SaturationIsSymmetricAndNeverWraps) {
