@@ -4,6 +4,7 @@
 // BlobView of spans into the buffer, find_network one network's view.
 // Nothing is copied and nothing is allocated; a failed parse leaves `out` in
 // an unspecified state (callers keep using their previously loaded models).
+#include "core/base/attributes.hpp"
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -29,13 +30,13 @@ constexpr std::uint64_t record_size(std::uint16_t version, NumberType t, int inp
   return size;
 }
 
-inline bool all_finite(std::span<const std::byte> f32s) {
+IMBRT_LOAD_TIME inline bool all_finite(std::span<const std::byte> f32s) {
   for (std::size_t i = 0; i < f32s.size() / 4; ++i)
     if (!std::isfinite(le::f32_at(f32s, i))) return false;
   return true;
 }
 
-inline bool all_finite_nonzero(std::span<const std::byte> f32s) {
+IMBRT_LOAD_TIME inline bool all_finite_nonzero(std::span<const std::byte> f32s) {
   for (std::size_t i = 0; i < f32s.size() / 4; ++i) {
     const float v = le::f32_at(f32s, i);
     if (!std::isfinite(v) || v == 0.0f) return false;
@@ -44,13 +45,13 @@ inline bool all_finite_nonzero(std::span<const std::byte> f32s) {
 }
 
 // Normalisation values finite, scales non-zero.
-inline bool normalisation_ok(const NetworkView& n) {
+IMBRT_LOAD_TIME inline bool normalisation_ok(const NetworkView& n) {
   return all_finite(n.input_offset) && all_finite_nonzero(n.input_scale) && all_finite_nonzero(n.output_scale) &&
          all_finite(n.output_offset);
 }
 
 // |bias| + sum |w| · 32767 < 2^31 for every output row of an int16 layer.
-inline bool accumulator_headroom_ok(const LayerView& l) {
+IMBRT_LOAD_TIME inline bool accumulator_headroom_ok(const LayerView& l) {
   for (int o = 0; o < l.out; ++o) {
     std::int64_t worst = le::i32_at(l.bias, o);
     if (worst < 0) worst = -worst;
@@ -63,7 +64,7 @@ inline bool accumulator_headroom_ok(const LayerView& l) {
   return true;
 }
 
-inline Status parse_network_header(std::span<const std::byte> b, std::size_t at, unsigned& seen_roles, NetworkView& n, std::uint32_t& declared_size) {
+IMBRT_LOAD_TIME inline Status parse_network_header(std::span<const std::byte> b, std::size_t at, unsigned& seen_roles, NetworkView& n, std::uint32_t& declared_size) {
   const std::uint8_t role = le::u8(b, at + record::kRole);
   if (!is_valid_role(role)) return Status::bad_role;
   if (seen_roles & (1u << role)) return Status::duplicate_role;
@@ -86,7 +87,7 @@ inline Status parse_network_header(std::span<const std::byte> b, std::size_t at,
 }
 
 // Layer descriptors: dimensions and chain, then activations, then Q-formats.
-inline Status parse_layer_descriptors(std::span<const std::byte> b, std::size_t at, NumberType type, NetworkView& n) {
+IMBRT_LOAD_TIME inline Status parse_layer_descriptors(std::span<const std::byte> b, std::size_t at, NumberType type, NetworkView& n) {
   for (int k = 0; k < n.layer_count; ++k) {
     const std::size_t d = at + kLayerDescriptorSize * k;
     LayerView& l = n.layers[k];
@@ -120,7 +121,7 @@ inline bool all_zero(std::span<const std::byte> b) {
 
 // Assigns the normalisation and payload spans of a record of known size;
 // false if a padding byte (v2: after an array, or a row's padding) is not zero.
-inline bool assign_payload_spans(std::span<const std::byte> record, NumberType type, NetworkView& n) {
+IMBRT_LOAD_TIME inline bool assign_payload_spans(std::span<const std::byte> record, NumberType type, NetworkView& n) {
   const std::uint16_t v = n.format_version;
   std::size_t at = kNetworkHeaderSize + kLayerDescriptorSize * n.layer_count;
   bool zero_padding = true;
@@ -158,7 +159,7 @@ inline bool ve_bound_values_ok(const BlobMetadata& m) {
 
 // Step 7: the metadata ranges. A non-finite action_scale keeps its own
 // status (non_finite); a finite one must be > 0.
-inline Status check_metadata(std::span<const std::byte> metadata_block, const BlobMetadata& m) {
+IMBRT_LOAD_TIME inline Status check_metadata(std::span<const std::byte> metadata_block, const BlobMetadata& m) {
   if (!std::isfinite(m.action_scale)) return Status::non_finite;
   if (m.control_period_us < kMinControlPeriodUs || m.control_period_us > kMaxControlPeriodUs ||
       m.bridge_horizon_steps > kMaxBridgeHorizonSteps || !(m.action_scale > 0.0f))
@@ -172,7 +173,7 @@ inline Status check_metadata(std::span<const std::byte> metadata_block, const Bl
 // Step 6 for the VE bound block: metadata_size must be what ve_bound_dim
 // implies (bad_header), the block must end before the CRC (truncated), and
 // its padding must be zero (bad_header).
-inline Status check_ve_bound_block(std::span<const std::byte> b, std::uint16_t dim) {
+IMBRT_LOAD_TIME inline Status check_ve_bound_block(std::span<const std::byte> b, std::uint16_t dim) {
   const std::size_t size = metadata_size(dim);
   if (le::u32(b, header::kMetadataSize) != size) return Status::bad_header;
   if (kHeaderSize + size > b.size() - kCrcSize) return Status::truncated;
@@ -183,7 +184,7 @@ inline Status check_ve_bound_block(std::span<const std::byte> b, std::uint16_t d
 
 // Reads the record at `at` into `n` (structure only: role, dimensions, chain,
 // activations, Q-formats, size) and sets `next` to the record after it.
-inline Status read_record(std::span<const std::byte> b, std::uint16_t version, NumberType type, std::size_t at,
+IMBRT_LOAD_TIME inline Status read_record(std::span<const std::byte> b, std::uint16_t version, NumberType type, std::size_t at,
                           unsigned& seen_roles, NetworkView& n, std::size_t& next) {
   const std::size_t crc_at = b.size() - kCrcSize;  // framing checked: b.size() == total_size
   n = NetworkView{};
@@ -219,7 +220,7 @@ Status for_each_record(std::span<const std::byte> b, const BlobSummary& summary,
 
 // Steps 8 and 9: every record's structure, then the values of all records,
 // then (fixed point) the overflow rule of every row.
-inline Status check_records(std::span<const std::byte> b, const BlobSummary& summary) {
+IMBRT_LOAD_TIME inline Status check_records(std::span<const std::byte> b, const BlobSummary& summary) {
   NetworkView n;
   auto values = [&summary](int, const NetworkView& v) {
     if (!normalisation_ok(v)) return Status::non_finite;
@@ -253,7 +254,7 @@ inline Status check_records(std::span<const std::byte> b, const BlobSummary& sum
 // Validates a whole blob (every step of docs/blob-format.md "Validation") and
 // fills `out` with its header and metadata; the networks stay in the buffer
 // (find_network). Needs one NetworkView of stack, whatever the network count.
-inline Status validate_blob(std::span<const std::byte> b, BlobSummary& out) {
+IMBRT_LOAD_TIME inline Status validate_blob(std::span<const std::byte> b, BlobSummary& out) {
   using namespace blob;
   // 1-5: framing and integrity.
   if (b.size() < kMinSize) return Status::truncated;
@@ -299,7 +300,7 @@ inline Status validate_blob(std::span<const std::byte> b, BlobSummary& out) {
 
 // The view of network `role` of a blob validate_blob accepted (`summary` is
 // what it filled); missing_network if the blob has none.
-inline Status find_network(std::span<const std::byte> validated, const BlobSummary& summary, Role role, NetworkView& n) {
+IMBRT_LOAD_TIME inline Status find_network(std::span<const std::byte> validated, const BlobSummary& summary, Role role, NetworkView& n) {
   std::size_t at = blob::first_record(summary.metadata.ve_bound_dim);
   unsigned seen_roles = 0;
   for (int i = 0; i < summary.network_count; ++i) {
@@ -313,7 +314,7 @@ inline Status find_network(std::span<const std::byte> validated, const BlobSumma
 
 // validate_blob, then a view of every network (host tools, tests: a BlobView
 // of 8 networks is ~2.8 KB; firmware loads through validate_blob/find_network).
-inline Status parse_blob(std::span<const std::byte> b, BlobView& out) {
+IMBRT_LOAD_TIME inline Status parse_blob(std::span<const std::byte> b, BlobView& out) {
   if (Status s = validate_blob(b, out); s != Status::ok) return s;
   NetworkView n;
   return blob::for_each_record(b, out, n, [&out](int i, const NetworkView& v) {

@@ -13,6 +13,8 @@
 //   Status s = load_network(view, Role::actor, actor);                   // one network
 //   Status t = load_networks(view, LoadTarget{Role::actor, actor},       // several, all or nothing
 //                            LoadTarget{Role::ve, ve}, LoadTarget{Role::fallback, fb});
+#include "core/base/attributes.hpp"
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -57,18 +59,24 @@ inline bool aligned_for_in_place(std::span<const std::byte> array) {
   return reinterpret_cast<std::uintptr_t>(array.data()) % blob::kArrayAlignment == 0;
 }
 
-template <class Layer>
-Status check_layer(const LayerView& l, NumberType type) {
-  if (l.in != Layer::kIn || l.out != Layer::kOut || l.activation != Layer::kActivation) return Status::shape_mismatch;
+// What check_layer needs to know of a compiled layer. The checks themselves
+// are one function for every shape (flash: one copy, not one a layer type).
+struct LayerSpec {
+  int in = 0;
+  int out = 0;
+  Activation activation = Activation::identity;
+  bool in_place = false;
+  int stride = 0;  // in-place layers: the kernel's row stride
+};
+
+IMBRT_LOAD_TIME [[gnu::noinline]] inline Status check_layer_spec(const LayerView& l, NumberType type, const LayerSpec& spec) {
+  if (l.in != spec.in || l.out != spec.out || l.activation != spec.activation) return Status::shape_mismatch;
   const std::size_t w = blob::weight_bytes(type);
-  if (l.weight.size() != w * static_cast<std::size_t>(l.row_stride) * Layer::kOut || l.bias.size() != 4u * Layer::kOut)
+  const auto out = static_cast<std::size_t>(spec.out);
+  if (l.weight.size() != w * static_cast<std::size_t>(l.row_stride) * out || l.bias.size() != 4u * out)
     return Status::truncated;
-  if constexpr (Layer::kInPlace) {
-    // The kernel's row stride is the v2 layout's (checked at compile time),
-    // so a v2 view has the rows the kernel reads; then only the address can be wrong.
-    static_assert(blob::weight_row_stride(2, number_type_of_scalar<typename Layer::Scalar>(), Layer::kIn) ==
-                  Layer::kStride);
-    if (l.row_stride != Layer::kStride) return Status::needs_v2_layout;
+  if (spec.in_place) {
+    if (l.row_stride != spec.stride) return Status::needs_v2_layout;
     if (!aligned_for_in_place(l.weight) || !aligned_for_in_place(l.bias)) return Status::misaligned_blob;
   }
   if (type == NumberType::float32) {
@@ -80,31 +88,41 @@ Status check_layer(const LayerView& l, NumberType type) {
   return Status::ok;
 }
 
-template <class Model, std::size_t... I>
-Status check_layers(const NetworkView& n, NumberType type, std::index_sequence<I...>) {
-  Status s = Status::ok;
-  ((s = (s == Status::ok ? check_layer<typename Model::template Layer<I>>(n.layers[I], type) : s)), ...);
-  return s;
-}
 
 // Integer normalisation parameters of a fixed-point network; false when a
 // scale or offset does not fit the Q16.16 / int16 ranges.
+// One copy for every shape; the arrays hold `in` and `out` entries (nullptr:
+// only check that every value converts).
+IMBRT_LOAD_TIME [[gnu::noinline]] inline bool make_fixed_normalisation_arrays(const NetworkView& n, int in, int out,
+                                                              std::int32_t* input_offset_q16,
+                                                              fx::QMultiplier* input_multiplier,
+                                                              fx::QMultiplier* output_multiplier,
+                                                              std::int32_t* output_offset_q16) {
+  const int last_frac = n.layers[n.layer_count - 1].output_frac_bits;
+  std::int32_t offset = 0;
+  fx::QMultiplier multiplier;
+  for (int i = 0; i < in; ++i) {
+    if (!fx::make_q16(le::f32_at(n.input_offset, i), offset)) return false;
+    if (!fx::make_multiplier(le::f32_at(n.input_scale, i), n.input_frac_bits - fx::kPhysicalFracBits, multiplier))
+      return false;
+    if (input_offset_q16 != nullptr) input_offset_q16[i] = offset;
+    if (input_multiplier != nullptr) input_multiplier[i] = multiplier;
+  }
+  for (int j = 0; j < out; ++j) {
+    if (!fx::make_q16(le::f32_at(n.output_offset, j), offset)) return false;
+    if (!fx::make_multiplier(le::f32_at(n.output_scale, j), fx::kPhysicalFracBits - last_frac, multiplier))
+      return false;
+    if (output_offset_q16 != nullptr) output_offset_q16[j] = offset;
+    if (output_multiplier != nullptr) output_multiplier[j] = multiplier;
+  }
+  return true;
+}
+
 template <int In, int Out>
 bool make_fixed_normalisation(const NetworkView& n, NormalisationT<Fixed16, In, Out>& q) {
   q.input_frac_bits = n.input_frac_bits;
-  const int last_frac = n.layers[n.layer_count - 1].output_frac_bits;
-  for (int i = 0; i < In; ++i) {
-    if (!fx::make_q16(le::f32_at(n.input_offset, i), q.input_offset_q16[i])) return false;
-    if (!fx::make_multiplier(le::f32_at(n.input_scale, i), n.input_frac_bits - fx::kPhysicalFracBits,
-                             q.input_multiplier[i]))
-      return false;
-  }
-  for (int j = 0; j < Out; ++j) {
-    if (!fx::make_q16(le::f32_at(n.output_offset, j), q.output_offset_q16[j])) return false;
-    if (!fx::make_multiplier(le::f32_at(n.output_scale, j), fx::kPhysicalFracBits - last_frac, q.output_multiplier[j]))
-      return false;
-  }
-  return true;
+  return make_fixed_normalisation_arrays(n, In, Out, q.input_offset_q16.data(), q.input_multiplier.data(),
+                                         q.output_multiplier.data(), q.output_offset_q16.data());
 }
 
 template <class Layer>
@@ -152,30 +170,72 @@ void commit_layers(const NetworkView& n, Model& model, std::index_sequence<I...>
 
 }  // namespace detail
 
+namespace detail {
+// What check_network needs to know of a compiled model.
+struct NetworkSpec {
+  NumberType type = NumberType::float32;
+  bool in_place = false;
+  int layers = 0;
+  int in = 0;
+  int out = 0;
+  bool residual = false;
+  const LayerSpec* layer = nullptr;  // `layers` entries
+};
+
+template <class Layer>
+constexpr LayerSpec layer_spec() {
+  if constexpr (Layer::kInPlace) {
+    // The kernel's row stride is the v2 layout's (checked at compile time),
+    // so a v2 view has the rows the kernel reads; then only the address can be wrong.
+    static_assert(blob::weight_row_stride(2, number_type_of_scalar<typename Layer::Scalar>(), Layer::kIn) ==
+                  Layer::kStride);
+    return LayerSpec{Layer::kIn, Layer::kOut, Layer::kActivation, true, Layer::kStride};
+  } else {
+    return LayerSpec{Layer::kIn, Layer::kOut, Layer::kActivation, false, 0};
+  }
+}
+template <class Model, std::size_t... I>
+constexpr std::array<LayerSpec, Model::kLayers> layer_specs(std::index_sequence<I...>) {
+  return {layer_spec<typename Model::template Layer<I>>()...};
+}
+template <class Model>
+inline constexpr std::array<LayerSpec, Model::kLayers> kLayerSpecs =
+    layer_specs<Model>(std::make_index_sequence<Model::kLayers>{});
+
+// check_network's body, one copy for every model (flash).
+IMBRT_LOAD_TIME [[gnu::noinline]] inline Status check_network_spec(NumberType type, const NetworkView* n,
+                                                                   const NetworkSpec& spec) {
+  if (n == nullptr) return Status::missing_network;
+  if (type != spec.type) return Status::number_type_mismatch;
+  if (spec.in_place && !blob::has_aligned_layout(n->format_version)) return Status::needs_v2_layout;
+  if (n->layer_count != spec.layers || n->input_dim != spec.in || n->output_dim != spec.out ||
+      n->residual != spec.residual)
+    return Status::shape_mismatch;
+  for (int i = 0; i < spec.layers; ++i) {
+    if (Status s = check_layer_spec(n->layers[i], type, spec.layer[i]); s != Status::ok) return s;
+  }
+  const auto in = static_cast<std::size_t>(spec.in), out = static_cast<std::size_t>(spec.out);
+  if (n->input_offset.size() != 4u * in || n->input_scale.size() != 4u * in || n->output_scale.size() != 4u * out ||
+      n->output_offset.size() != 4u * out)
+    return Status::truncated;
+  if (!blob::normalisation_ok(*n)) return Status::non_finite;
+  if (spec.type == NumberType::fixed16) {
+    if (!blob::frac_ok(n->input_frac_bits)) return Status::bad_q_format;
+    if (!make_fixed_normalisation_arrays(*n, spec.in, spec.out, nullptr, nullptr, nullptr, nullptr))
+      return Status::bad_q_format;
+  }
+  return Status::ok;
+}
+}  // namespace detail
+
 // Validates network view `n` (nullptr: the blob has none) of a blob of
 // number type `type` against Model's compiled shape, touching no model.
 template <class Model>
 Status check_network(NumberType type, const NetworkView* n) {
-  if (n == nullptr) return Status::missing_network;
-  if (type != detail::number_type_of<Model>()) return Status::number_type_mismatch;
-  if constexpr (detail::is_in_place<Model>()) {
-    if (!blob::has_aligned_layout(n->format_version)) return Status::needs_v2_layout;
-  }
-  if (n->layer_count != Model::kLayers || n->input_dim != Model::kIn || n->output_dim != Model::kOut ||
-      n->residual != Model::kResidual)
-    return Status::shape_mismatch;
-  if (Status s = detail::check_layers<Model>(*n, type, std::make_index_sequence<Model::kLayers>{}); s != Status::ok)
-    return s;
-  if (n->input_offset.size() != 4u * Model::kIn || n->input_scale.size() != 4u * Model::kIn ||
-      n->output_scale.size() != 4u * Model::kOut || n->output_offset.size() != 4u * Model::kOut)
-    return Status::truncated;
-  if (!blob::normalisation_ok(*n)) return Status::non_finite;
-  if constexpr (detail::number_type_of<Model>() == NumberType::fixed16) {
-    if (!blob::frac_ok(n->input_frac_bits)) return Status::bad_q_format;
-    NormalisationT<Fixed16, Model::kIn, Model::kOut> probe;
-    if (!detail::make_fixed_normalisation(*n, probe)) return Status::bad_q_format;
-  }
-  return Status::ok;
+  static constexpr detail::NetworkSpec kSpec{detail::number_type_of<Model>(), detail::is_in_place<Model>(),
+                                             Model::kLayers,  Model::kIn, Model::kOut, Model::kResidual,
+                                             detail::kLayerSpecs<Model>.data()};
+  return detail::check_network_spec(type, n, kSpec);
 }
 
 // Validates network `role` of `blob` against Model's compiled shape without

@@ -33,6 +33,7 @@
 // load, ReLU layers fused with their requantisation. Integer sums are exact and cannot overflow (headroom rule above), so
 // both give the same bits in any order; tests/embedded/test_golden_vectors.cpp
 // checks the outputs on every architecture against one committed file.
+#include "core/base/attributes.hpp"
 #include <array>
 #include <cstdint>
 #include <cstring>
@@ -53,6 +54,31 @@ template <class Scalar, int In, int Out, Activation Act>
 struct DenseT;
 
 namespace fx {
+// The semantics above with shapes as arguments: bias + sum over the `in`
+// inputs of each row (the padding weights are zero), then requantisation and
+// activation of every accumulator. Reference-speed; one copy for all layers.
+IMBRT_LOAD_TIME [[gnu::noinline]] inline void accumulate_rows(const std::int16_t* w, const std::int32_t* bias, const std::int16_t* x,
+                                              int in, int stride, int out, std::int32_t* acc) {
+  for (int o = 0; o < out; ++o) {
+    std::int32_t a = bias[o];
+    for (int i = 0; i < in; ++i) a += std::int32_t{w[o * stride + i]} * std::int32_t{x[i]};
+    acc[o] = a;
+  }
+}
+IMBRT_LOAD_TIME [[gnu::noinline]] inline void finish_rows(const std::int32_t* acc, int out, Activation act, int acc_shift,
+                                          int act_shift, std::int16_t* y) {
+  for (int o = 0; o < out; ++o) {
+    const std::int16_t pre = rescale_to_16(acc[o], acc_shift);
+    if (act == Activation::relu) {
+      y[o] = pre > 0 ? pre : std::int16_t{0};
+    } else if (act == Activation::tanh) {
+      y[o] = saturate16(rounding_shift(tanh_q15(pre), act_shift));
+    } else {
+      y[o] = pre;
+    }
+  }
+}
+
 // Rows are padded to a multiple of 4 inputs with zero weights: short odd
 // rows (the VE's 5 inputs) otherwise vectorise badly (measured 5x slower),
 // and the DSP kernel reads blocks of 4. A v2 blob stores rows the same way
@@ -125,7 +151,11 @@ struct DenseFixed16 : Weights {
     if (acc_shift >= 2) {
       forward_dsp(x, y);
     } else {
-      forward_with<false>(x, y);  // rare formats: the plain loop, the same bits
+      // Rare formats: the documented semantics in one copy for every layer
+      // (flash), the same bits. Every input is read before y is written.
+      std::array<std::int32_t, Out> acc;
+      fx::accumulate_rows(this->weight_data(), this->bias_data(), x.data(), In, kStride, Out, acc.data());
+      fx::finish_rows(acc.data(), Out, Act, acc_shift, act_shift, y.data());
     }
 #else
     if (acc_shift >= 2) {

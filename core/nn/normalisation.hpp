@@ -6,6 +6,7 @@
 // The float form keeps the blob's f32 values. The Fixed16 form holds them as
 // integer multipliers computed once at load time, in integer arithmetic from
 // the f32 bits, so neither loading nor inference needs double on the target.
+#include "core/base/attributes.hpp"
 #include <array>
 #include <bit>
 #include <cstdint>
@@ -75,7 +76,8 @@ constexpr bool decompose_f32(float v, F32Parts& out) {
 // 0.5 <= |f| < 1, m = f · 2^31 (exact: f has <= 24 significant bits), s = 31 - e.
 // False when |r| >= 2^30, which no Q16.16 or int16 result could represent, or
 // when the factor rounds to a zero mantissa at the largest shift (62).
-constexpr bool make_multiplier(float scale, int exp2, QMultiplier& out) {
+// Not inlined: one copy serves every network's loader (flash).
+IMBRT_LOAD_TIME [[gnu::noinline]] constexpr bool make_multiplier(float scale, int exp2, QMultiplier& out) {
   F32Parts p;
   if (!decompose_f32(scale, p) || p.significand == 0) return false;
   // r = sig · 2^(exponent + exp2) with sig in [2^23, 2^24): f = sig / 2^24, e = exponent + exp2 + 24.
@@ -96,7 +98,7 @@ constexpr bool make_multiplier(float scale, int exp2, QMultiplier& out) {
 
 // Load time: a physical offset in Q16.16, llround(v · 65536) (ties away from
 // zero), in integers; false if not finite or outside (-32768, 32768).
-constexpr bool make_q16(float v, std::int32_t& out) {
+IMBRT_LOAD_TIME [[gnu::noinline]] constexpr bool make_q16(float v, std::int32_t& out) {
   F32Parts p;
   if (!decompose_f32(v, p)) return false;
   const int e = p.exponent + kPhysicalFracBits;  // v · 2^16 = ±sig · 2^e
