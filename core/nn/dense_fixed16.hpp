@@ -178,8 +178,10 @@ struct DenseFixed16 : Weights {
     const std::int32_t* const biases = this->bias_data();
     const auto shift_m1 = static_cast<std::uint32_t>(acc_shift - 1);
     if constexpr (kShortRelu) {
-      std::uint32_t xw[3] = {0, 0, 0};  // inputs in registers: y may alias x
-      for (int i = 0; i < In; ++i) xw[i / 2] |= std::uint32_t{static_cast<std::uint16_t>(x[i])} << (16 * (i % 2));
+      // Input pairs as words (little-endian), zero past the inputs; they stay
+      // in registers, so y may alias x.
+      std::uint32_t xw[3] = {0, 0, 0};
+      std::memcpy(xw, x.data(), sizeof(std::int16_t) * In);
       dsp::relu_rows_short<kStride, kInputWords, Out>(wts, biases, xw, y.data(), shift_m1);
     } else {
       // LDM/LDRD want word-aligned, padded inputs, and a copy when y is x

@@ -97,8 +97,9 @@ inline constexpr std::uint32_t loop_word(int pairs, std::uint32_t shift_m1) {
 
 // Long rows (Stride >= 8): rows o and o + Out/2 share each LDM of 8 inputs
 // (3 loads and 8 SMLADs per 16 MACs), the pointers walk both halves of the
-// matrix without adjustment; the bias/output pointers and the counter live on
-// the stack while all 13 free registers serve the MACs. Out/2 pairs; an odd
+// matrix without adjustment; the input, bias and output pointers and the
+// counter live on the stack (one LDM rewinds x and reloads the rest) while all
+// 13 free registers serve the MACs. Out/2 pairs; an odd
 // last row is the caller's. x (Stride int16, word-aligned) must not alias y.
 // Relu false: y is int32, the accumulators unchanged (other activations
 // finish in C++; shift_m1 is then unused).
@@ -116,7 +117,7 @@ template <int Stride, int Out, bool Relu = true>
   register decltype(y) yp asm("r5") = y;
   register std::uint32_t loop asm("r6") = loop_word(kPairs, shift_m1);
   asm volatile(
-      "push {r4, r5, r6, r8}\n"
+      "push {r0, r4, r5, r6}\n"
       "1:\n\t"
       ".rept %c[blocks]\n\t"
       "ldmia r0!, {r4, r5, r6, r8}\n\t"
@@ -140,8 +141,7 @@ template <int Stride, int Out, bool Relu = true>
       "smlad r12, r9, r4, r12\n\t"
       "smlad r12, r10, r5, r12\n\t"
       ".endif\n\t"
-      "sub r0, r0, %[row_bytes]\n\t"
-      "ldm sp, {r4, r5, r6}\n\t"
+      "ldm sp, {r0, r4, r5, r6}\n\t"
       ".if %c[relu]\n\t"
       "asr r3, r3, r6\n\t"
       "add r3, r3, #1\n\t"
@@ -159,11 +159,11 @@ template <int Stride, int Out, bool Relu = true>
       "itt pl\n\t"
       "ldrpl r12, [r4, %[b_half]]\n\t"
       "ldrpl r3, [r4], #4\n\t"
-      "stm sp, {r4, r5, r6}\n\t"
+      "stm sp, {r0, r4, r5, r6}\n\t"
       "bpl 1b\n\t"
       "add sp, sp, #16"
       : "+r"(xp), "+r"(wa), "+r"(wb), "+r"(a), "+r"(b), "+r"(bp), "+r"(yp), "+r"(loop)
-      : [blocks] "i"(Stride / 8), [tail] "i"(Stride % 8 == 4 ? 1 : 0), [row_bytes] "i"(Stride * 2),
+      : [blocks] "i"(Stride / 8), [tail] "i"(Stride % 8 == 4 ? 1 : 0),
         [y_half] "i"(kPairs * 2), [b_half] "i"(kPairs * 4), [relu] "i"(Relu ? 1 : 0)
       : "r8", "r9", "r10", "r11", "lr", "cc", "memory");
 }

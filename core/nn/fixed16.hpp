@@ -76,11 +76,13 @@ struct QMultiplier {
   // gives 0), without the general rounding_shift's sign test and 64-bit addend.
   constexpr std::int64_t half_step(std::int32_t x) const {
     const std::int64_t p = static_cast<std::int64_t>(x) * mantissa;
-    const int k = (shift - 1) & 63;
+    const int k = shift - 1;
     // A shift past the low word needs only the high one: a 32-bit shift on
-    // 32-bit cores (which way is the blob's, the same every call).
+    // 32-bit cores (which way is the blob's, the same every call); the mask
+    // tells the compiler the other shift is below 32 (and maps the
+    // never-loaded shift 0 to a defined one).
     if (k >= 32) return static_cast<std::int32_t>(p >> 32) >> (k - 32);
-    return p >> k;
+    return p >> (k & 31);
   }
 };
 
@@ -120,9 +122,10 @@ constexpr std::int32_t q16_from_float(float v) {
   const float scaled = v * 65536.0f;                         // exact: a power-of-two scale, |scaled| < 2^31
   const auto whole = static_cast<std::int32_t>(scaled);      // truncated toward zero
   const float fraction = scaled - static_cast<float>(whole);  // exact (Sterbenz), in (-1, 1)
-  if (fraction >= 0.5f) return whole + 1;
-  if (fraction <= -0.5f) return whole - 1;
-  return whole;
+  // 2·fraction is exact and in (-2, 2): truncated, it is +1 from 0.5 up, -1
+  // from -0.5 down, else 0, which is the rounding step, without a branch
+  // (constant time).
+  return whole + static_cast<std::int32_t>(fraction * 2.0f);
 }
 
 constexpr float q16_to_float(std::int32_t v) { return static_cast<float>(v) * (1.0f / 65536.0f); }
