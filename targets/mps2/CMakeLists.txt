@@ -99,16 +99,18 @@ if(IMBRT_HOST_IMB)
   # Constant time: the largest difference in instructions between two control
   # steps of the mode script (any mode, any verdict), per CPU and number type;
   # ctest fw_cost_*_step_spread (scripts/step_spread.py, QEMU -icount) fails
-  # above it. On the M4 the bound is what is left, measured: the actor's output
-  # tanh in core/nn (Eigen's clamp for float, tanh_q15's table edges for
-  # Fixed16). The M3 has no FPU: every float operation is a libgcc call whose
-  # cost depends on the operands (the whole step for float, the control logic
-  # for Fixed16), so there the bound is the measured spread plus ~15 %.
-  # Measured values: bench/results/embedded-cost.md; docs/embedded-cost.md.
+  # above it. On the M4, Fixed16 costs the same in every mode and for every
+  # value (0: no data-dependent branch left in core/nn's integer path, the
+  # float->Q16 entry included); float keeps 5 instructions: the actor's output
+  # tanh (Eigen's generic_fast_tanh_float clamps its argument with a branch).
+  # The M3 has no FPU: every float operation is a libgcc call whose cost
+  # depends on the operands (the whole step for float, the Q16 entry and the
+  # control logic for Fixed16), so there the bound is the measured spread plus
+  # ~15 %. Measured values: bench/results/embedded-cost.md; docs/embedded-cost.md.
   set(step_spread_cortex-m4_float 5)
-  set(step_spread_cortex-m4_fixed 21)
+  set(step_spread_cortex-m4_fixed 0)
   set(step_spread_cortex-m3_float 60000)
-  set(step_spread_cortex-m3_fixed 2500)
+  set(step_spread_cortex-m3_fixed 2400)
   foreach(kind float fixed)
     imbrt_firmware(fw_cost_${kind} fw_cost.cpp ${gen}/blob_trained_${kind}.c)
     target_include_directories(fw_cost_${kind} PRIVATE ${gen})
