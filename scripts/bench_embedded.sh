@@ -43,7 +43,7 @@ commit=$(git -C "$root" rev-parse --short HEAD)
 {
   echo "# Inference on the microcontroller: instructions per forward pass"
   echo
-  echo "Command: \`scripts/bench_embedded.sh build/host/bin/imb\` (commit $commit)."
+  echo "Command: \`scripts/bench_embedded.sh build/host/bin/imb\` (commit $commit); host CPU $(lscpu | sed -n 's/^Model name: *//p' | head -1)."
   echo "QEMU $(qemu-system-arm --version | head -1 | awk '{print $4}') with \`-icount shift=$shift\`, firmware \`targets/mps2/fw_bench_inference.cpp\` built -O2 with"
   echo "\`toolchains/arm-none-eabi-cortex-m4.cmake\` (mps2-an386, FPU) and \`-cortex-m3.cmake\` (mps2-an385, no FPU)."
   echo "These are **instructions, not cycles**: on silicon a float multiply-accumulate and a load cost more cycles than one"
