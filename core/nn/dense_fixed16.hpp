@@ -269,10 +269,14 @@ struct DenseFixed16 : Weights {
     if constexpr (Act == Activation::relu) {
       return pre > 0 ? pre : std::int16_t{0};
     } else if constexpr (Act == Activation::tanh) {
+#if defined(__arm__)
       // act_shift is 0..15 and |tanh_q15| <= 32767: rounding_shift in 32
       // bits, without its sign test ((1 << 0) >> 1 is 0), cannot leave int16.
       const std::int32_t t = fx::tanh_q15(pre);
       return fx::saturate16_i32((t + ((1 << act_shift) >> 1)) >> act_shift);
+#else
+      return fx::saturate16(fx::rounding_shift(fx::tanh_q15(pre), act_shift));  // measured faster on x86
+#endif
     } else {
       return pre;
     }
