@@ -95,7 +95,7 @@ if(IMBRT_HOST_IMB)
   # the network objects (pointers, Q-formats, normalisation) and the harness.
   set(ram_budget_float 832)     # measured 784 B (.data + .bss, the VE bound in the metadata included; 38,128 B when the weights were copied)
   set(ram_budget_fixed 960)     # measured 928 B (20,800 B copied)
-  set(stack_budget 2432)        # the static worst case (2,352 B, Cortex-M3 float) plus a margin: bench/results/embedded-cost.md
+  set(stack_budget 2432)        # the static worst case (2,240 B, Cortex-M4 Fixed16: validating the blob) plus a margin: bench/results/embedded-cost.md
   # Constant time: the largest difference in instructions between two control
   # steps of the mode script (any mode, any verdict), per CPU and number type;
   # ctest fw_cost_*_step_spread (scripts/step_spread.py, QEMU -icount) fails
