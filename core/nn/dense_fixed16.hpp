@@ -195,7 +195,7 @@ struct DenseFixed16 : Weights {
         xp = xs.data();
       }
       int o = 0;
-      if constexpr (Act == Activation::relu && Out >= 2) {
+      if constexpr (Act == Activation::relu && Out >= 2 && kStride >= 8) {
         dsp::relu_rows_long<kStride, Out>(wts, biases, xp, y.data(), shift_m1);
         o = Out / 2 * 2;
       } else if constexpr (Out >= 2 && kStride >= 8) {
