@@ -30,9 +30,10 @@
 // Kernels: a plain int32 MAC loop over int16 rows (GCC vectorises it on x86,
 // vpdpwssd with AVX-512 VNNI); on cores with the DSP extension (Cortex-M4/M7)
 // dense_fixed16_dsp.hpp, SMLAD on word pairs, two rows sharing each input
-// load. Integer sums are exact and cannot overflow (headroom rule above), so
+// load, ReLU layers fused with their requantisation. Integer sums are exact and cannot overflow (headroom rule above), so
 // both give the same bits in any order; tests/embedded/test_golden_vectors.cpp
 // checks the outputs on every architecture against one committed file.
+#include "core/base/attributes.hpp"
 #include <array>
 #include <cstdint>
 #include <cstring>
@@ -53,6 +54,31 @@ template <class Scalar, int In, int Out, Activation Act>
 struct DenseT;
 
 namespace fx {
+// The semantics above with shapes as arguments: bias + sum over the `in`
+// inputs of each row (the padding weights are zero), then requantisation and
+// activation of every accumulator. Reference-speed; one copy for all layers.
+IMBRT_LOAD_TIME [[gnu::noinline]] inline void accumulate_rows(const std::int16_t* w, const std::int32_t* bias, const std::int16_t* x,
+                                              int in, int stride, int out, std::int32_t* acc) {
+  for (int o = 0; o < out; ++o) {
+    std::int32_t a = bias[o];
+    for (int i = 0; i < in; ++i) a += std::int32_t{w[o * stride + i]} * std::int32_t{x[i]};
+    acc[o] = a;
+  }
+}
+IMBRT_LOAD_TIME [[gnu::noinline]] inline void finish_rows(const std::int32_t* acc, int out, Activation act, int acc_shift,
+                                          int act_shift, std::int16_t* y) {
+  for (int o = 0; o < out; ++o) {
+    const std::int16_t pre = rescale_to_16(acc[o], acc_shift);
+    if (act == Activation::relu) {
+      y[o] = pre > 0 ? pre : std::int16_t{0};
+    } else if (act == Activation::tanh) {
+      y[o] = saturate16(rounding_shift(tanh_q15(pre), act_shift));
+    } else {
+      y[o] = pre;
+    }
+  }
+}
+
 // Rows are padded to a multiple of 4 inputs with zero weights: short odd
 // rows (the VE's 5 inputs) otherwise vectorise badly (measured 5x slower),
 // and the DSP kernel reads blocks of 4. A v2 blob stores rows the same way
@@ -121,49 +147,78 @@ struct DenseFixed16 : Weights {
 
   void forward(const InVec& x, OutVec& y) const {
     // The fast requantisation needs shift >= 2 (the usual case); chosen once a call.
+#if defined(__ARM_FEATURE_DSP)
+    if (acc_shift >= 2) {
+      forward_dsp(x, y);
+    } else {
+      // Rare formats: the documented semantics in one copy for every layer
+      // (flash), the same bits. Every input is read before y is written.
+      std::array<std::int32_t, Out> acc;
+      fx::accumulate_rows(this->weight_data(), this->bias_data(), x.data(), In, kStride, Out, acc.data());
+      fx::finish_rows(acc.data(), Out, Act, acc_shift, act_shift, y.data());
+    }
+#else
     if (acc_shift >= 2) {
       forward_with<true>(x, y);
     } else {
       forward_with<false>(x, y);
     }
+#endif
   }
 
  private:
+#if defined(__ARM_FEATURE_DSP)
+  // Words of the inputs that a row's weights can meet (the rest is padding).
+  static constexpr int kInputWords = (In + 1) / 2;
+  static constexpr bool kShortRelu =
+      Act == Activation::relu && Out % 2 == 0 && ((kStride == 4) || (kStride == 8 && kInputWords <= 3));
+
+  void forward_dsp(const InVec& x, OutVec& y) const {
+    const std::int16_t* const wts = this->weight_data();
+    const std::int32_t* const biases = this->bias_data();
+    const auto shift_m1 = static_cast<std::uint32_t>(acc_shift - 1);
+    if constexpr (kShortRelu) {
+      // Input pairs as words (little-endian), zero past the inputs; they stay
+      // in registers, so y may alias x.
+      std::uint32_t xw[3] = {0, 0, 0};
+      std::memcpy(xw, x.data(), sizeof(std::int16_t) * In);
+      dsp::relu_rows_short<kStride, kInputWords, Out>(wts, biases, xw, y.data(), shift_m1);
+    } else {
+      // LDM/LDRD want word-aligned, padded inputs, and a copy when y is x
+      // (outputs are written while inputs are still read).
+      alignas(8) std::array<std::int16_t, kStride> xs;  // filled only when used: no memset a call
+      const std::int16_t* xp = x.data();
+      if (kStride != In || reinterpret_cast<std::uintptr_t>(xp) % 4 != 0 ||
+          static_cast<const void*>(xp) == static_cast<const void*>(y.data())) {
+        for (int i = 0; i < In; ++i) xs[i] = x[i];
+        for (int i = In; i < kStride; ++i) xs[i] = 0;
+        xp = xs.data();
+      }
+      int o = 0;
+      if constexpr (Act == Activation::relu && Out >= 2 && kStride >= 8) {
+        dsp::relu_rows_long<kStride, Out>(wts, biases, xp, y.data(), shift_m1);
+        o = Out / 2 * 2;
+      } else if constexpr (Out >= 2 && kStride >= 8) {
+        std::array<std::int32_t, Out / 2 * 2> acc;
+        dsp::relu_rows_long<kStride, Out, false>(wts, biases, xp, acc.data(), shift_m1);
+        for (; o < Out / 2 * 2; ++o) y[o] = finish<true>(acc[o]);
+      } else {
+        for (; o + 2 <= Out; o += 2) {
+          std::int32_t a = biases[o], b = biases[o + 1];
+          dsp::mac_two_rows<kStride>(wts + o * kStride, xp, a, b);
+          y[o] = finish<true>(a);
+          y[o + 1] = finish<true>(b);
+        }
+      }
+      if constexpr (Out % 2 == 1) y[o] = finish<true>(dsp::mac_row<kStride>(wts + o * kStride, xp, biases[o]));
+    }
+  }
+#endif
+
   template <bool Fast>
   void forward_with(const InVec& x, OutVec& y) const {
     const std::int16_t* const wts = this->weight_data();
     const std::int32_t* const biases = this->bias_data();
-#if defined(__ARM_FEATURE_DSP)
-    // The DSP kernel loads input pairs with LDM/LDRD: word-aligned, padded,
-    // and a copy when y is x (outputs are written while inputs are still read).
-    alignas(8) std::array<std::int16_t, kStride> xs;  // filled only when used: no memset a call
-    const std::int16_t* xp = x.data();
-    if (kStride != In || reinterpret_cast<std::uintptr_t>(xp) % 4 != 0 ||
-        static_cast<const void*>(xp) == static_cast<const void*>(y.data())) {
-      for (int i = 0; i < In; ++i) xs[i] = x[i];
-      for (int i = In; i < kStride; ++i) xs[i] = 0;
-      xp = xs.data();
-    }
-    int o = 0;
-    if constexpr (kStride <= 8) {
-      std::uint32_t xw[kStride / 2];
-      std::memcpy(xw, xp, sizeof xw);
-      for (; o + 2 <= Out; o += 2) {
-        std::int32_t a = biases[o], b = biases[o + 1];
-        dsp::mac_two_short_rows<kStride>(wts + o * kStride, xw, a, b);
-        y[o] = finish<Fast>(a);
-        y[o + 1] = finish<Fast>(b);
-      }
-    } else {
-      for (; o + 2 <= Out; o += 2) {
-        std::int32_t a = biases[o], b = biases[o + 1];
-        dsp::mac_two_rows<kStride>(wts + o * kStride, xp, a, b);
-        y[o] = finish<Fast>(a);
-        y[o + 1] = finish<Fast>(b);
-      }
-    }
-    if constexpr (Out % 2 == 1) y[o] = finish<Fast>(dsp::mac_row<kStride>(wts + o * kStride, xp, biases[o]));
-#else
     std::array<std::int32_t, Out> acc;
     if constexpr (kStride == In) {
       accumulate(wts, biases, x.data(), acc);
@@ -174,7 +229,6 @@ struct DenseFixed16 : Weights {
     }
     // Every input was read above, so y may alias x.
     for (int o = 0; o < Out; ++o) y[o] = finish<Fast>(acc[o]);
-#endif
   }
 
   // Requantisation and activation of one accumulator. The fast form is
@@ -192,7 +246,7 @@ struct DenseFixed16 : Weights {
       return static_cast<std::int16_t>(r < 0 ? 0 : r > fx::kQ16Max ? fx::kQ16Max : r);
 #endif
     } else {
-      return activate(fx::saturate16(fx::round_shift_fast(acc, acc_shift)));
+      return activate(fx::saturate16_i32(fx::round_shift_fast(acc, acc_shift)));
     }
   }
 
@@ -202,7 +256,7 @@ struct DenseFixed16 : Weights {
     for (int o = 0; o < Out; ++o) {
       const std::int16_t* row = wts + o * kStride;
       std::int32_t a = biases[o];
-#if defined(__arm__)
+#if defined(__arm__) && !defined(__ARM_FEATURE_DSP)
       // Cortex-M3 and other cores without DSP: one MLA per MAC, unrolled.
 #pragma GCC unroll 8
 #endif
@@ -215,7 +269,14 @@ struct DenseFixed16 : Weights {
     if constexpr (Act == Activation::relu) {
       return pre > 0 ? pre : std::int16_t{0};
     } else if constexpr (Act == Activation::tanh) {
-      return fx::saturate16(fx::rounding_shift(fx::tanh_q15(pre), act_shift));
+#if defined(__arm__)
+      // act_shift is 0..15 and |tanh_q15| <= 32767: rounding_shift in 32
+      // bits, without its sign test ((1 << 0) >> 1 is 0), cannot leave int16.
+      const std::int32_t t = fx::tanh_q15(pre);
+      return fx::saturate16_i32((t + ((1 << act_shift) >> 1)) >> act_shift);
+#else
+      return fx::saturate16(fx::rounding_shift(fx::tanh_q15(pre), act_shift));  // measured faster on x86
+#endif
     } else {
       return pre;
     }
