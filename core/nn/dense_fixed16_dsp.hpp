@@ -10,6 +10,14 @@
 #include <cstdint>
 #include <type_traits>
 
+// One accumulator of a ReLU row pair to Q15: (acc >> (shift − 1) + 1) >> 1,
+// saturated to [0, 32767]; r6 holds shift − 1 in its low byte (loop_word).
+// Asm text, so both row kernels emit exactly the same instructions.
+#define IMBRT_RELU_REQUANTISE(acc) \
+  "asr " acc ", " acc ", r6\n\t"  \
+  "add " acc ", " acc ", #1\n\t"  \
+  "usat " acc ", #15, " acc ", asr #1\n\t"
+
 namespace imbrt::dsp {
 
 // Adds row a (at w) and row b (the next row, at w + Stride) times x, Stride
@@ -143,12 +151,8 @@ template <int Stride, int Out, bool Relu = true>
       ".endif\n\t"
       "ldm sp, {r0, r4, r5, r6}\n\t"
       ".if %c[relu]\n\t"
-      "asr r3, r3, r6\n\t"
-      "add r3, r3, #1\n\t"
-      "usat r3, #15, r3, asr #1\n\t"
-      "asr r12, r12, r6\n\t"
-      "add r12, r12, #1\n\t"
-      "usat r12, #15, r12, asr #1\n\t"
+      IMBRT_RELU_REQUANTISE("r3")
+      IMBRT_RELU_REQUANTISE("r12")
       "strh r12, [r5, %[y_half]]\n\t"
       "strh r3, [r5], #2\n\t"
       ".else\n\t"
@@ -214,12 +218,8 @@ template <int Stride, int Words, int Out>
       "smlad r12, r10, lr, r12\n\t"
       ".endif\n\t"
       ".endif\n\t"
-      "asr r3, r3, r6\n\t"
-      "add r3, r3, #1\n\t"
-      "usat r3, #15, r3, asr #1\n\t"
-      "asr r12, r12, r6\n\t"
-      "add r12, r12, #1\n\t"
-      "usat r12, #15, r12, asr #1\n\t"
+      IMBRT_RELU_REQUANTISE("r3")
+      IMBRT_RELU_REQUANTISE("r12")
       "strh r3, [r0], #2\n\t"
       "strh r12, [r0], #2\n\t"
       ".endr\n\t"
