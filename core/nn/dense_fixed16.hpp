@@ -157,6 +157,16 @@ struct DenseFixed16 : Weights {
       fx::accumulate_rows(this->weight_data(), this->bias_data(), x.data(), In, kStride, Out, acc.data());
       fx::finish_rows(acc.data(), Out, Act, acc_shift, act_shift, y.data());
     }
+#elif defined(__arm__) && !defined(__linux__)
+    // Microcontrollers without DSP: the rare formats take the same one shared
+    // copy as above (flash), the same bits.
+    if (acc_shift >= 2) {
+      forward_with<true>(x, y);
+    } else {
+      std::array<std::int32_t, Out> acc;
+      fx::accumulate_rows(this->weight_data(), this->bias_data(), x.data(), In, kStride, Out, acc.data());
+      fx::finish_rows(acc.data(), Out, Act, acc_shift, act_shift, y.data());
+    }
 #else
     if (acc_shift >= 2) {
       forward_with<true>(x, y);
