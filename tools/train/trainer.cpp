@@ -408,9 +408,10 @@ EpisodeRecord Trainer::play_real_episode() {
   }
   rec.ve_loss = train_ve();
   validate_ve(rec);
-  if (std::isfinite(newest_ve_error(rec)))
-    ve_error_level_ = error_level(newest_ve_error(rec), cfg_.rollout.error_good, cfg_.rollout.error_bad);
-  if (pool_ && std::isfinite(rec.ve_heldout)) model_share_ = cfg_.rollout.max_share * ve_error_level_;
+  // An episode without a fresh error keeps the last level (and so the model share).
+  if (const double e = newest_ve_error(rec); std::isfinite(e))
+    ve_error_level_ = error_level(e, cfg_.rollout.error_good, cfg_.rollout.error_bad);
+  if (pool_) model_share_ = cfg_.rollout.max_share * ve_error_level_;
   rec.model_share = model_share_;
   if (model_share_ > 0) branch_rollouts(rec.steps);
   rec.updates = update_budget(rec.steps, true);
