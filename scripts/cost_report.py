@@ -70,10 +70,30 @@ PARTS = (("weights", r"^blob_trained_(float|fixed)$"),
 RAM_START = 0x20000000
 
 
+def part_of(name):
+    return next(p for p, rx in PARTS if re.search(rx, name))
+
+
+def text_words(elf):
+    """{address: 32-bit little-endian word} of the aligned words in .text."""
+    out = {}
+    for line in run(["arm-none-eabi-objdump", "-s", "-j", ".text", elf]).splitlines():
+        m = re.match(r"^ ([0-9a-f]{4,8}) ((?:[0-9a-f]{1,8} ){1,4})", line + " ")
+        if not m:
+            continue
+        base = int(m.group(1), 16)
+        for i, word in enumerate(m.group(2).split()):
+            if len(word) == 8 and (base + 4 * i) % 4 == 0:
+                out[base + 4 * i] = int.from_bytes(bytes.fromhex(word), "little")
+    return out
+
+
 def flash_parts(elf, flash_bytes):
     """Bytes of flash per part: every byte in a sized symbol counted once
-    (libgcc's aliases overlap), .data's load image by its RAM symbols; what no
-    symbol covers (alignment, unnamed constants) is "unattributed"."""
+    (libgcc's aliases overlap), .data's load image by its RAM symbols. Bytes
+    between symbols (string literals, alignment) go to the part of the code
+    whose literal pools point into them, when that part is one; the rest is
+    "unattributed"."""
     syms = []
     for line in run(["arm-none-eabi-nm", "-S", "-C", "-n", elf]).splitlines():
         parts = line.split(maxsplit=3)
@@ -81,13 +101,26 @@ def flash_parts(elf, flash_bytes):
             addr, size, kind, name = int(parts[0], 16), int(parts[1], 16), parts[2], parts[3]
             if addr < RAM_START or kind in "dD":
                 syms.append((addr, size, name))
-    out, end = {}, 0
+    out, end, gaps, flash_syms = {}, 0, [], []
     for addr, size, name in sorted(syms, key=lambda x: (x[0], -x[1])):
         covered = max(0, min(addr + size, end) - addr) if addr < RAM_START else 0
-        part = next(p for p, rx in PARTS if re.search(rx, name))
-        out[part] = out.get(part, 0) + size - covered
+        out[part_of(name)] = out.get(part_of(name), 0) + size - covered
         if addr < RAM_START:
+            if end and addr > end:
+                gaps.append((end, addr))
+            flash_syms.append((addr, size, name))
             end = max(end, addr + size)
+    # A gap holds several literals: cut it at every address a literal pool
+    # points to; each piece goes to the part of the code pointing at it.
+    words = text_words(elf)
+    for lo, hi in gaps:
+        targets = sorted({v for v in words.values() if lo <= v < hi})
+        for start, stop in zip(targets, targets[1:] + [hi]):
+            referrers = {part_of(name) for at, value in words.items() if value == start
+                         for addr, size, name in flash_syms if addr <= at < addr + size}
+            if len(referrers) == 1:
+                part = referrers.pop()
+                out[part] = out.get(part, 0) + stop - start
     out["unattributed"] = flash_bytes - sum(out.values())
     return out
 

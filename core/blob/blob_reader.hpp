@@ -221,32 +221,39 @@ Status for_each_record(std::span<const std::byte> b, const BlobSummary& summary,
 // Steps 8 and 9: every record's structure, then the values of all records,
 // then (fixed point) the overflow rule of every row.
 IMBRT_LOAD_TIME inline Status check_records(std::span<const std::byte> b, const BlobSummary& summary) {
-  NetworkView n;
-  auto values = [&summary](int, const NetworkView& v) {
-    if (!normalisation_ok(v)) return Status::non_finite;
-    if (summary.number_type == NumberType::float32) {
-      for (int k = 0; k < v.layer_count; ++k)
-        if (!all_finite(v.layers[k].weight) || !all_finite(v.layers[k].bias)) return Status::non_finite;
+  // One check with the pass as data, so the walk over the records is one copy (flash).
+  enum class Pass { structure, values, headroom };
+  Pass pass = Pass::structure;
+  int ve_output_dim = 0;
+  auto check = [&](int, const NetworkView& v) {
+    switch (pass) {
+      case Pass::structure:
+        if (v.role == Role::ve) ve_output_dim = v.output_dim;
+        return Status::ok;
+      case Pass::values:
+        if (!normalisation_ok(v)) return Status::non_finite;
+        if (summary.number_type == NumberType::float32) {
+          for (int k = 0; k < v.layer_count; ++k)
+            if (!all_finite(v.layers[k].weight) || !all_finite(v.layers[k].bias)) return Status::non_finite;
+        }
+        return Status::ok;
+      case Pass::headroom:
+        for (int k = 0; k < v.layer_count; ++k)
+          if (!accumulator_headroom_ok(v.layers[k])) return Status::bad_q_format;
+        return Status::ok;
     }
     return Status::ok;
   };
-  auto headroom = [](int, const NetworkView& v) {
-    for (int k = 0; k < v.layer_count; ++k)
-      if (!accumulator_headroom_ok(v.layers[k])) return Status::bad_q_format;
-    return Status::ok;
-  };
-  int ve_output_dim = 0;
-  auto structure = [&ve_output_dim](int, const NetworkView& v) {
-    if (v.role == Role::ve) ve_output_dim = v.output_dim;
-    return Status::ok;
-  };
-  if (Status s = for_each_record(b, summary, n, structure); s != Status::ok) return s;
+  NetworkView n;
+  if (Status s = for_each_record(b, summary, n, check); s != Status::ok) return s;
   // A bound is per VE output: it needs a VE of exactly that dimension.
   const int bound_dim = summary.metadata.ve_bound_dim;
   if (bound_dim != 0 && bound_dim != ve_output_dim) return Status::bad_ve_bound;
-  if (Status s = for_each_record(b, summary, n, values); s != Status::ok) return s;
-  if (summary.number_type == NumberType::fixed16) return for_each_record(b, summary, n, headroom);
-  return Status::ok;
+  pass = Pass::values;
+  if (Status s = for_each_record(b, summary, n, check); s != Status::ok) return s;
+  if (summary.number_type != NumberType::fixed16) return Status::ok;
+  pass = Pass::headroom;
+  return for_each_record(b, summary, n, check);
 }
 
 }  // namespace blob

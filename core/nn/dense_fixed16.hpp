@@ -79,6 +79,29 @@ IMBRT_LOAD_TIME [[gnu::noinline]] inline void finish_rows(const std::int32_t* ac
   }
 }
 
+#if defined(__arm__) && !defined(__ARM_FEATURE_DSP) && !defined(__linux__)
+// Microcontrollers without DSP (Cortex-M3): one copy of the MAC loop for
+// every layer (flash), one MLA per MAC, eight a pass. Checked at load: rows
+// are padded to a multiple of 4 (fixed16_row_stride), so a row is blocks of
+// 8 and at most one block of 4.
+[[gnu::noinline]] inline void accumulate_rows_mla(const std::int16_t* w, const std::int32_t* bias, const std::int16_t* x,
+                                                  int stride, int out, std::int32_t* acc) {
+  for (int o = 0; o < out; ++o, w += stride) {
+    std::int32_t a = bias[o];
+    int i = 0;
+    for (; i + 8 <= stride; i += 8) {
+#pragma GCC unroll 8
+      for (int k = 0; k < 8; ++k) a += std::int32_t{w[i + k]} * std::int32_t{x[i + k]};
+    }
+    if (i < stride) {
+#pragma GCC unroll 4
+      for (int k = 0; k < 4; ++k) a += std::int32_t{w[i + k]} * std::int32_t{x[i + k]};
+    }
+    acc[o] = a;
+  }
+}
+#endif
+
 // Rows are padded to a multiple of 4 inputs with zero weights: short odd
 // rows (the VE's 5 inputs) otherwise vectorise badly (measured 5x slower),
 // and the DSP kernel reads blocks of 4. A v2 blob stores rows the same way
@@ -158,13 +181,20 @@ struct DenseFixed16 : Weights {
       fx::finish_rows(acc.data(), Out, Act, acc_shift, act_shift, y.data());
     }
 #elif defined(__arm__) && !defined(__linux__)
-    // Microcontrollers without DSP: the rare formats take the same one shared
-    // copy as above (flash), the same bits.
-    if (acc_shift >= 2) {
-      forward_with<true>(x, y);
+    // Microcontrollers without DSP: the shared MAC loop, then the fast
+    // requantisation, or for rare formats the shared reference one.
+    std::array<std::int32_t, Out> acc;
+    if constexpr (kStride == In) {
+      fx::accumulate_rows_mla(this->weight_data(), this->bias_data(), x.data(), kStride, Out, acc.data());
     } else {
-      std::array<std::int32_t, Out> acc;
-      fx::accumulate_rows(this->weight_data(), this->bias_data(), x.data(), In, kStride, Out, acc.data());
+      std::array<std::int16_t, kStride> padded{};
+      for (int i = 0; i < In; ++i) padded[i] = x[i];
+      fx::accumulate_rows_mla(this->weight_data(), this->bias_data(), padded.data(), kStride, Out, acc.data());
+    }
+    // Every input was read above, so y may alias x.
+    if (acc_shift >= 2) {
+      for (int o = 0; o < Out; ++o) y[o] = finish<true>(acc[o]);
+    } else {
       fx::finish_rows(acc.data(), Out, Act, acc_shift, act_shift, y.data());
     }
 #else
@@ -266,10 +296,6 @@ struct DenseFixed16 : Weights {
     for (int o = 0; o < Out; ++o) {
       const std::int16_t* row = wts + o * kStride;
       std::int32_t a = biases[o];
-#if defined(__arm__) && !defined(__ARM_FEATURE_DSP)
-      // Cortex-M3 and other cores without DSP: one MLA per MAC, unrolled.
-#pragma GCC unroll 8
-#endif
       for (int i = 0; i < kStride; ++i) a += std::int32_t{row[i]} * std::int32_t{x[i]};
       acc[o] = a;
     }
