@@ -36,6 +36,19 @@ def sections(elf):
     return out
 
 
+def flash_bytes(sec):
+    """Flash an image occupies: its flash sections and .data's load image."""
+    return sum(sec.get(s, 0) for s in FLASH_SECTIONS) + sec.get(".data", 0)
+
+
+def flash_without_weights_and_harness(elf):
+    """(flash bytes of the runtime, fault logic, networks' code and loader --
+    issue 11's goal -- , flash total) of one fw_cost image."""
+    total = flash_bytes(sections(elf))
+    parts = flash_parts(elf, total)
+    return total - parts.get("weights", 0) - parts.get("harness", 0), total
+
+
 def weights(elf):
     """(flash bytes of the blob arrays, RAM bytes of the network objects bound
     to the blob -- weight pointers, Q-formats, normalisation; the weights
@@ -168,7 +181,7 @@ def main():
             name = f"fw_cost_{kind}"
             elf = os.path.join(root, "build", cpu, "bin", f"{name}.elf")
             sec = sections(elf)
-            flash = sum(sec.get(s, 0) for s in FLASH_SECTIONS) + sec.get(".data", 0)
+            flash = flash_bytes(sec)
             ram_static = sec.get(".data", 0) + sec.get(".bss", 0)
             w_flash, w_ram, h_ram = weights(elf)
             head, steps = run_image(elf, machine, core)

@@ -95,6 +95,10 @@ if(IMBRT_HOST_IMB)
   # the network objects (pointers, Q-formats, normalisation) and the harness.
   set(ram_budget_float 832)     # measured 784 B (.data + .bss, the VE bound in the metadata included; 38,128 B when the weights were copied)
   set(ram_budget_fixed 960)     # measured 928 B (20,800 B copied)
+  # Flash without the weights and the measurement harness (runtime, fault
+  # logic, the networks' code, the loader): issue 11's goal, 16 KiB, is the
+  # budget (ctest fw_cost_*_flash_budget, scripts/flash_budget.py).
+  set(flash_budget 16384)
   set(stack_budget 2432)        # the static worst case (2,240 B, Cortex-M4 Fixed16: validating the blob) plus a margin: bench/results/embedded-cost.md
   # Constant time: the largest difference in instructions between two control
   # steps of the mode script (any mode, any verdict), per CPU and number type;
@@ -128,6 +132,9 @@ if(IMBRT_HOST_IMB)
                      --machine ${IMBRT_QEMU_MACHINE} --cpu ${IMBRT_QEMU_CPU}
                      --max-spread ${step_spread_${CMAKE_SYSTEM_PROCESSOR}_${kind}})
     set_tests_properties(fw_cost_${kind}_step_spread PROPERTIES TIMEOUT 300)
+    add_test(NAME fw_cost_${kind}_flash_budget
+             COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/flash_budget.py $<TARGET_FILE:fw_cost_${kind}>
+                     --max ${flash_budget})
   endforeach()
 
   # Instruction counts need QEMU's -icount: run by scripts/bench_embedded.sh, not ctest.
