@@ -8,8 +8,10 @@
 //    "no-detection") give one survival percentage;
 //  - a table whose header names `sweep.csv`: numeric columns are blackout
 //    lengths, rows are sweep variants, cells survival percentages;
-//  - the training table (first header cell "variant"): rows are variants of
-//    bench/results/training/report.csv, columns say which statistic;
+//  - the training tables (first header cell "variant", or "variant
+//    (`training/DIR/report.csv`)" for another report): rows are variants of
+//    bench/results/training/report.csv (or the named one), columns say which
+//    statistic;
 //  - the embedded-cost table (first header cell names `embedded-cost.csv`):
 //    each row names its metric in backticks, each image column its CPU
 //    ("Cortex-M4F", "Cortex-M3") and number type ("float", "Fixed16") in
@@ -286,15 +288,27 @@ void expect_cell(const std::string& cell, const CsvRow& r, const TrainingColumn&
   }
 }
 
+// The report.csv a training table shows, from its first header cell:
+// "variant" is training/report.csv; "variant (`training/DIR/report.csv`)"
+// names another report (a protocol run with an option set, for example).
+std::optional<std::string> training_report_of(const std::string& first_header_cell) {
+  if (first_header_cell == "variant") return "training/report.csv";
+  static const std::regex named(R"(^variant \(`(training/[a-z0-9_-]+/report\.csv)`\)$)");
+  std::smatch m;
+  if (std::regex_match(first_header_cell, m, named)) return m[1].str();
+  return std::nullopt;
+}
+
 TEST_F(ReadmeFigures, TrainingTableIsTheCommittedReportCsv) {
-  const std::vector<CsvRow> report = read_csv(results + "/training/report.csv");
-  ASSERT_FALSE(report.empty());
   int checked = 0;
   for (const Table& t : tables) {
-    if (t.header.empty() || t.header.front() != "variant") continue;
+    const auto source = t.header.empty() ? std::nullopt : training_report_of(t.header.front());
+    if (!source) continue;
+    const std::vector<CsvRow> report = read_csv(results + "/" + *source);
+    ASSERT_FALSE(report.empty()) << *source << " is missing or empty";
     for (const auto& row : t.rows) {
       const CsvRow* r = find_row(report, {{"variant", row.front()}});
-      ASSERT_NE(r, nullptr) << row.front() << " is not in report.csv";
+      ASSERT_NE(r, nullptr) << row.front() << " is not in " << *source;
       for (std::size_t i = 1; i < t.header.size() && i < row.size(); ++i) {
         const auto column = training_column(t.header[i]);
         ASSERT_TRUE(column) << "a training column the test cannot map: " << t.header[i];
