@@ -261,6 +261,7 @@ std::optional<TrainingColumn> training_column(const std::string& header) {
     return TrainingColumn{"", "reach" + m[1].str() + "_seeds"};
   if (header.find("301–500, worst seed") != std::string::npos) return TrainingColumn{"avg40_301_500_min", ""};
   if (header.find("301–500") != std::string::npos) return TrainingColumn{"avg40_301_500_mean", ""};
+  if (header.find("test: worst |θ|") != std::string::npos) return TrainingColumn{"eval_worst_abs_theta", ""};
   if (header.find("test: seeds all balanced") != std::string::npos)
     return TrainingColumn{"", "eval_all_balanced_seeds", false, "eval_seeds"};
   return std::nullopt;

@@ -134,4 +134,32 @@ TEST(Ddpg, CriticLearnsTerminalAndBootstrappedTargets) {
   EXPECT_GT(q(0, 1), 1.5f);                 // 1 + gamma * Q(s', mu'(s')) ~ 2
 }
 
+TEST(Ddpg, LearningRateScaleZeroFreezesActorAndCritics) {
+  std::mt19937_64 rng(7);
+  DdpgParams p;
+  p.twin_critics = true;
+  Ddpg agent(p, rng);
+  Batch b;
+  b.resize(4);
+  b.obs.setConstant(0.3f);
+  b.next_obs.setConstant(-0.2f);
+  b.action.setConstant(0.5f);
+  b.reward.setOnes();
+  b.not_done.setOnes();
+  const auto learned = [&] {
+    const Ddpg::Weights w = agent.weights();
+    std::vector<float> all = w.actor;
+    all.insert(all.end(), w.critic.begin(), w.critic.end());
+    all.insert(all.end(), w.critic2.begin(), w.critic2.end());
+    return all;
+  };
+  agent.set_lr_scale(0.0f);
+  const std::vector<float> before = learned();
+  for (int i = 0; i < 4; ++i) agent.update(b);
+  EXPECT_EQ(learned(), before);
+  agent.set_lr_scale(1.0f);
+  for (int i = 0; i < 4; ++i) agent.update(b);
+  EXPECT_NE(learned(), before);
+}
+
 }  // namespace

@@ -250,4 +250,28 @@ TEST(Trainer, Td3AndThePerRealStepBudgetWorkOnPlainDdpg) {
   EXPECT_EQ(t.updates(), expected);
 }
 
+// budget.hold_lr_fraction: the learning rates drop while the plant holds
+// plant.max_steps for budget.hold_episodes real episodes in a row, and come back after a failure.
+TEST(Trainer, LearningRateDropsOnlyWhileThePlantHolds) {
+  TrainConfig c = small_test_run("ddpg", 4, 40);
+  c.plant.max_steps = 20;  // short enough that held and failed episodes both occur
+  c.budget.hold_episodes = 2;
+  c.budget.hold_lr_fraction = 0.25;
+  Trainer t{ResolvedConfig(c)};
+  int streak = 0, holding_episodes = 0, dropped_back = 0;
+  bool was_holding = false;
+  t.run([&](const EpisodeRecord& r) {
+    if (!r.real) return;
+    streak = r.steps >= c.plant.max_steps ? streak + 1 : 0;
+    const bool holding = streak >= c.budget.hold_episodes;
+    EXPECT_EQ(t.holding(), holding) << "real episode " << r.real_index;
+    EXPECT_EQ(t.agent().lr_scale(), holding ? 0.25f : 1.0f) << "real episode " << r.real_index;
+    holding_episodes += holding;
+    dropped_back += was_holding && !holding;
+    was_holding = holding;
+  });
+  EXPECT_GT(holding_episodes, 0);
+  EXPECT_GT(dropped_back, 0);
+}
+
 }  // namespace

@@ -40,6 +40,7 @@ class Adam {
 
   long steps() const { return t_; }
   const AdamParams& params() const { return p_; }
+  void set_lr(float lr) { p_.lr = lr; }
 
  private:
   AdamParams p_;

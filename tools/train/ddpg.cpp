@@ -27,6 +27,13 @@ Ddpg::Ddpg(const DdpgParams& p, std::mt19937_64& init_rng)
   if (p.target_noise > 0) smoothing_rng_.seed(init_rng());
 }
 
+void Ddpg::set_lr_scale(float scale) {
+  lr_scale_ = scale;
+  actor_opt_.set_lr(p_.actor_lr * scale);
+  critic_opt_.set_lr(p_.critic_lr * scale);
+  critic2_opt_.set_lr(p_.critic_lr * scale);
+}
+
 float Ddpg::act(const float* obs_norm) const {
   float a = 0;
   actor_.forward_one(obs_norm, &a);

@@ -55,6 +55,9 @@ class Ddpg {
   const Mlp& actor_target() const { return actor_t_; }
   const Mlp& critic_target() const { return critic_t_; }
   const DdpgParams& params() const { return p_; }
+  // Actor and critic learning rates = the configured ones x scale (1 = as configured).
+  void set_lr_scale(float scale);
+  float lr_scale() const { return lr_scale_; }
   // MACs of one update() per batch sample, counting forward and backward
   // matmuls (backward = 2x forward when weight and input gradients are needed).
   std::int64_t update_macs_per_sample() const;
@@ -71,6 +74,7 @@ class Ddpg {
   std::mt19937_64 smoothing_rng_;
   det::StandardNormal smoothing_normal_;
   std::int64_t updates_ = 0;
+  float lr_scale_ = 1.0f;
 };
 
 }  // namespace imb::train

@@ -173,6 +173,7 @@ void for_each_key(Config& c, Visit&& key) {
   key("budget.updates_per_real_step", c.budget.updates_per_real_step);
   key("budget.hold_episodes", c.budget.hold_episodes);
   key("budget.hold_fraction", c.budget.hold_fraction);
+  key("budget.hold_lr_fraction", c.budget.hold_lr_fraction);
   key("budget.matched_factor", c.budget.matched_factor);
   key("td3.enabled", c.td3.enabled);
   key("td3.target_noise", c.td3.target_noise);
@@ -521,6 +522,7 @@ void check_values(const TrainConfig& c) {
   need(c.budget.matched_factor > 0 && c.budget.matched_factor <= 100, "budget.matched_factor in (0, 100]");
   need(c.budget.hold_episodes >= 1, "budget.hold_episodes must be >= 1");
   need(c.budget.hold_fraction >= 0 && c.budget.hold_fraction <= 1, "budget.hold_fraction in [0, 1]");
+  need(c.budget.hold_lr_fraction > 0 && c.budget.hold_lr_fraction <= 1, "budget.hold_lr_fraction in (0, 1]");
   need(c.td3.target_noise >= 0 && c.td3.target_noise_clip >= 0, "td3.target_noise and td3.target_noise_clip >= 0");
   need(c.td3.policy_delay >= 1 && c.td3.policy_delay <= 100, "td3.policy_delay in 1..100");
   need(c.reward.theta_weight >= 0 && c.reward.x_weight >= 0, "reward weights must be >= 0");

@@ -71,6 +71,7 @@ struct BudgetParams {
   double updates_per_real_step = 2.0;
   int hold_episodes = 5;          // once the deployed actor held max_steps this many real episodes in a row
   double hold_fraction = 0.25;    // ... updates per real step are scaled by this
+  double hold_lr_fraction = 1.0;  // ... and, any variant, actor and critic learning rates (1 = off)
   // ddpg-matched: the per-episode budget (updates_per_step, min, max) scaled
   // by this, the updates per real step of imb over DDPG in the committed sweep.
   double matched_factor = 1.5;

@@ -145,7 +145,7 @@ int Trainer::update_budget(int steps, bool real) const {
   }
   if (!real) return 0;
   double u = cfg_.budget.updates_per_real_step;
-  if (held_streak_ >= cfg_.budget.hold_episodes) u *= cfg_.budget.hold_fraction;
+  if (holding()) u *= cfg_.budget.hold_fraction;
   return static_cast<int>(std::lround(u * steps));
 }
 
@@ -294,6 +294,7 @@ double Trainer::ve_score(const Mlp& actor, std::uint64_t seed, int member) const
 void Trainer::score_acting_actor(EpisodeRecord& rec) {
   const bool held = rec.steps >= cfg_.plant.max_steps;
   held_streak_ = held ? held_streak_ + 1 : 0;
+  agent_.set_lr_scale(holding() ? static_cast<float>(cfg_.budget.hold_lr_fraction) : 1.0f);
   if (!gate_armed_) {
     if (rec.steps >= best_score_) {
       best_score_ = rec.steps;

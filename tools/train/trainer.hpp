@@ -106,6 +106,8 @@ class Trainer {
   int deployments() const { return generation_; }
   bool gate_armed() const { return gate_armed_; }
   int restores() const { return restores_; }
+  // The plant held plant.max_steps for budget.hold_episodes real episodes in a row.
+  bool holding() const { return held_streak_ >= cfg_.budget.hold_episodes; }
   const ReplayBuffer* model_pool() const { return pool_.get(); }
   double avg40() const;
   int real_episodes() const { return real_episodes_; }
