@@ -2,6 +2,7 @@
 # `imb train` command.
 add_library(imb_train STATIC
   blob_eval.cpp
+  config_checks.cpp
   ddpg.cpp
   export_blob.cpp
   mlp.cpp
@@ -12,6 +13,8 @@ add_library(imb_train STATIC
   train_config.cpp
   train_run.cpp
   trainer.cpp
+  trainer_gate.cpp
+  variants.cpp
   ve_bound.cpp
   ve_ensemble.cpp
   virtual_env.cpp)

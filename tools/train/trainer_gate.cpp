@@ -1,0 +1,123 @@
+// The deployment gate (docs/trainer.md, "The deployment gate"): the learner's
+// and the deployed actor's VE scores, the deploy decision after each real
+// episode's updates, and the restore of the best validated actor on a collapse.
+#include <algorithm>
+#include <random>
+
+#include "tools/train/trainer.hpp"
+
+namespace imb::train {
+
+// Mean length of gate.episodes VE episodes of `actor` in ensemble member
+// `member`, with the training noise, from the plant's reset distribution; the
+// seed fixes starts and noise so that two actors are compared on the same episodes.
+double Trainer::ve_score(const Mlp& actor, std::uint64_t seed, int member) const {
+  const VirtualEnv& ve = ve_->member(member);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-cfg_.plant.reset_range, cfg_.plant.reset_range);
+  ExplorationNoise noise(cfg_.noise);
+  const int horizon = cfg_.gate.horizon > 0 ? cfg_.gate.horizon : cfg_.plant.max_steps;
+  float obs_n[kObsDim];
+  double total = 0;
+  for (int e = 0; e < cfg_.gate.episodes; ++e) {
+    plant::CartPoleState s;
+    s.x = u(rng);
+    s.x_dot = u(rng);
+    s.theta = u(rng);
+    s.theta_dot = u(rng);
+    noise.reset();
+    int steps = 0;
+    while (steps < horizon) {
+      normalise(s, obs_n);
+      float a = 0;
+      actor.forward_one(obs_n, &a);
+      const plant::CartPoleState s2 = ve.predict(s, plant::clamp_action(a + noise.sample(rng)));
+      ++steps;
+      if (!finite_state(s2) || plant::cartpole_out_of_bounds(cfg_.plant, s2)) break;
+      s = s2;
+    }
+    total += steps;
+  }
+  return total / cfg_.gate.episodes;
+}
+
+// Scores the actor that just acted on the plant and keeps the best one.
+// Unarmed (no gate, or no actor has reached gate.arm_score yet): the learner
+// acts and an actor's score is its episode's length. Armed: a deployed
+// generation's score is min(its VE score, the mean of its real episodes), and
+// a real episode below restore_below x the best score restores the best
+// generation (actor, critics, targets) into learner and plant.
+void Trainer::score_acting_actor(EpisodeRecord& rec) {
+  const bool held = rec.steps >= cfg_.plant.max_steps;
+  held_streak_ = held ? held_streak_ + 1 : 0;
+  agent_.set_lr_scale(holding() ? static_cast<float>(cfg_.budget.hold_lr_fraction) : 1.0f);
+  if (!gate_armed_) {
+    if (rec.steps >= best_score_) {
+      best_score_ = rec.steps;
+      best_.actor.assign(acting_.params(), acting_.params() + acting_.param_count());
+      if (ve_) best_.ve.assign(ve()->net().params(), ve()->net().params() + ve()->net().param_count());
+      best_weights_ = deployed_weights_;
+    }
+    if (variant_.gate && rec.steps >= cfg_.gate.arm_score) {
+      // This actor becomes the first deployed generation; from now on only a
+      // VE-validated learner replaces it.
+      gate_armed_ = true;
+      generation_ = best_generation_ = 1;
+      deployed_ve_score_ = rec.steps;
+      gen_real_sum_ = rec.steps;
+      gen_real_count_ = 1;
+      best_score_ = rec.steps;
+      best_weights_ = deployed_weights_;
+      best_.actor = deployed_weights_.actor;
+    }
+    return;
+  }
+  gen_real_sum_ += rec.steps;
+  ++gen_real_count_;
+  const double score = std::min(deployed_ve_score_, gen_real_sum_ / gen_real_count_);
+  if (generation_ == best_generation_ || score >= best_score_) {
+    best_score_ = score;
+    best_generation_ = generation_;
+    best_weights_ = deployed_weights_;
+    best_.actor = deployed_weights_.actor;
+    if (ve_) best_.ve.assign(ve()->net().params(), ve()->net().params() + ve()->net().param_count());
+  }
+  if (best_generation_ != generation_ && rec.steps < cfg_.gate.restore_below * best_score_) {
+    agent_.set_weights(best_weights_);
+    deployed_weights_ = best_weights_;
+    std::copy(best_weights_.actor.begin(), best_weights_.actor.end(), acting_.params());
+    generation_ = best_generation_;
+    gen_real_sum_ = best_score_;
+    gen_real_count_ = 1;
+    deployed_ve_score_ = best_score_;
+    rec.restored_best = true;
+    ++restores_;
+  }
+}
+
+// After the updates: the learner replaces the deployed actor only if its VE
+// score is at least the deployed actor's on the same episodes, in every
+// ensemble member (each member plays both actors' episodes; the first member
+// where the learner scores lower refuses it, and the rest are not played).
+// The recorded scores are the minima over the members played.
+void Trainer::gate_after_updates(EpisodeRecord& rec) {
+  if (!gate_armed_) return;
+  const std::uint64_t seed = gate_rng_();
+  bool passed = true;
+  for (int m = 0; m < ve_->size() && passed; ++m) {
+    const double learner = ve_score(agent_.actor(), seed, m), deployed = ve_score(acting_, seed, m);
+    rec.gate_learner = m == 0 ? learner : std::min(rec.gate_learner, learner);
+    rec.gate_deployed = m == 0 ? deployed : std::min(rec.gate_deployed, deployed);
+    passed = learner >= deployed;
+  }
+  if (!passed) return;
+  acting_ = agent_.actor();
+  deployed_weights_ = agent_.weights();
+  deployed_ve_score_ = rec.gate_learner;
+  ++generation_;
+  gen_real_sum_ = 0;
+  gen_real_count_ = 0;
+  rec.deployed_learner = true;
+}
+
+}  // namespace imb::train
