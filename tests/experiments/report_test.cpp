@@ -218,7 +218,7 @@ TEST(Report, WritesTheTablesAndThePlots) {
   EXPECT_NE(md.find("imb report test"), std::string::npos);
   EXPECT_NE(md.find("| imb-s20 | imb | 20 |"), std::string::npos);
 
-  for (const char* png : {"learning_curves.png", "real_steps.png"}) {
+  for (const char* png : {"learning_curves.png", "real_steps.png", "learning_curves_by_variant.png"}) {
     const std::string bytes = slurp(o.out / png);
     ASSERT_GT(bytes.size(), 1000u) << png;
     EXPECT_EQ(bytes.substr(1, 3), "PNG") << png;

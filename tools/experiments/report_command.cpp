@@ -242,7 +242,8 @@ void write_markdown(std::ostream& out, const ReportOptions& o, const std::vector
          "average of 1500 at ~310 real episodes; plain DDPG stays below 1000 after 500 episodes.\n\n";
   out << "Against real steps, each variant's curve ends where its shortest run ends, so every point "
          "averages all of its seeds.\n\n";
-  out << "![learning curves](learning_curves.png)\n\n![against real steps](real_steps.png)\n\n";
+  out << "![learning curves](learning_curves.png)\n\n![one panel per variant](learning_curves_by_variant.png)\n\n"
+         "![against real steps](real_steps.png)\n\n";
   out << "## Runs\n\n| run | variant | seed | real episodes | final avg40 | best avg40 |";
   for (int level : kReachLevels) out << " ep. to " << level << " |";
   out << " sim episodes | wall s |\n|---|---|---|---|---|---|";

@@ -2,6 +2,7 @@
 // data and learning_curves.gp, staged with the report's other files.
 #include "tools/experiments/report_plots.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <map>
 #include <sstream>
@@ -21,7 +22,10 @@ std::string variant_colour(const std::string& v, std::size_t index) {
                                                         {"mb-var", "#2ca02c"}, {"mb-var-seb", "#9467bd"},
                                                         {"imb", "#1f77b4"},    {"imb-gated", "#17becf"},
                                                         {"ddpg-gated", "#000000"}, {"ddpg-matched", "#e377c2"},
-                                                        {"imb-ens", "#8c564b"}, {"imb-gated-early", "#bcbd22"}};
+                                                        {"imb-ens", "#8c564b"}, {"imb-gated-early", "#bcbd22"},
+                                                        {"gated-mbpo", "#8c6d31"}, {"gated-mbpo-nogate", "#843c39"},
+                                                        {"gated-mbpo-norollout", "#637939"},
+                                                        {"gated-mbpo-notd3", "#393b79"}};
   static const char* others[] = {"#7f7f7f", "#393b79", "#637939", "#8c6d31", "#843c39"};
   const auto it = fixed.find(v);
   return it != fixed.end() ? it->second : others[index % 5];
@@ -40,6 +44,38 @@ std::string file_safe(const std::string& s) {
   std::string f;
   for (char c : s) f += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' ? c : '_';
   return f;
+}
+
+std::string seed_file(const VariantStats& v, std::size_t k) {
+  return "curve_seed_" + file_safe(v.variant) + "_" + std::to_string(v.seeds[k]) + ".dat";
+}
+
+// learning_curves_by_variant.png: one panel per variant (its seeds thin, its
+// mean thick, ddpg's mean in grey when it ran, the 1900 level dashed), so
+// that many variants stay readable. Uses the data files the overview wrote.
+void panel_plot(std::ostringstream& gp, const ReportOptions& o, const std::vector<VariantStats>& stats) {
+  const std::size_t cols = std::min<std::size_t>(stats.size(), 4);
+  const std::size_t rows = (stats.size() + cols - 1) / cols;
+  const bool has_ddpg = std::any_of(stats.begin(), stats.end(), [](const VariantStats& v) { return v.variant == "ddpg"; });
+  gp << "\nset terminal pngcairo size " << 330 * cols + 60 << "," << 260 * rows + 60
+     << " noenhanced font 'DejaVu Sans,9'\nset output 'learning_curves_by_variant.png'\n"
+     << "unset label 1\nunset label 2\nunset key\nset xtics 100\nset xlabel 'real episode'\nset ylabel 'last-40 average'\n"
+     << "set arrow 1 from graph 0, first 1900 to graph 1, first 1900 nohead dt 2 lc rgb '#888888'\n"
+     << "set multiplot layout " << rows << "," << cols << " title "
+     << gnuplot::quoted(o.title + (has_ddpg ? " (thin: seeds, thick: mean, grey: ddpg's mean, dashed: 1900)"
+                                            : " (thin: seeds, thick: mean, dashed: 1900)"))
+     << "\n";
+  for (std::size_t i = 0; i < stats.size(); ++i) {
+    const VariantStats& v = stats[i];
+    const std::string colour = variant_colour(v.variant, i);
+    gp << "set title " << gnuplot::quoted(v.variant + " (" + std::to_string(v.seeds.size()) + " seeds)") << "\nplot ";
+    if (has_ddpg) gp << "'curve_episode_ddpg.dat' using 1:2 with lines lw 2 lc rgb '#bbbbbb', ";
+    for (std::size_t k = 0; k < v.per_seed.size(); ++k)
+      gp << gnuplot::quoted(seed_file(v, k)) << " using 1:2 with lines lw 0.7 lc rgb '" << colour << "', ";
+    gp << gnuplot::quoted("curve_episode_" + file_safe(v.variant) + ".dat") << " using 1:2 with lines lw 2.5 lc rgb '"
+       << colour << "'\n";
+  }
+  gp << "unset multiplot\nunset arrow 1\n";
 }
 
 }  // namespace
@@ -69,8 +105,7 @@ void stage_learning_curves(StagedFiles& files, const fs::path& dir, const Report
       gp << (i ? ", \\\n     " : "");
       if (by_episode)
         for (std::size_t k = 0; k < stats[i].per_seed.size(); ++k) {
-          const std::string seed_data = "curve_seed_" + file_safe(stats[i].variant) + "_" +
-                                        std::to_string(stats[i].seeds[k]) + ".dat";
+          const std::string seed_data = seed_file(stats[i], k);
           files.write(seed_data, curve_data(stats[i].per_seed[k]));
           gp << gnuplot::quoted(seed_data) << " using 1:2 with lines lw 0.6 lc rgb '" << colour
              << "' notitle, ";
@@ -81,6 +116,7 @@ void stage_learning_curves(StagedFiles& files, const fs::path& dir, const Report
     }
     gp << "\nset format x '%g'\n";
   }
+  panel_plot(gp, o, stats);
   files.write("learning_curves.gp", gp.str());
 }
 

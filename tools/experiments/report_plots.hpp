@@ -2,7 +2,7 @@
 // `imb report`'s learning curves (Fig. 8 style): curve_*.dat per variant and
 // axis (and per seed against episodes) and learning_curves.gp, all with names
 // relative to the output folder, so `gnuplot learning_curves.gp` run there
-// re-renders learning_curves.png and real_steps.png.
+// re-renders learning_curves.png, real_steps.png and learning_curves_by_variant.png.
 #include <filesystem>
 #include <vector>
 
