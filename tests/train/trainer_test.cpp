@@ -205,6 +205,38 @@ TEST(Gate, OnlyValidatedLearnersReplaceTheDeployedActor) {
   EXPECT_GT(refusals, 0) << "test setup: every learner passed, the gate was never tested";
 }
 
+// With reward shaping the gate compares shaped returns, not lengths: a real
+// episode's score is below its length, and the VE scores (means of
+// gate.episodes returns) are no longer multiples of 1 / gate.episodes.
+// Without shaping both are the lengths, so the control run must show none.
+TEST(Gate, ComparesTheShapedReturnWhenTheRewardIsShaped) {
+  for (const double weight : {0.0, 1.0}) {
+    TrainConfig c = sim_heavy("ddpg-gated");
+    c.episodes = 30;
+    c.gate.episodes = 2;
+    c.gate.horizon = 60;
+    c.gate.arm_score = 12;
+    c.final_eval.episodes = 0;
+    c.reward.theta_weight = weight;
+    Trainer t(c);
+    int fractional_ve_scores = 0, scored = 0;
+    t.run([&](const EpisodeRecord& r) {
+      if (!r.real) return;
+      if (weight == 0) {
+        EXPECT_EQ(r.score, r.steps) << "episode " << r.episode;
+      } else {
+        EXPECT_LT(r.score, r.steps) << "episode " << r.episode;
+      }
+      if (std::isnan(r.gate_learner)) return;
+      ++scored;
+      const double units = r.gate_learner * c.gate.episodes;
+      fractional_ve_scores += units != std::round(units);
+    });
+    ASSERT_GT(scored, 0) << "test setup: the gate never validated a learner";
+    EXPECT_EQ(fractional_ve_scores, weight == 0 ? 0 : scored);
+  }
+}
+
 // best.imb is an actor that acted on the plant: its snapshot equals the
 // actor of some real episode, never the learner after untested updates.
 TEST(Gate, BestIsAnActorThatActedOnThePlant) {

@@ -131,10 +131,13 @@ Snapshot Trainer::snapshot() const {
   return s;
 }
 
-double Trainer::reward_of(const plant::CartPoleState& s2) const {
+// The per-step reward before reward_scale: exactly 1 without reward shaping.
+double Trainer::step_score(const plant::CartPoleState& s2) const {
   const double th = s2.theta / cfg_.plant.theta_limit, x = s2.x / cfg_.plant.x_limit;
-  return (1.0 - cfg_.reward.theta_weight * th * th - cfg_.reward.x_weight * x * x) * cfg_.reward_scale;
+  return 1.0 - cfg_.reward.theta_weight * th * th - cfg_.reward.x_weight * x * x;
 }
+
+double Trainer::reward_of(const plant::CartPoleState& s2) const { return step_score(s2) * cfg_.reward_scale; }
 
 int Trainer::update_budget(int steps, bool real) const {
   if (!variant_.per_real_step) {
@@ -282,6 +285,7 @@ EpisodeRecord Trainer::play_real_episode() {
     ++rec.steps;
     ++real_steps_;
     rec.reward += r.reward;
+    rec.score += step_score(s2);
     s = s2;
     if (r.terminated || r.truncated) break;
   }

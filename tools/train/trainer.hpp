@@ -45,6 +45,8 @@ struct EpisodeRecord {
   int real_index = 0;  // real episodes so far, this one included
   int steps = 0;
   double reward = 0;
+  // Real episodes: the sum of step_score, what the gate compares (= steps without reward shaping).
+  double score = 0;
   double avg40_real = 0;
   double sr = 0;
   PtMode pt_mode = PtMode::off;
@@ -127,6 +129,7 @@ class Trainer {
   EpisodeRecord play_real_episode();
   EpisodeRecord play_sim_episode();
   double reward_of(const plant::CartPoleState& s2) const;
+  double step_score(const plant::CartPoleState& s2) const;
   int update_budget(int steps, bool real) const;
   void train_agent(int updates);
   void branch_rollouts(int real_steps);

@@ -8,9 +8,11 @@
 
 namespace imb::train {
 
-// Mean length of gate.episodes VE episodes of `actor` in ensemble member
-// `member`, with the training noise, from the plant's reset distribution; the
-// seed fixes starts and noise so that two actors are compared on the same episodes.
+// Mean score (step_score summed: the length without reward shaping) of
+// gate.episodes VE episodes of `actor` in ensemble member `member`, with the
+// training noise, from the plant's reset distribution; the seed fixes starts
+// and noise so that two actors are compared on the same episodes. A
+// non-finite prediction ends the episode and scores as a step at the limits.
 double Trainer::ve_score(const Mlp& actor, std::uint64_t seed, int member) const {
   const VirtualEnv& ve = ve_->member(member);
   std::mt19937_64 rng(seed);
@@ -27,23 +29,29 @@ double Trainer::ve_score(const Mlp& actor, std::uint64_t seed, int member) const
     s.theta_dot = u(rng);
     noise.reset();
     int steps = 0;
+    double score = 0;
     while (steps < horizon) {
       normalise(s, obs_n);
       float a = 0;
       actor.forward_one(obs_n, &a);
       const plant::CartPoleState s2 = ve.predict(s, plant::clamp_action(a + noise.sample(rng)));
       ++steps;
-      if (!finite_state(s2) || plant::cartpole_out_of_bounds(cfg_.plant, s2)) break;
+      if (!finite_state(s2)) {
+        score += 1.0 - cfg_.reward.theta_weight - cfg_.reward.x_weight;
+        break;
+      }
+      score += step_score(s2);
+      if (plant::cartpole_out_of_bounds(cfg_.plant, s2)) break;
       s = s2;
     }
-    total += steps;
+    total += score;
   }
   return total / cfg_.gate.episodes;
 }
 
 // Scores the actor that just acted on the plant and keeps the best one.
 // Unarmed (no gate, or no actor has reached gate.arm_score yet): the learner
-// acts and an actor's score is its episode's length. Armed: a deployed
+// acts and an actor's score is its episode's score (EpisodeRecord::score). Armed: a deployed
 // generation's score is min(its VE score, the mean of its real episodes), and
 // a real episode below restore_below x the best score restores the best
 // generation (actor, critics, targets) into learner and plant.
@@ -52,8 +60,8 @@ void Trainer::score_acting_actor(EpisodeRecord& rec) {
   held_streak_ = held ? held_streak_ + 1 : 0;
   agent_.set_lr_scale(holding() ? static_cast<float>(cfg_.budget.hold_lr_fraction) : 1.0f);
   if (!gate_armed_) {
-    if (rec.steps >= best_score_) {
-      best_score_ = rec.steps;
+    if (rec.score >= best_score_) {
+      best_score_ = rec.score;
       best_.actor.assign(acting_.params(), acting_.params() + acting_.param_count());
       if (ve_) best_.ve.assign(ve()->net().params(), ve()->net().params() + ve()->net().param_count());
       best_weights_ = deployed_weights_;
@@ -63,16 +71,16 @@ void Trainer::score_acting_actor(EpisodeRecord& rec) {
       // VE-validated learner replaces it.
       gate_armed_ = true;
       generation_ = best_generation_ = 1;
-      deployed_ve_score_ = rec.steps;
-      gen_real_sum_ = rec.steps;
+      deployed_ve_score_ = rec.score;
+      gen_real_sum_ = rec.score;
       gen_real_count_ = 1;
-      best_score_ = rec.steps;
+      best_score_ = rec.score;
       best_weights_ = deployed_weights_;
       best_.actor = deployed_weights_.actor;
     }
     return;
   }
-  gen_real_sum_ += rec.steps;
+  gen_real_sum_ += rec.score;
   ++gen_real_count_;
   const double score = std::min(deployed_ve_score_, gen_real_sum_ / gen_real_count_);
   if (generation_ == best_generation_ || score >= best_score_) {
@@ -82,7 +90,7 @@ void Trainer::score_acting_actor(EpisodeRecord& rec) {
     best_.actor = deployed_weights_.actor;
     if (ve_) best_.ve.assign(ve()->net().params(), ve()->net().params() + ve()->net().param_count());
   }
-  if (best_generation_ != generation_ && rec.steps < cfg_.gate.restore_below * best_score_) {
+  if (best_generation_ != generation_ && rec.score < cfg_.gate.restore_below * best_score_) {
     agent_.set_weights(best_weights_);
     deployed_weights_ = best_weights_;
     std::copy(best_weights_.actor.begin(), best_weights_.actor.end(), acting_.params());
