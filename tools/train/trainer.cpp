@@ -292,6 +292,8 @@ EpisodeRecord Trainer::play_real_episode() {
   ++real_episodes_;
   last40_.push_back(rec.steps);
   if (last40_.size() > 40) last40_.pop_front();
+  held_streak_ = rec.steps >= cfg_.plant.max_steps ? held_streak_ + 1 : 0;
+  agent_.set_lr_scale(holding() ? static_cast<float>(cfg_.budget.hold_lr_fraction) : 1.0f);
   score_acting_actor(rec);
   if (ve_ && static_cast<int>(real_buf_.size()) >= cfg_.ve_batch + rec.steps) {
     Batch heldout;

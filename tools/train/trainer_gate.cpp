@@ -56,9 +56,6 @@ double Trainer::ve_score(const Mlp& actor, std::uint64_t seed, int member) const
 // a real episode below restore_below x the best score restores the best
 // generation (actor, critics, targets) into learner and plant.
 void Trainer::score_acting_actor(EpisodeRecord& rec) {
-  const bool held = rec.steps >= cfg_.plant.max_steps;
-  held_streak_ = held ? held_streak_ + 1 : 0;
-  agent_.set_lr_scale(holding() ? static_cast<float>(cfg_.budget.hold_lr_fraction) : 1.0f);
   if (!gate_armed_) {
     if (rec.score >= best_score_) {
       best_score_ = rec.score;
