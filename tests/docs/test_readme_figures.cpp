@@ -10,7 +10,8 @@
 //    lengths, rows are sweep variants, cells survival percentages;
 //  - the training tables (first header cell "variant", or "variant
 //    (`training/DIR/report.csv`)" for another report): rows are variants of
-//    bench/results/training/report.csv (or the named one), columns say which
+//    bench/results/training/report.csv (or the named one; a row's first cell
+//    "NAME, ... (`training/DIR/report.csv`)" names its own), columns say which
 //    statistic;
 //  - the embedded-cost table (first header cell names `embedded-cost.csv`):
 //    each row names its metric in backticks, each image column its CPU
@@ -261,7 +262,8 @@ std::optional<TrainingColumn> training_column(const std::string& header) {
     return TrainingColumn{"", "reach" + m[1].str() + "_seeds"};
   if (header.find("301–500, worst seed") != std::string::npos) return TrainingColumn{"avg40_301_500_min", ""};
   if (header.find("301–500") != std::string::npos) return TrainingColumn{"avg40_301_500_mean", ""};
-  if (header.find("test: worst |θ|") != std::string::npos) return TrainingColumn{"eval_worst_abs_theta", ""};
+  if (header.find("test: largest pole angle") != std::string::npos) return TrainingColumn{"eval_worst_abs_theta", ""};
+  if (header.find("test: RMS pole angle") != std::string::npos) return TrainingColumn{"eval_rms_theta_mean", ""};
   if (header.find("test: seeds all balanced") != std::string::npos)
     return TrainingColumn{"", "eval_all_balanced_seeds", false, "eval_seeds"};
   return std::nullopt;
@@ -300,16 +302,26 @@ std::optional<std::string> training_report_of(const std::string& first_header_ce
   return std::nullopt;
 }
 
+// A row's variant and report: "NAME" from the table's report, or "NAME,
+// what was set (`training/DIR/report.csv`)" from the report it names.
+std::pair<std::string, std::string> training_row_of(const std::string& first_cell, const std::string& table_report) {
+  static const std::regex named(R"(^([a-z0-9-]+)\b.*\(`(training/[a-z0-9_-]+/report\.csv)`\)$)");
+  std::smatch m;
+  if (std::regex_match(first_cell, m, named)) return {m[1].str(), m[2].str()};
+  return {first_cell, table_report};
+}
+
 TEST_F(ReadmeFigures, TrainingTableIsTheCommittedReportCsv) {
   int checked = 0;
   for (const Table& t : tables) {
     const auto source = t.header.empty() ? std::nullopt : training_report_of(t.header.front());
     if (!source) continue;
-    const std::vector<CsvRow> report = read_csv(results + "/" + *source);
-    ASSERT_FALSE(report.empty()) << *source << " is missing or empty";
     for (const auto& row : t.rows) {
-      const CsvRow* r = find_row(report, {{"variant", row.front()}});
-      ASSERT_NE(r, nullptr) << row.front() << " is not in " << *source;
+      const auto [variant, row_source] = training_row_of(row.front(), *source);
+      const std::vector<CsvRow> report = read_csv(results + "/" + row_source);
+      ASSERT_FALSE(report.empty()) << row_source << " is missing or empty";
+      const CsvRow* r = find_row(report, {{"variant", variant}});
+      ASSERT_NE(r, nullptr) << variant << " is not in " << row_source;
       for (std::size_t i = 1; i < t.header.size() && i < row.size(); ++i) {
         const auto column = training_column(t.header[i]);
         ASSERT_TRUE(column) << "a training column the test cannot map: " << t.header[i];
