@@ -57,13 +57,13 @@ void panel_plot(std::ostringstream& gp, const ReportOptions& o, const std::vecto
   const std::size_t cols = std::min<std::size_t>(stats.size(), 4);
   const std::size_t rows = (stats.size() + cols - 1) / cols;
   const bool has_ddpg = std::any_of(stats.begin(), stats.end(), [](const VariantStats& v) { return v.variant == "ddpg"; });
-  gp << "\nset terminal pngcairo size " << 330 * cols + 60 << "," << 260 * rows + 60
+  gp << "\nset terminal pngcairo size " << 330 * cols + 60 << "," << 260 * rows + 80
      << " noenhanced font 'DejaVu Sans,9'\nset output 'learning_curves_by_variant.png'\n"
      << "unset label 1\nunset label 2\nunset key\nset xtics 100\nset xlabel 'real episode'\nset ylabel 'last-40 average'\n"
      << "set arrow 1 from graph 0, first 1900 to graph 1, first 1900 nohead dt 2 lc rgb '#888888'\n"
-     << "set multiplot layout " << rows << "," << cols << " title "
-     << gnuplot::quoted(o.title + (has_ddpg ? " (thin: seeds, thick: mean, grey: ddpg's mean, dashed: 1900)"
-                                            : " (thin: seeds, thick: mean, dashed: 1900)"))
+     << "set multiplot layout " << rows << "," << cols << " title " << gnuplot::quoted(o.title) << ".\"\\n\"."
+     << gnuplot::quoted(has_ddpg ? "thin: seeds, thick: mean, grey: ddpg's mean, dashed: 1900"
+                                 : "thin: seeds, thick: mean, dashed: 1900")
      << "\n";
   for (std::size_t i = 0; i < stats.size(); ++i) {
     const VariantStats& v = stats[i];

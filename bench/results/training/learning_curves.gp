@@ -49,7 +49,7 @@ plot 'curve_steps_ddpg.dat' using 1:($2-$3):($2+$3) with filledcurves lc rgb '#d
      'curve_steps_imb-gated-early.dat' using 1:($2-$3):($2+$3) with filledcurves lc rgb '#bcbd22' notitle, '' using 1:2 with lines lw 2 lc rgb '#bcbd22' title 'imb-gated-early (6 seeds)'
 set format x '%g'
 
-set terminal pngcairo size 1380,1100 noenhanced font 'DejaVu Sans,9'
+set terminal pngcairo size 1380,1120 noenhanced font 'DejaVu Sans,9'
 set output 'learning_curves_by_variant.png'
 unset label 1
 unset label 2
@@ -58,7 +58,7 @@ set xtics 100
 set xlabel 'real episode'
 set ylabel 'last-40 average'
 set arrow 1 from graph 0, first 1900 to graph 1, first 1900 nohead dt 2 lc rgb '#888888'
-set multiplot layout 4,4 title 'The protocol: cart-pole, 14 variants x seeds 10-60 x 500 real episodes (84 runs) (thin: seeds, thick: mean, grey: ddpg''s mean, dashed: 1900)'
+set multiplot layout 4,4 title 'The protocol: cart-pole, 14 variants x seeds 10-60 x 500 real episodes (84 runs)'."\n".'thin: seeds, thick: mean, grey: ddpg''s mean, dashed: 1900'
 set title 'ddpg (6 seeds)'
 plot 'curve_episode_ddpg.dat' using 1:2 with lines lw 2 lc rgb '#bbbbbb', 'curve_seed_ddpg_10.dat' using 1:2 with lines lw 0.7 lc rgb '#d62728', 'curve_seed_ddpg_20.dat' using 1:2 with lines lw 0.7 lc rgb '#d62728', 'curve_seed_ddpg_30.dat' using 1:2 with lines lw 0.7 lc rgb '#d62728', 'curve_seed_ddpg_40.dat' using 1:2 with lines lw 0.7 lc rgb '#d62728', 'curve_seed_ddpg_50.dat' using 1:2 with lines lw 0.7 lc rgb '#d62728', 'curve_seed_ddpg_60.dat' using 1:2 with lines lw 0.7 lc rgb '#d62728', 'curve_episode_ddpg.dat' using 1:2 with lines lw 2.5 lc rgb '#d62728'
 set title 'mb-const (6 seeds)'
