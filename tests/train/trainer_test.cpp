@@ -175,17 +175,22 @@ TEST(Trainer, ShortRunsClearlyBeatARandomPolicyOnEverySeed) {
 
 namespace {
 
-// The gate as documented: before it arms, the learner acts; once armed, the
-// generation that acts on the plant changes only when a learner scored at
-// least the deployed actor's VE score, or when a collapse restored the best.
-TEST(Gate, OnlyValidatedLearnersReplaceTheDeployedActor) {
+// A gated run whose gate arms early and validates on short VE episodes.
+TrainConfig small_gated_run(int episodes) {
   TrainConfig c = sim_heavy("ddpg-gated");
-  c.episodes = 40;
+  c.episodes = episodes;
   c.gate.episodes = 2;
   c.gate.horizon = 60;
   c.gate.arm_score = 12;
   c.final_eval.episodes = 0;
-  Trainer t(c);
+  return c;
+}
+
+// The gate as documented: before it arms, the learner acts; once armed, the
+// generation that acts on the plant changes only when a learner scored at
+// least the deployed actor's VE score, or when a collapse restored the best.
+TEST(Gate, OnlyValidatedLearnersReplaceTheDeployedActor) {
+  Trainer t(small_gated_run(40));
   std::vector<EpisodeRecord> rows;
   t.run([&](const EpisodeRecord& r) { rows.push_back(r); });
   ASSERT_TRUE(t.gate_armed()) << "test setup: the gate never armed";
@@ -211,12 +216,7 @@ TEST(Gate, OnlyValidatedLearnersReplaceTheDeployedActor) {
 // Without shaping both are the lengths, so the control run must show none.
 TEST(Gate, ComparesTheShapedReturnWhenTheRewardIsShaped) {
   for (const double weight : {0.0, 1.0}) {
-    TrainConfig c = sim_heavy("ddpg-gated");
-    c.episodes = 30;
-    c.gate.episodes = 2;
-    c.gate.horizon = 60;
-    c.gate.arm_score = 12;
-    c.final_eval.episodes = 0;
+    TrainConfig c = small_gated_run(30);
     c.reward.theta_weight = weight;
     Trainer t(c);
     int fractional_ve_scores = 0, scored = 0;
