@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job, end to end on sensible defaults:
 #   1. set up and build `imb` (host preset),
-#   2. train the default variant (ddpg-gated: DDPG whose plant only ever runs
-#      an actor validated in the virtual environment) on the paper's cart-pole
+#   2. train the default variant (imb-gated-early: IMB-DDPG whose plant only ever
+#      runs an actor validated in the virtual environment, with a reward that asks
+#      for an upright pole, reward.theta_weight = 1) on the paper's cart-pole
 #      (seed 10, 150 real episodes); `imb train` tests best.imb and final.imb
 #      on the plant (100 noise-free episodes) and keeps the one that passed as
 #      deployed.imb, or exits non-zero when none did; meanwhile the firmware
@@ -26,7 +27,8 @@
 # Options (environment variables):
 #   IMB_OUT=DIR            results (default runs/main)
 #   IMB_BLOB=FILE          your own float blob: skips training (step 2)
-#   IMB_EPISODES=N         real training episodes (default 150); IMB_VARIANT=NAME (default ddpg-gated)
+#   IMB_EPISODES=N         real training episodes (default 150); IMB_VARIANT=NAME (default imb-gated-early)
+#   IMB_THETA_WEIGHT=W     reward.theta_weight (default 1; 0 = the paper's +1 per step)
 #   IMB_TARGET=BOARD       mps2-an386 (Cortex-M4F, float; default) or mps2-an385 (Cortex-M3, Fixed16)
 #   IMB_SCENARIO=FILE      the host-in-the-loop fault scenario (default hil_default.toml)
 #   IMB_HIL_EPISODES=N     host-in-the-loop episodes per scenario (default 5; 2000 steps each)
@@ -42,7 +44,8 @@ cmake --build --preset host --target imb  # all the job runs; the tests are scri
 imb=build/host/bin/imb
 out=${IMB_OUT:-runs/main}
 episodes=${IMB_EPISODES:-150}
-variant=${IMB_VARIANT:-ddpg-gated}
+variant=${IMB_VARIANT:-imb-gated-early}
+theta_weight=${IMB_THETA_WEIGHT:-1}
 target=${IMB_TARGET:-mps2-an386}
 scenario=${IMB_SCENARIO:-targets/fault_host/scenarios/hil_default.toml}
 hil_episodes=${IMB_HIL_EPISODES:-5}
@@ -65,8 +68,9 @@ if [ -n "${IMB_BLOB:-}" ]; then
   mkdir -p "$out/train"
   cp "$IMB_BLOB" "$out/train/deployed.imb"
 else
-  step "train: $variant, seed 10, $episodes real episodes -> $out/train (the firmware builds meanwhile)"
-  if ! "$imb" train --variant "$variant" --seed 10 --episodes "$episodes" --out "$out/train" --require-pass; then
+  step "train: $variant, reward.theta_weight=$theta_weight, seed 10, $episodes real episodes -> $out/train (the firmware builds meanwhile)"
+  if ! "$imb" train --variant "$variant" --seed 10 --episodes "$episodes" --set "reward.theta_weight=$theta_weight" \
+      --out "$out/train" --require-pass; then
     cat >&2 <<FAILED
 
 FAILED: training finished, but no exported blob balanced every one of the
