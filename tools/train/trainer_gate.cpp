@@ -37,7 +37,7 @@ double Trainer::ve_score(const Mlp& actor, std::uint64_t seed, int member) const
       const plant::CartPoleState s2 = ve.predict(s, plant::clamp_action(a + noise.sample(rng)));
       ++steps;
       if (!finite_state(s2)) {
-        score += 1.0 - cfg_.reward.theta_weight - cfg_.reward.x_weight;
+        score += step_score({cfg_.plant.x_limit, 0, cfg_.plant.theta_limit, 0});
         break;
       }
       score += step_score(s2);
