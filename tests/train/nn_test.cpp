@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "tools/train/adam.hpp"
 #include "tools/train/ddpg.hpp"
@@ -93,6 +94,25 @@ TEST(Adam, TwoStepsMatchHandComputation) {
     EXPECT_NEAR(p[i], p1 - 0.1 * mh / (std::sqrt(vh) + 1e-8), 1e-5) << i;
   }
   EXPECT_EQ(opt.steps(), 2);
+}
+
+// The packed (SIMD) update must give the scalar loop's bits: a 37-parameter
+// Adam (packed body + scalar tail) against 37 one-parameter Adams (tail only).
+TEST(Adam, PackedStepIsTheScalarStepBitForBit) {
+  constexpr int kN = 37;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<float> u(-3.0f, 3.0f);
+  float packed[kN], scalar[kN];
+  for (int i = 0; i < kN; ++i) packed[i] = scalar[i] = u(rng);
+  Adam whole(kN, AdamParams{});
+  std::vector<Adam> single(kN, Adam(1, AdamParams{}));
+  for (int step = 0; step < 5; ++step) {
+    float g[kN];
+    for (float& gi : g) gi = u(rng) * (step == 2 ? 1e-6f : 1.0f);
+    whole.step(packed, g);
+    for (int i = 0; i < kN; ++i) single[i].step(&scalar[i], &g[i]);
+    for (int i = 0; i < kN; ++i) ASSERT_EQ(packed[i], scalar[i]) << "step " << step << " element " << i;
+  }
 }
 
 TEST(SoftUpdate, IsPolyakAveraging) {

@@ -246,9 +246,11 @@ void write_markdown(std::ostream& out, const ReportOptions& o, const std::vector
          "![against real steps](real_steps.png)\n\n";
   out << "## Runs\n\n| run | variant | seed | real episodes | final avg40 | best avg40 |";
   for (int level : kReachLevels) out << " ep. to " << level << " |";
-  out << " sim episodes | wall s |\n|---|---|---|---|---|---|";
+  out << " sim episodes | wall s | CPU s |\n|---|---|---|---|---|---|";
   for (std::size_t i = 0; i < kReachLevels.size(); ++i) out << "---|";
-  out << "---|---|\n";
+  out << "---|---|---|\n";
+  double cpu_total = 0;
+  int cpu_runs = 0;
   for (const RunFolder& r : runs) {
     const auto reals = real_rows(r);
     out << "| " << r.dir.filename().string() << " | " << r.summary.variant << " | " << r.summary.seed
@@ -258,8 +260,13 @@ void write_markdown(std::ostream& out, const ReportOptions& o, const std::vector
       const ReachPoint p = first_reach(r.episodes, level);
       out << ' ' << (p.episode ? std::to_string(*p.episode) : "—") << " |";
     }
-    out << ' ' << r.summary.sim_episodes << " | " << fmt("%.1f", r.summary.wall_s) << " |\n";
+    out << ' ' << r.summary.sim_episodes << " | " << fmt("%.1f", r.summary.wall_s) << " | "
+        << (r.summary.cpu_s ? fmt("%.1f", *r.summary.cpu_s) : "—") << " |\n";
+    if (r.summary.cpu_s) cpu_total += *r.summary.cpu_s, ++cpu_runs;
   }
+  if (cpu_runs > 0)
+    out << "\nCPU time of the " << cpu_runs << " runs that record it: " << fmt("%.2f", cpu_total / 3600)
+        << " h, i.e. at least " << fmt("%.2f", cpu_total / 7200) << " h of wall time on 2 cores.\n";
   out << "\nProduced by `" << o.command << "` at commit `" << build_commit() << "` on " << cpu_model()
       << ".\n";
 }

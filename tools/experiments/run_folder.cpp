@@ -155,6 +155,8 @@ RunSummary read_summary_json(const fs::path& file) {
     s.real_steps_total = field(k::kRealStepsTotal).get<std::int64_t>();
     s.sim_episodes = field(k::kSimEpisodes).get<int>();
     s.wall_s = number_or_nan(field(k::kWallS));
+    key = k::kCpuS;
+    if (j.contains(key)) s.cpu_s = number_or_nan(j.at(key));
     s.steps_per_s = number_or_nan(field(k::kStepsPerS));
     s.config_file = field(k::kConfigFile).get<std::string>();
     const nlohmann::json& reach = field(k::kReach);

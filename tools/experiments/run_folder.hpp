@@ -55,6 +55,7 @@ struct RunSummary {
   std::int64_t real_steps_total = 0;
   int sim_episodes = 0;
   double wall_s = 0;
+  std::optional<double> cpu_s;  // absent in runs made before it was recorded
   double steps_per_s = 0;
   std::string config_file;
   std::map<int, ReachPoint> reach;  // keyed by level, for every kReachLevels entry

@@ -6,6 +6,9 @@
 #include <cmath>
 #include <cstddef>
 #include <vector>
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 namespace imb::train {
 
@@ -27,15 +30,11 @@ class Adam {
     const float c1 = 1.0f - static_cast<float>(beta1_t_);
     const float c2 = 1.0f - static_cast<float>(beta2_t_);
     const auto n = static_cast<Eigen::Index>(m_.size());
-    Eigen::Map<Eigen::ArrayXf> p(params, n), m(m_.data(), n), v(v_.data(), n);
+    Eigen::Map<Eigen::ArrayXf> m(m_.data(), n), v(v_.data(), n);
     Eigen::Map<const Eigen::ArrayXf> g(grads, n);
     m = p_.beta1 * m + (1.0f - p_.beta1) * g;
     v = p_.beta2 * v + (1.0f - p_.beta2) * g.square();
-    // std::sqrt, not Eigen's packet sqrt: under EIGEN_FAST_MATH that is
-    // rsqrtps plus one Newton step, whose result differs between CPU vendors
-    // (and emulators), which made training runs CPU-dependent.
-    const float step = p_.lr / c1;
-    for (Eigen::Index i = 0; i < n; ++i) p[i] -= step * m[i] / (std::sqrt(v[i] / c2) + p_.eps);
+    apply(params, p_.lr / c1, c2, n);
   }
 
   long steps() const { return t_; }
@@ -43,6 +42,33 @@ class Adam {
   void set_lr(float lr) { p_.lr = lr; }
 
  private:
+  // p <- p - step * m / (sqrt(v / c2) + eps), elementwise. Only correctly
+  // rounded operations (div, sqrt, add, mul, sub), so the packed and the scalar
+  // loop give the same bits on every CPU. Not Eigen's packet sqrt: under
+  // EIGEN_FAST_MATH that is rsqrtps plus a Newton step, whose result differs
+  // between CPU vendors (and emulators), which made training CPU-dependent.
+  void apply(float* params, float step, float c2, Eigen::Index n) const {
+    const float* m = m_.data();
+    const float* v = v_.data();
+    Eigen::Index i = 0;
+#if defined(__AVX__)
+    const __m256 step8 = _mm256_set1_ps(step), c2_8 = _mm256_set1_ps(c2), eps8 = _mm256_set1_ps(p_.eps);
+    for (; i + 8 <= n; i += 8) {
+      const __m256 denom = _mm256_add_ps(_mm256_sqrt_ps(_mm256_div_ps(_mm256_loadu_ps(v + i), c2_8)), eps8);
+      const __m256 delta = _mm256_div_ps(_mm256_mul_ps(step8, _mm256_loadu_ps(m + i)), denom);
+      _mm256_storeu_ps(params + i, _mm256_sub_ps(_mm256_loadu_ps(params + i), delta));
+    }
+#elif defined(__SSE2__)
+    const __m128 step4 = _mm_set1_ps(step), c2_4 = _mm_set1_ps(c2), eps4 = _mm_set1_ps(p_.eps);
+    for (; i + 4 <= n; i += 4) {
+      const __m128 denom = _mm_add_ps(_mm_sqrt_ps(_mm_div_ps(_mm_loadu_ps(v + i), c2_4)), eps4);
+      const __m128 delta = _mm_div_ps(_mm_mul_ps(step4, _mm_loadu_ps(m + i)), denom);
+      _mm_storeu_ps(params + i, _mm_sub_ps(_mm_loadu_ps(params + i), delta));
+    }
+#endif
+    for (; i < n; ++i) params[i] -= step * m[i] / (std::sqrt(v[i] / c2) + p_.eps);
+  }
+
   AdamParams p_;
   std::vector<float, Eigen::aligned_allocator<float>> m_, v_;  // see mlp.hpp: alignment
   long t_ = 0;

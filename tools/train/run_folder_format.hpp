@@ -47,6 +47,7 @@ inline constexpr const char kRealStepsTotal[] = "real_steps_total";
 inline constexpr const char kSimEpisodes[] = "sim_episodes";
 inline constexpr const char kUpdates[] = "updates";
 inline constexpr const char kWallS[] = "wall_s";
+inline constexpr const char kCpuS[] = "cpu_s";    // CPU seconds of the whole `imb train` process
 inline constexpr const char kStepsPerS[] = "steps_per_s";
 inline constexpr const char kConfigFile[] = "config_file";
 inline constexpr const char kCommit[] = "commit";

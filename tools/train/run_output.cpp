@@ -88,7 +88,7 @@ nlohmann::ordered_json calibration_json(const std::optional<VeCalibration>& c) {
 }
 }  // namespace
 
-std::string summary_json(const Trainer& t, const std::vector<EpisodeRecord>& rows, double wall_s,
+std::string summary_json(const Trainer& t, const std::vector<EpisodeRecord>& rows, double wall_s, double cpu_s,
                          const std::string& config_file, const std::string& commit,
                          const FinalEval& eval, const std::optional<VeCalibration>& calibration) {
   nlohmann::ordered_json j;
@@ -104,6 +104,7 @@ std::string summary_json(const Trainer& t, const std::vector<EpisodeRecord>& row
   j["sim_steps_total"] = t.sim_steps();
   j[summary_key::kUpdates] = t.updates();
   j[summary_key::kWallS] = wall_s;
+  j[summary_key::kCpuS] = cpu_s;
   j[summary_key::kStepsPerS] = wall_s > 0 ? static_cast<double>(t.real_steps() + t.sim_steps()) / wall_s : 0.0;
   j[summary_key::kConfigFile] = config_file;
   j[summary_key::kCommit] = commit;

@@ -44,8 +44,9 @@ class EpisodeCsv {
 std::map<int, ReachPoint> reach_points(const std::vector<EpisodeRecord>& rows);
 
 // calibration: summary.json "ve_calibration" (null without a held-out split).
+// cpu_s: CPU seconds of the process so far (the sweep's budget is CPU, not wall).
 std::string summary_json(const Trainer& t, const std::vector<EpisodeRecord>& rows,
-                         double wall_s, const std::string& config_file, const std::string& commit,
+                         double wall_s, double cpu_s, const std::string& config_file, const std::string& commit,
                          const FinalEval& eval, const std::optional<VeCalibration>& calibration = std::nullopt);
 
 }  // namespace imb::train

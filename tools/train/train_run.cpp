@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <memory>
 
@@ -17,6 +18,9 @@
 namespace imb::train {
 
 namespace {
+
+// User + system time of this process: std::clock is process CPU time on Linux.
+double process_cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 void write_blob(const Trainer& t, const Snapshot& snap, const std::filesystem::path& file) {
   Mlp actor = t.agent().actor();
@@ -147,7 +151,8 @@ TrainingResult run_training(const ResolvedConfig& resolved, const RunOptions& op
   const std::optional<VeCalibration> calibration = trainer.ve_calibration();
   if (calibration && opt.progress) print_calibration(*calibration);
   write_file_atomically(opt.out_dir / kSummaryJson,
-                        summary_json(trainer, rows, cfg.record_wall_time ? wall : 0.0, opt.config_file,
+                        summary_json(trainer, rows, cfg.record_wall_time ? wall : 0.0,
+                                     cfg.record_wall_time ? process_cpu_seconds() : 0.0, opt.config_file,
                                      build_commit(), eval, calibration));
   TrainingResult s;
   s.final_avg40 = trainer.avg40();
