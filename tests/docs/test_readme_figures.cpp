@@ -18,123 +18,11 @@
 //    ("Cortex-M4F", "Cortex-M3") and number type ("float", "Fixed16") in
 //    bench/results/embedded-cost.csv; other columns (the anchors) are text;
 //  - the prose figures matched by the regexes below, recomputed here.
-#include "tests/common/quiet_system_headers.hpp"
+#include "tests/docs/markdown_tables.hpp"
 
 namespace {
 
-const std::string kRoot = IMBRT_SOURCE_DIR;
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(s);
-  while (std::getline(in, cell, sep)) out.push_back(cell);
-  if (!s.empty() && s.back() == sep) out.push_back("");
-  return out;
-}
-
-std::string trim(std::string s) {
-  const auto a = s.find_first_not_of(" \t*");
-  const auto b = s.find_last_not_of(" \t*");
-  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
-}
-
-// A CSV with a header row: rows as column-name -> text.
-using CsvRow = std::map<std::string, std::string>;
-std::vector<CsvRow> read_csv(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::vector<CsvRow> rows;
-  if (!std::getline(in, line)) return rows;
-  const std::vector<std::string> header = split(line, ',');
-  while (std::getline(in, line)) {
-    const std::vector<std::string> cells = split(line, ',');
-    CsvRow r;
-    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) r[header[i]] = cells[i];
-    rows.push_back(r);
-  }
-  return rows;
-}
-
-const CsvRow* find_row(const std::vector<CsvRow>& rows, const std::map<std::string, std::string>& key) {
-  for (const CsvRow& r : rows) {
-    bool all = true;
-    for (const auto& [k, v] : key) all = all && r.count(k) && r.at(k) == v;
-    if (all) return &r;
-  }
-  return nullptr;
-}
-
-// A Markdown table: header cells and body rows (cells trimmed of spaces and **).
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-};
-
-std::vector<std::string> cells_of(const std::string& line) {
-  std::vector<std::string> cells = split(line.substr(1, line.rfind('|') - 1), '|');
-  for (std::string& c : cells) c = trim(c);
-  return cells;
-}
-
-std::vector<Table> tables_of(const std::string& markdown) {
-  std::vector<Table> tables;
-  std::istringstream in(markdown);
-  std::vector<std::string> block;
-  auto flush = [&] {
-    if (block.size() >= 3 && block[1].find("---") != std::string::npos) {
-      Table t;
-      t.header = cells_of(block[0]);
-      for (std::size_t i = 2; i < block.size(); ++i) t.rows.push_back(cells_of(block[i]));
-      tables.push_back(t);
-    }
-    block.clear();
-  };
-  for (std::string line; std::getline(in, line);) {
-    const std::string t = trim(line);
-    if (!t.empty() && t.front() == '|') block.push_back(t);
-    else flush();
-  }
-  flush();
-  return tables;
-}
-
-// "98 %" -> 98, "1,234" -> 1234; the decimals written, so the comparison
-// rounds the source the same way.
-struct Figure {
-  double value = 0;
-  int decimals = 0;
-};
-std::optional<Figure> number_in(const std::string& text) {
-  static const std::regex number("(-?[0-9][0-9,]*)(?:\\.([0-9]+))?");
-  std::smatch m;
-  if (!std::regex_search(text, m, number)) return std::nullopt;
-  std::string digits = m[1];
-  digits.erase(std::remove(digits.begin(), digits.end(), ','), digits.end());
-  Figure f;
-  f.decimals = m[2].matched ? static_cast<int>(m[2].length()) : 0;
-  if (m[2].matched) {
-    digits += '.';
-    digits += m[2].str();
-  }
-  f.value = std::stod(digits);
-  return f;
-}
-
-// The source value written with the README figure's decimals.
-bool agrees(const Figure& readme, double source) {
-  char a[64], b[64];
-  std::snprintf(a, sizeof a, "%.*f", readme.decimals, readme.value);
-  std::snprintf(b, sizeof b, "%.*f", readme.decimals, source + (source >= 0 ? 1e-9 : -1e-9));  // 114.5 -> 115
-  return std::string(a) == b;
-}
+using namespace imb::doc_test;
 
 std::string strategy_of(const std::string& header) {
   for (const auto& [prefix, strategy] : std::map<std::string, std::string>{
@@ -143,11 +31,6 @@ std::string strategy_of(const std::string& header) {
     if (header.rfind(prefix, 0) == 0) return strategy;
   }
   return "";
-}
-
-std::string unquote(const std::string& cell) {
-  const auto a = cell.find('`'), b = cell.rfind('`');
-  return a != std::string::npos && b > a ? cell.substr(a + 1, b - a - 1) : "";
 }
 
 class ReadmeFigures : public ::testing::Test {

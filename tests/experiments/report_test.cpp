@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "tests/experiments/synthetic_run.hpp"
+#include "tools/common/text_format.hpp"
 #include "tools/experiments/report_commands.hpp"
 
 namespace imb {
@@ -209,6 +210,24 @@ TEST(Report, WritesTheTablesAndThePlots) {
     EXPECT_EQ(std::stoi(csv[i + 1][1]), static_cast<int>(stats[i].seeds.size()));
     EXPECT_NEAR(std::stod(csv[i + 1][2]), stats[i].final_mean, 1e-3 * std::max(1.0, stats[i].final_mean));
     EXPECT_EQ(std::stoi(csv[i + 1][4]), stats[i].levels[0].seeds_reaching);
+  }
+
+  // per_seed.csv: one row per run, reach points from the brute-force computation.
+  const auto per_seed = read_csv(o.out / "per_seed.csv");
+  ASSERT_EQ(per_seed.size(), runs.size() + 1);
+  ASSERT_EQ(per_seed[0][4], "reach500_episode");
+  ASSERT_EQ(per_seed[0][5], "reach500_real_steps");
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const auto& row = per_seed[i + 1];
+    const SyntheticRun* spec = nullptr;
+    for (const SyntheticRun& k : kRuns)
+      if (k.variant == row[0] && std::to_string(k.seed) == row[1]) spec = &k;
+    ASSERT_NE(spec, nullptr) << row[0] << " " << row[1];
+    for (std::size_t l = 0; l < kReachLevels.size(); ++l) {
+      const auto reach = expected_reach(spec->real_lengths, kReachLevels[l]);
+      EXPECT_EQ(row[4 + 2 * l], reach ? std::to_string(*reach) : "") << row[0] << " " << row[1] << " " << kReachLevels[l];
+      EXPECT_EQ(row[5 + 2 * l], reach ? text::fmt("%.0f", steps_until(spec->real_lengths, *reach)) : "");
+    }
   }
 
   const std::string md = slurp(o.out / "report.md");

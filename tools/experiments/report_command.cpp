@@ -15,6 +15,7 @@
 #include "tools/common/cli_error.hpp"
 #include "tools/experiments/report_commands.hpp"
 #include "tools/experiments/report_head_to_head.hpp"
+#include "tools/experiments/report_per_seed.hpp"
 #include "tools/experiments/report_plots.hpp"
 #include "tools/train/train_config.hpp"
 #include "tools/experiments/run_set.hpp"
@@ -101,18 +102,6 @@ std::vector<CurvePoint> curve_by_steps(const std::vector<const RunFolder*>& runs
   return curve;
 }
 
-// Mean of a run's avg40 over its real episodes first..last (NaN when it has none there).
-double window_mean(const RunFolder& r, int first, int last) {
-  double sum = 0;
-  int n = 0;
-  for (const EpisodeRow* e : real_rows(r))
-    if (e->real_index >= first && e->real_index <= last) {
-      sum += e->avg40_real;
-      ++n;
-    }
-  return n ? sum / n : std::nan("");
-}
-
 // Median with non-reaching seeds as +infinity; empty when the median is one of them.
 std::optional<double> censored_median(std::vector<double> v, std::size_t seeds) {
   v.resize(seeds, std::numeric_limits<double>::infinity());
@@ -126,7 +115,7 @@ void add_window_and_eval_stats(const std::vector<const RunFolder*>& members, Var
   std::int64_t updates = 0, real_steps = 0;
   double balanced = 0;
   for (const RunFolder* r : members) {
-    const double m = window_mean(*r, 101, 500), l = window_mean(*r, 301, 500);
+    const double m = window_mean(r->episodes, 101, 500), l = window_mean(r->episodes, 301, 500);
     mid += m;
     late += l;
     v.mid_min = std::min(v.mid_min, m);
@@ -362,6 +351,7 @@ void write_report(const ReportOptions& o) {
   StagedFiles files(out);  // the tables, report.md and the plot inputs appear together
   files.write("report.csv", text_of([&](std::ostream& os) { write_csv(os, stats); }));
   files.write("head_to_head.csv", text_of([&](std::ostream& os) { write_head_to_head_csv(os, head_to_head(runs)); }));
+  files.write("per_seed.csv", text_of([&](std::ostream& os) { write_per_seed_csv(os, runs); }));
   files.write("report.md", text_of([&](std::ostream& os) {
                 write_markdown(os, o, stats, runs);
                 write_run_set_section(os, run_set);

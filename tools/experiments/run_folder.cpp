@@ -239,6 +239,17 @@ double final_avg40(const std::vector<EpisodeRow>& episodes) {
   return 0;
 }
 
+double window_mean(const std::vector<EpisodeRow>& episodes, int first, int last) {
+  double sum = 0;
+  int n = 0;
+  for (const EpisodeRow& e : episodes)
+    if (e.kind == EpisodeKind::real && e.real_index >= first && e.real_index <= last) {
+      sum += e.avg40_real;
+      ++n;
+    }
+  return n ? sum / n : std::nan("");
+}
+
 const char* to_string(EpisodeKind k) { return k == EpisodeKind::real ? "real" : "sim"; }
 
 }  // namespace imb

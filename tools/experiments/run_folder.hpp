@@ -91,6 +91,8 @@ std::vector<std::filesystem::path> find_run_folders(const std::vector<std::files
 ReachPoint first_reach(const std::vector<EpisodeRow>& episodes, double level);
 // avg40_real of the last real episode, 0 if there is none.
 double final_avg40(const std::vector<EpisodeRow>& episodes);
+// Mean avg40_real over real episodes first..last (NaN when the run has none there).
+double window_mean(const std::vector<EpisodeRow>& episodes, int first, int last);
 
 const char* to_string(EpisodeKind k);
 using train::to_string;

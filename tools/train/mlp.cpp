@@ -112,13 +112,14 @@ const Matrix& Mlp::forward(const Matrix& x) {
   for (std::size_t l = 0; l < layers_.size(); ++l) {
     Matrix& a = act_[l];
     a.resize(layers_[l].out, x.cols());  // no-op when the batch size is unchanged
-    a.noalias() = weight(static_cast<int>(l)) * (*prev);
-    const auto b = bias(static_cast<int>(l));
-    // Bias and activation fused into one pass over the GEMM result.
+    // The GEMM accumulates onto the bias instead of onto zeros: one pass fewer,
+    // and the same bits (its kernel adds the finished dot product to dst once).
+    a.colwise() = bias(static_cast<int>(l));
+    a.noalias() += weight(static_cast<int>(l)) * (*prev);
     switch (layers_[l].act) {
-      case Activation::identity: a.colwise() += b; break;
-      case Activation::relu: a = (a.colwise() + b).cwiseMax(0.0f); break;
-      case Activation::tanh: a = (a.colwise() + b).array().tanh().matrix(); break;
+      case Activation::identity: break;
+      case Activation::relu: a = a.cwiseMax(0.0f); break;
+      case Activation::tanh: a = a.array().tanh().matrix(); break;
     }
     prev = &a;
   }
