@@ -62,8 +62,14 @@ struct Table {
   std::vector<std::vector<std::string>> rows;
 };
 
+// The cells of a table row; "\|" is a literal '|' inside a cell (as in "worst \|θ\|").
 inline std::vector<std::string> cells_of(const std::string& line) {
-  std::vector<std::string> cells = split(line.substr(1, line.rfind('|') - 1), '|');
+  std::vector<std::string> cells{""};
+  for (std::size_t i = 1; i < line.rfind('|'); ++i) {
+    if (line[i] == '\\' && i + 1 < line.size() && line[i + 1] == '|') cells.back() += line[++i];
+    else if (line[i] == '|') cells.emplace_back();
+    else cells.back() += line[i];
+  }
   for (std::string& c : cells) c = trim(c);
   return cells;
 }

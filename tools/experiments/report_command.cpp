@@ -149,7 +149,7 @@ void add_window_and_eval_stats(const std::vector<const RunFolder*>& members, Var
 }
 
 using text::fmt;
-std::string fmt_opt(const std::optional<double>& v) { return v ? fmt("%.6g", *v) : ""; }
+std::string fmt_opt(const std::optional<double>& v) { return v ? fmt("%.10g", *v) : ""; }  // 232662.5 stays whole
 
 std::string shell_quote(const std::string& s) {
   std::string q = "'";
