@@ -1,17 +1,13 @@
 # Documents against committed results: every figure the README quotes from
-# bench/results/ (campaign survival, blackout sweep, training table) must be
-# what the CSV says.
-add_executable(test_readme_figures test_readme_figures.cpp)
-target_compile_options(test_readme_figures PRIVATE ${IMBRT_WARNINGS})
-target_include_directories(test_readme_figures PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(test_readme_figures PRIVATE IMBRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(test_readme_figures PRIVATE GTest::gtest_main)
-gtest_discover_tests(test_readme_figures)
-
-# docs/trainer.md's protocol tables against bench/results/training/.
-add_executable(test_trainer_doc_figures test_trainer_doc_figures.cpp)
-target_compile_options(test_trainer_doc_figures PRIVATE ${IMBRT_WARNINGS})
-target_include_directories(test_trainer_doc_figures PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(test_trainer_doc_figures PRIVATE IMBRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(test_trainer_doc_figures PRIVATE GTest::gtest_main)
-gtest_discover_tests(test_trainer_doc_figures)
+# bench/results/ (campaign survival, blackout sweep, training table) and
+# docs/trainer.md's protocol tables must be what the CSVs say.
+function(imbrt_doc_test name)
+  add_executable(${name} ${name}.cpp)
+  target_compile_options(${name} PRIVATE ${IMBRT_WARNINGS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE IMBRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  gtest_discover_tests(${name})
+endfunction()
+imbrt_doc_test(test_readme_figures)
+imbrt_doc_test(test_trainer_doc_figures)

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <vector>
-#if defined(__SSE2__)
+#if defined(__AVX__)
 #include <immintrin.h>
 #endif
 
@@ -43,9 +43,9 @@ class Adam {
 
  private:
   // p <- p - step * m / (sqrt(v / c2) + eps), elementwise. Only correctly
-  // rounded operations (div, sqrt, add, mul, sub), so the packed and the scalar
-  // loop give the same bits on every CPU. Not Eigen's packet sqrt: under
-  // EIGEN_FAST_MATH that is rsqrtps plus a Newton step, whose result differs
+  // rounded operations (div, sqrt, add, mul, sub), so the AVX and the scalar
+  // loop give the same bits on every CPU (builds without AVX run the scalar
+  // one). Not Eigen's packet sqrt: under EIGEN_FAST_MATH that is rsqrtps plus a Newton step, whose result differs
   // between CPU vendors (and emulators), which made training CPU-dependent.
   void apply(float* params, float step, float c2, Eigen::Index n) const {
     const float* m = m_.data();
@@ -57,13 +57,6 @@ class Adam {
       const __m256 denom = _mm256_add_ps(_mm256_sqrt_ps(_mm256_div_ps(_mm256_loadu_ps(v + i), c2_8)), eps8);
       const __m256 delta = _mm256_div_ps(_mm256_mul_ps(step8, _mm256_loadu_ps(m + i)), denom);
       _mm256_storeu_ps(params + i, _mm256_sub_ps(_mm256_loadu_ps(params + i), delta));
-    }
-#elif defined(__SSE2__)
-    const __m128 step4 = _mm_set1_ps(step), c2_4 = _mm_set1_ps(c2), eps4 = _mm_set1_ps(p_.eps);
-    for (; i + 4 <= n; i += 4) {
-      const __m128 denom = _mm_add_ps(_mm_sqrt_ps(_mm_div_ps(_mm_loadu_ps(v + i), c2_4)), eps4);
-      const __m128 delta = _mm_div_ps(_mm_mul_ps(step4, _mm_loadu_ps(m + i)), denom);
-      _mm_storeu_ps(params + i, _mm_sub_ps(_mm_loadu_ps(params + i), delta));
     }
 #endif
     for (; i < n; ++i) params[i] -= step * m[i] / (std::sqrt(v[i] / c2) + p_.eps);
