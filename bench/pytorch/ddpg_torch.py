@@ -6,7 +6,8 @@ out), critic 5-64-64-1 (state and action concatenated, ReLU), batch 256,
 Adam (1e-3 both), gamma 0.995, soft updates tau 0.005, Gaussian exploration
 noise. The plant is Gym's cart-pole (sim/cartpole.hpp: force 10 N per unit
 action, explicit Euler, 20 ms) in plain Python. One DDPG update per env step,
-one thread (torch.set_num_threads(1)), the way the paper's DDPG trains.
+one thread (torch.set_num_threads(1); --threads 0 keeps PyTorch's default),
+the way the paper's DDPG trains.
 
 It measures env steps (each with one update) per CPU second of this process
 (time.process_time) and per wall second, after a warm-up, and prints one CSV
@@ -146,8 +147,11 @@ def main():
     ap.add_argument("--batch", type=int, default=256)
     ap.add_argument("--repetitions", type=int, default=3)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--threads", type=int, default=1,
+                    help="torch.set_num_threads (0: PyTorch's own default, every core)")
     o = ap.parse_args()
-    torch.set_num_threads(1)
+    if o.threads > 0:
+        torch.set_num_threads(o.threads)
     torch.manual_seed(o.seed)
     py_rng, np_rng = random.Random(o.seed), np.random.default_rng(o.seed)
     env, buf, agent = CartPole(py_rng), Buffer(200000), Ddpg(o.batch)
