@@ -241,6 +241,25 @@ TEST_F(ReadmeFigures, TrainingProseIsTheCommittedReportCsv) {
   EXPECT_GE(checked, 2) << "no training sentence the test can check found in the README";
 }
 
+// "The whole protocol (84 runs) took 3.63 h of CPU, 1.82 h on 2 cores": the sum of
+// cpu_s over the runs of the report it names (per_seed.csv), and half of it.
+TEST_F(ReadmeFigures, ProtocolCpuTimeIsThePerSeedCsv) {
+  std::smatch m;
+  const std::regex claim(R"(whole protocol \(([0-9]+) runs\)[^(]*\(`(training/[a-z0-9_-]+)/per_seed\.csv`\)[^0-9]*([0-9.]+) h of CPU, ([0-9.]+) h on 2 cores)");
+  ASSERT_TRUE(std::regex_search(readme, m, claim)) << "the protocol CPU-time sentence moved";
+  const std::vector<CsvRow> runs = read_csv(results + "/" + m[2].str() + "/per_seed.csv");
+  double cpu = 0;
+  int counted = 0;
+  for (const CsvRow& r : runs) {
+    ASSERT_FALSE(r.at("cpu_s").empty()) << r.at("variant") << " seed " << r.at("seed") << " has no cpu_s";
+    cpu += std::stod(r.at("cpu_s"));
+    ++counted;
+  }
+  EXPECT_EQ(counted, std::stoi(m[1])) << m[0];
+  EXPECT_TRUE(agrees(*number_in(m[3]), cpu / 3600)) << m[0] << " vs " << cpu / 3600;
+  EXPECT_TRUE(agrees(*number_in(m[4]), cpu / 7200)) << m[0] << " vs " << cpu / 7200;
+}
+
 // (cpu, number_type) of embedded-cost.csv that a column header names, if any.
 std::optional<std::pair<std::string, std::string>> image_of(const std::string& header) {
   const std::string cpu = header.find("Cortex-M4") != std::string::npos   ? "cortex-m4"
