@@ -241,8 +241,9 @@ TEST_F(ReadmeFigures, TrainingProseIsTheCommittedReportCsv) {
   EXPECT_GE(checked, 2) << "no training sentence the test can check found in the README";
 }
 
-// "The whole protocol (84 runs) took 3.63 h of CPU, 1.82 h on 2 cores": the sum of
-// cpu_s over the runs of the report it names (per_seed.csv), and half of it.
+// "The whole protocol (84 runs) ... (`training/DIR/per_seed.csv`): 3.64 h of CPU, 1.82 h
+// on 2 cores; the sweep took 1 h 54 min of wall time": the sum of cpu_s over the runs
+// of that per_seed.csv, half of it, and the sum of the final "elapsed" of DIR's sweep-*.log.
 TEST_F(ReadmeFigures, ProtocolCpuTimeIsThePerSeedCsv) {
   std::smatch m;
   const std::regex claim(R"(whole protocol \(([0-9]+) runs\)[^(]*\(`(training/[a-z0-9_-]+)/per_seed\.csv`\)[^0-9]*([0-9.]+) h of CPU, ([0-9.]+) h on 2 cores)");
@@ -258,6 +259,25 @@ TEST_F(ReadmeFigures, ProtocolCpuTimeIsThePerSeedCsv) {
   EXPECT_EQ(counted, std::stoi(m[1])) << m[0];
   EXPECT_TRUE(agrees(*number_in(m[3]), cpu / 3600)) << m[0] << " vs " << cpu / 3600;
   EXPECT_TRUE(agrees(*number_in(m[4]), cpu / 7200)) << m[0] << " vs " << cpu / 7200;
+
+  std::smatch w;
+  ASSERT_TRUE(std::regex_search(readme, w, std::regex(R"(the sweep took ([0-9]+) h ([0-9]+) min of wall time)")))
+      << "the protocol wall-time clause moved";
+  long seconds = 0;
+  int logs = 0;
+  const std::regex elapsed(R"(elapsed (?:([0-9]+)h)?([0-9]+)m([0-9]+)s)");
+  for (const auto& e : std::filesystem::directory_iterator(results + "/" + m[2].str())) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("sweep-", 0) != 0 || e.path().extension() != ".log") continue;
+    const std::string log = slurp(e.path().string());
+    std::smatch last;
+    for (std::sregex_iterator it(log.begin(), log.end(), elapsed), end; it != end; ++it) last = *it;
+    ASSERT_FALSE(last.empty()) << name << " has no elapsed time";
+    seconds += (last[1].matched ? std::stol(last[1]) * 3600 : 0) + std::stol(last[2]) * 60 + std::stol(last[3]);
+    ++logs;
+  }
+  ASSERT_GT(logs, 0) << "no sweep-*.log beside " << m[2].str() << "/per_seed.csv";
+  EXPECT_EQ(std::stol(w[1]) * 60 + std::stol(w[2]), (seconds + 30) / 60) << w[0] << " vs " << seconds << " s in the logs";
 }
 
 // (cpu, number_type) of embedded-cost.csv that a column header names, if any.

@@ -141,6 +141,23 @@ TEST_F(TrainerDocFigures, AblationTableIsTheCommittedReport) {
   EXPECT_GE(checked, 10 * 7);
 }
 
+// The first backticked name in a cell: "`imb-gated-early` + `td3.enabled` ..." -> imb-gated-early.
+std::string first_quoted(const std::string& cell) {
+  std::smatch m;
+  return std::regex_search(cell, m, std::regex("`([^`]+)`")) ? m[1].str() : "";
+}
+
+// "(lo–hi)": the first and the last seed's real episode to 1900, over the seeds that reached it.
+std::string reach1900_range(const std::vector<CsvRow>& per_seed, const std::string& variant) {
+  std::vector<int> episodes;
+  for (const CsvRow& s : per_seed)
+    if (s.at("variant") == variant && !s.at("reach1900_episode").empty())
+      episodes.push_back(std::stoi(s.at("reach1900_episode")));
+  if (episodes.empty()) return "(none reached it)";
+  const auto [lo, hi] = std::minmax_element(episodes.begin(), episodes.end());
+  return "(" + std::to_string(*lo) + "–" + std::to_string(*hi) + ")";
+}
+
 // The report a row of the options table names, or the protocol's.
 std::string report_dir_of(const std::string& cell) {
   std::smatch m;
@@ -153,7 +170,7 @@ TEST_F(TrainerDocFigures, OptionsTableIsTheOptionReports) {
   ASSERT_NE(t, nullptr) << "the options table moved";
   int checked = 0;
   for (const auto& row : t->rows) {
-    const std::string variant = unquote(row.front().substr(0, row.front().find('`', row.front().find('`') + 1) + 1));
+    const std::string variant = first_quoted(row.front());
     const std::string dir = kTraining + report_dir_of(row.front());
     const std::vector<CsvRow> dir_report = read_csv(dir + "/report.csv");
     const CsvRow& r = row_of(dir_report, variant, dir + "/report.csv");
@@ -165,11 +182,7 @@ TEST_F(TrainerDocFigures, OptionsTableIsTheOptionReports) {
       std::smatch m;
       if (h.find("median episodes to 1900 (range)") != std::string::npos) {
         expect_figure(row[i], r.at("reach1900_median_episodes_all"), what);
-        int lo = 1 << 30, hi = 0;
-        for (const CsvRow& s : seeds)
-          if (s.at("variant") == variant && !s.at("reach1900_episode").empty())
-            lo = std::min(lo, std::stoi(s.at("reach1900_episode"))), hi = std::max(hi, std::stoi(s.at("reach1900_episode")));
-        EXPECT_NE(row[i].find("(" + std::to_string(lo) + "–" + std::to_string(hi) + ")"), std::string::npos) << what;
+        EXPECT_NE(row[i].find(reach1900_range(seeds, variant)), std::string::npos) << what;
       } else if (h.find("median real steps to 1900") != std::string::npos) {
         expect_figure(row[i], r.at("reach1900_median_real_steps_all"), what);
       } else if (h.find("avg40 301–500") != std::string::npos) {

@@ -251,7 +251,10 @@ void write_markdown(std::ostream& out, const ReportOptions& o, const std::vector
     }
     out << ' ' << r.summary.sim_episodes << " | " << fmt("%.1f", r.summary.wall_s) << " | "
         << (r.summary.cpu_s ? fmt("%.1f", *r.summary.cpu_s) : "—") << " |\n";
-    if (r.summary.cpu_s) cpu_total += *r.summary.cpu_s, ++cpu_runs;
+    if (r.summary.cpu_s) {
+      cpu_total += *r.summary.cpu_s;
+      ++cpu_runs;
+    }
   }
   if (cpu_runs > 0)
     out << "\nCPU time of the " << cpu_runs << " runs that record it: " << fmt("%.2f", cpu_total / 3600)

@@ -1,7 +1,7 @@
 #pragma once
 // per_seed.csv: one row per run, the figures the report aggregates, so a
 // document that quotes a seed (docs/trainer.md's per-seed table) can be
-// checked against committed data (tests/docs/test_readme_figures.cpp).
+// checked against committed data (tests/docs/test_trainer_doc_figures.cpp).
 #include <ostream>
 #include <vector>
 

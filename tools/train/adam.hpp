@@ -45,8 +45,9 @@ class Adam {
   // p <- p - step * m / (sqrt(v / c2) + eps), elementwise. Only correctly
   // rounded operations (div, sqrt, add, mul, sub), so the AVX and the scalar
   // loop give the same bits on every CPU (builds without AVX run the scalar
-  // one). Not Eigen's packet sqrt: under EIGEN_FAST_MATH that is rsqrtps plus a Newton step, whose result differs
-  // between CPU vendors (and emulators), which made training CPU-dependent.
+  // one). Not Eigen's packet sqrt: under EIGEN_FAST_MATH that is rsqrtps plus
+  // a Newton step, whose result differs between CPU vendors (and emulators),
+  // which made training CPU-dependent.
   void apply(float* params, float step, float c2, Eigen::Index n) const {
     const float* m = m_.data();
     const float* v = v_.data();

@@ -104,7 +104,7 @@ struct TrainConfig {
   std::int64_t seed = 10;
   int episodes = 500;  // real episodes
   double max_minutes = 0;        // 0 = no guard
-  bool record_wall_time = true;  // false writes wall_s = 0 (bit-identical CSVs)
+  bool record_wall_time = true;  // false writes wall_s = cpu_s = 0 (bit-identical outputs)
   // [plant]
   plant::CartPoleParams plant;
   // [obs] fixed normalisation: n = s / scale (the plant's known ranges)
