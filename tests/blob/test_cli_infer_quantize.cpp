@@ -174,18 +174,31 @@ TEST(CliInfer, HugeFiniteInputsNeverPrintNan) {
   // float network to ±inf, and inf − inf is nan: the fallback's gains (and the
   // trained actor) mix signs.
   const std::string rows = "0,0,0,0\n3.4e38,-3.4e38,3.4e38,-3.4e38\n";
-  const struct {
-    std::string args, network, rows;
-  } float_cases[] = {
-      {"'" + kFloatBlob + "' --network fallback", "fallback", rows},
-      {"'" + kData + "/trained_cartpole.imb'", "actor", "0,0,0,0\n3.4e38,0,0,0\n"},
-  };
-  for (const auto& [args, network, input] : float_cases) {
-    const CliRun r = imb("infer " + args, dir, input);
-    EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.out;
-    EXPECT_FALSE(contains(r.out, "nan")) << r.out;
-    EXPECT_TRUE(contains(r.err, "<stdin> line 2: the " + network + " network's output is not finite")) << r.err;
+  const std::string not_finite = "<stdin> line 2: the fallback network's output is not finite";
+  const CliRun f = imb("infer '" + kFloatBlob + "' --network fallback", dir, rows);
+  EXPECT_EQ(f.exit_code, 1) << f.out;
+  EXPECT_FALSE(contains(f.out, "nan")) << f.out;
+  EXPECT_TRUE(contains(f.err, not_finite)) << f.err;
+  // The trained actor: which huge input overflows depends on its weights, so try
+  // ±3.4e38 on each input alone. Each row prints a finite action or is refused
+  // by name; a ReLU net with mixed-sign weights overflows on at least one.
+  int refused = 0;
+  for (int i = 0; i < 8; ++i) {
+    std::string row = "0,0,0,0";
+    row.replace(2 * (i / 2), 1, i % 2 == 0 ? "3.4e38" : "-3.4e38");
+    const CliRun r = imb("infer '" + kData + "/trained_cartpole.imb'", dir, "0,0,0,0\n" + row + "\n");
+    EXPECT_FALSE(contains(r.out, "nan")) << row << "\n" << r.out;
+    if (r.exit_code == 0) {
+      const auto outputs = parse_output_csv(r.out);
+      ASSERT_EQ(outputs.size(), 2u) << row;
+      EXPECT_TRUE(std::isfinite(outputs[1][0])) << row;
+    } else {
+      EXPECT_EQ(r.exit_code, 1) << row;
+      EXPECT_TRUE(contains(r.err, "<stdin> line 2: the actor network's output is not finite")) << row << ": " << r.err;
+      ++refused;
+    }
   }
+  EXPECT_GT(refused, 0);
   const CliRun q = imb("infer '" + kFixedBlob + "' --network fallback", dir, rows);  // fixed point saturates
   ASSERT_EQ(q.exit_code, 0) << q.err;
   const auto outputs = parse_output_csv(q.out);
