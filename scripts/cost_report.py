@@ -129,8 +129,9 @@ def flash_parts(elf, flash_bytes):
     for lo, hi in gaps:
         targets = sorted({v for v in words.values() if lo <= v < hi})
         for start, stop in zip(targets, targets[1:] + [hi]):
+            # The blob's words are data: one may equal an address by chance.
             referrers = {part_of(name) for at, value in words.items() if value == start
-                         for addr, size, name in flash_syms if addr <= at < addr + size}
+                         for addr, size, name in flash_syms if addr <= at < addr + size} - {"weights"}
             if len(referrers) == 1:
                 part = referrers.pop()
                 out[part] = out.get(part, 0) + stop - start

@@ -318,4 +318,17 @@ TEST_F(ReadmeFigures, EmbeddedCostTableIsTheCommittedCostCsv) {
   EXPECT_GE(checked, 20) << "no embedded-cost table (first header cell names embedded-cost.csv) found in the README";
 }
 
+TEST_F(ReadmeFigures, TrainedActorQuantisationErrorIsQuantizeTxt) {
+  // "(X % worst on the trained actor ..., `campaign/fixed16/quantize.txt`": the actor's
+  // "worst X% of range" line of that file.
+  std::smatch quoted;
+  ASSERT_TRUE(std::regex_search(readme, quoted, std::regex("\\(([0-9.]+) % worst on the trained actor[^`]*`campaign/fixed16/quantize\\.txt`")))
+      << "the README quotes no quantisation error of the trained actor";
+  const std::string report = slurp(results + "/campaign/fixed16/quantize.txt");
+  std::smatch measured;
+  ASSERT_TRUE(std::regex_search(report, measured, std::regex("\nactor:[^\n]*\n[^\n]*worst ([0-9.]+)% of range")))
+      << "quantize.txt has no actor error line";
+  EXPECT_EQ(quoted[1].str(), measured[1].str());
+}
+
 }  // namespace
