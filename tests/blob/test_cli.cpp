@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
+#include "tools/blob/example_blob.hpp"
 
 namespace {
 
@@ -190,6 +191,57 @@ TEST(CliExample, DocumentedCommandsRegenerateTheCommittedBlobs) {
   ASSERT_EQ(imb("blob quantize '" + dir + "/f.imb' '" + dir + "/q.imb'", dir).exit_code, 0);
   EXPECT_EQ(imb::read_file(dir + "/f.imb"), imb::read_file(kFloatBlob));
   EXPECT_EQ(imb::read_file(dir + "/q.imb"), imb::read_file(kFixedBlob));
+}
+
+// `imb infer BLOB --network N` on a few states: its stdout.
+std::string infer(const std::string& blob, const std::string& network, const std::string& dir) {
+  const std::string states = network == "ve" ? "0,0,0.05,0,1\n0.3,-0.2,0.01,0.4,-0.5\n" : "0,0,0.05,0\n0.3,-0.2,0.01,0.4\n";
+  const CliRun r = imb("infer '" + blob + "' --network " + network, dir, states);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return r.out;
+}
+
+TEST(CliReplace, TheNetworkIsTheDonorsAndTheRestTheBases) {
+  const auto dir = blobtest::temp_dir("CliReplace");
+  const std::string trained = clitest::kData + "/trained_cartpole.imb", out = dir + "/out.imb";
+  const CliRun r = imb("blob replace '" + kFloatBlob + "' '" + out + "' --network ve --from '" + trained + "'", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(infer(out, "ve", dir), infer(trained, "ve", dir));
+  EXPECT_NE(infer(out, "ve", dir), infer(kFloatBlob, "ve", dir));
+  EXPECT_EQ(infer(out, "actor", dir), infer(kFloatBlob, "actor", dir));
+  EXPECT_EQ(infer(out, "fallback", dir), infer(kFloatBlob, "fallback", dir));
+  const CliRun shown = imb("blob inspect --json '" + out + "'", dir);
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  char crc[16];
+  std::snprintf(crc, sizeof crc, "%08x", imb::blob_crc_trailer(imb::read_file(trained)));
+  const std::string provenance = nlohmann::json::parse(shown.out)["metadata"]["provenance"];
+  EXPECT_TRUE(provenance.ends_with(std::string(" +ve of ") + crc)) << provenance;
+}
+
+TEST(CliReplace, MismatchedOrInvalidDonorsAreRefusedAndNothingIsWritten) {
+  const auto dir = blobtest::temp_dir("CliReplaceRefused");
+  imb::HostBlob tanh_ve = imb::make_example_blob(2);
+  for (auto& n : tanh_ve.networks)
+    if (n.role == imb::Role::ve) n.layers[0].activation = imbrt::Activation::tanh;
+  const std::string other_shape = write_bytes(dir, "tanh_ve.imb", imb::encode_blob(tanh_ve));
+  auto corrupt = imb::read_file(kFloatBlob);
+  corrupt[corrupt.size() / 2] ^= 0x10;
+  const std::string bad_crc = write_bytes(dir, "corrupt.imb", corrupt);
+  const struct {
+    std::string donor, network, message;
+  } cases[] = {
+      {kFixedBlob, "ve", "another number type"},
+      {other_shape, "ve", "ve layer 0 is 5 -> 64 tanh, the base's 5 -> 64 relu"},
+      {bad_crc, "actor", "corrupt.imb: invalid blob (crc_mismatch)"},
+      {kFloatBlob, "critic", "--network must be actor, ve or fallback, not 'critic'"},
+  };
+  for (const auto& [donor, network, message] : cases) {
+    const std::string out = dir + "/out.imb";
+    const CliRun r = imb("blob replace '" + kFloatBlob + "' '" + out + "' --network " + network + " --from '" + donor + "'", dir);
+    EXPECT_NE(r.exit_code, 0) << donor;
+    EXPECT_TRUE(contains(r.err, message)) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << donor;
+  }
 }
 
 }  // namespace

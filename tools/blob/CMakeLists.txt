@@ -15,6 +15,7 @@ add_library(imb_blob STATIC
   cmd_quantize.cpp
   cmd_to_c.cpp
   cmd_upgrade.cpp
+  cmd_replace.cpp
   cmd_infer.cpp
   cmd_example.cpp
   blob_commands.cpp

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 
+#include "core/blob/format.hpp"
 #include "tools/common/cli_error.hpp"
 
 namespace imb {
@@ -38,6 +39,20 @@ struct UpgradeOptions {
   int format_version = 2;  // imbrt::blob::kFormatVersion; 1 only for readers that predate v2
 };
 int run_upgrade(const UpgradeOptions& opt);
+
+// A --network value: "actor", "ve" or "fallback" (core's role names); anything
+// else is a usage error naming `option`.
+inline imbrt::Role network_role(const std::string& name, const std::string& option) {
+  for (imbrt::Role r : {imbrt::Role::actor, imbrt::Role::ve, imbrt::Role::fallback})
+    if (name == imbrt::to_string(r)) return r;
+  throw cli::UsageError(option + " must be actor, ve or fallback, not '" + name + "'");
+}
+
+struct ReplaceOptions {
+  std::string base, donor, out;
+  std::string network = "ve";
+};
+int run_replace(const ReplaceOptions& opt);
 
 struct InferOptions {
   std::string blob;

@@ -31,6 +31,11 @@ imbrt::Status decode_blob(std::span<const std::uint8_t> bytes, HostBlob& out);
 // The format version in a blob's header (0 if too short to have one).
 std::uint16_t blob_version(std::span<const std::uint8_t> bytes);
 
+// A blob's identity: the CRC-32 trailer it stores, which the device reports
+// (docs/link-protocol.md); 0 if too short to have one. (The CRC-32 of a whole
+// intact blob is always the residue 0x2144DF1C, so it names no blob.)
+std::uint32_t blob_crc_trailer(std::span<const std::uint8_t> bytes);
+
 // Every field, weight and Q-format equal, floats bit for bit.
 bool same_contents(const HostBlob& a, const HostBlob& b);
 

@@ -1,4 +1,4 @@
-// Registers `imb blob inspect|quantize|to-c|upgrade|example` and `imb infer`.
+// Registers `imb blob inspect|quantize|to-c|upgrade|replace|example` and `imb infer`.
 #include <cstdio>
 #include <exception>
 #include <functional>
@@ -51,6 +51,14 @@ void register_blob_commands(CLI::App& app, int& exit_code) {
       ->capture_default_str()
       ->check(CLI::Range(static_cast<int>(imbrt::blob::kOldestFormatVersion), static_cast<int>(imbrt::blob::kFormatVersion)));
   cli::report_into(*up, "blob upgrade", exit_code, [upgrade] { return run_upgrade(*upgrade); });
+
+  auto replace = std::make_shared<ReplaceOptions>();
+  auto* rp = blob->add_subcommand("replace", "BASE with one network taken from DONOR (same shape), e.g. another run's VE");
+  rp->add_option("BASE", replace->base, "Blob whose other networks and metadata are kept")->required();
+  rp->add_option("OUT", replace->out, "Output blob path")->required();
+  rp->add_option("--from", replace->donor, "Blob the network comes from")->required();
+  rp->add_option("--network", replace->network, "Network: actor, ve or fallback")->capture_default_str();
+  cli::report_into(*rp, "blob replace", exit_code, [replace] { return run_replace(*replace); });
 
   auto example = std::make_shared<ExampleOptions>();
   auto* ex = blob->add_subcommand("example", "Write a seeded, untrained example blob (cart-pole shapes)");

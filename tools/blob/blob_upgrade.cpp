@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/base/byte_io.hpp"
 #include "tools/blob/blob_codec.hpp"
 
 namespace imb {
@@ -52,6 +53,11 @@ std::uint16_t blob_version(std::span<const std::uint8_t> bytes) {
              ? static_cast<std::uint16_t>(bytes[imbrt::blob::header::kVersion] |
                                           (bytes[imbrt::blob::header::kVersion + 1] << 8))
              : 0;
+}
+
+std::uint32_t blob_crc_trailer(std::span<const std::uint8_t> bytes) {
+  const std::span<const std::byte> b = std::as_bytes(bytes);
+  return b.size() >= imbrt::blob::kCrcSize ? imbrt::le::u32(b, b.size() - imbrt::blob::kCrcSize) : 0;
 }
 
 std::vector<std::uint8_t> upgrade_blob(std::span<const std::uint8_t> bytes, const std::string& name,

@@ -22,10 +22,10 @@ struct RoleInfo {
 
 RoleInfo role_info(const std::string& name) {
   using Plant = imbrt::cartpole::Profile;
-  if (name == "actor") return {Role::actor, Plant::Actor<float>::kIn, "action"};
-  if (name == "ve") return {Role::ve, Plant::Ve<float>::kIn, "x_next,x_dot_next,theta_next,theta_dot_next"};
-  if (name == "fallback") return {Role::fallback, Plant::Fallback<float>::kIn, "action"};
-  throw cli::UsageError("--network must be actor, ve or fallback, not '" + name + "'");
+  const Role role = network_role(name, "--network");
+  if (role == Role::actor) return {role, Plant::Actor<float>::kIn, "action"};
+  if (role == Role::ve) return {role, Plant::Ve<float>::kIn, "x_next,x_dot_next,theta_next,theta_dot_next"};
+  return {role, Plant::Fallback<float>::kIn, "action"};
 }
 
 }  // namespace

@@ -67,7 +67,7 @@ json report(const std::string& file, const std::vector<std::uint8_t>& bytes, con
                    {"bridge_horizon_steps", blob.bridge_horizon_steps},
                    {"action_scale", blob.action_scale}, {"provenance", blob.provenance},
                    {"ve_bound", blob.ve_bound}};
-  const std::uint32_t stored = le32(bytes, bytes.size() - imbrt::blob::kCrcSize);
+  const std::uint32_t stored = blob_crc_trailer(bytes);
   char crc[16];
   std::snprintf(crc, sizeof crc, "0x%08x", stored);
   r["crc"] = {{"stored", crc}, {"ok", stored == imbrt::crc32(std::as_bytes(std::span(bytes).first(bytes.size() - imbrt::blob::kCrcSize)))}};
@@ -152,7 +152,7 @@ int run_inspect(const InspectOptions& opt) {
     std::string detail = status_hint(st, bytes);
     if (st == imbrt::Status::crc_mismatch && bytes.size() >= imbrt::blob::kCrcSize) {
       char buf[64];
-      std::snprintf(buf, sizeof buf, " (stored 0x%08x, computed 0x%08x)", le32(bytes, bytes.size() - imbrt::blob::kCrcSize),
+      std::snprintf(buf, sizeof buf, " (stored 0x%08x, computed 0x%08x)", blob_crc_trailer(bytes),
                     imbrt::crc32(std::as_bytes(std::span(bytes).first(bytes.size() - imbrt::blob::kCrcSize))));
       detail = buf;
     }

@@ -15,14 +15,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A blob's identity: its CRC-32 trailer, the one the device reports
-// (docs/link-protocol.md). The CRC-32 of a whole valid blob file is always the
-// residue 0x2144DF1C, so it would name every blob's firmware folder alike.
-std::uint32_t blob_identity_of(const fs::path& p) {
-  const std::vector<std::uint8_t> bytes = read_file(p.string());
-  const std::span<const std::byte> b = std::as_bytes(std::span(bytes));
-  return b.size() >= 4 ? imbrt::le::u32(b, b.size() - 4) : 0;
-}
+std::uint32_t blob_identity_of(const fs::path& p) { return blob_crc_trailer(read_file(p.string())); }
 
 std::string hex8(std::uint32_t v) {
   char b[9];

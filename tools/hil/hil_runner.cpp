@@ -88,9 +88,7 @@ void require_blob_for(const HilRunOptions& opt, const Board& board) {
 std::string check_running_blob(hil::QemuLink& link, imbrt::link::LinkSender& tx, imbrt::link::LinkReceiver& rx,
                                const std::filesystem::path& blob) {
   const std::vector<std::uint8_t> bytes = read_file(blob.string());
-  // The identity the device reports: the blob's CRC-32 trailer (docs/link-protocol.md, BLOB_COMMIT).
-  const std::span<const std::byte> b = std::as_bytes(std::span(bytes));
-  const std::uint32_t want = b.size() >= 4 ? imbrt::le::u32(b, b.size() - 4) : 0;
+  const std::uint32_t want = blob_crc_trailer(bytes);  // the identity the device reports (BLOB_COMMIT)
   hil::DeploySender<hil::QemuLink> sender(link, tx, rx);
   const hil::DeployOutcome q = sender.query_running();
   if (!q.ok) return "cannot ask the device which blob it runs: " + (q.error.empty() ? std::string("no answer") : q.error);
