@@ -331,4 +331,28 @@ TEST_F(ReadmeFigures, TrainedActorQuantisationErrorIsQuantizeTxt) {
   EXPECT_EQ(quoted[1].str(), measured[1].str());
 }
 
+// The longest swept blackout bridged with >= 95 % survival, every shorter one too (campaign.md's rule).
+int longest_bridged(const std::vector<CsvRow>& rows, const std::string& blob) {
+  std::map<int, double> survival;
+  for (const CsvRow& r : rows)
+    if (r.at("blob") == blob) survival[std::stoi(r.at("blackout_steps"))] = std::stod(r.at("bridge_only_survival_percent"));
+  int longest = 0;
+  for (const auto& [steps, percent] : survival) {
+    if (percent < 95.0) break;
+    longest = steps;
+  }
+  return longest;
+}
+
+TEST_F(ReadmeFigures, VeSwapIsTheCommittedVeSwapCsv) {
+  const std::vector<CsvRow> rows = read_csv(results + "/campaign/ve-swap/ve-swap.csv");
+  ASSERT_FALSE(rows.empty());
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(readme, m, std::regex("the new\\s+actor with the previous blob's VE \\(`imb blob replace`\\) bridges "
+                                                      "([0-9]+) steps again, the previous actor\\s+with the new VE ([0-9]+)")))
+      << "the README does not quote the VE swap";
+  EXPECT_EQ(std::stoi(m[1]), longest_bridged(rows, "new-actor-old-ve"));
+  EXPECT_EQ(std::stoi(m[2]), longest_bridged(rows, "old-actor-new-ve"));
+}
+
 }  // namespace
