@@ -101,6 +101,7 @@ const std::vector<CommandCase>& command_cases() {
       {"blob quantize", "BLOB DIR/q.imb", "--samples many BLOB DIR/q.imb", "MISSING DIR/q.imb"},
       {"blob to-c", "BLOB", "--name 9x BLOB", "MISSING"},
       {"blob upgrade", "BLOB DIR/u.imb", "--format-version 3 BLOB DIR/u.imb", "MISSING DIR/u.imb"},
+      {"blob replace", "BLOB DIR/r.imb --from BLOB", "BLOB DIR/r.imb --network critic --from BLOB", "BLOB DIR/r.imb --from MISSING"},
       {"blob example", "DIR/e.imb", "--seed minus-one DIR/e.imb", "MISSING/e.imb"},
       {"infer", "BLOB", "--network critic BLOB", "MISSING"},
       {"train", "--out DIR/run", "--episodes some --out DIR/run", "--config MISSING --out DIR/run"},
