@@ -13,9 +13,11 @@ struct CommandResult {
   std::string output;  // stdout and stderr, interleaved
 };
 
-inline CommandResult run_imb(const std::string& args) {
+// `shell_prefix` runs first in the same shell, e.g. a resource limit the imb
+// process and its children inherit.
+inline CommandResult run_imb(const std::string& args, const std::string& shell_prefix = "") {
   CommandResult r;
-  const std::string command = std::string("'") + IMB_EXE + "' " + args + " 2>&1";
+  const std::string command = shell_prefix + std::string("'") + IMB_EXE + "' " + args + " 2>&1";
   FILE* p = popen(command.c_str(), "r");
   if (!p) return r;
   char buf[4096];
@@ -24,5 +26,10 @@ inline CommandResult run_imb(const std::string& args) {
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+// A failure no up-front check can foresee: files limited to 8 KiB (16 blocks
+// of 512 B, POSIX sh), so a run dies of SIGXFSZ when it writes its first blob
+// (37,868 B), as on a full disk or quota; the sweep's own files are smaller.
+inline const std::string kRunsCannotWriteBlobs = "ulimit -f 16; ";
 
 }  // namespace imb::test

@@ -14,6 +14,7 @@
 
 #include "tools/common/atomic_file.hpp"
 #include "tools/common/run_program.hpp"
+#include "tools/train/config_request.hpp"
 #include "tools/train/run_folder_format.hpp"
 
 namespace imb {
@@ -112,7 +113,12 @@ nlohmann::json to_json(const SweepPlan& p) {
 SweepPlan plan_sweep(const SweepOptions& o, const fs::path& imb_exe) {
   if (o.variants.empty() || o.seeds.empty()) throw std::runtime_error("nothing to run: empty --variants or --seeds");
   if (o.episodes < 1) throw std::runtime_error("--episodes must be ≥ 1");
-  for (const std::string& v : o.variants) check_variant_name(v);
+  for (const std::string& v : o.variants) {
+    check_variant_name(v);
+    // Every run's configuration as `imb train` will resolve it: a bad variant,
+    // --config or --set fails here, before any run starts.
+    train::resolve_request({o.config_file, o.sets, v, o.seeds.front(), o.episodes, {}});
+  }
   SweepPlan plan;
   plan.out = fs::absolute(o.out).lexically_normal();
   plan.imb_exe = imb_exe;

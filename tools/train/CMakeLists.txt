@@ -3,6 +3,7 @@
 add_library(imb_train STATIC
   blob_eval.cpp
   config_checks.cpp
+  config_request.cpp
   ddpg.cpp
   export_blob.cpp
   mlp.cpp

@@ -8,6 +8,7 @@
 
 #include "tools/common/cli_error.hpp"
 #include "tools/imb/commands.hpp"
+#include "tools/train/config_request.hpp"
 #include "tools/train/train_config.hpp"
 #include "tools/train/train_run.hpp"
 
@@ -25,30 +26,13 @@ struct TrainArgs {
   bool require_pass = false;
 };
 
-// The configuration a command line asks for, validated and resolved once:
-// the file's values (a bad file is a refused input, exit 1), then --set and
-// the flags (a bad value there is a usage error, exit 2).
 train::ResolvedConfig resolve_config(CLI::App& cmd, const TrainArgs& a) {
-  train::TrainConfig cfg;
-  if (!a.config.empty()) cli::naming_file(a.config, [&] { train::load_config_file(cfg, a.config); });
-  const train::TrainConfig from_file = cfg;
-  try {
-    for (const auto& s : a.sets) {
-      const auto eq = s.find('=');
-      if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--set expects key=value, got '" + s + "'");
-      train::set_config_value(cfg, s.substr(0, eq), s.substr(eq + 1));
-    }
-    if (cmd.count("--variant")) cfg.variant = a.variant;
-    if (cmd.count("--seed")) cfg.seed = a.seed;
-    if (cmd.count("--episodes")) cfg.episodes = a.episodes;
-    if (cmd.count("--max-minutes")) cfg.max_minutes = a.max_minutes;
-    return train::ResolvedConfig(std::move(cfg));
-  } catch (const std::invalid_argument& e) {
-    // Refused: the file is to blame if it is invalid on its own (checked
-    // only on this path), else the command line.
-    if (!a.config.empty()) cli::naming_file(a.config, [&] { train::validate_config(from_file); });
-    throw cli::UsageError(e.what());
-  }
+  train::ConfigRequest r{a.config, a.sets, {}, {}, {}, {}};
+  if (cmd.count("--variant")) r.variant = a.variant;
+  if (cmd.count("--seed")) r.seed = a.seed;
+  if (cmd.count("--episodes")) r.episodes = a.episodes;
+  if (cmd.count("--max-minutes")) r.max_minutes = a.max_minutes;
+  return train::resolve_request(r);
 }
 
 int run_train(CLI::App& cmd, const TrainArgs& a) {
