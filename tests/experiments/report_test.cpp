@@ -246,6 +246,20 @@ TEST(Report, WritesTheTablesAndThePlots) {
   EXPECT_TRUE(fs::exists(o.out / "curve_episode_imb.dat"));
 }
 
+TEST(Report, TheTableKeepsAHalfMedian) {
+  // Level 500: ramp slope 20 reaches it at episode 45, slope 40 at 24 (KnownAnswersForRamps):
+  // the median of two seeds is 34.5, which the table once printed as 34.
+  const fs::path root = test::fresh_dir("half_median");
+  write_and_read_runs(root / "sweep", {{"imb", 10, test::ramp(20, 100), 0}, {"imb", 20, test::ramp(40, 100), 0}});
+  ReportOptions o;
+  o.dirs = {root / "sweep"};
+  o.out = root / "out";
+  write_report(o);
+  const std::string md = slurp(o.out / "report.md");
+  EXPECT_NE(md.find("| imb | 2 | "), std::string::npos) << md;
+  EXPECT_NE(md.find(" 2/2 | 34.5 | "), std::string::npos) << md;
+}
+
 TEST(Report, OutDefaultsToTheFirstFolderAndBadFoldersFail) {
   const fs::path root = test::fresh_dir("default_out");
   write_and_read_runs(root, {kRuns[0]});

@@ -150,6 +150,8 @@ void add_window_and_eval_stats(const std::vector<const RunFolder*>& members, Var
 
 using text::fmt;
 std::string fmt_opt(const std::optional<double>& v) { return v ? fmt("%.10g", *v) : ""; }  // 232662.5 stays whole
+// A median of whole counts is whole or ends in .5: print it as it is (72.5, not 72).
+std::string median_text(double m) { return fmt("%.10g", m); }
 
 std::string shell_quote(const std::string& s) {
   std::string q = "'";
@@ -200,9 +202,9 @@ void write_markdown(std::ostream& out, const ReportOptions& o, const std::vector
         << fmt("%.1f", v.final_std) << " |";
     for (const LevelStats& l : v.levels)
       out << ' ' << l.seeds_reaching << '/' << v.seeds.size() << " | "
-          << (l.median_all_episodes ? fmt("%.0f", *l.median_all_episodes) : "> " + std::to_string(v.max_real_episodes))
+          << (l.median_all_episodes ? median_text(*l.median_all_episodes) : "> " + std::to_string(v.max_real_episodes))
           << " | "
-          << (l.median_all_real_steps ? fmt("%.0f", *l.median_all_real_steps) : "> " + std::to_string(most_steps))
+          << (l.median_all_real_steps ? median_text(*l.median_all_real_steps) : "> " + std::to_string(most_steps))
           << " | " << fmt("%.0f", 100.0 * l.episode_fraction) << " % |";
     out << '\n';
   }
