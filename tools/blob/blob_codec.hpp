@@ -28,6 +28,10 @@ std::vector<std::uint8_t> encode_blob(const HostBlob& blob, std::uint16_t versio
 // unchanged and the core Status says which check failed.
 imbrt::Status decode_blob(std::span<const std::uint8_t> bytes, HostBlob& out);
 
+// decode_blob for a file the user named: its contents, or std::runtime_error
+// "NAME: invalid blob (STATUS)".
+HostBlob decode_named_blob(std::span<const std::uint8_t> bytes, const std::string& name);
+
 // The format version in a blob's header (0 if too short to have one).
 std::uint16_t blob_version(std::span<const std::uint8_t> bytes);
 

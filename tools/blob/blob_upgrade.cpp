@@ -60,11 +60,16 @@ std::uint32_t blob_crc_trailer(std::span<const std::uint8_t> bytes) {
   return b.size() >= imbrt::blob::kCrcSize ? imbrt::le::u32(b, b.size() - imbrt::blob::kCrcSize) : 0;
 }
 
+HostBlob decode_named_blob(std::span<const std::uint8_t> bytes, const std::string& name) {
+  HostBlob blob;
+  if (const imbrt::Status st = decode_blob(bytes, blob); st != imbrt::Status::ok)
+    throw std::runtime_error(name + ": invalid blob (" + std::string(imbrt::to_string(st)) + ")");
+  return blob;
+}
+
 std::vector<std::uint8_t> upgrade_blob(std::span<const std::uint8_t> bytes, const std::string& name,
                                        std::uint16_t version) {
-  HostBlob old_contents;
-  if (const imbrt::Status st = decode_blob(bytes, old_contents); st != imbrt::Status::ok)
-    throw std::runtime_error(name + ": invalid blob (" + std::string(imbrt::to_string(st)) + ")");
+  const HostBlob old_contents = decode_named_blob(bytes, name);
   if (blob_version(bytes) == version) return {bytes.begin(), bytes.end()};
   std::vector<std::uint8_t> upgraded = encode_blob(old_contents, version);
   HostBlob new_contents;

@@ -13,13 +13,6 @@
 namespace imb {
 namespace {
 
-HostBlob decoded(const std::string& path, std::span<const std::uint8_t> bytes) {
-  HostBlob blob;
-  if (const imbrt::Status st = decode_blob(bytes, blob); st != imbrt::Status::ok)
-    throw std::runtime_error(path + ": invalid blob (" + std::string(imbrt::to_string(st)) + ")");
-  return blob;
-}
-
 HostNetwork& network_of(HostBlob& blob, Role role, const std::string& path) {
   for (HostNetwork& n : blob.networks)
     if (n.role == role) return n;
@@ -46,8 +39,9 @@ int run_replace(const ReplaceOptions& opt) {
   const Role role = network_role(opt.network, "--network");
   const auto base_bytes = read_file(opt.base);
   const auto donor_bytes = read_file(opt.donor);
-  HostBlob out = decoded(opt.base, base_bytes);
-  HostBlob donor = decoded(opt.donor, donor_bytes);
+  HostBlob out = decode_named_blob(base_bytes, opt.base);
+  HostBlob donor = decode_named_blob(donor_bytes, opt.donor);
+  const std::uint32_t donor_crc = blob_crc_trailer(donor_bytes);
   if (donor.number_type != out.number_type || donor.plant_id != out.plant_id)
     throw std::runtime_error(opt.donor + ": another number type or plant than " + opt.base);
   HostNetwork& target = network_of(out, role, opt.base);
@@ -56,14 +50,14 @@ int run_replace(const ReplaceOptions& opt) {
   target = source;
   if (role == Role::ve) out.ve_bound = donor.ve_bound;  // the bound describes that VE
   char suffix[48];
-  std::snprintf(suffix, sizeof suffix, " +%s of %08x", imbrt::to_string(role), blob_crc_trailer(donor_bytes));
+  std::snprintf(suffix, sizeof suffix, " +%s of %08x", imbrt::to_string(role), donor_crc);
   if (out.provenance.size() + std::strlen(suffix) > imbrt::blob::metadata::kProvenanceSize)
     throw std::runtime_error(opt.base + ": its provenance leaves no room to record the replacement ('" + suffix + "')");
   out.provenance += suffix;
   const std::vector<std::uint8_t> bytes = encode_blob(out, blob_version(base_bytes));
   write_file(opt.out, bytes);
   std::printf("wrote %s: %s with the %s network of %s (CRC-32 trailer %08x); provenance: %s\n", opt.out.c_str(),
-              opt.base.c_str(), imbrt::to_string(role), opt.donor.c_str(), blob_crc_trailer(donor_bytes),
+              opt.base.c_str(), imbrt::to_string(role), opt.donor.c_str(), donor_crc,
               out.provenance.c_str());
   return 0;
 }

@@ -149,9 +149,9 @@ void add_window_and_eval_stats(const std::vector<const RunFolder*>& members, Var
 }
 
 using text::fmt;
-std::string fmt_opt(const std::optional<double>& v) { return v ? fmt("%.10g", *v) : ""; }  // 232662.5 stays whole
-// A median of whole counts is whole or ends in .5: print it as it is (72.5, not 72).
+// A median of whole counts is whole or ends in .5: print it as it is (232662.5, not 232662).
 std::string median_text(double m) { return fmt("%.10g", m); }
+std::string fmt_opt(const std::optional<double>& v) { return v ? median_text(*v) : ""; }
 
 std::string shell_quote(const std::string& s) {
   std::string q = "'";
