@@ -6,7 +6,7 @@ target_link_libraries(experiments_tests PRIVATE imb_experiments GTest::gtest_mai
 target_compile_definitions(experiments_tests PRIVATE IMB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(experiments_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(experiments_cli_tests cli_test.cpp sweep_test.cpp)
+add_executable(experiments_cli_tests cli_test.cpp sweep_test.cpp folders_test.cpp)
 target_compile_options(experiments_cli_tests PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(experiments_cli_tests PRIVATE imb_experiments GTest::gtest_main)
 target_compile_definitions(experiments_cli_tests PRIVATE IMB_EXE="$<TARGET_FILE:imb>")

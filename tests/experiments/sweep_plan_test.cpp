@@ -11,6 +11,8 @@
 #include <fstream>
 
 #include "tests/experiments/synthetic_run.hpp"
+#include "tools/common/cli_error.hpp"
+#include "tools/common/folder_lock.hpp"
 #include "tools/experiments/run_folder.hpp"
 #include "tools/experiments/slurm_backend.hpp"
 #include "tools/experiments/sweep_plan.hpp"
@@ -39,7 +41,7 @@ std::string slurp(const fs::path& f) {
 
 // What `imb train` leaves in a folder it finished.
 void fake_finished_training(const fs::path& dir, const std::string& variant, int seed) {
-  test::write_synthetic_run(dir, {variant, seed, test::ramp(10, 5)});
+  test::write_finished_run(dir, {variant, seed, test::ramp(10, 5)}, IMB_TEST_DATA_DIR "/trained_cartpole.imb");
 }
 
 bool has_hidden_entry(const fs::path& dir) {
@@ -167,6 +169,58 @@ TEST(SweepStatus, TellsARunningAttemptFromAnInterruptedOne) {
   EXPECT_EQ(status[0].state, RunState::running);
   EXPECT_EQ(status[1].state, RunState::interrupted);
   EXPECT_EQ(status[2].state, RunState::not_started);
+}
+
+// The sweep that started an attempt is gone, but its `imb train` still holds
+// the attempt folder's lock: the run is running, not interrupted.
+TEST(SweepStatus, AnAttemptWhoseTrainLivesOnIsRunning) {
+  const fs::path out = test::fresh_dir("status_orphan") / "sweep";
+  const SweepPlan plan = plan_sweep(two_by_two(out), "/bin/imb");
+  const fs::path partial = begin_attempt(plan, plan.runs[0], "local1");
+  const pid_t child = fork();  // a sweep that has exited and been reaped
+  if (child == 0) _exit(0);
+  waitpid(child, nullptr, 0);
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  test::write_text_file(partial / "ATTEMPT", std::string(host) + " " + std::to_string(child) + "\n");
+  {
+    const FolderLock train(partial);  // what `imb train --out PARTIAL` holds while it runs
+    EXPECT_EQ(status_from_files(plan)[0].state, RunState::running);
+  }
+  EXPECT_EQ(status_from_files(plan)[0].state, RunState::interrupted);
+}
+
+// Done means complete and readable (finished_run_problem), not just summary.json.
+TEST(SweepStatus, ADamagedRunFolderIsNotDone) {
+  const fs::path out = test::fresh_dir("status_damaged") / "sweep";
+  const SweepPlan plan = plan_sweep(two_by_two(out), "/bin/imb");
+  const SweepRunSpec& run = plan.runs[0];
+  const fs::path dir = run_dir(plan, run);
+  const struct {
+    std::string file, content;  // content "" = the file is removed
+  } damages[] = {{"summary.json", "{\"variant\": \"ddpg\", \"se"}, {"summary.json", "garbage"},
+                 {"episodes.csv", ""}, {"episodes.csv", std::string(train::kEpisodesHeader) + "\n"},
+                 {"gate.csv", ""}, {"best.imb", "not a blob"}};
+  for (const auto& d : damages) {
+    fake_finished_training(dir, run.variant, run.seed);
+    ASSERT_TRUE(run_is_done(plan, run));
+    if (d.content.empty()) fs::remove(dir / d.file);
+    else test::write_text_file(dir / d.file, d.content);
+    EXPECT_FALSE(run_is_done(plan, run)) << d.file << " '" << d.content << "'";
+    const RunStatus s = status_from_files(plan)[0];
+    EXPECT_EQ(s.state, RunState::failed) << d.file;
+    EXPECT_NE(s.detail.find((dir / d.file).string()), std::string::npos) << s.detail;
+  }
+}
+
+TEST(SweepPlan, RefusesASeedOrAVariantGivenTwice) {
+  const fs::path out = test::fresh_dir("plan_dup") / "sweep";
+  SweepOptions o = two_by_two(out);
+  o.seeds = {1, 2, 1};
+  EXPECT_THROW(plan_sweep(o, "/bin/imb"), cli::UsageError);
+  o = two_by_two(out);
+  o.variants = {"imb", "ddpg", "imb"};
+  EXPECT_THROW(plan_sweep(o, "/bin/imb"), cli::UsageError);
 }
 
 TEST(SlurmBackend, ArraySpecCollapsesRuns) {

@@ -74,6 +74,18 @@ inline void write_synthetic_run(const std::filesystem::path& dir, const Syntheti
   write_text_file(dir / "summary.json", synthetic_summary_json(run));
 }
 
+// Every file of a finished `imb train` run (train::kFinishedRunFiles): the
+// synthetic episodes.csv and summary.json, a config.toml and gate.csv that no
+// reader compares, and `blob` (a valid blob file) as final.imb and best.imb.
+inline void write_finished_run(const std::filesystem::path& dir, const SyntheticRun& run,
+                               const std::filesystem::path& blob) {
+  write_synthetic_run(dir, run);
+  write_text_file(dir / train::kConfigToml, "# synthetic\n");
+  write_text_file(dir / train::kGateCsv, std::string(train::kGateHeader) + "\n");
+  for (const char* name : {train::kFinalBlob, train::kBestBlob})
+    std::filesystem::copy_file(blob, dir / name, std::filesystem::copy_options::overwrite_existing);
+}
+
 // lengths[i] = slope · (i + 1): a steady learner whose reach points have closed forms.
 inline std::vector<int> ramp(int slope, int episodes) {
   std::vector<int> v;

@@ -6,6 +6,7 @@
 #include "tools/campaign/campaign.hpp"
 #include "tools/campaign/strategy_names.hpp"
 #include "tools/common/cli_error.hpp"
+#include "tools/common/folder_lock.hpp"
 #include "tools/imb/commands.hpp"
 
 namespace imb {
@@ -77,6 +78,7 @@ void register_campaign_commands(CLI::App& app, int& exit_code) {
       line << " --out " << opt->out_dir;
       opt->command_line = line.str();
       (void)app;
+      const FolderLock lock(opt->out_dir);  // one command at a time writes the folder
       campaign::check_outputs_possible(*opt);
       const campaign::CampaignResult r = campaign::run_campaign(*opt);
       campaign::write_campaign_outputs(*opt, r);

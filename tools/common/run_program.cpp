@@ -1,7 +1,9 @@
 #include "tools/common/run_program.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -97,15 +99,52 @@ std::optional<std::string> program_first_line(const std::vector<std::string>& ar
   return line;
 }
 
+// fork + exec, not posix_spawn: the child must ask, before exec, to die with
+// its parent (PR_SET_PDEATHSIG), so a killed `imb sweep` -- even by SIGKILL,
+// which it cannot forward -- leaves no `imb train` running. Between fork and
+// exec only async-signal-safe calls; a failed exec reports errno through a
+// close-on-exec pipe, so "cannot start" is still the caller's exception.
 pid_t spawn_logged(const std::vector<std::string>& args, const std::filesystem::path& log) {
-  SpawnActions fa;
-  posix_spawn_file_actions_addopen(&fa.actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa.actions, STDERR_FILENO, STDOUT_FILENO);
-  posix_spawn_file_actions_addopen(&fa.actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  if (args.empty() || args.front().empty()) throw std::invalid_argument("spawn_logged: no program given");
   auto argv = c_argv(args);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &fa.actions, nullptr, argv.data(), environ);
-  if (rc != 0) throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(rc));
+  const std::string log_path = log.string();
+  int report[2] = {-1, -1};
+  if (pipe2(report, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    const int err = errno;
+    close(report[0]);
+    close(report[1]);
+    throw std::runtime_error("cannot start " + args[0] + ": fork: " + std::strerror(err));
+  }
+  if (pid == 0) {
+    int err = 0;
+    // Its own process group: the parent signals the run and whatever it starts as one.
+    setpgid(0, 0);
+    if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent) _exit(127);  // parent already gone
+    const int out = open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    const int in = open("/dev/null", O_RDONLY | O_CLOEXEC);
+    if (out < 0 || in < 0 || dup2(in, STDIN_FILENO) < 0 || dup2(out, STDOUT_FILENO) < 0 ||
+        dup2(out, STDERR_FILENO) < 0) {
+      err = errno;
+    } else {
+      execv(argv[0], argv.data());
+      err = errno;
+    }
+    [[maybe_unused]] const ssize_t n = write(report[1], &err, sizeof err);
+    _exit(127);
+  }
+  close(report[1]);
+  int err = 0;
+  ssize_t n = 0;
+  while ((n = read(report[0], &err, sizeof err)) < 0 && errno == EINTR) {
+  }
+  close(report[0]);
+  if (n == static_cast<ssize_t>(sizeof err)) {
+    waitpid(pid, nullptr, 0);
+    throw std::runtime_error("cannot start " + args[0] + ": " + std::strerror(err));
+  }
   return pid;
 }
 

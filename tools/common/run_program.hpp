@@ -34,7 +34,9 @@ std::optional<std::string> program_first_line(const std::vector<std::string>& ar
 
 // The concurrent, logged counterpart (the `imb train` children of `imb sweep`):
 // starts argv[0] (a path, not looked up in PATH) with stdin from /dev/null and
-// stdout + stderr appended to `log`, and returns at once. Throws
+// stdout + stderr appended to `log`, and returns at once. The child leads its
+// own process group (kill(-pid, sig) reaches it and what it starts) and gets
+// SIGTERM when the calling thread dies, however it dies. Throws
 // std::runtime_error if it cannot start.
 pid_t spawn_logged(const std::vector<std::string>& argv, const std::filesystem::path& log);
 

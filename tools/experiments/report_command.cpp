@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "tools/common/atomic_file.hpp"
+#include "tools/common/folder_lock.hpp"
 #include "tools/common/gnuplot.hpp"
 #include "tools/common/provenance.hpp"
 #include "tools/common/text_format.hpp"
@@ -352,7 +354,8 @@ void write_report(const ReportOptions& o) {
   print_run_set_check(run_set);
   const std::vector<VariantStats> stats = aggregate_runs(runs);
   const fs::path out = o.out.empty() ? o.dirs.front() : o.out;
-  fs::create_directories(out);
+  std::optional<FolderLock> lock;  // one command at a time writes `out`
+  if (!o.caller_holds_lock) lock.emplace(out);
   StagedFiles files(out);  // the tables, report.md and the plot inputs appear together
   files.write("report.csv", text_of([&](std::ostream& os) { write_csv(os, stats); }));
   files.write("head_to_head.csv", text_of([&](std::ostream& os) { write_head_to_head_csv(os, head_to_head(runs)); }));

@@ -93,6 +93,7 @@ struct ReportOptions {
   std::string command;        // recorded in report.md
   bool render = true;         // run gnuplot for the PNGs
   bool allow_mixed = false;   // report runs of different commits or configs together
+  bool caller_holds_lock = false;  // `out`'s FolderLock is the caller's (imb sweep's), not taken here
 };
 // Writes report.md, report.csv, the plot data, learning_curves.gp and the PNGs.
 // Throws std::runtime_error (RunFolderError for bad folders).

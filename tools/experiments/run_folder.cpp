@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tools/blob/blob_codec.hpp"
+
 namespace imb {
 namespace fs = std::filesystem;
 
@@ -124,6 +126,7 @@ std::vector<EpisodeRow> read_episodes_csv(const fs::path& file) {
     rows.push_back(row);
   }
   if (line == 0) fail(file, 0, "empty file (no header)");
+  if (rows.empty()) fail(file, 0, "no episodes (only the header)");
   return rows;
 }
 
@@ -195,6 +198,19 @@ RunFolder read_run_folder(const fs::path& dir) {
   run.episodes = read_episodes_csv(dir / train::kEpisodesCsv);
   run.summary = read_summary_json(dir / train::kSummaryJson);
   return run;
+}
+
+std::optional<std::string> finished_run_problem(const fs::path& dir) {
+  if (const auto missing = train::missing_run_file(dir)) return (dir / *missing).string() + ": missing";
+  try {
+    read_run_folder(dir);
+    std::vector<fs::path> blobs{dir / train::kFinalBlob, dir / train::kBestBlob};
+    if (fs::exists(dir / train::kDeployedBlob)) blobs.push_back(dir / train::kDeployedBlob);  // absent: none passed
+    for (const fs::path& blob : blobs) decode_named_blob(read_file(blob.string()), blob.string());
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return std::nullopt;
 }
 
 bool is_run_folder(const fs::path& dir) {

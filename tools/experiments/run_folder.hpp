@@ -76,6 +76,12 @@ RunSummary read_summary_json(const std::filesystem::path& file);
 // Reads episodes.csv and summary.json of `dir`.
 RunFolder read_run_folder(const std::filesystem::path& dir);
 
+// What makes `dir` not a finished run of `imb train`, or nullopt when it is
+// one: every file a finished run has (train::kFinishedRunFiles) is there, and
+// episodes.csv and summary.json read back. The one test of "done" for
+// `imb sweep --resume` and `--status`.
+std::optional<std::string> finished_run_problem(const std::filesystem::path& dir);
+
 // A run folder is a directory holding an episodes.csv.
 bool is_run_folder(const std::filesystem::path& dir);
 

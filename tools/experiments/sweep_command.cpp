@@ -4,11 +4,14 @@
 // attempt the same way (sweep_plan.hpp): train into OUT/.partial-<run>-<attempt>,
 // rename to OUT/<run> when `imb train` succeeded.
 #include <sched.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +21,7 @@
 #include <thread>
 
 #include "tools/common/cli_error.hpp"
+#include "tools/common/folder_lock.hpp"
 #include "tools/experiments/report_commands.hpp"
 #include "tools/experiments/slurm_backend.hpp"
 #include "tools/experiments/sweep_plan.hpp"
@@ -49,8 +53,45 @@ struct LocalAttempt {
   fs::path partial;
 };
 
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void note_stop_signal(int sig) { g_stop_signal = sig; }
+
+// While the local runs train: SIGINT, SIGTERM and SIGHUP are noted, and the
+// loop forwards them to the children (each in its own process group) and
+// waits for them. SIGKILL cannot be caught: the children then die by
+// PR_SET_PDEATHSIG (spawn_logged).
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = note_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    for (std::size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &sa, &old_[i]);
+  }
+  ~StopSignals() {
+    for (std::size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &old_[i], nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  static constexpr std::array<int, 3> kSignals{SIGINT, SIGTERM, SIGHUP};
+  std::array<struct sigaction, 3> old_{};
+};
+
+// Forwards `sig` to every running attempt and waits for them; their attempt
+// folders stay as they are, so --status calls them interrupted.
+[[noreturn]] void stop_children(const std::map<pid_t, LocalAttempt>& running, int sig) {
+  for (const auto& [pid, attempt] : running) kill(-pid, sig);
+  for (const auto& [pid, attempt] : running) wait_for(pid);
+  throw std::runtime_error("interrupted by signal " + std::to_string(sig) + " (" + strsignal(sig) + "): stopped " +
+                           std::to_string(running.size()) + " running runs; --resume runs them again");
+}
+
 // Runs `pending` at most `jobs` at once; returns the failure messages.
 std::vector<std::string> run_local(const SweepPlan& plan, const std::vector<SweepRunSpec>& pending, int jobs) {
+  const StopSignals stop_signals;
   const std::size_t total = pending.size();
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
@@ -77,6 +118,7 @@ std::vector<std::string> run_local(const SweepPlan& plan, const std::vector<Swee
     }
   };
   while (next < total || !running.empty()) {
+    if (g_stop_signal != 0) stop_children(running, g_stop_signal);
     fill();
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
@@ -143,6 +185,7 @@ int run_sweep(const SweepOptions& o, const fs::path& imb_exe) {
   if (o.backend != "local" && o.backend != "slurm")
     throw cli::UsageError("--backend must be local or slurm, got '" + o.backend + "'");
   if (!o.config_file.empty()) check_config_file(o.config_file);
+  const FolderLock lock(o.out);  // one sweep per folder, from reading its manifest to the report
   SweepPlan plan = plan_sweep(o, imb_exe);
   std::vector<SweepRunSpec> pending;
   int skipped = 0;
@@ -167,6 +210,7 @@ int run_sweep(const SweepOptions& o, const fs::path& imb_exe) {
     ReportOptions report;
     report.dirs = {plan.out};
     report.command = current_command_line();
+    report.caller_holds_lock = true;
     write_report(report);
   }
   return failures.empty() ? 0 : 1;

@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "tools/common/atomic_file.hpp"
+#include "tools/common/cli_error.hpp"
+#include "tools/common/folder_lock.hpp"
 #include "tools/common/run_program.hpp"
 #include "tools/train/config_request.hpp"
 #include "tools/train/run_folder_format.hpp"
@@ -64,8 +66,11 @@ std::vector<fs::path> partials_of(const SweepPlan& plan, const SweepRunSpec& run
   return found;
 }
 
-// An attempt is live when its ATTEMPT file names a process alive on this host.
+// An attempt is live when its `imb train` still holds the folder's lock (even
+// if the sweep that started it is gone), or its ATTEMPT file names a process
+// alive on this host (the sweep, before or after the train).
 bool attempt_is_live(const fs::path& partial) {
+  if (FolderLock::holder(partial)) return true;
   std::ifstream in(partial / kAttemptFile);
   std::string host;
   long pid = 0;
@@ -75,9 +80,16 @@ bool attempt_is_live(const fs::path& partial) {
 
 RunStatus status_of(const SweepPlan& plan, const SweepRunSpec& run) {
   RunStatus s{run, RunState::not_started, ""};
-  if (run_is_done(plan, run)) {
+  const fs::path dir = run_dir(plan, run);
+  const std::optional<std::string> problem = finished_run_problem(dir);
+  if (!problem) {
     s.state = RunState::done;
     return s;
+  }
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {  // a damaged run folder: counted as failed until an attempt replaces it
+    s.state = RunState::failed;
+    s.detail = run.name() + " is not a finished run (" + *problem + "); --resume trains it again";
   }
   for (const fs::path& p : partials_of(plan, run)) {
     s.detail = p.string();
@@ -91,6 +103,18 @@ RunStatus status_of(const SweepPlan& plan, const SweepRunSpec& run) {
     if (s.state == RunState::running) break;
   }
   return s;
+}
+
+// A run named twice would be trained twice at once into one attempt folder.
+void refuse_duplicates(const SweepOptions& o) {
+  for (std::size_t i = 0; i < o.seeds.size(); ++i)
+    if (std::find(o.seeds.begin(), o.seeds.begin() + static_cast<std::ptrdiff_t>(i), o.seeds[i]) !=
+        o.seeds.begin() + static_cast<std::ptrdiff_t>(i))
+      throw cli::UsageError("--seeds: seed " + std::to_string(o.seeds[i]) + " is given twice");
+  for (std::size_t i = 0; i < o.variants.size(); ++i)
+    if (std::find(o.variants.begin(), o.variants.begin() + static_cast<std::ptrdiff_t>(i), o.variants[i]) !=
+        o.variants.begin() + static_cast<std::ptrdiff_t>(i))
+      throw cli::UsageError("--variants: variant '" + o.variants[i] + "' is given twice");
 }
 
 nlohmann::json to_json(const SweepPlan& p) {
@@ -112,6 +136,7 @@ nlohmann::json to_json(const SweepPlan& p) {
 
 SweepPlan plan_sweep(const SweepOptions& o, const fs::path& imb_exe) {
   if (o.variants.empty() || o.seeds.empty()) throw std::runtime_error("nothing to run: empty --variants or --seeds");
+  refuse_duplicates(o);
   if (o.episodes < 1) throw std::runtime_error("--episodes must be ≥ 1");
   for (const std::string& v : o.variants) {
     check_variant_name(v);
@@ -181,10 +206,7 @@ SweepPlan read_manifest(const fs::path& out) {
 
 fs::path run_dir(const SweepPlan& plan, const SweepRunSpec& run) { return plan.out / run.name(); }
 
-bool run_is_done(const SweepPlan& plan, const SweepRunSpec& run) {
-  std::error_code ec;
-  return fs::is_regular_file(run_dir(plan, run) / train::kSummaryJson, ec);
-}
+bool run_is_done(const SweepPlan& plan, const SweepRunSpec& run) { return !finished_run_problem(run_dir(plan, run)); }
 
 fs::path begin_attempt(const SweepPlan& plan, const SweepRunSpec& run, const std::string& attempt) {
   if (attempt.empty() || attempt.find_first_of("-/") != std::string::npos)
@@ -209,9 +231,9 @@ std::vector<std::string> train_argv(const SweepPlan& plan, const SweepRunSpec& r
 std::optional<std::string> finish_attempt(const SweepPlan& plan, const SweepRunSpec& run, const fs::path& partial,
                                           int wait_status) {
   const bool exited_ok = WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == 0;
-  if (!exited_ok || !fs::exists(partial / train::kSummaryJson)) {
-    const std::string why = run.name() + " failed: " +
-                            (exited_ok ? std::string("no summary.json") : describe_wait_status(wait_status)) +
+  const std::optional<std::string> problem = exited_ok ? finished_run_problem(partial) : std::nullopt;
+  if (!exited_ok || problem) {
+    const std::string why = run.name() + " failed: " + (exited_ok ? *problem : describe_wait_status(wait_status)) +
                             ", see " + (partial / "train.log").string();
     write_file_atomically(partial / kFailedMarker, why + "\n");
     return why;

@@ -38,7 +38,8 @@ struct SweepPlan {
 
 inline constexpr const char* kManifestName = "sweep.json";
 
-// Builds the plan for `options`, merged with OUT/sweep.json when that exists:
+// Builds the plan for `options`, merged with OUT/sweep.json when that exists
+// (cli::UsageError when a seed or a variant is given twice):
 // its runs keep their task ids, new ones are appended. Throws when the existing
 // manifest has other episodes, config or --set values (the runs would mix).
 SweepPlan plan_sweep(const SweepOptions& options, const std::filesystem::path& imb_exe);
@@ -50,7 +51,7 @@ void write_manifest(const SweepPlan& plan);  // temp file + rename
 SweepPlan read_manifest(const std::filesystem::path& out);
 
 std::filesystem::path run_dir(const SweepPlan& plan, const SweepRunSpec& run);
-// A finished run: OUT/<run>/summary.json exists (the folder only appears whole).
+// A finished run: OUT/<run> passes finished_run_problem (run_folder.hpp).
 bool run_is_done(const SweepPlan& plan, const SweepRunSpec& run);
 
 // Removes every stale .partial-<run>-* of `run`, creates a fresh one for

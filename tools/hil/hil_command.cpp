@@ -5,6 +5,7 @@
 
 #include "tools/campaign/campaign.hpp"
 #include "tools/common/cli_error.hpp"
+#include "tools/common/folder_lock.hpp"
 #include "tools/hil/hil.hpp"
 #include "tools/imb/commands.hpp"
 
@@ -60,6 +61,7 @@ void register_hil_commands(CLI::App& app, int& exit_code) {
            << (opt->jobs == 1 ? "" : " --jobs " + std::to_string(opt->jobs)) << given_scenarios << " --episodes "
            << opt->episodes << " --steps " << opt->steps << " --seed " << opt->seed << " --out " << opt->out_dir;
       opt->command_line = line.str();
+      const FolderLock lock(opt->out_dir);  // one command at a time writes the folder
       hil_cli::check_outputs_possible(*opt);
       const hil_cli::HilRunResult r = hil_cli::run_hil(*opt);
       hil_cli::write_hil_outputs(*opt, r);

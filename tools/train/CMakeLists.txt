@@ -10,6 +10,7 @@ add_library(imb_train STATIC
   replay_buffer.cpp
   run_folder_format.cpp
   run_output.cpp
+  run_staging.cpp
   train_commands.cpp
   train_config.cpp
   train_run.cpp

@@ -21,6 +21,14 @@ std::optional<Int> optional_int(const nlohmann::json& j) {
 
 }  // namespace
 
+std::optional<std::string> missing_run_file(const std::filesystem::path& dir) {
+  for (const char* name : kFinishedRunFiles) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(dir / name, ec)) return std::string(name);
+  }
+  return std::nullopt;
+}
+
 double number_or_nan(const nlohmann::json& j) {
   return j.is_null() ? std::numeric_limits<double>::quiet_NaN() : j.get<double>();
 }

@@ -4,6 +4,7 @@
 // (tools/experiments/run_folder.hpp).
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -13,8 +14,9 @@
 
 namespace imb::train {
 
-// The run folder's files (docs/architecture.md); summary.json is written
-// last, so its presence marks a finished run.
+// The run folder's files (docs/architecture.md). `imb train` writes them in
+// DIR/.staging-<pid>/ and moves them into DIR only once the run has finished
+// (train_run.cpp), summary.json last, so its presence marks a finished run.
 inline constexpr const char kConfigToml[] = "config.toml";
 inline constexpr const char kEpisodesCsv[] = "episodes.csv";
 inline constexpr const char kGateCsv[] = "gate.csv";
@@ -22,6 +24,20 @@ inline constexpr const char kFinalBlob[] = "final.imb";
 inline constexpr const char kBestBlob[] = "best.imb";
 inline constexpr const char kDeployedBlob[] = "deployed.imb";  // a copy of the one that passed, if any
 inline constexpr const char kSummaryJson[] = "summary.json";
+
+// The files every finished run has; deployed.imb is the one file that may be absent.
+inline constexpr std::array<const char*, 6> kFinishedRunFiles{kConfigToml, kEpisodesCsv, kGateCsv,
+                                                              kFinalBlob,  kBestBlob,   kSummaryJson};
+// Every file of a run, summary.json last: what a re-run into the folder replaces.
+inline constexpr std::array<const char*, 7> kRunFiles{kConfigToml, kEpisodesCsv, kGateCsv,   kFinalBlob,
+                                                      kBestBlob,   kDeployedBlob, kSummaryJson};
+// Where a run in progress writes them, inside its run folder (".staging-<pid>").
+inline constexpr const char kStagingPrefix[] = ".staging-";
+
+// The first of kFinishedRunFiles that `dir` lacks as a regular file, or
+// nullopt when it has them all. Whether they parse is for their readers
+// (tools/experiments/run_folder.hpp, finished_run_problem).
+std::optional<std::string> missing_run_file(const std::filesystem::path& dir);
 
 // The header episodes.csv starts with, exactly.
 inline constexpr const char* kEpisodesHeader =

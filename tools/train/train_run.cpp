@@ -12,6 +12,7 @@
 #include "tools/train/blob_eval.hpp"
 #include "tools/train/export_blob.hpp"
 #include "tools/train/run_output.hpp"
+#include "tools/train/run_staging.hpp"
 #include "tools/train/trainer.hpp"
 #include "tools/train/ve_bound.hpp"
 
@@ -97,19 +98,20 @@ void print_calibration(const VeCalibration& c) {
 
 TrainingResult run_training(const ResolvedConfig& resolved, const RunOptions& opt) {
   const TrainConfig& cfg = resolved.config();
-  std::filesystem::create_directories(opt.out_dir);
-  // A finished run is marked by summary.json: a re-run never leaves an old one beside new files.
-  std::filesystem::remove(opt.out_dir / kSummaryJson);
-  write_file_atomically(opt.out_dir / kConfigToml, config_to_toml(cfg));
+  // The folder's lock for the whole run; the files go to a staging folder and
+  // replace the previous run's only at the end (run_staging.hpp).
+  RunStaging staging(opt.out_dir);
+  const std::filesystem::path& dir = staging.path();
+  write_file_atomically(dir / kConfigToml, config_to_toml(cfg));
   Trainer trainer(resolved);
   // Refuse unexportable shapes before spending the training time.
-  write_blob(trainer, trainer.snapshot(), opt.out_dir / kFinalBlob);
+  write_blob(trainer, trainer.snapshot(), dir / kFinalBlob);
 
   // Closed before summary.json is written: summary.json marks a finished run.
-  auto csv = std::make_unique<EpisodeCsv>(opt.out_dir / kEpisodesCsv, kEpisodesHeader);
+  auto csv = std::make_unique<EpisodeCsv>(dir / kEpisodesCsv, kEpisodesHeader);
   const bool with_validation = trainer.ve_validation() != nullptr;
   const std::string gate_header = std::string(kGateHeader) + (with_validation ? kGateValidationColumns : "");
-  auto gate_csv = std::make_unique<EpisodeCsv>(opt.out_dir / kGateCsv, gate_header.c_str());
+  auto gate_csv = std::make_unique<EpisodeCsv>(dir / kGateCsv, gate_header.c_str());
   std::vector<EpisodeRecord> rows;
   const auto start = std::chrono::steady_clock::now();
   auto last_print = start;
@@ -138,22 +140,22 @@ TrainingResult run_training(const ResolvedConfig& resolved, const RunOptions& op
   csv.reset();
   gate_csv.reset();
 
-  write_blob(trainer, trainer.snapshot(), opt.out_dir / kFinalBlob);
-  write_blob(trainer, trainer.best(), opt.out_dir / kBestBlob);
+  write_blob(trainer, trainer.snapshot(), dir / kFinalBlob);
+  write_blob(trainer, trainer.best(), dir / kBestBlob);
   FinalEval eval;
-  eval.best = evaluate_exported(opt.out_dir / kBestBlob, cfg);
-  eval.final = evaluate_exported(opt.out_dir / kFinalBlob, cfg);
+  eval.best = evaluate_exported(dir / kBestBlob, cfg);
+  eval.final = evaluate_exported(dir / kFinalBlob, cfg);
   if (eval.best.passed) eval.deployed = eval.best.file;
   else if (eval.final.passed) eval.deployed = eval.final.file;
-  const std::filesystem::path deployed = opt.out_dir / kDeployedBlob;
-  std::filesystem::remove(deployed);
-  if (!eval.deployed.empty()) write_file(deployed.string(), read_file((opt.out_dir / eval.deployed).string()));
+  const std::filesystem::path deployed = dir / kDeployedBlob;
+  if (!eval.deployed.empty()) write_file(deployed.string(), read_file((dir / eval.deployed).string()));
   const std::optional<VeCalibration> calibration = trainer.ve_calibration();
   if (calibration && opt.progress) print_calibration(*calibration);
-  write_file_atomically(opt.out_dir / kSummaryJson,
+  write_file_atomically(dir / kSummaryJson,
                         summary_json(trainer, rows, cfg.record_wall_time ? wall : 0.0,
                                      cfg.record_wall_time ? process_cpu_seconds() : 0.0, opt.config_file,
                                      build_commit(), eval, calibration));
+  staging.commit();
   TrainingResult s;
   s.final_avg40 = trainer.avg40();
   s.best_avg40 = trainer.best_avg40();
