@@ -57,7 +57,8 @@ one=(--variants ddpg --seeds 3 --episodes 10 --set run.record_wall_time=false --
 "$imb" sweep "${one[@]}" --out "$dir/requeue" --backend slurm --wait --poll 1 >"$root/requeue.log" 2>&1 &
 waiter=$!
 for _ in $(seq 1 300); do
-  [ -n "$(find "$dir/requeue" -maxdepth 2 -path '*/.partial-ddpg-s3-*/episodes.csv' 2>/dev/null)" ] && break
+  # imb train writes in its staging folder until the run has finished (docs/trainer.md).
+  [ -n "$(find "$dir/requeue" -maxdepth 3 -path '*/.partial-ddpg-s3-*/.staging-*/episodes.csv' 2>/dev/null)" ] && break
   sleep 0.1
 done
 job=$(grep -o 'submitted Slurm job [0-9]*' "$root/requeue.log" | grep -o '[0-9]*$')

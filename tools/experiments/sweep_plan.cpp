@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <fstream>
+#include <set>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -105,16 +106,21 @@ RunStatus status_of(const SweepPlan& plan, const SweepRunSpec& run) {
   return s;
 }
 
+// The first value `values` holds twice, if any.
+template <typename T>
+const T* first_repeat(const std::vector<T>& values) {
+  std::set<T> seen;
+  for (const T& v : values)
+    if (!seen.insert(v).second) return &v;
+  return nullptr;
+}
+
 // A run named twice would be trained twice at once into one attempt folder.
 void refuse_duplicates(const SweepOptions& o) {
-  for (std::size_t i = 0; i < o.seeds.size(); ++i)
-    if (std::find(o.seeds.begin(), o.seeds.begin() + static_cast<std::ptrdiff_t>(i), o.seeds[i]) !=
-        o.seeds.begin() + static_cast<std::ptrdiff_t>(i))
-      throw cli::UsageError("--seeds: seed " + std::to_string(o.seeds[i]) + " is given twice");
-  for (std::size_t i = 0; i < o.variants.size(); ++i)
-    if (std::find(o.variants.begin(), o.variants.begin() + static_cast<std::ptrdiff_t>(i), o.variants[i]) !=
-        o.variants.begin() + static_cast<std::ptrdiff_t>(i))
-      throw cli::UsageError("--variants: variant '" + o.variants[i] + "' is given twice");
+  if (const auto* seed = first_repeat(o.seeds))
+    throw cli::UsageError("--seeds: seed " + std::to_string(*seed) + " is given twice");
+  if (const std::string* variant = first_repeat(o.variants))
+    throw cli::UsageError("--variants: variant '" + *variant + "' is given twice");
 }
 
 nlohmann::json to_json(const SweepPlan& p) {
