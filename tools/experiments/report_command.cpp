@@ -355,7 +355,11 @@ void write_report(const ReportOptions& o) {
   const std::vector<VariantStats> stats = aggregate_runs(runs);
   const fs::path out = o.out.empty() ? o.dirs.front() : o.out;
   std::optional<FolderLock> lock;  // one command at a time writes `out`
-  if (!o.caller_holds_lock) lock.emplace(out);
+  try {
+    if (!o.caller_holds_lock) lock.emplace(out);
+  } catch (const FolderBusy& e) {  // typically a sweep still running there: reading it is fine
+    throw FolderBusy(std::string(e.what()) + "; write this report elsewhere with --out");
+  }
   StagedFiles files(out);  // the tables, report.md and the plot inputs appear together
   files.write("report.csv", text_of([&](std::ostream& os) { write_csv(os, stats); }));
   files.write("head_to_head.csv", text_of([&](std::ostream& os) { write_head_to_head_csv(os, head_to_head(runs)); }));
