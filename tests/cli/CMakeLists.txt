@@ -10,3 +10,16 @@ target_compile_definitions(test_cli_convention PRIVATE
   IMB_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 target_link_libraries(test_cli_convention PRIVATE GTest::gtest_main)
 gtest_discover_tests(test_cli_convention)
+
+# The output policy (docs/cli.md): targets that are not regular files, outputs
+# that are inputs, lost standard output, incomplete PNGs, leftovers.
+add_executable(test_cli_output_policy test_cli_output_policy.cpp)
+add_dependencies(test_cli_output_policy imb)
+target_compile_options(test_cli_output_policy PRIVATE ${IMBRT_WARNINGS})
+target_compile_definitions(test_cli_output_policy PRIVATE
+  IMB_EXECUTABLE="$<TARGET_FILE:imb>"
+  IMB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  IMBRT_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/targets/fault_host/scenarios"
+  IMB_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+target_link_libraries(test_cli_output_policy PRIVATE GTest::gtest_main)
+gtest_discover_tests(test_cli_output_policy)

@@ -1,6 +1,6 @@
 # Shared host helpers (tools/common): whole-or-nothing output files, running
 # programs without a shell, provenance (build commit, CPU name).
-add_executable(test_common test_atomic_file.cpp test_run_program.cpp test_provenance.cpp)
+add_executable(test_common test_atomic_file.cpp test_output_policy.cpp test_run_program.cpp test_provenance.cpp)
 target_compile_options(test_common PRIVATE ${IMBRT_WARNINGS})
 target_compile_definitions(test_common PRIVATE IMBRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            IMB_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")

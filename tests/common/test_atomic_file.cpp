@@ -1,7 +1,12 @@
 // tools/common/atomic_file.hpp: every output appears complete, or none changes.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -144,11 +149,16 @@ TEST(StagedFiles, AnUncommittedSetLeavesNothingBehind) {
   EXPECT_TRUE(entries(dir).empty());
 }
 
-TEST(CheckFolderWritable, CreatesTheFolderAndLeavesItEmpty) {
-  const fs::path dir = fresh_dir("WritableOk") / "new" / "out";
-  imb::check_folder_writable(dir);
-  EXPECT_TRUE(fs::is_directory(dir));
-  EXPECT_TRUE(entries(dir).empty());
+TEST(CheckFolderWritable, LeavesNoFolderItHadToCreate) {
+  // A command proves its --out early and may still refuse an input later:
+  // the proof must not leave an empty output folder behind.
+  const fs::path root = fresh_dir("WritableOk");
+  imb::check_folder_writable(root / "new" / "out");
+  EXPECT_TRUE(entries(root).empty());
+  fs::create_directory(root / "existing");
+  imb::check_folder_writable(root / "existing");
+  EXPECT_TRUE(fs::is_directory(root / "existing"));
+  EXPECT_TRUE(entries(root / "existing").empty());
 }
 
 TEST(CheckFolderWritable, AFolderUnderARegularFileIsRefusedByName) {
@@ -156,6 +166,103 @@ TEST(CheckFolderWritable, AFolderUnderARegularFileIsRefusedByName) {
   std::ofstream(dir / "file") << "x";
   const std::string what = error_of([&] { imb::check_folder_writable(dir / "file" / "out"); });
   EXPECT_NE(what.find((dir / "file" / "out").string()), std::string::npos) << what;
+}
+
+// The output policy: what is in a target's place is never replaced unless it
+// is a regular file.
+
+// A character device (as root, /dev/null's numbers) or, without the right to
+// make one, a FIFO; returns what the file is for messages.
+std::string make_special_file(const fs::path& file) {
+  if (::mknod(file.c_str(), S_IFCHR | 0666, makedev(1, 3)) == 0) return "is a device node";
+  EXPECT_EQ(::mkfifo(file.c_str(), 0666), 0) << file;
+  return "is a FIFO";
+}
+
+TEST(OutputPolicy, ADeviceNodeTargetIsRefusedAndStaysOne) {
+  const fs::path dir = fresh_dir("PolicyDevice");
+  const std::string kind = make_special_file(dir / "n");
+  const std::string what = error_of([&] { imb::write_file_atomically(dir / "n", "blob"); });
+  EXPECT_EQ(what.rfind("cannot write " + (dir / "n").string() + ": " + kind, 0), 0u) << what;
+  EXPECT_FALSE(fs::is_regular_file(dir / "n")) << "the node was replaced by a regular file";
+  EXPECT_EQ(entries(dir), std::vector<std::string>{"n"});
+}
+
+TEST(OutputPolicy, AFifoTargetIsRefusedAndStaysOne) {
+  const fs::path dir = fresh_dir("PolicyFifo");
+  ASSERT_EQ(::mkfifo((dir / "f").c_str(), 0666), 0);
+  const std::string what = error_of([&] {
+    imb::StagedFiles out(dir);
+    out.write("f", "data");
+    out.commit();
+  });
+  EXPECT_EQ(what.rfind("cannot write " + (dir / "f").string() + ": is a FIFO", 0), 0u) << what;
+  EXPECT_TRUE(fs::is_fifo(dir / "f"));
+  EXPECT_EQ(entries(dir), std::vector<std::string>{"f"});
+}
+
+TEST(OutputPolicy, ASymbolicLinkTargetIsRefusedAndNeitherItNorItsFileChanges) {
+  const fs::path dir = fresh_dir("PolicySymlink");
+  std::ofstream(dir / "real.imb") << "keep";
+  fs::create_symlink("real.imb", dir / "link.imb");
+  fs::create_symlink("nowhere", dir / "dangling.imb");
+  for (const char* target : {"link.imb", "dangling.imb"}) {
+    const std::string what = error_of([&] { imb::write_file_atomically(dir / target, "new"); });
+    EXPECT_EQ(what.rfind("cannot write " + (dir / target).string() + ": is a symbolic link", 0), 0u) << what;
+    EXPECT_TRUE(fs::is_symlink(dir / target)) << target;
+  }
+  EXPECT_EQ(slurp(dir / "real.imb"), "keep");
+  EXPECT_EQ(entries(dir), (std::vector<std::string>{"dangling.imb", "link.imb", "real.imb"}));
+}
+
+TEST(OutputPolicy, AFailedSetRemovesTheFolderItCreated) {
+  const fs::path root = fresh_dir("PolicyCreatedFolder");
+  {
+    imb::StagedFiles out(root / "new" / "out");  // created at the first write
+    out.write("a.txt", "a");
+    EXPECT_TRUE(fs::is_directory(root / "new" / "out"));
+  }  // never committed: a failure half-way
+  EXPECT_TRUE(entries(root).empty());
+}
+
+// The pid of a process that has finished (and been reaped): nothing runs under it now.
+pid_t dead_pid() {
+  const pid_t pid = fork();
+  if (pid == 0) _exit(0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return pid;
+}
+
+TEST(OutputPolicy, TheNextWriterRemovesTemporariesOfDeadProcesses) {
+  // SIGKILL cannot be handled: what it leaves is removed by the next writer into the folder.
+  const fs::path dir = fresh_dir("PolicyStale");
+  const std::string dead = ".campaign.md.tmp-" + std::to_string(dead_pid());
+  const std::string alive = ".other.md.tmp-" + std::to_string(getppid());  // another process's, still writing
+  std::ofstream(dir / dead) << "half";
+  std::ofstream(dir / alive) << "in progress";
+  std::ofstream(dir / ".hidden.tmp-notapid") << "not a temporary";
+  imb::write_file_atomically(dir / "x.txt", "x");
+  EXPECT_EQ(entries(dir), (std::vector<std::string>{".hidden.tmp-notapid", alive, "x.txt"}));
+}
+
+TEST(OutputPolicy, ASignalRemovesTheTemporariesAndEndsTheProcessAsTheSignalWould) {
+  const fs::path dir = fresh_dir("PolicySignal");
+  for (const int sig : {SIGINT, SIGTERM}) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      imb::StagedFiles out(dir);
+      out.write("campaign.md", "text");
+      out.adopt("blackout.png");
+      std::ofstream(dir / imb::StagedFiles::temporary_name("blackout.png")) << "half a png";
+      std::raise(sig);
+      _exit(0);  // not reached: the signal ends the process
+    }
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "status " << status;
+    EXPECT_TRUE(entries(dir).empty()) << "signal " << sig << " left " << (entries(dir).empty() ? "" : entries(dir)[0]);
+  }
 }
 
 }  // namespace

@@ -2,8 +2,13 @@
 // arguments stay arguments; the working directory, exit status and output
 // come back as given.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
+#include <csignal>
 #include <filesystem>
+#include <thread>
 
 #include "tools/common/run_program.hpp"
 
@@ -58,6 +63,28 @@ TEST(RunProgram, QueriesDiscardTheProgramsErrors) {
 TEST(RunProgram, OutputIsCaptured) {
   EXPECT_EQ(program_first_line({"echo", "one", "two"}).value_or(""), "one two");
   EXPECT_EQ(run_program({"printf", "%s|", kHostile}, {}, true).output, kHostile + "|");
+}
+
+// A renderer must not outlive imb (an orphaned gnuplot writing on after imb
+// died): for each way imb can die, a child "imb" runs a program that would
+// leave a file after a second; imb is killed first.
+TEST(RunProgram, TheProgramDiesWithItsParent) {
+  const fs::path dir = fresh_dir("orphan");
+  for (const int sig : {SIGKILL, SIGTERM, SIGINT}) {
+    const fs::path late = dir / ("late-" + std::to_string(sig));
+    const pid_t imb = fork();
+    if (imb == 0) {
+      run_program({"sh", "-c", "sleep 1; touch \"$0\"", late.string()});
+      _exit(0);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    kill(imb, sig);
+    int status = 0;
+    ASSERT_EQ(waitpid(imb, &status, 0), imb);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "status " << status;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    EXPECT_FALSE(fs::exists(late)) << "the program ran on after its parent died of signal " << sig;
+  }
 }
 
 }  // namespace

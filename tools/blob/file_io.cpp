@@ -15,6 +15,7 @@ namespace imb {
 std::vector<std::uint8_t> read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot open " + path + ": " + std::strerror(errno));
+  note_input(path);  // no output of this command may replace it (output policy)
   std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)),
                                   std::istreambuf_iterator<char>());
   if (in.bad()) throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));

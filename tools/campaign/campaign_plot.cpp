@@ -70,12 +70,10 @@ void stage_blackout_plot(StagedFiles& out, const std::filesystem::path& dir, con
   out.write("blackout.dat", blackout_data(r));
   out.write("blackout.gp", blackout_script(r, "blackout.dat", "blackout.png"));
   // Rendered from the staged data into the staged PNG by a throw-away script.
-  StagedFiles render(dir);
-  render.write("blackout.render.gp", blackout_script(r, StagedFiles::temporary_name("blackout.dat").string(),
-                                                     StagedFiles::temporary_name("blackout.png").string()));
-  out.adopt("blackout.png");
-  gnuplot::render(StagedFiles::temporary_name("blackout.render.gp").string(), dir,
-                  " rendering the blackout plot in " + dir.string());
+  gnuplot::render_into(out, dir,
+                       blackout_script(r, StagedFiles::temporary_name("blackout.dat").string(),
+                                       StagedFiles::temporary_name("blackout.png").string()),
+                       {"blackout.png"}, " rendering the blackout plot in " + dir.string());
 }
 
 }  // namespace imb::campaign

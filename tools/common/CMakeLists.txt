@@ -9,7 +9,8 @@ add_custom_target(imb_build_commit
   BYPRODUCTS ${IMB_GENERATED}/imb_build_commit.hpp
   COMMENT "Recording the build's commit")
 
-add_library(imb_common STATIC atomic_file.cpp run_program.cpp provenance.cpp gnuplot.cpp)
+add_library(imb_common STATIC atomic_file.cpp output_target.cpp cleanup_on_signal.cpp run_program.cpp provenance.cpp
+                              gnuplot.cpp)
 add_dependencies(imb_common imb_build_commit)
 target_include_directories(imb_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(imb_common PRIVATE ${IMB_GENERATED})

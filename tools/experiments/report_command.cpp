@@ -361,10 +361,10 @@ void write_report(const ReportOptions& o) {
                 write_markdown(os, o, stats, runs);
                 write_run_set_section(os, run_set);
               }));
-  stage_learning_curves(files, out, o, stats);
+  stage_learning_curves(files, o, stats);
   files.commit();
   if (o.render) {
-    gnuplot::render("learning_curves.gp", out, "; data and learning_curves.gp are in " + out.string());
+    render_learning_curves(out, o, stats, "; data and learning_curves.gp are in " + out.string());
   }
   std::fprintf(stderr, "imb report: %zu runs, %zu variants -> %s/report.md\n", runs.size(), stats.size(),
                out.c_str());

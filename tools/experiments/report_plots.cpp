@@ -50,15 +50,24 @@ std::string seed_file(const VariantStats& v, std::size_t k) {
   return "curve_seed_" + file_safe(v.variant) + "_" + std::to_string(v.seeds[k]) + ".dat";
 }
 
+// The PNG file names a script writes: as given in learning_curves.gp, their
+// temporaries when imb renders (gnuplot::render_into).
+using PngName = std::string (*)(const std::string&);
+
+std::string final_name(const std::string& png) { return png; }
+std::string staged_name(const std::string& png) { return StagedFiles::temporary_name(png).string(); }
+
+const std::vector<std::string> kPngs{"learning_curves.png", "real_steps.png", "learning_curves_by_variant.png"};
+
 // learning_curves_by_variant.png: one panel per variant (its seeds thin, its
 // mean thick, ddpg's mean in grey when it ran, the 1900 level dashed), so
 // that many variants stay readable. Uses the data files the overview wrote.
-void panel_plot(std::ostringstream& gp, const ReportOptions& o, const std::vector<VariantStats>& stats) {
+void panel_plot(std::ostringstream& gp, const ReportOptions& o, const std::vector<VariantStats>& stats, PngName png) {
   const std::size_t cols = std::min<std::size_t>(stats.size(), 4);
   const std::size_t rows = (stats.size() + cols - 1) / cols;
   const bool has_ddpg = std::any_of(stats.begin(), stats.end(), [](const VariantStats& v) { return v.variant == "ddpg"; });
   gp << "\nset terminal pngcairo size " << 330 * cols + 60 << "," << 260 * rows + 80
-     << " noenhanced font 'DejaVu Sans,9'\nset output 'learning_curves_by_variant.png'\n"
+     << " noenhanced font 'DejaVu Sans,9'\nset output " << gnuplot::quoted(png(kPngs[2])) << "\n"
      << "unset label 1\nunset label 2\nunset key\nset xtics 100\nset xlabel 'real episode'\nset ylabel 'last-40 average'\n"
      << "set arrow 1 from graph 0, first 1900 to graph 1, first 1900 nohead dt 2 lc rgb '#888888'\n"
      << "set multiplot layout " << rows << "," << cols << " title " << gnuplot::quoted(o.title) << ".\"\\n\"."
@@ -78,18 +87,20 @@ void panel_plot(std::ostringstream& gp, const ReportOptions& o, const std::vecto
   gp << "unset multiplot\nunset arrow 1\n";
 }
 
-}  // namespace
+std::string curve_file(const char* axis, const VariantStats& v) {
+  return "curve_" + std::string(axis) + "_" + file_safe(v.variant) + ".dat";
+}
 
-void stage_learning_curves(StagedFiles& files, const fs::path& dir, const ReportOptions& o,
-                           const std::vector<VariantStats>& stats) {
+// The script of the three plots; it names no folder (it runs in the report's).
+std::string learning_curves_script(const ReportOptions& o, const std::vector<VariantStats>& stats, PngName png) {
   std::ostringstream gp;
-  gp << "# Re-render with: cd " << dir.string() << " && gnuplot learning_curves.gp\n"
+  gp << "# Re-render in this folder with: gnuplot learning_curves.gp\n"
      << "set terminal pngcairo size 1100,650 noenhanced font 'DejaVu Sans,11'\n"
      << "set key left top\nset grid\nset yrange [0:2100]\nset ylabel 'last-40 average of real episodes (steps)'\n"
      << "set style fill transparent solid 0.18 noborder\n";
   for (const char* axis : {"episode", "steps"}) {
     const bool by_episode = std::string(axis) == "episode";
-    gp << "\nset output '" << (by_episode ? "learning_curves.png" : "real_steps.png") << "'\n"
+    gp << "\nset output " << gnuplot::quoted(png(by_episode ? kPngs[0] : kPngs[1])) << "\n"
        << "set title " << gnuplot::quoted(o.title) << "\n"
        << "set xlabel '" << (by_episode ? "real episode" : "real environment steps") << "'\n";
     if (by_episode)
@@ -99,25 +110,38 @@ void stage_learning_curves(StagedFiles& files, const fs::path& dir, const Report
       gp << "unset label 1\nunset label 2\nset format x '%.0s%c'\n";
     gp << "plot ";
     for (std::size_t i = 0; i < stats.size(); ++i) {
-      const std::string data = "curve_" + std::string(axis) + "_" + file_safe(stats[i].variant) + ".dat";
-      files.write(data, curve_data(by_episode ? stats[i].by_episode : stats[i].by_real_steps));
       const std::string colour = variant_colour(stats[i].variant, i);
       gp << (i ? ", \\\n     " : "");
       if (by_episode)
-        for (std::size_t k = 0; k < stats[i].per_seed.size(); ++k) {
-          const std::string seed_data = seed_file(stats[i], k);
-          files.write(seed_data, curve_data(stats[i].per_seed[k]));
-          gp << gnuplot::quoted(seed_data) << " using 1:2 with lines lw 0.6 lc rgb '" << colour
+        for (std::size_t k = 0; k < stats[i].per_seed.size(); ++k)
+          gp << gnuplot::quoted(seed_file(stats[i], k)) << " using 1:2 with lines lw 0.6 lc rgb '" << colour
              << "' notitle, ";
-        }
-      gp << gnuplot::quoted(data) << " using 1:($2-$3):($2+$3) with filledcurves lc rgb '"
+      gp << gnuplot::quoted(curve_file(axis, stats[i])) << " using 1:($2-$3):($2+$3) with filledcurves lc rgb '"
          << colour << "' notitle, '' using 1:2 with lines lw 2 lc rgb '" << colour << "' title "
          << gnuplot::quoted(stats[i].variant + " (" + std::to_string(stats[i].seeds.size()) + " seeds)");
     }
     gp << "\nset format x '%g'\n";
   }
-  panel_plot(gp, o, stats);
-  files.write("learning_curves.gp", gp.str());
+  panel_plot(gp, o, stats, png);
+  return gp.str();
+}
+
+}  // namespace
+
+void stage_learning_curves(StagedFiles& files, const ReportOptions& o, const std::vector<VariantStats>& stats) {
+  for (const VariantStats& v : stats) {
+    files.write(curve_file("episode", v), curve_data(v.by_episode));
+    files.write(curve_file("steps", v), curve_data(v.by_real_steps));
+    for (std::size_t k = 0; k < v.per_seed.size(); ++k) files.write(seed_file(v, k), curve_data(v.per_seed[k]));
+  }
+  files.write("learning_curves.gp", learning_curves_script(o, stats, final_name));
+}
+
+void render_learning_curves(const fs::path& dir, const ReportOptions& o, const std::vector<VariantStats>& stats,
+                            const std::string& context) {
+  StagedFiles pngs(dir);
+  gnuplot::render_into(pngs, dir, learning_curves_script(o, stats, staged_name), kPngs, context);
+  pngs.commit();
 }
 
 }  // namespace imb

@@ -3,6 +3,7 @@
 #include <exception>
 #include <string>
 
+#include "tools/common/atomic_file.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/imb/commands.hpp"
 
@@ -25,10 +26,7 @@ bool is_help_request(const CLI::ParseError& e) {
   return e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"imb - train, package, inspect and fault-test learned controllers"};
+int parse_and_run(CLI::App& app, int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = imb::cli::kExitSuccess;
   imb::register_blob_commands(app, exit_code);
@@ -50,4 +48,21 @@ int main(int argc, char** argv) {
     return imb::cli::kExitFailure;
   }
   return exit_code;
+}
+
+// Every command's standard output is checked last: a write lost to a full
+// disk or /dev/full turns success into exit 1 (docs/cli.md, "Output policy").
+int with_standard_output_checked(const CLI::App& app, int exit_code) {
+  if (const auto error = imb::close_standard_output()) {
+    imb::cli::print_error(parsed_command_path(app), *error);
+    if (exit_code == imb::cli::kExitSuccess) return imb::cli::kExitFailure;
+  }
+  return exit_code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"imb - train, package, inspect and fault-test learned controllers"};
+  return with_standard_output_checked(app, parse_and_run(app, argc, argv));
 }
