@@ -147,7 +147,7 @@ TEST(Gnuplot, AnIncompletePngIsNotTakenAndNothingIsLeft) {
       << "#!/bin/sh\nprintf '\\211PNG\\r\\n\\032\\n' > \"$(sed -n \"s/^set output '\\(.*\\)'$/\\1/p\" \"$1\")\"\n";
   fs::permissions(dir / "bin" / "gnuplot", fs::perms::owner_all);
   const std::string saved = std::getenv("PATH");
-  setenv("PATH", (dir / "bin").c_str(), 1);
+  setenv("PATH", ((dir / "bin").string() + ":/usr/bin:/bin").c_str(), 1);
   const std::string what = error_of([&] {
     imb::StagedFiles out(dir / "out");
     imb::gnuplot::render_into(out, dir / "out",

@@ -41,9 +41,9 @@ void check_png(const std::filesystem::path& file, const std::string& name) {
 
 void render_into(StagedFiles& out, const std::filesystem::path& dir, const std::string& script,
                  const std::vector<std::string>& pngs, const std::string& context) {
-  StagedFiles scratch(dir);  // never committed: removed however this ends
+  for (const std::string& png : pngs) out.adopt(png);  // first: `out` owns a folder it creates
+  StagedFiles scratch(dir);                             // never committed: removed however this ends
   scratch.write("render.gp", script);
-  for (const std::string& png : pngs) out.adopt(png);
   const ProgramRun plot = run_program({"gnuplot", StagedFiles::temporary_name("render.gp").string()}, dir);
   if (!plot.succeeded())
     throw std::runtime_error((plot.started ? "gnuplot failed (status " + std::to_string(plot.exit_status) + ")"

@@ -65,21 +65,26 @@ void check_output_target(const fs::path& target) {
 }
 
 std::optional<std::string> close_standard_output() {
+  // A write that failed on the way (more than stdio's buffer) left its
+  // reason in errno, unless a later call failed too: the best reason known.
+  const int earlier_error = std::ferror(stdout) != 0 || std::cout.bad() ? errno : 0;
+  // std::cout writes through stdout (synced with stdio), so its flush is the
+  // first to meet an error in the buffer: errno is taken right there.
+  errno = 0;
   std::cout.flush();
-  const bool stream_ok = !std::cout.bad();
+  int error = std::cout.bad() ? errno : 0;
   errno = 0;
   const bool flushed = std::fflush(stdout) == 0;
-  int error = flushed ? 0 : errno;
-  const bool had_error = std::ferror(stdout) != 0;
-  bool closed = true;
-  if (flushed && !had_error) {
+  if (!flushed && error == 0) error = errno;
+  if (error == 0) error = earlier_error;
+  const bool failed = std::cout.bad() || !flushed || std::ferror(stdout) != 0;
+  if (!failed) {
     errno = 0;
     // The last deferred write error (NFS) shows only at close; a standard
     // output that was never open (`>&-`) and never written is no failure.
-    closed = std::fclose(stdout) == 0 || errno == EBADF;
-    if (!closed) error = errno;
+    if (std::fclose(stdout) == 0 || errno == EBADF) return std::nullopt;
+    error = errno;
   }
-  if (stream_ok && flushed && !had_error && closed) return std::nullopt;
   return "cannot write standard output: " + std::string(error != 0 ? std::strerror(error) : "a write failed");
 }
 
