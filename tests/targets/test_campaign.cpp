@@ -175,8 +175,8 @@ TEST(Campaign, FailedPlotLeavesNoOutputBehind) {
     PathOverride path(bin.string() + ":/usr/bin:/bin");
     EXPECT_THROW(write_campaign_outputs(opt, r), std::runtime_error);
   }
-  ASSERT_TRUE(fs::is_directory(opt.out_dir));
-  EXPECT_TRUE(fs::is_empty(opt.out_dir)) << "a failed render left files in " << opt.out_dir;
+  // The output folder did not exist before: the failed write removes it too.
+  EXPECT_FALSE(fs::exists(opt.out_dir)) << "a failed render left " << opt.out_dir;
 }
 
 TEST(Campaign, UnwritableOutIsRefusedBeforeTheRun) {
