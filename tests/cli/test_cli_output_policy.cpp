@@ -11,11 +11,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 extern char** environ;
@@ -52,10 +55,10 @@ std::vector<std::string> entries(const fs::path& dir) {
   return names;
 }
 
-// Runs the built imb without a shell in `dir`; stdout goes to `stdout_file`
+// Starts the built imb without a shell in `dir`; stdout goes to `stdout_file`
 // (default dir/stdout.txt), stderr to dir/stderr.txt; `path` replaces PATH.
-CliRun imb(const std::vector<std::string>& args, const fs::path& dir, const std::string& stdout_file = "",
-           const std::string& path = "") {
+pid_t start_imb(const std::vector<std::string>& args, const fs::path& dir, const std::string& stdout_file = "",
+                const std::string& path = "") {
   const fs::path out = stdout_file.empty() ? dir / "stdout.txt" : fs::path(stdout_file), err = dir / "stderr.txt";
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
@@ -76,15 +79,21 @@ CliRun imb(const std::vector<std::string>& args, const fs::path& dir, const std:
   for (std::string& e : env_text) env.push_back(e.data());
   env.push_back(nullptr);
   pid_t pid = 0;
-  CliRun r;
   const int rc = posix_spawn(&pid, IMB_EXECUTABLE, &actions, nullptr, argv.data(), env.data());
   posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return r;
+  return rc == 0 ? pid : -1;
+}
+
+CliRun imb(const std::vector<std::string>& args, const fs::path& dir, const std::string& stdout_file = "",
+           const std::string& path = "") {
+  CliRun r;
+  const pid_t pid = start_imb(args, dir, stdout_file, path);
+  if (pid < 0) return r;
   int status = 0;
   waitpid(pid, &status, 0);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = stdout_file.empty() ? slurp(out) : "";
-  r.err = slurp(err);
+  r.out = stdout_file.empty() ? slurp(dir / "stdout.txt") : "";
+  r.err = slurp(dir / "stderr.txt");
   return r;
 }
 
@@ -200,6 +209,42 @@ TEST(OutputPolicyCli, AnEmptyPngFromGnuplotFailsTheCampaignAndIsNotLeft) {
   EXPECT_TRUE(contains(r.err, (dir / "out" / "blackout.png").string() + ": not a complete PNG (0 bytes")) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out" / "blackout.png"));
   EXPECT_FALSE(fs::exists(dir / "out")) << "the failed campaign left its output folder";
+}
+
+// A campaign interrupted while gnuplot renders (the write phase): SIGINT and
+// SIGTERM remove every temporary; for every signal, SIGKILL included, the
+// renderer dies with imb instead of finishing on its own.
+TEST(OutputPolicyCli, AnInterruptedWritePhaseLeavesNoTemporaryAndNoRenderer) {
+  const fs::path dir = fresh_dir("interrupted");
+  fs::create_directories(dir / "bin");
+  // A slow gnuplot: says it started, writes half a PNG, and would finish 2 s later.
+  std::ofstream(dir / "bin" / "gnuplot")
+      << "#!/bin/sh\n[ \"$1\" = --version ] && { echo 'gnuplot 5.4 fake'; exit 0; }\n"
+         "png=\"$(sed -n \"s/^set output '\\(.*\\)'$/\\1/p\" \"$1\")\"\n"
+         "echo half > \"$png\"; touch ../started; sleep 2; touch ../finished\n";
+  fs::permissions(dir / "bin" / "gnuplot", fs::perms::owner_all);
+  for (const int sig : {SIGINT, SIGTERM, SIGKILL}) {
+    fs::remove(dir / "started");
+    fs::remove(dir / "finished");
+    fs::remove_all(dir / "out");
+    const pid_t pid = start_imb({"campaign", "--blob", kBlob, "--scenario", kScenarios + "/blackout_100.toml",
+                                 "--episodes", "1", "--steps", "400", "--sweep-lengths", "25", "--out",
+                                 (dir / "out").string()},
+                                dir, "", (dir / "bin").string() + ":/usr/bin:/bin");
+    ASSERT_GT(pid, 0);
+    for (int i = 0; i < 300 && !fs::exists(dir / "started"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_TRUE(fs::exists(dir / "started")) << slurp(dir / "stderr.txt");
+    kill(pid, sig);
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "signal " << sig << ", status " << status;
+    if (sig != SIGKILL) {  // SIGKILL's leftovers are the next writer's (TheNextWriterRemoves…)
+      const std::vector<std::string> left = fs::exists(dir / "out") ? entries(dir / "out") : std::vector<std::string>{};
+      EXPECT_TRUE(left.empty()) << "signal " << sig << " left " << left.size() << " files, e.g. " << left[0];
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+    EXPECT_FALSE(fs::exists(dir / "finished")) << "gnuplot ran on after imb died of signal " << sig;
+  }
 }
 
 }  // namespace

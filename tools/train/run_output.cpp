@@ -1,9 +1,13 @@
 #include "tools/train/run_output.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
+
+#include "tools/common/atomic_file.hpp"
 
 namespace imb::train {
 
@@ -38,10 +42,11 @@ std::string gate_csv_row(const EpisodeRecord& r, bool with_validation) {
          std::to_string(r.updates) + validation;
 }
 
-EpisodeCsv::EpisodeCsv(const std::filesystem::path& file, const char* header) {
-  f_ = std::fopen(file.string().c_str(), "w");
-  if (f_ == nullptr) throw std::runtime_error("cannot write " + file.string());
-  std::fprintf(f_, "%s\n", header);
+EpisodeCsv::EpisodeCsv(const std::filesystem::path& file, const char* header) : file_(file.string()) {
+  check_output_target(file);  // the output policy: a regular file, not an input (atomic_file.hpp)
+  f_ = std::fopen(file_.c_str(), "w");
+  if (f_ == nullptr) throw std::runtime_error("cannot write " + file_ + ": " + std::strerror(errno));
+  write_row(header);
 }
 
 EpisodeCsv::~EpisodeCsv() {
@@ -50,8 +55,8 @@ EpisodeCsv::~EpisodeCsv() {
 
 // Flushed per row: a run in progress can be watched, and a killed one keeps its rows.
 void EpisodeCsv::write_row(const std::string& row) {
-  std::fprintf(f_, "%s\n", row.c_str());
-  std::fflush(f_);
+  if (std::fprintf(f_, "%s\n", row.c_str()) < 0 || std::fflush(f_) != 0)  // a full disk fails the run
+    throw std::runtime_error("cannot write " + file_ + ": " + std::strerror(errno));
 }
 
 void EpisodeCsv::write(const EpisodeRecord& r) { write_row(episode_csv_row(r)); }

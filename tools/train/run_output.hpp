@@ -37,6 +37,7 @@ class EpisodeCsv {
   void write_row(const std::string& row);
 
  private:
+  std::string file_;
   std::FILE* f_ = nullptr;
 };
 
