@@ -70,9 +70,9 @@ pid_t temporary_owner(const std::string& name) {
 }
 
 // Removes the temporaries a killed process (SIGKILL, power loss) left in
-// `dir`: those whose pid no longer runs on this machine. Once per folder and
-// process; a folder that cannot be listed is left alone (the write then
-// reports the real problem).
+// `dir`: our user's regular files whose pid no longer runs on this machine.
+// Once per folder and process; a folder that cannot be listed is left alone
+// (the write then reports the real problem).
 void remove_stale_temporaries(const fs::path& dir) {
   static std::mutex lock;
   static std::set<fs::path> swept;
@@ -87,7 +87,9 @@ void remove_stale_temporaries(const fs::path& dir) {
     const pid_t owner = temporary_owner(it->path().filename().string());
     if (owner <= 0 || owner == ::getpid()) continue;
     if (::kill(owner, 0) == 0 || errno != ESRCH) continue;  // running (EPERM: someone else's)
-    if (!it->is_directory(ec)) ::unlink(it->path().c_str());
+    struct stat st {};
+    if (::lstat(it->path().c_str(), &st) == 0 && S_ISREG(st.st_mode) && st.st_uid == ::geteuid())
+      ::unlink(it->path().c_str());
   }
 }
 

@@ -2,6 +2,15 @@
 // Runs an external program (gnuplot, git, …) without a shell: the arguments
 // go to the program exactly as given, so a path holding quotes, `;` or `$`
 // is only ever a path. Looked up on PATH like execvp.
+//
+// No child outlives imb (docs/cli.md, "Output policy"): every child is
+// started with PR_SET_PDEATHSIG, so it gets a signal when imb ends however it
+// ends, SIGKILL included (run_program's: SIGKILL; spawn_logged's: SIGTERM, so
+// an `imb train` child can remove its temporaries). A run_program child is
+// also killed and reaped by imb's signal handler before it removes the
+// temporaries (cleanup_on_signal.hpp), so a renderer cannot write one again.
+// The death signal comes from the *thread* that started the child: start a
+// spawn_logged child from a thread that outlives it (the main thread).
 #include <sys/types.h>
 
 #include <filesystem>
