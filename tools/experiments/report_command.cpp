@@ -352,7 +352,6 @@ void write_report(const ReportOptions& o) {
   print_run_set_check(run_set);
   const std::vector<VariantStats> stats = aggregate_runs(runs);
   const fs::path out = o.out.empty() ? o.dirs.front() : o.out;
-  fs::create_directories(out);
   StagedFiles files(out);  // the tables, report.md and the plot inputs appear together
   files.write("report.csv", text_of([&](std::ostream& os) { write_csv(os, stats); }));
   files.write("head_to_head.csv", text_of([&](std::ostream& os) { write_head_to_head_csv(os, head_to_head(runs)); }));
