@@ -34,9 +34,8 @@ TEST(EpisodeCsvOutput, ASymbolicLinkIsRefusedAndItsFileKept) {
     EpisodeCsv csv(dir / "episodes.csv", "episode,length");
     ADD_FAILURE() << "wrote through a symbolic link";
   } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("cannot write " + (dir / "episodes.csv").string() + ": is a symbolic link", 0),
-              0u)
-        << e.what();
+    const std::string expected = "cannot write " + (dir / "episodes.csv").string() + ": is a symbolic link";
+    EXPECT_EQ(std::string(e.what()).rfind(expected, 0), 0u) << e.what();
   }
   std::stringstream kept;
   kept << std::ifstream(dir / "elsewhere.csv").rdbuf();

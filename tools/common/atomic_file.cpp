@@ -65,7 +65,8 @@ pid_t temporary_owner(const std::string& name) {
   const std::size_t mark = name.rfind(kTemporaryMark);
   if (name.empty() || name[0] != '.' || mark == std::string::npos) return 0;
   const std::string digits = name.substr(mark + kTemporaryMark.size());
-  if (digits.empty() || digits.size() > 9 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) return 0;
+  const auto is_digit = [](char c) { return c >= '0' && c <= '9'; };
+  if (digits.empty() || digits.size() > 9 || !std::all_of(digits.begin(), digits.end(), is_digit)) return 0;
   return static_cast<pid_t>(std::stol(digits));
 }
 
@@ -165,7 +166,8 @@ void StagedFiles::commit() {
   std::set<fs::path> folders;
   while (!staged_.empty()) {
     const Staged& s = staged_.front();
-    if (std::rename(temporary_name(s.target).c_str(), s.target.c_str()) != 0) cannot_write(s.target, std::strerror(errno));
+    if (std::rename(temporary_name(s.target).c_str(), s.target.c_str()) != 0)
+      cannot_write(s.target, std::strerror(errno));
     cleanup::untrack_temporary(s.cleanup_slot);
     folders.insert(s.target.parent_path());
     staged_.erase(staged_.begin());  // in place: nothing left to clean up
