@@ -232,7 +232,7 @@ TEST(OutputPolicyCli, AnInterruptedWritePhaseLeavesNoTemporaryAndNoRenderer) {
                                  (dir / "out").string()},
                                 dir, "", (dir / "bin").string() + ":/usr/bin:/bin");
     ASSERT_GT(pid, 0);
-    for (int i = 0; i < 300 && !fs::exists(dir / "started"); ++i)
+    for (int i = 0; i < 1500 && !fs::exists(dir / "started"); ++i)  // up to 30 s on a loaded machine
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     ASSERT_TRUE(fs::exists(dir / "started")) << slurp(dir / "stderr.txt");
     kill(pid, sig);
