@@ -11,6 +11,9 @@
 #include <string>
 #include <thread>
 
+#include "tools/common/atomic_file.hpp"
+#include "tools/common/cleanup_on_signal.hpp"
+
 namespace imb {
 namespace fs = std::filesystem;
 
@@ -56,23 +59,24 @@ bool same_file(int fd, const fs::path& file) {
 }  // namespace
 
 FolderLock::FolderLock(const fs::path& dir) : dir_(dir) {
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) {
-    created_dir_ = fs::create_directories(dir, ec);
-    if (ec) throw std::runtime_error("cannot create folder " + dir.string() + ": " + ec.message());
-  }
+  created_dirs_ = create_output_folders(dir);
   const fs::path file = dir / kFolderLockFile;
   // A previous holder removes the file as it lets go: retry until the file we
   // locked is the one at the path, so two commands never lock two inodes.
   for (int attempt = 0; fd_ < 0; ++attempt) {
     const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
-    if (fd < 0) throw std::runtime_error("cannot lock " + dir.string() + ": " + file.string() + ": " + std::strerror(errno));
+    if (fd < 0) {
+      const int err = errno;
+      remove_folders_if_empty(created_dirs_);
+      throw std::runtime_error("cannot lock " + dir.string() + ": " + file.string() + ": " + std::strerror(err));
+    }
     struct flock l = whole_file(F_WRLCK);
     if (fcntl(fd, F_OFD_SETLK, &l) != 0) {
       const int err = errno;
       const bool busy = err == EAGAIN || err == EACCES;
       const pid_t pid = busy ? holder_pid(fd) : 0;
       ::close(fd);
+      remove_folders_if_empty(created_dirs_);
       if (busy) throw FolderBusy(dir.string() + " is in use by another imb (" + pid_text(pid) + ")");
       throw std::runtime_error("cannot lock " + dir.string() + ": " + file.string() + ": " + std::strerror(err));
     }
@@ -88,14 +92,17 @@ FolderLock::FolderLock(const fs::path& dir) : dir_(dir) {
     const int err = errno;
     ::unlink(file.c_str());
     ::close(fd_);
+    remove_folders_if_empty(created_dirs_);
     throw std::runtime_error("cannot write " + file.string() + ": " + std::strerror(err));
   }
+  cleanup_slot_ = cleanup::track_temporary(file);  // an interrupted command leaves no .lock either
 }
 
 FolderLock::~FolderLock() {
   ::unlink((dir_ / kFolderLockFile).c_str());  // still held: nobody else has it yet
+  cleanup::untrack_temporary(cleanup_slot_);
   ::close(fd_);
-  if (created_dir_) ::rmdir(dir_.c_str());  // fails, harmlessly, unless the folder is empty
+  remove_folders_if_empty(created_dirs_);  // a refused command leaves no empty output folder
 }
 
 std::optional<pid_t> FolderLock::holder(const fs::path& dir) {

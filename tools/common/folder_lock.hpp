@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
+#include <vector>
 
 namespace imb {
 
@@ -31,8 +32,9 @@ class FolderLock {
   // command holds it, std::runtime_error naming the folder when the lock file
   // cannot be made.
   explicit FolderLock(const std::filesystem::path& dir);
-  // Removes DIR/.lock, then the folder itself if this lock created it and it
-  // is still empty (a refused command leaves no empty output folder).
+  // Removes DIR/.lock, then the folders this lock created if they are still
+  // empty (a refused command leaves no empty output folder). An interrupted
+  // command's signal handler removes DIR/.lock too (cleanup_on_signal.hpp).
   ~FolderLock();
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
@@ -46,7 +48,8 @@ class FolderLock {
  private:
   std::filesystem::path dir_;
   int fd_ = -1;
-  bool created_dir_ = false;
+  std::vector<std::filesystem::path> created_dirs_;  // by this lock, deepest first
+  int cleanup_slot_ = -1;                             // DIR/.lock in the signal handler's table
 };
 
 }  // namespace imb
