@@ -189,5 +189,18 @@ constexpr std::uint64_t layer_payload_bytes(std::uint16_t version, NumberType t,
 static_assert(first_record(0) % kArrayAlignment == 0 && metadata::kVeBoundAlign % kArrayAlignment == 0 &&
               kNetworkHeaderSize % kArrayAlignment == 0 && kLayerDescriptorSize % kArrayAlignment == 0);
 
+// The largest blob the format can describe: kMaxNetworks records of kMaxLayers
+// float32 kMaxDim x kMaxDim layers (float32 and the padded v2 layout are the
+// larger choices), the longest VE bound and the CRC. A host tool refuses a
+// larger file before reading it (tools/common/input_file.hpp).
+constexpr std::uint64_t max_blob_bytes(std::uint16_t version) {
+  const std::uint64_t record = record_fixed_bytes(version, kMaxDim, kMaxDim, kMaxLayers) +
+                               kMaxLayers * layer_payload_bytes(version, NumberType::float32, kMaxDim, kMaxDim);
+  return first_record(kMaxVeBoundDim) + kMaxNetworks * record + kCrcSize;
+}
+inline constexpr std::uint64_t kMaxBlobBytes = max_blob_bytes(kFormatVersion);
+static_assert(kMaxBlobBytes >= max_blob_bytes(kOldestFormatVersion) && kMaxBlobBytes < (std::uint64_t{1} << 32),
+              "the header's u32 total_size must be able to hold every blob");
+
 }  // namespace blob
 }  // namespace imbrt

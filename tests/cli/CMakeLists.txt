@@ -10,3 +10,16 @@ target_compile_definitions(test_cli_convention PRIVATE
   IMB_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 target_link_libraries(test_cli_convention PRIVATE GTest::gtest_main)
 gtest_discover_tests(test_cli_convention)
+
+# The input policy (docs/cli.md, "Input policy") through the real imb: directories,
+# FIFOs, oversize sparse files and deeply nested TOML refused, naming the file.
+add_executable(test_input_policy test_input_policy.cpp)
+add_dependencies(test_input_policy imb)
+target_compile_options(test_input_policy PRIVATE ${IMBRT_WARNINGS})
+target_include_directories(test_input_policy PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(test_input_policy PRIVATE
+  IMB_EXECUTABLE="$<TARGET_FILE:imb>"
+  IMB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+  IMB_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+target_link_libraries(test_input_policy PRIVATE GTest::gtest_main)
+gtest_discover_tests(test_input_policy)

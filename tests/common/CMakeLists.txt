@@ -6,3 +6,11 @@ target_compile_definitions(test_common PRIVATE IMBRT_SOURCE_DIR="${PROJECT_SOURC
                            IMB_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 target_link_libraries(test_common PRIVATE imb_common GTest::gtest_main)
 gtest_discover_tests(test_common)
+
+# The input policy (tools/common/input_file.hpp, the TOML nesting bound, naming_file).
+add_executable(test_input_file test_input_file.cpp)
+target_compile_options(test_input_file PRIVATE ${IMBRT_WARNINGS})
+target_compile_definitions(test_input_file PRIVATE IMBRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           IMB_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+target_link_libraries(test_input_file PRIVATE imb_common GTest::gtest_main)
+gtest_discover_tests(test_input_file)

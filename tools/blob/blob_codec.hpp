@@ -51,7 +51,8 @@ std::vector<std::uint8_t> upgrade_blob(std::span<const std::uint8_t> bytes, cons
                                        std::uint16_t version = imbrt::blob::kFormatVersion);
 
 // Whole-file helpers; throw std::runtime_error "cannot open/read/write PATH: reason".
-// write_file is atomic (tools/common/atomic_file.hpp, which also stages several files).
+// read_file reads a blob under the input policy (tools/common/input_file.hpp:
+// a regular file no larger than the format allows); write_file is atomic (tools/common/atomic_file.hpp, which also stages several files).
 std::vector<std::uint8_t> read_file(const std::string& path);
 void write_file(const std::string& path, std::span<const std::uint8_t> bytes);
 

@@ -4,10 +4,12 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 #include <string_view>
+
+#include "tools/common/input_file.hpp"
 
 namespace imb {
 namespace {
@@ -133,8 +135,7 @@ CsvTable read_csv(std::istream& in, const std::string& source, const std::vector
 
 CsvTable read_csv_file(const std::string& path, const std::vector<std::string>& column_names, int min_columns) {
   if (path == "-") return read_csv(std::cin, "<stdin>", column_names, min_columns);
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open " + path + ": " + std::strerror(errno));
+  std::istringstream in(read_input_file(path, input_kind::kCsv));
   return read_csv(in, path, column_names, min_columns);
 }
 

@@ -55,18 +55,37 @@ void report_into(App& cmd, std::string command, int& exit_code, Body body) {
   });
 }
 
-// Runs fn; an exception whose message does not name `path` yet comes out
-// as "<path>: <message>", so a reader's "bad_magic" says which file.
+// An error about one file whose message names it (the input policy's
+// refusals, tools/common/input_file.hpp): `file` says which, exactly.
+struct FileError : std::runtime_error {
+  FileError(std::string path, const std::string& what) : std::runtime_error(what), file(std::move(path)) {}
+  std::string file;
+};
+
+// True when `what` starts by naming `path` as the project's readers do:
+// "PATH: …", "PATH:LINE: …" or "PATH line N: …". A prefix, not a substring:
+// a file named `a` is not named by "truncated: blob refused".
+inline bool names_file_first(std::string_view what, std::string_view path) {
+  if (path.empty() || !what.starts_with(path)) return false;
+  const std::string_view rest = what.substr(path.size());
+  return rest.starts_with(":") || rest.starts_with(" line ");
+}
+
+// Runs fn; an exception that does not name `path` yet (by FileError or by a
+// leading "PATH:") comes out as "<path>: <message>", so a reader's
+// "bad_magic" says which file.
 template <class F>
 decltype(auto) naming_file(const std::string& path, F&& fn) {
   try {
     return std::forward<F>(fn)();
   } catch (const UsageError&) {
     throw;
+  } catch (const FileError& e) {
+    if (e.file == path) throw;
+    throw FileError(path, path + ": " + e.what());
   } catch (const std::exception& e) {
-    const std::string what = e.what();
-    if (what.find(path) != std::string::npos) throw;
-    throw std::runtime_error(path + ": " + what);
+    if (names_file_first(e.what(), path)) throw;
+    throw FileError(path, path + ": " + e.what());
   }
 }
 

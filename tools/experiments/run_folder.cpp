@@ -4,13 +4,13 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "tools/blob/blob_codec.hpp"
+#include "tools/common/input_file.hpp"
 
 namespace imb {
 namespace fs = std::filesystem;
@@ -23,6 +23,16 @@ namespace {
   if (line > 0) os << ':' << line;
   os << ": " << what;
   throw RunFolderError(os.str());
+}
+
+// The whole file under the input policy (tools/common/input_file.hpp), its
+// refusals as RunFolderError.
+std::string read_run_file(const fs::path& file, const InputKind& kind) {
+  try {
+    return read_input_file(file.string(), kind);
+  } catch (const cli::FileError& e) {
+    throw RunFolderError(e.what());
+  }
 }
 
 std::vector<std::string> split_commas(const std::string& line) {
@@ -104,8 +114,7 @@ void check_sequence(const EpisodeRow& r, const EpisodeRow* prev, const fs::path&
 }  // namespace
 
 std::vector<EpisodeRow> read_episodes_csv(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) fail(file, 0, "cannot open");
+  std::istringstream in(read_run_file(file, input_kind::kCsv));
   std::vector<EpisodeRow> rows;
   std::string text;
   std::size_t line = 0;
@@ -131,8 +140,7 @@ std::vector<EpisodeRow> read_episodes_csv(const fs::path& file) {
 }
 
 RunSummary read_summary_json(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) fail(file, 0, "cannot open");
+  std::istringstream in(read_run_file(file, input_kind::kJson));
   nlohmann::json j;
   try {
     in >> j;  // nlohmann's message names the line and column of a syntax error

@@ -1,11 +1,12 @@
 #include "tools/experiments/run_set.hpp"
 
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 #include <set>
 
 #include <nlohmann/json.hpp>
 
+#include "tools/common/input_file.hpp"
 #include "tools/experiments/sweep_plan.hpp"
 
 namespace imb {
@@ -19,8 +20,8 @@ std::string key_text(const RunKey& k) { return k.first + " seed " + std::to_stri
 
 // summary.json's "commit", or "" when the run does not record one.
 std::string commit_of(const RunFolder& r) {
-  std::ifstream in(r.dir / train::kSummaryJson);
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  const std::string text = read_input_file((r.dir / train::kSummaryJson).string(), input_kind::kJson);
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   const char* key = train::summary_key::kCommit;
   return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : "";
 }
@@ -29,7 +30,8 @@ std::string commit_of(const RunFolder& r) {
 // between the runs of one sweep (run.variant, run.seed). Empty when absent.
 std::map<std::string, std::string> config_of(const RunFolder& r) {
   std::map<std::string, std::string> values;
-  std::ifstream in(r.dir / train::kConfigToml);
+  std::istringstream in(
+      read_input_file_if_present((r.dir / train::kConfigToml).string(), input_kind::kToml).value_or(""));
   std::string section;
   for (std::string line; std::getline(in, line);) {
     if (line.empty() || line[0] == '#') continue;

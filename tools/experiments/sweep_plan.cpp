@@ -7,8 +7,9 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
-#include <fstream>
+#include <optional>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -16,6 +17,7 @@
 #include "tools/common/atomic_file.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/common/folder_lock.hpp"
+#include "tools/common/input_file.hpp"
 #include "tools/common/run_program.hpp"
 #include "tools/train/config_request.hpp"
 #include "tools/train/run_folder_format.hpp"
@@ -37,8 +39,7 @@ void check_variant_name(const std::string& v) {
 }
 
 std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
+  return read_input_file_if_present(file.string(), input_kind::kText).value_or("");
 }
 
 std::string host_name() {
@@ -72,7 +73,7 @@ std::vector<fs::path> partials_of(const SweepPlan& plan, const SweepRunSpec& run
 // alive on this host (the sweep, before or after the train).
 bool attempt_is_live(const fs::path& partial) {
   if (FolderLock::holder(partial)) return true;
-  std::ifstream in(partial / kAttemptFile);
+  std::istringstream in(read_input_file_if_present((partial / kAttemptFile).string(), input_kind::kText).value_or(""));
   std::string host;
   long pid = 0;
   if (!(in >> host >> pid) || host != host_name() || pid <= 0) return false;
@@ -186,12 +187,12 @@ void write_manifest(const SweepPlan& plan) {
 
 SweepPlan read_manifest(const fs::path& out) {
   const fs::path file = out / kManifestName;
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error(file.string() + ": cannot open (not a sweep folder?)");
+  const std::optional<std::string> text = read_input_file_if_present(file.string(), input_kind::kJson);
+  if (!text) throw std::runtime_error(file.string() + ": cannot open (not a sweep folder?)");
   SweepPlan p;
   p.out = fs::absolute(out).lexically_normal();
   try {
-    const nlohmann::json j = nlohmann::json::parse(in);
+    const nlohmann::json j = nlohmann::json::parse(*text);
     p.imb_exe = j.at("imb").get<std::string>();
     p.episodes = j.at("episodes").get<int>();
     p.config_file = j.at("config").get<std::string>();
