@@ -11,7 +11,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 targets_all=(blob_reader link_decoder control_step csv_reader scenario runtime_overrides train_config
-  deploy_receiver)
+  deploy_receiver run_folder)
 
 ci=0
 if [ "${1:-}" = "--ci" ]; then
@@ -31,13 +31,29 @@ seconds_for() {
   fi
 }
 
-# Seeds: inputs the parsers accept, so mutations start from valid structure.
+# Seeds: inputs the parsers accept, so mutations start from valid structure
+# (tests/fuzz/seeds/: nesting just under the TOML limit, for every form).
 seed_files() {
   case "$1" in
     blob_reader) echo "$build"/fuzz_seeds/blob/*.imb tests/data/*.imb ;;
     csv_reader) echo tests/data/*.csv ;;
-    scenario | runtime_overrides) echo targets/fault_host/scenarios/*.toml ;;
-    train_config) ls bench/results/training/runs/*/config.toml 2>/dev/null | head -n 3 ;;
+    scenario | runtime_overrides) echo targets/fault_host/scenarios/*.toml tests/fuzz/seeds/toml/* ;;
+    train_config) echo $(git ls-files 'bench/results/training/*/config.toml' | head -n 3) tests/fuzz/seeds/toml/* ;;
+    run_folder)
+      local run
+      run=$(git ls-files 'bench/results/training/*/summary.json' | head -n 1)
+      echo "${run%/summary.json}"/summary.json "${run%/summary.json}"/episodes.csv ;;
+    *) ;;
+  esac
+}
+
+# Per-target libFuzzer options: the TOML targets get the structure dictionary
+# and inputs long enough to nest hundreds of levels (they run on a small stack,
+# tests/fuzz/fuzz_temp_file.hpp, so recursion per level crashes there).
+options_for() {
+  case "$1" in
+    scenario | runtime_overrides | train_config) echo -dict=tests/fuzz/toml.dict -max_len=16384 ;;
+    run_folder) echo -dict=tests/fuzz/run_folder.dict -max_len=65536 ;;
     *) ;;
   esac
 }
@@ -53,11 +69,12 @@ for t in "${targets[@]}"; do
   corpus=$build/fuzz_corpus/$t   # grows across runs
   mkdir -p "$corpus"
   for f in $(seed_files "$t"); do
-    [ -e "$f" ] && cp -n "$f" "$corpus"/
+    [ -e "$f" ] && cp -n "$f" "$corpus/$(echo "$f" | tr / _)"  # one name per source: three config.toml
   done
   s=$(seconds_for "$t")
   echo "fuzz: running fuzz_$t for ${s} s"
-  TMPDIR=$scratch "$build/bin/fuzz_$t" -max_total_time="$s" -timeout=10 -rss_limit_mb=2048 \
+  # shellcheck disable=SC2046  # options_for's words are separate options
+  TMPDIR=$scratch "$build/bin/fuzz_$t" -max_total_time="$s" -timeout=10 -rss_limit_mb=2048 $(options_for "$t") \
     -artifact_prefix="$artifacts" -print_final_stats=1 "$corpus"
 done
 echo "fuzz: no crash in ${targets[*]}"

@@ -85,6 +85,11 @@ TEST(InputFile, BlobLimitIsTheFormatsLargestBlob) {
   // Eight networks of eight float32 256x256 layers: about 16 MiB, under the u32 total_size.
   EXPECT_GT(input_kind::kBlob.max_bytes, 8u * 8u * 256u * 256u * 4u);
   EXPECT_LT(input_kind::kBlob.max_bytes, 8u * 8u * 257u * 257u * 4u);
+  // docs/cli.md's limit table quotes it, with thousands separators.
+  std::string grouped = std::to_string(input_kind::kBlob.max_bytes);
+  for (int at = static_cast<int>(grouped.size()) - 3; at > 0; at -= 3) grouped.insert(static_cast<std::size_t>(at), ",");
+  const std::string doc = read_input_file(std::string(IMBRT_SOURCE_DIR) + "/docs/cli.md", input_kind::kText);
+  EXPECT_NE(doc.find("| blob | " + grouped + " bytes |"), std::string::npos) << grouped;
 }
 
 // "PATH line N: nesting deeper than 32 levels", or "" when `text` is accepted.

@@ -7,6 +7,7 @@
 #   fuzz_scenario           TOML -> fault scenario and scenario-set parsers
 #   fuzz_runtime_overrides  TOML -> `imb campaign` runtime overrides
 #   fuzz_train_config       TOML / key=value -> the trainer's configuration
+#   fuzz_run_folder         text -> `imb report`/`sweep`'s run-folder readers (episodes.csv, summary.json)
 #   fuzz_deploy_receiver    BLOB_* frame sequences, session ends, torn power losses -> DeployReceiver (slot invariants)
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "IMBRT_FUZZ needs clang++ (libFuzzer): use the `fuzz` preset")
@@ -45,6 +46,10 @@ imbrt_fuzz_target(fuzz_runtime_overrides fuzz_runtime_overrides.cpp ${SRC}/tools
                   $<TARGET_OBJECTS:fuzz_toml>)
 imbrt_fuzz_target(fuzz_train_config fuzz_train_config.cpp ${SRC}/tools/train/train_config.cpp $<TARGET_OBJECTS:fuzz_toml>)
 imbrt_fuzz_target(fuzz_deploy_receiver fuzz_deploy_receiver.cpp)
+find_package(nlohmann_json REQUIRED)
+imbrt_fuzz_target(fuzz_run_folder fuzz_run_folder.cpp ${SRC}/tools/experiments/run_folder.cpp
+                  ${SRC}/tools/train/run_folder_format.cpp)
+target_link_libraries(fuzz_run_folder PRIVATE nlohmann_json::nlohmann_json)
 
 # Seed blobs, written at build time by the tests' blob builder: valid float and
 # fixed blobs, cart-pole and small shapes. (scripts/fuzz.sh seeds the text

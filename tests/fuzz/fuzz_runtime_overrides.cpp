@@ -9,9 +9,11 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string& path = fuzz::scratch_path("overrides", ".toml");
   fuzz::write_scratch(path, data, size);
-  try {
-    (void)imb::campaign::load_runtime_overrides(path, imbrt::cartpole::ControlConfig{});
-  } catch (const std::exception&) {
-  }
+  fuzz::on_small_stack([&] {  // deep nesting shows at a few kB (fuzz_temp_file.hpp)
+    try {
+      (void)imb::campaign::load_runtime_overrides(path, imbrt::cartpole::ControlConfig{});
+    } catch (const std::exception&) {
+    }
+  });
   return 0;
 }

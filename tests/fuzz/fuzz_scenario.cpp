@@ -9,13 +9,15 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string& path = fuzz::scratch_path("scenario", ".toml");
   fuzz::write_scratch(path, data, size);
-  try {
-    (void)imb::fault::load_scenario(path);
-  } catch (const std::exception&) {
-  }
-  try {
-    (void)imb::fault::load_scenario_set(path);
-  } catch (const std::exception&) {
-  }
+  fuzz::on_small_stack([&] {  // deep nesting shows at a few kB (fuzz_temp_file.hpp)
+    try {
+      (void)imb::fault::load_scenario(path);
+    } catch (const std::exception&) {
+    }
+    try {
+      (void)imb::fault::load_scenario_set(path);
+    } catch (const std::exception&) {
+    }
+  });
   return 0;
 }

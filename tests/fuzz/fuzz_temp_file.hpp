@@ -1,6 +1,8 @@
 #pragma once
 // The host parsers under fuzzing read files (TOML scenarios, overrides, train
-// configs): each input is written to one per-process scratch file first.
+// configs, run folders): each input is written to one per-process scratch file
+// first, and parsed on a small stack (on_small_stack).
+#include <pthread.h>
 #include <unistd.h>
 
 #include <cstdint>
@@ -27,6 +29,26 @@ inline void write_scratch(const std::string& path, const std::uint8_t* data, std
   if (f == nullptr) std::abort();
   const bool ok = std::fwrite(data, 1, size, f) == size;
   if (std::fclose(f) != 0 || !ok) std::abort();
+}
+
+// Runs fn() on a thread with a 256 KiB stack. A parser that recurses once per
+// nesting level (toml++'s update_region_ends and table destructor did, issue
+// 24: SIGSEGV at 20,000 levels on the 8 MiB main stack) then overflows at a
+// few hundred levels, an input of a few kB that max_len and the dictionary's
+// "a." and "[" reach, instead of 40 kB that mutations never grow to. fn must
+// not throw.
+template <class F>
+void on_small_stack(F&& fn) {
+  constexpr std::size_t kStackBytes = 256 * 1024;
+  pthread_attr_t attr;
+  pthread_t thread;
+  if (pthread_attr_init(&attr) != 0 || pthread_attr_setstacksize(&attr, kStackBytes) != 0) std::abort();
+  auto trampoline = [](void* arg) -> void* {
+    (*static_cast<F*>(arg))();
+    return nullptr;
+  };
+  if (pthread_create(&thread, &attr, trampoline, &fn) != 0 || pthread_join(thread, nullptr) != 0) std::abort();
+  pthread_attr_destroy(&attr);
 }
 
 }  // namespace fuzz
