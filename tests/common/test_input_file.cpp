@@ -9,6 +9,7 @@
 #include <fstream>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "tools/common/cli_error.hpp"
 #include "tools/common/input_file.hpp"
@@ -79,6 +80,28 @@ TEST(InputFile, RefusesAFileOverItsKindsLimitFromItsSize) {
   EXPECT_EQ(read_input_file(exact.string(), input_kind::kToml).size(), input_kind::kToml.max_bytes);
   EXPECT_EQ(error_of([&] { read_input_file(over.string(), input_kind::kToml); }),
             over.string() + ": 1048577 bytes, larger than a TOML file may be (1 MiB)");
+}
+
+// The class stays closed: no host reader opens a file on its own (only /proc
+// files, which are not regular files of a known size, may).
+TEST(InputFile, EveryHostReaderGoesThroughThePolicy) {
+  std::vector<std::string> bypasses;
+  for (const char* area : {"tools", "targets"}) {
+    for (const auto& e : fs::recursive_directory_iterator(fs::path(IMBRT_SOURCE_DIR) / area)) {
+      const std::string ext = e.path().extension().string();
+      if (ext != ".cpp" && ext != ".hpp") continue;
+      std::ifstream in(e.path());
+      int n = 0;
+      for (std::string line; std::getline(in, line);) {
+        ++n;
+        const bool opens = line.find("std::ifstream") != std::string::npos ||
+                           line.find("toml::parse_file") != std::string::npos;
+        if (opens && line.find("\"/proc/") == std::string::npos) bypasses.push_back(e.path().string() + ":" + std::to_string(n));
+      }
+    }
+  }
+  EXPECT_TRUE(bypasses.empty()) << "read through imb::read_input_file (tools/common/input_file.hpp): "
+                                << ::testing::PrintToString(bypasses);
 }
 
 TEST(InputFile, BlobLimitIsTheFormatsLargestBlob) {
