@@ -110,12 +110,13 @@ std::string error_prefix(const std::string& args) {
   return "imb " + command + ": error: ";
 }
 
+// `args` with INPUT = `input` fails (exit 1) with "imb CMD: error: INPUT<after_name>".
 void expect_refused(const std::string& args, const std::string& input, const fs::path& dir,
-                    const std::string& reason, double timeout_s = 20) {
+                    const std::string& after_name, double timeout_s = 20) {
   const CliRun r = imb(with_input(args, input), dir, timeout_s);
   EXPECT_FALSE(r.timed_out) << args << ": still running after " << timeout_s << " s";
   EXPECT_EQ(r.exit_code, 1) << args << ": " << r.err;
-  EXPECT_EQ(r.err.rfind(error_prefix(args) + input + ": " + reason, 0), 0u) << args << ": " << r.err;
+  EXPECT_EQ(r.err.rfind(error_prefix(args) + input + after_name, 0), 0u) << args << ": " << r.err;
 }
 
 TEST(InputPolicy, DeeplyNestedTomlIsRefusedNamingFileAndLineWithoutACrash) {
@@ -135,15 +136,16 @@ TEST(InputPolicy, DeeplyNestedTomlIsRefusedNamingFileAndLineWithoutACrash) {
   for (const auto& [name, text] : forms) {
     std::ofstream(dir / name) << text;
     for (const std::string& args : kTomlReaders)
-      expect_refused(args, name, dir, "line " + std::to_string(line.at(name)) + ": nesting deeper than 32 levels");
+      expect_refused(args, name, dir, " line " + std::to_string(line.at(name)) + ": nesting deeper than 32 levels");
   }
 }
 
 TEST(InputPolicy, DirectoryIsRefusedAsEveryInput) {
   const fs::path dir = fresh_dir("directory");
   fs::create_directories(dir / "a-directory");
-  for (const std::string& args : kTomlReaders) expect_refused(args, "a-directory", dir, "not a regular file (a directory)");
-  for (const std::string& args : kBlobReaders) expect_refused(args, "a-directory", dir, "not a regular file (a directory)");
+  for (const auto* readers : {&kTomlReaders, &kBlobReaders})
+    for (const std::string& args : *readers)
+      expect_refused(args, "a-directory", dir, ": not a regular file (a directory)");
 }
 
 // A run folder for `report` whose summary.json is not a regular file.
@@ -172,8 +174,8 @@ TEST(InputPolicy, RunFolderFilesThatAreNotRegularFilesAreRefused) {
 TEST(InputPolicy, FifoIsRefusedPromptlyInsteadOfBlocking) {
   const fs::path dir = fresh_dir("fifo");
   ASSERT_EQ(mkfifo((dir / "f").c_str(), 0600), 0);
-  for (const std::string& args : kTomlReaders) expect_refused(args, "f", dir, "not a regular file (a FIFO)", 10);
-  for (const std::string& args : kBlobReaders) expect_refused(args, "f", dir, "not a regular file (a FIFO)", 10);
+  for (const std::string& args : kTomlReaders) expect_refused(args, "f", dir, ": not a regular file (a FIFO)", 10);
+  for (const std::string& args : kBlobReaders) expect_refused(args, "f", dir, ": not a regular file (a FIFO)", 10);
 }
 
 TEST(InputPolicy, OversizeSparseFileIsRefusedFromItsSizeWithoutReadingIt) {
@@ -192,7 +194,7 @@ TEST(InputPolicy, OversizeSparseFileIsRefusedFromItsSizeWithoutReadingIt) {
         << args << ": " << r.err;
   }
   for (const std::string& args : kTomlReaders)
-    expect_refused(args, "big.toml", dir, "2097152 bytes, larger than a TOML file may be (1 MiB)");
+    expect_refused(args, "big.toml", dir, ": 2097152 bytes, larger than a TOML file may be (1 MiB)");
 }
 
 TEST(InputPolicy, FileNamedWithALetterOfTheMessageIsStillNamed) {

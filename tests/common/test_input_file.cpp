@@ -96,7 +96,8 @@ TEST(InputFile, EveryHostReaderGoesThroughThePolicy) {
         ++n;
         const bool opens = line.find("std::ifstream") != std::string::npos ||
                            line.find("toml::parse_file") != std::string::npos;
-        if (opens && line.find("\"/proc/") == std::string::npos) bypasses.push_back(e.path().string() + ":" + std::to_string(n));
+        if (opens && line.find("\"/proc/") == std::string::npos)
+          bypasses.push_back(e.path().string() + ":" + std::to_string(n));
       }
     }
   }
@@ -110,7 +111,8 @@ TEST(InputFile, BlobLimitIsTheFormatsLargestBlob) {
   EXPECT_LT(input_kind::kBlob.max_bytes, 8u * 8u * 257u * 257u * 4u);
   // docs/cli.md's limit table quotes it, with thousands separators.
   std::string grouped = std::to_string(input_kind::kBlob.max_bytes);
-  for (int at = static_cast<int>(grouped.size()) - 3; at > 0; at -= 3) grouped.insert(static_cast<std::size_t>(at), ",");
+  for (int at = static_cast<int>(grouped.size()) - 3; at > 0; at -= 3)
+    grouped.insert(static_cast<std::size_t>(at), ",");
   const std::string doc = read_input_file(std::string(IMBRT_SOURCE_DIR) + "/docs/cli.md", input_kind::kText);
   EXPECT_NE(doc.find("| blob | " + grouped + " bytes |"), std::string::npos) << grouped;
 }

@@ -27,7 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::filesystem::path& dir = run_dir();
   fuzz::write_scratch((dir / imb::train::kEpisodesCsv).string(), data, size);
   fuzz::write_scratch((dir / imb::train::kSummaryJson).string(), data, size);
-  fuzz::on_small_stack([&] {  // deep JSON nesting shows at a few kB (fuzz_temp_file.hpp)
+  fuzz::on_small_stack([&] {  // deep nesting overflows at a few hundred bytes (fuzz_temp_file.hpp)
     try {
       const std::vector<imb::EpisodeRow> rows = imb::read_episodes_csv(dir / imb::train::kEpisodesCsv);
       for (const int level : imb::kReachLevels) (void)imb::first_reach(rows, level);

@@ -9,7 +9,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string& path = fuzz::scratch_path("overrides", ".toml");
   fuzz::write_scratch(path, data, size);
-  fuzz::on_small_stack([&] {  // deep nesting shows at a few kB (fuzz_temp_file.hpp)
+  fuzz::on_small_stack([&] {  // deep nesting overflows at a few hundred bytes (fuzz_temp_file.hpp)
     try {
       (void)imb::campaign::load_runtime_overrides(path, imbrt::cartpole::ControlConfig{});
     } catch (const std::exception&) {
