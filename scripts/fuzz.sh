@@ -32,17 +32,18 @@ seconds_for() {
 }
 
 # Seeds: inputs the parsers accept, so mutations start from valid structure
-# (tests/fuzz/seeds/: nesting just under the TOML limit, for every form).
+# (tests/fuzz/seeds/: nesting just under the TOML limit, for every form, and
+# JSON nested thousands deep, which nlohmann parses and frees without recursion).
 seed_files() {
   case "$1" in
     blob_reader) echo "$build"/fuzz_seeds/blob/*.imb tests/data/*.imb ;;
     csv_reader) echo tests/data/*.csv ;;
     scenario | runtime_overrides) echo targets/fault_host/scenarios/*.toml tests/fuzz/seeds/toml/* ;;
-    train_config) echo $(git ls-files 'bench/results/training/*/config.toml' | head -n 3) tests/fuzz/seeds/toml/* ;;
-    run_folder)
+    train_config) echo $(ls bench/results/training/*/*/config.toml 2>/dev/null | head -n 3) tests/fuzz/seeds/toml/* ;;
+    run_folder)  # one finished run's episodes.csv and summary.json
       local run
-      run=$(git ls-files 'bench/results/training/*/summary.json' | head -n 1)
-      echo "${run%/summary.json}"/summary.json "${run%/summary.json}"/episodes.csv ;;
+      run=$(ls -d bench/results/training/*/*/ 2>/dev/null | head -n 1)
+      echo "${run}summary.json" "${run}episodes.csv" tests/fuzz/seeds/run_folder/* ;;
     *) ;;
   esac
 }
