@@ -99,7 +99,8 @@ FolderLock::~FolderLock() {
 }
 
 std::optional<pid_t> FolderLock::holder(const fs::path& dir) {
-  const int fd = ::open((dir / kFolderLockFile).c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  // O_NONBLOCK as every input (tools/common/input_file.hpp): a FIFO planted as the lock cannot block --status.
+  const int fd = ::open((dir / kFolderLockFile).c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOFOLLOW);
   if (fd < 0) return std::nullopt;
   struct flock l = whole_file(F_RDLCK);  // what would conflict with a reader: any holder
   std::optional<pid_t> pid;
