@@ -47,8 +47,11 @@ imbrt_fuzz_target(fuzz_runtime_overrides fuzz_runtime_overrides.cpp ${SRC}/tools
 imbrt_fuzz_target(fuzz_train_config fuzz_train_config.cpp ${SRC}/tools/train/train_config.cpp $<TARGET_OBJECTS:fuzz_toml>)
 imbrt_fuzz_target(fuzz_deploy_receiver fuzz_deploy_receiver.cpp)
 find_package(nlohmann_json REQUIRED)
+# run_folder.cpp also checks a finished run's blobs (finished_run_problem): the blob codec links in.
 imbrt_fuzz_target(fuzz_run_folder fuzz_run_folder.cpp ${SRC}/tools/experiments/run_folder.cpp
-                  ${SRC}/tools/train/run_folder_format.cpp)
+                  ${SRC}/tools/train/run_folder_format.cpp ${SRC}/tools/blob/file_io.cpp
+                  ${SRC}/tools/blob/blob_decode.cpp ${SRC}/tools/blob/blob_encode.cpp ${SRC}/tools/blob/blob_upgrade.cpp
+                  ${SRC}/tools/common/atomic_file.cpp)
 target_link_libraries(fuzz_run_folder PRIVATE nlohmann_json::nlohmann_json)
 
 # Seed blobs, written at build time by the tests' blob builder: valid float and
