@@ -73,8 +73,8 @@ class StagedFiles {
 void check_folder_writable(const std::filesystem::path& dir);
 
 // Records a file the command read, so no output of the same process replaces
-// it (same file: st_dev and st_ino, so hard and symbolic links count too).
-// Every input reader calls it once it opened the file.
+// it (input_registry.hpp). The input policy's readers (input_file.hpp) record
+// every file they open; this is for a file read some other way.
 void note_input(const std::filesystem::path& file);
 
 // Throws "cannot write TARGET: …" when `target` exists as anything but a

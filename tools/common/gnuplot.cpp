@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "tools/common/input_file.hpp"
 #include "tools/common/run_program.hpp"
 
 namespace imb::gnuplot {
@@ -29,9 +30,9 @@ void check_png(const std::filesystem::path& file, const std::string& name) {
   static constexpr std::string_view kSignature("\x89PNG\r\n\x1a\n", 8);
   // An empty IEND chunk: length 0, type, CRC-32 of the type.
   static constexpr std::string_view kIend("\0\0\0\0IEND\xae\x42\x60\x82", 12);
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::runtime_error(name + ": not written by gnuplot");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::optional<std::string> png = read_input_file_if_present(file.string(), input_kind::kRenderedPng);
+  if (!png) throw std::runtime_error(name + ": not written by gnuplot");
+  const std::string& bytes = *png;
   const std::string_view b(bytes);
   if (b.substr(0, kSignature.size()) != kSignature || b.size() < kSignature.size() + kIend.size() ||
       b.substr(b.size() - kIend.size()) != kIend)

@@ -6,26 +6,17 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
-#include <mutex>
 #include <stdexcept>
 #include <vector>
 
 #include "tools/common/atomic_file.hpp"
+#include "tools/common/input_registry.hpp"
 
 namespace imb {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-struct InputFile {
-  dev_t device;
-  ino_t inode;
-  std::string path;
-};
-
-std::mutex g_inputs_lock;
-std::vector<InputFile> g_inputs;
 
 // Why `st` may not be replaced by a regular file; nullptr if it may.
 const char* refusal(const struct stat& st) {
@@ -44,22 +35,17 @@ const char* refusal(const struct stat& st) {
 void note_input(const fs::path& file) {
   struct stat st {};
   if (::stat(file.c_str(), &st) != 0) return;  // the reader reports it
-  const std::lock_guard<std::mutex> guard(g_inputs_lock);
-  for (const InputFile& in : g_inputs)
-    if (in.device == st.st_dev && in.inode == st.st_ino) return;
-  g_inputs.push_back({st.st_dev, st.st_ino, file.string()});
+  inputs::record(st.st_dev, st.st_ino, file.string());
 }
 
 void check_output_target(const fs::path& target) {
   struct stat st {};
   if (::lstat(target.c_str(), &st) != 0) return;  // nothing there yet (or the write reports why)
   if (const char* why = refusal(st)) throw std::runtime_error("cannot write " + target.string() + ": " + why);
-  const std::lock_guard<std::mutex> guard(g_inputs_lock);
-  for (const InputFile& in : g_inputs) {
-    if (in.device != st.st_dev || in.inode != st.st_ino) continue;
-    const bool same_name = fs::path(in.path).lexically_normal() == target.lexically_normal();
+  if (const std::optional<std::string> input = inputs::find(st.st_dev, st.st_ino)) {
+    const bool same_name = fs::path(*input).lexically_normal() == target.lexically_normal();
     throw std::runtime_error("cannot write " + target.string() + ": it is " +
-                             (same_name ? std::string("an input") : "the same file as the input " + in.path) +
+                             (same_name ? std::string("an input") : "the same file as the input " + *input) +
                              " of this command (refusing to replace it)");
   }
 }
