@@ -13,6 +13,7 @@
 #include <random>
 
 #include "sim/det_math.hpp"
+#include "sim/plant_sim.hpp"
 
 namespace imb::plant {
 
@@ -38,11 +39,8 @@ struct CartPoleState {
 // profile (core/plants/cartpole/profile.hpp): the host's one conversion.
 inline std::array<double, 4> as_array(const CartPoleState& s) { return {s.x, s.x_dot, s.theta, s.theta_dot}; }
 
-struct StepResult {
-  double reward;    // +1 for every step taken, including the terminating one (Gym)
-  bool terminated;  // |theta| or |x| left its limit: a true terminal state
-  bool truncated;   // max_steps reached without termination: NOT terminal
-};
+// StepResult (sim/plant_sim.hpp): reward +1 for every step taken, including
+// the terminating one (Gym); terminated when |theta| or |x| left its limit.
 
 // One explicit-Euler step of the dynamics, without episode bookkeeping.
 // Friction enters Gym's model as an extra cart force -b*x_dot (eq. 9).
@@ -72,15 +70,13 @@ inline bool cartpole_out_of_bounds(const CartPoleParams& p, const CartPoleState&
          s.theta > p.theta_limit;
 }
 
-// Maps an actor output to the admissible range; a non-finite action (a
-// faulty controller) is treated as zero force so the plant stays well defined.
-inline double clamp_action(double action) {
-  if (!std::isfinite(action)) return 0.0;
-  return std::clamp(action, -1.0, 1.0);
-}
-
 class CartPole {
  public:
+  using Params = CartPoleParams;
+  using State = CartPoleState;
+  static constexpr int kObservationDim = 4;
+  static std::array<double, 4> observe(const CartPoleState& s) { return as_array(s); }
+
   explicit CartPole(const CartPoleParams& params = {}) : params_(params) {}
 
   const CartPoleState& reset(std::mt19937_64& rng) {
@@ -121,5 +117,7 @@ class CartPole {
   int steps_ = 0;
   bool done_ = false;
 };
+
+static_assert(SimulatedPlant<CartPole>);
 
 }  // namespace imb::plant

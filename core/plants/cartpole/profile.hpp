@@ -8,6 +8,7 @@
 #include "core/nn/dense.hpp"
 #include "core/nn/dense_view.hpp"
 #include "core/nn/mlp.hpp"
+#include "core/plants/plant_profile.hpp"
 
 namespace imbrt {
 
@@ -39,6 +40,11 @@ struct Profile {
   using State = std::array<float, kStateDim>;
   // Named components of the state vector.
   static constexpr int kX = 0, kXDot = 1, kTheta = 2, kThetaDot = 3;
+  static constexpr std::array<const char*, kStateDim> kStateNames{"x", "x_dot", "theta", "theta_dot"};
+  // The actor's action in [-1, 1]; the cart is pushed with kActionScale · action.
+  static constexpr const char* kActionName = "force";
+  static constexpr const char* kActionUnit = "N";
+  static constexpr float kActionScale = 10.0f;  // Gym's force_mag
   // Safe stop brakes on this component: command = −brake_gain · state[kBrakeIndex].
   static constexpr int kBrakeIndex = kXDot;
   static constexpr std::uint32_t kControlPeriodUs = 20000;  // 50 Hz, the plant's integration step
@@ -49,11 +55,20 @@ struct Profile {
   // propagated to now through the VE (the applied-action history's length).
   static constexpr int kMaxLagPeriods = static_cast<int>(kMaxSampleAgeUs / kControlPeriodUs);
 
-  // Boxes around the upright equilibrium, |component| ≤ bound. Velocity bounds
-  // that should not trigger are simply large.
+  // Boxes around the upright equilibrium (the origin), |component| ≤ bound.
+  // Velocity bounds that should not trigger are simply large.
+  static constexpr State kEquilibrium{0.0f, 0.0f, 0.0f, 0.0f};
   static constexpr State kGuardAbs{1.8f, 1e6f, 0.15f, 1e6f};     // leave it → fallback (performance guard)
   static constexpr State kRecoveryAbs{1.0f, 1.0f, 0.05f, 0.5f};  // back inside → the actor may resume
   static constexpr State kLimitAbs{2.4f, 1e6f, 0.2095f, 1e6f};   // the plant's own limits → safe stop
+  // Safe stop brakes the cart; the pole then falls: stopping is not safe,
+  // only the least harm once the limits are reached or the data is gone.
+  static constexpr bool kStoppingIsSafe = false;
+  static constexpr const char* kSafeStop = "brake the cart (the pole falls)";
+  // The fallback is the LQR of the upright linearisation (sim/lqr.hpp); it
+  // is trusted anywhere inside the plant's limits.
+  static constexpr bool kHasLinearFallback = true;
+  static constexpr State kFallbackRegionAbs = kLimitAbs;
 
   // Sample validation defaults.
   static constexpr State kSensorRangeAbs{4.8f, 20.0f, 1.6f, 30.0f};      // sensor's physical measuring range
@@ -67,15 +82,14 @@ struct Profile {
   static constexpr State kResidualFloorAbs{0.005f, 0.02f, 0.005f, 0.02f};
   static constexpr State kDriftAbs{0.06f, 0.25f, 0.03f, 0.25f};          // bound on the leaky residual sum
 
-  template <class S>
-  using Actor = CartpoleActor<S>;
-  template <class S>
-  using Ve = CartpoleVe<S>;
-  template <class S>
-  using Fallback = CartpoleFallback<S>;
-
-  static_assert(Actor<float>::kIn == kStateDim && Ve<float>::kOut == kStateDim && Ve<float>::kIn == kStateDim + 1);
+  template <class S, template <class, int, int, Activation> class L = DenseT>
+  using Actor = CartpoleActor<S, L>;
+  template <class S, template <class, int, int, Activation> class L = DenseT>
+  using Ve = CartpoleVe<S, L>;
+  template <class S, template <class, int, int, Activation> class L = DenseT>
+  using Fallback = CartpoleFallback<S, L>;
 };
+static_assert(PlantProfile<Profile>);
 
 // The plant's state as the runtime's float vector, from any struct with the
 // four named members (the simulator's CartPoleState, a trace row): the one
