@@ -20,8 +20,8 @@
 namespace imb::plant {
 
 struct StepResult {
-  double reward;    // the plant's reward for this step (Gym's: the cart-pole's +1, the pendulum's −cost)
-  bool terminated;  // a true terminal state (the cart-pole left its limits)
+  double reward;    // the plant's reward for this step (Gym's reward of the environment)
+  bool terminated;  // a true terminal state (e.g. the plant left its limits)
   bool truncated;   // the time limit (max_steps) reached without termination: NOT terminal
 };
 

@@ -234,8 +234,8 @@ class ControlStepT {
     in.sample_good = good;
     bool outside = false, beyond = false, inside = true;
     for (int i = 0; i < kStateDim; ++i) {
-      // Boxes around the plant's operating point (the cart-pole's is the
-      // origin, and x − 0.0f is x bit for bit).
+      // Boxes around the plant's operating point (for one at the origin,
+      // x − 0.0f is x bit for bit).
       const float a = std::fabs(estimate_[i] - Plant::kEquilibrium[i]);
       // `|`, `&`: every component compared, no early exit.
       outside = outside | !(a <= e.guard_abs[i]);  // NaN counts as outside

@@ -9,7 +9,7 @@
 //   - The state vector is what the sensor reports, in physical units, one
 //     float per channel; the networks take it as it is (no normalisation
 //     layer: a profile that wants one picks channels that are already
-//     well scaled, e.g. the pendulum's cos θ, sin θ).
+//     well scaled, e.g. cos θ and sin θ rather than a wrapping angle).
 //   - The action is one channel normalised to [−1, 1]; the actuator applies
 //     kActionScale · action in kActionUnit.
 //   - The guard, recovery, limit and fallback-region boxes are
@@ -70,8 +70,8 @@ concept PlantProfile = requires {
   { P::kResidualFloorAbs } -> std::convertible_to<typename P::State>;
   { P::kDriftAbs } -> std::convertible_to<typename P::State>;
   // Safe stop: command = −brake_gain · state[kBrakeIndex]; whether the
-  // plant is safe once stopped (the cart-pole's pole falls; a pendulum
-  // hangs down), in words for reports.
+  // plant is safe once stopped (an open-loop unstable plant is not), in
+  // words for reports.
   { P::kBrakeIndex } -> std::convertible_to<int>;
   { P::kStoppingIsSafe } -> std::convertible_to<bool>;
   { P::kSafeStop } -> std::convertible_to<const char*>;

@@ -1,0 +1,127 @@
+#pragma once
+// Gymnasium's Pendulum-v1 (gymnasium/envs/classic_control/pendulum.py),
+// step for step: same constants, same update order, double precision:
+//
+//   u        = clip(torque, −max_torque, max_torque)
+//   cost     = angle_normalize(θ)² + 0.1 θ̇² + 0.001 u²      (the PRE-step state)
+//   θ̇'      = clip(θ̇ + (3g/(2l) sin θ + 3/(m l²) u) dt, −max_speed, max_speed)
+//   θ'       = θ + θ̇' dt                                     (semi-implicit Euler)
+//   reward   = −cost; never terminates; truncated after 200 steps (TimeLimit)
+//   reset    θ ~ U(−π, π), θ̇ ~ U(−1, 1)
+//
+// θ = 0 is upright; θ is not wrapped in the state (as in Gymnasium), only in
+// the cost. The runtime sees Gymnasium's observation (cos θ, sin θ, θ̇)
+// (core/plants/pendulum/profile.hpp says why). sin/cos are sim/det_math.hpp's,
+// so a trajectory does not depend on the CPU; tests/sim/pendulum_test.cpp
+// replays a trace of Gymnasium's own equations (tests/data/
+// pendulum_gymnasium_trace.csv) to ≤ 1e-12.
+//
+// One deviation, on purpose: a non-finite action is zero torque (as for the
+// cart-pole, clamp_action), where Gymnasium would carry the NaN into the state.
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "sim/det_math.hpp"
+#include "sim/plant_sim.hpp"
+
+namespace imb::plant {
+
+struct PendulumParams {
+  double max_speed = 8.0;   // rad/s, |θ̇| is clipped to it
+  double max_torque = 2.0;  // N·m; the runtime's action 1 is this torque
+  double dt = 0.05;         // s per step
+  double g = 10.0;
+  double m = 1.0;
+  double l = 1.0;
+  int max_steps = 200;                          // TimeLimit (truncation, not a terminal state)
+  double reset_theta = std::numbers::pi;        // reset: θ uniform in [−r, r)
+  double reset_theta_dot = 1.0;                 // reset: θ̇ uniform in [−r, r)
+};
+
+struct PendulumState {
+  double theta = 0, theta_dot = 0;  // rad (0 = upright, not wrapped), rad/s
+};
+
+// Gymnasium's angle_normalize, ((x + π) mod 2π) − π with Python's (numpy's)
+// floored modulo: the result takes the sign of the divisor.
+inline double angle_normalize(double x) {
+  constexpr double kTwoPi = 2 * std::numbers::pi;
+  double r = std::fmod(x + std::numbers::pi, kTwoPi);
+  if (r < 0) r += kTwoPi;
+  else if (r == 0) r = 0.0;  // a zero remainder is +0 for a positive divisor
+  return r - std::numbers::pi;
+}
+
+struct PendulumTransition {
+  PendulumState next;
+  double reward;  // −cost of the pre-step state and the clipped torque
+  double torque;  // the torque applied, after clipping
+};
+
+// Gymnasium's PendulumEnv.step for a torque in N·m, in its operation order.
+inline PendulumTransition pendulum_step(const PendulumParams& p, const PendulumState& s, double torque) {
+  const double u = std::fmin(std::fmax(torque, -p.max_torque), p.max_torque);  // np.clip
+  const double th_norm = angle_normalize(s.theta);
+  const double costs = th_norm * th_norm + 0.1 * (s.theta_dot * s.theta_dot) + 0.001 * (u * u);
+  double newthdot = s.theta_dot + (3 * p.g / (2 * p.l) * det::sin(s.theta) + 3.0 / (p.m * (p.l * p.l)) * u) * p.dt;
+  newthdot = std::fmin(std::fmax(newthdot, -p.max_speed), p.max_speed);
+  const double newth = s.theta + newthdot * p.dt;
+  return {{newth, newthdot}, -costs, u};
+}
+
+class Pendulum {
+ public:
+  using Params = PendulumParams;
+  using State = PendulumState;
+  static constexpr int kObservationDim = 3;
+  // Gymnasium's observation, in double: (cos θ, sin θ, θ̇).
+  static std::array<double, 3> observe(const PendulumState& s) {
+    return {det::cos(s.theta), det::sin(s.theta), s.theta_dot};
+  }
+
+  explicit Pendulum(const PendulumParams& params = {}) : params_(params) {}
+
+  const PendulumState& reset(std::mt19937_64& rng) {
+    // Fixed evaluation order (θ, then θ̇) for determinism.
+    std::uniform_real_distribution<double> angle(-params_.reset_theta, params_.reset_theta);
+    std::uniform_real_distribution<double> rate(-params_.reset_theta_dot, params_.reset_theta_dot);
+    PendulumState s;
+    s.theta = angle(rng);
+    s.theta_dot = rate(rng);
+    return reset(s);
+  }
+
+  const PendulumState& reset(const PendulumState& s) {
+    state_ = s;
+    steps_ = 0;
+    done_ = false;
+    return state_;
+  }
+
+  // `action` in [−1, 1] (clamp_action): torque = max_torque · action.
+  StepResult step(double action) {
+    const PendulumTransition t = pendulum_step(params_, state_, params_.max_torque * clamp_action(action));
+    state_ = t.next;
+    ++steps_;
+    const bool truncated = steps_ >= params_.max_steps;
+    done_ = truncated;
+    return {t.reward, false, truncated};
+  }
+
+  const PendulumState& state() const { return state_; }
+  const PendulumParams& params() const { return params_; }
+  int steps() const { return steps_; }  // steps since the last reset
+  bool done() const { return done_; }
+
+ private:
+  PendulumParams params_;
+  PendulumState state_{};
+  int steps_ = 0;
+  bool done_ = false;
+};
+
+static_assert(SimulatedPlant<Pendulum>);
+
+}  // namespace imb::plant
