@@ -3,6 +3,7 @@ add_library(imb_blob STATIC
   blob_encode.cpp
   blob_decode.cpp
   blob_upgrade.cpp
+  plant_check.cpp
   file_io.cpp
   csv_input.cpp
   host_forward.cpp

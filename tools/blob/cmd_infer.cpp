@@ -10,6 +10,7 @@
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/core_inference.hpp"
 #include "tools/blob/csv_input.hpp"
+#include "tools/blob/plant_check.hpp"
 
 namespace imb {
 namespace {
@@ -33,6 +34,7 @@ RoleInfo role_info(const std::string& name) {
 int run_infer(const InferOptions& opt) {
   const RoleInfo info = role_info(opt.network);
   const auto bytes = read_file(opt.blob);
+  require_plant(bytes, opt.blob);
   const CsvTable table = read_csv_file(opt.input, cartpole_input_columns(), info.inputs);
   const std::string source = opt.input == "-" ? "<stdin>" : opt.input;
   if (table.columns > info.inputs)

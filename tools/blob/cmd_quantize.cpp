@@ -12,6 +12,7 @@
 #include "tools/blob/host_forward.hpp"
 #include "tools/blob/quantize_error.hpp"
 #include "tools/blob/quantizer.hpp"
+#include "tools/blob/plant_check.hpp"
 
 namespace imb {
 namespace {
@@ -95,6 +96,7 @@ int run_quantize(const QuantizeOptions& opt) {
   HostBlob src;
   if (const imbrt::Status st = decode_blob(in_bytes, src); st != imbrt::Status::ok)
     throw std::runtime_error(opt.in + ": invalid blob: check failed: " + imbrt::to_string(st));
+  require_plant(src, opt.in);
   if (src.number_type != NumberType::float32)
     throw std::runtime_error(opt.in + " is already fixed point (fixed16); quantize needs a float32 blob");
   if (opt.calibration_csv.empty() && opt.samples < 1) throw cli::UsageError("--samples must be >= 1");

@@ -9,6 +9,7 @@
 
 #include "tools/blob/blob_cli.hpp"
 #include "tools/blob/blob_codec.hpp"
+#include "tools/blob/plant_check.hpp"
 
 namespace imb {
 namespace {
@@ -41,6 +42,8 @@ int run_replace(const ReplaceOptions& opt) {
   const auto donor_bytes = read_file(opt.donor);
   HostBlob out = decode_named_blob(base_bytes, opt.base);
   HostBlob donor = decode_named_blob(donor_bytes, opt.donor);
+  require_plant(out, opt.base);
+  require_plant(donor, opt.donor);
   const std::uint32_t donor_crc = blob_crc_trailer(donor_bytes);
   if (donor.number_type != out.number_type || donor.plant_id != out.plant_id)
     throw std::runtime_error(opt.donor + ": another number type or plant than " + opt.base);

@@ -9,6 +9,7 @@
 #include "tools/blob/blob_cli.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/c_array_writer.hpp"
+#include "tools/blob/plant_check.hpp"
 #include "tools/common/atomic_file.hpp"
 
 namespace imb {
@@ -20,6 +21,7 @@ int run_to_c(const ToCOptions& opt) {
   if (st != imbrt::Status::ok)
     throw std::runtime_error(opt.file + ": invalid blob (" + imbrt::to_string(st) +
                              "); refusing to embed it");
+  require_plant(parsed, opt.file);
   // The firmware reads the weights in place, which needs the current (v2)
   // layout: an older blob is upgraded here, its values unchanged.
   const auto bytes = upgrade_blob(file_bytes, opt.file);

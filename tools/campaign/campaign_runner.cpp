@@ -10,6 +10,7 @@
 #include "core/plants/cartpole/runtime.hpp"
 #include "core/nn/fixed16.hpp"
 #include "tools/blob/blob_codec.hpp"
+#include "tools/blob/plant_check.hpp"
 #include "tools/campaign/campaign.hpp"
 
 namespace imb::campaign {
@@ -163,6 +164,7 @@ CampaignResult run_campaign(const CampaignOptions& opt) {
   imbrt::BlobView view;
   const imbrt::Status st = imbrt::parse_blob(std::as_bytes(std::span(bytes)), view);
   if (st != imbrt::Status::ok) throw std::runtime_error(opt.blob_path + ": invalid blob: " + imbrt::to_string(st));
+  require_plant(view.metadata, opt.blob_path);
   if (view.number_type == imbrt::NumberType::float32) {
     r.blob.number_type = "float32";
     run_all<float>(bytes, opt, r);

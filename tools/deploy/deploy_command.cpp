@@ -20,6 +20,7 @@
 #include "targets/hil/hil_episode.hpp"
 #include "targets/hil/qemu_link.hpp"
 #include "tools/blob/blob_codec.hpp"
+#include "tools/blob/plant_check.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/imb/commands.hpp"
 
@@ -74,6 +75,7 @@ int run_deploy(const DeployCliOptions& o) {
     HostBlob check;
     if (const imbrt::Status s = decode_blob(raw, check); s != imbrt::Status::ok)
       throw std::runtime_error(o.blob + ": not a valid blob (" + imbrt::to_string(s) + ")");
+    require_plant(check, o.blob);
     blob.resize(raw.size());
     std::memcpy(blob.data(), raw.data(), raw.size());
   }

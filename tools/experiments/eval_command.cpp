@@ -5,6 +5,7 @@
 #include <string>
 
 #include "tools/blob/blob_codec.hpp"
+#include "tools/blob/plant_check.hpp"
 #include "tools/common/atomic_file.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/experiments/report_commands.hpp"
@@ -64,7 +65,11 @@ void register_eval_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--friction", a->options.friction, "Cart friction b of the plant")->capture_default_str();
   cli::report_into(*cmd, "eval", exit_code, [a] {
       a->options.record_trace = !a->trace.empty();
-      const EvalResult r = cli::naming_file(a->blob, [&] { return evaluate_blob(read_file(a->blob), a->options); });
+      const EvalResult r = cli::naming_file(a->blob, [&] {
+        const std::vector<std::uint8_t> bytes = read_file(a->blob);
+        require_plant(bytes, a->blob);
+        return evaluate_blob(bytes, a->options);
+      });
       if (!a->trace.empty()) write_trace_csv(a->trace, r.trace);
       print_eval_summary(r, a->options);
       return cli::kExitSuccess;

@@ -20,6 +20,7 @@
 #include "targets/hil/hil_episode.hpp"
 #include "targets/hil/qemu_link.hpp"
 #include "tools/blob/blob_codec.hpp"
+#include "tools/blob/plant_check.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/hil/hil.hpp"
 
@@ -76,6 +77,7 @@ void require_blob_for(const HilRunOptions& opt, const Board& board) {
   imbrt::BlobView view;
   const imbrt::Status st = imbrt::parse_blob(std::as_bytes(std::span(bytes)), view);
   if (st != imbrt::Status::ok) throw std::runtime_error(opt.blob_path + ": invalid blob: " + imbrt::to_string(st));
+  require_plant(view.metadata, opt.blob_path);
   const bool fixed = view.number_type == imbrt::NumberType::fixed16;
   if (opt.firmware.empty() && fixed)
     throw std::runtime_error(opt.blob_path + ": a float32 blob is needed (the M3 firmware build quantises it itself)");
