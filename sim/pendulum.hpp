@@ -13,8 +13,9 @@
 // the cost. The runtime sees Gymnasium's observation (cos θ, sin θ, θ̇)
 // (core/plants/pendulum/profile.hpp says why). sin/cos are sim/det_math.hpp's,
 // so a trajectory does not depend on the CPU; tests/sim/pendulum_test.cpp
-// replays a trace of Gymnasium's own equations (tests/data/
-// pendulum_gymnasium_trace.csv) to ≤ 1e-12.
+// replays a trace of Gymnasium's own step (tests/data/
+// pendulum_gymnasium_trace.csv): every step to ≤ 1e-12, whole episodes to
+// ≤ 2e-9 (last-bit differences of sin and of FMA contraction compound).
 //
 // One deviation, on purpose: a non-finite action is zero torque (as for the
 // cart-pole, clamp_action), where Gymnasium would carry the NaN into the state.

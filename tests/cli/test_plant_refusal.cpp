@@ -113,7 +113,9 @@ void expect_every_command_refuses(const std::string& blob, const std::string& wh
     EXPECT_EQ(r.exit_code, 1) << c.name << ": " << r.err;
     EXPECT_NE(r.err.find(blob + ": " + why), std::string::npos) << c.name << ": " << r.err;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << c.name << ": one error line, got " << r.err;
-    EXPECT_FALSE(fs::exists(run_dir / "OUT")) << c.name << " wrote its output";
+    // campaign and hil make their --out folder before they read the blob; nothing goes in it.
+    const fs::path out = run_dir / "OUT";
+    EXPECT_TRUE(!fs::exists(out) || (fs::is_directory(out) && fs::is_empty(out))) << c.name << " wrote its output";
   }
 }
 

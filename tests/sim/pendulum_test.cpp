@@ -79,11 +79,13 @@ TEST(PendulumGymnasium, EveryStepMatchesFromTheTracesState) {
 // Through the class the runtime's tools drive (action in [−1, 1], ±1 = ±2 N·m,
 // so a torque beyond 2 N·m is an action beyond 1, clamped), whole episodes
 // from their reset states. Here differences compound: numpy's sin and
-// det::sin differ in the last bit on about one step in seven, and the
-// pendulum amplifies that near upright. Measured: worst 1.05e-11 after 200
-// steps (episode 7, random torques of ±50 N·m clipped to ±2), ≤ 5e-13 in
-// every other episode; the bound leaves ten times that.
-constexpr double kRolloutTolerance = 1e-10;
+// det::sin differ in the last bit on about one step in seven, the compiler
+// may fuse a multiply-add (FMA, x86-64-v3) where numpy rounds twice, and the
+// pendulum amplifies both near upright. Measured in episode 7 (random
+// torques of ±50 N·m, clipped to ±2), the worst: state 1.2e-10, reward
+// 4.3e-10 with FMA (preset host); 1.1e-11, 3.7e-11 without; every other
+// episode ≤ 5e-13, 1.5e-12. The bound leaves about five times the worst.
+constexpr double kRolloutTolerance = 2e-9;
 TEST(PendulumGymnasium, WholeEpisodesRollOutAsInGymnasium) {
   const std::vector<TraceRow> rows = read_trace();
   Pendulum plant;
