@@ -50,6 +50,14 @@ static_assert(!PlantProfile<VeOfAnotherShape>);
 static_assert(!PlantProfile<ZeroGuardBound>);
 static_assert(!PlantProfile<NoPeriod>);
 
-TEST(PlantConcept, ChecksAreCompileTime) { SUCCEED(); }
+// A fact the profile and the simulation both state must agree: the control
+// period is the integration step, the action scale the actuator's range.
+TEST(PlantConcept, CartpoleProfileAgreesWithItsSimulation) {
+  const imb::plant::CartPoleParams p;
+  EXPECT_EQ(CartpoleProfile::kControlPeriodUs, static_cast<std::uint32_t>(p.tau * 1e6 + 0.5));
+  EXPECT_EQ(CartpoleProfile::kActionScale, static_cast<float>(p.force_mag));
+  const CartpoleProfile::State upright = imb::plant::runtime_state<CartpoleProfile, imb::plant::CartPole>({});
+  EXPECT_EQ(upright, CartpoleProfile::kEquilibrium);
+}
 
 }  // namespace

@@ -10,9 +10,9 @@
 #include "tools/blob/blob_cli.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/host_forward.hpp"
+#include "tools/blob/plant_check.hpp"
 #include "tools/blob/quantize_error.hpp"
 #include "tools/blob/quantizer.hpp"
-#include "tools/blob/plant_check.hpp"
 
 namespace imb {
 namespace {
