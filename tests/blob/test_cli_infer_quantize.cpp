@@ -233,11 +233,15 @@ TEST(CliQuantize, BadCalibrationCsvIsRefusedAndNothingIsWritten) {
 }
 
 TEST(CliQuantize, AFailedMeasurementWritesNothing) {
-  // A blob core has no compiled model for (not the cart-pole shapes):
+  // A blob core has no compiled model for (not the cart-pole shapes, though
+  // the cart-pole's plant id and period, which quantize checks first):
   // quantisation succeeds, measuring the error fails, and OUT must keep its
   // old content.
   const auto dir = blobtest::temp_dir("CliQuantizeUnmeasurable");
-  const auto in = write_bytes(dir, "small.imb", imb::encode_blob(blobtest::make_small_blob(imbrt::NumberType::float32)));
+  imb::HostBlob small = blobtest::make_small_blob(imbrt::NumberType::float32);
+  small.plant_id = imbrt::cartpole::Profile::kPlantId;
+  small.control_period_us = imbrt::cartpole::Profile::kControlPeriodUs;
+  const auto in = write_bytes(dir, "small.imb", imb::encode_blob(small));
   std::ofstream(dir + "/q.imb") << "old";
   const CliRun r = imb("blob quantize '" + in + "' '" + dir + "/q.imb'", dir);
   EXPECT_EQ(r.exit_code, 1);
