@@ -74,7 +74,8 @@ class FrameDecoder {
     if (type != MsgType::blob_chunk) return payload.size() == t.payload_bytes;
     if (payload.size() < kChunkHeaderBytes) return false;
     const std::size_t data = le::u16(payload, 4);
-    return data >= 1 && data <= kMaxChunkData && payload.size() == kChunkHeaderBytes + data;
+    // length 0 is well formed: the deploy receiver answers it (NACK empty_chunk), not the link
+    return data <= kMaxChunkData && payload.size() == kChunkHeaderBytes + data;
   }
 
   // A HELLO's role byte must name its sender.

@@ -250,7 +250,7 @@ struct BlobChunkMsg {
   static bool read(std::span<const std::byte> p, BlobChunkMsg& m) {
     if (p.size() < kChunkHeaderBytes) return false;
     const std::size_t n = le::u16(p, 4);
-    if (n < 1 || n > kMaxChunkData || p.size() != kChunkHeaderBytes + n) return false;
+    if (n > kMaxChunkData || p.size() != kChunkHeaderBytes + n) return false;  // n == 0: NACKed empty_chunk
     m.offset = le::u32(p, 0);
     m.chunk_crc = le::u32(p, 8);
     m.data = p.subspan(kChunkHeaderBytes, n);
@@ -278,25 +278,27 @@ struct BlobCommitMsg {
   }
 };
 
+// Code 1 is reserved (an early draft's `no_session`: never sent, since a
+// device without a session drops frames instead of answering them).
 enum class NackReason : std::uint8_t {
   none = 0,
-  no_session = 1,
-  bad_chunk_crc,
+  bad_chunk_crc = 2,
   bad_offset,
   bad_blob_crc,
   truncated,
   bad_shape,
   bad_plant,
-  busy,
+  busy,  // ROLLBACK or a query while a transfer is open: the transfer stays open
   unsupported,
-  too_large,    // BLOB_BEGIN: the blob does not fit a slot
-  no_previous,  // ROLLBACK: no earlier valid blob than the running one but the built-in
+  too_large,              // BLOB_BEGIN: the blob does not fit a slot
+  no_previous,            // ROLLBACK: no earlier valid blob than the running one but the built-in
+  generation_exhausted,   // BLOB_BEGIN: the slots hold the last generation number; no newer one exists
+  empty_chunk,            // BLOB_CHUNK of length 0
 };
 
 constexpr const char* to_string(NackReason r) {
   switch (r) {
     case NackReason::none: return "none";
-    case NackReason::no_session: return "no_session";
     case NackReason::bad_chunk_crc: return "bad_chunk_crc";
     case NackReason::bad_offset: return "bad_offset";
     case NackReason::bad_blob_crc: return "bad_blob_crc";
@@ -307,6 +309,8 @@ constexpr const char* to_string(NackReason r) {
     case NackReason::unsupported: return "unsupported";
     case NackReason::too_large: return "too_large";
     case NackReason::no_previous: return "no_previous";
+    case NackReason::generation_exhausted: return "generation_exhausted";
+    case NackReason::empty_chunk: return "empty_chunk";
   }
   return "unknown";
 }
@@ -315,6 +319,12 @@ constexpr const char* to_string(NackReason r) {
 constexpr bool is_rollback(std::uint32_t total_length, std::uint32_t blob_crc) {
   return total_length == 0 && blob_crc == 0;
 }
+
+// BLOB_COMMIT with total_length 0xFFFFFFFF (never a blob's length) is a
+// QUERY: which blob runs? Always NACKed (bad_offset, or busy inside a
+// transfer, which it leaves open), `detail` the running blob's identity.
+inline constexpr std::uint32_t kQueryLength = 0xFFFFFFFFu;
+constexpr bool is_query(std::uint32_t total_length) { return total_length == kQueryLength; }
 
 // ACK and NACK share one layout; NACK carries a reason.
 template <MsgType T>

@@ -77,17 +77,17 @@ class DeploySender {
     return out;
   }
 
-  // Which blob the device runs: a BLOB_COMMIT outside a transfer, NACKed
-  // bad_offset with the running blob's identity (ok: that answer came).
-  // Right after a session opens no transfer is open; inside one it would close it.
+  // Which blob the device runs: a QUERY (BLOB_COMMIT of length 0xFFFFFFFF),
+  // NACKed with the running blob's identity (ok: that answer came):
+  // bad_offset, or busy inside a transfer (which it leaves open).
   DeployOutcome query_running() {
     DeployOutcome out;
     imbrt::link::BlobCommitMsg probe;
-    probe.total_length = 0xFFFFFFFFu;  // never a transfer's length (nor ROLLBACK's 0)
+    probe.total_length = imbrt::link::kQueryLength;  // never a transfer's length (nor ROLLBACK's 0)
     const DeployAnswer a = exchange_raw(probe, out);
     if (!a.answered) return fail(out, "no answer from the device");
     out.reason = a.reply.reason;
-    out.ok = a.reply.reason == imbrt::link::NackReason::bad_offset;
+    out.ok = a.reply.reason == imbrt::link::NackReason::bad_offset || a.reply.reason == imbrt::link::NackReason::busy;
     out.running_blob = a.reply.detail;
     return out;
   }

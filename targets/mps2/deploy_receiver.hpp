@@ -1,15 +1,22 @@
 #pragma once
-// The device end of a deploy (docs/link-protocol.md, BLOB_*): BLOB_BEGIN
-// picks the slot not running and blanks its header, BLOB_CHUNKs fill it in
-// order, BLOB_COMMIT checks length and whole CRC, validates the blob fully
-// (Target::check: shapes, number type, plant id, configuration) and only
-// then commits the slot's header and switches the running networks
-// (Target::activate). Every frame is answered with one ACK or NACK; a NACK
-// leaves the running blob untouched. ROLLBACK (a BLOB_COMMIT of length 0,
-// CRC 0) revokes the running slot and switches to the newest valid one left,
-// or to the built-in blob. Every answer to a BLOB_COMMIT, ACK or NACK, names
-// the blob running after it (detail), so a BLOB_COMMIT outside a transfer
-// (NACK bad_offset) asks the device which blob it runs.
+// The device end of a deploy (docs/link-protocol.md §9, whose state machine
+// this is). Three slots (blob_slots.hpp); two are protected: the running
+// slot, and the rollback target (the slot a boot would pick were the
+// running one revoked). BLOB_BEGIN picks the third — the staging slot — and
+// blanks its header; BLOB_CHUNKs fill it in order; BLOB_COMMIT checks length
+// and whole CRC, then verifies the staged blob (verify(): Target::check —
+// shapes, number type, plant id, configuration; the place a signature check
+// goes) and only then writes the slot's header, the one write that commits,
+// and switches the running networks (Target::activate). Every frame is
+// answered with one ACK or NACK; nothing but the staging slot is written
+// before that header, so a NACK or a power loss at any write leaves the
+// running blob and the rollback target as they were.
+// ROLLBACK (a BLOB_COMMIT of length 0, CRC 0) revokes the running slot (its
+// header, one write) and switches to the rollback target, or to the built-in
+// blob. A QUERY (BLOB_COMMIT of length 0xFFFFFFFF) is NACKed with the running
+// blob's identity in `detail`: bad_offset, or busy inside a transfer; a
+// ROLLBACK inside a transfer is NACKed busy too, and the transfer stays open.
+// Every answer to a BLOB_COMMIT, ACK or NACK, names the blob running after it.
 // The switch happens inside the poll loop while a frame is handled, so it
 // always falls between two control periods (LinkDevice serves a period whole
 // on its HEARTBEAT).
@@ -42,11 +49,11 @@ struct DeployReply {
 
 // Target: `link::NackReason check(std::span<const std::byte>)` (none = valid),
 // `void activate(std::span<const std::byte>)` (only after check said none),
-// `std::span<const std::byte> builtin()`.
-template <class Target>
+// `std::span<const std::byte> builtin()`. Slots: BlobSlotsT<Flash>.
+template <class Target, class Slots = BlobSlots>
 class DeployReceiver {
  public:
-  DeployReceiver(BlobSlots& slots, Target& target, int running_slot)
+  DeployReceiver(Slots& slots, Target& target, int running_slot)
       : slots_(slots), target_(target), running_(running_slot) {}
 
   // The session ended: a transfer in progress is interrupted (its slot stays blank).
@@ -66,14 +73,47 @@ class DeployReceiver {
   int running_slot() const { return running_; }  // -1: the built-in blob
   std::span<const std::byte> running_blob() const { return running_ >= 0 ? slots_.slot(running_) : target_.builtin(); }
   std::uint32_t switches() const { return switches_; }
+  bool receiving() const { return receiving_; }
+
+  // The slot a ROLLBACK would switch to (-1: the built-in blob).
+  int rollback_target() const {
+    return running_ < 0 ? -1 : select_boot_slot(slots_, [&](std::span<const std::byte> b) { return valid(b); }, running_);
+  }
+
+  // The slot a BLOB_BEGIN stages into: neither running nor the rollback
+  // target; of those a blank one, else one that cannot boot (revoked, torn,
+  // invalid), else the oldest generation.
+  int staging_slot() const {
+    const int keep = rollback_target();
+    int best = -1, best_rank = 3;
+    std::uint32_t best_generation = 0;
+    for (int i = 0; i < slots_.slot_count(); ++i) {
+      if (i == running_ || i == keep) continue;
+      SlotHeader h;
+      const bool intact = slots_.header(i, h);
+      const bool bootable = intact && !slots_.slot(i).empty() && valid(slots_.slot(i));
+      const int rank = !intact ? 0 : !bootable ? 1 : 2;
+      if (rank < best_rank || (rank == best_rank && rank == 2 && h.generation < best_generation)) {
+        best = i;
+        best_rank = rank;
+        best_generation = h.generation;
+      }
+    }
+    return best;  // never -1: three slots, at most two protected
+  }
 
  private:
+  bool valid(std::span<const std::byte> b) const { return target_.check(b) == link::NackReason::none; }
+
   void begin(const link::RawFrame& f, DeployReply& r) {
     link::BlobBeginMsg m;
-    receiving_ = false;
+    receiving_ = false;  // a BLOB_BEGIN restarts (its ACK may have been lost)
     if (link::decode_message(f, m) != link::DecodeStatus::ok) return refuse(r, link::NackReason::unsupported);
     if (m.total_length == 0 || m.total_length > slots_.capacity()) return refuse(r, link::NackReason::too_large);
-    slot_ = inactive_slot();
+    const int staging = staging_slot();
+    if (slots_.newest_generation(staging) == SlotHeader::kMaxGeneration)
+      return refuse(r, link::NackReason::generation_exhausted);  // nothing erased: no newer number to commit with
+    slot_ = staging;
     slots_.erase(slot_);
     total_ = m.total_length;
     crc_ = m.blob_crc;
@@ -85,12 +125,12 @@ class DeployReceiver {
     link::BlobChunkMsg m;
     if (!receiving_ || link::decode_message(f, m) != link::DecodeStatus::ok) return refuse(r, link::NackReason::bad_offset);
     r.detail = next_;
+    if (m.data.empty()) return refuse(r, link::NackReason::empty_chunk);
     if (crc32(m.data) != m.chunk_crc) return refuse(r, link::NackReason::bad_chunk_crc);
     const std::uint64_t end = std::uint64_t{m.offset} + m.data.size();
     if (end <= next_) return;  // a retransmission of a chunk already written (its ACK was lost)
     if (m.offset != next_ || end > total_) return refuse(r, link::NackReason::bad_offset);
-    const std::span<std::byte> to = slots_.data(slot_).subspan(m.offset, m.data.size());
-    for (std::size_t i = 0; i < m.data.size(); ++i) to[i] = m.data[i];
+    slots_.write_data(slot_, m.offset, m.data);
     next_ = static_cast<std::uint32_t>(end);
     r.detail = next_;
   }
@@ -99,29 +139,31 @@ class DeployReceiver {
     link::BlobCommitMsg m;
     r.detail = blob_identity(running_blob());  // a refusal: the blob that keeps running
     if (link::decode_message(f, m) != link::DecodeStatus::ok) return refuse(r, link::NackReason::unsupported);
-    if (link::is_rollback(m.total_length, m.blob_crc)) return rollback(r);
+    const bool rollback_asked = link::is_rollback(m.total_length, m.blob_crc);
+    if (receiving_ && (rollback_asked || link::is_query(m.total_length))) return refuse(r, link::NackReason::busy);
+    if (rollback_asked) return rollback(r);
     if (!receiving_) return refuse(r, link::NackReason::bad_offset);
     receiving_ = false;  // one commit per transfer, whatever its outcome
     if (m.total_length != total_ || next_ < total_) return refuse(r, link::NackReason::truncated);
     const std::span<const std::byte> blob = slots_.data(slot_).first(total_);
     if (m.blob_crc != crc_ || crc32(blob) != crc_) return refuse(r, link::NackReason::bad_blob_crc);
-    if (const link::NackReason why = target_.check(blob); why != link::NackReason::none) return refuse(r, why);
-    slots_.write_header(slot_, SlotHeader{slots_.newest_generation() + 1, total_, crc_, SlotState::committed});
+    if (const link::NackReason why = verify(blob); why != link::NackReason::none) return refuse(r, why);
+    // The commit: one header write. Before it the staging slot is blank; after it, the newest.
+    slots_.write_header(slot_, SlotHeader{slots_.newest_generation(slot_) + 1, total_, crc_, SlotState::committed});
     switch_to(slot_, r);
   }
 
+  // The staged blob, received whole and intact, before anything commits it.
+  link::NackReason verify(std::span<const std::byte> blob) const { return target_.check(blob); }
+
   void rollback(DeployReply& r) {
-    receiving_ = false;
-    r.detail = blob_identity(running_blob());
     if (running_ < 0) return refuse(r, link::NackReason::no_previous);
+    const int to = rollback_target();
     SlotHeader h;
     slots_.header(running_, h);
     h.state = SlotState::revoked;
     slots_.write_header(running_, h);
-    switch_to(select_boot_slot(slots_, [&](std::span<const std::byte> b) {
-                return target_.check(b) == link::NackReason::none;
-              }),
-              r);
+    switch_to(to, r);
   }
 
   void switch_to(int slot, DeployReply& r) {
@@ -132,21 +174,9 @@ class DeployReceiver {
     r.detail = blob_identity(blob);
   }
 
-  // The slot to overwrite: not the running one; running the built-in blob,
-  // a blank or revoked slot, else the older one.
-  int inactive_slot() const {
-    if (running_ >= 0) return 1 - running_;
-    SlotHeader a, b;
-    const bool a_ok = !slots_.slot(0).empty() && slots_.header(0, a);
-    const bool b_ok = !slots_.slot(1).empty() && slots_.header(1, b);
-    if (!a_ok) return 0;
-    if (!b_ok) return 1;
-    return a.generation <= b.generation ? 0 : 1;
-  }
-
   static void refuse(DeployReply& r, link::NackReason why) { r.reason = why; }
 
-  BlobSlots& slots_;
+  Slots& slots_;
   Target& target_;
   int running_;
   bool receiving_ = false;

@@ -5,13 +5,13 @@ MEMORY
 {
   FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 512K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 128K
-  /* Two deploy slots (targets/mps2/blob_slots.hpp) at the start of the boards'
+  /* Three deploy slots of 64 KiB (targets/mps2/blob_slots.hpp) at the start of the boards'
    * 16 MiB PSRAM at 0x21000000, QEMU's machine RAM: `imb deploy --flash FILE`
    * backs it with a file (targets/hil/qemu_link.cpp), so what the firmware
    * writes there survives QEMU being killed, as flash survives a power loss.
    * No section lives there (QEMU's loader must never overwrite it): the
    * firmware only reads and writes it through the symbols below. */
-  SLOTS (rw)  : ORIGIN = 0x21000000, LENGTH = 128K
+  SLOTS (rw)  : ORIGIN = 0x21000000, LENGTH = 192K
 }
 __imbrt_blob_slots_start = ORIGIN(SLOTS);
 __imbrt_blob_slots_size = LENGTH(SLOTS);
