@@ -13,6 +13,21 @@ target_link_libraries(test_deploy PRIVATE imbrt_hil imb_blob GTest::gtest_main)
 target_compile_definitions(test_deploy PRIVATE IMBRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(test_deploy)
 
+# Power cut at every flash operation of a deploy, a refused deploy and a
+# rollback, on the float blob and its fixed16 twin (quantised by the host imb).
+add_executable(test_slot_power_cut test_slot_power_cut.cpp)
+target_compile_options(test_slot_power_cut PRIVATE ${IMBRT_WARNINGS})
+target_link_libraries(test_slot_power_cut PRIVATE imbrt_hil imb_blob GTest::gtest_main)
+set(power_cut_fixed_blob ${CMAKE_CURRENT_BINARY_DIR}/trained_fixed.imb)
+add_custom_command(OUTPUT ${power_cut_fixed_blob}
+  COMMAND imb blob quantize ${PROJECT_SOURCE_DIR}/tests/data/trained_cartpole.imb ${power_cut_fixed_blob}
+  DEPENDS imb ${PROJECT_SOURCE_DIR}/tests/data/trained_cartpole.imb VERBATIM)
+add_custom_target(test_slot_power_cut_blob DEPENDS ${power_cut_fixed_blob})
+add_dependencies(test_slot_power_cut test_slot_power_cut_blob)
+target_compile_definitions(test_slot_power_cut PRIVATE IMBRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+                           IMBRT_FIXED_BLOB="${power_cut_fixed_blob}")
+gtest_discover_tests(test_slot_power_cut)
+
 find_program(ARM_GXX arm-none-eabi-g++)
 find_program(QEMU_ARM qemu-system-arm)
 if(ARM_GXX AND QEMU_ARM AND TARGET imb)
