@@ -1,5 +1,5 @@
 // libFuzzer target: the device end of a deploy (targets/mps2/deploy_receiver.hpp)
-// over a small two-slot region (two 96-byte slots), fed arbitrary sequences of
+// over a small three-slot region (three 96-byte slots), fed arbitrary sequences of
 // BLOB_BEGIN / BLOB_CHUNK / BLOB_COMMIT / ROLLBACK / query frames (well-formed
 // or not, right CRCs or not), session ends, and power losses, each of which
 // may tear the last operation's writes at any byte (the slots are written in
@@ -11,6 +11,8 @@
 //   - the running blob changes only on an ACKed commit or rollback; a commit
 //     ACK switches to a blob whose length and CRC are the commit's;
 //   - every answer to a BLOB_COMMIT names the running blob (its identity);
+//   - a frame that does not switch leaves the rollback target (the slot a
+//     ROLLBACK would switch to) that same slot with the same bytes;
 //   - the running slot's bytes are the running blob's, and the slot a boot
 //     would pick is the running one;
 //   - after a power loss the target boots the blob running before the last
@@ -73,7 +75,7 @@ struct StandInTarget {
 };
 
 using Receiver = deploy::DeployReceiver<StandInTarget>;
-constexpr std::size_t kRegionBytes = 2 * (deploy::SlotHeader::kBytes + 96);
+constexpr std::size_t kRegionBytes = 3 * (deploy::SlotHeader::kBytes + 96);
 
 // A frame of `type` with `payload` (RawFrame only points at it).
 struct Frame {
@@ -164,10 +166,13 @@ class Harness {
   void answer_and_check(const link::RawFrame& f) {
     const Bytes active_before = target_->active;
     const int activations_before = target_->activations;
+    const int keep_before = receiver_->rollback_target();
+    const Bytes keep_bytes = blob_of(keep_before);
     const deploy::DeployReply r = receiver_->on_frame(f);
     require(r.acked_type == f.header.type && r.acked_sequence == f.header.sequence);
     const bool switched = f.header.type == link::MsgType::blob_commit && r.reason == NackReason::none;
     if (!switched) require(target_->active == active_before && target_->activations == activations_before);
+    if (!switched) require(receiver_->rollback_target() == keep_before && blob_of(keep_before) == keep_bytes);
     if (f.header.type == link::MsgType::blob_commit) {
       require(r.detail == deploy::blob_identity(target_->active));
       link::BlobCommitMsg m;
@@ -176,6 +181,11 @@ class Harness {
     }
     if (f.header.type == link::MsgType::blob_chunk && r.reason == NackReason::none) next_offset_ = r.detail;
     if (f.header.type == link::MsgType::blob_begin && r.reason == NackReason::none) next_offset_ = 0;
+  }
+
+  Bytes blob_of(int slot) const {
+    const std::span<const std::byte> b = slot >= 0 ? slots_.slot(slot) : target_->builtin();
+    return Bytes(b.begin(), b.end());
   }
 
   void check_state() const {
