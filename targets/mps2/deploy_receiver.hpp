@@ -123,8 +123,9 @@ class DeployReceiver {
 
   void chunk(const link::RawFrame& f, DeployReply& r) {
     link::BlobChunkMsg m;
-    if (!receiving_ || link::decode_message(f, m) != link::DecodeStatus::ok) return refuse(r, link::NackReason::bad_offset);
+    if (!receiving_) return refuse(r, link::NackReason::bad_offset);  // detail 0: no transfer to resume
     r.detail = next_;
+    if (link::decode_message(f, m) != link::DecodeStatus::ok) return refuse(r, link::NackReason::bad_offset);
     if (m.data.empty()) return refuse(r, link::NackReason::empty_chunk);
     if (crc32(m.data) != m.chunk_crc) return refuse(r, link::NackReason::bad_chunk_crc);
     const std::uint64_t end = std::uint64_t{m.offset} + m.data.size();
