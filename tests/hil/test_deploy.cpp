@@ -1,6 +1,6 @@
 // Deploying blobs over the link, in one process over byte queues: the host
 // end (targets/hil/deploy_host.hpp) inside a lockstep episode against the
-// device end (targets/mps2/link_device.hpp + deploy_receiver.hpp) on two
+// device end (targets/mps2/link_device.hpp + deploy_receiver.hpp) on three
 // RAM-backed slots (targets/mps2/blob_slots.hpp). A good blob switches
 // between two periods with no period missed; every refusal names its
 // reason and the running blob keeps controlling; a power loss at any point

@@ -96,8 +96,8 @@ TEST_F(DeployQemu, RefusedBlobsLeaveTheRunningOneControlling) {
 // QEMU maps shared, and QEMU is killed with SIGKILL at points of a deploy of
 // blob B over a committed blob A. Each restart on the same file must boot A,
 // say so (query_running), and keep the pole up. A power loss inside the
-// firmware's 24-byte header write cannot be aimed at from the host; the
-// tear at every byte of the slot region is tests/hil/test_deploy.cpp's.
+// firmware's 24-byte header write cannot be aimed at from the host; a cut
+// at every flash operation is tests/hil/test_slot_power_cut.cpp's.
 class DeployQemuFlash : public ::testing::Test {
  protected:
   enum class Cut { after_begin, mid_chunk, before_commit };
@@ -221,6 +221,34 @@ TEST_F(DeployQemuFlash, KilledAtEveryStageOfADeployBootsTheOldBlobAndControls) {
   ASSERT_TRUE(rolled.episode.error.empty()) << rolled.episode.error;
   EXPECT_EQ(rolled.running, blob_id(builtin));
   EXPECT_TRUE(rolled.episode.survived);
+}
+
+// Issue 23's steps on the firmware: A, B, BAD (refused), then a deploy
+// killed mid-transfer; after the restart B runs and ROLLBACK reaches A, not
+// the built-in blob, and that persists.
+TEST_F(DeployQemuFlash, ARefusedOrKilledDeployKeepsTheRollbackTarget) {
+  const Bytes a = with_actor_bias_moved(builtin, 0.05f), b = with_actor_bias_moved(builtin, -0.05f);
+  {
+    imb::hil::QemuLink link(on_flash());
+    imb::hil::DeployOutcome to_a, to_b, bad;
+    episode(link, 20, 10, [&](auto& s) {
+      to_a = s.deploy(a);
+      to_b = s.deploy(b);
+      bad = s.deploy(with_plant(b, "acrobot"));
+    });
+    ASSERT_TRUE(to_a.ok && to_b.ok);
+    EXPECT_EQ(bad.reason, NackReason::bad_plant);
+  }
+  deploy_and_kill(with_actor_bias_moved(builtin, 0.1f), Cut::mid_chunk);
+  EXPECT_EQ(boot_and_run(20).running, blob_id(b));
+  {
+    imb::hil::QemuLink link(on_flash());
+    imb::hil::DeployOutcome out;
+    episode(link, 20, 10, [&](auto& s) { out = s.rollback(); });
+    ASSERT_TRUE(out.ok) << imbrt::link::to_string(out.reason) << " " << out.error;
+    EXPECT_EQ(out.running_blob, blob_id(a));
+  }
+  EXPECT_EQ(boot_and_run(20).running, blob_id(a));
 }
 
 // Without a flash file the slots end with QEMU: a restart boots the built-in blob.
