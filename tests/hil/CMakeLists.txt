@@ -7,7 +7,7 @@ target_link_libraries(test_hil PRIVATE imbrt_hil GTest::gtest_main)
 target_compile_definitions(test_hil PRIVATE IMBRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(test_hil)
 
-add_executable(test_deploy test_deploy.cpp)
+add_executable(test_deploy test_deploy.cpp test_deploy_slots.cpp)
 target_compile_options(test_deploy PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(test_deploy PRIVATE imbrt_hil imb_blob GTest::gtest_main)
 target_compile_definitions(test_deploy PRIVATE IMBRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
