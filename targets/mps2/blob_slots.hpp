@@ -110,8 +110,6 @@ class BlobSlotsT {
     flash_.write(header_bytes(i), o);
   }
 
-  Flash& flash() { return flash_; }
-
  private:
   std::size_t slot_bytes() const { return (region_.size() / kSlots) & ~std::size_t{7}; }
   std::span<std::byte> header_bytes(int i) const {
