@@ -3,15 +3,18 @@
 # Idempotent: safe to call from every entry point (main job, tests, CI).
 set -euo pipefail
 
+# Every program the tests and the main job run beyond a minimal Debian 12
+# (debootstrap --variant=minbase); scripts/fresh-root-check.sh checks the list.
 packages=(
-  cmake ninja-build g++ git
+  cmake ninja-build g++ git                                   # the build; git: provenance, tests
   libeigen3-dev libgtest-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtomlplusplus-dev
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
-  qemu-system-arm
-  g++-aarch64-linux-gnu qemu-user
-  clang libclang-rt-14-dev
-  gnuplot-nox
+  qemu-system-arm                                             # firmware tests, imb deploy/hil
+  g++-aarch64-linux-gnu qemu-user                             # test.sh --cross
+  clang libclang-rt-14-dev                                    # the fuzzers (libFuzzer)
+  gnuplot-nox                                                 # PNGs of campaign, hil, report
+  python3                                                     # fw_cost_* ctests, tests/hil/hil_cli_test.sh
 )
 
 missing=()

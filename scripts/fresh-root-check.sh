@@ -1,0 +1,146 @@
+#!/usr/bin/env bash
+# Pre-release check: the README's two commands on a fresh minimal Debian 12.
+# Builds a bookworm root with debootstrap (--variant=minbase, what a container
+# image starts from), puts a clean clone of the commit under test in it
+# (`git clone`, never the work tree: uncommitted files cannot help), and runs
+# `bash scripts/main.sh` and `bash scripts/test.sh` there as root via chroot,
+# with an empty environment. Prints each command's exit status; exits 0 only
+# if every one exited 0. docs/release.md says when to run it and what it costs.
+#   scripts/fresh-root-check.sh [--root DIR] [--rev REV] [--reuse] [--keep] [--mirror URL] [main] [test]
+#     main, test  the commands to run, in this order (default: both, README order)
+#     --root DIR  where the roots and logs go (default /var/tmp/imbrt-fresh-root);
+#                 DIR/base, the debootstrap result, is made once and kept: each
+#                 run starts from a fresh copy of it (DIR/work), so every run
+#                 still sees a machine on which nothing was installed yet
+#     --rev REV   the commit to check (default HEAD of this repository)
+#     --reuse     keep DIR/work from the last run (packages, build): faster while
+#                 fixing something, but no longer a fresh machine
+#     --keep      leave DIR/work in place after the run (default: removed)
+#     --mirror URL  the Debian archive (default: the one this machine's apt uses)
+# Needs root, debootstrap and git on this machine, and the Debian archive.
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+dir=/var/tmp/imbrt-fresh-root rev=HEAD reuse=0 keep=0 mirror='' commands=()
+usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//' >&2; exit 2; }
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --root) dir=${2:?--root needs a folder}; shift ;;
+    --rev) rev=${2:?--rev needs a commit}; shift ;;
+    --mirror) mirror=${2:?--mirror needs a URL}; shift ;;
+    --reuse) reuse=1 ;;
+    --keep) keep=1 ;;
+    main | test) commands+=("$1") ;;
+    -h | --help) usage ;;
+    *) echo "fresh-root-check: unknown argument '$1'" >&2; usage ;;
+  esac
+  shift
+done
+[ ${#commands[@]} -gt 0 ] || commands=(main test)
+[ "$(id -u)" -eq 0 ] || { echo "fresh-root-check: needs root (debootstrap, chroot, mounts)" >&2; exit 2; }
+for tool in debootstrap git chroot mount; do
+  command -v "$tool" >/dev/null || { echo "fresh-root-check: $tool is missing (apt-get install $tool)" >&2; exit 2; }
+done
+commit=$(git -C "$repo" rev-parse --verify "$rev^{commit}") ||
+  { echo "fresh-root-check: '$rev' is not a commit of $repo" >&2; exit 2; }
+
+# debian_uri SUITE: the first archive URI this machine's apt lists for SUITE
+# (one-line sources.list or deb822 .sources), e.g. http://deb.debian.org/debian.
+debian_uri() {
+  local suite=$1 f
+  for f in /etc/apt/sources.list /etc/apt/sources.list.d/*.list /etc/apt/sources.list.d/*.sources; do
+    [ -f "$f" ] || continue
+    awk -v s="$suite" '
+      /^[ \t]*#/ { next }
+      $1 == "deb" { i = 2; if ($2 ~ /^\[/) while (i <= NF && $i !~ /\]$/) i++; if ($2 ~ /^\[/) i++
+                    if ($(i + 1) == s) { print $i; exit } next }
+      /^URIs:/ { uri = $2 } /^Suites:/ { for (j = 2; j <= NF; j++) if ($j == s) found = 1 }
+      /^[ \t]*$/ { if (found && uri != "") { print uri; exit } uri = ""; found = 0 }
+      END { if (found && uri != "") print uri }' "$f" | head -n 1
+  done | head -n 1
+}
+[ -n "$mirror" ] || mirror=$(debian_uri bookworm)
+[ -n "$mirror" ] || { echo "fresh-root-check: no bookworm archive in /etc/apt; give --mirror URL" >&2; exit 2; }
+security=$(debian_uri bookworm-security)
+
+base=$dir/base work=$dir/work logs=$dir/logs
+mkdir -p "$dir" "$logs"
+if [ ! -e "$base/.imbrt-base-complete" ]; then
+  echo "== debootstrap bookworm (minbase) from $mirror into $base"
+  rm -rf "$base"
+  debootstrap --variant=minbase bookworm "$base" "$mirror" >"$logs/debootstrap.log" 2>&1 ||
+    { tail -n 20 "$logs/debootstrap.log" >&2; echo "fresh-root-check: debootstrap failed ($logs/debootstrap.log)" >&2; exit 1; }
+  touch "$base/.imbrt-base-complete"
+fi
+
+mounted=()
+cleanup() {
+  local m pid
+  # Whatever still runs inside the root was started by the commands above (a QEMU, a build).
+  for pid in $(ls /proc | grep -E '^[0-9]+$'); do
+    [ "$(readlink "/proc/$pid/root" 2>/dev/null)" = "$work" ] || continue
+    echo "fresh-root-check: stopping process $pid left in the root" >&2
+    kill -9 "$pid" 2>/dev/null || true
+  done
+  for ((m = ${#mounted[@]} - 1; m >= 0; m--)); do
+    umount "${mounted[m]}" 2>/dev/null || umount -l "${mounted[m]}" || true
+  done
+  mounted=()
+  if [ $keep = 0 ] && [ -d "$work" ]; then rm -rf --one-file-system "$work"; fi
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+if [ $reuse = 0 ] || [ ! -e "$work/.imbrt-base-complete" ]; then
+  echo "== a fresh copy of the base root: $work"
+  rm -rf --one-file-system "$work"
+  cp -a "$base" "$work"
+fi
+{
+  echo "deb $mirror bookworm main"
+  echo "deb $mirror bookworm-updates main"
+  [ -z "$security" ] || echo "deb $security bookworm-security main"
+} >"$work/etc/apt/sources.list"
+cp -L /etc/resolv.conf "$work/etc/resolv.conf"
+# No package's service may start: the root shares this machine's processes and ports.
+printf '#!/bin/sh\nexit 101\n' >"$work/usr/sbin/policy-rc.d"
+chmod 755 "$work/usr/sbin/policy-rc.d"
+
+mount_in() {  # mount_in TARGET MOUNT-ARGS...
+  mkdir -p "$work/$1"
+  mount "${@:2}" "$work/$1"
+  mounted+=("$work/$1")
+}
+mount_in proc -t proc proc
+mount_in sys -t sysfs sysfs
+mount_in dev --bind /dev
+mount_in dev/pts --bind /dev/pts
+mount_in dev/shm -t tmpfs tmpfs
+mount_in tmp -t tmpfs tmpfs
+
+checkout=$work/root/imbrt
+if [ ! -d "$checkout/.git" ]; then
+  git clone --quiet --no-hardlinks "$repo" "$checkout"
+fi
+git -C "$checkout" checkout --quiet --detach "$commit"
+git -C "$checkout" clean -q -fdx -e build/ -e runs/  # --reuse keeps the build, nothing else
+echo "== commit $(git -C "$checkout" log -1 --format='%h %s' | cut -c 1-100)"
+
+rows=() failed=0
+for name in "${commands[@]}"; do
+  log=$logs/$name.log
+  echo "== [$(date +%H:%M:%S)] bash scripts/$name.sh in the fresh root (log $log)"
+  start=$(date +%s)
+  rc=0
+  chroot "$work" /usr/bin/env -i HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
+    /bin/bash -c 'cd /root/imbrt && exec bash "scripts/$1.sh"' bash "$name" >"$log" 2>&1 || rc=$?
+  rows+=("$(printf '%-32s exit %3d  %5d s' "bash scripts/$name.sh" "$rc" "$(($(date +%s) - start))")")
+  if [ $rc != 0 ]; then
+    failed=1
+    echo "-- bash scripts/$name.sh exited $rc; its last lines:"
+    tail -n 30 "$log"
+  fi
+done
+echo
+echo "Fresh Debian 12 (minbase) root, commit ${commit:0:12}:"
+printf '  %s\n' "${rows[@]}"
+exit $failed
