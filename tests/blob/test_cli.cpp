@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include "cli_run.hpp"
 #include "tools/blob/example_blob.hpp"
@@ -183,6 +184,47 @@ TEST(CliToC, RefusesACorruptBlobAndWritesSourceAndHeader) {
   EXPECT_TRUE(contains(slurp(dir + "/fw.h"), "extern const unsigned int fw_blob_len;"));
   const CliRun bad_name = imb("blob to-c '" + kFixedBlob + "' --name 9x", dir);
   EXPECT_EQ(bad_name.exit_code, 2);  // a usage error (docs/cli.md)
+}
+
+// The array's name (and NAME_len, and the header guard) lands in C and C++
+// sources at file scope: a keyword does not compile, a reserved identifier
+// (a leading underscore, a double underscore) may clash with the toolchain's.
+TEST(CliToC, RefusesKeywordsAndReservedIdentifiersAsNames) {
+  const auto dir = blobtest::temp_dir("CliToCNames");
+  for (const std::string name : {"int", "class", "and", "nullptr", "char8_t", "alignas", "restrict", "typeof",
+                                 "main", "_Bool", "_x", "__x", "a__b", "x_"}) {
+    const CliRun r = imb("blob to-c '" + kFixedBlob + "' --name " + name + " --out '" + dir + "/n.c'", dir);
+    EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, "imb blob to-c: error: --name '" + name + "'")) << name << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/n.c")) << name;
+  }
+  const CliRun named = imb("blob to-c '" + kFixedBlob + "' --name Int_blob_2 --out '" + dir + "/ok.c'", dir);
+  EXPECT_EQ(named.exit_code, 0) << named.err;
+}
+
+// Without --name the name comes from the file name, and is always one that compiles.
+TEST(CliToC, NamesFromHostileFileNamesCompileAsCAndCpp) {
+  const auto dir = blobtest::temp_dir("CliToCDerived");
+  const auto blob = imb::read_file(kFixedBlob);
+  for (const std::string stem : {"int", "7up", "__x", "_Foo", "a--b_", "-", "class"}) {
+    const std::string file = write_bytes(dir, stem + ".imb", blob);
+    const std::string source = dir + "/derived.c";
+    const CliRun r = imb("blob to-c '" + file + "' --out '" + source + "'", dir);
+    ASSERT_EQ(r.exit_code, 0) << stem << ": " << r.err;
+    for (const std::string compiler : {"cc -x c -std=c11", "c++ -x c++ -std=c++20"}) {
+      const std::string cmd = compiler + " -fsyntax-only -Wall -Werror -I'" + dir + "' '" + source + "' 2>'" + dir +
+                              "/cc.txt'";
+      EXPECT_EQ(std::system(cmd.c_str()), 0) << stem << " (" << compiler << "): " << slurp(dir + "/cc.txt");
+    }
+    const std::string header = slurp(dir + "/derived.h");
+    std::smatch name, guard;
+    ASSERT_TRUE(std::regex_search(header, name, std::regex("extern const unsigned char (\\w+)\\["))) << header;
+    ASSERT_TRUE(std::regex_search(header, guard, std::regex("#ifndef (\\w+)"))) << header;
+    for (const std::string& id : {name[1].str(), name[1].str() + "_len", guard[1].str()}) {
+      EXPECT_NE(id[0], '_') << stem << ": reserved at file scope: " << id;
+      EXPECT_FALSE(contains(id, "__")) << stem << ": reserved: " << id;
+    }
+  }
 }
 
 TEST(CliExample, DocumentedCommandsRegenerateTheCommittedBlobs) {

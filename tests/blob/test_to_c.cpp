@@ -36,7 +36,14 @@ TEST(ToC, RendersEveryByteOnce) {
 
 TEST(ToC, IdentifiersFromPaths) {
   EXPECT_EQ(imb::c_identifier_from_path("dir/example_actor-float.imb"), "example_actor_float");
-  EXPECT_EQ(imb::c_identifier_from_path("7up.imb"), "_7up");
+  EXPECT_EQ(imb::c_identifier_from_path("7up.imb"), "blob_7up");  // "_7up" is reserved at file scope
+  EXPECT_EQ(imb::c_identifier_from_path("int.imb"), "blob_int");
+  EXPECT_EQ(imb::c_identifier_from_path("__a--b_.imb"), "a_b");
+  EXPECT_EQ(imb::c_identifier_from_path("-.imb"), "blob");
+  EXPECT_EQ(imb::c_array_name_problem("fw_blob"), "");
+  EXPECT_NE(imb::c_array_name_problem("x_").find("x__len"), std::string::npos);
+  EXPECT_NE(imb::c_array_name_problem("_Bool").find("reserved"), std::string::npos);
+  EXPECT_NE(imb::c_array_name_problem("or_eq").find("keyword"), std::string::npos);
   EXPECT_TRUE(imb::is_c_identifier("blob_1"));
   EXPECT_FALSE(imb::is_c_identifier("1blob"));
   EXPECT_FALSE(imb::is_c_identifier("a-b"));

@@ -13,6 +13,12 @@ target_link_libraries(test_deploy PRIVATE imbrt_hil imb_blob GTest::gtest_main)
 target_compile_definitions(test_deploy PRIVATE IMBRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(test_deploy)
 
+# imb deploy / imb hil flags inconsistent together: refused before any QEMU (no firmware needed).
+if(TARGET imb)
+  add_test(NAME hil_deploy_flag_consistency
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/flag_consistency_test.sh $<TARGET_FILE:imb>)
+endif()
+
 find_program(ARM_GXX arm-none-eabi-g++)
 find_program(QEMU_ARM qemu-system-arm)
 if(ARM_GXX AND QEMU_ARM AND TARGET imb)

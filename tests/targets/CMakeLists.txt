@@ -7,6 +7,7 @@ add_executable(test_targets
   test_scenarios.cpp
   test_episode.cpp
   test_campaign.cpp
+  test_campaign_duplicates.cpp
   test_runtime_overrides.cpp
   test_strategy_names.cpp)
 target_compile_options(test_targets PRIVATE ${IMBRT_WARNINGS})

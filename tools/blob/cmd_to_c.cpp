@@ -14,6 +14,10 @@
 namespace imb {
 
 int run_to_c(const ToCOptions& opt) {
+  // The command line alone is wrong: refused before the file is read.
+  if (!opt.name.empty())
+    if (const std::string why = c_array_name_problem(opt.name); !why.empty())
+      throw cli::UsageError("--name '" + opt.name + "' " + why);
   const auto file_bytes = read_file(opt.file);
   HostBlob parsed;
   const imbrt::Status st = decode_blob(file_bytes, parsed);
@@ -24,7 +28,6 @@ int run_to_c(const ToCOptions& opt) {
   // layout: an older blob is upgraded here, its values unchanged.
   const auto bytes = upgrade_blob(file_bytes, opt.file);
   const std::string name = opt.name.empty() ? c_identifier_from_path(opt.file) : opt.name;
-  if (!is_c_identifier(name)) throw cli::UsageError("--name '" + name + "' is not a C identifier");
   const std::string origin = std::filesystem::path(opt.file).filename().string();
 
   if (opt.out_path.empty()) {  // stdout: the source with its declarations inline

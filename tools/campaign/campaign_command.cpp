@@ -77,6 +77,7 @@ void register_campaign_commands(CLI::App& app, int& exit_code) {
       line << " --out " << opt->out_dir;
       opt->command_line = line.str();
       (void)app;
+      campaign::load_scenarios(opt->scenario_files);  // a refused scenario fails here, before the folder exists
       campaign::check_outputs_possible(*opt);
       const campaign::CampaignResult r = campaign::run_campaign(*opt);
       campaign::write_campaign_outputs(*opt, r);

@@ -22,6 +22,13 @@ void validate_options(const CampaignOptions& opt) {
   require_in("--steps", opt.steps, 1, kMaxSteps);
   if (opt.sweep_episodes != 0) require_in("--sweep-episodes", opt.sweep_episodes, 1, kMaxEpisodes);
   if (opt.strategies.empty()) throw std::runtime_error("no strategies selected");
+  // Each is a row key of campaign.csv / sweep.csv: one given twice would be two rows of one key.
+  for (auto s = opt.strategies.begin(); s != opt.strategies.end(); ++s)
+    if (std::find(opt.strategies.begin(), s, *s) != s)
+      throw std::runtime_error(std::string("--strategy ") + imbrt::to_string(*s) + " is given twice");
+  for (auto l = opt.sweep_lengths.begin(); l != opt.sweep_lengths.end(); ++l)
+    if (std::find(opt.sweep_lengths.begin(), l, *l) != l)
+      throw std::runtime_error("--sweep-lengths: " + std::to_string(*l) + " is given twice");
   if (opt.sweep_lengths.empty()) throw std::runtime_error("--sweep-lengths needs at least one length");
   for (int length : opt.sweep_lengths) require_in("--sweep-lengths", length, 1, kMaxSweepLength);
   const int longest = *std::max_element(opt.sweep_lengths.begin(), opt.sweep_lengths.end());

@@ -5,12 +5,14 @@
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
+#include <utility>
 
 #include "core/blob/blob_reader.hpp"
 #include "core/plants/cartpole/runtime.hpp"
 #include "core/nn/fixed16.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/campaign/campaign.hpp"
+#include "tools/common/cli_error.hpp"
 
 namespace imb::campaign {
 
@@ -139,16 +141,34 @@ void run_all(const std::vector<std::uint8_t>& bytes, const CampaignOptions& opt,
 
 }  // namespace
 
+// A scenario's name keys its rows in every table, so two of one name are refused:
+// the same --scenario twice is a usage error; two files of one name are refused
+// files (1), named both, as it takes reading them to know (docs/cli.md).
 std::vector<fault::Scenario> load_scenarios(const std::vector<std::string>& scenario_files) {
+  for (auto f = scenario_files.begin(); f != scenario_files.end(); ++f)
+    if (std::find(scenario_files.begin(), f, *f) != f) throw cli::UsageError("--scenario " + *f + " is given twice");
   std::vector<fault::Scenario> scenarios;
+  std::vector<std::string> listed_by;  // per scenario: the set file that listed it, or "" (the command line)
+  const auto add = [&](fault::Scenario s, const std::string& set) {
+    for (std::size_t i = 0; i < scenarios.size(); ++i) {
+      if (scenarios[i].name != s.name) continue;
+      if (!set.empty() && listed_by[i] == set)
+        throw std::runtime_error(set + ": lists two scenarios named '" + s.name + "' (" + scenarios[i].source +
+                                 " and " + s.source + "); a name is a row of every table");
+      throw std::runtime_error(s.source + ": scenario name '" + s.name + "' is taken already by " +
+                               scenarios[i].source + "; a name is a row of every table (rename one: its `name` key)");
+    }
+    scenarios.push_back(std::move(s));
+    listed_by.push_back(set);
+  };
   std::vector<std::string> files = scenario_files;
-  if (files.empty()) files = fault::load_scenario_set(std::string(IMBRT_SCENARIO_DIR) + "/default_set.toml");
+  if (files.empty()) files = {std::string(IMBRT_SCENARIO_DIR) + "/default_set.toml"};
   for (const auto& f : files) {
     // A set file lists scenarios; anything else is one scenario.
     if (f.size() >= 9 && f.compare(f.size() - 9, 9, "_set.toml") == 0) {
-      for (const auto& g : fault::load_scenario_set(f)) scenarios.push_back(fault::load_scenario(g));
+      for (const auto& g : fault::load_scenario_set(f)) add(fault::load_scenario(g), f);
     } else {
-      scenarios.push_back(fault::load_scenario(f));
+      add(fault::load_scenario(f), "");
     }
   }
   return scenarios;

@@ -68,6 +68,10 @@ void print_running(const char* when, const hil::DeployOutcome& q) {
 
 int run_deploy(const DeployCliOptions& o) {
   if (o.blob.empty() && !o.rollback) throw cli::UsageError("give a BLOB, --rollback, or both");
+  // Periods run 0 .. steps-1: an --at past the last one would send nothing.
+  if (o.at >= o.steps)
+    throw cli::UsageError("--at " + std::to_string(o.at) + " is not before --steps " + std::to_string(o.steps) +
+                          ": the episode ends before period " + std::to_string(o.at) + ", nothing would be sent");
   std::vector<std::byte> blob;
   if (!o.blob.empty()) {
     const std::vector<std::uint8_t> raw = cli::naming_file(o.blob, [&] { return read_file(o.blob); });
@@ -151,7 +155,7 @@ void register_deploy_commands(CLI::App& app, int& exit_code) {
   cmd->add_option("--flash", o->flash,
                   "Flash image holding the deploy slots across runs (created blank if missing; 16 MiB)");
   cmd->add_option("--steps", o->steps, "Control periods of the episode")->capture_default_str()->check(CLI::Range(2, 100000));
-  cmd->add_option("--at", o->at, "Deploy before this period (default: a third of the way)")->check(CLI::Range(0, 100000));
+  cmd->add_option("--at", o->at, "Deploy (with --rollback alone: roll back) before this period, below --steps (default: a third of the way)")->check(CLI::Range(0, 100000));
   cli::report_into(*cmd, "deploy", exit_code, [o] { return run_deploy(*o); });
 }
 
