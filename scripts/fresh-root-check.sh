@@ -6,7 +6,7 @@
 # `bash scripts/main.sh` and `bash scripts/test.sh` there as root via chroot,
 # with an empty environment. Prints each command's exit status; exits 0 only
 # if every one exited 0. docs/release.md says when to run it and what it costs.
-#   scripts/fresh-root-check.sh [--root DIR] [--rev REV] [--reuse] [--keep] [--mirror URL] [main] [test]
+#   scripts/fresh-root-check.sh [--root DIR] [--rev REV] [--reuse] [--keep] [--ccache DIR] [--mirror URL] [main] [test]
 #     main, test  the commands to run, in this order (default: both, README order)
 #     --root DIR  where the roots and logs go (default /var/tmp/imbrt-fresh-root);
 #                 DIR/base, the debootstrap result, is made once and kept: each
@@ -16,17 +16,24 @@
 #     --reuse     keep DIR/work from the last run (packages, build): faster while
 #                 fixing something, but no longer a fresh machine
 #     --keep      leave DIR/work in place after the run (default: removed)
+#     --ccache DIR  compile through ccache with the cache DIR of this machine
+#                 (bind-mounted; the checkout is /work/imbrt in the root, so a
+#                 cache filled by builds under /work hits): runs scripts/setup.sh
+#                 alone first, on the fresh root, then installs ccache (the one
+#                 package setup.sh does not), then the commands. Much faster on
+#                 a machine that has built the commit; what is installed is the same
 #     --mirror URL  the Debian archive (default: the one this machine's apt uses)
 # Needs root, debootstrap and git on this machine, and the Debian archive.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
-dir=/var/tmp/imbrt-fresh-root rev=HEAD reuse=0 keep=0 mirror='' commands=()
+dir=/var/tmp/imbrt-fresh-root rev=HEAD reuse=0 keep=0 mirror='' ccache='' commands=()
 usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//' >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --root) dir=${2:?--root needs a folder}; shift ;;
     --rev) rev=${2:?--rev needs a commit}; shift ;;
     --mirror) mirror=${2:?--mirror needs a URL}; shift ;;
+    --ccache) ccache=$(cd "${2:?--ccache needs a folder}" && pwd) || exit 2; shift ;;
     --reuse) reuse=1 ;;
     --keep) keep=1 ;;
     main | test) commands+=("$1") ;;
@@ -72,6 +79,17 @@ if [ ! -e "$base/.imbrt-base-complete" ]; then
   touch "$base/.imbrt-base-complete"
 fi
 
+# remove_work: rm -rf of the work root, never while anything is mounted in it
+# (a bind mount is on the same file system: --one-file-system would not stop rm).
+remove_work() {
+  [ -d "$work" ] || return 0
+  if awk -v w="$work/" 'index($2, w) == 1 { found = 1 } END { exit !found }' /proc/mounts; then
+    echo "fresh-root-check: something is still mounted under $work; not removing it" >&2
+    return 1
+  fi
+  rm -rf --one-file-system "$work"
+}
+
 mounted=()
 cleanup() {
   local m pid
@@ -85,14 +103,14 @@ cleanup() {
     umount "${mounted[m]}" 2>/dev/null || umount -l "${mounted[m]}" || true
   done
   mounted=()
-  if [ $keep = 0 ] && [ -d "$work" ]; then rm -rf --one-file-system "$work"; fi
+  if [ $keep = 0 ]; then remove_work || true; fi
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
 if [ $reuse = 0 ] || [ ! -e "$work/.imbrt-base-complete" ]; then
   echo "== a fresh copy of the base root: $work"
-  rm -rf --one-file-system "$work"
+  remove_work
   cp -a "$base" "$work"
 fi
 {
@@ -116,8 +134,9 @@ mount_in dev --bind /dev
 mount_in dev/pts --bind /dev/pts
 mount_in dev/shm -t tmpfs tmpfs
 mount_in tmp -t tmpfs tmpfs
+[ -z "$ccache" ] || mount_in ccache --bind "$ccache"
 
-checkout=$work/root/imbrt
+checkout=$work/work/imbrt
 if [ ! -d "$checkout/.git" ]; then
   git clone --quiet --no-hardlinks "$repo" "$checkout"
 fi
@@ -125,20 +144,37 @@ git -C "$checkout" checkout --quiet --detach "$commit"
 git -C "$checkout" clean -q -fdx -e build/ -e runs/  # --reuse keeps the build, nothing else
 echo "== commit $(git -C "$checkout" log -1 --format='%h %s' | cut -c 1-100)"
 
+environment=(HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin)
+if [ -n "$ccache" ]; then
+  environment+=(CMAKE_CXX_COMPILER_LAUNCHER=ccache CMAKE_C_COMPILER_LAUNCHER=ccache CCACHE_DIR=/ccache
+                CCACHE_BASEDIR=/work CCACHE_NOHASHDIR=1)
+fi
 rows=() failed=0
-for name in "${commands[@]}"; do
-  log=$logs/$name.log
-  echo "== [$(date +%H:%M:%S)] bash scripts/$name.sh in the fresh root (log $log)"
+# run_in_root NAME SCRIPT: bash scripts/SCRIPT.sh in the root's checkout, as root, in an empty environment.
+run_in_root() {
+  local name=$1 log=$logs/$1.log start rc=0
+  echo "== [$(date +%H:%M:%S)] bash scripts/$2.sh in the fresh root (log $log)"
   start=$(date +%s)
-  rc=0
-  chroot "$work" /usr/bin/env -i HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
-    /bin/bash -c 'cd /root/imbrt && exec bash "scripts/$1.sh"' bash "$name" >"$log" 2>&1 || rc=$?
-  rows+=("$(printf '%-32s exit %3d  %5d s' "bash scripts/$name.sh" "$rc" "$(($(date +%s) - start))")")
+  chroot "$work" /usr/bin/env -i "${environment[@]}" \
+    /bin/bash -c 'cd /work/imbrt && exec bash "scripts/$1.sh"' bash "$2" >"$log" 2>&1 || rc=$?
+  rows+=("$(printf '%-32s exit %3d  %5d s' "bash scripts/$2.sh" "$rc" "$(($(date +%s) - start))")")
   if [ $rc != 0 ]; then
     failed=1
-    echo "-- bash scripts/$name.sh exited $rc; its last lines:"
+    echo "-- bash scripts/$2.sh exited $rc; its last lines:"
     tail -n 30 "$log"
   fi
+  return $rc
+}
+if [ -n "$ccache" ]; then
+  if run_in_root setup setup; then
+    chroot "$work" /usr/bin/env -i "${environment[@]}" DEBIAN_FRONTEND=noninteractive \
+      apt-get install -y -qq --no-install-recommends ccache >"$logs/ccache-install.log" 2>&1 ||
+      { echo "fresh-root-check: cannot install ccache in the root ($logs/ccache-install.log)" >&2; exit 1; }
+  fi
+fi
+for name in "${commands[@]}"; do
+  [ $failed = 0 ] || [ -z "$ccache" ] || break  # setup.sh failed: nothing below can pass
+  run_in_root "$name" "$name" || true
 done
 echo
 echo "Fresh Debian 12 (minbase) root, commit ${commit:0:12}:"
