@@ -25,6 +25,12 @@
 #     --mirror URL  the Debian archive (default: the one this machine's apt uses)
 # Needs root, debootstrap and git on this machine, and the Debian archive.
 set -euo pipefail
+# Every mount below is made in a mount namespace of its own, private: none can
+# reach this machine's tree (not even through shared propagation), and all go
+# when the script's last process does, however it ends.
+if [ -z "${IMBRT_FRESH_ROOT_NAMESPACE:-}" ] && [ "$(id -u)" -eq 0 ] && command -v unshare >/dev/null; then
+  IMBRT_FRESH_ROOT_NAMESPACE=1 exec unshare --mount --propagation private bash "$0" "$@"
+fi
 repo=$(cd "$(dirname "$0")/.." && pwd)
 dir=/var/tmp/imbrt-fresh-root rev=HEAD reuse=0 keep=0 mirror='' ccache='' commands=()
 usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//' >&2; exit 2; }
