@@ -1,10 +1,10 @@
 #include "tools/blob/c_array_writer.hpp"
 
 #include <algorithm>
-#include <iterator>
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
 #include <string_view>
 
 #include "core/blob/format.hpp"

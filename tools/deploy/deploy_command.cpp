@@ -155,7 +155,7 @@ void register_deploy_commands(CLI::App& app, int& exit_code) {
   cmd->add_option("--flash", o->flash,
                   "Flash image holding the deploy slots across runs (created blank if missing; 16 MiB)");
   cmd->add_option("--steps", o->steps, "Control periods of the episode")->capture_default_str()->check(CLI::Range(2, 100000));
-  cmd->add_option("--at", o->at, "Deploy (with --rollback alone: roll back) before this period, below --steps (default: a third of the way)")->check(CLI::Range(0, 100000));
+  cmd->add_option("--at", o->at, "Deploy before this period (default: a third of the way)")->check(CLI::Range(0, 100000));
   cli::report_into(*cmd, "deploy", exit_code, [o] { return run_deploy(*o); });
 }
 
