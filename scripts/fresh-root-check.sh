@@ -20,8 +20,9 @@
 #                 (bind-mounted; the checkout is /work/imbrt in the root, so a
 #                 cache filled by builds under /work hits): runs scripts/setup.sh
 #                 alone first, on the fresh root, then installs ccache (the one
-#                 package setup.sh does not), then the commands. Much faster on
-#                 a machine that has built the commit; what is installed is the same
+#                 package setup.sh does not), then the commands, with this
+#                 machine's LANG. Much faster on a machine that has built the
+#                 commit; what is installed is the same
 #     --mirror URL  the Debian archive (default: the one this machine's apt uses)
 # Needs root, debootstrap and git on this machine, and the Debian archive.
 set -euo pipefail
@@ -152,8 +153,9 @@ echo "== commit $(git -C "$checkout" log -1 --format='%h %s' | cut -c 1-100)"
 
 environment=(HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin)
 if [ -n "$ccache" ]; then
+  # ccache hashes LANG into every key: this machine's, or no object would hit.
   environment+=(CMAKE_CXX_COMPILER_LAUNCHER=ccache CMAKE_C_COMPILER_LAUNCHER=ccache CCACHE_DIR=/ccache
-                CCACHE_BASEDIR=/work CCACHE_NOHASHDIR=1)
+                CCACHE_BASEDIR=/work CCACHE_NOHASHDIR=1 ${LANG:+LANG=$LANG})
 fi
 rows=() failed=0
 # run_in_root NAME SCRIPT: bash scripts/SCRIPT.sh in the root's checkout, as root, in an empty environment.
