@@ -146,6 +146,8 @@ mount_in tmp -t tmpfs tmpfs
 checkout=$work/work/imbrt
 if [ ! -d "$checkout/.git" ]; then
   git clone --quiet --no-hardlinks "$repo" "$checkout"
+elif ! git -C "$checkout" cat-file -e "$commit^{commit}" 2>/dev/null; then  # --reuse, a newer commit
+  git -C "$checkout" fetch --quiet "$repo" "+refs/heads/*:refs/remotes/origin/*"
 fi
 git -C "$checkout" checkout --quiet --detach "$commit"
 git -C "$checkout" clean -q -fdx -e build/ -e runs/  # --reuse keeps the build, nothing else
