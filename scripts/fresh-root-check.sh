@@ -6,7 +6,8 @@
 # `bash scripts/main.sh` and `bash scripts/test.sh` there as root via chroot,
 # with an empty environment. Prints each command's exit status; exits 0 only
 # if every one exited 0. docs/release.md says when to run it and what it costs.
-#   scripts/fresh-root-check.sh [--root DIR] [--rev REV] [--reuse] [--keep] [--ccache DIR] [--mirror URL] [main] [test]
+#   scripts/fresh-root-check.sh [--root DIR] [--rev REV] [--reuse] [--keep] [--ccache DIR] [--path P]
+#                               [--mirror URL] [main] [test]
 #     main, test  the commands to run, in this order (default: both, README order)
 #     --root DIR  where the roots and logs go (default /var/tmp/imbrt-fresh-root);
 #                 DIR/base, the debootstrap result, is made once and kept: each
@@ -17,12 +18,15 @@
 #                 fixing something, but no longer a fresh machine
 #     --keep      leave DIR/work in place after the run (default: removed)
 #     --ccache DIR  compile through ccache with the cache DIR of this machine
-#                 (bind-mounted; the checkout is /work/imbrt in the root, so a
-#                 cache filled by builds under /work hits): runs scripts/setup.sh
+#                 (bind-mounted; CCACHE_BASEDIR is the checkout's parent, so
+#                 a cache filled by builds there hits): runs scripts/setup.sh
 #                 alone first, on the fresh root, then installs ccache (the one
 #                 package setup.sh does not), then the commands, with this
 #                 machine's LANG. Much faster on a machine that has built the
 #                 commit; what is installed is the same
+#     --path P    the checkout's absolute path in the root (default /work/imbrt);
+#                 with --ccache, the path of this machine's checkout whose build
+#                 filled the cache (test sources hold absolute paths)
 #     --mirror URL  the Debian archive (default: the one this machine's apt uses)
 # Needs root, debootstrap and git on this machine, and the Debian archive.
 set -euo pipefail
@@ -33,13 +37,14 @@ if [ -z "${IMBRT_FRESH_ROOT_NAMESPACE:-}" ] && [ "$(id -u)" -eq 0 ] && command -
   IMBRT_FRESH_ROOT_NAMESPACE=1 exec unshare --mount --propagation private bash "$0" "$@"
 fi
 repo=$(cd "$(dirname "$0")/.." && pwd)
-dir=/var/tmp/imbrt-fresh-root rev=HEAD reuse=0 keep=0 mirror='' ccache='' commands=()
+dir=/var/tmp/imbrt-fresh-root rev=HEAD reuse=0 keep=0 mirror='' ccache='' path=/work/imbrt commands=()
 usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//' >&2; exit 2; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --root) dir=${2:?--root needs a folder}; shift ;;
     --rev) rev=${2:?--rev needs a commit}; shift ;;
     --mirror) mirror=${2:?--mirror needs a URL}; shift ;;
+    --path) path=${2:?--path needs an absolute path}; shift ;;
     --ccache) ccache=$(cd "${2:?--ccache needs a folder}" && pwd) || exit 2; shift ;;
     --reuse) reuse=1 ;;
     --keep) keep=1 ;;
@@ -50,6 +55,7 @@ while [ $# -gt 0 ]; do
   shift
 done
 [ ${#commands[@]} -gt 0 ] || commands=(main test)
+case "$path" in /?*) ;; *) echo "fresh-root-check: --path must be absolute, not '$path'" >&2; exit 2 ;; esac
 [ "$(id -u)" -eq 0 ] || { echo "fresh-root-check: needs root (debootstrap, chroot, mounts)" >&2; exit 2; }
 for tool in debootstrap git chroot mount; do
   command -v "$tool" >/dev/null || { echo "fresh-root-check: $tool is missing (apt-get install $tool)" >&2; exit 2; }
@@ -143,7 +149,7 @@ mount_in dev/shm -t tmpfs tmpfs
 mount_in tmp -t tmpfs tmpfs
 [ -z "$ccache" ] || mount_in ccache --bind "$ccache"
 
-checkout=$work/work/imbrt
+checkout=$work$path
 if [ ! -d "$checkout/.git" ]; then
   git clone --quiet --no-hardlinks "$repo" "$checkout"
 elif ! git -C "$checkout" cat-file -e "$commit^{commit}" 2>/dev/null; then  # --reuse, a newer commit
@@ -157,7 +163,7 @@ environment=(HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/
 if [ -n "$ccache" ]; then
   # ccache hashes LANG into every key: this machine's, or no object would hit.
   environment+=(CMAKE_CXX_COMPILER_LAUNCHER=ccache CMAKE_C_COMPILER_LAUNCHER=ccache CCACHE_DIR=/ccache
-                CCACHE_BASEDIR=/work CCACHE_NOHASHDIR=1 ${LANG:+LANG=$LANG})
+                "CCACHE_BASEDIR=$(dirname "$path")" CCACHE_NOHASHDIR=1 ${LANG:+LANG=$LANG})
 fi
 rows=() failed=0
 # run_in_root NAME SCRIPT: bash scripts/SCRIPT.sh in the root's checkout, as root, in an empty environment.
@@ -166,7 +172,7 @@ run_in_root() {
   echo "== [$(date +%H:%M:%S)] bash scripts/$2.sh in the fresh root (log $log)"
   start=$(date +%s)
   chroot "$work" /usr/bin/env -i "${environment[@]}" \
-    /bin/bash -c 'cd /work/imbrt && exec bash "scripts/$1.sh"' bash "$2" >"$log" 2>&1 || rc=$?
+    /bin/bash -c 'cd "$1" && exec bash "scripts/$2.sh"' bash "$path" "$2" >"$log" 2>&1 || rc=$?
   rows+=("$(printf '%-32s exit %3d  %5d s' "bash scripts/$2.sh" "$rc" "$(($(date +%s) - start))")")
   if [ $rc != 0 ]; then
     failed=1
