@@ -28,6 +28,12 @@ target_compile_definitions(test_slot_power_cut PRIVATE IMBRT_TEST_DATA_DIR="${PR
                            IMBRT_FIXED_BLOB="${power_cut_fixed_blob}")
 gtest_discover_tests(test_slot_power_cut)
 
+# imb deploy / imb hil flags inconsistent together: refused before any QEMU (no firmware needed).
+if(TARGET imb)
+  add_test(NAME hil_deploy_flag_consistency
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/flag_consistency_test.sh $<TARGET_FILE:imb>)
+endif()
+
 find_program(ARM_GXX arm-none-eabi-g++)
 find_program(QEMU_ARM qemu-system-arm)
 if(ARM_GXX AND QEMU_ARM AND TARGET imb)

@@ -69,6 +69,10 @@ void print_running(const char* when, const hil::DeployOutcome& q) {
 
 int run_deploy(const DeployCliOptions& o) {
   if (o.blob.empty() && !o.rollback) throw cli::UsageError("give a BLOB, --rollback, or both");
+  // Periods run 0 .. steps-1: an --at past the last one would send nothing.
+  if (o.at >= o.steps)
+    throw cli::UsageError("--at " + std::to_string(o.at) + " is not before --steps " + std::to_string(o.steps) +
+                          ": the episode ends before period " + std::to_string(o.at) + ", nothing would be sent");
   std::vector<std::byte> blob;
   if (!o.blob.empty()) {
     const std::vector<std::uint8_t> raw = cli::naming_file(o.blob, [&] { return read_file(o.blob); });
