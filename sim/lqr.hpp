@@ -69,6 +69,18 @@ inline std::array<double, 4> lqr_gains(const CartPoleParams& p, const LqrWeights
   throw std::runtime_error("lqr_gains: Riccati iteration did not converge");
 }
 
+// Whether u = -K s makes the linearised upright plant stable: every
+// eigenvalue of A - B K inside the unit circle. (Q = 0 "converges" to K = 0,
+// which does not.)
+inline bool lqr_stabilises(const CartPoleParams& p, const std::array<double, 4>& k) {
+  const LinearModel m = linearise_upright(p);
+  const Eigen::RowVector4d kr(k[0], k[1], k[2], k[3]);
+  const Eigen::Matrix4d closed = m.a - m.b * kr;
+  const Eigen::EigenSolver<Eigen::Matrix4d> eig(closed, /*computeEigenvectors=*/false);
+  if (eig.info() != Eigen::Success) return false;
+  return eig.eigenvalues().cwiseAbs().maxCoeff() < 1.0;
+}
+
 // a = -K s, clamped to the actuator range.
 inline double lqr_action(const std::array<double, 4>& k, const CartPoleState& s) {
   return clamp_action(-(k[0] * s.x + k[1] * s.x_dot + k[2] * s.theta + k[3] * s.theta_dot));

@@ -8,8 +8,10 @@
 #include <initializer_list>
 #include <stdexcept>
 #include <string_view>
+#include <type_traits>
 #include <toml++/toml.h>
 
+#include "tools/common/number_parse.hpp"
 #include "tools/common/toml_file.hpp"
 
 namespace imb::fault {
@@ -58,27 +60,35 @@ struct Reader {
     return n->as_table();
   }
 
-  // A finite number in [lo, hi]; NaN fails the comparison and is refused.
+  // A value in [lo, hi] by the one numeric checker (tools/common/number_parse.hpp);
+  // empty when there is none (not a number, NaN) or it is outside; the caller's
+  // error names the file and the key.
+  template <class T>
+  static std::optional<T> in_range(std::optional<T> v, T lo, T hi) {
+    if (!v) return std::nullopt;
+    try {
+      if constexpr (std::is_floating_point_v<T>) return imb::number::real_in_range<T>(*v, "", "", lo, hi);
+      else return imb::number::integer_in_range<T>(*v, "", lo, hi);
+    } catch (const std::invalid_argument&) {
+      return std::nullopt;
+    }
+  }
+
+  // A finite number in [lo, hi].
   double number(const toml::table& t, std::string_view where, std::string_view key, double def, double lo,
                 double hi) const {
     const toml::node* n = t.get(key);
     if (n == nullptr) return def;
-    const std::optional<double> v = n->value<double>();
-    if (!v || !(*v >= lo && *v <= hi))
-      fail(quoted_key(where, key) + " must be a number in [" + std::to_string(lo) + ", " +
-           std::to_string(hi) + "]");
-    return *v;
+    if (const auto v = in_range(toml_file::finite_number(*n), lo, hi)) return *v;
+    fail(quoted_key(where, key) + " must be a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
 
   std::int64_t integer(const toml::table& t, std::string_view where, std::string_view key, std::int64_t def,
                        std::int64_t lo, std::int64_t hi) const {
     const toml::node* n = t.get(key);
     if (n == nullptr) return def;
-    const std::optional<std::int64_t> v = n->value_exact<std::int64_t>();
-    if (!v || *v < lo || *v > hi)
-      fail(quoted_key(where, key) + " must be an integer in [" + std::to_string(lo) + ", " +
-           std::to_string(hi) + "]");
-    return *v;
+    if (const auto v = in_range(toml_file::exact_integer(*n), lo, hi)) return *v;
+    fail(quoted_key(where, key) + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   }
 
   std::string text(const toml::table& t, std::string_view where, std::string_view key, std::string def) const {
@@ -100,8 +110,8 @@ struct Reader {
     if (a == nullptr || a->size() != 4) fail(what);
     Vec4 out{};
     for (std::size_t i = 0; i < 4; ++i) {
-      const std::optional<double> v = a->get(i)->value<double>();
-      if (!v || !(*v >= lo && *v <= hi)) fail(what);
+      const auto v = in_range(toml_file::finite_number(*a->get(i)), lo, hi);
+      if (!v) fail(what);
       out[i] = *v;
     }
     return out;

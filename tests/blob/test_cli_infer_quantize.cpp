@@ -149,9 +149,9 @@ TEST(CliQuantize, CalibrationCsvGivesAValidFixedBlobAndAnErrorReport) {
 TEST(CliInfer, BadFirstRowsEmptyAndHeaderOnlyInputsAreErrors) {
   const auto dir = blobtest::temp_dir("CliInferHostile");
   const std::pair<std::string, std::string> cases[] = {
-      {"nan,0,0,0\n0,0,0,0\n", "<stdin> line 1: column 1 'nan'"},
-      {"0,,0,0\n0,0,0,0\n", "<stdin> line 1: column 2 '' is empty"},
-      {"1e39,0,0,0\n0,0,0,0\n", "'1e39' is outside the float32 range"},
+      {"nan,0,0,0\n0,0,0,0\n", "<stdin> line 1: bad value 'nan' for column 1"},
+      {"0,,0,0\n0,0,0,0\n", "<stdin> line 1: bad value '' for column 2"},
+      {"1e39,0,0,0\n0,0,0,0\n", "bad value '1e39' for column 1: expected a finite number in the range of a float"},
       {"0;0;0;0\n0,0,0,0\n", "not ';'"},
       {"", "<stdin>: no data rows"},
       {"x,x_dot,theta,theta_dot\n", "<stdin>: only a header, no data rows"},

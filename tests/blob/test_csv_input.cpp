@@ -54,14 +54,17 @@ TEST(CsvInput, ABadFirstRowIsRefusedNotTakenForAHeader) {
     const char* text;
     const char* problem;
   } cases[] = {
-      {"nan,0,0,0\n1,1,1,1\n", "line 1: column 1 'nan' is not a finite number"},
-      {"inf,0,0,0\n1,1,1,1\n", "line 1: column 1 'inf' is not a finite number"},
-      {"0,,0,0\n1,1,1,1\n", "line 1: column 2 '' is empty"},
-      {"1e39,0,0,0\n1,1,1,1\n", "line 1: column 1 '1e39' is outside the float32 range"},
-      {"0;0;0;0\n1,1,1,1\n", "line 1: column 1 '0;0;0;0' is not a number (cells are separated by ',', not ';')"},
-      {"X,x_dot,theta,theta_dot\n1,1,1,1\n", "line 1: column 1 'X' is not a number"},
-      {"x,theta,x_dot,theta_dot\n1,1,1,1\n", "line 1: column 1 'x' is not a number"},
-      {"time,x,x_dot,theta,theta_dot\n0,1,1,1,1\n", "line 1: column 1 'time'"},
+      {"nan,0,0,0\n1,1,1,1\n", "line 1: bad value 'nan' for column 1: expected a finite number in the range of a float"},
+      {"inf,0,0,0\n1,1,1,1\n", "line 1: bad value 'inf' for column 1: expected a finite number in the range of a float"},
+      {"0,,0,0\n1,1,1,1\n", "line 1: bad value '' for column 2: expected a finite number in the range of a float"},
+      {"1e39,0,0,0\n1,1,1,1\n", "line 1: bad value '1e39' for column 1: expected a finite number in the range of a float"},
+      {"0;0;0;0\n1,1,1,1\n", "line 1: bad value '0;0;0;0' for column 1: expected a finite number in the range of a float (cells are separated by ',', not ';')"},
+      {"X,x_dot,theta,theta_dot\n1,1,1,1\n", "line 1: bad value 'X' for column 1: expected a finite number in the range of a float"},
+      {"x,theta,x_dot,theta_dot\n1,1,1,1\n", "line 1: bad value 'x' for column 1: expected a finite number in the range of a float"},
+      {"time,x,x_dot,theta,theta_dot\n0,1,1,1,1\n", "line 1: bad value 'time' for column 1"},
+      // the one numeric parser: one leading '+' at most; a cell's bytes are escaped in the error
+      {"+-1,0,0,0\n1,1,1,1\n", "line 1: bad value '+-1' for column 1"},
+      {"\x1b[2J,0,0,0\n1,1,1,1\n", "line 1: bad value '\\x1B[2J' for column 1"},
   };
   for (const auto& c : cases) {
     const std::string e = error_of(c.text);
@@ -87,7 +90,7 @@ TEST(CsvInput, EmptyAndHeaderOnlyInputsAreErrors) {
 }
 
 TEST(CsvInput, ValuesMustBeFiniteFloat32AnywhereAndLinesAreNamed) {
-  EXPECT_TRUE(contains(error_of("0,0,0,0\n0,0,0,0\n\n0,-1e39,0,0\n"), "in.csv line 4: column 2 '-1e39' is outside"));
+  EXPECT_TRUE(contains(error_of("0,0,0,0\n0,0,0,0\n\n0,-1e39,0,0\n"), "in.csv line 4: bad value '-1e39' for column 2"));
   EXPECT_TRUE(contains(error_of("0,0,0,0\nx,x_dot,theta,theta_dot\n"), "line 2: column 1 'x'"));
   EXPECT_TRUE(contains(error_of("0,0,0,0\n0,0,0,0,\n"), "line 2: column 5 '' is empty"));
   const auto big = read("3.4e38,-3.4e38,0,0\n");

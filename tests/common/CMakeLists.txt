@@ -6,3 +6,9 @@ target_compile_definitions(test_common PRIVATE IMBRT_SOURCE_DIR="${PROJECT_SOURC
                            IMB_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 target_link_libraries(test_common PRIVATE imb_common GTest::gtest_main)
 gtest_discover_tests(test_common)
+
+# The one numeric parser and the escaping of user strings in error lines.
+add_executable(test_number_parse test_number_parse.cpp)
+target_compile_options(test_number_parse PRIVATE ${IMBRT_WARNINGS})
+target_link_libraries(test_number_parse PRIVATE imb_common GTest::gtest_main)
+gtest_discover_tests(test_number_parse)

@@ -12,6 +12,7 @@
 #include "tests/targets/synthetic_blob.hpp"
 #include "tools/campaign/campaign.hpp"
 #include "tools/common/cli_error.hpp"
+#include "tools/common/number_parse.hpp"
 #include "tools/imb/commands.hpp"
 
 namespace imb::campaign {
@@ -263,11 +264,14 @@ TEST(CampaignFlags, TheSeedGivenIsTheSeedUsed) {
   EXPECT_NE(md.find("--seed 18446744073709551615 "), std::string::npos) << md.substr(0, 300);
 }
 
+// --seed is read by the one numeric parser (tools/common/number_parse.hpp) into a uint64.
 TEST(CampaignFlags, SeedIsADecimalUint64) {
+  const auto parse_seed = [](const char* text) { return number::parse_integer<std::uint64_t>(text, "--seed"); };
   EXPECT_EQ(parse_seed("0"), 0u);
   EXPECT_EQ(parse_seed("18446744073709551615"), 18446744073709551615ull);
   EXPECT_EQ(parse_seed("42"), 42u);
-  for (const char* bad : {"", "-1", "+1", " 1", "1 ", "18446744073709551616", "99999999999999999999999", "1e3"})
+  EXPECT_EQ(parse_seed("+42"), 42u);  // one leading '+' (docs/cli.md, "Numbers")
+  for (const char* bad : {"", "-1", "+-1", "++1", " 1", "1 ", "18446744073709551616", "99999999999999999999999", "1e3"})
     EXPECT_THROW(parse_seed(bad), std::invalid_argument) << "'" << bad << "'";
 }
 

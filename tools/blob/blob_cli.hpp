@@ -45,7 +45,7 @@ int run_upgrade(const UpgradeOptions& opt);
 inline imbrt::Role network_role(const std::string& name, const std::string& option) {
   for (imbrt::Role r : {imbrt::Role::actor, imbrt::Role::ve, imbrt::Role::fallback})
     if (name == imbrt::to_string(r)) return r;
-  throw cli::UsageError(option + " must be actor, ve or fallback, not '" + name + "'");
+  throw cli::UsageError(option + " must be actor, ve or fallback, not " + quoted_text(name));
 }
 
 struct ReplaceOptions {

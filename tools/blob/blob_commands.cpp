@@ -8,6 +8,7 @@
 #include "core/blob/format.hpp"
 #include "tools/blob/blob_cli.hpp"
 #include "tools/common/cli_error.hpp"
+#include "tools/common/number_option.hpp"
 #include "tools/imb/commands.hpp"
 
 namespace imb {
@@ -26,13 +27,13 @@ void register_blob_commands(CLI::App& app, int& exit_code) {
   q->add_option("IN", quant->in, "Float32 input blob")->required();
   q->add_option("OUT", quant->out, "Fixed16 output blob")->required();
   q->add_option("--calibration", quant->calibration_csv, "CSV of physical network inputs (header optional)");
-  q->add_option("--samples", quant->samples, "Uniform samples in the normalisation range when no CSV is given")
+  cli::add_number_option(*q, "--samples", quant->samples,
+                         "Uniform samples in the normalisation range when no CSV is given", 1)
       ->capture_default_str();
-  q->add_option("--seed", quant->seed, "Seed for the uniform samples")->capture_default_str();
-  q->add_option("--headroom-bits", quant->headroom_bits,
-                "Bits of range kept above the largest calibration value (inputs, activations)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 15));
+  cli::add_number_option(*q, "--seed", quant->seed, "Seed for the uniform samples")->capture_default_str();
+  cli::add_number_option(*q, "--headroom-bits", quant->headroom_bits,
+                         "Bits of range kept above the largest calibration value (inputs, activations)", 0, 15)
+      ->capture_default_str();
   cli::report_into(*q, "blob quantize", exit_code, [quant] { return run_quantize(*quant); });
 
   auto to_c = std::make_shared<ToCOptions>();
@@ -46,10 +47,11 @@ void register_blob_commands(CLI::App& app, int& exit_code) {
   auto* up = blob->add_subcommand("upgrade", "Rewrite a blob in the current format version (same values, bit for bit)");
   up->add_option("IN", upgrade->in, "Blob file (any readable version)")->required();
   up->add_option("OUT", upgrade->out, "Output blob path (may equal IN)")->required();
-  up->add_option("--format-version", upgrade->format_version,
-                 "Version to write (1 only for readers that predate v2: no in-place weights)")
-      ->capture_default_str()
-      ->check(CLI::Range(static_cast<int>(imbrt::blob::kOldestFormatVersion), static_cast<int>(imbrt::blob::kFormatVersion)));
+  cli::add_number_option(*up, "--format-version", upgrade->format_version,
+                         "Version to write (1 only for readers that predate v2: no in-place weights)",
+                         static_cast<int>(imbrt::blob::kOldestFormatVersion),
+                         static_cast<int>(imbrt::blob::kFormatVersion))
+      ->capture_default_str();
   cli::report_into(*up, "blob upgrade", exit_code, [upgrade] { return run_upgrade(*upgrade); });
 
   auto replace = std::make_shared<ReplaceOptions>();
@@ -63,7 +65,7 @@ void register_blob_commands(CLI::App& app, int& exit_code) {
   auto example = std::make_shared<ExampleOptions>();
   auto* ex = blob->add_subcommand("example", "Write a seeded, untrained example blob (cart-pole shapes)");
   ex->add_option("OUT", example->out, "Output blob path")->required();
-  ex->add_option("--seed", example->seed, "Random seed for the weights")->capture_default_str();
+  cli::add_number_option(*ex, "--seed", example->seed, "Random seed for the weights")->capture_default_str();
   cli::report_into(*ex, "blob example", exit_code, [example] { return run_example(*example); });
 
   auto infer = std::make_shared<InferOptions>();

@@ -14,6 +14,13 @@
 namespace imb {
 
 int run_to_c(const ToCOptions& opt) {
+  // The command line's own mistakes first (exit 2), before the file is read.
+  const std::string name = opt.name.empty() ? c_identifier_from_path(opt.file) : opt.name;
+  if (!is_c_identifier(name)) throw cli::UsageError("--name '" + name + "' is not a C identifier");
+  std::filesystem::path header_path(opt.out_path);
+  header_path.replace_extension(".h");
+  if (!opt.out_path.empty() && header_path == std::filesystem::path(opt.out_path))
+    throw cli::UsageError("--out must not end in .h (the header is written next to it)");
   const auto file_bytes = read_file(opt.file);
   HostBlob parsed;
   const imbrt::Status st = decode_blob(file_bytes, parsed);
@@ -23,8 +30,6 @@ int run_to_c(const ToCOptions& opt) {
   // The firmware reads the weights in place, which needs the current (v2)
   // layout: an older blob is upgraded here, its values unchanged.
   const auto bytes = upgrade_blob(file_bytes, opt.file);
-  const std::string name = opt.name.empty() ? c_identifier_from_path(opt.file) : opt.name;
-  if (!is_c_identifier(name)) throw cli::UsageError("--name '" + name + "' is not a C identifier");
   const std::string origin = std::filesystem::path(opt.file).filename().string();
 
   if (opt.out_path.empty()) {  // stdout: the source with its declarations inline
@@ -35,10 +40,6 @@ int run_to_c(const ToCOptions& opt) {
     std::fwrite(src.data() + body, 1, src.size() - body, stdout);
     return 0;
   }
-  std::filesystem::path header_path(opt.out_path);
-  header_path.replace_extension(".h");
-  if (header_path == std::filesystem::path(opt.out_path))
-    throw cli::UsageError("--out must not end in .h (the header is written next to it)");
   const CArraySources c = render_c_array(bytes, name, header_path.filename().string(), origin);
   // Both or neither: a source without its header (or an old header) would not build.
   StagedFiles out;

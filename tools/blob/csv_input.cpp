@@ -1,13 +1,13 @@
 #include "tools/blob/csv_input.hpp"
 
 #include <cerrno>
-#include <charconv>
-#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
 #include <string_view>
+
+#include "tools/common/number_parse.hpp"
 
 namespace imb {
 namespace {
@@ -32,21 +32,15 @@ std::vector<std::string_view> split(std::string_view line) {
   return cells;
 }
 
-// Empty when `cell` is a finite float32, else why it is not.
-std::string number_problem(std::string_view cell) {
-  if (cell.empty()) return "is empty";
-  std::string_view digits = cell;
-  if (digits.front() == '+') digits.remove_prefix(1);
-  float value = 0.0f;
-  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-  const bool whole = end == digits.data() + digits.size() && !digits.empty();
-  if (ec == std::errc::result_out_of_range && whole) return "is outside the float32 range";
-  if (ec != std::errc() || !whole) {
+// A cell as a float32, by the one numeric parser (docs/cli.md, "Numbers"):
+// "bad value '1e39' for column 1: expected a finite number in the range of a float".
+float cell_value(std::string_view cell, std::size_t column) {
+  try {
+    return number::parse_real<float>(cell, "column " + std::to_string(column));
+  } catch (const std::invalid_argument& e) {
     const bool semicolons = cell.find(';') != std::string_view::npos;
-    return semicolons ? "is not a number (cells are separated by ',', not ';')" : "is not a number";
+    throw std::invalid_argument(std::string(e.what()) + (semicolons ? " (cells are separated by ',', not ';')" : ""));
   }
-  if (!std::isfinite(value)) return "is not a finite number";
-  return {};
 }
 
 bool is_header(const std::vector<std::string_view>& cells, const std::vector<std::string>& names) {
@@ -83,14 +77,14 @@ struct CsvReader {
     }
     std::vector<float> row(cells.size());
     for (std::size_t i = 0; i < cells.size(); ++i) {
-      if (const std::string problem = number_problem(cells[i]); !problem.empty()) {
+      try {
+        row[i] = cell_value(cells[i], i + 1);
+      } catch (const std::invalid_argument& e) {
         std::string hint;
         if (first && !names.empty())
           hint = " (a header line must name the columns " + expected_header(names, min_columns) + ")";
-        throw std::runtime_error(where + "column " + std::to_string(i + 1) + " '" + std::string(cells[i]) + "' " +
-                                 problem + hint);
+        throw std::runtime_error(where + e.what() + hint);
       }
-      std::from_chars(cells[i].data() + (cells[i].front() == '+'), cells[i].data() + cells[i].size(), row[i]);
     }
     check_width(static_cast<int>(row.size()), where);
     table.columns = static_cast<int>(row.size());

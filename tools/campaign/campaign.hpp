@@ -91,10 +91,6 @@ struct CampaignResult {
 // inconsistent (e.g. --steps too short for the sweep's longest blackout).
 void validate_options(const CampaignOptions& opt);
 
-// --seed: a decimal integer in [0, 2^64 - 1], nothing else (no sign, no
-// spaces, no wrap-around); throws std::invalid_argument otherwise.
-std::uint64_t parse_seed(const std::string& text);
-
 // Runs everything; throws std::runtime_error with a clear message on bad input.
 CampaignResult run_campaign(const CampaignOptions& opt);
 

@@ -6,6 +6,7 @@
 #include "tools/campaign/campaign.hpp"
 #include "tools/campaign/strategy_names.hpp"
 #include "tools/common/cli_error.hpp"
+#include "tools/common/number_option.hpp"
 #include "tools/imb/commands.hpp"
 
 namespace imb {
@@ -13,48 +14,34 @@ namespace imb {
 void register_campaign_commands(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<campaign::CampaignOptions>();
   auto strategies = std::make_shared<std::vector<std::string>>();
-  auto seed_text = std::make_shared<std::string>(std::to_string(opt->seed));
   CLI::App* cmd = app.add_subcommand(
       "campaign", "Fault-injection campaign: scenarios x episodes x strategies on the host target");
   cmd->add_option("--blob", opt->blob_path, "Blob with actor, VE and fallback networks")->required();
   cmd->add_option("--scenario", opt->scenario_files,
                   "Scenario TOML file(s), or a *_set.toml listing them (default: the default set)");
-  cmd->add_option("--episodes", opt->episodes, "Episodes per scenario and strategy")
-      ->capture_default_str()
-      ->check(CLI::Range(1, campaign::kMaxEpisodes));
-  cmd->add_option("--steps", opt->steps,
-                  "Steps per episode (survival = reaching them); at least 300 + the longest swept blackout")
-      ->capture_default_str()
-      ->check(CLI::Range(1, campaign::kMaxSteps));
-  // A string, parsed here: CLI11 would wrap -1 and saturate 2^64 silently.
-  cmd->add_option("--seed", *seed_text, "Base seed, a decimal integer in [0, 2^64-1]")
-      ->capture_default_str()
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            try {
-              campaign::parse_seed(text);
-              return std::string();
-            } catch (const std::invalid_argument& e) {
-              return std::string(e.what());
-            }
-          },
-          "UINT64", "seed"));
+  cli::add_number_option(*cmd, "--episodes", opt->episodes, "Episodes per scenario and strategy", 1,
+                         campaign::kMaxEpisodes)
+      ->capture_default_str();
+  cli::add_number_option(*cmd, "--steps", opt->steps,
+                         "Steps per episode (survival = reaching them); at least 300 + the longest swept blackout", 1,
+                         campaign::kMaxSteps)
+      ->capture_default_str();
+  cli::add_number_option(*cmd, "--seed", opt->seed, "Base seed")->capture_default_str();
   cmd->add_option("--strategy", *strategies,
                   "Strategies to compare (ve-bridging, hold-last, zero-action, no-detection; default all)");
-  cmd->add_option("--sweep-lengths", opt->sweep_lengths, "Blackout lengths (steps) for the sweep")
-      ->check(CLI::Range(1, campaign::kMaxSweepLength));
-  cmd->add_option("--sweep-episodes", opt->sweep_episodes, "Episodes per sweep point (default: --episodes)")
-      ->check(CLI::Range(1, campaign::kMaxEpisodes));
+  cli::add_number_list_option(*cmd, "--sweep-lengths", opt->sweep_lengths, "Blackout lengths (steps) for the sweep", 1,
+                              campaign::kMaxSweepLength);
+  cli::add_number_option(*cmd, "--sweep-episodes", opt->sweep_episodes,
+                         "Episodes per sweep point (default: --episodes)", 1, campaign::kMaxEpisodes);
   cmd->add_option("--runtime", opt->runtime_path, "TOML overrides of the runtime thresholds (docs/runtime.md)");
   cmd->add_option("--out", opt->out_dir, "Output directory")->required();
-  cmd->callback([opt, strategies, seed_text, &exit_code, &app]() {
+  cmd->callback([opt, strategies, &exit_code, &app]() {
     exit_code = cli::run_reported("campaign", [&] {
-      opt->seed = campaign::parse_seed(*seed_text);
       if (!strategies->empty()) {
         opt->strategies.clear();
         for (const auto& s : *strategies) {
           imbrt::Strategy st;
-          if (!campaign::strategy_from_string(s, st)) throw cli::UsageError("unknown strategy '" + s + "'");
+          if (!campaign::strategy_from_string(s, st)) throw cli::UsageError("unknown strategy " + quoted_text(s));
           opt->strategies.push_back(st);
         }
       }

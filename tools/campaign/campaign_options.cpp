@@ -1,6 +1,5 @@
-// Range and consistency checks of the campaign options, and the --seed parser.
+// Range and consistency checks of the campaign options.
 #include <algorithm>
-#include <charconv>
 #include <stdexcept>
 #include <string>
 
@@ -32,16 +31,6 @@ void validate_options(const CampaignOptions& opt) {
                              " steps from step " + std::to_string(kSweepBlackoutFirst) + ", then " +
                              std::to_string(kSweepRecoverySteps) + " steps to recover) needs --steps " +
                              std::to_string(needed) + " or more; raise --steps or shorten --sweep-lengths");
-}
-
-std::uint64_t parse_seed(const std::string& text) {
-  std::uint64_t v = 0;
-  const bool digits_only =
-      !text.empty() && std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (!digits_only || ec != std::errc{} || end != text.data() + text.size())
-    throw std::invalid_argument("'" + text + "' is not a decimal integer in [0, 18446744073709551615]");
-  return v;
 }
 
 }  // namespace imb::campaign

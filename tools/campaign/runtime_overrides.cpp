@@ -5,9 +5,11 @@
 #include <initializer_list>
 #include <stdexcept>
 #include <string_view>
+#include <type_traits>
 #include <toml++/toml.h>
 
 #include "tools/campaign/campaign.hpp"
+#include "tools/common/number_parse.hpp"
 #include "tools/common/toml_file.hpp"
 
 namespace imb::campaign {
@@ -23,27 +25,36 @@ struct OverrideReader {
     throw std::runtime_error(path + ": '" + std::string(key) + "' " + what);
   }
 
+  // Range checks by the one numeric checker (tools/common/number_parse.hpp),
+  // into the member's own type: "PATH: bad value 'V' for 'KEY': expected …".
+  template <class F>
+  void checked(std::string_view key, F&& check) const {
+    try {
+      check("'" + std::string(key) + "'");
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(path + ": " + e.what());
+    }
+  }
+
   // A TOML integer in [lo, hi]; `1.7`, `nan` or a string are refused, not cast.
   template <class T>
-  void integer(std::string_view key, T& out, std::int64_t lo, std::int64_t hi) const {
+  void integer(std::string_view key, T& out, std::type_identity_t<T> lo, std::type_identity_t<T> hi) const {
     const toml::node* n = root.get(key);
     if (!n) return;
     const std::optional<std::int64_t> v = toml_file::exact_integer(*n);
-    std::string range(1, '[');  // appended: GCC 12 warns falsely (-Wrestrict) on "[" + std::string
-    range += std::to_string(lo) + ", " + std::to_string(hi) + "]";
-    if (!v) fail(key, "must be an integer in " + range);
-    if (*v < lo || *v > hi) fail(key, "= " + std::to_string(*v) + " is outside " + range);
-    out = static_cast<T>(*v);
+    if (!v) fail(key, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    checked(key, [&](const std::string& what) { out = imb::number::integer_in_range<T>(*v, what, lo, hi); });
   }
 
-  // A finite number in [lo, hi] (NaN fails the comparison and is refused).
-  void number(std::string_view key, float& out, double lo, double hi) const {
+  // A finite number in [lo, hi] (NaN and inf are refused).
+  void number(std::string_view key, float& out, float lo, float hi) const {
     const toml::node* n = root.get(key);
     if (!n) return;
     const std::optional<double> v = toml_file::finite_number(*n);
-    if (!v || !(*v >= lo && *v <= hi))
-      fail(key, "must be a finite number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    out = static_cast<float>(*v);
+    if (!v) fail(key, "must be a finite number in [" + imb::number::format_number(lo) + ", " + imb::number::format_number(hi) + "]");
+    checked(key, [&](const std::string& what) {
+      out = imb::number::real_in_range<float>(*v, imb::number::format_number(*v), what, lo, hi);
+    });
   }
 
   void vec(std::string_view key, imbrt::cartpole::StateVector& out) const {
@@ -67,7 +78,7 @@ void refuse_unknown_keys(const std::string& path, const toml::table& root) {
       "drift_decay", "max_step", "range_abs", "max_age_us", "frozen_samples", "actuator_max_delta",
       "brake_gain"};
   if (const auto key = toml_file::unknown_key(root, kKeys))
-    throw std::runtime_error(path + ": unknown key '" + *key + "'");
+    throw std::runtime_error(path + ": unknown key " + quoted_text(*key));
 }
 
 // docs/runtime.md: the stop horizon is the bridging horizon plus

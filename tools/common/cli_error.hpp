@@ -15,6 +15,8 @@
 #include <string_view>
 #include <utility>
 
+#include "tools/common/quoted_text.hpp"
+
 namespace imb::cli {
 
 inline constexpr int kExitSuccess = 0;
@@ -27,9 +29,11 @@ struct UsageError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// The line is escaped as a whole (tools/common/quoted_text.hpp): a value
+// from the user or a file cannot reach the terminal raw, nor add a line.
 inline void print_error(std::string_view command, std::string_view what) {
-  std::fprintf(stderr, "imb%s%.*s: error: %.*s\n", command.empty() ? "" : " ", static_cast<int>(command.size()),
-               command.data(), static_cast<int>(what.size()), what.data());
+  const std::string line = escaped(command) + (command.empty() ? "" : ": ") + "error: " + escaped(what);
+  std::fprintf(stderr, "imb%s%s\n", command.empty() ? ": " : " ", line.c_str());
 }
 
 // Runs a command body and returns its exit code; an escaped exception is

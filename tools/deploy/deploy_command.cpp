@@ -20,6 +20,7 @@
 #include "targets/hil/hil_episode.hpp"
 #include "targets/hil/qemu_link.hpp"
 #include "tools/blob/blob_codec.hpp"
+#include "tools/common/number_option.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/imb/commands.hpp"
 
@@ -150,8 +151,8 @@ void register_deploy_commands(CLI::App& app, int& exit_code) {
   cmd->add_option("--firmware", o->firmware, "Firmware image fw_link_loop.elf (default: BUILD/hil-firmware/m4|m3/bin/)");
   cmd->add_option("--flash", o->flash,
                   "Flash image holding the deploy slots across runs (created blank if missing; 16 MiB)");
-  cmd->add_option("--steps", o->steps, "Control periods of the episode")->capture_default_str()->check(CLI::Range(2, 100000));
-  cmd->add_option("--at", o->at, "Deploy before this period (default: a third of the way)")->check(CLI::Range(0, 100000));
+  cli::add_number_option(*cmd, "--steps", o->steps, "Control periods of the episode", 2, 100000)->capture_default_str();
+  cli::add_number_option(*cmd, "--at", o->at, "Deploy before this period (default: a third of the way)", 0, 100000);
   cli::report_into(*cmd, "deploy", exit_code, [o] { return run_deploy(*o); });
 }
 

@@ -7,6 +7,7 @@
 #include "tools/blob/blob_codec.hpp"
 #include "tools/common/atomic_file.hpp"
 #include "tools/common/cli_error.hpp"
+#include "tools/common/number_option.hpp"
 #include "tools/experiments/report_commands.hpp"
 #include "sim/cartpole.hpp"
 
@@ -57,11 +58,13 @@ void register_eval_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("eval", "Run a blob's actor on the cart-pole plant (no exploration noise)");
   cmd->add_option("blob", a->blob, "Blob file (.imb)")->required();
-  cmd->add_option("--episodes", a->options.episodes, "Episodes to run")->capture_default_str();
-  cmd->add_option("--seed", a->options.seed, "Seed of the reset distribution")->capture_default_str();
+  cli::add_number_option(*cmd, "--episodes", a->options.episodes, "Episodes to run", 1)
+      ->capture_default_str();
+  cli::add_number_option(*cmd, "--seed", a->options.seed, "Seed of the reset distribution")->capture_default_str();
   cmd->add_option("--trace", a->trace, "Write every step (state, force in N) as CSV to FILE");
   cmd->add_flag("--fixed", a->options.fixed, "Require a fixed-point blob (CartpoleActor<Fixed16>)");
-  cmd->add_option("--friction", a->options.friction, "Cart friction b of the plant")->capture_default_str();
+  cli::add_number_option(*cmd, "--friction", a->options.friction, "Cart friction b of the plant (>= 0)", 0.0)
+      ->capture_default_str();
   cli::report_into(*cmd, "eval", exit_code, [a] {
       a->options.record_trace = !a->trace.empty();
       const EvalResult r = cli::naming_file(a->blob, [&] { return evaluate_blob(read_file(a->blob), a->options); });

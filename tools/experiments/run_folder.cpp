@@ -1,7 +1,6 @@
 #include "tools/experiments/run_folder.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -9,6 +8,8 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+
+#include "tools/common/number_parse.hpp"
 
 namespace imb {
 namespace fs = std::filesystem;
@@ -37,23 +38,22 @@ std::vector<std::string> split_commas(const std::string& line) {
 // Parses a whole field as an integer or reports which column is wrong.
 template <typename Int>
 Int parse_int(const std::string& text, const char* column, const fs::path& file, std::size_t line) {
-  Int value{};
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size() || text.empty())
-    fail(file, line, std::string("column ") + column + ": not an integer: '" + text + "'");
-  return value;
+  try {
+    return number::parse_integer<Int>(text, std::string("column ") + column);
+  } catch (const std::invalid_argument& e) {
+    fail(file, line, e.what());
+  }
 }
 
 double parse_double(const std::string& text, const char* column, const fs::path& file,
                     std::size_t line, bool empty_is_nan = false) {
   if (empty_is_nan && (text.empty() || text == "nan" || text == "NaN" || text == "-nan"))
     return std::numeric_limits<double>::quiet_NaN();
-  // strtod, not from_chars: it accepts every spelling a printf("%g") writer produces.
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size())
-    fail(file, line, std::string("column ") + column + ": not a number: '" + text + "'");
-  return value;
+  try {
+    return number::parse_real<double>(text, std::string("column ") + column);
+  } catch (const std::invalid_argument& e) {
+    fail(file, line, e.what());
+  }
 }
 
 EpisodeRow parse_row(const std::vector<std::string>& f, const fs::path& file, std::size_t line) {

@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "tools/common/cli_error.hpp"
+#include "tools/common/number_option.hpp"
 #include "tools/experiments/report_commands.hpp"
 #include "tools/experiments/slurm_backend.hpp"
 #include "tools/experiments/sweep_plan.hpp"
@@ -141,7 +142,7 @@ void check_config_file(const std::string& path) {
 
 int run_sweep(const SweepOptions& o, const fs::path& imb_exe) {
   if (o.backend != "local" && o.backend != "slurm")
-    throw cli::UsageError("--backend must be local or slurm, got '" + o.backend + "'");
+    throw cli::UsageError("--backend must be local or slurm, got " + quoted_text(o.backend));
   if (!o.config_file.empty()) check_config_file(o.config_file);
   SweepPlan plan = plan_sweep(o, imb_exe);
   std::vector<SweepRunSpec> pending;
@@ -209,7 +210,7 @@ void register_sweep_task_command(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand("sweep-task", "One run of a sweep folder (the body of a Slurm array task)");
   cmd->group("");  // internal: not listed in --help
   cmd->add_option("dir", *dir, "Sweep folder (holds sweep.json)")->required();
-  cmd->add_option("task", *task, "Task id = index in sweep.json's runs")->required();
+  cli::add_number_option(*cmd, "task", *task, "Task id = index in sweep.json's runs", 0)->required();
   cli::report_into(*cmd, "sweep-task", exit_code,
                    [dir, task] { return run_sweep_task(*dir, *task, slurm_attempt_tag()); });
 }
@@ -221,10 +222,12 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
   auto status_dir = std::make_shared<fs::path>();
   CLI::App* cmd = app.add_subcommand("sweep", "Run imb train for variants × seeds in parallel or on Slurm, then imb report");
   cmd->add_option("--variants", o->variants, "Comma-separated variants")->delimiter(',')->capture_default_str();
-  cmd->add_option("--seeds", o->seeds, "Comma-separated seeds")->delimiter(',')->capture_default_str();
-  cmd->add_option("--episodes", o->episodes, "Real episodes per run")->capture_default_str();
+  cli::add_number_list_option(*cmd, "--seeds", o->seeds, "Comma-separated seeds", 0, train::kMaxSeed)
+      ->delimiter(',')
+      ->capture_default_str();
+  cli::add_number_option(*cmd, "--episodes", o->episodes, "Real episodes per run", 1)->capture_default_str();
   cmd->add_option("--out", o->out, "Output folder; runs go to OUT/<variant>-s<seed>")->capture_default_str();
-  cmd->add_option("--jobs,-j", o->jobs, "Local backend: runs at once (default: number of cores)");
+  cli::add_number_option(*cmd, "--jobs,-j", o->jobs, "Local backend: runs at once (default: number of cores)", 1);
   cmd->add_option("--config", o->config_file, "Config file passed to every run");
   cmd->add_option("--set", o->sets, "Override a config key in every run: --set key=value (repeatable)");
   cmd->add_flag("--resume", o->resume, "Skip runs whose run folder is complete");
@@ -232,12 +235,14 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
   // pair made CLI11 print "--no-report{false}" next to "(default on)").
   cmd->add_flag_callback("--no-report", [o] { o->report = false; }, "Skip the imb report on OUT at the end");
   cmd->add_option("--backend", o->backend, "Backend: local (child processes) or slurm (one job array)")->capture_default_str();
-  cmd->add_option("--cpus-per-task", o->cpus_per_task, "Slurm: CPUs of each array task")->capture_default_str();
+  cli::add_number_option(*cmd, "--cpus-per-task", o->cpus_per_task, "Slurm: CPUs of each array task", 1)
+      ->capture_default_str();
   cmd->add_option("--time", o->time, "Slurm: time limit of each task (sbatch --time)");
   cmd->add_option("--partition", o->partition, "Slurm: partition (sbatch --partition)");
   cmd->add_option("--mem", o->mem, "Slurm: memory of each task (sbatch --mem)");
   cmd->add_flag("--wait", o->wait, "Slurm: wait for the job, with progress, then report (default: print the job id)");
-  cmd->add_option("--poll", o->poll_seconds, "Slurm --wait: seconds between squeue polls")->capture_default_str();
+  cli::add_number_option(*cmd, "--poll", o->poll_seconds, "Slurm --wait: seconds between squeue polls", 0.1, 3600.0)
+      ->capture_default_str();
   cmd->add_option("--status", *status_dir, "Print the state of every run of sweep folder DIR and exit");
   cli::report_into(*cmd, "sweep", exit_code, [o, status_dir] {
     return status_dir->empty() ? run_sweep(*o, this_executable()) : print_sweep_status(*status_dir);

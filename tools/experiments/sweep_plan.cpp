@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tools/common/atomic_file.hpp"
+#include "tools/common/cli_error.hpp"
 #include "tools/common/run_program.hpp"
 #include "tools/train/config_request.hpp"
 #include "tools/train/run_folder_format.hpp"
@@ -111,10 +112,15 @@ nlohmann::json to_json(const SweepPlan& p) {
 }  // namespace
 
 SweepPlan plan_sweep(const SweepOptions& o, const fs::path& imb_exe) {
-  if (o.variants.empty() || o.seeds.empty()) throw std::runtime_error("nothing to run: empty --variants or --seeds");
-  if (o.episodes < 1) throw std::runtime_error("--episodes must be ≥ 1");
+  // The command line alone is wrong here: usage errors (exit 2).
+  if (o.variants.empty() || o.seeds.empty()) throw cli::UsageError("nothing to run: empty --variants or --seeds");
+  if (o.episodes < 1) throw cli::UsageError("--episodes must be >= 1");
   for (const std::string& v : o.variants) {
-    check_variant_name(v);
+    try {
+      check_variant_name(v);
+    } catch (const std::runtime_error& e) {
+      throw cli::UsageError(std::string("--variants: ") + e.what());
+    }
     // Every run's configuration as `imb train` will resolve it: a bad variant,
     // --config or --set fails here, before any run starts.
     train::resolve_request({o.config_file, o.sets, v, o.seeds.front(), o.episodes, {}});

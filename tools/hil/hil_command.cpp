@@ -5,6 +5,7 @@
 
 #include "tools/campaign/campaign.hpp"
 #include "tools/common/cli_error.hpp"
+#include "tools/common/number_option.hpp"
 #include "tools/hil/hil.hpp"
 #include "tools/imb/commands.hpp"
 
@@ -12,7 +13,6 @@ namespace imb {
 
 void register_hil_commands(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<hil_cli::HilRunOptions>();
-  auto seed_text = std::make_shared<std::string>(std::to_string(opt->seed));
   auto no_build = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand(
       "hil", "Host-in-the-loop campaign: the firmware under QEMU, the plant here, faults on the link both ways");
@@ -22,11 +22,15 @@ void register_hil_commands(CLI::App& app, int& exit_code) {
       ->required();
   cmd->add_option("--scenario", opt->scenario_files,
                   "Scenario TOML file(s) or a *_set.toml (default: nominal + hil_default)");
-  cmd->add_option("--episodes", opt->episodes, "Episodes per scenario")->capture_default_str();
-  cmd->add_option("--steps", opt->steps, "Steps per episode (survival = reaching them)")->capture_default_str();
-  cmd->add_option("--jobs", opt->jobs, "QEMUs running episodes at once (the results do not depend on it)")
+  cli::add_number_option(*cmd, "--episodes", opt->episodes, "Episodes per scenario", 1, hil_cli::kMaxEpisodes)
       ->capture_default_str();
-  cmd->add_option("--seed", *seed_text, "Base seed, a decimal integer in [0, 2^64-1]")->capture_default_str();
+  cli::add_number_option(*cmd, "--steps", opt->steps, "Steps per episode (survival = reaching them)", 1,
+                         hil_cli::kMaxSteps)
+      ->capture_default_str();
+  cli::add_number_option(*cmd, "--jobs", opt->jobs, "QEMUs running episodes at once (the results do not depend on it)",
+                         1, hil_cli::kMaxJobs)
+      ->capture_default_str();
+  cli::add_number_option(*cmd, "--seed", opt->seed, "Base seed")->capture_default_str();
   cmd->add_option("--build-dir", opt->build_dir,
                   "Firmware build folder (default: build/hil-firmware/<cpu>-<blob CRC> in the source tree)");
   cmd->add_flag("--no-build", *no_build, "Do not build the firmware; fail if it is missing");
@@ -35,13 +39,8 @@ void register_hil_commands(CLI::App& app, int& exit_code) {
                   "to its --flash image (imb deploy --flash)");
   cmd->add_option("--flash", opt->flash, "Flash image the target boots from (read-only here; needs --firmware)");
   cmd->add_option("--out", opt->out_dir, "Output directory")->required();
-  cmd->callback([opt, seed_text, no_build, &exit_code]() {
+  cmd->callback([opt, no_build, &exit_code]() {
     exit_code = cli::run_reported("hil", [&] {
-      try {
-        opt->seed = campaign::parse_seed(*seed_text);
-      } catch (const std::invalid_argument& e) {
-        throw cli::UsageError(std::string("--seed: ") + e.what());
-      }
       opt->build_firmware = !*no_build;
       hil_cli::validate_options(*opt);
       const std::string given_scenarios = [&] {

@@ -1,9 +1,11 @@
 // imb: the one host CLI of imbrt. Subcommands are registered by their areas;
 // exit codes and error lines follow tools/common/cli_error.hpp (docs/cli.md).
 #include <exception>
+#include <optional>
 #include <string>
 
 #include "tools/common/cli_error.hpp"
+#include "tools/common/quoted_text.hpp"
 #include "tools/imb/commands.hpp"
 
 namespace {
@@ -19,6 +21,27 @@ std::string parsed_command_path(const CLI::App& app) {
     at = parsed.front();
     path += (path.empty() ? "" : " ") + at->get_name();
   }
+}
+
+// The error for `imb WORD` or `imb blob WORD` when WORD names no subcommand
+// (CLI11 itself only says "A subcommand is required"); empty when the words
+// before the first flag all name subcommands. `path` gets the command reached.
+std::optional<std::string> unknown_subcommand(CLI::App& app, int argc, char** argv, std::string& path) {
+  CLI::App* at = &app;
+  for (int i = 1; i < argc && argv[i][0] != '-' && at->get_require_subcommand_min() > 0; ++i) {
+    const std::string word = argv[i];
+    CLI::App* next = nullptr;
+    std::string valid;
+    for (CLI::App* sub : at->get_subcommands([](CLI::App*) { return true; })) {
+      if (sub->check_name(word)) next = sub;
+      if (!sub->get_group().empty()) valid += (valid.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (next == nullptr)
+      return "unknown subcommand " + imb::quoted_text(word) + "; the subcommands are " + valid;
+    at = next;
+    path += (path.empty() ? "" : " ") + at->get_name();
+  }
+  return std::nullopt;
 }
 
 bool is_help_request(const CLI::ParseError& e) {
@@ -37,6 +60,12 @@ int main(int argc, char** argv) {
   imb::register_campaign_commands(app, exit_code);
   imb::register_hil_commands(app, exit_code);
   imb::register_deploy_commands(app, exit_code);
+  std::string reached;
+  if (const auto unknown = unknown_subcommand(app, argc, argv, reached)) {
+    imb::cli::print_error(reached, *unknown);
+    std::fprintf(stderr, "Run 'imb%s%s --help' for the usage.\n", reached.empty() ? "" : " ", reached.c_str());
+    return imb::cli::kExitUsage;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,21 +1,44 @@
 // What a configuration may hold: every value's range, checked before a run
 // starts, and the variant's switches resolved into the one configuration a trainer runs.
+#include <array>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "core/blob/blob_reader.hpp"
+#include "tools/train/export_blob.hpp"
 #include "tools/train/train_config.hpp"
 
 namespace imb::train {
 
 namespace {
 
+// The exported fallback is the LQR of export.lqr_q, export.lqr_r: Q a
+// diagonal >= 0 (positive semidefinite), r > 0, and the gains must exist and
+// stabilise the linearised plant — found out here, not after a whole run.
+void check_lqr(const TrainConfig& c) {
+  for (double q : c.lqr.q)
+    if (!(q >= 0)) throw std::invalid_argument("export.lqr_q entries must be >= 0 (a positive semidefinite diagonal)");
+  if (!(c.lqr.r > 0)) throw std::invalid_argument("export.lqr_r must be > 0");
+  const auto refused = [](const std::string& why) {
+    return std::invalid_argument("export.lqr_q and export.lqr_r: " + why + "; choose other weights");
+  };
+  std::array<double, 4> k{};
+  try {
+    k = plant::lqr_gains(c.plant, c.lqr);
+  } catch (const std::runtime_error& e) {
+    throw refused(std::string("no LQR for these weights (") + e.what() + ")");
+  }
+  if (!plant::lqr_stabilises(c.plant, k)) throw refused("their LQR does not stabilise the upright cart-pole");
+}
+
 // Every check of validate_config but the variant's.
 void check_values(const TrainConfig& c) {
   auto need = [](bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument(what);
   };
+  need(c.seed >= 0 && c.seed <= kMaxSeed, "run.seed in 0.." + std::to_string(kMaxSeed));
   need(c.episodes >= 1, "run.episodes must be >= 1");
   need(c.max_minutes >= 0, "run.max_minutes must be >= 0");
   need(c.plant.friction >= 0, "plant.friction must be >= 0");
@@ -26,7 +49,7 @@ void check_values(const TrainConfig& c) {
   need(c.ddpg.gamma > 0 && c.ddpg.gamma < 1, "ddpg.gamma must be in (0, 1)");
   need(c.ddpg.tau > 0 && c.ddpg.tau <= 1, "ddpg.tau must be in (0, 1]");
   need(c.batch >= 1 && c.ve_batch >= 1, "batch sizes must be >= 1");
-  need(c.updates_per_step >= 0, "ddpg.updates_per_step must be >= 0");
+  need(c.updates_per_step >= 0 && c.updates_per_step <= 100, "ddpg.updates_per_step in [0, 100]");
   need(c.min_updates_per_episode >= 0 && c.max_updates_per_episode >= c.min_updates_per_episode,
        "need 0 <= ddpg.min_updates_per_episode <= ddpg.max_updates_per_episode");
   need(c.learning_starts >= 1, "ddpg.learning_starts must be >= 1");
@@ -48,7 +71,7 @@ void check_values(const TrainConfig& c) {
   // The blob reader's range (docs/blob-format.md), so a run cannot end in an export the reader refuses.
   need(c.bridge_horizon_steps >= 0 && c.bridge_horizon_steps <= imbrt::blob::kMaxBridgeHorizonSteps,
        "export.bridge_horizon_steps in 0..1000");
-  need(c.lqr.r > 0, "export.lqr_r must be > 0");
+  check_lqr(c);
   need(c.gate.episodes >= 1 && c.gate.episodes <= 100, "gate.episodes in 1..100");
   need(c.gate.horizon >= 0, "gate.horizon must be >= 0 (0 = plant.max_steps)");
   need(c.gate.arm_score >= 1, "gate.arm_score must be >= 1");
@@ -74,9 +97,33 @@ void check_values(const TrainConfig& c) {
 
 }  // namespace
 
+namespace {
+
+std::string widths_text(const std::vector<int>& w) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < w.size(); ++i) s += (i ? ", " : "") + std::to_string(w[i]);
+  return s + "]";
+}
+
+// The export at the end of a run needs the shapes core is compiled for:
+// refused here, not after the whole run (docs/trainer.md).
+void check_exportable(const TrainConfig& c, const Variant& v) {
+  const auto need_widths = [](const std::vector<int>& got, const std::vector<int>& want, const char* key) {
+    if (got != want)
+      throw std::invalid_argument(std::string(key) + " must be " + widths_text(want) + ", not " + widths_text(got) +
+                                  ": the exported network must have the shape core/plants/cartpole/profile.hpp "
+                                  "compiles");
+  };
+  need_widths(c.ddpg.actor_hidden, compiled_actor_hidden(), "ddpg.actor_hidden");
+  if (v.ve) need_widths(c.ve.hidden, compiled_ve_hidden(), "ve.hidden");
+}
+
+}  // namespace
+
 void validate_config(const TrainConfig& c) {
-  variant_by_name(c.variant);
+  const Variant v = variant_by_name(c.variant);
   check_values(c);
+  check_exportable(c, v);
 }
 
 namespace {

@@ -14,13 +14,14 @@ ResolvedConfig resolve_request(const ConfigRequest& r) {
   try {
     for (const auto& s : r.sets) {
       const auto eq = s.find('=');
-      if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--set expects key=value, got '" + s + "'");
+      if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--set expects key=value, got " + quoted_text(s));
       set_config_value(cfg, s.substr(0, eq), s.substr(eq + 1));
     }
     if (r.variant) cfg.variant = *r.variant;
     if (r.seed) cfg.seed = *r.seed;
     if (r.episodes) cfg.episodes = *r.episodes;
     if (r.max_minutes) cfg.max_minutes = *r.max_minutes;
+    validate_config(cfg);  // also what only the export at the end of the run would find
     return ResolvedConfig(std::move(cfg));
   } catch (const std::invalid_argument& e) {
     // Refused: the file is to blame if it is invalid on its own (checked

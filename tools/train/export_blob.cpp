@@ -40,7 +40,16 @@ void require_shape(const Mlp& net, const std::vector<LayerSpec>& want, const cha
                                 " that core/plants/cartpole/profile.hpp compiles");
 }
 
+std::vector<int> hidden_widths(const std::vector<LayerSpec>& layers) {
+  std::vector<int> w;
+  for (std::size_t i = 0; i + 1 < layers.size(); ++i) w.push_back(layers[i].out);
+  return w;
+}
+
 }  // namespace
+
+std::vector<int> compiled_actor_hidden() { return hidden_widths(compiled_shape<Plant::Actor<float>>()); }
+std::vector<int> compiled_ve_hidden() { return hidden_widths(compiled_shape<Plant::Ve<float>>()); }
 
 HostNetwork to_host_network(const Mlp& net, Role role) {
   HostNetwork h;

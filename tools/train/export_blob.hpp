@@ -6,6 +6,7 @@
 // so any other trained shape is refused here with a clear message.
 #include <array>
 #include <string>
+#include <vector>
 
 #include "core/plants/cartpole/profile.hpp"
 #include "tools/blob/host_blob.hpp"
@@ -28,6 +29,11 @@ struct ExportInputs {
 
 // Throws std::invalid_argument when a network does not have the product shape.
 HostBlob make_cartpole_blob(const ExportInputs& in);
+
+// The hidden-layer widths of the actor and VE core is compiled for: a run
+// with other ddpg.actor_hidden or ve.hidden could not be exported.
+std::vector<int> compiled_actor_hidden();
+std::vector<int> compiled_ve_hidden();
 
 // HostNetwork of one trained Mlp (weights transposed to row-major out x in).
 HostNetwork to_host_network(const Mlp& net, Role role);

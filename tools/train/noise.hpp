@@ -9,6 +9,7 @@
 #include <string>
 
 #include "sim/det_math.hpp"
+#include "tools/common/quoted_text.hpp"
 
 namespace imb::train {
 
@@ -18,7 +19,7 @@ inline NoiseKind parse_noise_kind(const std::string& s) {
   if (s == "none") return NoiseKind::none;
   if (s == "gaussian") return NoiseKind::gaussian;
   if (s == "ou") return NoiseKind::ou;
-  throw std::invalid_argument("noise.kind must be none, gaussian or ou, got '" + s + "'");
+  throw std::invalid_argument("noise.kind must be none, gaussian or ou, got " + quoted_text(s));
 }
 
 struct NoiseParams {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "tools/common/cli_error.hpp"
+#include "tools/common/number_option.hpp"
 #include "tools/imb/commands.hpp"
 #include "tools/train/config_request.hpp"
 #include "tools/train/train_config.hpp"
@@ -77,15 +78,15 @@ void register_train_commands(CLI::App& app, int& exit_code) {
   std::string variants;
   for (const std::string& name : train::variant_names()) variants += (variants.empty() ? "" : ", ") + name;
   cmd->add_option("--variant", args->variant, "Variant (docs/trainer.md): " + variants + " (default imb, the paper's)");
-  cmd->add_option("--seed", args->seed, "Random seed (default 10)");
-  cmd->add_option("--episodes", args->episodes, "Real episodes (default 500)");
+  cli::add_number_option(*cmd, "--seed", args->seed, "Random seed (default 10)", 0, train::kMaxSeed);
+  cli::add_number_option(*cmd, "--episodes", args->episodes, "Real episodes (default 500)", 1);
   cmd->add_option("--out", args->out, "Run folder (default runs/<variant>-s<seed>)");
   cmd->add_option("--config", args->config, "TOML configuration file");
   cmd->add_option("--set", args->sets, "Override a config key: --set ddpg.batch=128 (repeatable)");
   cmd->add_flag("--quiet", args->quiet, "No live progress");
   cmd->add_flag("--require-pass", args->require_pass,
                 "Exit 1 when no exported blob passes the end-of-run evaluation");
-  cmd->add_option("--max-minutes", args->max_minutes, "Stop after this many minutes of training");
+  cli::add_number_option(*cmd, "--max-minutes", args->max_minutes, "Stop after this many minutes of training", 0.0);
   cli::report_into(*cmd, "train", exit_code, [cmd, args] { return run_train(*cmd, *args); });
 }
 

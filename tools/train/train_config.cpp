@@ -11,14 +11,15 @@
 #include <stdexcept>
 #include <toml++/toml.h>
 
+#include "tools/common/number_parse.hpp"
 #include "tools/common/toml_file.hpp"
 
 namespace imb::train {
 
 namespace {
 
-[[noreturn]] void bad(const std::string& key, const std::string& v, const char* what) {
-  throw std::invalid_argument("bad value '" + v + "' for " + key + ": expected " + what);
+[[noreturn]] void bad(const std::string& key, const std::string& v, const std::string& what) {
+  number::refuse(v, key, what);
 }
 
 std::string trim(std::string s) {
@@ -34,9 +35,8 @@ std::vector<std::string> split_list(const std::string& v) {
   std::vector<std::string> out;
   std::stringstream ss(t);
   std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (!trim(item).empty()) out.push_back(trim(item));
-  }
+  while (std::getline(ss, item, ',')) out.push_back(trim(item));  // an empty item is refused by its parser
+  if (!t.empty() && t.back() == ',') out.emplace_back();          // getline drops a trailing empty item
   return out;
 }
 
@@ -56,6 +56,7 @@ std::string fmt(double x) { return shortest(x, 6, 17); }
 std::string fmt(float x) { return shortest(x, 6, 9); }
 
 // Hidden-layer widths: a non-empty list of integers in 1..256.
+constexpr int kMaxLayerWidth = 256;
 struct Widths {
   std::vector<int>& v;
 };
@@ -154,36 +155,6 @@ const char* noise_kind_name(NoiseKind k) {
 
 // ---- values as text (--set key=value; the writer of config.toml) ----------
 
-template <class T>
-void integer_in_range(const std::string& key, const std::string& v, std::int64_t x, T& out) {
-  if (x < static_cast<std::int64_t>(std::numeric_limits<T>::min()) ||
-      x > static_cast<std::int64_t>(std::numeric_limits<T>::max()))
-    bad(key, v, "an integer in range");
-  out = static_cast<T>(x);
-}
-
-std::int64_t parse_i64(const std::string& key, const std::string& v) {
-  const std::string t = trim(v);
-  try {
-    std::size_t used = 0;
-    const long long x = std::stoll(t, &used);
-    if (used == t.size()) return x;
-  } catch (const std::exception&) {
-  }
-  bad(key, v, "an integer");
-}
-
-double parse_f64(const std::string& key, const std::string& v) {
-  const std::string t = trim(v);
-  try {
-    std::size_t used = 0;
-    const double x = std::stod(t, &used);
-    if (used == t.size() && std::isfinite(x)) return x;
-  } catch (const std::exception&) {
-  }
-  bad(key, v, "a finite number");
-}
-
 void from_text(const std::string&, const std::string& v, std::string& out) { out = trim(v); }
 void from_text(const std::string& key, const std::string& v, bool& out) {
   const std::string t = trim(v);
@@ -191,15 +162,17 @@ void from_text(const std::string& key, const std::string& v, bool& out) {
   else if (t == "false" || t == "0") out = false;
   else bad(key, v, "true or false");
 }
+// Numbers: the one parser (tools/common/number_parse.hpp), into the member's
+// own type, so 1e39 for a float key is refused, not stored as inf.
 template <class T>
   requires std::is_integral_v<T>
 void from_text(const std::string& key, const std::string& v, T& out) {
-  integer_in_range(key, v, parse_i64(key, v), out);
+  out = number::parse_integer<T>(trim(v), key);
 }
 template <class T>
   requires std::is_floating_point_v<T>
 void from_text(const std::string& key, const std::string& v, T& out) {
-  out = static_cast<T>(parse_f64(key, v));
+  out = number::parse_real<T>(trim(v), key);
 }
 constexpr const char* kByVariant = "variant";
 void from_text(const std::string& key, const std::string& v, VariantSwitch& out) {
@@ -222,8 +195,8 @@ void from_text(const std::string&, const std::string& v, NoiseKind& out) {
 template <class T, std::size_t N>
 void fixed_list_from_text(const std::string& key, const std::string& v, T* out) {
   const auto items = split_list(v);
-  if (items.size() != N) bad(key, v, "a list of 4 numbers");
-  for (std::size_t i = 0; i < N; ++i) out[i] = static_cast<T>(parse_f64(key, items[i]));
+  if (items.size() != N) bad(key, v, "a list of " + std::to_string(N) + " numbers");
+  for (std::size_t i = 0; i < N; ++i) out[i] = number::parse_real<T>(items[i], key);
 }
 template <class T, std::size_t N>
 void from_text(const std::string& key, const std::string& v, T (&out)[N]) {
@@ -235,11 +208,7 @@ void from_text(const std::string& key, const std::string& v, std::array<T, N>& o
 }
 void from_text(const std::string& key, const std::string& v, Widths out) {
   std::vector<int> w;
-  for (const auto& it : split_list(v)) {
-    const auto x = parse_i64(key, it);
-    if (x < 1 || x > 256) bad(key, v, "a list of layer widths in 1..256");
-    w.push_back(static_cast<int>(x));
-  }
+  for (const auto& it : split_list(v)) w.push_back(number::parse_integer<int>(it, key, 1, kMaxLayerWidth));
   if (w.empty()) bad(key, v, "at least one hidden layer");
   out.v = w;
 }
@@ -290,10 +259,17 @@ struct NodeReader {
                                 ": expected " + what);
   }
 
-  double number(const toml::node& n) const {
+  // A TOML number rounded into T by the one numeric checker: finite, and
+  // finite in T (1e39 is not a float).
+  template <class T>
+  T real(const toml::node& n) const {
     const std::optional<double> x = toml_file::finite_number(n);
     if (!x) fail("a finite number");
-    return *x;
+    try {
+      return number::real_in_range<T>(*x, number::format_number(*x), key);
+    } catch (const std::invalid_argument&) {
+      fail(std::string("a finite number in the range of a ") + (std::is_same_v<T, float> ? "float" : "double"));
+    }
   }
 
   void read(std::string& out) const {
@@ -309,15 +285,16 @@ struct NodeReader {
   void read(T& out) const {
     const std::optional<std::int64_t> x = toml_file::exact_integer(node);
     if (!x) fail("an integer");
-    if (*x < static_cast<std::int64_t>(std::numeric_limits<T>::min()) ||
-        *x > static_cast<std::int64_t>(std::numeric_limits<T>::max()))
-      fail("an integer in range");
-    out = static_cast<T>(*x);
+    try {
+      out = number::integer_in_range<T>(*x, key);
+    } catch (const std::invalid_argument&) {
+      fail(number::integer_expected<T>(std::numeric_limits<T>::min(), std::numeric_limits<T>::max()));
+    }
   }
   template <class T>
     requires std::is_floating_point_v<T>
   void read(T& out) const {
-    out = static_cast<T>(number(node));
+    out = real<T>(node);
   }
   void read(VariantSwitch& out) const {
     if (node.is_boolean()) {
@@ -340,7 +317,7 @@ struct NodeReader {
   void read_fixed(T* out, std::size_t n) const {
     const toml::array* a = node.as_array();
     if (a == nullptr || a->size() != n) fail("a list of " + std::to_string(n) + " numbers");
-    for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<T>(number(*a->get(i)));
+    for (std::size_t i = 0; i < n; ++i) out[i] = real<T>(*a->get(i));
   }
   template <class T, std::size_t N>
   void read(T (&out)[N]) const {
@@ -356,7 +333,7 @@ struct NodeReader {
     std::vector<int> w;
     for (const toml::node& el : *a) {
       const std::optional<std::int64_t> x = toml_file::exact_integer(el);
-      if (!x || *x < 1 || *x > 256) fail("a non-empty list of layer widths in 1..256");
+      if (!x || *x < 1 || *x > kMaxLayerWidth) fail("a non-empty list of layer widths in 1..256");
       w.push_back(static_cast<int>(*x));
     }
     out.v = w;
@@ -384,7 +361,7 @@ void read_table(const toml::table& t, const std::string& prefix, TrainConfig& c,
     if (!set_from_node(c, key, node, path)) {
       const auto line = node.source().begin.line;
       throw std::invalid_argument(path + ":" + (line ? std::to_string(line) + ":" : std::string()) +
-                                  " unknown config key '" + key + "'");
+                                  " unknown config key " + quoted_text(key));
     }
   }
 }
@@ -398,7 +375,7 @@ void set_config_value(TrainConfig& c, const std::string& key, const std::string&
     found = true;
     from_text(key, value, member);
   });
-  if (!found) throw std::invalid_argument("unknown config key '" + key + "'");
+  if (!found) throw std::invalid_argument("unknown config key " + quoted_text(key));
 }
 
 void load_config_file(TrainConfig& c, const std::string& path) {

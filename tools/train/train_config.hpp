@@ -17,6 +17,11 @@
 
 namespace imb::train {
 
+// The largest run seed (run.seed, train --seed, sweep --seeds): run folders,
+// sweeps and reports hold a seed as an int, so a larger one would wrap there
+// (4294967306 read back as 10) and two runs would claim the same seed.
+inline constexpr int kMaxSeed = 2147483647;
+
 // Which components run. The first five are the paper's ablation, exactly as
 // specified; the rest add this project's improvements (docs/trainer.md).
 struct Variant {
@@ -159,7 +164,8 @@ void set_config_value(TrainConfig& c, const std::string& key, const std::string&
 void load_config_file(TrainConfig& c, const std::string& path);
 // Full resolved configuration as TOML text (every key).
 std::string config_to_toml(const TrainConfig& c);
-// Checks ranges and the variant; throws std::invalid_argument.
+// Checks ranges, the variant and what the export at the end of a run needs
+// (the compiled network shapes); throws std::invalid_argument.
 void validate_config(const TrainConfig& c);
 
 // A configuration that passed validate_config, with its variant resolved

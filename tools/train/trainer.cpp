@@ -142,9 +142,11 @@ double Trainer::reward_of(const plant::CartPoleState& s2) const { return step_sc
 int Trainer::update_budget(int steps, bool real) const {
   if (!variant_.per_real_step) {
     const double f = variant_.matched ? cfg_.budget.matched_factor : 1.0;
-    return std::clamp(static_cast<int>(std::lround(f * cfg_.updates_per_step * steps)),
-                      static_cast<int>(std::lround(f * cfg_.min_updates_per_episode)),
-                      static_cast<int>(std::lround(f * cfg_.max_updates_per_episode)));
+    // Clamped as doubles, then converted: a product beyond int's range is
+    // the cap, not an overflow (lround's result cast to int would wrap).
+    return static_cast<int>(std::clamp(std::round(f * cfg_.updates_per_step * steps),
+                                       std::round(f * cfg_.min_updates_per_episode),
+                                       std::round(f * cfg_.max_updates_per_episode)));
   }
   if (!real) return 0;
   double u = cfg_.budget.updates_per_real_step;

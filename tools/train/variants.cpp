@@ -1,6 +1,7 @@
 // The variant table: which components each variant runs (docs/trainer.md, "Variants").
 #include <stdexcept>
 
+#include "tools/common/quoted_text.hpp"
 #include "tools/train/train_config.hpp"
 
 namespace imb::train {
@@ -41,7 +42,7 @@ Variant variant_by_name(const std::string& name) {
     if (v.name == name) return v;
   std::string list;
   for (const auto& n : variant_names()) list += (list.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown variant '" + name + "' (expected one of " + list + ")");
+  throw std::invalid_argument("unknown variant " + quoted_text(name) + " (expected one of " + list + ")");
 }
 
 }  // namespace imb::train

@@ -1,0 +1,224 @@
+// Every numeric flag of every `imb` subcommand goes through the one numeric
+// parser (docs/cli.md, "Numbers"): a value that is not a number of the
+// flag's type and range — nan, inf, -1 for a count, 2^64, 1e23 for an
+// integer, empty, "+-1", "1,,2" — is a usage error (exit 2) whose line names
+// the flag, before any work starts. The same for `--set KEY=VALUE` (exit 2,
+// naming the key) and for a config file (exit 1, naming file and key).
+#include "tests/common/quiet_system_headers.hpp"
+
+extern char** environ;
+
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kBlob = std::string(IMB_TEST_DATA_DIR) + "/trained_cartpole.imb";
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::path(IMB_TEST_TMP_DIR) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// Runs the built imb without a shell; stdout and stderr go to files in dir.
+CliRun imb(const std::vector<std::string>& args, const fs::path& dir) {
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> all{IMB_EXECUTABLE};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  CliRun r;
+  const int rc = posix_spawn(&pid, IMB_EXECUTABLE, &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) return r;
+  int status = 0;
+  waitpid(pid, &status, 0);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::vector<std::string> words(const std::string& text, const fs::path& dir) {
+  std::istringstream in(text);
+  std::vector<std::string> w;
+  for (std::string s; in >> s;) {
+    for (std::size_t at; (at = s.find("DIR")) != std::string::npos;) s.replace(at, 3, dir.string());
+    for (std::size_t at; (at = s.find("BLOB")) != std::string::npos;) s.replace(at, 4, kBlob);
+    w.push_back(s);
+  }
+  return w;
+}
+
+// One numeric flag: the command and the other arguments it needs (chosen so
+// that, were the value accepted, the command would end quickly), and the name
+// the error must quote.
+struct NumericFlag {
+  std::string command;  // "blob quantize"
+  std::string flag;     // "--seed"
+  std::string rest;     // other arguments (DIR: a scratch folder, BLOB: a trained blob)
+  bool real = false;    // a floating-point flag: 1e23 and 2^64 are numbers there
+  std::string label;    // the name in the error, if not `flag` ("-j" -> "--jobs")
+};
+
+const std::vector<NumericFlag>& numeric_flags() {
+  static const std::vector<NumericFlag> flags{
+      {"blob quantize", "--samples", "BLOB DIR/q.imb"},
+      {"blob quantize", "--seed", "BLOB DIR/q.imb"},
+      {"blob quantize", "--headroom-bits", "BLOB DIR/q.imb"},
+      {"blob upgrade", "--format-version", "BLOB DIR/u.imb"},
+      {"blob example", "--seed", "DIR/e.imb"},
+      {"train", "--seed", "--episodes 1 --quiet --set eval.episodes=0 --out DIR/run"},
+      {"train", "--episodes", "--quiet --set eval.episodes=0 --out DIR/run"},
+      {"train", "--max-minutes", "--episodes 1 --quiet --set eval.episodes=0 --out DIR/run", true},
+      {"eval", "--episodes", "BLOB"},
+      {"eval", "--seed", "--episodes 1 BLOB"},
+      {"eval", "--friction", "--episodes 1 BLOB", true},
+      {"sweep", "--seeds", "--status DIR/none"},
+      {"sweep", "--episodes", "--status DIR/none"},
+      {"sweep", "--jobs", "--status DIR/none"},
+      {"sweep", "-j", "--status DIR/none", false, "--jobs"},
+      {"sweep", "--cpus-per-task", "--status DIR/none"},
+      {"sweep", "--poll", "--status DIR/none", true},
+      {"campaign", "--episodes", "--blob BLOB --scenario DIR/none.toml --out DIR/c"},
+      {"campaign", "--steps", "--blob BLOB --scenario DIR/none.toml --out DIR/c"},
+      {"campaign", "--seed", "--blob BLOB --scenario DIR/none.toml --out DIR/c"},
+      {"campaign", "--sweep-lengths", "--blob BLOB --scenario DIR/none.toml --out DIR/c"},
+      {"campaign", "--sweep-episodes", "--blob BLOB --scenario DIR/none.toml --out DIR/c"},
+      {"hil", "--episodes", "--blob BLOB --firmware DIR/none.elf --out DIR/h"},
+      {"hil", "--steps", "--blob BLOB --firmware DIR/none.elf --out DIR/h"},
+      {"hil", "--jobs", "--blob BLOB --firmware DIR/none.elf --out DIR/h"},
+      {"hil", "--seed", "--blob BLOB --firmware DIR/none.elf --out DIR/h"},
+      {"deploy", "--steps", "--target mps2-an386 --firmware DIR/none.elf BLOB"},
+      {"deploy", "--at", "--target mps2-an386 --firmware DIR/none.elf BLOB"},
+  };
+  return flags;
+}
+
+// Not a number of any flag: every one of them must be refused.
+const std::vector<std::string> kNeverANumber{"nan", "inf", "-inf", "-1", "", "+-1", "++1", "1,,2", "1x", " 1"};
+// Numbers, but no integer flag may take them (no wrap, no saturation).
+const std::vector<std::string> kNotAnInteger{"18446744073709551616", "1e23", "1.5", "-0.5", "0x10"};
+// Beyond every real flag's range: a double overflows.
+const std::vector<std::string> kNotAReal{"1e309", "-1e309"};
+
+TEST(CliNumbers, EveryNumericFlagRefusesBadValuesNamingTheFlag) {
+  const fs::path dir = fresh_dir("numbers");
+  for (const NumericFlag& f : numeric_flags()) {
+    std::vector<std::string> bad = kNeverANumber;
+    const auto& more = f.real ? kNotAReal : kNotAnInteger;
+    bad.insert(bad.end(), more.begin(), more.end());
+    for (const std::string& value : bad) {
+      // --flag=VALUE, -jVALUE: a value such as "-inf" is not taken for a flag
+      std::vector<std::string> args = words(f.command, dir);
+      if (f.flag.rfind("--", 0) == 0) {
+        args.push_back(f.flag + "=" + value);
+      } else if (value.empty()) {
+        args.push_back(f.flag);
+        args.push_back(value);
+      } else {
+        args.push_back(f.flag + value);
+      }
+      for (const std::string& w : words(f.rest, dir)) args.push_back(w);
+      const CliRun r = imb(args, dir);
+      const std::string where = "imb " + f.command + " " + f.flag + " '" + value + "': ";
+      EXPECT_EQ(r.exit_code, 2) << where << r.err;
+      const std::string label = f.label.empty() ? f.flag : f.label;
+      EXPECT_NE(r.err.find("for " + label + ": expected"), std::string::npos) << where << r.err;
+      EXPECT_EQ(r.err.rfind("imb " + f.command + ": error: ", 0), 0u) << where << r.err;
+    }
+  }
+}
+
+TEST(CliNumbers, EveryNumericFlagHasARow) {
+  // The flags of `imb CMD --help` typed INT, UINT or FLOAT: each needs a row above.
+  const fs::path dir = fresh_dir("numbers_listed");
+  const std::vector<std::string> commands{"blob quantize", "blob upgrade", "blob example", "blob to-c", "blob replace",
+                                          "blob inspect", "infer", "train", "eval", "sweep", "report", "campaign",
+                                          "hil", "deploy"};
+  std::set<std::string> covered;
+  for (const NumericFlag& f : numeric_flags()) covered.insert(f.command + " " + (f.label.empty() ? f.flag : f.label));
+  const std::regex typed(R"(^\s+(?:-\w,\s*)?(--[\w-]+)(?:,\s*-\w)?\s+(INT|UINT|FLOAT))");
+  for (const std::string& c : commands) {
+    std::vector<std::string> args = words(c, dir);
+    args.push_back("--help");
+    const CliRun r = imb(args, dir);
+    ASSERT_EQ(r.exit_code, 0) << c;
+    std::istringstream help(r.out);
+    for (std::string line; std::getline(help, line);) {
+      std::smatch m;
+      if (std::regex_search(line, m, typed))
+        EXPECT_TRUE(covered.count(c + " " + m[1].str())) << "imb " << c << " " << m[1] << " has no row: " << line;
+    }
+  }
+}
+
+TEST(CliNumbers, ValidNumbersAreStillAccepted) {
+  const fs::path dir = fresh_dir("numbers_valid");
+  for (const std::string& args : {
+           std::string("eval --episodes 1 --seed +5 --friction 0.1 BLOB"),
+           std::string("eval --episodes 1 --seed 18446744073709551615 --friction 1e-3 BLOB"),
+           std::string("blob example --seed 18446744073709551615 DIR/e.imb"),
+       }) {
+    const CliRun r = imb(words(args, dir), dir);
+    EXPECT_EQ(r.exit_code, 0) << args << ": " << r.err;
+  }
+}
+
+// A bad value of a config key: exit 2 naming the key with --set, exit 1
+// naming the file and the key in a --config file — before any training.
+struct KeyCase {
+  std::string set;         // KEY=VALUE for --set
+  std::string toml;        // the same value in a config file
+  std::string key;         // what the error names
+};
+
+TEST(CliNumbers, ConfigKeysRefuseOverflowAndNonFiniteValues) {
+  const std::vector<KeyCase> cases{
+      {"td3.target_noise=1e39", "[td3]\ntarget_noise = 1e39\n", "td3.target_noise"},
+      {"ddpg.updates_per_step=1e300", "[ddpg]\nupdates_per_step = 1e300\n", "ddpg.updates_per_step"},
+      {"ddpg.updates_per_step=1e9", "[ddpg]\nupdates_per_step = 1e9\n", "ddpg.updates_per_step"},
+      {"obs.scale=[1e39,3,0.2,3.5]", "[obs]\nscale = [1e39, 3, 0.2, 3.5]\n", "obs.scale"},
+      {"obs.scale=1,,2,3,4", "[obs]\nscale = [1, 2, 3]\n", "obs.scale"},
+      {"export.lqr_q=[-1,-1,-10,-1]", "[export]\nlqr_q = [-1.0, -1.0, -10.0, -1.0]\n", "export.lqr_q"},
+      {"export.lqr_q=[0,0,0,0]", "[export]\nlqr_q = [0.0, 0.0, 0.0, 0.0]\n", "export.lqr_q"},
+      {"run.seed=4294967306", "[run]\nseed = 4294967306\n", "run.seed"},
+      {"ddpg.batch=+-1", "[ddpg]\nbatch = -1\n", "batch"},
+  };
+  const fs::path dir = fresh_dir("numbers_keys");
+  const std::string quick = "--episodes 1 --quiet --set eval.episodes=0 --out " + (dir / "run").string();
+  for (const KeyCase& c : cases) {
+    const CliRun set = imb(words("train --set " + c.set + " " + quick, dir), dir);
+    EXPECT_EQ(set.exit_code, 2) << c.set << ": " << set.err;
+    EXPECT_NE(set.err.find(c.key), std::string::npos) << c.set << ": " << set.err;
+    const fs::path file = dir / "bad.toml";
+    std::ofstream(file) << c.toml;
+    const CliRun cfg = imb(words("train --config " + file.string() + " " + quick, dir), dir);
+    EXPECT_EQ(cfg.exit_code, 1) << c.toml << ": " << cfg.err;
+    EXPECT_NE(cfg.err.find(c.key), std::string::npos) << c.toml << ": " << cfg.err;
+    EXPECT_NE(cfg.err.find(file.string()), std::string::npos) << c.toml << ": " << cfg.err;
+    EXPECT_FALSE(fs::exists(dir / "run" / "final.imb")) << c.set << ": a run was trained";
+    fs::remove_all(dir / "run");
+  }
+}
+
+}  // namespace
