@@ -51,7 +51,9 @@ struct OverrideReader {
     const toml::node* n = root.get(key);
     if (!n) return;
     const std::optional<double> v = toml_file::finite_number(*n);
-    if (!v) fail(key, "must be a finite number in [" + imb::number::format_number(lo) + ", " + imb::number::format_number(hi) + "]");
+    if (!v)
+      fail(key, "must be a finite number in [" + imb::number::format_number(lo) + ", " +
+                    imb::number::format_number(hi) + "]");
     checked(key, [&](const std::string& what) {
       out = imb::number::real_in_range<float>(*v, imb::number::format_number(*v), what, lo, hi);
     });

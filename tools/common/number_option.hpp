@@ -43,7 +43,7 @@ const char* number_type_name() {
 
 template <class T>
 std::string default_text(const T& value) {
-  if constexpr (std::is_floating_point_v<T>) return number::format_number(static_cast<double>(value));
+  if constexpr (std::is_floating_point_v<T>) return number::format_number(value);
   else return std::to_string(value);
 }
 
@@ -73,28 +73,38 @@ CLI::Option* add_number_option(CLI::App& cmd, const std::string& flags, T& dest,
   return opt;
 }
 
-// A list of numbers (--seeds 10,20 or --sweep-lengths 10 20); an empty item
-// ("1,,2") is refused like any other bad value.
+// A list of numbers: repeated values (--sweep-lengths 10 20) and, with a
+// `separator`, items within one value (--seeds 10,20). The items are split
+// here, not by CLI11, which drops empty ones: "1,,2" is refused like any
+// other bad value.
 template <class T>
   requires std::is_arithmetic_v<T>
 CLI::Option* add_number_list_option(CLI::App& cmd, const std::string& flags, std::vector<T>& dest,
-                                    const std::string& description,
-                                    std::type_identity_t<T> lo = std::numeric_limits<T>::lowest(),
-                                    std::type_identity_t<T> hi = std::numeric_limits<T>::max()) {
+                                    const std::string& description, std::type_identity_t<T> lo,
+                                    std::type_identity_t<T> hi, char separator = '\0') {
   const std::string label = detail::option_label(flags);
   CLI::Option* opt = cmd.add_option_function<std::vector<std::string>>(
       flags,
-      [&dest, label, lo, hi](const std::vector<std::string>& texts) {
+      [&dest, label, lo, hi, separator](const std::vector<std::string>& texts) {
         std::vector<T> values;
-        for (const std::string& text : texts) values.push_back(detail::parse_flag_value(text, label, lo, hi));
+        for (const std::string& text : texts) {
+          std::size_t start = 0;
+          for (;;) {
+            const std::size_t end = separator == '\0' ? std::string::npos : text.find(separator, start);
+            values.push_back(detail::parse_flag_value<T>(text.substr(start, end - start), label, lo, hi));
+            if (end == std::string::npos) break;
+            start = end + 1;
+          }
+        }
         dest = values;
       },
       description);
   opt->type_name(detail::number_type_name<T>());
-  opt->default_function([&dest] {
-    std::string s = "[";
-    for (const T& v : dest) s += (s.size() > 1 ? "," : "") + detail::default_text(v);
-    return s + "]";
+  opt->default_function([&dest, separator] {
+    std::string s;
+    for (const T& v : dest) s += (s.empty() ? "" : std::string(1, separator == '\0' ? ' ' : separator)) +
+                                 detail::default_text(v);
+    return s;
   });
   return opt;
 }

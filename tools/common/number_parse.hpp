@@ -30,8 +30,11 @@
 
 namespace imb::number {
 
-// Shortest text that reads back as the same value (range bounds in errors).
-inline std::string format_number(double x) {
+// Shortest text that reads back as the same value of its type (0.999f is
+// "0.999"): range bounds in errors.
+template <class T>
+  requires std::is_floating_point_v<T>
+std::string format_number(T x) {
   char buf[32];
   const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, x);
   return ec == std::errc{} ? std::string(buf, end) : std::to_string(x);

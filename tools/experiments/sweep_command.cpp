@@ -222,8 +222,7 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
   auto status_dir = std::make_shared<fs::path>();
   CLI::App* cmd = app.add_subcommand("sweep", "Run imb train for variants × seeds in parallel or on Slurm, then imb report");
   cmd->add_option("--variants", o->variants, "Comma-separated variants")->delimiter(',')->capture_default_str();
-  cli::add_number_list_option(*cmd, "--seeds", o->seeds, "Comma-separated seeds", 0, train::kMaxSeed)
-      ->delimiter(',')
+  cli::add_number_list_option(*cmd, "--seeds", o->seeds, "Comma-separated seeds", 0, train::kMaxSeed, ',')
       ->capture_default_str();
   cli::add_number_option(*cmd, "--episodes", o->episodes, "Real episodes per run", 1)->capture_default_str();
   cmd->add_option("--out", o->out, "Output folder; runs go to OUT/<variant>-s<seed>")->capture_default_str();
