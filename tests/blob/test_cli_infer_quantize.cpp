@@ -116,7 +116,7 @@ TEST(CliInfer, BadRowNamesItsLine) {
   const auto dir = blobtest::temp_dir("CliInferBadRow");
   const CliRun r = imb("infer '" + kFloatBlob + "'", dir, "x,x_dot,theta,theta_dot\n0,0,0,0\n0,zero,0,0\n");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_TRUE(contains(r.err, "imb infer: error: <stdin> line 3: column 2 'zero'")) << r.err;
+  EXPECT_TRUE(contains(r.err, "imb infer: error: <stdin> line 3: bad value 'zero' for column 2")) << r.err;
   const CliRun short_row = imb("infer '" + kFloatBlob + "'", dir, "0,0,0,0\n0,0,0\n");
   EXPECT_EQ(short_row.exit_code, 1);
   EXPECT_TRUE(contains(short_row.err, "line 2")) << short_row.err;
@@ -219,7 +219,7 @@ TEST(CliQuantize, OneCalibrationRowReportsNoPercentageOfAZeroRange) {
 TEST(CliQuantize, BadCalibrationCsvIsRefusedAndNothingIsWritten) {
   const auto dir = blobtest::temp_dir("CliQuantizeBadCsv");
   const std::pair<std::string, std::string> cases[] = {
-      {"nan,0,0,0\n", "cal.csv line 1: column 1 'nan'"},
+      {"nan,0,0,0\n", "cal.csv line 1: bad value 'nan' for column 1"},
       {"x,x_dot,theta,theta_dot\n", "only a header"},
       {"", "no data rows"},
       {"0,0,0,0\n3.4e38,3.4e38,3.4e38,3.4e38\n", "cal.csv line 2: the float"},

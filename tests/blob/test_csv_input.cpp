@@ -79,7 +79,7 @@ TEST(CsvInput, ByteOrderMarkIsIgnored) {
   EXPECT_EQ(t.rows[0][0], 0.5f);
   EXPECT_EQ(read("\xEF\xBB\xBFx,x_dot,theta,theta_dot\n1,2,3,4\n").header.size(), 4u);
   // Only at the very start: elsewhere it is a bad cell.
-  EXPECT_TRUE(contains(error_of("0,0,0,0\n\xEF\xBB\xBF" "1,1,1,1\n"), "line 2: column 1"));
+  EXPECT_TRUE(contains(error_of("0,0,0,0\n\xEF\xBB\xBF" "1,1,1,1\n"), "line 2: bad value '\\xEF\\xBB\\xBF1' for column 1"));
 }
 
 TEST(CsvInput, EmptyAndHeaderOnlyInputsAreErrors) {
@@ -91,8 +91,8 @@ TEST(CsvInput, EmptyAndHeaderOnlyInputsAreErrors) {
 
 TEST(CsvInput, ValuesMustBeFiniteFloat32AnywhereAndLinesAreNamed) {
   EXPECT_TRUE(contains(error_of("0,0,0,0\n0,0,0,0\n\n0,-1e39,0,0\n"), "in.csv line 4: bad value '-1e39' for column 2"));
-  EXPECT_TRUE(contains(error_of("0,0,0,0\nx,x_dot,theta,theta_dot\n"), "line 2: column 1 'x'"));
-  EXPECT_TRUE(contains(error_of("0,0,0,0\n0,0,0,0,\n"), "line 2: column 5 '' is empty"));
+  EXPECT_TRUE(contains(error_of("0,0,0,0\nx,x_dot,theta,theta_dot\n"), "line 2: bad value 'x' for column 1"));
+  EXPECT_TRUE(contains(error_of("0,0,0,0\n0,0,0,0,\n"), "line 2: bad value '' for column 5"));
   const auto big = read("3.4e38,-3.4e38,0,0\n");
   EXPECT_EQ(big.rows[0][0], 3.4e38f);
 }

@@ -76,40 +76,42 @@ struct NumericFlag {
   std::string command;  // "blob quantize"
   std::string flag;     // "--seed"
   std::string rest;     // other arguments (DIR: a scratch folder, BLOB: a trained blob)
-  bool real = false;    // a floating-point flag: 1e23 and 2^64 are numbers there
-  std::string label;    // the name in the error, if not `flag` ("-j" -> "--jobs")
+  bool real;           // a floating-point flag: 1e23 and 2^64 are numbers there
 };
+
+// The name the error quotes: the long one.
+std::string label_of(const std::string& flag) { return flag == "-j" ? "--jobs" : flag; }
 
 const std::vector<NumericFlag>& numeric_flags() {
   static const std::vector<NumericFlag> flags{
-      {"blob quantize", "--samples", "BLOB DIR/q.imb"},
-      {"blob quantize", "--seed", "BLOB DIR/q.imb"},
-      {"blob quantize", "--headroom-bits", "BLOB DIR/q.imb"},
-      {"blob upgrade", "--format-version", "BLOB DIR/u.imb"},
-      {"blob example", "--seed", "DIR/e.imb"},
-      {"train", "--seed", "--episodes 1 --quiet --set eval.episodes=0 --out DIR/run"},
-      {"train", "--episodes", "--quiet --set eval.episodes=0 --out DIR/run"},
+      {"blob quantize", "--samples", "BLOB DIR/q.imb", false},
+      {"blob quantize", "--seed", "BLOB DIR/q.imb", false},
+      {"blob quantize", "--headroom-bits", "BLOB DIR/q.imb", false},
+      {"blob upgrade", "--format-version", "BLOB DIR/u.imb", false},
+      {"blob example", "--seed", "DIR/e.imb", false},
+      {"train", "--seed", "--episodes 1 --quiet --set eval.episodes=0 --out DIR/run", false},
+      {"train", "--episodes", "--quiet --set eval.episodes=0 --out DIR/run", false},
       {"train", "--max-minutes", "--episodes 1 --quiet --set eval.episodes=0 --out DIR/run", true},
-      {"eval", "--episodes", "BLOB"},
-      {"eval", "--seed", "--episodes 1 BLOB"},
+      {"eval", "--episodes", "BLOB", false},
+      {"eval", "--seed", "--episodes 1 BLOB", false},
       {"eval", "--friction", "--episodes 1 BLOB", true},
-      {"sweep", "--seeds", "--status DIR/none"},
-      {"sweep", "--episodes", "--status DIR/none"},
-      {"sweep", "--jobs", "--status DIR/none"},
-      {"sweep", "-j", "--status DIR/none", false, "--jobs"},
-      {"sweep", "--cpus-per-task", "--status DIR/none"},
+      {"sweep", "--seeds", "--status DIR/none", false},
+      {"sweep", "--episodes", "--status DIR/none", false},
+      {"sweep", "--jobs", "--status DIR/none", false},
+      {"sweep", "-j", "--status DIR/none", false},
+      {"sweep", "--cpus-per-task", "--status DIR/none", false},
       {"sweep", "--poll", "--status DIR/none", true},
-      {"campaign", "--episodes", "--blob BLOB --scenario DIR/none.toml --out DIR/c"},
-      {"campaign", "--steps", "--blob BLOB --scenario DIR/none.toml --out DIR/c"},
-      {"campaign", "--seed", "--blob BLOB --scenario DIR/none.toml --out DIR/c"},
-      {"campaign", "--sweep-lengths", "--blob BLOB --scenario DIR/none.toml --out DIR/c"},
-      {"campaign", "--sweep-episodes", "--blob BLOB --scenario DIR/none.toml --out DIR/c"},
-      {"hil", "--episodes", "--blob BLOB --firmware DIR/none.elf --out DIR/h"},
-      {"hil", "--steps", "--blob BLOB --firmware DIR/none.elf --out DIR/h"},
-      {"hil", "--jobs", "--blob BLOB --firmware DIR/none.elf --out DIR/h"},
-      {"hil", "--seed", "--blob BLOB --firmware DIR/none.elf --out DIR/h"},
-      {"deploy", "--steps", "--target mps2-an386 --firmware DIR/none.elf BLOB"},
-      {"deploy", "--at", "--target mps2-an386 --firmware DIR/none.elf BLOB"},
+      {"campaign", "--episodes", "--blob BLOB --scenario DIR/none.toml --out DIR/c", false},
+      {"campaign", "--steps", "--blob BLOB --scenario DIR/none.toml --out DIR/c", false},
+      {"campaign", "--seed", "--blob BLOB --scenario DIR/none.toml --out DIR/c", false},
+      {"campaign", "--sweep-lengths", "--blob BLOB --scenario DIR/none.toml --out DIR/c", false},
+      {"campaign", "--sweep-episodes", "--blob BLOB --scenario DIR/none.toml --out DIR/c", false},
+      {"hil", "--episodes", "--blob BLOB --firmware DIR/none.elf --out DIR/h", false},
+      {"hil", "--steps", "--blob BLOB --firmware DIR/none.elf --out DIR/h", false},
+      {"hil", "--jobs", "--blob BLOB --firmware DIR/none.elf --out DIR/h", false},
+      {"hil", "--seed", "--blob BLOB --firmware DIR/none.elf --out DIR/h", false},
+      {"deploy", "--steps", "--target mps2-an386 --firmware DIR/none.elf BLOB", false},
+      {"deploy", "--at", "--target mps2-an386 --firmware DIR/none.elf BLOB", false},
   };
   return flags;
 }
@@ -128,13 +130,14 @@ TEST(CliNumbers, EveryNumericFlagRefusesBadValuesNamingTheFlag) {
     const auto& more = f.real ? kNotAReal : kNotAnInteger;
     bad.insert(bad.end(), more.begin(), more.end());
     for (const std::string& value : bad) {
-      // --flag=VALUE, -jVALUE: a value such as "-inf" is not taken for a flag
+      // --flag=VALUE, -jVALUE: a value such as "-inf" is not taken for a flag;
+      // an empty value is its own argument ("--flag=" would be no value at all)
       std::vector<std::string> args = words(f.command, dir);
-      if (f.flag.rfind("--", 0) == 0) {
-        args.push_back(f.flag + "=" + value);
-      } else if (value.empty()) {
+      if (value.empty()) {
         args.push_back(f.flag);
         args.push_back(value);
+      } else if (f.flag.rfind("--", 0) == 0) {
+        args.push_back(f.flag + "=" + value);
       } else {
         args.push_back(f.flag + value);
       }
@@ -142,7 +145,7 @@ TEST(CliNumbers, EveryNumericFlagRefusesBadValuesNamingTheFlag) {
       const CliRun r = imb(args, dir);
       const std::string where = "imb " + f.command + " " + f.flag + " '" + value + "': ";
       EXPECT_EQ(r.exit_code, 2) << where << r.err;
-      const std::string label = f.label.empty() ? f.flag : f.label;
+      const std::string label = label_of(f.flag);
       EXPECT_NE(r.err.find("for " + label + ": expected"), std::string::npos) << where << r.err;
       EXPECT_EQ(r.err.rfind("imb " + f.command + ": error: ", 0), 0u) << where << r.err;
     }
@@ -156,7 +159,7 @@ TEST(CliNumbers, EveryNumericFlagHasARow) {
                                           "blob inspect", "infer", "train", "eval", "sweep", "report", "campaign",
                                           "hil", "deploy"};
   std::set<std::string> covered;
-  for (const NumericFlag& f : numeric_flags()) covered.insert(f.command + " " + (f.label.empty() ? f.flag : f.label));
+  for (const NumericFlag& f : numeric_flags()) covered.insert(f.command + " " + label_of(f.flag));
   const std::regex typed(R"(^\s+(?:-\w,\s*)?(--[\w-]+)(?:,\s*-\w)?\s+(INT|UINT|FLOAT))");
   for (const std::string& c : commands) {
     std::vector<std::string> args = words(c, dir);
@@ -166,8 +169,9 @@ TEST(CliNumbers, EveryNumericFlagHasARow) {
     std::istringstream help(r.out);
     for (std::string line; std::getline(help, line);) {
       std::smatch m;
-      if (std::regex_search(line, m, typed))
+      if (std::regex_search(line, m, typed)) {
         EXPECT_TRUE(covered.count(c + " " + m[1].str())) << "imb " << c << " " << m[1] << " has no row: " << line;
+      }
     }
   }
 }
@@ -203,6 +207,8 @@ TEST(CliNumbers, ConfigKeysRefuseOverflowAndNonFiniteValues) {
       {"export.lqr_q=[0,0,0,0]", "[export]\nlqr_q = [0.0, 0.0, 0.0, 0.0]\n", "export.lqr_q"},
       {"run.seed=4294967306", "[run]\nseed = 4294967306\n", "run.seed"},
       {"ddpg.batch=+-1", "[ddpg]\nbatch = -1\n", "batch"},
+      {"ddpg.actor_hidden=32", "[ddpg]\nactor_hidden = [32]\n", "ddpg.actor_hidden"},
+      {"ddpg.actor_hidden=[64,,64]", "[ddpg]\nactor_hidden = [64, 64, 64]\n", "ddpg.actor_hidden"},
   };
   const fs::path dir = fresh_dir("numbers_keys");
   const std::string quick = "--episodes 1 --quiet --set eval.episodes=0 --out " + (dir / "run").string();
@@ -218,6 +224,44 @@ TEST(CliNumbers, ConfigKeysRefuseOverflowAndNonFiniteValues) {
     EXPECT_NE(cfg.err.find(file.string()), std::string::npos) << c.toml << ": " << cfg.err;
     EXPECT_FALSE(fs::exists(dir / "run" / "final.imb")) << c.set << ": a run was trained";
     fs::remove_all(dir / "run");
+  }
+}
+
+// The command line alone is wrong: exit 2, before any file is read or run
+// started; the message says what is wrong.
+TEST(CliNumbers, CommandLineMistakesAreUsageErrors) {
+  const fs::path dir = fresh_dir("numbers_usage");
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"sweep --episodes 0 --out DIR/s", "--episodes"},
+      {"sweep --variants ../x --out DIR/s", "--variants"},
+      {"blob to-c BLOB --out DIR/x.h", "--out must not end in .h"},
+      {"blob to-c DIR/missing.imb --out DIR/x.h", "--out must not end in .h"},
+      {"frobnicate", "unknown subcommand 'frobnicate'; the subcommands are blob, "},
+      {"blob frobnicate", "unknown subcommand 'frobnicate'; the subcommands are inspect, "},
+  };
+  for (const auto& [args, want] : cases) {
+    const CliRun r = imb(words(args, dir), dir);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(want), std::string::npos) << args << ": " << r.err;
+  }
+}
+
+// A user's bytes never reach the terminal raw: ESC and friends come out as \xNN.
+TEST(CliNumbers, ErrorLinesEscapeControlBytes) {
+  const fs::path dir = fresh_dir("numbers_escape");
+  std::ofstream(dir / "in.csv") << "0,0,0,0\n\x1b[2J\x1b]0;pwned\x07,0,0,0\n";
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
+      {{"infer", kBlob, "--input", (dir / "in.csv").string()}, "bad value '\\x1B[2J\\x1B]0;pwned\\x07' for column 1"},
+      {{"train", "--set", "ddpg.batch=\x1b[2J"}, "bad value '\\x1B[2J' for ddpg.batch"},
+      {{"eval", kBlob, "--seed", "1\r\n2"}, "bad value '1\\x0D\\x0A2' for --seed"},
+      {{"\x1b[31mred"}, "unknown subcommand '\\x1B[31mred'"},
+  };
+  for (const auto& [args, want] : cases) {
+    const CliRun r = imb(args, dir);
+    EXPECT_NE(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find(want), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
   }
 }
 
