@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "tests/experiments/synthetic_run.hpp"
+#include "tools/common/cli_error.hpp"
 #include "tools/experiments/run_folder.hpp"
 #include "tools/experiments/slurm_backend.hpp"
 #include "tools/experiments/sweep_plan.hpp"
@@ -93,7 +94,7 @@ TEST(SweepPlan, RefusesVariantNamesThatAreNotPlainFolderNames) {
   SweepOptions o = two_by_two(test::fresh_dir("plan_names") / "sweep");
   for (const char* bad : {"../x", "a/b", ".hidden", "a b", ""}) {
     o.variants = {bad};
-    EXPECT_THROW(plan_sweep(o, "/bin/imb"), std::runtime_error) << bad;
+    EXPECT_THROW(plan_sweep(o, "/bin/imb"), cli::UsageError) << bad;  // the command line alone is wrong: exit 2
   }
 }
 

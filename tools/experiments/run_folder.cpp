@@ -39,9 +39,9 @@ std::vector<std::string> split_commas(const std::string& line) {
 template <typename Int>
 Int parse_int(const std::string& text, const char* column, const fs::path& file, std::size_t line) {
   try {
-    return number::parse_integer<Int>(text, std::string("column ") + column);
-  } catch (const std::invalid_argument& e) {
-    fail(file, line, e.what());
+    return number::parse_integer<Int>(text, column);
+  } catch (const std::invalid_argument&) {
+    fail(file, line, std::string("column ") + column + ": not an integer: " + quoted_text(text));
   }
 }
 
@@ -50,9 +50,9 @@ double parse_double(const std::string& text, const char* column, const fs::path&
   if (empty_is_nan && (text.empty() || text == "nan" || text == "NaN" || text == "-nan"))
     return std::numeric_limits<double>::quiet_NaN();
   try {
-    return number::parse_real<double>(text, std::string("column ") + column);
-  } catch (const std::invalid_argument& e) {
-    fail(file, line, e.what());
+    return number::parse_real<double>(text, column);
+  } catch (const std::invalid_argument&) {
+    fail(file, line, std::string("column ") + column + ": not a finite number: " + quoted_text(text));
   }
 }
 
