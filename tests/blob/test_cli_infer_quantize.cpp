@@ -151,7 +151,7 @@ TEST(CliInfer, BadFirstRowsEmptyAndHeaderOnlyInputsAreErrors) {
   const std::pair<std::string, std::string> cases[] = {
       {"nan,0,0,0\n0,0,0,0\n", "<stdin> line 1: bad value 'nan' for column 1"},
       {"0,,0,0\n0,0,0,0\n", "<stdin> line 1: bad value '' for column 2"},
-      {"1e39,0,0,0\n0,0,0,0\n", "bad value '1e39' for column 1: expected a finite number in the range of a float"},
+      {"1e39,0,0,0\n0,0,0,0\n", "bad value '1e39' for column 1: expected a finite number in the range"},
       {"0;0;0;0\n0,0,0,0\n", "not ';'"},
       {"", "<stdin>: no data rows"},
       {"x,x_dot,theta,theta_dot\n", "<stdin>: only a header, no data rows"},

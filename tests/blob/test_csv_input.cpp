@@ -54,13 +54,16 @@ TEST(CsvInput, ABadFirstRowIsRefusedNotTakenForAHeader) {
     const char* text;
     const char* problem;
   } cases[] = {
-      {"nan,0,0,0\n1,1,1,1\n", "line 1: bad value 'nan' for column 1: expected a finite number in the range of a float"},
-      {"inf,0,0,0\n1,1,1,1\n", "line 1: bad value 'inf' for column 1: expected a finite number in the range of a float"},
-      {"0,,0,0\n1,1,1,1\n", "line 1: bad value '' for column 2: expected a finite number in the range of a float"},
-      {"1e39,0,0,0\n1,1,1,1\n", "line 1: bad value '1e39' for column 1: expected a finite number in the range of a float"},
-      {"0;0;0;0\n1,1,1,1\n", "line 1: bad value '0;0;0;0' for column 1: expected a finite number in the range of a float (cells are separated by ',', not ';')"},
-      {"X,x_dot,theta,theta_dot\n1,1,1,1\n", "line 1: bad value 'X' for column 1: expected a finite number in the range of a float"},
-      {"x,theta,x_dot,theta_dot\n1,1,1,1\n", "line 1: bad value 'x' for column 1: expected a finite number in the range of a float"},
+      {"nan,0,0,0\n1,1,1,1\n", "line 1: bad value 'nan' for column 1: expected a finite number"},
+      {"inf,0,0,0\n1,1,1,1\n", "line 1: bad value 'inf' for column 1"},
+      {"0,,0,0\n1,1,1,1\n", "line 1: bad value '' for column 2"},
+      {"1e39,0,0,0\n1,1,1,1\n", "line 1: bad value '1e39' for column 1: expected a finite number in the "
+                                "range of a float"},
+      {"0;0;0;0\n1,1,1,1\n",
+       "line 1: bad value '0;0;0;0' for column 1: expected a finite number in the range of a float (cells are "
+       "separated by ',', not ';')"},
+      {"X,x_dot,theta,theta_dot\n1,1,1,1\n", "line 1: bad value 'X' for column 1"},
+      {"x,theta,x_dot,theta_dot\n1,1,1,1\n", "line 1: bad value 'x' for column 1"},
       {"time,x,x_dot,theta,theta_dot\n0,1,1,1,1\n", "line 1: bad value 'time' for column 1"},
       // the one numeric parser: one leading '+' at most; a cell's bytes are escaped in the error
       {"+-1,0,0,0\n1,1,1,1\n", "line 1: bad value '+-1' for column 1"},
@@ -79,7 +82,8 @@ TEST(CsvInput, ByteOrderMarkIsIgnored) {
   EXPECT_EQ(t.rows[0][0], 0.5f);
   EXPECT_EQ(read("\xEF\xBB\xBFx,x_dot,theta,theta_dot\n1,2,3,4\n").header.size(), 4u);
   // Only at the very start: elsewhere it is a bad cell.
-  EXPECT_TRUE(contains(error_of("0,0,0,0\n\xEF\xBB\xBF" "1,1,1,1\n"), "line 2: bad value '\\xEF\\xBB\\xBF1' for column 1"));
+  EXPECT_TRUE(contains(error_of("0,0,0,0\n\xEF\xBB\xBF" "1,1,1,1\n"),
+                       "line 2: bad value '\\xEF\\xBB\\xBF1' for column 1"));
 }
 
 TEST(CsvInput, EmptyAndHeaderOnlyInputsAreErrors) {

@@ -63,7 +63,8 @@ T parse_flag_value(const std::string& text, const std::string& label, T lo, T hi
 template <class T>
   requires std::is_arithmetic_v<T>
 CLI::Option* add_number_option(CLI::App& cmd, const std::string& flags, T& dest, const std::string& description,
-                               std::type_identity_t<T> lo = std::numeric_limits<T>::lowest(), std::type_identity_t<T> hi = std::numeric_limits<T>::max()) {
+                               std::type_identity_t<T> lo = std::numeric_limits<T>::lowest(),
+                               std::type_identity_t<T> hi = std::numeric_limits<T>::max()) {
   const std::string label = detail::option_label(flags);
   CLI::Option* opt = cmd.add_option_function<std::string>(
       flags, [&dest, label, lo, hi](const std::string& text) { dest = detail::parse_flag_value(text, label, lo, hi); },

@@ -44,7 +44,8 @@ template <class T>
 using Bound = std::type_identity_t<T>;  // lo and hi take T from the destination
 
 [[noreturn]] inline void refuse(std::string_view text, std::string_view what, const std::string& expected) {
-  throw std::invalid_argument("bad value " + quoted_text(text) + " for " + std::string(what) + ": expected " + expected);
+  throw std::invalid_argument("bad value " + quoted_text(text) + " for " + std::string(what) + ": expected " +
+                              expected);
 }
 
 template <class T>

@@ -42,7 +42,8 @@ void run_or_throw(const std::vector<std::string>& argv) {
 Board board_for(const std::string& machine) {
   if (machine == "mps2-an386") return {machine, "m4", "float32"};
   if (machine == "mps2-an385") return {machine, "m3", "fixed16"};
-  throw cli::UsageError("--target " + quoted_text(machine) + " is not a board the firmware is built for (mps2-an386, mps2-an385)");
+  throw cli::UsageError("--target " + quoted_text(machine) +
+                        " is not a board the firmware is built for (mps2-an386, mps2-an385)");
 }
 
 Firmware prepare_firmware(const HilRunOptions& opt, const Board& board) {

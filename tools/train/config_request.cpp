@@ -14,7 +14,8 @@ ResolvedConfig resolve_request(const ConfigRequest& r) {
   try {
     for (const auto& s : r.sets) {
       const auto eq = s.find('=');
-      if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--set expects key=value, got " + quoted_text(s));
+      if (eq == std::string::npos || eq == 0)
+        throw std::invalid_argument("--set expects key=value, got " + quoted_text(s));
       set_config_value(cfg, s.substr(0, eq), s.substr(eq + 1));
     }
     if (r.variant) cfg.variant = *r.variant;
