@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "tools/common/atomic_file.hpp"
+#include "tools/common/folder_lock.hpp"
 #include "tools/common/gnuplot.hpp"
 #include "tools/common/provenance.hpp"
 #include "tools/common/text_format.hpp"
@@ -352,7 +354,12 @@ void write_report(const ReportOptions& o) {
   print_run_set_check(run_set);
   const std::vector<VariantStats> stats = aggregate_runs(runs);
   const fs::path out = o.out.empty() ? o.dirs.front() : o.out;
-  fs::create_directories(out);
+  std::optional<FolderLock> lock;  // one command at a time writes `out`
+  try {
+    if (!o.caller_holds_lock) lock.emplace(out);
+  } catch (const FolderBusy& e) {  // typically a sweep still running there: reading it is fine
+    throw FolderBusy(std::string(e.what()) + "; write this report elsewhere with --out");
+  }
   StagedFiles files(out);  // the tables, report.md and the plot inputs appear together
   files.write("report.csv", text_of([&](std::ostream& os) { write_csv(os, stats); }));
   files.write("head_to_head.csv", text_of([&](std::ostream& os) { write_head_to_head_csv(os, head_to_head(runs)); }));
@@ -361,10 +368,10 @@ void write_report(const ReportOptions& o) {
                 write_markdown(os, o, stats, runs);
                 write_run_set_section(os, run_set);
               }));
-  stage_learning_curves(files, out, o, stats);
+  stage_learning_curves(files, o, stats);
   files.commit();
   if (o.render) {
-    gnuplot::render("learning_curves.gp", out, "; data and learning_curves.gp are in " + out.string());
+    render_learning_curves(out, o, stats, "; data and learning_curves.gp are in " + out.string());
   }
   std::fprintf(stderr, "imb report: %zu runs, %zu variants -> %s/report.md\n", runs.size(), stats.size(),
                out.c_str());
