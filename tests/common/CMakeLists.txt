@@ -15,3 +15,9 @@ target_compile_definitions(test_input_file PRIVATE IMBRT_SOURCE_DIR="${PROJECT_S
                            IMB_TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 target_link_libraries(test_input_file PRIVATE imb_common GTest::gtest_main)
 gtest_discover_tests(test_input_file)
+
+# The one numeric parser and the escaping of user strings in error lines.
+add_executable(test_number_parse test_number_parse.cpp)
+target_compile_options(test_number_parse PRIVATE ${IMBRT_WARNINGS})
+target_link_libraries(test_number_parse PRIVATE imb_common GTest::gtest_main)
+gtest_discover_tests(test_number_parse)

@@ -95,7 +95,7 @@ TEST(SweepPlan, RefusesVariantNamesThatAreNotPlainFolderNames) {
   SweepOptions o = two_by_two(test::fresh_dir("plan_names") / "sweep");
   for (const char* bad : {"../x", "a/b", ".hidden", "a b", ""}) {
     o.variants = {bad};
-    EXPECT_THROW(plan_sweep(o, "/bin/imb"), std::runtime_error) << bad;
+    EXPECT_THROW(plan_sweep(o, "/bin/imb"), cli::UsageError) << bad;  // the command line alone is wrong: exit 2
   }
 }
 

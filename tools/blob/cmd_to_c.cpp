@@ -15,10 +15,14 @@
 namespace imb {
 
 int run_to_c(const ToCOptions& opt) {
-  // The command line alone is wrong: refused before the file is read.
+  // The command line's own mistakes first (exit 2), before the file is read.
   if (!opt.name.empty())
     if (const std::string why = c_array_name_problem(opt.name); !why.empty())
       throw cli::UsageError("--name '" + opt.name + "' " + why);
+  std::filesystem::path header_path(opt.out_path);
+  header_path.replace_extension(".h");
+  if (!opt.out_path.empty() && header_path == std::filesystem::path(opt.out_path))
+    throw cli::UsageError("--out must not end in .h (the header is written next to it)");
   const auto file_bytes = read_file(opt.file);
   HostBlob parsed;
   const imbrt::Status st = decode_blob(file_bytes, parsed);
@@ -40,10 +44,6 @@ int run_to_c(const ToCOptions& opt) {
     std::fwrite(src.data() + body, 1, src.size() - body, stdout);
     return 0;
   }
-  std::filesystem::path header_path(opt.out_path);
-  header_path.replace_extension(".h");
-  if (header_path == std::filesystem::path(opt.out_path))
-    throw cli::UsageError("--out must not end in .h (the header is written next to it)");
   const CArraySources c = render_c_array(bytes, name, header_path.filename().string(), origin);
   // Both or neither: a source without its header (or an old header) would not build.
   StagedFiles out;
