@@ -26,6 +26,7 @@ gtest_discover_tests(test_cli_numbers)
 # The output policy (docs/cli.md): targets that are not regular files, outputs
 # that are inputs, lost standard output, incomplete PNGs, leftovers.
 add_executable(test_cli_output_policy test_cli_output_policy.cpp)
+target_include_directories(test_cli_output_policy PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(test_cli_output_policy imb)
 target_compile_options(test_cli_output_policy PRIVATE ${IMBRT_WARNINGS})
 target_compile_definitions(test_cli_output_policy PRIVATE

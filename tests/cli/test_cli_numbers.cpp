@@ -5,58 +5,18 @@
 // the flag, before any work starts. The same for `--set KEY=VALUE` (exit 2,
 // naming the key) and for a config file (exit 1, naming file and key).
 #include "tests/common/quiet_system_headers.hpp"
+#include "tests/cli/imb_process.hpp"
 
-extern char** environ;
 
 namespace {
 namespace fs = std::filesystem;
 
 const std::string kBlob = std::string(IMB_TEST_DATA_DIR) + "/trained_cartpole.imb";
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(IMB_TEST_TMP_DIR) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-// Runs the built imb without a shell; stdout and stderr go to files in dir.
-CliRun imb(const std::vector<std::string>& args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> all{IMB_EXECUTABLE};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  CliRun r;
-  const int rc = posix_spawn(&pid, IMB_EXECUTABLE, &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return r;
-  int status = 0;
-  waitpid(pid, &status, 0);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+using imb_test::CliRun;
+using imb_test::fresh_dir;
+using imb_test::imb;
+using imb_test::slurp;
 
 std::vector<std::string> words(const std::string& text, const fs::path& dir) {
   std::istringstream in(text);

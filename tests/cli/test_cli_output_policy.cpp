@@ -21,7 +21,7 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
+#include "tests/cli/imb_process.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -29,24 +29,9 @@ namespace fs = std::filesystem;
 const std::string kBlob = std::string(IMB_TEST_DATA_DIR) + "/trained_cartpole.imb";
 const std::string kScenarios = IMBRT_SCENARIO_DIR;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(IMB_TEST_TMP_DIR) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using imb_test::CliRun;
+using imb_test::fresh_dir;
+using imb_test::slurp;
 
 std::vector<std::string> entries(const fs::path& dir) {
   std::vector<std::string> names;

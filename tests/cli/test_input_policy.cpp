@@ -12,8 +12,8 @@
 #include <thread>
 
 #include "core/blob/format.hpp"
+#include "tests/cli/imb_process.hpp"
 
-extern char** environ;
 
 namespace {
 namespace fs = std::filesystem;
@@ -21,62 +21,14 @@ using Clock = std::chrono::steady_clock;
 
 const std::string kBlob = std::string(IMB_TEST_DATA_DIR) + "/trained_cartpole.imb";
 
-struct CliRun {
-  int exit_code = -1;  // -1: killed by a signal or by the timeout
-  bool timed_out = false;
-  double seconds = 0;
-  std::string err;
-};
+using imb_test::CliRun;
+using imb_test::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+fs::path fresh_dir(const std::string& name) { return imb_test::fresh_dir("input_policy/" + name); }
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(IMB_TEST_TMP_DIR) / "input_policy" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-// Runs the built imb in `dir` without a shell, stdin from /dev/null; killed
-// after `timeout_s` (a command that blocks on an input fails the test, not CI).
+// In `dir`, killed after `timeout_s` (a command that blocks on an input fails the test, not CI).
 CliRun imb(const std::vector<std::string>& args, const fs::path& dir, double timeout_s = 20) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
-  std::vector<std::string> all{IMB_EXECUTABLE};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  CliRun r;
-  pid_t pid = 0;
-  const Clock::time_point start = Clock::now();
-  const int rc = posix_spawn(&pid, IMB_EXECUTABLE, &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return r;
-  int status = 0;
-  while (waitpid(pid, &status, WNOHANG) == 0) {
-    if (std::chrono::duration<double>(Clock::now() - start).count() > timeout_s) {
-      r.timed_out = true;
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  r.exit_code = !r.timed_out && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = slurp(err);
-  return r;
+  return imb_test::imb(args, dir, {.in_dir = true, .timeout_s = timeout_s});
 }
 
 std::vector<std::string> words(const std::string& command) {

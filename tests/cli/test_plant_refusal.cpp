@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "tests/cli/imb_process.hpp"
 #include "tools/blob/blob_codec.hpp"
 
-extern char** environ;
 
 namespace {
 namespace fs = std::filesystem;
@@ -24,48 +24,11 @@ namespace fs = std::filesystem;
 const std::string kData = IMB_TEST_DATA_DIR;
 const std::string kCartpoleBlob = kData + "/example_actor_float.imb";
 
-struct CliRun {
-  int exit_code = -1;
-  std::string err;
-};
+using imb_test::CliRun;
+using imb_test::fresh_dir;
+using imb_test::imb;
+using imb_test::slurp;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Runs the built imb without a shell; stderr goes to a file in dir.
-CliRun imb(std::vector<std::string> args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  args.insert(args.begin(), IMB_EXECUTABLE);
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  CliRun r;
-  const int rc = posix_spawn(&pid, IMB_EXECUTABLE, &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return r;
-  int status = 0;
-  waitpid(pid, &status, 0);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = slurp(err);
-  return r;
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(IMB_TEST_TMP_DIR) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 // The example blob with one metadata field changed, re-encoded.
 template <class Change>
@@ -128,7 +91,7 @@ TEST(PlantRefusal, EveryCommandRefusesABlobForAnotherPlant) {
 TEST(PlantRefusal, EveryCommandRefusesABlobForAnotherControlPeriod) {
   const fs::path dir = fresh_dir("another_period");
   const std::string blob = changed_blob(dir, "fast.imb", [](imb::HostBlob& b) { b.control_period_us = 10000; });
-  expect_every_command_refuses(blob, "blob's control period is 10000 µs, plant 'cartpole' runs at 20000 µs", dir);
+  expect_every_command_refuses(blob, "blob's control period is 10000 us, plant 'cartpole' runs at 20000 us", dir);
 }
 
 // The check refuses only what is another plant: the cart-pole's own blob

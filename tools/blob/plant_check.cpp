@@ -17,8 +17,8 @@ void require_plant(std::string_view blob_plant_id, std::uint32_t blob_period_us,
     throw std::runtime_error(file + ": blob is for plant '" + std::string(blob_plant_id) + "', this command runs '" +
                              runs + "'");
   if (blob_period_us != 0 && blob_period_us != expected.control_period_us)
-    throw std::runtime_error(file + ": blob's control period is " + std::to_string(blob_period_us) + " µs, plant '" +
-                             runs + "' runs at " + std::to_string(expected.control_period_us) + " µs");
+    throw std::runtime_error(file + ": blob's control period is " + std::to_string(blob_period_us) + " us, plant '" +
+                             runs + "' runs at " + std::to_string(expected.control_period_us) + " us");
 }
 
 void require_plant(const imbrt::BlobMetadata& m, const std::string& file, const PlantIdentity& expected) {

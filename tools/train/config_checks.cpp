@@ -30,7 +30,7 @@ void check_lqr(const TrainConfig& c) {
   } catch (const std::runtime_error& e) {
     throw refused(std::string("no LQR for these weights (") + e.what() + ")");
   }
-  if (!plant::lqr_stabilises(c.plant, k)) throw refused("their LQR does not stabilise the upright cart-pole");
+  if (!plant::lqr_stabilises(c.plant, k)) throw refused("their LQR does not stabilise the plant at its operating point");
 }
 
 // Every check of validate_config but the variant's.
@@ -111,8 +111,8 @@ void check_exportable(const TrainConfig& c, const Variant& v) {
   const auto need_widths = [](const std::vector<int>& got, const std::vector<int>& want, const char* key) {
     if (got != want)
       throw std::invalid_argument(std::string(key) + " must be " + widths_text(want) + ", not " + widths_text(got) +
-                                  ": the exported network must have the shape core/plants/cartpole/profile.hpp "
-                                  "compiles");
+                                  ": the exported network must have the shape the plant's profile compiles "
+                                  "(core/plants/<plant>/profile.hpp)");
   };
   need_widths(c.ddpg.actor_hidden, compiled_actor_hidden(), "ddpg.actor_hidden");
   if (v.ve) need_widths(c.ve.hidden, compiled_ve_hidden(), "ve.hidden");
