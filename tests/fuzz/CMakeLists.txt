@@ -51,7 +51,8 @@ find_package(nlohmann_json REQUIRED)
 imbrt_fuzz_target(fuzz_run_folder fuzz_run_folder.cpp ${SRC}/tools/experiments/run_folder.cpp
                   ${SRC}/tools/train/run_folder_format.cpp ${SRC}/tools/blob/file_io.cpp
                   ${SRC}/tools/blob/blob_decode.cpp ${SRC}/tools/blob/blob_encode.cpp ${SRC}/tools/blob/blob_upgrade.cpp
-                  ${SRC}/tools/common/atomic_file.cpp)
+                  ${SRC}/tools/common/atomic_file.cpp ${SRC}/tools/common/output_target.cpp
+                  ${SRC}/tools/common/cleanup_on_signal.cpp)
 target_link_libraries(fuzz_run_folder PRIVATE nlohmann_json::nlohmann_json)
 
 # Seed blobs, written at build time by the tests' blob builder: valid float and
