@@ -79,6 +79,15 @@ if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
   return()
 endif()
 
+# Ed25519 and SHA-512 for signed deploys (core/signature/verify_image.hpp):
+# Debian's libsodium-dev on the host (the firmware compiles the same
+# library's sources: cmake/libsodium_verify.cmake).
+find_path(IMBRT_SODIUM_INCLUDE_DIR sodium.h REQUIRED)
+find_library(IMBRT_SODIUM_LIBRARY sodium REQUIRED)
+add_library(imbrt_sodium INTERFACE)
+target_include_directories(imbrt_sodium SYSTEM INTERFACE ${IMBRT_SODIUM_INCLUDE_DIR})
+target_link_libraries(imbrt_sodium INTERFACE ${IMBRT_SODIUM_LIBRARY})
+
 if(IMBRT_FUZZ)
   add_subdirectory(tests/fuzz)
   return()

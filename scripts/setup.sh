@@ -9,6 +9,7 @@ packages=(
   cmake ninja-build g++ git                                   # the build; git: provenance, tests
   libeigen3-dev libgtest-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtomlplusplus-dev
+  libsodium-dev curl xz-utils patch                           # signed deploys; the rest: scripts/fetch_libsodium.sh
   gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
   qemu-system-arm                                             # firmware tests, imb deploy/hil
   g++-aarch64-linux-gnu qemu-user                             # test.sh --cross

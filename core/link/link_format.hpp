@@ -53,7 +53,7 @@ struct TypeInfo {
 
 constexpr TypeInfo type_info(std::uint8_t type) {
   switch (static_cast<MsgType>(type)) {
-    case MsgType::hello: return {true, true, true, 88};
+    case MsgType::hello: return {true, true, true, 92};
     case MsgType::sensor_sample: return {true, true, false, 20};
     case MsgType::actuator_command: return {true, false, true, 12};
     case MsgType::heartbeat: return {true, true, true, 8};

@@ -49,7 +49,11 @@ struct HelloMsg {
   static constexpr std::uint8_t kNoNumberType = 0xFF;
   static constexpr std::size_t kShapeBytes = 2 + 2 * (NetworkShape::kMaxLayers + 1);
   static constexpr std::size_t kShapesAt = 8, kPlantAt = kShapesAt + 3 * kShapeBytes, kVersionAt = kPlantAt + 16;
-  static_assert(kVersionAt + 4 == kPayloadBytes);
+  static constexpr std::size_t kDeployFlagsAt = kVersionAt + 4;
+  static_assert(kDeployFlagsAt + 4 == kPayloadBytes);
+  // deploy_flags (device): how the firmware treats deploys (docs/security.md).
+  static constexpr std::uint32_t kDevelopmentFirmware = 1u << 0;  // accepts unsigned blobs
+  static constexpr std::uint32_t kVerifiesSignatures = 1u << 1;   // has a key: accepts signed blobs
 
   Role role = Role::host;
   std::uint8_t number_type = kNoNumberType;
@@ -58,6 +62,7 @@ struct HelloMsg {
   std::array<NetworkShape, 3> networks{};  // actor, VE, fallback
   std::array<char, 16> plant_id{};
   std::uint32_t firmware_version = 0;
+  std::uint32_t deploy_flags = 0;  // the host's HELLO: 0
 
   std::size_t write(std::span<std::byte> p) const {
     le::put_u8(p, 0, static_cast<std::uint8_t>(role));
@@ -72,6 +77,7 @@ struct HelloMsg {
     }
     for (std::size_t i = 0; i < plant_id.size(); ++i) le::put_u8(p, kPlantAt + i, static_cast<std::uint8_t>(plant_id[i]));
     le::put_u32(p, kVersionAt, firmware_version);
+    le::put_u32(p, kDeployFlagsAt, deploy_flags);
     return kPayloadBytes;
   }
   static bool read(std::span<const std::byte> p, HelloMsg& m) {
@@ -88,6 +94,7 @@ struct HelloMsg {
     }
     for (std::size_t i = 0; i < m.plant_id.size(); ++i) m.plant_id[i] = static_cast<char>(le::u8(p, kPlantAt + i));
     m.firmware_version = le::u32(p, kVersionAt);
+    m.deploy_flags = le::u32(p, kDeployFlagsAt);
     return true;
   }
 };
@@ -294,6 +301,13 @@ enum class NackReason : std::uint8_t {
   no_previous,            // ROLLBACK: no earlier valid blob than the running one but the built-in
   generation_exhausted,   // BLOB_BEGIN: the slots hold the last generation number; no newer one exists
   empty_chunk,            // BLOB_CHUNK of length 0
+  // BLOB_COMMIT of a blob that is not signed as the firmware demands
+  // (core/signature/verify_image.hpp; docs/security.md):
+  unsigned_refused,  // no manifest, on a release firmware
+  bad_manifest,      // the bytes after the blob are not its manifest
+  wrong_key,         // signed by a key the firmware does not trust
+  bad_signature,     // hash or signature does not match: forged or corrupted
+  old_version,       // security version below the device's stored minimum; ROLLBACK: target below it
 };
 
 constexpr const char* to_string(NackReason r) {
@@ -311,6 +325,11 @@ constexpr const char* to_string(NackReason r) {
     case NackReason::no_previous: return "no_previous";
     case NackReason::generation_exhausted: return "generation_exhausted";
     case NackReason::empty_chunk: return "empty_chunk";
+    case NackReason::unsigned_refused: return "unsigned_refused";
+    case NackReason::bad_manifest: return "bad_manifest";
+    case NackReason::wrong_key: return "wrong_key";
+    case NackReason::bad_signature: return "bad_signature";
+    case NackReason::old_version: return "old_version";
   }
   return "unknown";
 }

@@ -82,8 +82,18 @@ if(IMBRT_HOST_IMB)
   imbrt_firmware(fw_control_loop fw_control_loop.cpp ${gen}/blob_trained_float.c ${gen}/blob_trained_fixed.c)
   target_include_directories(fw_control_loop PRIVATE ${gen})
   # Lockstep over UART0 with the plant on the host: run by tests/hil (targets/hil).
+  # Deploys are verified with the public key built in (deploy_key.h, from
+  # IMBRT_DEPLOY_PUBLIC_KEY: a file of `imb key new`); docs/security.md.
+  include(${PROJECT_SOURCE_DIR}/cmake/deploy_key.cmake)
+  include(${PROJECT_SOURCE_DIR}/cmake/libsodium_verify.cmake)
   imbrt_firmware(fw_link_loop NO_TEST fw_link_loop.cpp ${gen}/blob_trained_float.c ${gen}/blob_trained_fixed.c)
   target_include_directories(fw_link_loop PRIVATE ${gen})
+  target_link_libraries(fw_link_loop PRIVATE imbrt_sodium)
+  # Issue 23's goal: the deploy firmware's code without weights, verification included.
+  set(link_loop_flash_goal 24576)
+  add_test(NAME fw_link_loop_flash
+           COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/flash_budget.py $<TARGET_FILE:fw_link_loop> --report-only
+                   --max ${link_loop_flash_goal})
 
   # One image per number type, for scripts/cost_report.sh (sizes, stack, step
   # instructions in every mode); also a ctest: every mode must be reached.

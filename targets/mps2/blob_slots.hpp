@@ -10,7 +10,12 @@
 // a blob; the blob itself is fully validated again before it runs
 // (select_boot_slot).
 // Header (little-endian u32s): magic "IMBS", generation, length, blob CRC-32,
-// state (1 committed, 2 revoked by a rollback), header CRC-32 of the 20 bytes before.
+// state (1 committed, 2 revoked by a rollback), the image's security version,
+// the security floor at its commit, header CRC-32 of the 28 bytes before.
+// The device's stored minimum security version (anti-rollback) is the
+// highest version or floor of any intact header (security_floor()): it lives
+// in the same headers the commit writes, so it survives power loss exactly
+// as the slots do.
 // Every change to the region goes through the Flash policy (erase, write):
 // RamFlash on the device; host tests count the operations and cut the
 // power after any of them (tests/hil/test_slot_power_cut.cpp).
@@ -28,7 +33,7 @@ enum class SlotState : std::uint32_t { blank = 0, committed = 1, revoked = 2 };
 
 struct SlotHeader {
   static constexpr std::uint32_t kMagic = 0x53424D49u;  // "IMBS"
-  static constexpr std::size_t kBytes = 32;             // 24 used, the blob starts 8-aligned
+  static constexpr std::size_t kBytes = 32;             // all used, the blob starts 8-aligned
   // The last generation a commit may take: past it the device refuses to
   // deploy (NACK generation_exhausted) rather than wrap to an older number.
   static constexpr std::uint32_t kMaxGeneration = 0xFFFFFFFFu;
@@ -36,6 +41,8 @@ struct SlotHeader {
   std::uint32_t length = 0;
   std::uint32_t blob_crc = 0;
   SlotState state = SlotState::blank;
+  std::uint32_t security_version = 0;  // the image's (0: unsigned)
+  std::uint32_t security_floor = 0;    // the device's minimum when this header was written
 };
 
 // Byte-writable storage (the mps2 PSRAM, a host buffer): a write lands as given.
@@ -71,11 +78,13 @@ class BlobSlotsT {
   bool header(int i, SlotHeader& out) const {
     if (i < 0 || i >= kSlots || capacity() == 0) return false;
     const std::span<const std::byte> h = header_bytes(i);
-    if (le::u32(h, 0) != SlotHeader::kMagic || le::u32(h, 20) != crc32(h.first(20))) return false;
+    if (le::u32(h, 0) != SlotHeader::kMagic || le::u32(h, 28) != crc32(h.first(28))) return false;
     out.generation = le::u32(h, 4);
     out.length = le::u32(h, 8);
     out.blob_crc = le::u32(h, 12);
     out.state = static_cast<SlotState>(le::u32(h, 16));
+    out.security_version = le::u32(h, 20);
+    out.security_floor = le::u32(h, 24);
     return out.length != 0 && out.length <= capacity();
   }
 
@@ -88,6 +97,23 @@ class BlobSlotsT {
     for (int i = 0; i < kSlots; ++i)
       if (i != except && header(i, h) && h.generation > g) g = h.generation;
     return g;
+  }
+
+  // The stored minimum security version: the highest version or floor of
+  // any intact header, revoked ones included; `holder` gets a slot holding it (-1: none).
+  std::uint32_t security_floor(int* holder = nullptr) const {
+    std::uint32_t f = 0;
+    if (holder != nullptr) *holder = -1;
+    SlotHeader h;
+    for (int i = 0; i < kSlots; ++i) {
+      if (!header(i, h)) continue;
+      const std::uint32_t held = h.security_version > h.security_floor ? h.security_version : h.security_floor;
+      if (held > f) {
+        f = held;
+        if (holder != nullptr) *holder = i;
+      }
+    }
+    return f;
   }
 
   // Starts a rewrite of slot i: its header first, so a torn write is blank.
@@ -106,7 +132,9 @@ class BlobSlotsT {
     le::put_u32(o, 8, h.length);
     le::put_u32(o, 12, h.blob_crc);
     le::put_u32(o, 16, static_cast<std::uint32_t>(h.state));
-    le::put_u32(o, 20, crc32(std::span<const std::byte>(o.first(20))));
+    le::put_u32(o, 20, h.security_version);
+    le::put_u32(o, 24, h.security_floor);
+    le::put_u32(o, 28, crc32(std::span<const std::byte>(o.first(28))));
     flash_.write(header_bytes(i), o);
   }
 

@@ -4,10 +4,14 @@
 // slot, and the rollback target (the slot a boot would pick were the
 // running one revoked). BLOB_BEGIN picks the third — the staging slot — and
 // blanks its header; BLOB_CHUNKs fill it in order; BLOB_COMMIT checks length
-// and whole CRC, then verifies the staged blob (verify(): Target::check —
-// shapes, number type, plant id, configuration; the place a signature check
-// goes) and only then writes the slot's header, the one write that commits,
-// and switches the running networks (Target::activate). Every frame is
+// and whole CRC, then verifies the staged image (verify(): its signature,
+// key, plant and security version — core/signature/verify_image.hpp — then
+// Target::check: shapes, number type, plant id, configuration) and only then
+// writes the slot's header, the one write that commits (with the image's
+// security version and the new stored minimum), and switches the running
+// networks (Target::activate). A slot counts (boot, rollback target) only if
+// it passes the same verification; a ROLLBACK to a blob below the stored
+// minimum security version is refused (old_version; docs/link-protocol.md §9). Every frame is
 // answered with one ACK or NACK; nothing but the staging slot is written
 // before that header, so a NACK or a power loss at any write leaves the
 // running blob and the rollback target as they were.
@@ -28,6 +32,7 @@
 #include "core/base/crc32.hpp"
 #include "core/link/frame_decoder.hpp"
 #include "core/link/messages.hpp"
+#include "core/signature/verify_image.hpp"
 #include "targets/mps2/blob_slots.hpp"
 
 namespace imbrt::deploy {
@@ -47,14 +52,47 @@ struct DeployReply {
   std::uint32_t detail = 0;  // chunks: the next expected offset; commit/rollback: blob_identity of the running blob, ACK or NACK
 };
 
+// What the firmware trusts: the key built into it (none: signed images are
+// refused wrong_key) and whether it is a development firmware (unsigned
+// images accepted, as security version 0).
+struct DeployTrust {
+  const signature::PublicKey* key = nullptr;
+  bool development = true;
+};
+
+constexpr link::NackReason nack_for(signature::Verdict v) {
+  using signature::Verdict;
+  switch (v) {
+    case Verdict::ok: return link::NackReason::none;
+    case Verdict::unsigned_refused: return link::NackReason::unsigned_refused;
+    case Verdict::truncated: return link::NackReason::truncated;
+    case Verdict::bad_manifest: return link::NackReason::bad_manifest;
+    case Verdict::wrong_key: return link::NackReason::wrong_key;
+    case Verdict::bad_signature: return link::NackReason::bad_signature;
+    case Verdict::wrong_plant: return link::NackReason::bad_plant;
+    case Verdict::wrong_abi: return link::NackReason::unsupported;
+    case Verdict::old_version: return link::NackReason::old_version;
+  }
+  return link::NackReason::unsupported;
+}
+
 // Target: `link::NackReason check(std::span<const std::byte>)` (none = valid),
 // `void activate(std::span<const std::byte>)` (only after check said none),
 // `std::span<const std::byte> builtin()`. Slots: BlobSlotsT<Flash>.
 template <class Target, class Slots = BlobSlots>
 class DeployReceiver {
  public:
+  // A development firmware without a key (host tests of unsigned deploys).
   DeployReceiver(Slots& slots, Target& target, int running_slot)
       : slots_(slots), target_(target), running_(running_slot) {}
+  DeployReceiver(Slots& slots, Target& target, DeployTrust trust, int running_slot)
+      : slots_(slots), target_(target), trust_(trust), running_(running_slot) {}
+  // Power-on: runs the slot a boot picks (the newest that counts), else the built-in blob.
+  DeployReceiver(Slots& slots, Target& target, DeployTrust trust)
+      : slots_(slots), target_(target), trust_(trust), running_(-1) {
+    running_ = select_boot_slot(slots_, [&](std::span<const std::byte> b) { return valid(b); });
+    if (running_ >= 0) target_.activate(running_blob());
+  }
 
   // The session ended: a transfer in progress is interrupted (its slot stays blank).
   void abandon() { receiving_ = false; }
@@ -71,7 +109,14 @@ class DeployReceiver {
   }
 
   int running_slot() const { return running_; }  // -1: the built-in blob
-  std::span<const std::byte> running_blob() const { return running_ >= 0 ? slots_.slot(running_) : target_.builtin(); }
+  // The running blob (a slot's image without its manifest).
+  std::span<const std::byte> running_blob() const {
+    return running_ >= 0 ? signature::image_blob(slots_.slot(running_)) : target_.builtin();
+  }
+  // The stored minimum security version (blob_slots.hpp).
+  std::uint32_t security_floor() const { return slots_.security_floor(); }
+  // How an image would fare at a commit now: none, or the NACK reason.
+  link::NackReason verify(std::span<const std::byte> image) const { return inspect(image).reason; }
   std::uint32_t switches() const { return switches_; }
   bool receiving() const { return receiving_; }
 
@@ -85,10 +130,14 @@ class DeployReceiver {
   // invalid), else the oldest generation.
   int staging_slot() const {
     const int keep = rollback_target();
+    // While the built-in blob runs, no protected slot need hold the stored
+    // minimum: keep the one that does (a running slot always holds it).
+    int floor_holder = -1;
+    if (running_ < 0) slots_.security_floor(&floor_holder);
     int best = -1, best_rank = 3;
     std::uint32_t best_generation = 0;
     for (int i = 0; i < slots_.slot_count(); ++i) {
-      if (i == running_ || i == keep) continue;
+      if (i == running_ || i == keep || i == floor_holder) continue;
       SlotHeader h;
       const bool intact = slots_.header(i, h);
       const bool bootable = intact && !slots_.slot(i).empty() && valid(slots_.slot(i));
@@ -103,7 +152,18 @@ class DeployReceiver {
   }
 
  private:
-  bool valid(std::span<const std::byte> b) const { return target_.check(b) == link::NackReason::none; }
+  struct Inspection {
+    link::NackReason reason = link::NackReason::none;
+    std::uint32_t security_version = 0;
+  };
+  // The whole verification of an image: signature and trust, then the target's check of its blob.
+  Inspection inspect(std::span<const std::byte> image) const {
+    const signature::TrustPolicy policy{trust_.key, trust_.development, slots_.security_floor()};
+    const signature::ImageCheck c = signature::check_image(image, policy);
+    if (c.verdict != signature::Verdict::ok) return {nack_for(c.verdict), c.security_version};
+    return {target_.check(c.blob), c.security_version};
+  }
+  bool valid(std::span<const std::byte> b) const { return !b.empty() && verify(b) == link::NackReason::none; }
 
   void begin(const link::RawFrame& f, DeployReply& r) {
     link::BlobBeginMsg m;
@@ -148,18 +208,22 @@ class DeployReceiver {
     if (m.total_length != total_ || next_ < total_) return refuse(r, link::NackReason::truncated);
     const std::span<const std::byte> blob = slots_.data(slot_).first(total_);
     if (m.blob_crc != crc_ || crc32(blob) != crc_) return refuse(r, link::NackReason::bad_blob_crc);
-    if (const link::NackReason why = verify(blob); why != link::NackReason::none) return refuse(r, why);
+    // The staged image, received whole and intact, before anything commits it.
+    const Inspection checked = inspect(blob);
+    if (checked.reason != link::NackReason::none) return refuse(r, checked.reason);
     // The commit: one header write. Before it the staging slot is blank; after it, the newest.
-    slots_.write_header(slot_, SlotHeader{slots_.newest_generation(slot_) + 1, total_, crc_, SlotState::committed});
+    const std::uint32_t floor = slots_.security_floor();
+    slots_.write_header(slot_, SlotHeader{slots_.newest_generation(slot_) + 1, total_, crc_, SlotState::committed,
+                                          checked.security_version,
+                                          checked.security_version > floor ? checked.security_version : floor});
     switch_to(slot_, r);
   }
 
-  // The staged blob, received whole and intact, before anything commits it.
-  link::NackReason verify(std::span<const std::byte> blob) const { return target_.check(blob); }
-
   void rollback(DeployReply& r) {
     if (running_ < 0) return refuse(r, link::NackReason::no_previous);
-    const int to = rollback_target();
+    const int to = rollback_target();  // a slot that counts: at or above the stored minimum
+    // The built-in blob is security version 0: below a minimum raised by a signed deploy.
+    if (to < 0 && slots_.security_floor() > 0) return refuse(r, link::NackReason::old_version);
     SlotHeader h;
     slots_.header(running_, h);
     h.state = SlotState::revoked;
@@ -179,6 +243,7 @@ class DeployReceiver {
 
   Slots& slots_;
   Target& target_;
+  DeployTrust trust_{};
   int running_;
   bool receiving_ = false;
   int slot_ = 0;

@@ -5,14 +5,18 @@
 // FPU-less Cortex-M3. At boot it runs the newest fully valid deploy slot
 // (targets/mps2/blob_slots.hpp, the linker script's SLOTS region), else the
 // built-in blob; deploys over the link switch it between two periods
-// (targets/mps2/deploy_receiver.hpp). Runs until QEMU is stopped; a built-in
-// blob that fails to load exits with status 2.
+// (targets/mps2/deploy_receiver.hpp), each verified with the public key
+// built in (deploy_key.h, cmake/deploy_key.cmake): a release firmware takes
+// only blobs signed by it, a development firmware unsigned ones too, and its
+// HELLO says which. Runs until QEMU is stopped; a built-in blob that fails
+// to load exits with status 2.
 #include <cstddef>
 #include <cstdint>
 #include <span>
 
 #include "blob_trained_fixed.h"
 #include "blob_trained_float.h"
+#include "deploy_key.h"
 #include "core/plants/cartpole/runtime.hpp"
 #include "core/control/strategy.hpp"
 #include "targets/mps2/blob_slots.hpp"
@@ -38,6 +42,8 @@ const unsigned int& kBlobLen = blob_trained_fixed_len;
 
 constexpr std::uint32_t kFirmwareVersion = 1;
 constexpr std::uint32_t kBaud = 115200;
+constexpr std::uint32_t kDeployFlags = (kDevelopmentFirmware ? imbrt::link::HelloMsg::kDevelopmentFirmware : 0u) |
+                                       (kDeployHasKey ? imbrt::link::HelloMsg::kVerifiesSignatures : 0u);
 
 // Read in place from the built-in blob or the running deploy slot.
 imbrt::CartpoleNetworksInPlace<Scalar> nets;
@@ -57,10 +63,8 @@ int main() {
       std::span<std::byte>(__imbrt_blob_slots_start, reinterpret_cast<std::size_t>(__imbrt_blob_slots_size)));
   using Target = imbrt::deploy::CartpoleBlobTarget<Scalar>;
   Target target(nets, bytes);
-  const int boot_slot = imbrt::deploy::select_boot_slot(
-      slots, [&](std::span<const std::byte> b) { return target.check(b) == imbrt::link::NackReason::none; });
-  if (boot_slot >= 0) target.activate(slots.slot(boot_slot));
-  imbrt::deploy::DeployReceiver<Target> deploy(slots, target, boot_slot);
+  const imbrt::deploy::DeployTrust trust{kDeployHasKey ? &kDeployPublicKey : nullptr, kDevelopmentFirmware};
+  imbrt::deploy::DeployReceiver<Target> deploy(slots, target, trust);  // boots the newest slot that counts
   const imbrt::cartpole::ControlConfig cfg = imbrt::apply_strategy(
       imbrt::configure_from_blob(imbrt::cartpole::ControlConfig{}, nets.metadata), imbrt::Strategy::ve_bridging);
   using ControlStep = imbrt::CartpoleControlStep<Scalar, imbrt::DenseViewT>;
@@ -73,7 +77,7 @@ int main() {
       device(
       uart, step,
       imbrt::link::device_hello<decltype(Nets::actor), decltype(Nets::ve), decltype(Nets::fallback)>(
-          kNumberType, nets.metadata, kFirmwareVersion),
+          kNumberType, nets.metadata, kFirmwareVersion, kDeployFlags),
       deploy);
   device.announce();
   for (;;) {

@@ -217,7 +217,8 @@ class LinkDevice {
 
 // HELLO for a cart-pole firmware running networks of scalar S loaded from a blob.
 template <class Actor, class Ve, class Fallback>
-HelloMsg device_hello(std::uint8_t number_type, const BlobMetadata& meta, std::uint32_t firmware_version) {
+HelloMsg device_hello(std::uint8_t number_type, const BlobMetadata& meta, std::uint32_t firmware_version,
+                      std::uint32_t deploy_flags = HelloMsg::kDevelopmentFirmware) {
   HelloMsg h;
   h.role = Role::device;
   h.number_type = number_type;
@@ -227,6 +228,7 @@ HelloMsg device_hello(std::uint8_t number_type, const BlobMetadata& meta, std::u
                 shape_of<Fallback>(static_cast<std::uint8_t>(imbrt::Role::fallback))};
   std::memcpy(h.plant_id.data(), meta.plant_id.data(), h.plant_id.size());
   h.firmware_version = firmware_version;
+  h.deploy_flags = deploy_flags;
   return h;
 }
 

@@ -46,6 +46,7 @@ imbrt_fuzz_target(fuzz_runtime_overrides fuzz_runtime_overrides.cpp ${SRC}/tools
                   $<TARGET_OBJECTS:fuzz_toml>)
 imbrt_fuzz_target(fuzz_train_config fuzz_train_config.cpp ${SRC}/tools/train/train_config.cpp $<TARGET_OBJECTS:fuzz_toml>)
 imbrt_fuzz_target(fuzz_deploy_receiver fuzz_deploy_receiver.cpp)
+target_link_libraries(fuzz_deploy_receiver PRIVATE imbrt_sodium)
 find_package(nlohmann_json REQUIRED)
 # run_folder.cpp also checks a finished run's blobs (finished_run_problem): the blob codec links in.
 imbrt_fuzz_target(fuzz_run_folder fuzz_run_folder.cpp ${SRC}/tools/experiments/run_folder.cpp

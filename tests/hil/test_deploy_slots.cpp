@@ -78,7 +78,9 @@ TEST_F(DeploySlots, TheGenerationNeverWraps) {
   imbrt::le::put_u32(r, 8, static_cast<std::uint32_t>(good.size()));
   imbrt::le::put_u32(r, 12, imbrt::crc32(std::span<const std::byte>(good)));
   imbrt::le::put_u32(r, 16, 1);
-  imbrt::le::put_u32(r, 20, imbrt::crc32(std::span<const std::byte>(r.first(20))));
+  imbrt::le::put_u32(r, 20, 0);  // security version and floor: an unsigned blob
+  imbrt::le::put_u32(r, 24, 0);
+  imbrt::le::put_u32(r, 28, imbrt::crc32(std::span<const std::byte>(r.first(28))));
   boot();
   ASSERT_EQ(boot_slot, 0);
   const Bytes next = with_actor_bias_moved(builtin, -0.05f);
