@@ -1,11 +1,19 @@
 #!/usr/bin/env bash
 # Cross-builds the host-in-the-loop firmware (fw_link_loop) for one MCU.
-#   scripts/hil_firmware.sh m4|m3 BUILD_DIR HOST_IMB
+#   scripts/hil_firmware.sh m4|m3 BUILD_DIR HOST_IMB [PUBLIC_KEY [release|development]]
+# PUBLIC_KEY: a public key file of `imb key new`, built into the firmware to
+# verify signed deploys (cmake/deploy_key.cmake); with it the firmware is a
+# release build (refuses unsigned blobs) unless `development` is given.
+# Without it: a development firmware with no key (docs/security.md).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-cpu=$1 build=$2 imb=$3
+cpu=$1 build=$2 imb=$3 key=${4:-} kind=${5:-release}
 case "$cpu" in m4 | m3) ;; *) echo "hil_firmware: cpu must be m4 or m3, not '$cpu'" >&2; exit 2 ;; esac
+case "$kind" in release) development=OFF ;; development) development=ON ;;
+  *) echo "hil_firmware: the firmware kind must be release or development, not '$kind'" >&2; exit 2 ;; esac
+if [ -n "$key" ] && [ ! -f "$key" ]; then echo "hil_firmware: $key: no such public key file" >&2; exit 1; fi
 cmake -S "$root" -B "$build" -G Ninja \
   -DCMAKE_TOOLCHAIN_FILE="$root/toolchains/arm-none-eabi-cortex-$cpu.cmake" \
-  -DEigen3_DIR=/usr/share/eigen3/cmake -DIMBRT_HOST_IMB="$imb" >/dev/null
+  -DEigen3_DIR=/usr/share/eigen3/cmake -DIMBRT_HOST_IMB="$imb" \
+  -DIMBRT_DEPLOY_PUBLIC_KEY="$key" -DIMBRT_DEPLOY_DEVELOPMENT="$development" >/dev/null
 cmake --build "$build" --target fw_link_loop

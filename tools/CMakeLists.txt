@@ -3,6 +3,7 @@
 # Helpers shared by the areas (no subcommands of their own).
 add_subdirectory(common)
 add_subdirectory(blob)
+add_subdirectory(sign)
 add_subdirectory(train)
 add_subdirectory(experiments)
 add_subdirectory(campaign)
@@ -11,4 +12,4 @@ add_subdirectory(deploy)
 
 add_executable(imb imb/main.cpp)
 target_compile_options(imb PRIVATE ${IMBRT_WARNINGS})
-target_link_libraries(imb PRIVATE CLI11::CLI11 imb_blob imb_train imb_experiments imb_campaign imb_hil imb_deploy)
+target_link_libraries(imb PRIVATE CLI11::CLI11 imb_blob imb_train imb_experiments imb_campaign imb_hil imb_deploy imb_sign)

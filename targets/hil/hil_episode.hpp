@@ -52,6 +52,9 @@ struct HilOptions {
   // the session's sender and receiver (targets/hil/deploy_host.hpp). A
   // non-empty return ends the episode with that error.
   std::function<std::string(int k, imbrt::link::LinkSender&, imbrt::link::LinkReceiver&)> between_periods{};
+  // Called with the device's HELLO once the session is open (e.g. to say
+  // whether it is a development firmware), before period 0.
+  std::function<void(const imbrt::link::HelloMsg&)> on_device_hello{};
 };
 
 using fault::WireFrame;  // one encoded frame, both delimiters included
@@ -173,6 +176,7 @@ class HilHost {
             return e == imbrt::link::LinkEvent::frame && rx_.frame().header.type == imbrt::link::MsgType::hello;
           })) {
         imbrt::link::decode_message(rx_.frame(), r.device_hello);
+        if (o_.on_device_hello) o_.on_device_hello(r.device_hello);
         r.error.clear();
         return true;
       }

@@ -41,9 +41,10 @@ bool write_all(int fd, std::string_view content) {
 // Writes `content` to `temp`; errors name `target`, the file the user asked
 // for. Whatever is at `temp` carries our pid, so it is ours to replace; the
 // new file is created exclusively and never through a link planted there.
-void write_whole(const fs::path& temp, std::string_view content, const fs::path& target) {
+void write_whole(const fs::path& temp, std::string_view content, const fs::path& target, FileAccess access) {
   ::unlink(temp.c_str());
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+  const mode_t mode = access == FileAccess::owner_only ? 0600 : 0666;
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, mode);
   if (fd < 0) cannot_write(target, std::strerror(errno));
   const bool wrote = write_all(fd, content) && ::fsync(fd) == 0;
   const int write_errno = errno;
@@ -143,9 +144,9 @@ fs::path StagedFiles::stage(const fs::path& file, bool adopted) {
   return temporary_name(target);
 }
 
-void StagedFiles::write(const fs::path& file, std::string_view content) {
+void StagedFiles::write(const fs::path& file, std::string_view content, FileAccess access) {
   const fs::path temp = stage(file, false);
-  write_whole(temp, content, staged_.back().target);
+  write_whole(temp, content, staged_.back().target, access);
 }
 
 void StagedFiles::adopt(const fs::path& file) {
@@ -176,9 +177,9 @@ void StagedFiles::commit() {
   for (const fs::path& f : folders) fsync_path(f, O_RDONLY | O_DIRECTORY, f);  // the renames survive a crash
 }
 
-void write_file_atomically(const fs::path& file, std::string_view content) {
+void write_file_atomically(const fs::path& file, std::string_view content, FileAccess access) {
   StagedFiles staged;
-  staged.write(file, content);
+  staged.write(file, content, access);
   staged.commit();
 }
 

@@ -22,8 +22,14 @@
 
 namespace imb {
 
+// Who may read an output: everyone the umask lets (results), or its owner
+// only (a private key: created 0600, so never world-readable, not even
+// for an instant, whatever the umask).
+enum class FileAccess { shared, owner_only };
+
 // Writes `content` to `file` atomically (a StagedFiles of one file).
-void write_file_atomically(const std::filesystem::path& file, std::string_view content);
+void write_file_atomically(const std::filesystem::path& file, std::string_view content,
+                           FileAccess access = FileAccess::shared);
 
 // Files that appear all together or not at all. A StagedFiles destroyed
 // before commit() removes its temporaries (and the folder, if it created it),
@@ -38,7 +44,7 @@ class StagedFiles {
   ~StagedFiles();
 
   // Writes `content` to the temporary of `file`.
-  void write(const std::filesystem::path& file, std::string_view content);
+  void write(const std::filesystem::path& file, std::string_view content, FileAccess access = FileAccess::shared);
   // Takes over the temporary another program writes (see temporary_name);
   // register it before running the program, so a failure removes it too.
   void adopt(const std::filesystem::path& file);

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "core/blob/format.hpp"
+#include "core/signature/manifest.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/common/input_registry.hpp"
 
@@ -43,6 +44,10 @@ struct InputKind {
 namespace input_kind {
 // The largest blob the format allows (core/blob/format.hpp): nothing larger can be valid.
 inline constexpr InputKind kBlob{"blob", imbrt::blob::kMaxBlobBytes};
+// A blob, or a blob and its signed manifest (core/signature/manifest.hpp).
+inline constexpr InputKind kImage{"blob or signed blob", imbrt::blob::kMaxBlobBytes + imbrt::signature::kManifestBytes};
+// A key file of `imb key new`: two short lines.
+inline constexpr InputKind kKeyFile{"key file", 4096};
 // Train configs, runtime overrides, fault scenarios: a few kB in practice.
 inline constexpr InputKind kToml{"TOML file", std::uint64_t{1} << 20};
 // `infer`/`quantize` inputs and a run's episodes.csv (~100 bytes per episode).

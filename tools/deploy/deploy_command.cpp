@@ -24,6 +24,7 @@
 #include "tools/common/number_option.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/imb/commands.hpp"
+#include "tools/sign/host_image.hpp"
 
 namespace imb {
 namespace {
@@ -35,6 +36,7 @@ struct DeployCliOptions {
   std::string blob;
   std::string firmware;  // default: next to the imb binary's build (scripts/hil_firmware.sh)
   std::string flash;     // empty: slots in QEMU's memory only
+  std::string key;       // public key a signed BLOB is checked with (default: the default key folder's)
   bool rollback = false;
   int steps = 300;
   int at = -1;  // the period before which the blob goes over; default steps / 3
@@ -60,6 +62,17 @@ void print_outcome(const char* what, int period, const hil::DeployOutcome& d, do
   std::fflush(stdout);  // before any error line on stderr
 }
 
+// What the firmware accepts, from its HELLO (docs/security.md).
+void print_firmware_kind(const imbrt::link::HelloMsg& hello) {
+  using imbrt::link::HelloMsg;
+  const bool development = (hello.deploy_flags & HelloMsg::kDevelopmentFirmware) != 0;
+  const bool verifies = (hello.deploy_flags & HelloMsg::kVerifiesSignatures) != 0;
+  std::printf("firmware: %s, %s\n",
+              development ? "DEVELOPMENT build (accepts unsigned blobs: not for a product)" : "release build",
+              verifies ? "verifies signed blobs with its built-in key" : "no key built in (refuses signed blobs)");
+  std::fflush(stdout);
+}
+
 void print_running(const char* when, const hil::DeployOutcome& q) {
   if (q.ok)
     std::printf("running %s: the blob with CRC trailer %08x\n", when, q.running_blob);
@@ -74,15 +87,17 @@ int run_deploy(const DeployCliOptions& o) {
   if (o.at >= o.steps)
     throw cli::UsageError("--at " + std::to_string(o.at) + " is not before --steps " + std::to_string(o.steps) +
                           ": the episode ends before period " + std::to_string(o.at) + ", nothing would be sent");
-  std::vector<std::byte> blob;
+  std::vector<std::byte> blob;  // the image sent: the blob, then its manifest if signed
   if (!o.blob.empty()) {
-    const std::vector<std::uint8_t> raw = cli::naming_file(o.blob, [&] { return read_file(o.blob); });
+    // The device's signature check, made here first (core/signature/verify_image.hpp).
+    const sign::DeployImage image = cli::naming_file(o.blob, [&] { return sign::load_deploy_image(o.blob, o.key); });
     HostBlob check;
-    if (const imbrt::Status s = decode_blob(raw, check); s != imbrt::Status::ok)
+    if (const imbrt::Status s = decode_blob(image.blob, check); s != imbrt::Status::ok)
       throw std::runtime_error(o.blob + ": not a valid blob (" + imbrt::to_string(s) + ")");
     require_plant(check, o.blob);
-    blob.resize(raw.size());
-    std::memcpy(blob.data(), raw.data(), raw.size());
+    std::printf("blob %s: %s\n", o.blob.c_str(), sign::describe(image).c_str());
+    blob.resize(image.bytes.size());
+    std::memcpy(blob.data(), image.bytes.data(), image.bytes.size());
   }
   hil::QemuOptions q;
   q.machine = o.target;
@@ -99,6 +114,7 @@ int run_deploy(const DeployCliOptions& o) {
   bool failed = false;
   hil::HilOptions h;
   h.steps = o.steps;
+  h.on_device_hello = [](const imbrt::link::HelloMsg& hello) { print_firmware_kind(hello); };
   h.between_periods = [&](int k, imbrt::link::LinkSender& tx, imbrt::link::LinkReceiver& rx) -> std::string {
     hil::DeployOptions d;
     int last_tenth = -1;
@@ -155,6 +171,8 @@ void register_deploy_commands(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"mps2-an386", "mps2-an385"}));
   cmd->add_flag("--rollback", o->rollback, "Return to the previous blob (after BLOB, later in the same episode)");
   cmd->add_option("--firmware", o->firmware, "Firmware image fw_link_loop.elf (default: BUILD/hil-firmware/m4|m3/bin/)");
+  cmd->add_option("--key", o->key, "Public key a signed BLOB is checked with before sending (default: deploy.pub "
+                                   "in $IMB_KEY_DIR or ~/.config/imbrt)");
   cmd->add_option("--flash", o->flash,
                   "Flash image holding the deploy slots across runs (created blank if missing; 16 MiB)");
   cli::add_number_option(*cmd, "--steps", o->steps, "Control periods of the episode", 2, 100000)->capture_default_str();

@@ -3,4 +3,4 @@
 add_library(imb_hil STATIC hil_command.cpp hil_firmware.cpp hil_runner.cpp hil_report.cpp)
 target_compile_options(imb_hil PRIVATE ${IMBRT_WARNINGS})
 target_compile_definitions(imb_hil PRIVATE IMBRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(imb_hil PUBLIC imbrt_hil imb_campaign imb_blob imb_common CLI11::CLI11)
+target_link_libraries(imb_hil PUBLIC imbrt_hil imb_campaign imb_blob imb_sign imb_common CLI11::CLI11)

@@ -19,6 +19,7 @@
 #include "targets/hil/deploy_host.hpp"
 #include "targets/hil/hil_episode.hpp"
 #include "targets/hil/qemu_link.hpp"
+#include "tools/sign/host_image.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/plant_check.hpp"
 #include "tools/common/cli_error.hpp"
@@ -72,8 +73,9 @@ std::unique_ptr<InProcess> load_in_process(const std::filesystem::path& blob) {
 }
 
 // Built per blob: a float blob (the M3 build quantises it). Deployed: the board's own number type.
+// A signed blob (deployed with imb deploy) is checked as imb deploy checks it, with the default key.
 void require_blob_for(const HilRunOptions& opt, const Board& board) {
-  const std::vector<std::uint8_t> bytes = read_file(opt.blob_path);
+  const std::vector<std::uint8_t> bytes = sign::load_deploy_image(opt.blob_path, "").blob;
   imbrt::BlobView view;
   const imbrt::Status st = imbrt::parse_blob(std::as_bytes(std::span(bytes)), view);
   if (st != imbrt::Status::ok) throw std::runtime_error(opt.blob_path + ": invalid blob: " + imbrt::to_string(st));
@@ -89,8 +91,8 @@ void require_blob_for(const HilRunOptions& opt, const Board& board) {
 // The running blob, asked of the device at the first episode (deploy_host.hpp).
 std::string check_running_blob(hil::QemuLink& link, imbrt::link::LinkSender& tx, imbrt::link::LinkReceiver& rx,
                                const std::filesystem::path& blob) {
-  const std::vector<std::uint8_t> bytes = read_file(blob.string());
-  const std::uint32_t want = blob_crc_trailer(bytes);  // the identity the device reports (BLOB_COMMIT)
+  const std::vector<std::uint8_t> bytes = sign::load_deploy_image(blob.string(), "").blob;
+  const std::uint32_t want = blob_crc_trailer(bytes);  // the identity the device reports (BLOB_COMMIT): the blob's, signed or not
   hil::DeploySender<hil::QemuLink> sender(link, tx, rx);
   const hil::DeployOutcome q = sender.query_running();
   if (!q.ok) return "cannot ask the device which blob it runs: " + (q.error.empty() ? std::string("no answer") : q.error);
