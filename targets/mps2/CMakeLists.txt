@@ -89,11 +89,13 @@ if(IMBRT_HOST_IMB)
   imbrt_firmware(fw_link_loop NO_TEST fw_link_loop.cpp ${gen}/blob_trained_float.c ${gen}/blob_trained_fixed.c)
   target_include_directories(fw_link_loop PRIVATE ${gen})
   target_link_libraries(fw_link_loop PRIVATE imbrt_sodium)
-  # Issue 23's goal: the deploy firmware's code without weights, verification included.
-  set(link_loop_flash_goal 24576)
-  add_test(NAME fw_link_loop_flash
-           COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/flash_budget.py $<TARGET_FILE:fw_link_loop> --report-only
-                   --max ${link_loop_flash_goal})
+  # The deploy firmware's code without weights, Ed25519 verification included:
+  # measured 43,059 B on the M4 (libsodium's part 21,928 B) plus a margin, so
+  # growth fails; issue 23's goal, 24 KiB, is not met (docs/security.md).
+  set(link_loop_flash_budget 44544)
+  add_test(NAME fw_link_loop_flash_budget
+           COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/flash_budget.py $<TARGET_FILE:fw_link_loop>
+                   --max ${link_loop_flash_budget})
 
   # One image per number type, for scripts/cost_report.sh (sizes, stack, step
   # instructions in every mode); also a ctest: every mode must be reached.
