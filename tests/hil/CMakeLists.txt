@@ -9,7 +9,7 @@ gtest_discover_tests(test_hil)
 
 add_executable(test_deploy test_deploy.cpp test_deploy_slots.cpp)
 target_compile_options(test_deploy PRIVATE ${IMBRT_WARNINGS})
-target_link_libraries(test_deploy PRIVATE imbrt_hil imb_blob GTest::gtest_main)
+target_link_libraries(test_deploy PRIVATE imbrt_hil imb_blob imb_sign GTest::gtest_main)
 target_compile_definitions(test_deploy PRIVATE IMBRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(test_deploy)
 
@@ -17,7 +17,7 @@ gtest_discover_tests(test_deploy)
 # rollback, on the float blob and its fixed16 twin (quantised by the host imb).
 add_executable(test_slot_power_cut test_slot_power_cut.cpp)
 target_compile_options(test_slot_power_cut PRIVATE ${IMBRT_WARNINGS})
-target_link_libraries(test_slot_power_cut PRIVATE imbrt_hil imb_blob GTest::gtest_main)
+target_link_libraries(test_slot_power_cut PRIVATE imbrt_hil imb_blob imb_sign GTest::gtest_main)
 set(power_cut_fixed_blob ${CMAKE_CURRENT_BINARY_DIR}/trained_fixed.imb)
 add_custom_command(OUTPUT ${power_cut_fixed_blob}
   COMMAND imb blob quantize ${PROJECT_SOURCE_DIR}/tests/data/trained_cartpole.imb ${power_cut_fixed_blob}
@@ -42,7 +42,7 @@ if(ARM_GXX AND QEMU_ARM AND TARGET imb)
   target_link_libraries(test_hil_qemu PRIVATE imbrt_hil GTest::gtest_main)
   add_executable(test_deploy_qemu test_deploy_qemu.cpp)
   target_compile_options(test_deploy_qemu PRIVATE ${IMBRT_WARNINGS})
-  target_link_libraries(test_deploy_qemu PRIVATE imbrt_hil imb_blob GTest::gtest_main)
+  target_link_libraries(test_deploy_qemu PRIVATE imbrt_hil imb_blob imb_sign GTest::gtest_main)
   foreach(board mps2-an386:m4 mps2-an385:m3)
     string(REPLACE ":" ";" parts ${board})
     list(GET parts 0 machine)

@@ -10,8 +10,11 @@
 #include <string>
 #include <vector>
 
+#include <sodium.h>
+
 #include "core/base/byte_io.hpp"
 #include "tools/blob/blob_codec.hpp"
+#include "tools/sign/host_image.hpp"
 
 namespace deploy_test {
 
@@ -73,6 +76,26 @@ inline Bytes with_actor_layer_dropped(const Bytes& blob) {
   auto& layers = network(h, imb::Role::actor).layers;
   layers.erase(layers.begin() + 1);
   return encode(h);
+}
+
+// A key pair made for one test process (libsodium's random source): never stored.
+struct TestKey {
+  imb::sign::SecretKey secret;
+  imbrt::signature::PublicKey pub{};
+  TestKey() {
+    EXPECT_EQ(sodium_init() < 0, false);
+    crypto_sign_keypair(pub.data(), secret.bytes.data());
+  }
+};
+
+// `blob` signed with `key` at `security_version` (imb blob sign's code).
+inline Bytes signed_image(const Bytes& blob, const TestKey& key, std::uint32_t security_version) {
+  const std::vector<std::uint8_t> v = imb::sign::sign_blob(
+      std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(blob.data()), blob.size()), key.secret,
+      security_version);
+  Bytes b(v.size());
+  std::memcpy(b.data(), v.data(), v.size());
+  return b;
 }
 
 }  // namespace deploy_test

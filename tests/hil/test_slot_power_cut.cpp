@@ -4,12 +4,16 @@
 // reboots by running the boot selection on what the flash holds. After each
 // cut: the device boots a fully valid blob, the old one or the new one byte
 // for byte (never none when one existed, never a mix), and ROLLBACK still
-// reaches the blob before it. Over the device code itself (blob_slots.hpp,
+// reaches the blob before it. Every blob is signed (core/signature/), on a
+// release firmware: the booted slot must pass the signature check, and a
+// deploy that raises the security version leaves the stored minimum (held in
+// the slot headers) either before or after, never lower. Over the device code itself (blob_slots.hpp,
 // deploy_receiver.hpp, cartpole_blob_target.hpp) on a simulated flash that
 // counts the operations; frames go straight to the receiver.
 #include <gtest/gtest.h>
 
 #include <array>
+#include <map>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -72,11 +76,18 @@ struct Device {
   std::optional<imbrt::deploy::DeployReceiver<Target, Slots>> receiver;
   std::uint16_t sequence = 0;
 
-  Device(Bytes& region, const Bytes& builtin, Power& power) : target(*nets, builtin), slots(region, CountingFlash{&power}) {
+  Device(Bytes& region, const Bytes& builtin, Power& power, const imbrt::signature::PublicKey& key)
+      : target(*nets, builtin), slots(region, CountingFlash{&power}) {
     EXPECT_EQ(imbrt::load_cartpole_networks<S>(builtin, *nets), imbrt::Status::ok);
-    const int boot = imbrt::deploy::select_boot_slot(slots, [&](auto b) { return target.check(b) == NackReason::none; });
-    if (boot >= 0) target.activate(slots.slot(boot));
-    receiver.emplace(slots, target, boot);
+    receiver.emplace(slots, target, imbrt::deploy::DeployTrust{&key, false});  // a release firmware's boot
+  }
+
+  // The running slot's image passes the signature check with the firmware's key (built-in blob: true).
+  bool running_correctly_signed(const imbrt::signature::PublicKey& key) const {
+    if (receiver->running_slot() < 0) return true;
+    const imbrt::signature::ImageCheck c = imbrt::signature::check_image(
+        slots.slot(receiver->running_slot()), imbrt::signature::TrustPolicy{&key, false, 0});
+    return c.verdict == imbrt::signature::Verdict::ok && c.is_signed;
   }
 
   Bytes running() const {
@@ -126,6 +137,10 @@ class PowerCut {
     running_ = with_actor_bias_moved(builtin_, -0.05f);
     next_ = with_actor_bias_moved(builtin_, 0.1f);
     refused_ = with_plant(next_, "acrobot");
+    newer_ = with_actor_bias_moved(builtin_, 0.2f);
+    // All signed at security version 2 (rollbacks among them allowed); `newer_` at 3 raises the minimum.
+    for (const Bytes* b : {&older_, &previous_, &running_, &next_, &refused_}) images_[b] = signed_image(*b, key_, 2);
+    images_[&newer_] = signed_image(newer_, key_, 3);
     for (const Bytes* a : {&builtin_, &older_, &previous_, &running_})
       for (const Bytes* b : {&older_, &previous_, &running_, &next_})
         if (a != b) {
@@ -135,8 +150,8 @@ class PowerCut {
     // `running_`; the next deploy stages over the oldest, `older_`.
     prepared_.assign(3 * 40 * 1024, std::byte{0xFF});
     Power power;
-    Device<S> d(prepared_, builtin_, power);
-    for (const Bytes* b : {&older_, &previous_, &running_}) EXPECT_EQ(d.deploy(*b), NackReason::none);
+    Device<S> d(prepared_, builtin_, power, key_.pub);
+    for (const Bytes* b : {&older_, &previous_, &running_}) EXPECT_EQ(d.deploy(image(*b)), NackReason::none);
     EXPECT_EQ(d.running(), running_);
   }
 
@@ -145,7 +160,7 @@ class PowerCut {
   // from there reaches the blob before it. Returns the operations `act` has.
   template <class Act, class Then>
   long every_cut(Act act, Then then, const Bytes& before, const Bytes& before_previous, const Bytes& after,
-                 const Bytes& after_previous) {
+                 const Bytes& after_previous, bool after_raises_minimum = false) {
     const long total = operations(act);
     EXPECT_GT(total, 0);
     for (long n = 1; n <= total; ++n) {
@@ -154,15 +169,15 @@ class PowerCut {
         Bytes region = prepared_;
         Power power{0, n, tear};
         {
-          Device<S> d(region, builtin_, power);
+          Device<S> d(region, builtin_, power, key_.pub);
           act(d);
         }
         Power restored;
         {
-          Device<S> d(region, builtin_, restored);
+          Device<S> d(region, builtin_, restored, key_.pub);
           then(d);
         }
-        check_boot(region, before, before_previous, after, after_previous);
+        check_boot(region, before, before_previous, after, after_previous, after_raises_minimum);
       }
     }
     return total;
@@ -173,6 +188,9 @@ class PowerCut {
   const Bytes& running() const { return running_; }
   const Bytes& next() const { return next_; }
   const Bytes& refused() const { return refused_; }
+  const Bytes& newer() const { return newer_; }
+  // The signed image of one of the blobs above.
+  const Bytes& image(const Bytes& blob) const { return images_.at(&blob); }
   const Tally& tally() const { return tally_; }
 
  private:
@@ -180,23 +198,31 @@ class PowerCut {
   long operations(Act act) {
     Bytes region = prepared_;
     Power power;
-    Device<S> d(region, builtin_, power);
+    Device<S> d(region, builtin_, power, key_.pub);
     act(d);
     return power.ops;
   }
 
   void check_boot(Bytes& region, const Bytes& before, const Bytes& before_previous, const Bytes& after,
-                  const Bytes& after_previous) {
+                  const Bytes& after_previous, bool after_raises_minimum) {
     ++tally_.cut_points;
     Power power;
-    Device<S> d(region, builtin_, power);
+    Device<S> d(region, builtin_, power, key_.pub);
     const Bytes booted = d.running();
-    const bool valid = d.target.check(booted) == NackReason::none;
+    const bool valid = d.target.check(booted) == NackReason::none && d.running_correctly_signed(key_.pub);
     const bool is_before = booted == before, is_after = booted == after;
     EXPECT_TRUE(valid);
     EXPECT_TRUE(is_before || is_after) << "booted neither the old nor the new blob";
     if (!valid || !(is_before || is_after)) {
       ++tally_.bricked;
+      return;
+    }
+    // The stored minimum is the old one or the new one, as the booted blob says.
+    const bool raised = after_raises_minimum && is_after;
+    EXPECT_EQ(d.receiver->security_floor(), raised ? 3u : 2u);
+    if (raised) {  // the rollback target (version 2) is below the new minimum: refused, nothing changes
+      EXPECT_EQ(d.rollback(), NackReason::old_version);
+      EXPECT_EQ(d.running(), after);
       return;
     }
     EXPECT_EQ(d.rollback(), NackReason::none);
@@ -205,7 +231,9 @@ class PowerCut {
     if (!reached) ++tally_.lost_rollback_targets;
   }
 
-  Bytes builtin_, older_, previous_, running_, next_, refused_, prepared_;
+  TestKey key_;
+  Bytes builtin_, older_, previous_, running_, next_, refused_, newer_, prepared_;
+  std::map<const Bytes*, Bytes> images_;
   Tally tally_;
 };
 
@@ -214,23 +242,28 @@ void every_operation_of_a_deploy_a_refused_deploy_and_a_rollback(const Bytes& bu
   PowerCut<S> t(builtin);
   auto nothing = [](Device<S>&) {};
   // A deploy of `next`: the device runs `running` (rollback: `previous`) or `next` (rollback: `running`).
-  const long deploy_ops = t.every_cut([&](Device<S>& d) { d.deploy(t.next()); }, nothing, t.running(), t.previous(),
-                                      t.next(), t.running());
+  const long deploy_ops = t.every_cut([&](Device<S>& d) { d.deploy(t.image(t.next())); }, nothing, t.running(),
+                                      t.previous(), t.next(), t.running());
   // The same deploy cut, then a refused deploy after the reboot: nothing changes.
-  t.every_cut([&](Device<S>& d) { d.deploy(t.next()); },
-              [&](Device<S>& d) { EXPECT_EQ(d.deploy(t.refused()), NackReason::bad_plant); }, t.running(),
+  t.every_cut([&](Device<S>& d) { d.deploy(t.image(t.next())); },
+              [&](Device<S>& d) { EXPECT_EQ(d.deploy(t.image(t.refused())), NackReason::bad_plant); }, t.running(),
               t.previous(), t.next(), t.running());
   // A refused deploy cut anywhere: still `running`, rollback `previous`.
-  const long refused_ops = t.every_cut([&](Device<S>& d) { d.deploy(t.refused()); }, nothing, t.running(),
+  const long refused_ops = t.every_cut([&](Device<S>& d) { d.deploy(t.image(t.refused())); }, nothing, t.running(),
                                        t.previous(), t.running(), t.previous());
+  // A deploy that raises the security version (2 -> 3), cut anywhere: the
+  // minimum in flash is 2 with `running` booted, 3 with `newer` booted.
+  const long raising_ops = t.every_cut([&](Device<S>& d) { d.deploy(t.image(t.newer())); }, nothing, t.running(),
+                                       t.previous(), t.newer(), t.running(), true);
   // A rollback cut anywhere: `running` (rollback: `previous`) or `previous` (rollback: `older`).
   const long rollback_ops = t.every_cut([&](Device<S>& d) { EXPECT_EQ(d.rollback(), NackReason::none); }, nothing,
                                         t.running(), t.previous(), t.previous(), t.older());
   const Tally& n = t.tally();
-  std::printf("%s: operations per deploy %ld, refused deploy %ld, rollback %ld; %d cut points, %d bricked, %d lost "
-              "rollback targets\n",
-              name, deploy_ops, refused_ops, rollback_ops, n.cut_points, n.bricked, n.lost_rollback_targets);
-  EXPECT_EQ(n.cut_points, 2 * (2 * deploy_ops + refused_ops + rollback_ops));
+  std::printf("%s: operations per deploy %ld, refused deploy %ld, rollback %ld, version-raising deploy %ld; %d cut "
+              "points, %d bricked, %d lost rollback targets\n",
+              name, deploy_ops, refused_ops, rollback_ops, raising_ops, n.cut_points, n.bricked,
+              n.lost_rollback_targets);
+  EXPECT_EQ(n.cut_points, 2 * (2 * deploy_ops + refused_ops + rollback_ops + raising_ops));
   EXPECT_EQ(n.bricked, 0);
   EXPECT_EQ(n.lost_rollback_targets, 0);
 }
@@ -245,6 +278,84 @@ TEST(SlotPowerCut, EveryOperationOfTheFixed16BlobsDeploy) {
   const Bytes blob = read_bytes(IMBRT_FIXED_BLOB);
   ASSERT_FALSE(blob.empty()) << IMBRT_FIXED_BLOB;
   every_operation_of_a_deploy_a_refused_deploy_and_a_rollback<imbrt::Fixed16>(blob, "fixed16");
+}
+
+// Issue 23's forgeries on a release firmware running B (rollback target A,
+// both signed at security version 3): each is refused with its own reason,
+// and the running blob, the rollback target and their slots' bytes stay as
+// they were.
+TEST(SignedDeploy, EachForgeryIsRefusedWithItsOwnReasonAndChangesNothing) {
+  const Bytes builtin = read_bytes(IMBRT_TEST_DATA_DIR "/trained_cartpole.imb");
+  ASSERT_FALSE(builtin.empty());
+  const TestKey key, other_key;
+  const Bytes a = with_actor_bias_moved(builtin, 0.05f), b = with_actor_bias_moved(builtin, -0.05f);
+  const Bytes c = with_actor_bias_moved(builtin, 0.1f);
+  Bytes region(3 * 40 * 1024, std::byte{0xFF});
+  Power power;
+  Device<float> d(region, builtin, power, key.pub);
+  ASSERT_EQ(d.deploy(signed_image(a, key, 3)), NackReason::none);
+  ASSERT_EQ(d.deploy(signed_image(b, key, 3)), NackReason::none);
+  const int running = d.receiver->running_slot(), target = d.receiver->rollback_target();
+  ASSERT_GE(target, 0);
+  const auto slot_bytes = [&](int i) { const auto s = d.slots.slot(i); return Bytes(s.begin(), s.end()); };
+  const Bytes running_slot = slot_bytes(running), target_slot = slot_bytes(target);
+
+  Bytes forged_weights = signed_image(c, key, 3);
+  forged_weights[1000] ^= std::byte{0x01};  // a weight changed after signing
+  Bytes forged_version = signed_image(c, key, 3);
+  forged_version[c.size() + imbrt::signature::field::kSecurityVersion] = std::byte{9};  // claims version 9
+  const Bytes signed_c = signed_image(c, key, 3);
+  const Bytes truncated(signed_c.begin(), signed_c.end() - 10);
+  Bytes other_key_with_our_id = signed_image(c, other_key, 3);
+  const auto id = imbrt::signature::key_id_of(key.pub);
+  for (std::size_t i = 0; i < id.size(); ++i)
+    other_key_with_our_id[c.size() + imbrt::signature::field::kKeyId + i] = static_cast<std::byte>(id[i]);
+  const struct {
+    const char* what;
+    Bytes image;
+    NackReason want;
+  } cases[] = {
+      {"forged weights", forged_weights, NackReason::bad_signature},
+      {"forged version", forged_version, NackReason::bad_signature},
+      {"truncated", truncated, NackReason::truncated},
+      {"resigned with another key", signed_image(c, other_key, 3), NackReason::wrong_key},
+      {"another key, our key id", other_key_with_our_id, NackReason::bad_signature},
+      {"replayed old version", signed_image(c, key, 2), NackReason::old_version},
+      {"wrong plant", signed_image(with_plant(c, "acrobot"), key, 3), NackReason::bad_plant},
+      {"unsigned", c, NackReason::unsigned_refused},
+  };
+  for (const auto& k : cases) {
+    SCOPED_TRACE(k.what);
+    EXPECT_EQ(std::string(imbrt::link::to_string(d.deploy(k.image))), imbrt::link::to_string(k.want));
+    EXPECT_EQ(d.running(), b);
+    EXPECT_EQ(d.receiver->running_slot(), running);
+    EXPECT_EQ(d.receiver->rollback_target(), target);
+    EXPECT_EQ(slot_bytes(running), running_slot);
+    EXPECT_EQ(slot_bytes(target), target_slot);
+  }
+  EXPECT_EQ(d.receiver->security_floor(), 3u);
+  // A fresh boot of the same flash agrees, and ROLLBACK reaches A.
+  Device<float> rebooted(region, builtin, power, key.pub);
+  EXPECT_EQ(rebooted.running(), b);
+  EXPECT_EQ(rebooted.rollback(), NackReason::none);
+  EXPECT_EQ(rebooted.running(), a);
+}
+
+// Unsigned blobs run only on a development firmware, which still checks
+// signed ones; a release firmware refuses them (above).
+TEST(SignedDeploy, ADevelopmentFirmwareTakesUnsignedBlobsAndStillChecksSignedOnes) {
+  const Bytes builtin = read_bytes(IMBRT_TEST_DATA_DIR "/trained_cartpole.imb");
+  const TestKey key, other_key;
+  const Bytes a = with_actor_bias_moved(builtin, 0.05f);
+  Bytes region(3 * 40 * 1024, std::byte{0xFF});
+  Power power;
+  Device<float> d(region, builtin, power, key.pub);
+  d.receiver.emplace(d.slots, d.target, imbrt::deploy::DeployTrust{&key.pub, true});
+  EXPECT_EQ(d.deploy(signed_image(a, other_key, 1)), NackReason::wrong_key);
+  EXPECT_EQ(d.deploy(a), NackReason::none);
+  EXPECT_EQ(d.running(), a);
+  EXPECT_EQ(d.deploy(signed_image(a, key, 1)), NackReason::none);
+  EXPECT_EQ(d.receiver->security_floor(), 1u);
 }
 
 }  // namespace
