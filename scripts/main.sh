@@ -60,8 +60,20 @@ step() { phase "$@"; }
 survival_of() { awk -F, -v s="$2" '$1 == s && $2 == "ve-bridging" { print $5 }' "$1"; }
 at_least() { awk -v s="${2:-0}" -v t="$1" 'BEGIN { exit !(s >= t) }'; }
 
+# The deploy key (docs/security.md): made on first use, kept outside the
+# repository and the results ($IMB_KEY_DIR, else ~/.config/imbrt); the
+# firmware is a release build with its public half, so it runs only blobs
+# signed with it.
+export IMB_KEY_DIR=${IMB_KEY_DIR:-${XDG_CONFIG_HOME:-$HOME/.config}/imbrt}
+if [ ! -f "$IMB_KEY_DIR/deploy.key" ]; then
+  step "a deploy key on first use: $IMB_KEY_DIR/deploy.key (private, 0600) and deploy.pub"
+  "$imb" key new
+fi
+security_version=${IMB_SECURITY_VERSION:-1}
+
 # Cross-built while the next phase runs (an up-to-date build is a no-op).
-background firmware "$out/firmware-build.log" bash scripts/hil_firmware.sh "$cpu" "$fw_build" "$PWD/$imb"
+background firmware "$out/firmware-build.log" bash scripts/hil_firmware.sh "$cpu" "$fw_build" "$PWD/$imb" \
+  "$IMB_KEY_DIR/deploy.pub" release
 
 if [ -n "${IMB_BLOB:-}" ]; then
   step "your blob $IMB_BLOB (IMB_BLOB set: no training)"
@@ -104,13 +116,16 @@ fi
 
 blob_on_target=$out/train/deployed.imb
 if [ "$cpu" = m3 ]; then blob_on_target=$out/deployed_fixed.imb; fi  # the M3 runs Fixed16
-step "deploy $(basename "$blob_on_target") over the link to the $target firmware (flash image $out/flash.img)"
+signed_blob=${blob_on_target%.imb}.signed.imb
+step "sign $(basename "$blob_on_target") (security version $security_version) and deploy it over the link to the" \
+     "$target release firmware (flash image $out/flash.img)"
+"$imb" blob sign "$blob_on_target" "$signed_blob" --security-version "$security_version"
 await firmware
 rm -f "$out/flash.img"  # a blank flash: the run does not depend on an earlier one
-hil_source=(--blob "$blob_on_target" --firmware "$fw_build/bin/fw_link_loop.elf" --flash "$out/flash.img")
+hil_source=(--blob "$signed_blob" --firmware "$fw_build/bin/fw_link_loop.elf" --flash "$out/flash.img")
 deployed=1
 "$imb" deploy --target "$target" --firmware "$fw_build/bin/fw_link_loop.elf" --flash "$out/flash.img" \
-  --steps 150 "$blob_on_target" 2>"$out/deploy.err" || deployed=0
+  --key "$IMB_KEY_DIR/deploy.pub" --steps 150 "$signed_blob" 2>"$out/deploy.err" || deployed=0
 grep -v "terminating on signal" "$out/deploy.err" >&2 || true  # its progress and errors (QEMU's stop notice aside)
 if [ $deployed = 0 ]; then
   if ! grep -q "the device refused: unsupported" "$out/deploy.err"; then
@@ -143,6 +158,7 @@ cat <<DONE
 Done. Results in $out/:
   train/episodes.csv, train/summary.json   learning curve and summary
   train/deployed.imb, deployed_fixed.imb    the tested float blob and its fixed-point twin (actor + VE + LQR fallback)
+  *.signed.imb                              the deployed blob signed with your key ($IMB_KEY_DIR, not in $out)
   campaign/campaign.md, campaign/*.png      in-process fault campaign table and the bridged-blackout plot
   flash.img                                 the target's flash image: the deployed blob in its slot
   hil/hil.md, hil/comparison.md, hil/*.png  host-in-the-loop survival on $target, vs in-process, the traced blackout
