@@ -89,6 +89,28 @@ if(IMBRT_HOST_IMB)
   imbrt_firmware(fw_link_loop NO_TEST fw_link_loop.cpp ${gen}/blob_trained_float.c ${gen}/blob_trained_fixed.c)
   target_include_directories(fw_link_loop PRIVATE ${gen})
   target_link_libraries(fw_link_loop PRIVATE imbrt_sodium)
+  # Instructions of the signature check and of a signed deploy on the device
+  # (QEMU -icount: scripts/bench_deploy.sh), with a throwaway key made here.
+  add_custom_command(OUTPUT ${gen}/bench.key ${gen}/bench.key.pub
+    COMMAND ${CMAKE_COMMAND} -E rm -f ${gen}/bench.key ${gen}/bench.key.pub
+    COMMAND ${IMBRT_HOST_IMB} key new ${gen}/bench.key DEPENDS ${IMBRT_HOST_IMB} VERBATIM)
+  add_custom_command(OUTPUT ${gen}/bench_signed.imb
+    COMMAND ${IMBRT_HOST_IMB} blob sign ${trained} ${gen}/bench_signed.imb --key ${gen}/bench.key --security-version 1
+    DEPENDS ${trained} ${gen}/bench.key ${IMBRT_HOST_IMB} VERBATIM)
+  foreach(pair bench_signed:bench_signed.imb bench_public_key:bench.key.pub)
+    string(REPLACE ":" ";" pair ${pair})
+    list(GET pair 0 name)
+    list(GET pair 1 file)
+    add_custom_command(OUTPUT ${gen}/${name}.cpp
+      COMMAND ${CMAKE_COMMAND} -DIN=${gen}/${file} -DOUT=${gen}/${name}.cpp -DNAME=${name}
+              -P ${PROJECT_SOURCE_DIR}/cmake/bytes_to_c.cmake
+      DEPENDS ${gen}/${file} ${PROJECT_SOURCE_DIR}/cmake/bytes_to_c.cmake VERBATIM)
+  endforeach()
+  imbrt_firmware(fw_bench_verify NO_TEST fw_bench_verify.cpp ${gen}/blob_trained_float.c ${gen}/bench_signed.cpp
+                 ${gen}/bench_public_key.cpp)
+  target_include_directories(fw_bench_verify PRIVATE ${gen})
+  target_link_libraries(fw_bench_verify PRIVATE imbrt_sodium)
+
   # The deploy firmware's code without weights, Ed25519 verification included:
   # measured 43,059 B on the M4 (libsodium's part 21,928 B) plus a margin, so
   # growth fails; issue 23's goal, 24 KiB, is not met (docs/security.md).
