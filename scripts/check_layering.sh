@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The include arrows point one way (docs/architecture.md):
 #   tools/ -> sim/, core/ ;  targets/ -> hal/, core/, sim/ (fault_host also tools/common) ;  hal/ -> core/ ;  sim/ -> core/
-#   inside core/: plants/ -> control/, blob/, nn/, base/ ; control/, blob/, nn/ -> base/ ; base/ -> nothing
+#   inside core/: plants/ -> control/, blob/, nn/, base/ ; control/, blob/, nn/ -> base/ ; signature/ -> blob/, base/ (and libsodium) ; base/ -> nothing
 #   inside tools/: common <- blob <- train <- experiments; campaign on top, hil over campaign
 # and core/ uses none of the constructs that allocate, throw or need an OS.
 # Prints each violation and exits 1. Optional argument: the tree to check
@@ -24,7 +24,7 @@ forbid hal '(targets|tools|sim|tests)/' "hal/ includes a layer above it"
 forbid sim '(hal|targets|tools|tests)/' "sim/ includes a layer above it"
 forbid targets/mps2 '(tools|tests)/' "the firmware includes host code"
 forbid targets '(tools/(blob|train|experiments|campaign|hil|imb)|tests)/' "targets/ include host tools (tools/common's host helpers are allowed on the host target)"
-for generic in core/base core/nn core/blob core/control; do
+for generic in core/base core/nn core/blob core/control core/signature; do
   forbid "$generic" 'core/plants/' "$generic is generic: it may not name a plant"
 done
 forbid core/base 'core/(nn|blob|control|plants)/' "core/base/ depends on nothing else in core/"

@@ -3,8 +3,10 @@
 // instructions): SHA-512 of the trained float blob, the Ed25519 check of its
 // manifest, the whole check_image (core/signature/verify_image.hpp), and a
 // whole signed deploy through the deploy receiver on RAM slots (BLOB_BEGIN,
-// the chunks, BLOB_COMMIT: the device's work, the UART's bytes aside). The
-// signed image and its key are made at build time with a throwaway key.
+// the chunks, BLOB_COMMIT: the device's work, the UART's bytes aside; the
+// target's own check is the blob's validation, which every plant's target
+// starts with). The signed image and its key are made at build time with a
+// throwaway key.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -13,8 +15,8 @@
 #include "blob_trained_float.h"
 #include "core/link/messages.hpp"
 #include "core/signature/verify_image.hpp"
+#include "core/blob/blob_reader.hpp"
 #include "targets/mps2/blob_slots.hpp"
-#include "targets/mps2/cartpole_blob_target.hpp"
 #include "targets/mps2/deploy_receiver.hpp"
 #include "targets/mps2/semihosting.hpp"
 
@@ -70,7 +72,17 @@ imbrt::link::NackReason send(R& receiver, const M& m, std::uint16_t& sequence) {
   return receiver.on_frame(f).reason;
 }
 
-imbrt::CartpoleNetworksInPlace<float> nets;
+// DeployReceiver's Target: a blob that validates; activation does nothing.
+struct ValidatingTarget {
+  std::span<const std::byte> built_in;
+  imbrt::link::NackReason check(std::span<const std::byte> blob) const {
+    imbrt::BlobSummary summary;
+    return imbrt::validate_blob(blob, summary) == imbrt::Status::ok ? imbrt::link::NackReason::none
+                                                                     : imbrt::link::NackReason::bad_shape;
+  }
+  void activate(std::span<const std::byte>) {}
+  std::span<const std::byte> builtin() const { return built_in; }
+};
 
 }  // namespace
 
@@ -101,9 +113,8 @@ int main() {
     mps2::write("fw_bench_verify: the signed image does not verify\n");
     return 1;
   }
-  if (imbrt::load_cartpole_networks(builtin, nets) != imbrt::Status::ok) return 2;
-  using Target = imbrt::deploy::CartpoleBlobTarget<float>;
-  Target target(nets, builtin);
+  using Target = ValidatingTarget;
+  Target target{builtin};
   const std::span<std::byte> region(__imbrt_blob_slots_start, reinterpret_cast<std::size_t>(__imbrt_blob_slots_size));
   for (std::byte& b : region) b = std::byte{0};
   imbrt::deploy::BlobSlots slots(region);
