@@ -13,7 +13,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 imb=$(realpath "${1:?usage: scripts/bench_deploy.sh PATH_TO_HOST_IMB BLOB}")
 blob=$(realpath "${2:?usage: scripts/bench_deploy.sh PATH_TO_HOST_IMB BLOB}")
-build="$root/build/m4"
+build="$root/build/m4-deploy-bench"  # its own: the throwaway key it is configured with is gone after the run
 keys=$(mktemp -d)
 trap 'rm -rf "$keys"' EXIT
 "$imb" key new "$keys/bench.key" >/dev/null
