@@ -63,6 +63,10 @@ const std::vector<CommandCase>& command_cases() {
       {"blob upgrade", "BLOB DIR/u.imb", "--format-version 3 BLOB DIR/u.imb", "MISSING DIR/u.imb"},
       {"blob replace", "BLOB DIR/r.imb --from BLOB", "BLOB DIR/r.imb --network critic --from BLOB", "BLOB DIR/r.imb --from MISSING"},
       {"blob example", "DIR/e.imb", "--seed minus-one DIR/e.imb", "MISSING/e.imb"},
+      {"blob sign", "BLOB DIR/s.imb --security-version 1 --key DIR/k.key", "--security-version -1 BLOB DIR/s.imb",
+       "MISSING DIR/s.imb --security-version 1 --key MISSING"},
+      {"blob verify", "BLOB --key DIR/k.key.pub", "--min-version some BLOB", "MISSING --key MISSING"},
+      {"key new", "DIR/k.key", "DIR/k.key --public", "MISSING/k.key"},
       {"infer", "BLOB", "--network critic BLOB", "MISSING"},
       {"train", "--out DIR/run", "--episodes some --out DIR/run", "--config MISSING --out DIR/run"},
       {"eval", "BLOB", "--episodes some BLOB", "MISSING"},
@@ -144,6 +148,7 @@ TEST(CliConvention, BadValueIsAUsageError) {
 TEST(CliConvention, MissingRequiredArgumentIsAUsageError) {
   for (const CommandCase& c : command_cases()) {
     if (c.command == "train" || c.command == "sweep") continue;  // nothing is required: defaults run
+    if (c.command == "key new") continue;  // nothing is required: the default key (never run here: it is the user's)
     const fs::path dir = fresh_dir("missing_argument");
     const CliRun r = imb(words(c.command), dir);
     EXPECT_EQ(r.exit_code, 2) << c.command << ": " << r.err;

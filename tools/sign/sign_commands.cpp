@@ -44,7 +44,10 @@ void ensure_key_folder(const fs::path& dir) {
 
 int run_key_new(const KeyNewOptions& o) {
   const fs::path secret = o.secret.empty() ? sign::default_secret_key() : fs::path(o.secret);
-  const fs::path pub = o.public_key.empty() ? fs::path(secret.string() + ".pub") : fs::path(o.public_key);
+  // The default pair is deploy.key and deploy.pub (what imb deploy and imb blob verify look for).
+  const fs::path pub = !o.public_key.empty() ? fs::path(o.public_key)
+                       : o.secret.empty()    ? sign::default_public_key()
+                                             : fs::path(secret.string() + ".pub");
   if (o.secret.empty() && o.public_key.empty()) ensure_key_folder(secret.parent_path());
   const imbrt::signature::PublicKey pk = sign::write_new_key_pair(secret, pub);
   std::printf("wrote %s (private key, mode 0600: keep it off the device, out of repositories and results)\n",
@@ -95,7 +98,7 @@ void register_sign_commands(CLI::App& app, int& exit_code) {
   auto* kn = key->add_subcommand("new", "Write a new key pair: a private key file (0600) and a public key file");
   kn->add_option("PRIVATE", key_new->secret,
                  "Private key file to create (default: $IMB_KEY_DIR or ~/.config/imbrt, deploy.key)");
-  kn->add_option("--public", key_new->public_key, "Public key file (default: PRIVATE.pub)");
+  kn->add_option("--public", key_new->public_key, "Public key file (default: PRIVATE.pub; deploy.pub for the default key)");
   cli::report_into(*kn, "key new", exit_code, [key_new] { return run_key_new(*key_new); });
 
   CLI::App* blob = app.get_subcommand("blob");  // registered by tools/blob
