@@ -74,6 +74,13 @@ if(ARM_GXX AND QEMU_ARM AND TARGET imb)
     set_tests_properties(imb_deploy_${machine} imb_deploy_refused_${machine} PROPERTIES
       FIXTURES_REQUIRED hil_fw_${cpu} LABELS embedded TIMEOUT 300)
     set_tests_properties(imb_deploy_refused_${machine} PROPERTIES WILL_FAIL TRUE)
+    if(cpu STREQUAL "m4")
+      # Signed deploys to a release firmware with a throwaway key (docs/security.md).
+      add_test(NAME signed_deploy_${machine}
+               COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signed_deploy_test.sh $<TARGET_FILE:imb>
+                       ${CMAKE_BINARY_DIR}/hil-firmware-release/${cpu})
+      set_tests_properties(signed_deploy_${machine} PROPERTIES LABELS embedded TIMEOUT 600)
+    endif()
     add_test(NAME deploy_${machine} COMMAND test_deploy_qemu)
     set_tests_properties(deploy_${machine} PROPERTIES
       FIXTURES_REQUIRED hil_fw_${cpu} LABELS embedded TIMEOUT 600
