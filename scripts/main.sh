@@ -34,6 +34,8 @@
 #   IMB_HIL_EPISODES=N     host-in-the-loop episodes per scenario (default 5; 2000 steps each)
 #   IMB_HIL_JOBS=N         QEMUs sharing them (default 2)
 #   IMB_CAMPAIGN=0         skip the in-process campaign (step 4)
+#   IMB_KEY_DIR=DIR        the deploy key's folder (default ~/.config/imbrt; made on first use, never in IMB_OUT)
+#   IMB_SECURITY_VERSION=N the signed blob's security version (default 1; the device refuses lower ones)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/phase_timing.sh
