@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/base/byte_io.hpp"
+#include "tools/sign/host_image.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/common/run_program.hpp"
@@ -15,7 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::uint32_t blob_identity_of(const fs::path& p) { return blob_crc_trailer(read_file(p.string())); }
+// The blob's own CRC trailer, also for a signed blob (not its manifest's last bytes).
+std::uint32_t blob_identity_of(const fs::path& p) { return blob_crc_trailer(sign::read_deployable_blob(p.string())); }
 
 std::string hex8(std::uint32_t v) {
   char b[9];

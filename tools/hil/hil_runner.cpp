@@ -63,7 +63,7 @@ struct InProcessOf final : InProcess {
 template <class S>
 std::unique_ptr<InProcess> load_in_process(const std::filesystem::path& blob) {
   auto p = std::make_unique<InProcessOf<S>>();
-  const std::vector<std::uint8_t> bytes = read_file(blob.string());
+  const std::vector<std::uint8_t> bytes = sign::read_deployable_blob(blob.string());
   const imbrt::Status st = imbrt::load_cartpole_networks<S>(std::as_bytes(std::span(bytes)), p->nets);
   if (st != imbrt::Status::ok)
     throw std::runtime_error("cannot load actor + VE + fallback from " + blob.string() + ": " + imbrt::to_string(st));
@@ -75,7 +75,7 @@ std::unique_ptr<InProcess> load_in_process(const std::filesystem::path& blob) {
 // Built per blob: a float blob (the M3 build quantises it). Deployed: the board's own number type.
 // A signed blob (deployed with imb deploy) is checked as imb deploy checks it, with the default key.
 void require_blob_for(const HilRunOptions& opt, const Board& board) {
-  const std::vector<std::uint8_t> bytes = sign::load_deploy_image(opt.blob_path, "").blob;
+  const std::vector<std::uint8_t> bytes = sign::read_deployable_blob(opt.blob_path);
   imbrt::BlobView view;
   const imbrt::Status st = imbrt::parse_blob(std::as_bytes(std::span(bytes)), view);
   if (st != imbrt::Status::ok) throw std::runtime_error(opt.blob_path + ": invalid blob: " + imbrt::to_string(st));
@@ -91,7 +91,7 @@ void require_blob_for(const HilRunOptions& opt, const Board& board) {
 // The running blob, asked of the device at the first episode (deploy_host.hpp).
 std::string check_running_blob(hil::QemuLink& link, imbrt::link::LinkSender& tx, imbrt::link::LinkReceiver& rx,
                                const std::filesystem::path& blob) {
-  const std::vector<std::uint8_t> bytes = sign::load_deploy_image(blob.string(), "").blob;
+  const std::vector<std::uint8_t> bytes = sign::read_deployable_blob(blob.string());
   const std::uint32_t want = blob_crc_trailer(bytes);  // the identity the device reports (BLOB_COMMIT): the blob's, signed or not
   hil::DeploySender<hil::QemuLink> sender(link, tx, rx);
   const hil::DeployOutcome q = sender.query_running();
@@ -234,7 +234,7 @@ HilRunResult run_hil(const HilRunOptions& opt) {
                                                     ? load_in_process<imbrt::Fixed16>(r.firmware.blob_on_target)
                                                     : load_in_process<float>(r.firmware.blob_on_target);
   {
-    const std::vector<std::uint8_t> bytes = read_file(r.firmware.blob_on_target.string());
+    const std::vector<std::uint8_t> bytes = sign::read_deployable_blob(r.firmware.blob_on_target.string());
     imbrt::BlobView view;
     imbrt::parse_blob(std::as_bytes(std::span(bytes)), view);
     r.table.blob.number_type = r.board.number_type;

@@ -34,6 +34,12 @@ struct DeployImage {
 // Throws std::runtime_error naming the file and the reason otherwise.
 DeployImage load_deploy_image(const std::string& path, const std::string& public_key_path);
 
+// The blob of a blob or signed blob file, checked as load_deploy_image does
+// with the default key: what every reader of a deployable blob takes (imb hil).
+inline std::vector<std::uint8_t> read_deployable_blob(const std::string& path) {
+  return load_deploy_image(path, "").blob;
+}
+
 // One line for the user: "signed (security version 3, key 1a2b…)" or "unsigned".
 std::string describe(const DeployImage& image);
 
