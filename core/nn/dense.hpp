@@ -6,6 +6,7 @@
 #include "core/nn/eigen.hpp"
 
 #include "core/nn/activation.hpp"
+#include "core/nn/dense_f32_packet.hpp"
 #if defined(__arm__) && defined(__ARM_FP) && (__ARM_FP & 4) && defined(__ARM_ARCH_ISA_THUMB) && __ARM_ARCH_PROFILE == 'M'
 #include "core/nn/dense_f32_vfp.hpp"
 #define IMBRT_DENSE_F32_VFP 1
@@ -49,6 +50,14 @@ struct DenseF32 {
 #if defined(IMBRT_DENSE_F32_VFP)
     if constexpr (kStorage == Eigen::RowMajor || In == 1) {
       forward_vfp(x, y);
+      return;
+    }
+#endif
+#if defined(IMBRT_DENSE_F32_PACKET)
+    // The same bits as the Eigen expression below, sooner (dense_f32_packet.hpp).
+    if constexpr (kStorage == Eigen::ColMajor && packet::kSupported<In, Out>) {
+      packet::dense_colmajor<In, Out>(weight.data(), bias.data(), x.data(), y.data());
+      activate(y);
       return;
     }
 #endif

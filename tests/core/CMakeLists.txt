@@ -6,7 +6,7 @@ add_library(core_test_support STATIC blob/test_blob_builder.cpp)
 target_compile_options(core_test_support PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(core_test_support PUBLIC imbrt_core)
 
-foreach(src nn/test_nn_forward nn/test_fixed_point blob/test_blob_reader blob/test_load_network blob/test_blob_format_spec
+foreach(src nn/test_nn_forward nn/test_dense_packet nn/test_fixed_point blob/test_blob_reader blob/test_load_network blob/test_blob_format_spec
             blob/test_in_place)
   get_filename_component(name ${src} NAME)
   add_executable(${name} ${src}.cpp)
