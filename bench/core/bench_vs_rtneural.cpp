@@ -7,7 +7,10 @@
 // slows all of them alike. Each forward pass's input depends on the previous
 // output (latency, not throughput), cycling through 64 states.
 //
-//   bench_vs_rtneural [ROUNDS]   -> CSV on stdout (bench/results/vs-rtneural.md)
+//   bench_vs_rtneural [ROUNDS]   -> CSV on stdout: metric,value,unit
+// (scripts/bench.sh adds the preset, commit and CPU; bench/results/vs-rtneural.md).
+// speedup_vs_X is the median over rounds of X's time / the contender's time
+// in the same round.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -37,6 +40,23 @@ using bench::StandinDense;
 using bench::StandinModel;
 
 constexpr int kStates = 64;
+
+// imbrt's float layer without skipping the zero inputs of its matrix-vector
+// layers: its cost when every ReLU is active (the worst case, same result).
+template <int In, int Out, Activation Act>
+struct DenseEveryTerm : DenseF32<In, Out, Act> {
+  using Base = DenseF32<In, Out, Act>;
+  void forward(const typename Base::InVec& x, typename Base::OutVec& y) const {
+    if constexpr (packet::kSupported<In, Out>) {
+      packet::dense_colmajor<In, Out, false>(this->weight.data(), this->bias.data(), x.data(), y.data());
+      Base::activate(y);
+    } else {
+      Base::forward(x, y);
+    }
+  }
+};
+template <class S, int In, int Out, Activation Act>
+using EveryTermLayer = DenseEveryTerm<In, Out, Act>;
 
 template <int N>
 std::array<std::array<float, N>, kStates> random_states(std::uint64_t seed) {
@@ -118,6 +138,10 @@ int main(int argc, char** argv) {
 
   static CartpoleActor<float> actor;
   static CartpoleVe<float> ve;
+  static CartpoleActor<float, EveryTermLayer> actor_dense;
+  static CartpoleVe<float, EveryTermLayer> ve_dense;
+  bench::randomise(actor_dense, 7);
+  bench::randomise(ve_dense, 8);
   static CartpoleActor<Fixed16> actor_q;
   static CartpoleVe<Fixed16> ve_q;
   bench::randomise(actor, 7);
@@ -143,6 +167,11 @@ int main(int argc, char** argv) {
                    actor.forward(in, out);
                    return out[0];
                  }), {}});
+  all.push_back({"actor", "imbrt_float_every_term", loop(actor_states, [](const std::array<float, 4>& in) {
+                   std::array<float, 1> out;
+                   actor_dense.forward(in, out);
+                   return out[0];
+                 }), {}});
   all.push_back({"actor", "imbrt_fixed16", loop(actor_states, [](const std::array<float, 4>& in) {
                    std::array<float, 1> out;
                    actor_q.forward(in, out);
@@ -156,6 +185,11 @@ int main(int argc, char** argv) {
   all.push_back({"ve", "imbrt_float", loop(ve_states, [](const std::array<float, 5>& in) {
                    std::array<float, 4> out;
                    ve.forward(in, out);
+                   return out[0];
+                 }), {}});
+  all.push_back({"ve", "imbrt_float_every_term", loop(ve_states, [](const std::array<float, 5>& in) {
+                   std::array<float, 4> out;
+                   ve_dense.forward(in, out);
                    return out[0];
                  }), {}});
   all.push_back({"ve", "imbrt_fixed16", loop(ve_states, [](const std::array<float, 5>& in) {
@@ -195,6 +229,9 @@ int main(int argc, char** argv) {
   for (const auto& s : actor_states) {
     std::array<float, 1> a;
     actor.forward(s, a);
+    std::array<float, 1> every;
+    actor_dense.forward(s, every);
+    if (every != a) fail("actor: skipping zero inputs changed a result");
     if (std::fabs(a[0] - actor_standin.forward(s)(0)) > 1e-4f) fail("actor: stand-in disagrees with imbrt");
 #if defined(IMBRT_WITH_RTNEURAL)
     if (std::fabs(a[0] - actor_rt.forward(s.data())) > 1e-4f) fail("actor: RTNeural disagrees with imbrt");
@@ -203,6 +240,9 @@ int main(int argc, char** argv) {
   for (const auto& s : ve_states) {
     std::array<float, 4> v;
     ve.forward(s, v);
+    std::array<float, 4> every;
+    ve_dense.forward(s, every);
+    if (every != v) fail("ve: skipping zero inputs changed a result");
     for (int j = 0; j < 4; ++j) {
       if (std::fabs(v[j] - s[j] - ve_standin.forward(s)(j)) > 1e-4f) fail("ve: stand-in disagrees with imbrt");
 #if defined(IMBRT_WITH_RTNEURAL)
@@ -229,15 +269,19 @@ int main(int argc, char** argv) {
 
   // Per round, reference ns / contender ns: both measured within the same
   // few milliseconds. The median of those ratios is the headline.
-  std::printf("network,contender,median_ns,min_ns,speedup_vs_%s_median,rounds\n", reference.c_str());
+  std::printf("metric,value,unit\n");
+  std::printf("rounds,%d,count\n", rounds);
   for (const auto& c : all) {
     const Contender* ref = nullptr;
     for (const auto& o : all)
       if (o.network == c.network && o.name == reference) ref = &o;
     std::vector<double> ratio;
     for (std::size_t r = 0; r < c.ns.size(); ++r) ratio.push_back(ref->ns[r] / c.ns[r]);
-    std::printf("%s,%s,%.1f,%.1f,%.2f,%d\n", c.network.c_str(), c.name.c_str(), median(c.ns),
-                *std::min_element(c.ns.begin(), c.ns.end()), median(ratio), rounds);
+    const char* n = c.network.c_str();
+    const char* name = c.name.c_str();
+    std::printf("%s.%s.median_ns,%.1f,ns\n", n, name, median(c.ns));
+    std::printf("%s.%s.min_ns,%.1f,ns\n", n, name, *std::min_element(c.ns.begin(), c.ns.end()));
+    if (&c != ref) std::printf("%s.%s.speedup_vs_%s,%.2f,x\n", n, name, reference.c_str(), median(ratio));
   }
   return 0;
 }

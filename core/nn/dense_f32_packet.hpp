@@ -19,6 +19,11 @@
 // bit for bit, as long as W is finite (the blob loader refuses non-finite
 // weights, core/blob/load_network.hpp). The accumulators stay in registers for
 // a tile of up to kTilePackets packets of outputs.
+//
+// Skipping makes the time data-dependent (never dearer than running every
+// term, bench/results/vs-rtneural.md); a build that wants the same work for
+// every input defines IMBRT_DENSE_SKIP_ZERO_INPUTS=0. The microcontroller
+// kernels (dense_f32_vfp.hpp, dense_fixed16*.hpp) do not skip.
 #include "core/nn/eigen.hpp"
 
 #include <bit>
@@ -30,6 +35,9 @@
 
 #if defined(EIGEN_VECTORIZE) && !defined(EIGEN_DONT_VECTORIZE)
 #define IMBRT_DENSE_F32_PACKET 1
+#ifndef IMBRT_DENSE_SKIP_ZERO_INPUTS
+#define IMBRT_DENSE_SKIP_ZERO_INPUTS 1
+#endif
 
 namespace imbrt::packet {
 
@@ -47,6 +55,13 @@ template <int In>
 struct NonZeroMask {
   static constexpr int kWords = (In + 63) / 64;
   std::uint64_t word[kWords];
+  NonZeroMask() = default;
+  // Every input counted as non-zero: the worst case of the skipping kernel.
+  static NonZeroMask all() {
+    NonZeroMask nz;
+    for (int k = 0; k < kWords; ++k) nz.word[k] = In - 64 * k >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << (In - 64 * k)) - 1;
+    return nz;
+  }
   explicit NonZeroMask(const float* x) {
     for (int k = 0; k < kWords; ++k) {
       std::uint64_t m = 0;
@@ -65,7 +80,6 @@ struct NonZeroMask {
   }
 };
 
-// Outputs [Row0, Row0 + Packets·size) of y.
 // Calls f(p) for p = 0 .. N-1 as straight-line code (the accumulators must
 // stay in registers: a loop over an array of packets spills them).
 template <int N, class F>
@@ -73,6 +87,7 @@ EIGEN_ALWAYS_INLINE void unrolled(F&& f) {
   [&]<int... P>(std::integer_sequence<int, P...>) { (f(P), ...); }(std::make_integer_sequence<int, N>{});
 }
 
+// Outputs [Row0, Row0 + Packets·size) of y.
 template <int In, int Out, int Row0, int Packets>
 EIGEN_ALWAYS_INLINE void dense_tile(const float* w, const float* b, const float* x, const NonZeroMask<In>& nz, float* y) {
   using namespace Eigen::internal;
@@ -124,11 +139,12 @@ EIGEN_ALWAYS_INLINE void dense_tiles(const float* w, const float* b, const float
   }
 }
 
-// w: column-major Out x In; b, y: Out; x: In.
-template <int In, int Out>
+// w: column-major Out x In; b, y: Out; x: In. SkipZeroInputs = false runs
+// every term (the benchmark's worst case; the same result).
+template <int In, int Out, bool SkipZeroInputs = IMBRT_DENSE_SKIP_ZERO_INPUTS != 0>
 inline void dense_colmajor(const float* w, const float* b, const float* x, float* y) {
   static_assert(kSupported<In, Out>);
-  dense_tiles<In, Out, 0>(w, b, x, NonZeroMask<In>(x), y);
+  dense_tiles<In, Out, 0>(w, b, x, SkipZeroInputs ? NonZeroMask<In>(x) : NonZeroMask<In>::all(), y);
 }
 
 }  // namespace imbrt::packet

@@ -17,6 +17,10 @@
 //    each row names its metric in backticks, each image column its CPU
 //    ("Cortex-M4F", "Cortex-M3") and number type ("float", "Fixed16") in
 //    bench/results/embedded-cost.csv; other columns (the anchors) are text;
+//  - the headline benchmark table (first header cell names
+//    `bench/results/headline/`, written by scripts/bench.sh): each row names
+//    its file and metric ("`FILE`: `METRIC`"); value, unit, preset, commit and
+//    CPU are that CSV row's, and every file there is quoted;
 //  - the prose figures matched by the regexes below, recomputed here.
 #include "tests/docs/markdown_tables.hpp"
 
@@ -353,6 +357,42 @@ TEST_F(ReadmeFigures, VeSwapIsTheCommittedVeSwapCsv) {
       << "the README does not quote the VE swap";
   EXPECT_EQ(std::stoi(m[1]), longest_bridged(rows, "new-actor-old-ve"));
   EXPECT_EQ(std::stoi(m[2]), longest_bridged(rows, "old-actor-new-ve"));
+}
+
+TEST_F(ReadmeFigures, HeadlineBenchmarkTableIsTheCommittedHeadlineCsvs) {
+  const std::string dir = results + "/headline";
+  std::set<std::string> files, quoted;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".csv") files.insert(e.path().filename().string());
+  ASSERT_FALSE(files.empty()) << dir << ": no CSV (scripts/bench.sh writes them)";
+  static const std::regex source("`([^`]+\\.csv)`: `([^`]+)`");
+  int checked = 0;
+  for (const Table& t : tables) {
+    if (t.header.empty() || t.header.front().find("`bench/results/headline/`") == std::string::npos) continue;
+    ASSERT_EQ(t.header.size(), 7u) << "headline table: description, value, unit, source, preset, commit, CPU";
+    for (const auto& row : t.rows) {
+      ASSERT_EQ(row.size(), t.header.size()) << row.front();
+      std::smatch m;
+      ASSERT_TRUE(std::regex_search(row[3], m, source)) << "no `FILE`: `METRIC` in " << row[3];
+      const std::string file = m[1], metric = m[2];
+      ASSERT_TRUE(files.count(file)) << file << " is not in bench/results/headline/";
+      const std::vector<CsvRow> csv = read_csv(dir + "/" + file);
+      const CsvRow* r = find_row(csv, {{"metric", metric}});
+      ASSERT_NE(r, nullptr) << metric << " is not in " << file;
+      const auto figure = number_in(row[1]);
+      ASSERT_TRUE(figure) << row[1];
+      EXPECT_TRUE(agrees(*figure, std::stod(r->at("value"))))
+          << "README: " << row.front() << " = " << row[1] << ", " << file << ": " << r->at("value");
+      EXPECT_EQ(row[2], r->at("unit")) << metric;
+      EXPECT_EQ(row[4], r->at("preset")) << metric;
+      EXPECT_EQ(row[5], r->at("commit")) << metric;
+      EXPECT_EQ(row[6], r->at("cpu")) << metric;
+      quoted.insert(file);
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 1) << "no headline table (first header cell names `bench/results/headline/`) in the README";
+  for (const std::string& f : files) EXPECT_TRUE(quoted.count(f)) << f << " is not quoted in the README's headline table";
 }
 
 }  // namespace

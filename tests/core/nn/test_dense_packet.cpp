@@ -78,5 +78,27 @@ TEST(DensePacket, OtherShapesMatchEigen) {
   expect_bit_identical_all<DenseF32<16, 2, Activation::tanh>>();
 }
 
+// The sign of a zero result: Eigen's lazy product (In < 8) starts from the
+// first product (W·(+0) = -0 for negative weights, kept by -0 + -0), its
+// matrix-vector product from +0 (so the skipped terms change nothing).
+template <int In>
+void expect_zero_signs_as_eigen() {
+  DenseF32<In, 8, Activation::identity> layer;
+  layer.weight.setConstant(-1.0f);
+  layer.bias.setConstant(-0.0f);
+  typename decltype(layer)::InVec x;
+  x.setZero();
+  typename decltype(layer)::OutVec y;
+  layer.forward(x, y);
+  const auto expected = eigen_reference(layer, x);
+  for (int o = 0; o < 8; ++o)
+    EXPECT_EQ(std::bit_cast<std::uint32_t>(y[o]), std::bit_cast<std::uint32_t>(expected[o])) << In << " inputs, output " << o;
+}
+
+TEST(DensePacket, SignOfZeroResultsIsEigens) {
+  expect_zero_signs_as_eigen<4>();   // Eigen: -0
+  expect_zero_signs_as_eigen<16>();  // Eigen: +0
+}
+
 }  // namespace
 }  // namespace imbrt
