@@ -19,7 +19,9 @@ endif()
 # the same flags as everything else.
 set(IMBRT_RTNEURAL_DIR "" CACHE PATH "RTNeural checkout for bench_vs_rtneural (empty: the Eigen stand-in only)")
 add_executable(bench_vs_rtneural bench_vs_rtneural.cpp)
-target_compile_options(bench_vs_rtneural PRIVATE ${IMBRT_WARNINGS})
+# GCC 12 reports its -W(maybe-)uninitialized false positive in Eigen's AVX-512
+# max() (core/nn/dense.hpp) where RTNeural's ReLU and the stand-in's inline it.
+target_compile_options(bench_vs_rtneural PRIVATE ${IMBRT_WARNINGS} -Wno-uninitialized -Wno-maybe-uninitialized)
 target_link_libraries(bench_vs_rtneural PRIVATE imbrt_core)
 if(IMBRT_RTNEURAL_DIR)
   if(NOT EXISTS ${IMBRT_RTNEURAL_DIR}/RTNeural/ModelT.h)

@@ -106,7 +106,7 @@ std::function<float(long)> loop(const std::array<std::array<float, In>, kStates>
   return [&states, forward](long n) mutable {
     float carry = 0.0f;
     for (long k = 0; k < n; ++k) {
-      std::array<float, In> in = states[k & (kStates - 1)];
+      alignas(64) std::array<float, In> in = states[k & (kStates - 1)];  // RTNeural reads it aligned
       in[0] += 0.0f * carry;  // not foldable without -ffast-math: a true dependency
       carry = forward(in);
     }
@@ -226,7 +226,8 @@ int main(int argc, char** argv) {
 
   // Same weights, same answers (the VE's residual taken off): a wrong copy
   // would make the timings meaningless.
-  for (const auto& s : actor_states) {
+  for (const auto& row : actor_states) {
+    alignas(64) const std::array<float, 4> s = row;
     std::array<float, 1> a;
     actor.forward(s, a);
     std::array<float, 1> every;
@@ -237,7 +238,8 @@ int main(int argc, char** argv) {
     if (std::fabs(a[0] - actor_rt.forward(s.data())) > 1e-4f) fail("actor: RTNeural disagrees with imbrt");
 #endif
   }
-  for (const auto& s : ve_states) {
+  for (const auto& row : ve_states) {
+    alignas(64) const std::array<float, 5> s = row;
     std::array<float, 4> v;
     ve.forward(s, v);
     std::array<float, 4> every;

@@ -362,6 +362,7 @@ TEST_F(ReadmeFigures, VeSwapIsTheCommittedVeSwapCsv) {
 TEST_F(ReadmeFigures, HeadlineBenchmarkTableIsTheCommittedHeadlineCsvs) {
   const std::string dir = results + "/headline";
   std::set<std::string> files, quoted;
+  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir << " is missing (scripts/bench.sh writes it)";
   for (const auto& e : std::filesystem::directory_iterator(dir))
     if (e.path().extension() == ".csv") files.insert(e.path().filename().string());
   ASSERT_FALSE(files.empty()) << dir << ": no CSV (scripts/bench.sh writes them)";
