@@ -41,7 +41,8 @@ def read(path):
 
 
 def table(headline_dir):
-    files = sorted(f for f in os.listdir(headline_dir) if f.endswith(".csv"))
+    # The portable preset's file before host-native's.
+    files = sorted((f for f in os.listdir(headline_dir) if f.endswith(".csv")), key=lambda f: ("native" in f, f))
     lines = [
         "| headline benchmark (`bench/results/headline/`) | value | unit | source: file, metric | preset | commit | CPU |",
         "|---|---:|---|---|---|---|---|",
