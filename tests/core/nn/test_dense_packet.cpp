@@ -58,13 +58,17 @@ void expect_bit_identical_all() {
 
 using Relu = std::integral_constant<Activation, Activation::relu>;
 
-TEST(DensePacket, ShippedShapesMatchEigen) {
+TEST(DensePacket, CompiledPlantShapesMatchEigen) {
   expect_bit_identical_all<DenseF32<4, 64, Activation::relu>>();
   expect_bit_identical_all<DenseF32<5, 64, Activation::relu>>();
   expect_bit_identical_all<DenseF32<64, 64, Activation::relu>>();
   expect_bit_identical_all<DenseF32<64, 4, Activation::identity>>();
   expect_bit_identical_all<DenseF32<64, 1, Activation::tanh>>();
   expect_bit_identical_all<DenseF32<4, 1, Activation::identity>>();
+  // The pendulum's (core/plants/pendulum/profile.hpp); 64 -> 3 stays Eigen's.
+  expect_bit_identical_all<DenseF32<3, 64, Activation::relu>>();
+  expect_bit_identical_all<DenseF32<64, 3, Activation::identity>>();
+  expect_bit_identical_all<DenseF32<3, 1, Activation::identity>>();
 }
 
 TEST(DensePacket, OtherShapesMatchEigen) {
