@@ -1,4 +1,4 @@
-// Batch-1 latency of the cart-pole actor (4-64-64-1) and VE (5-64-64-4):
+// Batch-1 latency of an actor (4-64-64-1, tanh out) and a VE (5-64-64-4, residual):
 // imbrt (float, Fixed16) against an RTNeural-style Eigen fixed-size model
 // (bench/core/eigen_mlp_standin.hpp, always built) and, when the build points
 // IMBRT_RTNEURAL_DIR at a checkout of RTNeural, against RTNeural's own
@@ -25,7 +25,8 @@
 
 #include "bench/core/eigen_mlp_standin.hpp"
 #include "bench/core/random_model.hpp"
-#include "core/plants/cartpole/profile.hpp"
+#include "core/nn/dense.hpp"
+#include "core/nn/mlp.hpp"
 #if defined(IMBRT_WITH_RTNEURAL)
 // RTNeural's CMake sets 32 with AVX (cmake/SIMDExtensions.cmake).
 #define RTNEURAL_DEFAULT_ALIGNMENT 32
@@ -57,6 +58,14 @@ struct DenseEveryTerm : DenseF32<In, Out, Act> {
 };
 template <class S, int In, int Out, Activation Act>
 using EveryTermLayer = DenseEveryTerm<In, Out, Act>;
+
+// The shapes of issue 26's comparison (those the product compiles for its
+// first plant), by number type S and layer kind L.
+template <class S, template <class, int, int, Activation> class L = DenseT>
+using Actor = MlpT<S, L<S, 4, 64, Activation::relu>, L<S, 64, 64, Activation::relu>, L<S, 64, 1, Activation::tanh>>;
+template <class S, template <class, int, int, Activation> class L = DenseT>
+using Ve = ResidualMlpT<S, L<S, 5, 64, Activation::relu>, L<S, 64, 64, Activation::relu>,
+                        L<S, 64, 4, Activation::identity>>;
 
 template <int N>
 std::array<std::array<float, N>, kStates> random_states(std::uint64_t seed) {
@@ -136,14 +145,14 @@ int main(int argc, char** argv) {
   const int rounds = argc > 1 ? std::atoi(argv[1]) : 101;
   if (rounds < 1 || argc > 2) fail("usage: bench_vs_rtneural [ROUNDS >= 1]");
 
-  static CartpoleActor<float> actor;
-  static CartpoleVe<float> ve;
-  static CartpoleActor<float, EveryTermLayer> actor_dense;
-  static CartpoleVe<float, EveryTermLayer> ve_dense;
+  static Actor<float> actor;
+  static Ve<float> ve;
+  static Actor<float, EveryTermLayer> actor_dense;
+  static Ve<float, EveryTermLayer> ve_dense;
   bench::randomise(actor_dense, 7);
   bench::randomise(ve_dense, 8);
-  static CartpoleActor<Fixed16> actor_q;
-  static CartpoleVe<Fixed16> ve_q;
+  static Actor<Fixed16> actor_q;
+  static Ve<Fixed16> ve_q;
   bench::randomise(actor, 7);
   bench::randomise(ve, 8);
   bench::randomise(actor_q, 7);
