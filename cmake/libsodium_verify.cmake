@@ -30,9 +30,12 @@ add_library(imbrt_sodium STATIC
   ${src}/crypto_hash/sha512/cp/hash_sha512_cp.c
   ${src}/crypto_verify/sodium/verify.c
   ${src}/sodium/utils.c)
-# -Os: the whole verifier is measured against the firmware's flash budget
-# (docs/security.md); CONFIGURED: the build defines what configure would.
-target_compile_options(imbrt_sodium PRIVATE -Os -ffunction-sections -fdata-sections -w)
+# -Os -flto: the whole verifier is measured against the firmware's flash
+# budget (docs/security.md: of the flags tried, -flto is the only one that
+# cuts code, 208 B, without slowing verification; -fno-inline cuts 576 B but
+# makes SHA-512 2.4 times slower). CONFIGURED: the build defines what
+# configure would.
+target_compile_options(imbrt_sodium PRIVATE -Os -flto -ffunction-sections -fdata-sections -w)
 target_compile_definitions(imbrt_sodium PRIVATE CONFIGURED=1 NATIVE_LITTLE_ENDIAN=1)
 target_include_directories(imbrt_sodium PRIVATE ${src}/include/sodium)
 target_include_directories(imbrt_sodium SYSTEM PUBLIC ${sodium_gen} ${src}/include)
