@@ -112,10 +112,11 @@ if(IMBRT_HOST_IMB)
   target_link_libraries(fw_bench_verify PRIVATE imbrt_sodium)
 
   # The deploy firmware's code without weights, Ed25519 verification included:
-  # measured 43,059 B on the M4 (libsodium's part 21,928 B; 19,672 B before
-  # signatures) and 44,443 B on the M3 (20,868 B before), plus a margin, so
-  # growth fails; issue 23's goal, 24 KiB, is not met (docs/security.md).
-  set(link_loop_flash_budget_cortex-m4 44544)
+  # measured 42,851 B on the M4 (libsodium's part 21,852 B at -Os -flto;
+  # 19,672 B before signatures) and 44,171 B on the M3 (20,868 B before), plus
+  # a margin, so growth fails; issue 23's goal, 24 KiB, is not met
+  # (docs/security.md, bench/results/verify_size.md).
+  set(link_loop_flash_budget_cortex-m4 44032)
   set(link_loop_flash_budget_cortex-m3 45568)
   add_test(NAME fw_link_loop_flash_budget
            COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/flash_budget.py $<TARGET_FILE:fw_link_loop>
