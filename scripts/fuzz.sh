@@ -11,7 +11,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 targets_all=(blob_reader link_decoder control_step csv_reader scenario runtime_overrides train_config
-  deploy_receiver run_folder)
+  deploy_receiver run_folder onnx_import)
 
 ci=0
 if [ "${1:-}" = "--ci" ]; then
@@ -38,6 +38,7 @@ seed_files() {
   case "$1" in
     blob_reader) echo "$build"/fuzz_seeds/blob/*.imb tests/data/*.imb ;;
     csv_reader) echo tests/data/*.csv ;;
+    onnx_import) echo tests/data/*.onnx ;;
     scenario | runtime_overrides) echo targets/fault_host/scenarios/*.toml tests/fuzz/seeds/toml/* ;;
     train_config) echo $(ls bench/results/training/*/*/config.toml 2>/dev/null | head -n 3) tests/fuzz/seeds/toml/* ;;
     run_folder)  # one finished run's episodes.csv and summary.json

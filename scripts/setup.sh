@@ -15,6 +15,7 @@ packages=(
   clang libclang-rt-14-dev                                    # the fuzzers (libFuzzer)
   gnuplot-nox                                                 # PNGs of campaign, hil, report
   python3                                                     # fw_cost_* ctests, tests/hil/hil_cli_test.sh
+  libonnx-dev libprotobuf-dev                                 # imb blob import / export-onnx (ONNX protobuf classes)
 )
 
 missing=()

@@ -15,6 +15,12 @@ foreach(name test_codec test_quantizer test_csv_input)
   gtest_discover_tests(${name})
 endforeach()
 
+# The ONNX reader/writer and SHA-256; builds its models with Debian's ONNX protobuf classes.
+add_executable(test_onnx test_onnx.cpp)
+target_compile_options(test_onnx PRIVATE ${IMBRT_WARNINGS})
+target_link_libraries(test_onnx PRIVATE blob_test_support onnx_proto protobuf::libprotobuf GTest::gtest_main)
+gtest_discover_tests(test_onnx)
+
 # to-c: the built imb embeds the example blob at build time; the test compiles
 # the generated source and compares the array with the file.
 set(IMB_TO_C_OUT ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -30,3 +30,5 @@ imb_cli_test(test_cli_output_policy
 imb_cli_test(test_input_policy)
 # Every command refuses a blob for another plant or control period (issue 21).
 imb_cli_test(test_plant_refusal LIBS imb_blob)
+# imb blob import / export-onnx (docs/onnx.md): round trip bit for bit, provenance, refusals.
+imb_cli_test(test_onnx_cli LIBS imb_blob)

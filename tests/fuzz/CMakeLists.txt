@@ -9,6 +9,7 @@
 #   fuzz_train_config       TOML / key=value -> the trainer's configuration
 #   fuzz_run_folder         text -> `imb report`/`sweep`'s run-folder readers (episodes.csv, summary.json)
 #   fuzz_deploy_receiver    BLOB_* frame sequences, session ends, torn power losses -> DeployReceiver (slot invariants)
+#   fuzz_onnx_import        bytes -> `imb blob import`'s ONNX reader (shape, sizes, export/import bit for bit)
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "IMBRT_FUZZ needs clang++ (libFuzzer): use the `fuzz` preset")
 endif()
@@ -54,6 +55,13 @@ imbrt_fuzz_target(fuzz_run_folder fuzz_run_folder.cpp ${SRC}/tools/experiments/r
                   ${SRC}/tools/common/atomic_file.cpp ${SRC}/tools/common/output_target.cpp
                   ${SRC}/tools/common/cleanup_on_signal.cpp)
 target_link_libraries(fuzz_run_folder PRIVATE nlohmann_json::nlohmann_json)
+
+# The ONNX reader and writer with Debian's (uninstrumented) ONNX protobuf classes.
+find_package(Protobuf REQUIRED)
+find_package(ONNX CONFIG REQUIRED)
+imbrt_fuzz_target(fuzz_onnx_import fuzz_onnx_import.cpp ${SRC}/tools/blob/onnx_read.cpp
+                  ${SRC}/tools/blob/onnx_read_ops.cpp ${SRC}/tools/blob/onnx_write.cpp ${SRC}/tools/blob/plant_shapes.cpp)
+target_link_libraries(fuzz_onnx_import PRIVATE onnx_proto protobuf::libprotobuf)
 
 # Seed blobs, written at build time by the tests' blob builder: valid float and
 # fixed blobs, cart-pole and small shapes. (scripts/fuzz.sh seeds the text

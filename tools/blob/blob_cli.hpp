@@ -67,4 +67,22 @@ struct ExampleOptions {
 };
 int run_example(const ExampleOptions& opt);
 
+// imb blob import: a float blob for `plant` from ONNX models (docs/onnx.md).
+struct ImportOptions {
+  std::string out;
+  std::string actor;     // required
+  std::string ve;        // optional
+  std::string fallback;  // optional when the plant's linear fallback can be computed
+  std::string plant;     // a plant_id; the registration defaults it to the host plant
+  int bridge_horizon_steps = 50;  // the trainer's default (tools/train/train_config.hpp)
+};
+int run_import(const ImportOptions& opt);
+
+// imb blob export-onnx: one network of a blob as an ONNX model.
+struct ExportOnnxOptions {
+  std::string blob, out;
+  std::string network = "actor";
+};
+int run_export_onnx(const ExportOnnxOptions& opt);
+
 }  // namespace imb

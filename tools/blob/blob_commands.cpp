@@ -7,6 +7,7 @@
 
 #include "core/blob/format.hpp"
 #include "tools/blob/blob_cli.hpp"
+#include "tools/blob/plant_check.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/common/number_option.hpp"
 #include "tools/imb/commands.hpp"
@@ -67,6 +68,26 @@ void register_blob_commands(CLI::App& app, int& exit_code) {
   ex->add_option("OUT", example->out, "Output blob path")->required();
   cli::add_number_option(*ex, "--seed", example->seed, "Random seed for the weights")->capture_default_str();
   cli::report_into(*ex, "blob example", exit_code, [example] { return run_example(*example); });
+
+  auto import = std::make_shared<ImportOptions>();
+  import->plant = std::string(host_plant().plant_id);
+  auto* im = blob->add_subcommand("import", "Build a float blob from ONNX models trained elsewhere (docs/onnx.md)");
+  im->add_option("OUT", import->out, "Output blob path")->required();
+  im->add_option("--actor", import->actor, "ONNX model of the actor")->required();
+  im->add_option("--ve", import->ve, "ONNX model of the VE (predicts the change of state)");
+  im->add_option("--fallback", import->fallback, "ONNX model of the fallback (default: the plant's linear feedback)");
+  im->add_option("--plant", import->plant, "Plant the blob is for (its plant_id)")->capture_default_str();
+  cli::add_number_option(*im, "--bridge-horizon", import->bridge_horizon_steps,
+                         "Most control periods the VE may bridge", 0, 65535)
+      ->capture_default_str();
+  cli::report_into(*im, "blob import", exit_code, [import] { return run_import(*import); });
+
+  auto export_onnx = std::make_shared<ExportOnnxOptions>();
+  auto* eo = blob->add_subcommand("export-onnx", "Write one network of a blob as an ONNX model");
+  eo->add_option("BLOB", export_onnx->blob, "Blob file")->required();
+  eo->add_option("OUT", export_onnx->out, "ONNX file to write")->required();
+  eo->add_option("--network", export_onnx->network, "Network: actor, ve or fallback")->capture_default_str();
+  cli::report_into(*eo, "blob export-onnx", exit_code, [export_onnx] { return run_export_onnx(*export_onnx); });
 
   auto infer = std::make_shared<InferOptions>();
   auto* inf = app.add_subcommand("infer", "Run a blob's network on CSV rows of physical inputs");

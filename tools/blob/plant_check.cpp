@@ -5,10 +5,28 @@
 
 #include "core/blob/blob_reader.hpp"
 #include "core/plants/cartpole/profile.hpp"
+#include "core/plants/pendulum/profile.hpp"
+#include "sim/lqr.hpp"
+#include "tools/blob/plant_shapes.hpp"
+#include "tools/common/cli_error.hpp"
 
 namespace imb {
 
 PlantIdentity host_plant() { return identity_of<imbrt::cartpole::Profile>(); }
+
+PlantShapes plant_shapes_named(std::string_view name) {
+  if (name == imbrt::cartpole::Profile::kPlantId) {
+    PlantShapes s = plant_shapes_of<imbrt::cartpole::Profile>();
+    // The trainer's fallback (tools/train/train_run.cpp): the LQR of the
+    // default plant and weights, a = -K s.
+    for (double k : plant::lqr_gains(plant::CartPoleParams{}, plant::LqrWeights{}))
+      s.linear_fallback_gains.push_back(static_cast<float>(-k));
+    return s;
+  }
+  if (name == imbrt::pendulum::Profile::kPlantId) return plant_shapes_of<imbrt::pendulum::Profile>();
+  throw cli::UsageError("unknown plant " + quoted_text(name) + " (known: " + imbrt::cartpole::Profile::kPlantId +
+                        ", " + imbrt::pendulum::Profile::kPlantId + ")");
+}
 
 void require_plant(std::string_view blob_plant_id, std::uint32_t blob_period_us, const std::string& file,
                    const PlantIdentity& expected) {

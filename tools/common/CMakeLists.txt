@@ -10,7 +10,7 @@ add_custom_target(imb_build_commit
   COMMENT "Recording the build's commit")
 
 add_library(imb_common STATIC atomic_file.cpp output_target.cpp cleanup_on_signal.cpp run_program.cpp provenance.cpp
-                              gnuplot.cpp folder_lock.cpp)
+                              gnuplot.cpp folder_lock.cpp sha256.cpp)
 add_dependencies(imb_common imb_build_commit)
 target_include_directories(imb_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(imb_common PRIVATE ${IMB_GENERATED})

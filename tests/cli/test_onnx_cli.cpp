@@ -1,0 +1,108 @@
+// `imb blob export-onnx` and `imb blob import` through the built imb: every
+// network of a blob exported and imported again gives the same float blob
+// (all but the provenance) bit for bit; the computed fallback; provenance
+// with the model's SHA-256; refusals naming the file, exit codes, and an
+// existing OUT left as it was.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tests/cli/imb_process.hpp"
+#include "tools/blob/blob_codec.hpp"
+#include "tools/common/sha256.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kBlob = std::string(IMB_TEST_DATA_DIR) + "/example_actor_float.imb";
+
+using imb_test::CliRun;
+using imb_test::fresh_dir;
+using imb_test::imb;
+using imb_test::slurp;
+
+imb::HostBlob load(const fs::path& p) { return imb::decode_named_blob(imb::read_file(p.string()), p.string()); }
+
+// Exports the three networks of the example blob into `dir`.
+void export_all(const fs::path& dir) {
+  for (const char* role : {"actor", "ve", "fallback"}) {
+    const CliRun r = imb({"blob", "export-onnx", kBlob, (dir / (std::string(role) + ".onnx")).string(), "--network", role}, dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+}
+
+TEST(OnnxCli, ImportOfExportIsTheSameFloatBlobBitForBit) {
+  const fs::path dir = fresh_dir("onnx/round_trip");
+  export_all(dir);
+  const imb::HostBlob original = load(kBlob);
+  const CliRun r = imb({"blob", "import", (dir / "back.imb").string(), "--actor", (dir / "actor.onnx").string(), "--ve",
+                        (dir / "ve.onnx").string(), "--fallback", (dir / "fallback.onnx").string(), "--bridge-horizon",
+                        std::to_string(original.bridge_horizon_steps)},
+                       dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  imb::HostBlob back = load(dir / "back.imb");
+  EXPECT_NE(back.provenance, original.provenance);
+  back.provenance = original.provenance;  // the one field that says where it came from
+  EXPECT_TRUE(imb::same_contents(back, original));
+}
+
+TEST(OnnxCli, ProvenanceRecordsTheModelsSha256AndTheFallbackIsComputed) {
+  const fs::path dir = fresh_dir("onnx/provenance");
+  export_all(dir);
+  const CliRun r = imb({"blob", "import", (dir / "a.imb").string(), "--actor", (dir / "actor.onnx").string()}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string sha = imb::sha256_hex(imb::read_file((dir / "actor.onnx").string()));
+  EXPECT_NE(r.out.find(sha), std::string::npos) << r.out;
+  const imb::HostBlob blob = load(dir / "a.imb");
+  EXPECT_NE(blob.provenance.find("actor=" + sha.substr(0, 16)), std::string::npos) << blob.provenance;
+  EXPECT_NE(blob.provenance.find("fallback=linear"), std::string::npos) << blob.provenance;
+  const imb::HostNetwork* fb = blob.find(imbrt::Role::fallback);
+  ASSERT_NE(fb, nullptr);
+  EXPECT_EQ(fb->input_dim(), 4);
+  EXPECT_LT(fb->layers[0].weight[2], 0.0f);  // LQR pushes toward the pole's lean: a = -K s with K_theta < 0
+  EXPECT_EQ(blob.find(imbrt::Role::ve), nullptr);
+}
+
+TEST(OnnxCli, AModelOfAnotherShapeIsRefusedNamingTheFileAndNothingIsWritten) {
+  const fs::path dir = fresh_dir("onnx/refusal");
+  export_all(dir);
+  const std::string out = (dir / "keep.imb").string();
+  fs::copy_file(kBlob, out);
+  const std::string before = slurp(out);
+  const std::string ve = (dir / "ve.onnx").string();
+  const CliRun r = imb({"blob", "import", out, "--actor", ve}, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err.rfind("imb blob import: error: " + ve + ": graph input 'input' has 5 features", 0), 0u) << r.err;
+  EXPECT_EQ(slurp(out), before);
+}
+
+TEST(OnnxCli, UnknownPlantIsAUsageErrorAndAnotherPlantsShapeIsRefused) {
+  const fs::path dir = fresh_dir("onnx/plant");
+  export_all(dir);
+  const std::string actor = (dir / "actor.onnx").string();
+  const CliRun unknown = imb({"blob", "import", (dir / "x.imb").string(), "--actor", actor, "--plant", "boat"}, dir);
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("unknown plant 'boat'"), std::string::npos) << unknown.err;
+  const CliRun other = imb({"blob", "import", (dir / "x.imb").string(), "--actor", actor, "--plant", "pendulum"}, dir);
+  EXPECT_EQ(other.exit_code, 1);
+  EXPECT_NE(other.err.find("has 4 features, the plant's network 3"), std::string::npos) << other.err;
+  EXPECT_FALSE(fs::exists(dir / "x.imb"));
+}
+
+TEST(OnnxCli, ABlobIsNotAModel) {
+  const fs::path dir = fresh_dir("onnx/not_a_model");
+  const CliRun r = imb({"blob", "import", (dir / "x.imb").string(), "--actor", kBlob}, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find(kBlob + ": not an ONNX model"), std::string::npos) << r.err;
+}
+
+TEST(OnnxCli, ExportOfAMissingNetworkNamesTheBlob) {
+  const fs::path dir = fresh_dir("onnx/missing");
+  const CliRun ok = imb({"blob", "import", (dir / "a.imb").string(), "--actor", (dir / "none.onnx").string()}, dir);
+  EXPECT_EQ(ok.exit_code, 1);
+  EXPECT_NE(ok.err.find("cannot open " + (dir / "none.onnx").string()), std::string::npos) << ok.err;
+}
+
+}  // namespace
