@@ -60,8 +60,13 @@ TEST(OnnxCli, ProvenanceRecordsTheModelsSha256AndTheFallbackIsComputed) {
   EXPECT_NE(blob.provenance.find("fallback=linear"), std::string::npos) << blob.provenance;
   const imb::HostNetwork* fb = blob.find(imbrt::Role::fallback);
   ASSERT_NE(fb, nullptr);
+  // The trainer's fallback (the LQR of the default plant), bit for bit.
+  const imb::HostBlob trained = load(std::string(IMB_TEST_DATA_DIR) + "/trained_cartpole.imb");
+  const imb::HostNetwork* trained_fb = trained.find(imbrt::Role::fallback);
+  ASSERT_NE(trained_fb, nullptr);
   EXPECT_EQ(fb->input_dim(), 4);
-  EXPECT_LT(fb->layers[0].weight[2], 0.0f);  // LQR pushes toward the pole's lean: a = -K s with K_theta < 0
+  EXPECT_EQ(fb->layers[0].weight, trained_fb->layers[0].weight);
+  EXPECT_EQ(fb->layers[0].bias, trained_fb->layers[0].bias);
   EXPECT_EQ(blob.find(imbrt::Role::ve), nullptr);
 }
 

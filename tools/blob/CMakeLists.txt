@@ -30,7 +30,5 @@ add_library(imb_blob STATIC
 target_compile_options(imb_blob PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(imb_blob PUBLIC imbrt_core imb_common CLI11::CLI11 nlohmann_json::nlohmann_json)
 # ONNX models through Debian's generated protobuf classes (libonnx-dev:
-# onnx-ml.pb.h and libonnx_proto, ONNX_ML=1 from its CMake package).
-find_package(Protobuf REQUIRED)
-find_package(ONNX CONFIG REQUIRED)
+# onnx-ml.pb.h and libonnx_proto, ONNX_ML=1 from its CMake package, found at the top).
 target_link_libraries(imb_blob PRIVATE onnx_proto protobuf::libprotobuf)

@@ -142,8 +142,8 @@ HostNetwork ModelReader::read(Role role) {
   std::multimap<std::string, int> consumers;
   for (int k = 0; k < g_.node_size(); ++k)
     if (g_.node(k).op_type() != "Constant")
-      for (const std::string& in : g_.node(k).input())
-        if (!constants_.contains(in)) consumers.emplace(in, k);
+      for (const std::string& in : std::set<std::string>(g_.node(k).input().begin(), g_.node(k).input().end()))
+        if (!constants_.contains(in)) consumers.emplace(in, k);  // once per node, however often it reads it
   std::set<int> visited;
   std::string cur = input;
   while (cur != output) {
