@@ -9,6 +9,14 @@ action, explicit Euler, 20 ms) in plain Python. One DDPG update per env step,
 one thread (torch.set_num_threads(1); --threads 0 keeps PyTorch's default),
 the way the paper's DDPG trains.
 
+With --export-onnx OUT it instead trains an actor of the same shape to
+balance and writes it with torch.onnx.export, for `imb blob import` (README,
+"Bring your own policy"): by imitation of the plant's LQR (DAgger: the
+actor's own rollouts, labelled by the teacher), which converges in seconds;
+the observation scaling is part of the model (Sub/Mul in front of the Gemms).
+  python3 bench/pytorch/ddpg_torch.py --export-onnx tests/data/pytorch_actor.onnx \
+      --states-csv tests/data/pytorch_actor_actions.csv
+
 It measures env steps (each with one update) per CPU second of this process
 (time.process_time) and per wall second, after a warm-up, and prints one CSV
 line per repetition plus the median. Written for bench/results/training-throughput.md:
@@ -139,6 +147,84 @@ def run(agent, env, buf, np_rng, py_rng, steps, sigma=0.1):
     return time.process_time() - c0, time.perf_counter() - w0
 
 
+def lqr_gains(env, q=(1.0, 1.0, 10.0, 1.0), r=1.0):
+    """K with action = -K s: the discrete Riccati fixed point of the Euler step
+    linearised at the upright state (sim/lqr.hpp's teacher, in numpy)."""
+    def step(s, a):
+        env.s, env.t = list(s), 0
+        return np.array(env.step(a)[0])
+    h = 1e-6
+    a_mat = np.stack([(step(h * e, 0.0) - step(-h * e, 0.0)) / (2 * h) for e in np.eye(4)], 1)
+    b = (step(np.zeros(4), h) - step(np.zeros(4), -h)) / (2 * h)
+    p = np.diag(q)
+    for _ in range(100000):
+        k = (b @ p @ a_mat) / (r + b @ p @ b)
+        nxt = np.diag(q) + a_mat.T @ p @ (a_mat - np.outer(b, k))
+        if np.abs(nxt - p).max() < 1e-11 * (1 + np.abs(nxt).max()):
+            return k
+        p = 0.5 * (nxt + nxt.T)
+    raise RuntimeError("Riccati iteration did not converge")
+
+
+class ScaledActor(nn.Module):
+    """The actor with its observation scaling inside: tanh(mlp((s - 0) * scale))."""
+
+    def __init__(self):
+        super().__init__()
+        self.register_buffer("scale", torch.tensor(OBS_SCALE, dtype=torch.float32))
+        self.net = mlp([4, 64, 64, 1], nn.Tanh())
+
+    def forward(self, s):
+        return self.net(s * self.scale)
+
+
+def export_onnx(o):
+    """Imitation (DAgger) of the LQR teacher, then torch.onnx.export."""
+    py_rng = random.Random(o.seed)
+    env = CartPole(py_rng)
+    k = lqr_gains(env)
+    teach = lambda s: np.clip(-(np.asarray(s) @ k), -1.0, 1.0)
+    actor = ScaledActor()
+    opt = torch.optim.Adam(actor.parameters(), lr=1e-3)
+    states = [[py_rng.uniform(-b, b) for b in (2.0, 2.0, 0.2, 2.0)] for _ in range(20000)]
+    for rnd in range(o.dagger_rounds):
+        data = torch.tensor(states, dtype=torch.float32)
+        target = torch.tensor(teach(states), dtype=torch.float32).unsqueeze(1)
+        for _ in range(o.epochs):
+            perm = torch.randperm(len(data))
+            for i in range(0, len(data), 256):
+                idx = perm[i:i + 256]
+                loss = ((actor(data[idx]) - target[idx]) ** 2).mean()
+                opt.zero_grad()
+                loss.backward()
+                opt.step()
+        survived = 0
+        for _ in range(10):  # the actor's own rollouts, noise-free, add the states it visits
+            s, done = env.reset(), False
+            while not done:
+                with torch.no_grad():
+                    a = float(actor(torch.tensor([s], dtype=torch.float32))[0, 0])
+                states.append(list(s))
+                s, _, term, trunc = env.step(a)
+                done = term or trunc
+            survived += 0 if term else 1
+        print(f"round {rnd + 1}: loss {float(loss):.2e}, {survived}/10 rollouts balanced to the time limit", flush=True)
+    actor.eval()
+    torch.onnx.export(actor, torch.zeros(1, 4), o.export_onnx, input_names=["state"], output_names=["action"],
+                      dynamic_axes={"state": {0: "N"}, "action": {0: "N"}}, opset_version=13)
+    if o.states_csv:  # PyTorch's own actions on states of the plant's region, to compare with imb's
+        rng = np.random.default_rng(o.seed)
+        s = (rng.uniform(-1, 1, (o.states_rows, 4)) * np.array([2.0, 2.0, 0.2, 2.0])).astype(np.float32)
+        with torch.no_grad():
+            a = actor(torch.from_numpy(s)).numpy()[:, 0]
+        with open(o.states_csv, "w") as f:
+            f.write("x,x_dot,theta,theta_dot,action\n")
+            for row, act in zip(s, a):
+                f.write(",".join(repr(float(v)) for v in row) + f",{float(act)!r}\n")
+    print(f"wrote {o.export_onnx} (torch {torch.__version__})")
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=3000, help="measured env steps per repetition")
@@ -149,10 +235,17 @@ def main():
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--threads", type=int, default=1,
                     help="torch.set_num_threads (0: PyTorch's own default, every core)")
+    ap.add_argument("--export-onnx", metavar="OUT", help="train a balancing actor (imitation) and export it as ONNX")
+    ap.add_argument("--states-csv", metavar="CSV", help="with --export-onnx: states and PyTorch's actions on them")
+    ap.add_argument("--states-rows", type=int, default=1000)
+    ap.add_argument("--dagger-rounds", type=int, default=6)
+    ap.add_argument("--epochs", type=int, default=10)
     o = ap.parse_args()
     if o.threads > 0:
         torch.set_num_threads(o.threads)
     torch.manual_seed(o.seed)
+    if o.export_onnx:
+        return export_onnx(o)
     py_rng, np_rng = random.Random(o.seed), np.random.default_rng(o.seed)
     env, buf, agent = CartPole(py_rng), Buffer(200000), Ddpg(o.batch)
     obs = env.reset()

@@ -32,3 +32,5 @@ imb_cli_test(test_input_policy)
 imb_cli_test(test_plant_refusal LIBS imb_blob)
 # imb blob import / export-onnx (docs/onnx.md): round trip bit for bit, provenance, refusals.
 imb_cli_test(test_onnx_cli LIBS imb_blob)
+# imb ve fit (docs/onnx.md): a VE from a noisy, gappy log of the simulated plant.
+imb_cli_test(test_ve_fit_cli LIBS imb_blob imbrt_core)

@@ -34,6 +34,7 @@ struct PlantShapes {
   PlantIdentity identity;
   float action_scale = 1.0f;
   NetworkShape actor, ve, fallback;
+  std::vector<std::string> state_names;  // the profile's channel names, in state order
   // The fallback's gains (action = gains · state) when the plant has a
   // linearisation the host can compute them from; empty otherwise.
   std::vector<float> linear_fallback_gains;
@@ -58,6 +59,7 @@ PlantShapes plant_shapes_of() {
   PlantShapes s;
   s.identity = identity_of<P>();
   s.action_scale = P::kActionScale;
+  s.state_names.assign(P::kStateNames.begin(), P::kStateNames.end());
   s.actor = compiled_network_shape<typename P::template Actor<float>>();
   s.ve = compiled_network_shape<typename P::template Ve<float>>();
   s.fallback = compiled_network_shape<typename P::template Fallback<float>>();

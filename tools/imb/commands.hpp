@@ -11,4 +11,5 @@ void register_experiment_commands(CLI::App& app, int& exit_code);  // imb eval, 
 void register_campaign_commands(CLI::App& app, int& exit_code);  // imb campaign
 void register_hil_commands(CLI::App& app, int& exit_code);       // imb hil
 void register_deploy_commands(CLI::App& app, int& exit_code);    // imb deploy
+void register_ve_commands(CLI::App& app, int& exit_code);        // imb ve fit
 }  // namespace imb

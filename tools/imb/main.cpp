@@ -58,6 +58,7 @@ int parse_and_run(CLI::App& app, int argc, char** argv) {
   imb::register_campaign_commands(app, exit_code);
   imb::register_hil_commands(app, exit_code);
   imb::register_deploy_commands(app, exit_code);
+  imb::register_ve_commands(app, exit_code);
   std::string reached;
   if (const auto unknown = unknown_subcommand(app, argc, argv, reached)) {
     imb::cli::print_error(reached, *unknown);

@@ -18,7 +18,9 @@ add_library(imb_train STATIC
   trainer_gate.cpp
   variants.cpp
   ve_bound.cpp
+  ve_commands.cpp
   ve_ensemble.cpp
+  ve_fit.cpp
   virtual_env.cpp)
 target_compile_options(imb_train PRIVATE ${IMBRT_WARNINGS})
 # The trainer's kernels are the hot path of every run: optimise them fully.

@@ -75,6 +75,18 @@ HostNetwork to_host_network(const Mlp& net, Role role) {
   return h;
 }
 
+HostNetwork ve_host_network(const Mlp& net, const ObsNormaliser& norm, const VeParams& params) {
+  require_shape(net, compiled_shape<Plant::Ve<float>>(), "VE");
+  HostNetwork ve = to_host_network(net, Role::ve);
+  ve.residual = Plant::Ve<float>::kResidual;
+  for (int k = 0; k < kObsDim; ++k) {
+    ve.input_offset[k] = norm.offset[k];
+    ve.input_scale[k] = norm.scale[k];
+    ve.output_scale[k] = 1.0f / params.delta_scale[k];  // network predicts delta * delta_scale
+  }
+  return ve;
+}
+
 HostBlob make_cartpole_blob(const ExportInputs& in) {
   if (in.actor == nullptr) throw std::invalid_argument("cannot export: no actor");
   require_shape(*in.actor, compiled_shape<Plant::Actor<float>>(), "actor");
@@ -94,15 +106,7 @@ HostBlob make_cartpole_blob(const ExportInputs& in) {
   blob.networks.push_back(std::move(actor));
 
   if (in.ve != nullptr) {
-    require_shape(*in.ve, compiled_shape<Plant::Ve<float>>(), "VE");
-    HostNetwork ve = to_host_network(*in.ve, Role::ve);
-    ve.residual = Plant::Ve<float>::kResidual;
-    for (int k = 0; k < kObsDim; ++k) {
-      ve.input_offset[k] = in.obs_norm.offset[k];
-      ve.input_scale[k] = in.obs_norm.scale[k];
-      ve.output_scale[k] = 1.0f / in.ve_params.delta_scale[k];  // network predicts delta * delta_scale
-    }
-    blob.networks.push_back(std::move(ve));
+    blob.networks.push_back(ve_host_network(*in.ve, in.obs_norm, in.ve_params));
   }
 
   std::array<float, Plant::kStateDim> minus_k{};  // a = -K s

@@ -38,4 +38,9 @@ std::vector<int> compiled_ve_hidden();
 // HostNetwork of one trained Mlp (weights transposed to row-major out x in).
 HostNetwork to_host_network(const Mlp& net, Role role);
 
+// The blob's VE network of a trained VE (the product shape, residual, inputs
+// normalised with `norm`, outputs scaled back by 1 / delta_scale): the one
+// conversion, for make_cartpole_blob and `imb ve fit`.
+HostNetwork ve_host_network(const Mlp& ve, const ObsNormaliser& norm, const VeParams& params);
+
 }  // namespace imb::train
