@@ -5,7 +5,13 @@
 // existing OUT left as it was.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -108,6 +114,61 @@ TEST(OnnxCli, ExportOfAMissingNetworkNamesTheBlob) {
   const CliRun ok = imb({"blob", "import", (dir / "a.imb").string(), "--actor", (dir / "none.onnx").string()}, dir);
   EXPECT_EQ(ok.exit_code, 1);
   EXPECT_NE(ok.err.find("cannot open " + (dir / "none.onnx").string()), std::string::npos) << ok.err;
+}
+
+}  // namespace
+
+// A policy trained in PyTorch (bench/pytorch/ddpg_torch.py --export-onnx,
+// torch.onnx.export; tests/data/README.md): imported, it gives PyTorch's
+// actions, balances 100/100 episodes in `imb eval`, and still does quantised.
+namespace {
+
+std::vector<std::vector<double>> csv_rows(const std::string& text) {
+  std::vector<std::vector<double>> rows;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || !(std::isdigit(static_cast<unsigned char>(line[0])) || line[0] == '-')) continue;
+    std::vector<double> row;
+    std::istringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST(PytorchActor, ImportedItActsAsInPytorchAndBalances) {
+  const fs::path dir = fresh_dir("onnx/pytorch");
+  const std::string data = IMB_TEST_DATA_DIR;
+  const std::string blob = (dir / "pytorch.imb").string();
+  CliRun r = imb({"blob", "import", blob, "--actor", data + "/pytorch_actor.onnx"}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto expected = csv_rows(slurp(data + "/pytorch_actor_actions.csv"));
+  ASSERT_EQ(expected.size(), 1000u);
+  std::string states = "x,x_dot,theta,theta_dot\n";
+  for (const auto& e : expected) {
+    char row[256];
+    std::snprintf(row, sizeof row, "%.9g,%.9g,%.9g,%.9g\n", e[0], e[1], e[2], e[3]);
+    states += row;
+  }
+  std::ofstream(dir / "states.csv") << states;
+  r = imb({"infer", blob, "--input", (dir / "states.csv").string()}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto got = csv_rows(r.out);
+  ASSERT_EQ(got.size(), expected.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < got.size(); ++i) worst = std::max(worst, std::fabs(got[i][0] - expected[i][4]));
+  EXPECT_LT(worst, 1e-5);
+  r = imb({"eval", blob, "--episodes", "100"}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("100/100 reached the 2000-step limit"), std::string::npos) << r.out;
+  const std::string fixed = (dir / "pytorch_fixed.imb").string();
+  r = imb({"blob", "quantize", blob, fixed}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = imb({"eval", fixed, "--fixed", "--episodes", "100"}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("100/100 reached the 2000-step limit"), std::string::npos) << r.out;
 }
 
 }  // namespace
