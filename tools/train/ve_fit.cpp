@@ -197,7 +197,7 @@ int run_ve_fit(const VeFitOptions& opt) {
   blob.ve_bound = measure_ve_bound(bytes, heldout);
   bytes = encode_blob(blob);
 
-  std::printf("log %s: %zu transitions in %zu runs (%zu gaps); %zu training, %zu held out\n", opt.log.c_str(),
+  std::printf("log %s: %zu transitions in %zu runs (%zu gaps or restarts); %zu training, %zu held out\n", opt.log.c_str(),
               steps.size(), runs, runs - 1, train.size(), heldout.size());
   std::printf("ensemble: %d members, %d Adam steps each, last loss %.4g; disagreement factor (q %.2f) %.3g\n",
               opt.members, opt.steps, loss, cal.quantile, cal.factor_all);
