@@ -72,6 +72,14 @@ const std::vector<NumericFlag>& numeric_flags() {
       {"hil", "--seed", "--blob BLOB --firmware DIR/none.elf --out DIR/h", false},
       {"deploy", "--steps", "--target mps2-an386 --firmware DIR/none.elf BLOB", false},
       {"deploy", "--at", "--target mps2-an386 --firmware DIR/none.elf BLOB", false},
+      {"blob import", "--bridge-horizon", "DIR/i.imb --actor DIR/none.onnx", false},
+      {"ve fit", "--members", "DIR/none.csv DIR/v.imb --base BLOB", false},
+      {"ve fit", "--steps", "DIR/none.csv DIR/v.imb --base BLOB", false},
+      {"ve fit", "--batch", "DIR/none.csv DIR/v.imb --base BLOB", false},
+      {"ve fit", "--block-rows", "DIR/none.csv DIR/v.imb --base BLOB", false},
+      {"ve fit", "--horizon", "DIR/none.csv DIR/v.imb --base BLOB", false},
+      {"ve fit", "--seed", "DIR/none.csv DIR/v.imb --base BLOB", false},
+      {"ve fit", "--heldout", "DIR/none.csv DIR/v.imb --base BLOB", true},
   };
   return flags;
 }
@@ -116,7 +124,7 @@ TEST(CliNumbers, EveryNumericFlagHasARow) {
   // The flags of `imb CMD --help` typed INT, UINT or FLOAT: each needs a row above.
   const fs::path dir = fresh_dir("numbers_listed");
   const std::vector<std::string> commands{"blob quantize", "blob upgrade", "blob example", "blob to-c", "blob replace",
-                                          "blob inspect", "infer", "train", "eval", "sweep", "report", "campaign",
+                                          "blob inspect", "blob import", "blob export-onnx", "ve fit", "infer", "train", "eval", "sweep", "report", "campaign",
                                           "hil", "deploy"};
   std::set<std::string> covered;
   for (const NumericFlag& f : numeric_flags()) covered.insert(f.command + " " + label_of(f.flag));

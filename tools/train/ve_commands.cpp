@@ -22,7 +22,7 @@ void register_ve_commands(CLI::App& app, int& exit_code) {
   cli::add_number_option(*f, "--heldout", fit->heldout_share, "Share of rows held out", 0.001, 0.999)
       ->capture_default_str();
   cli::add_number_option(*f, "--block-rows", fit->block_rows, "Rows held out together", 1)->capture_default_str();
-  cli::add_number_option(*f, "--horizon", fit->horizon, "k of the reported k-step error", 1, 10000)
+  cli::add_number_option(*f, "--horizon", fit->horizon, "Steps of the reported k-step error (k)", 1, 10000)
       ->capture_default_str();
   cli::add_number_option(*f, "--seed", fit->seed, "Seed of the initialisation and batches")->capture_default_str();
   cli::report_into(*f, "ve fit", exit_code, [fit] { return train::run_ve_fit(*fit); });
