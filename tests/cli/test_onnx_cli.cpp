@@ -102,6 +102,17 @@ TEST(OnnxCli, UnknownPlantIsAUsageErrorAndAnotherPlantsShapeIsRefused) {
   EXPECT_FALSE(fs::exists(dir / "x.imb"));
 }
 
+TEST(OnnxCli, AModelLargerThanAnyBlobIsRefusedBeforeItIsRead) {
+  const fs::path dir = fresh_dir("onnx/oversize");
+  const fs::path big = dir / "big.onnx";
+  std::ofstream(big).close();
+  fs::resize_file(big, std::uintmax_t{1} << 32);  // sparse: costs nothing
+  const CliRun r = imb({"blob", "import", (dir / "x.imb").string(), "--actor", big.string()}, dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find(big.string() + ": 4294967296 bytes, larger than a model (ONNX) may be"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "x.imb"));
+}
+
 TEST(OnnxCli, ABlobIsNotAModel) {
   const fs::path dir = fresh_dir("onnx/not_a_model");
   const CliRun r = imb({"blob", "import", (dir / "x.imb").string(), "--actor", kBlob}, dir);

@@ -53,7 +53,7 @@ inline constexpr InputKind kJson{"JSON file", std::uint64_t{16} << 20};
 inline constexpr InputKind kText{"text file", std::uint64_t{64} << 10};
 // An ONNX model `imb blob import` reads: the MLPs a blob holds are kilobytes,
 // so a model larger than the largest blob cannot be one of them.
-inline constexpr InputKind kOnnx{"ONNX model", imbrt::blob::kMaxBlobBytes};
+inline constexpr InputKind kOnnx{"model (ONNX)", imbrt::blob::kMaxBlobBytes};
 // A sweep's manifest, read and rewritten by the same sweep.
 inline constexpr InputKind kSweepManifest{"JSON file", std::uint64_t{16} << 20, false};
 // A PNG a renderer wrote for this command, checked before it is committed.

@@ -191,7 +191,11 @@ int run_ve_fit(const VeFitOptions& opt) {
       sha256_hex({reinterpret_cast<const std::uint8_t*>(log_text.data()), log_text.size()}).substr(0, 16);
   const std::string suffix = " +ve fit log=" + log_hash;
   const std::size_t room = imbrt::blob::metadata::kProvenanceSize - suffix.size();
-  blob.provenance = blob.provenance.substr(0, room) + suffix;
+  if (blob.provenance.size() > room) {  // cut the base's text at a word, not inside one
+    const std::size_t space = blob.provenance.rfind(' ', room);
+    blob.provenance.resize(space == std::string::npos ? room : space);
+  }
+  blob.provenance += suffix;
   blob.ve_bound.clear();
   std::vector<std::uint8_t> bytes = encode_blob(blob);
   blob.ve_bound = measure_ve_bound(bytes, heldout);
