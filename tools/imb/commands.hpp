@@ -12,4 +12,5 @@ void register_campaign_commands(CLI::App& app, int& exit_code);  // imb campaign
 void register_hil_commands(CLI::App& app, int& exit_code);       // imb hil
 void register_deploy_commands(CLI::App& app, int& exit_code);    // imb deploy
 void register_sign_commands(CLI::App& app, int& exit_code);      // imb key new, imb blob sign|verify (after blob)
+void register_ve_commands(CLI::App& app, int& exit_code);        // imb ve fit
 }  // namespace imb
