@@ -13,6 +13,7 @@
 #include <random>
 
 #include "sim/det_math.hpp"
+#include "sim/episode_monitor.hpp"
 #include "sim/plant_sim.hpp"
 
 namespace imb::plant {
@@ -70,10 +71,13 @@ inline bool cartpole_out_of_bounds(const CartPoleParams& p, const CartPoleState&
          s.theta > p.theta_limit;
 }
 
+struct CartPoleMonitor;
+
 class CartPole {
  public:
   using Params = CartPoleParams;
   using State = CartPoleState;
+  using Monitor = CartPoleMonitor;  // what a campaign reports of an episode (below)
   static constexpr int kObservationDim = 4;
   static std::array<double, 4> observe(const CartPoleState& s) { return as_array(s); }
 
@@ -118,6 +122,31 @@ class CartPole {
   bool done_ = false;
 };
 
+// An episode survives when it runs all its steps inside the limits (it
+// ends at the first step that leaves them: Gym's termination); reported are
+// the worst |θ| and |x| of the true state after each step
+// (sim/episode_monitor.hpp).
+struct CartPoleMonitor {
+  static constexpr std::array<ReportedValue, 2> kReported{{{"abs_theta", "|θ|", "rad", 3}, {"abs_x", "|x|", "m", 2}}};
+  static constexpr std::array<PlotChannel, 2> kPlotChannels{{{2, "rad"}, {0, "m"}}};  // θ, x
+  static constexpr const char* kSurvival = "|θ| ≤ 0.2095 rad and |x| ≤ 2.4 m";
+
+  explicit CartPoleMonitor(const CartPoleParams&) {}
+  bool failed(const StepResult& r, const CartPoleState& s) {
+    worst_[0] = std::max(worst_[0], std::fabs(s.theta));
+    worst_[1] = std::max(worst_[1], std::fabs(s.x));
+    failed_ = failed_ || r.terminated;
+    return r.terminated;
+  }
+  bool survived() const { return !failed_; }
+  const std::array<double, 2>& worst() const { return worst_; }
+
+ private:
+  std::array<double, 2> worst_{0.0, 0.0};
+  bool failed_ = false;
+};
+
 static_assert(SimulatedPlant<CartPole>);
+static_assert(MonitoredSimulation<CartPole>);
 
 }  // namespace imb::plant

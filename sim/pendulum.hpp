@@ -19,12 +19,14 @@
 //
 // One deviation, on purpose: a non-finite action is zero torque (as for the
 // cart-pole, clamp_action), where Gymnasium would carry the NaN into the state.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
 
 #include "sim/det_math.hpp"
+#include "sim/episode_monitor.hpp"
 #include "sim/plant_sim.hpp"
 
 namespace imb::plant {
@@ -72,10 +74,13 @@ inline PendulumTransition pendulum_step(const PendulumParams& p, const PendulumS
   return {{newth, newthdot}, -costs, u};
 }
 
+struct PendulumMonitor;
+
 class Pendulum {
  public:
   using Params = PendulumParams;
   using State = PendulumState;
+  using Monitor = PendulumMonitor;  // survival of a swing-up and hold (below)
   static constexpr int kObservationDim = 3;
   // Gymnasium's observation, in double: (cos θ, sin θ, θ̇).
   static std::array<double, 3> observe(const PendulumState& s) {
@@ -123,6 +128,45 @@ class Pendulum {
   bool done_ = false;
 };
 
+// Survival for a swing-up plant (sim/episode_monitor.hpp): the pendulum must
+// get up — the wrapped angle within kUpRad of upright, the runtime's recovery
+// box — and, once up, stay up: leaving kFallRad ends the episode as a fall.
+// kFallRad lies beyond the largest angle full torque can hold against gravity
+// (3/(m l²)·u = 3g/(2l)·sin θ: sin θ = 0.4, 0.41 rad), so a fall is a real loss
+// of the pendulum, not a wobble. An episode that never gets up fails at its
+// end. Reported: the worst |θ| once up, and the steps it took to get up (all
+// the episode's, when it never did).
+struct PendulumMonitor {
+  static constexpr double kUpRad = 0.2;
+  static constexpr double kFallRad = 0.5;
+  static constexpr std::array<ReportedValue, 2> kReported{
+      {{"abs_theta_up", "|θ| once up", "rad", 3}, {"swing_up_steps", "steps to get up", "steps", 0}}};
+  static constexpr std::array<PlotChannel, 2> kPlotChannels{{{1, ""}, {2, "rad/s"}}};  // sin θ, θ̇
+  static constexpr const char* kSurvival = "the pendulum up (|θ| ≤ 0.2 rad) and, once up, never beyond |θ| = 0.5 rad";
+
+  explicit PendulumMonitor(const PendulumParams&) {}
+  bool failed(const StepResult&, const PendulumState& s) {
+    ++steps_;
+    const double angle = std::fabs(angle_normalize(s.theta));
+    if (!up_) {
+      worst_[1] = steps_;
+      up_ = angle <= kUpRad;
+    }
+    if (up_) worst_[0] = std::max(worst_[0], angle);
+    fell_ = fell_ || (up_ && angle > kFallRad);
+    return fell_;
+  }
+  bool survived() const { return up_ && !fell_; }
+  const std::array<double, 2>& worst() const { return worst_; }
+
+ private:
+  std::array<double, 2> worst_{0.0, 0.0};
+  int steps_ = 0;
+  bool up_ = false;
+  bool fell_ = false;
+};
+
 static_assert(SimulatedPlant<Pendulum>);
+static_assert(MonitoredSimulation<Pendulum>);
 
 }  // namespace imb::plant

@@ -2,7 +2,6 @@
 # TOML scenarios. A library, driven by `imb campaign` and tests/targets.
 add_library(imbrt_fault_host STATIC
   scenario.cpp
-  sensor_injector.cpp
   link_injector.cpp
   episode.cpp)
 target_include_directories(imbrt_fault_host PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,13 +1,12 @@
 #pragma once
-// One episode of the fault-injection host target: the cart-pole plant and
-// the runtime in lockstep, with the scenario's injectors between them.
+// One episode of the fault-injection host target: a simulated plant and the
+// runtime in lockstep, with the scenario's injectors between them, for any
+// plant (a profile and its simulation: targets/fault_host/lockstep.hpp).
 // Same networks + config + scenario + seed ⇒ bit-identical result.
-#include <array>
 #include <cstdint>
 #include <vector>
 
-#include "core/plants/cartpole/runtime.hpp"
-#include "core/control/control_config.hpp"
+#include "core/base/tick.hpp"
 #include "core/control/health.hpp"
 #include "targets/fault_host/scenario.hpp"
 
@@ -15,15 +14,14 @@ namespace imb::fault {
 
 struct EpisodeOptions {
   std::uint64_t seed = 1;
-  int steps = 2000;             // survival = reaching this many steps within the limits
+  int steps = 2000;             // survival = reaching this many steps without failing (the plant's monitor)
   imbrt::Tick start_tick = 0xFFF00000u;  // wraps ~52 steps in: every episode crosses the wrap
 };
 
 struct EpisodeResult {
   int steps = 0;
   bool survived = false;
-  double worst_theta = 0;  // max |theta| of the true state
-  double worst_x = 0;
+  std::vector<double> worst;          // the plant's worst-case values (its monitor's kReported, in order)
   std::int64_t faults_injected = 0;   // steps whose sample path carried a fault, + lost commands
   std::int64_t faults_detected = 0;   // of those, flagged by the runtime
   std::int64_t false_alarms = 0;      // clean steps the runtime flagged
@@ -31,10 +29,13 @@ struct EpisodeResult {
   imbrt::HealthRecord health{};
 };
 
+// One step of a traced episode: the true state at the sample time (the
+// plant's observation, the runtime's channels) and the runtime's estimate
+// (NaN where it is not known: under HIL it stays on the device).
 struct TracePoint {
   int step = 0;
-  double x = 0, theta = 0;            // truth at the sample time
-  float estimate_x = 0, estimate_theta = 0;
+  std::vector<double> truth;
+  std::vector<float> estimate;
   std::uint32_t faults = 0;
   imbrt::Mode mode = imbrt::Mode::nominal;
   imbrt::Verdict verdict = imbrt::Verdict::missing;

@@ -1,14 +1,20 @@
 #pragma once
 // Host implementations of the HAL ports for the fault-injection target: a
 // simulated clock, a sensor port fed by the faulty link, an actuator port
-// that may lose commands, and telemetry that keeps the last record.
+// that may lose commands, and telemetry that keeps the last record. Generic
+// over the plant profile: a SENSOR_SAMPLE carries kWireStateDim floats, a
+// plant's channels the first kStateDim of them (wire_sample, the rest 0).
+#include <array>
 #include <cstdint>
 #include <random>
 #include <vector>
 
 #include "core/link/link_receiver.hpp"
 #include "core/link/messages.hpp"
-#include "core/plants/cartpole/runtime.hpp"
+#include "core/control/control_step.hpp"
+#include "core/control/sample.hpp"
+#include "core/link/link_format.hpp"
+#include "core/plants/plant_profile.hpp"
 #include "core/control/health.hpp"
 #include "core/base/tick.hpp"
 #include "hal/actuator_port.hpp"
@@ -29,6 +35,21 @@ class SimClock {
   imbrt::Tick now_;
 };
 
+// A plant's state as a SENSOR_SAMPLE's value, and back.
+template <imbrt::PlantProfile P>
+std::array<float, imbrt::link::kWireStateDim> wire_sample(const typename P::State& s) {
+  static_assert(P::kStateDim <= imbrt::link::kWireStateDim, "a plant with more channels than a SENSOR_SAMPLE carries");
+  std::array<float, imbrt::link::kWireStateDim> w{};
+  for (int i = 0; i < P::kStateDim; ++i) w[i] = s[i];
+  return w;
+}
+template <imbrt::PlantProfile P>
+typename P::State plant_sample(const std::array<float, imbrt::link::kWireStateDim>& w) {
+  typename P::State s{};
+  for (int i = 0; i < P::kStateDim; ++i) s[i] = w[i];
+  return s;
+}
+
 // The in-process sensor link's session nonce (any non-zero value: one session an episode).
 inline constexpr std::uint32_t kSensorSession = 0x5E550001u;
 
@@ -36,6 +57,7 @@ inline constexpr std::uint32_t kSensorSession = 0x5E550001u;
 // (core/link/link_receiver.hpp, role device); the newest SENSOR_SAMPLE it
 // accepts is the period's sample. connect() opens the session with the
 // sender's HELLO, as the device adopts the host's.
+template <imbrt::PlantProfile P>
 class LinkSensorPort {
  public:
   bool connect(const WireFrame& hello) {
@@ -44,10 +66,10 @@ class LinkSensorPort {
     return opened;
   }
   void deliver(std::vector<WireFrame> frames) { pending_ = std::move(frames); }
-  void read(imbrt::cartpole::SensorSample& out) {
+  void read(imbrt::SensorSampleT<P>& out) {
     bad_ = 0;
     out_of_order_ = 0;
-    out = imbrt::cartpole::SensorSample{};
+    out = imbrt::SensorSampleT<P>{};
     for (const WireFrame& f : pending_)
       for (std::byte b : f) take(rx_.push(b), out);
     // The line idles until the next period: one more delimiter ends a frame
@@ -61,7 +83,7 @@ class LinkSensorPort {
   const imbrt::link::LinkCounters& counters() const { return rx_.counters(); }
 
  private:
-  void take(imbrt::link::LinkEvent e, imbrt::cartpole::SensorSample& out) {
+  void take(imbrt::link::LinkEvent e, imbrt::SensorSampleT<P>& out) {
     using imbrt::link::DropReason;
     if (e == imbrt::link::LinkEvent::dropped) {
       const DropReason r = rx_.last_drop();
@@ -77,7 +99,7 @@ class LinkSensorPort {
     out.present = true;
     out.sequence = rx_.frame().header.sequence;
     out.stamp = m.stamp;
-    out.value = m.value;
+    out.value = plant_sample<P>(m.value);
   }
 
   imbrt::link::LinkReceiver rx_{imbrt::link::Role::device};
@@ -108,18 +130,17 @@ class LossyActuatorPort {
   bool last_lost_ = false;
 };
 
+template <imbrt::PlantProfile P>
 struct LastRecordTelemetry {
   imbrt::HealthRecord health{};
-  imbrt::cartpole::StepOutput output{};
-  void publish(const imbrt::HealthRecord& h, const imbrt::cartpole::StepOutput& o) {
+  imbrt::StepOutputT<P> output{};
+  void publish(const imbrt::HealthRecord& h, const imbrt::StepOutputT<P>& o) {
     health = h;
     output = o;
   }
 };
 
 static_assert(imbrt::hal::MonotonicClock<SimClock>);
-static_assert(imbrt::hal::SensorPort<LinkSensorPort, imbrt::cartpole::SensorSample>);
 static_assert(imbrt::hal::ActuatorPort<LossyActuatorPort>);
-static_assert(imbrt::hal::Telemetry<LastRecordTelemetry, imbrt::cartpole::StepOutput>);
 
 }  // namespace imb::fault

@@ -1,17 +1,35 @@
 #pragma once
 // A fault scenario: which injectors run, with what parameters. Loaded from
-// TOML files (docs/scenarios.md); every field defaults to "no fault".
+// TOML files (docs/scenarios.md) for one plant: its per-channel vectors are
+// sized and named by the plant's channels (the profile's kStateNames); every
+// field defaults to "no fault". The keys, their parsers, their docs and
+// their fault bits are one table (scenario_keys.hpp).
 // The episode length is not part of a scenario: it is the campaign's --steps.
 #include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
+#include "core/plants/plant_profile.hpp"
 #include "targets/fault_host/fault_window.hpp"
 
 namespace imb::fault {
 
-using Vec4 = std::array<double, 4>;
-using ChannelMask = std::array<bool, 4>;
+// The plant's channel names, in the state vector's order.
+using ChannelNames = std::vector<std::string>;
+
+template <imbrt::PlantProfile P>
+ChannelNames channel_names_of() {
+  return ChannelNames(P::kStateNames.begin(), P::kStateNames.end());
+}
+
+// One number per channel; empty: zero on every channel.
+using ChannelValues = std::vector<double>;
+// Which channels a fault touches; empty: every channel.
+using ChannelMask = std::vector<bool>;
+
+inline bool touches(const ChannelMask& m, std::size_t channel) { return m.empty() || m[channel]; }
+inline double value_at(const ChannelValues& v, std::size_t channel) { return v.empty() ? 0.0 : v[channel]; }
 
 struct SensorFaults {
   double dropout_probability = 0;  // independent per sample
@@ -19,13 +37,13 @@ struct SensorFaults {
   int burst_length = 0;            // steps per random burst
   FaultWindow blackout;            // scheduled blackouts (no sample at all)
   FaultWindow stuck;               // the masked channels repeat their value from the window's start
-  ChannelMask stuck_channels{true, true, true, true};
+  ChannelMask stuck_channels;
   FaultWindow bias;
-  Vec4 bias_value{0, 0, 0, 0};
+  ChannelValues bias_value;
   FaultWindow noise;
-  Vec4 noise_sigma{0, 0, 0, 0};
+  ChannelValues noise_sigma;
   FaultWindow non_finite;          // masked channels become NaN (or +Inf)
-  ChannelMask non_finite_channels{false, false, true, false};
+  ChannelMask non_finite_channels;
   bool non_finite_inf = false;
   FaultWindow late;                // the delivered sample is `late_delay` steps old
   int late_delay = 0;
@@ -58,9 +76,15 @@ struct Scenario {
   ActuatorFaults actuator;
 };
 
-// Throws std::runtime_error naming the file and the offending key.
-Scenario load_scenario(const std::string& path);
+// Throws std::runtime_error naming the file and the offending key (a vector
+// of the wrong length: the file, the key and the plant's channel names).
+Scenario load_scenario(const std::string& path, const ChannelNames& channels);
 // A set file lists scenario files (relative to the set file): `scenarios = [ "a.toml", … ]`.
 std::vector<std::string> load_scenario_set(const std::string& path);
+
+// Throws std::runtime_error naming the scenario's file and key when one of
+// its per-channel vectors is not sized for `channels` (a scenario built in
+// code, or loaded for another plant).
+void require_sized_for(const Scenario& s, const ChannelNames& channels);
 
 }  // namespace imb::fault

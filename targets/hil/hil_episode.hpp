@@ -1,7 +1,9 @@
 #pragma once
 // A host-in-the-loop episode in lockstep (docs/link-protocol.md, HEARTBEAT):
-// the cart-pole plant runs here, the control step on the device at the far
-// end of a byte link. Per period: the plant's state through the scenario's
+// the plant runs here, the control step on the device at the far end of a
+// byte link; the loop is the in-process target's (targets/fault_host/
+// lockstep.hpp), generic over the plant (a profile and its simulation), with
+// the device as its controller. Per period: the plant's state through the scenario's
 // sensor injectors, as SENSOR_SAMPLE through the downlink injector, then the
 // period's HEARTBEAT; the device's frames until its HEARTBEAT echo, its
 // ACTUATOR_COMMAND through the uplink injector; apply the command of this
@@ -15,7 +17,8 @@
 // campaign's (sensor stream 1, link stream 2, actuator stream 3), so a
 // scenario's sensor, downlink and actuator faults are the same faults there
 // and here.
-// Generic over the link: QemuLink, or a test's in-process device.
+// Generic over the link: QemuLink, or a test's in-process device. The control
+// period is the device's (its HELLO), else the profile's.
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -31,9 +34,9 @@
 #include "targets/fault_host/episode.hpp"
 #include "targets/fault_host/host_ports.hpp"
 #include "targets/fault_host/link_injector.hpp"
+#include "targets/fault_host/lockstep.hpp"
 #include "targets/fault_host/sensor_injector.hpp"
 #include "targets/fault_host/wire_frame.hpp"
-#include "sim/cartpole.hpp"
 
 namespace imb::hil {
 
@@ -60,7 +63,7 @@ struct HilResult {
   std::string error;  // empty: the episode ran to its end (or the pole fell)
   int steps = 0;
   bool survived = false;
-  double worst_theta = 0, worst_x = 0;
+  std::vector<double> worst;  // the plant's worst-case values (its monitor's kReported)
   int commands_applied = 0;
   int commands_missing = 0;  // periods without an ACTUATOR_COMMAND of that tick
   int commands_lost_at_actuator = 0;  // arrived, but the scenario's actuator lost them
@@ -75,85 +78,75 @@ struct HilResult {
   std::vector<float> commands;         // per period, the device's command as received (NaN: none arrived)
 };
 
-template <class Link>
+template <class Link, imbrt::PlantProfile P, class Sim>
+  requires fault::LockstepPlant<Sim, P>
 class HilHost {
  public:
   HilHost(Link& link, const HilOptions& o) : link_(link), o_(o) {}
 
   HilResult run() {
     HilResult r;
+    r_ = &r;
     if (!handshake(r)) return r;
-    const std::uint32_t period = r.device_hello.control_period_us != 0 ? r.device_hello.control_period_us : 20000u;
-    plant::CartPoleParams params;
-    params.max_steps = o_.steps;
-    plant::CartPole cartpole(params);
-    std::mt19937_64 reset_rng(fault::derive_seed(o_.seed, 0));
-    cartpole.reset(reset_rng);
-    fault::SensorInjector sensor(o_.scenario.sensor, fault::derive_seed(o_.seed, 1));
-    fault::BasicLinkInjector<WireFrame> downlink(o_.scenario.link, fault::derive_seed(o_.seed, 2));
+    const std::uint32_t period =
+        r.device_hello.control_period_us != 0 ? r.device_hello.control_period_us : P::kControlPeriodUs;
     uplink_.emplace(o_.uplink, fault::derive_seed(o_.seed, 4));
-    fault::LossyActuatorPort actuator(o_.scenario.actuator.loss_probability, fault::derive_seed(o_.seed, 3));
-    std::optional<imbrt::Tick> acked;  // the command the actuator took last period
-    for (int k = 0; k < o_.steps; ++k) {
-      const imbrt::Tick tick = o_.start_tick + static_cast<std::uint32_t>(k) * period;
-      if (o_.between_periods) {
-        r.error = o_.between_periods(k, tx_, rx_);
-        if (!r.error.empty()) break;
-      }
-      if (acked) {
-        link_.write(wire_frame(imbrt::link::AckMsg{static_cast<std::uint8_t>(imbrt::link::MsgType::actuator_command),
-                                                   imbrt::link::NackReason::none, 0, *acked}));
-        acked.reset();
-      }
-      const fault::SensorEmission e = sensor.emit(k, fault::to_sample(cartpole.state()), tick);
-      std::optional<WireFrame> frame;
-      if (e.sent) {
-        imbrt::link::SensorSampleMsg sample;
-        sample.stamp = e.stamp;
-        sample.value = e.value;
-        frame = wire_frame(sample);
-        ++r.samples_sent;
-      }
-      const fault::BasicLinkDelivery<WireFrame> down = downlink.transmit(frame);
-      if (down.faults != 0) ++r.downlink_faulted;
-      for (const WireFrame& f : down.frames) link_.write(f);
-      link_.write(wire_frame(imbrt::link::HeartbeatMsg{tick, static_cast<std::uint32_t>(k)}));
-      uplink_used_ = false;
-      bool commanded = false;
-      float command = 0;
-      if (!await_period(tick, commanded, command, r)) break;
-      r.commands.push_back(commanded ? command : std::nanf(""));
-      if (!uplink_used_ && uplink_->transmit(std::nullopt).faults != 0) ++r.uplink_faulted;  // one draw set a period
-      if (commanded) {
-        ++r.commands_applied;
-        if (!std::isfinite(command)) ++r.nonfinite_commands;
-        if (actuator.write(command)) {
-          acked = tick;
-        } else {
-          ++r.commands_lost_at_actuator;
-        }
-      } else {
-        ++r.commands_missing;
-      }
-      const plant::StepResult sr = cartpole.step(actuator.applied());
-      r.worst_theta = std::max(r.worst_theta, std::fabs(cartpole.state().theta));
-      r.worst_x = std::max(r.worst_x, std::fabs(cartpole.state().x));
-      r.steps = k + 1;
-      if (o_.trace) {
-        fault::TracePoint p;
-        p.step = k;
-        p.x = cartpole.state().x;
-        p.theta = cartpole.state().theta;
-        p.estimate_x = p.estimate_theta = std::nanf("");
-        p.faults = e.faults;
-        p.command = command;
-        o_.trace->push_back(p);
-      }
-      if (sr.terminated) break;
-    }
-    r.survived = r.error.empty() && r.steps == o_.steps && !plant::cartpole_out_of_bounds(params, cartpole.state());
+    const fault::LockstepOptions lo{o_.seed, o_.steps, o_.start_tick, period};
+    const fault::LockstepOutcome out = fault::run_lockstep<P, Sim>(o_.scenario, lo, *this, o_.trace);
+    r.steps = out.steps;
+    r.worst = out.worst;
+    r.survived = r.error.empty() && out.survived;
     r.host = rx_.counters();
     return r;
+  }
+
+  // The lockstep loop's controller (targets/fault_host/lockstep.hpp): the device.
+  void start(imbrt::Tick) {}
+  bool before_period(int k, imbrt::Tick) {
+    if (o_.between_periods) {
+      r_->error = o_.between_periods(k, tx_, rx_);
+      if (!r_->error.empty()) return false;
+    }
+    if (acked_) {
+      link_.write(wire_frame(imbrt::link::AckMsg{static_cast<std::uint8_t>(imbrt::link::MsgType::actuator_command),
+                                                 imbrt::link::NackReason::none, 0, *acked_}));
+      acked_.reset();
+    }
+    return true;
+  }
+  WireFrame encode(const imbrt::link::SensorSampleMsg& m) {
+    ++r_->samples_sent;
+    return wire_frame(m);
+  }
+  std::optional<fault::PeriodOutcome<P>> period(int k, fault::SimClock& clock, const fault::SensorEmission<P>&,
+                                                fault::LinkDelivery&& down, fault::LossyActuatorPort& actuator) {
+    HilResult& r = *r_;
+    const imbrt::Tick tick = clock.now();
+    if (down.faults != 0) ++r.downlink_faulted;
+    for (const WireFrame& f : down.frames) link_.write(f);
+    link_.write(wire_frame(imbrt::link::HeartbeatMsg{tick, static_cast<std::uint32_t>(k)}));
+    uplink_used_ = false;
+    bool commanded = false;
+    float command = 0;
+    if (!await_period(tick, commanded, command, r)) return std::nullopt;
+    r.commands.push_back(commanded ? command : std::nanf(""));
+    if (!uplink_used_ && uplink_->transmit(std::nullopt).faults != 0) ++r.uplink_faulted;  // one draw set a period
+    fault::PeriodOutcome<P> p;
+    p.command = command;
+    p.estimate.fill(std::nanf(""));  // the estimate stays on the device
+    if (commanded) {
+      ++r.commands_applied;
+      if (!std::isfinite(command)) ++r.nonfinite_commands;
+      if (actuator.write(command)) {
+        acked_ = tick;
+      } else {
+        ++r.commands_lost_at_actuator;
+        p.actuator_lost = true;
+      }
+    } else {
+      ++r.commands_missing;
+    }
+    return p;
   }
 
  private:
@@ -280,11 +273,15 @@ class HilHost {
   WireFrame cut_{std::byte{0}};  // the frame being cut from the stream (with a leading delimiter)
   std::optional<fault::BasicLinkInjector<WireFrame>> uplink_;
   bool uplink_used_ = false;  // this period's command went through the uplink injector
+  std::optional<imbrt::Tick> acked_;  // the command the actuator took last period
+  HilResult* r_ = nullptr;            // the episode's result, while run() runs
 };
 
-template <class Link>
+// One HIL episode of plant P simulated by Sim: run_hil_episode<P, Sim>(link, o).
+template <imbrt::PlantProfile P, class Sim, class Link>
+  requires fault::LockstepPlant<Sim, P>
 HilResult run_hil_episode(Link& link, const HilOptions& o) {
-  return HilHost<Link>(link, o).run();
+  return HilHost<Link, P, Sim>(link, o).run();
 }
 
 }  // namespace imb::hil

@@ -4,14 +4,15 @@
 #include <exception>
 
 #include "tests/fuzz/fuzz_temp_file.hpp"
-#include "tools/campaign/campaign.hpp"
+#include "tools/campaign/runtime_overrides.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string& path = fuzz::scratch_path("overrides", ".toml");
   fuzz::write_scratch(path, data, size);
   fuzz::on_small_stack([&] {  // deep nesting overflows at a few hundred bytes (fuzz_temp_file.hpp)
     try {
-      (void)imb::campaign::load_runtime_overrides(path, imbrt::cartpole::ControlConfig{});
+      (void)imb::campaign::load_runtime_overrides<imbrt::cartpole::Profile>(path, imbrt::cartpole::ControlConfig{});
     } catch (const std::exception&) {
     }
   });

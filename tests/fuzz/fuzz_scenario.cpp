@@ -3,6 +3,7 @@
 // an exception derived from std::exception; crashes, leaks and UB are bugs.
 #include <exception>
 
+#include "core/plants/cartpole/profile.hpp"
 #include "targets/fault_host/scenario.hpp"
 #include "tests/fuzz/fuzz_temp_file.hpp"
 
@@ -11,7 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::write_scratch(path, data, size);
   fuzz::on_small_stack([&] {  // deep nesting overflows at a few hundred bytes (fuzz_temp_file.hpp)
     try {
-      (void)imb::fault::load_scenario(path);
+      (void)imb::fault::load_scenario(path, imb::fault::channel_names_of<imbrt::cartpole::Profile>());
     } catch (const std::exception&) {
     }
     try {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "targets/hil/deploy_host.hpp"
+#include "sim/cartpole.hpp"
 #include "targets/hil/hil_episode.hpp"
 #include "targets/mps2/blob_slots.hpp"
 #include "targets/mps2/cartpole_blob_target.hpp"
@@ -103,7 +104,7 @@ class Deploy : public ::testing::Test {
       deploy(sender);
       return {};
     };
-    return imb::hil::run_hil_episode(host_end, o);
+    return imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(host_end, o);
   }
 
   // The refused deploy leaves the episode identical to one without a deploy.

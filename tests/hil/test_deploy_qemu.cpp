@@ -19,6 +19,7 @@
 #include <memory>
 
 #include "targets/hil/deploy_host.hpp"
+#include "sim/cartpole.hpp"
 #include "targets/hil/hil_episode.hpp"
 #include "targets/hil/qemu_link.hpp"
 #include "tests/hil/qemu_test_util.hpp"
@@ -43,7 +44,7 @@ imb::hil::HilResult episode(imb::hil::QemuLink& link, int steps, int at, Fn fn) 
     fn(sender);
     return {};
   };
-  return imb::hil::run_hil_episode(link, o);
+  return imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(link, o);
 }
 
 class DeployQemu : public ::testing::Test {
@@ -170,7 +171,7 @@ class DeployQemuFlash : public ::testing::Test {
       link.kill_now();
       return "power cut";
     };
-    EXPECT_EQ(imb::hil::run_hil_episode(link, o).error, "power cut");
+    EXPECT_EQ(imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(link, o).error, "power cut");
     EXPECT_EQ(link.exit_status(), 128 + SIGKILL);
   }
 

@@ -9,6 +9,7 @@
 
 #include "core/link/messages.hpp"
 #include "targets/fault_host/episode.hpp"
+#include "sim/cartpole.hpp"
 #include "targets/hil/hil_episode.hpp"
 #include "targets/mps2/link_device.hpp"
 #include "tests/hil/hil_test_util.hpp"
@@ -71,7 +72,7 @@ TEST_F(Lockstep, CleanLinkEpisodeEqualsTheInProcessOne) {
   imb::hil::HilOptions o;
   o.steps = 300;
   o.seed = 11;
-  const imb::hil::HilResult r = imb::hil::run_hil_episode(host_end, o);
+  const imb::hil::HilResult r = imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(host_end, o);
   ASSERT_TRUE(r.error.empty()) << r.error;
   EXPECT_TRUE(r.announced);
   EXPECT_TRUE(r.survived) << "fell at step " << r.steps;
@@ -86,10 +87,9 @@ TEST_F(Lockstep, CleanLinkEpisodeEqualsTheInProcessOne) {
   imb::fault::EpisodeOptions eo;
   eo.seed = 11;
   eo.steps = 300;
-  const imb::fault::EpisodeResult in_process = imb::fault::run_episode(*nets, cfg, imb::fault::Scenario{}, eo);
+  const imb::fault::EpisodeResult in_process = imb::fault::run_episode<imb::plant::CartPole>(*nets, cfg, imb::fault::Scenario{}, eo);
   EXPECT_EQ(in_process.steps, r.steps);
-  EXPECT_EQ(in_process.worst_theta, r.worst_theta);  // bit for bit: same samples, ticks and commands
-  EXPECT_EQ(in_process.worst_x, r.worst_x);
+  EXPECT_EQ(in_process.worst, r.worst);  // bit for bit: same samples, ticks and commands
 }
 
 // Sensor, downlink and actuator faults are drawn from the in-process
@@ -105,7 +105,8 @@ TEST_F(Lockstep, FaultyDownlinkEpisodesEqualTheInProcessOnes) {
   for (const char* name : {"packet_loss_20", "gilbert_elliott", "duplicate_reorder", "bit_flips", "blackout_025",
                            "sensor_loss_20", "noise", "stuck", "actuator_loss"}) {
     SCOPED_TRACE(name);
-    const imb::fault::Scenario s = imb::fault::load_scenario(std::string(IMBRT_SCENARIO_DIR) + "/" + name + ".toml");
+    const imb::fault::Scenario s = imb::fault::load_scenario(std::string(IMBRT_SCENARIO_DIR) + "/" + name + ".toml",
+                                                                   imb::fault::channel_names_of<imbrt::cartpole::Profile>());
     to_device.clear();
     to_host.clear();
     boot();
@@ -113,16 +114,15 @@ TEST_F(Lockstep, FaultyDownlinkEpisodesEqualTheInProcessOnes) {
     o.steps = 500;
     o.seed = 21;
     o.scenario = s;
-    const imb::hil::HilResult r = imb::hil::run_hil_episode(host_end, o);
+    const imb::hil::HilResult r = imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(host_end, o);
     ASSERT_TRUE(r.error.empty()) << r.error;
     imb::fault::EpisodeOptions eo;
     eo.seed = 21;
     eo.steps = 500;
-    const imb::fault::EpisodeResult in_process = imb::fault::run_episode(*nets, cfg, s, eo);
+    const imb::fault::EpisodeResult in_process = imb::fault::run_episode<imb::plant::CartPole>(*nets, cfg, s, eo);
     EXPECT_EQ(in_process.steps, r.steps);
     EXPECT_EQ(in_process.survived, r.survived);
-    EXPECT_EQ(in_process.worst_theta, r.worst_theta);
-    EXPECT_EQ(in_process.worst_x, r.worst_x);
+    EXPECT_EQ(in_process.worst, r.worst);
     EXPECT_EQ(r.uplink_faulted, 0);
     // Every faulted sample frame is accounted for: lost, or dropped by a reason.
     const imbrt::link::LinkCounters& c = device->counters();
@@ -137,7 +137,8 @@ TEST_F(Lockstep, FaultyDownlinkEpisodesEqualTheInProcessOnes) {
 }
 
 TEST_F(Lockstep, CombinedFaultsSurviveAsInProcess) {
-  const imb::fault::Scenario s = imb::fault::load_scenario(std::string(IMBRT_SCENARIO_DIR) + "/combined.toml");
+  const imb::fault::Scenario s = imb::fault::load_scenario(std::string(IMBRT_SCENARIO_DIR) + "/combined.toml",
+                                                           imb::fault::channel_names_of<imbrt::cartpole::Profile>());
   for (std::uint64_t seed : {21u, 22u, 23u}) {
     to_device.clear();
     to_host.clear();
@@ -146,12 +147,12 @@ TEST_F(Lockstep, CombinedFaultsSurviveAsInProcess) {
     o.steps = 1000;
     o.seed = seed;
     o.scenario = s;
-    const imb::hil::HilResult r = imb::hil::run_hil_episode(host_end, o);
+    const imb::hil::HilResult r = imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(host_end, o);
     ASSERT_TRUE(r.error.empty()) << r.error;
     imb::fault::EpisodeOptions eo;
     eo.seed = seed;
     eo.steps = 1000;
-    EXPECT_EQ(imb::fault::run_episode(*nets, cfg, s, eo).survived, r.survived) << seed;
+    EXPECT_EQ(imb::fault::run_episode<imb::plant::CartPole>(*nets, cfg, s, eo).survived, r.survived) << seed;
   }
 }
 
@@ -162,7 +163,7 @@ TEST_F(Lockstep, UplinkFaultsHoldTheLastCommand) {
   o.uplink.duplicate_probability = 0.05;
   o.uplink.reorder_probability = 0.05;
   o.uplink.bit_flip_probability = 0.05;
-  const imb::hil::HilResult r = imb::hil::run_hil_episode(host_end, o);
+  const imb::hil::HilResult r = imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(host_end, o);
   ASSERT_TRUE(r.error.empty()) << r.error;
   EXPECT_GT(r.uplink_faulted, 0);
   EXPECT_GT(r.commands_missing, 0);
@@ -174,9 +175,9 @@ TEST_F(Lockstep, UplinkFaultsHoldTheLastCommand) {
   to_host.clear();
   step = std::make_unique<Step>(nets->actor, nets->ve, nets->fallback, cfg);
   boot();
-  const imb::hil::HilResult again = imb::hil::run_hil_episode(host_end, o);
+  const imb::hil::HilResult again = imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(host_end, o);
   EXPECT_EQ(again.steps, r.steps);
-  EXPECT_EQ(again.worst_theta, r.worst_theta);
+  EXPECT_EQ(again.worst, r.worst);
   EXPECT_EQ(again.commands_missing, r.commands_missing);
 }
 
@@ -189,7 +190,7 @@ TEST_F(Lockstep, HostRestartOpensAFreshRunOnTheRunningDevice) {
   first.steps = 120;
   first.seed = 5;
   first.session_nonce = 0xAAAA0001u;
-  ASSERT_TRUE(imb::hil::run_hil_episode(host_end, first).error.empty());
+  ASSERT_TRUE(imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(host_end, first).error.empty());
   // A frame of the old session, sent just before the host died, arrives late.
   imbrt::link::LinkSender old_host;
   old_host.start(first.session_nonce);
@@ -203,7 +204,7 @@ TEST_F(Lockstep, HostRestartOpensAFreshRunOnTheRunningDevice) {
   second.steps = 300;
   second.seed = 11;
   second.session_nonce = 0xBBBB0002u;
-  const imb::hil::HilResult r = imb::hil::run_hil_episode(host_end, second);
+  const imb::hil::HilResult r = imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(host_end, second);
   ASSERT_TRUE(r.error.empty()) << r.error;
   EXPECT_FALSE(r.announced);  // the device did not restart
   const std::uint32_t wrong_before = device->counters().dropped_by(imbrt::link::DropReason::wrong_session);
@@ -214,10 +215,9 @@ TEST_F(Lockstep, HostRestartOpensAFreshRunOnTheRunningDevice) {
   imb::fault::EpisodeOptions eo;
   eo.seed = 11;
   eo.steps = 300;
-  const imb::fault::EpisodeResult in_process = imb::fault::run_episode(*nets, cfg, imb::fault::Scenario{}, eo);
+  const imb::fault::EpisodeResult in_process = imb::fault::run_episode<imb::plant::CartPole>(*nets, cfg, imb::fault::Scenario{}, eo);
   EXPECT_EQ(in_process.steps, r.steps);
-  EXPECT_EQ(in_process.worst_theta, r.worst_theta);
-  EXPECT_EQ(in_process.worst_x, r.worst_x);
+  EXPECT_EQ(in_process.worst, r.worst);
   EXPECT_EQ(r.device.steps, 300u);  // the health record restarted with the run
 }
 
@@ -229,7 +229,7 @@ TEST_F(Lockstep, DeviceRestartMidEpisodeIsReported) {
   };
   imb::hil::HilOptions o;
   o.steps = 300;
-  const imb::hil::HilResult r = imb::hil::run_hil_episode(host_end, o);
+  const imb::hil::HilResult r = imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(host_end, o);
   EXPECT_EQ(r.error, "the device restarted mid-episode");
   EXPECT_TRUE(r.announced);
   EXPECT_LT(r.steps, 300);

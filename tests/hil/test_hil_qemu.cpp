@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "core/plants/cartpole/profile.hpp"
+#include "sim/cartpole.hpp"
 #include "targets/hil/hil_episode.hpp"
 #include "targets/hil/qemu_link.hpp"
 #include "tests/hil/qemu_test_util.hpp"
@@ -26,9 +27,9 @@ TEST(HilQemu, CleanLinkEpisodeSurvivesWithCleanCounters) {
   imb::hil::HilOptions o;
   o.steps = 300;
   o.seed = 11;
-  const imb::hil::HilResult r = imb::hil::run_hil_episode(link, o);
+  const imb::hil::HilResult r = imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(link, o);
   ASSERT_TRUE(r.error.empty()) << r.error << " (QEMU status " << link.exit_status() << ")";
-  std::cout << machine << ": steps=" << r.steps << " worst_theta=" << r.worst_theta << " worst_x=" << r.worst_x
+  std::cout << machine << ": steps=" << r.steps << " worst_theta=" << r.worst.at(0) << " worst_x=" << r.worst.at(1)
             << " host_frames=" << r.host.frames_accepted << " device_frames=" << r.device.frames_accepted << "\n";
   EXPECT_TRUE(r.survived) << "fell at step " << r.steps;
   EXPECT_EQ(r.commands_applied, 300);
@@ -84,7 +85,7 @@ TEST(HilQemu, QemuThatExitsEndsTheEpisodeWithAnError) {
   imb::hil::HilResult r;
   try {
     imb::hil::QemuLink link(q);
-    r = imb::hil::run_hil_episode(link, imb::hil::HilOptions{});
+    r = imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(link, imb::hil::HilOptions{});
   } catch (const std::runtime_error& e) {
     r.error = e.what();
   }
@@ -102,9 +103,9 @@ TEST(HilQemu, LossBothWaysAndBlackoutSurvive) {
   o.scenario.link.loss_probability = 0.10;
   o.scenario.sensor.blackout = {100, 25, 200};
   o.uplink.loss_probability = 0.10;
-  const imb::hil::HilResult r = imb::hil::run_hil_episode(link, o);
+  const imb::hil::HilResult r = imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(link, o);
   ASSERT_TRUE(r.error.empty()) << r.error;
-  std::cout << env("IMBRT_HIL_MACHINE") << ": steps=" << r.steps << " worst_theta=" << r.worst_theta
+  std::cout << env("IMBRT_HIL_MACHINE") << ": steps=" << r.steps << " worst_theta=" << r.worst.at(0)
             << " samples_sent=" << r.samples_sent << " downlink_faulted=" << r.downlink_faulted
             << " uplink_faulted=" << r.uplink_faulted << " commands_missing=" << r.commands_missing
             << " fallback_activations=" << r.device.fallback_activations << "\n";

@@ -8,12 +8,13 @@ add_executable(test_targets
   test_episode.cpp
   test_campaign.cpp
   test_campaign_duplicates.cpp
+  test_campaign_pendulum.cpp
   test_runtime_overrides.cpp
   test_strategy_names.cpp)
 target_compile_options(test_targets PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(test_targets PRIVATE imbrt_fault_host imb_campaign imb_blob GTest::gtest_main)
 target_compile_definitions(test_targets PRIVATE
-  IMBRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+  IMBRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data" IMBRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_targets)
 
 # Not a test: writes the synthetic blob for manual campaign runs.

@@ -10,7 +10,9 @@
 #include <sstream>
 
 #include "tests/targets/synthetic_blob.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 #include "tools/campaign/campaign.hpp"
+#include "tools/campaign/runtime_overrides.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/common/number_parse.hpp"
 #include "tools/imb/commands.hpp"
@@ -104,7 +106,7 @@ TEST(Campaign, SameSeedSameTable) {
   ASSERT_EQ(ra.cells.size(), rb.cells.size());
   for (std::size_t i = 0; i < ra.cells.size(); ++i) {
     EXPECT_EQ(ra.cells[i].survived, rb.cells[i].survived);
-    EXPECT_EQ(ra.cells[i].worst_theta, rb.cells[i].worst_theta);
+    EXPECT_EQ(ra.cells[i].worst, rb.cells[i].worst);
     EXPECT_EQ(ra.cells[i].detected, rb.cells[i].detected);
   }
 }
@@ -125,7 +127,7 @@ TEST(RuntimeOverrides, KeysLandInTheConfig) {
   const fs::path path = fs::temp_directory_path() / "imbrt_runtime_overrides.toml";
   std::ofstream(path) << "bridge_horizon_steps = 30\nstop_after_steps = 20\ntrust_samples = 7\n"
                          "guard_abs = [1.5, 1e6, 0.12, 1e6]\nresidual_abs = [0.03, 0.1, 0.03, 0.1]\n";
-  const imbrt::cartpole::ControlConfig c = load_runtime_overrides(path.string(), imbrt::cartpole::ControlConfig{});
+  const imbrt::cartpole::ControlConfig c = load_runtime_overrides<imbrt::cartpole::Profile>(path.string(), imbrt::cartpole::ControlConfig{});
   EXPECT_EQ(c.failsafe.bridge_horizon_ticks, 30u * c.period_ticks);
   EXPECT_EQ(c.failsafe.stop_horizon_ticks, 50u * c.period_ticks);
   EXPECT_EQ(c.failsafe.trust_samples, 7);
@@ -136,7 +138,7 @@ TEST(RuntimeOverrides, KeysLandInTheConfig) {
 TEST(RuntimeOverrides, UnknownKeyIsRefused) {
   const fs::path path = fs::temp_directory_path() / "imbrt_runtime_overrides_bad.toml";
   std::ofstream(path) << "trust_sample = 7\n";
-  const std::string what = error_of([&] { load_runtime_overrides(path.string(), imbrt::cartpole::ControlConfig{}); });
+  const std::string what = error_of([&] { load_runtime_overrides<imbrt::cartpole::Profile>(path.string(), imbrt::cartpole::ControlConfig{}); });
   EXPECT_NE(what.find("trust_sample"), std::string::npos) << "the key is named: " << what;
   EXPECT_NE(what.find(path.string()), std::string::npos) << "the file is named: " << what;
 }

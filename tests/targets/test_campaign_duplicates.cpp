@@ -120,12 +120,12 @@ TEST(CampaignDuplicates, ASetListingTwoScenariosOfOneNameIsARefusedFileNamingIt)
   EXPECT_TRUE(has(r.error, "imb campaign: error: " + set.string())) << r.error;
   EXPECT_TRUE(has(r.error, "'nominal'")) << r.error;
   // The library call refuses it too (imb hil loads scenarios the same way).
-  EXPECT_THROW(load_scenarios({set.string()}), std::runtime_error);
+  EXPECT_THROW(load_scenarios({set.string()}, host_plant_channels(), host_plant_default_scenarios()), std::runtime_error);
 }
 
 TEST(CampaignDuplicates, TheDefaultSetAndDistinctValuesAreAccepted) {
   std::vector<std::string> names;
-  for (const auto& s : load_scenarios({})) names.push_back(s.name);
+  for (const auto& s : load_scenarios({}, host_plant_channels(), host_plant_default_scenarios())) names.push_back(s.name);
   std::sort(names.begin(), names.end());
   EXPECT_EQ(std::adjacent_find(names.begin(), names.end()), names.end()) << "the default set has a duplicate";
   CampaignOptions opt;

@@ -14,6 +14,7 @@
 #include "core/control/strategy.hpp"
 #include "targets/fault_host/episode.hpp"
 #include "targets/fault_host/fault_flags.hpp"
+#include "sim/cartpole.hpp"
 #include "tests/core/control/stand_in_models.hpp"
 
 namespace imb::fault {
@@ -33,7 +34,7 @@ struct StandIn {
                     std::vector<TracePoint>* trace = nullptr) const {
     EpisodeOptions opt;
     opt.seed = seed;
-    return run_episode_with(actor, ve, actor, cfg, sc, opt, trace);
+    return run_episode_with<plant::CartPole>(actor, ve, actor, cfg, sc, opt, trace);
   }
 };
 
@@ -63,7 +64,7 @@ TEST(Episode, BlackoutWithinTheHorizonIsBridged) {
   // During the blackout the estimate is the VE's dead reckoning, close to the truth.
   ASSERT_GT(trace.size(), 130u);
   EXPECT_EQ(trace[120].mode, Mode::bridging);
-  EXPECT_NEAR(trace[120].estimate_theta, trace[120].theta, 1e-3);
+  EXPECT_NEAR(trace[120].estimate[2], trace[120].truth[2], 1e-3);
 }
 
 TEST(Episode, BlackoutBeyondTheHorizonHandsOverToTheFallback) {
@@ -133,7 +134,7 @@ TEST(Episode, SameSeedIsBitIdentical) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     ASSERT_EQ(a[i].command, b[i].command) << i;
-    ASSERT_EQ(a[i].theta, b[i].theta) << i;
+    ASSERT_EQ(a[i].truth, b[i].truth) << i;
   }
 }
 
@@ -163,7 +164,7 @@ class TrainedBlob : public ::testing::Test {
   EpisodeResult run(const Scenario& s, std::uint64_t seed, std::vector<TracePoint>* trace = nullptr) {
     EpisodeOptions opt;
     opt.seed = seed;
-    return run_episode(*nets, cfg, s, opt, trace);
+    return run_episode<plant::CartPole>(*nets, cfg, s, opt, trace);
   }
   std::unique_ptr<imbrt::CartpoleNetworks<float>> nets;
   ControlConfig cfg;

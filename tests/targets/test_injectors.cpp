@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "core/plants/cartpole/runtime.hpp"
 #include "targets/fault_host/fault_flags.hpp"
 #include "targets/fault_host/host_ports.hpp"
 #include "targets/fault_host/link_injector.hpp"
@@ -14,6 +15,7 @@
 namespace imb::fault {
 namespace {
 
+using Cart = imbrt::cartpole::Profile;
 constexpr int kSteps = 100000;
 const imbrt::cartpole::StateVector kTruth{0.1f, 0.2f, 0.03f, -0.4f};
 
@@ -35,7 +37,7 @@ TEST(SensorInjector, IndependentDropoutRateMatches) {
   for (double p : {0.05, 0.2, 0.3}) {
     SensorFaults f;
     f.dropout_probability = p;
-    SensorInjector inj(f, 42);
+    SensorInjector<Cart> inj(f, 42);
     long dropped = 0;
     for (int k = 0; k < kSteps; ++k) dropped += inj.emit(k, kTruth, 0).sent ? 0 : 1;
     EXPECT_NEAR(static_cast<double>(dropped) / kSteps, p, 0.01) << p;
@@ -46,7 +48,7 @@ TEST(SensorInjector, BurstsHaveTheConfiguredLength) {
   SensorFaults f;
   f.burst_rate = 0.01;
   f.burst_length = 12;
-  SensorInjector inj(f, 7);
+  SensorInjector<Cart> inj(f, 7);
   Runs runs;
   for (int k = 0; k < kSteps; ++k) runs.push(!inj.emit(k, kTruth, 0).sent);
   // Back-to-back bursts merge, so every run is a whole number of bursts.
@@ -59,10 +61,10 @@ TEST(SensorInjector, BurstsHaveTheConfiguredLength) {
 TEST(SensorInjector, BlackoutsFollowTheSchedule) {
   SensorFaults f;
   f.blackout = {100, 25, 200};
-  SensorInjector inj(f, 1);
+  SensorInjector<Cart> inj(f, 1);
   for (int k = 0; k < 1000; ++k) {
     const bool expect_dark = k >= 100 && (k - 100) % 200 < 25;
-    const SensorEmission e = inj.emit(k, kTruth, 0);
+    const SensorEmission<Cart> e = inj.emit(k, kTruth, 0);
     EXPECT_EQ(!e.sent, expect_dark) << k;
     if (expect_dark) {
       EXPECT_TRUE(e.faults & kBlackout);
@@ -73,12 +75,12 @@ TEST(SensorInjector, BlackoutsFollowTheSchedule) {
 TEST(SensorInjector, StuckRepeatsTheValueAtOnset) {
   SensorFaults f;
   f.stuck = {10, 5, 0};
-  SensorInjector inj(f, 1);
+  SensorInjector<Cart> inj(f, 1);
   imbrt::cartpole::StateVector at_onset{};
   for (int k = 0; k < 20; ++k) {
     imbrt::cartpole::StateVector truth = kTruth;
     truth[0] = static_cast<float>(k);
-    const SensorEmission e = inj.emit(k, truth, 0);
+    const SensorEmission<Cart> e = inj.emit(k, truth, 0);
     if (k == 10) at_onset = e.value;
     if (k >= 10 && k < 15) {
       EXPECT_EQ(e.value, at_onset) << k;
@@ -94,7 +96,7 @@ TEST(SensorInjector, NoiseHasTheConfiguredSigma) {
   SensorFaults f;
   f.noise = {0, -1, 0};
   f.noise_sigma = {0.01, 0.0, 0.002, 0.0};
-  SensorInjector inj(f, 3);
+  SensorInjector<Cart> inj(f, 3);
   double sum = 0, sum2 = 0;
   for (int k = 0; k < kSteps; ++k) {
     const double d = inj.emit(k, kTruth, 0).value[2] - kTruth[2];
@@ -110,10 +112,10 @@ TEST(SensorInjector, LateSamplesCarryTheirOriginalStamp) {
   SensorFaults f;
   f.late = {50, 10, 0};
   f.late_delay = 3;
-  SensorInjector inj(f, 1);
+  SensorInjector<Cart> inj(f, 1);
   for (int k = 0; k < 70; ++k) {
     const imbrt::Tick now = static_cast<imbrt::Tick>(k) * 20000u;
-    const SensorEmission e = inj.emit(k, kTruth, now);
+    const SensorEmission<Cart> e = inj.emit(k, kTruth, now);
     const bool late = k >= 50 && k < 60;
     EXPECT_EQ(e.stamp, late ? now - 3 * 20000u : now) << k;
   }
@@ -122,7 +124,7 @@ TEST(SensorInjector, LateSamplesCarryTheirOriginalStamp) {
 TEST(SensorInjector, SameSeedSameFaultsOtherSeedOtherFaults) {
   SensorFaults f;
   f.dropout_probability = 0.3;
-  SensorInjector a(f, 5), b(f, 5), c(f, 6);
+  SensorInjector<Cart> a(f, 5), b(f, 5), c(f, 6);
   int same = 0, differ = 0;
   for (int k = 0; k < 1000; ++k) {
     const bool ea = a.emit(k, kTruth, 0).sent, eb = b.emit(k, kTruth, 0).sent, ec = c.emit(k, kTruth, 0).sent;
@@ -136,7 +138,7 @@ TEST(SensorInjector, SameSeedSameFaultsOtherSeedOtherFaults) {
 WireFrame sample_frame(imbrt::link::LinkSender& tx, std::uint32_t stamp) {
   imbrt::link::SensorSampleMsg m;
   m.stamp = stamp;
-  m.value = kTruth;
+  m.value = wire_sample<Cart>(kTruth);
   return encode_wire_frame(tx, m);
 }
 
@@ -149,7 +151,7 @@ WireFrame frame(int k) {
 
 // The in-process target's sensor link: a session opened on the port, then numbered samples.
 struct ConnectedSensor {
-  LinkSensorPort port;
+  LinkSensorPort<Cart> port;
   imbrt::link::LinkSender tx;
   ConnectedSensor() {
     tx.start(kSensorSession);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/link/link_sender.hpp"
+#include "core/plants/cartpole/runtime.hpp"
 #include "core/link/messages.hpp"
 #include "targets/fault_host/host_ports.hpp"
 #include "targets/fault_host/wire_frame.hpp"
@@ -12,6 +13,7 @@
 namespace imb::fault {
 namespace {
 
+using Cart = imbrt::cartpole::Profile;
 const imbrt::cartpole::StateVector kValue{0.5f, -1.25f, 0.0625f, 3.0f};
 
 struct Sensor {
@@ -21,12 +23,12 @@ struct Sensor {
   WireFrame sample(std::uint32_t stamp) {
     imbrt::link::SensorSampleMsg m;
     m.stamp = stamp;
-    m.value = kValue;
+    m.value = wire_sample<Cart>(kValue);
     return encode_wire_frame(tx, m);
   }
 };
 
-imbrt::cartpole::SensorSample read_one(LinkSensorPort& port, std::vector<WireFrame> frames) {
+imbrt::cartpole::SensorSample read_one(LinkSensorPort<Cart>& port, std::vector<WireFrame> frames) {
   port.deliver(std::move(frames));
   imbrt::cartpole::SensorSample s;
   port.read(s);
@@ -34,7 +36,7 @@ imbrt::cartpole::SensorSample read_one(LinkSensorPort& port, std::vector<WireFra
 }
 
 TEST(LinkSensorPort, DeliversTheSampleWithItsStampAndValue) {
-  LinkSensorPort port;
+  LinkSensorPort<Cart> port;
   Sensor sensor(kSensorSession);
   ASSERT_TRUE(port.connect(sensor.hello()));
   const imbrt::cartpole::SensorSample s = read_one(port, {sensor.sample(123456)});
@@ -46,7 +48,7 @@ TEST(LinkSensorPort, DeliversTheSampleWithItsStampAndValue) {
 }
 
 TEST(LinkSensorPort, NoSampleBeforeTheSessionIsOpened) {
-  LinkSensorPort port;
+  LinkSensorPort<Cart> port;
   Sensor sensor(kSensorSession);
   const imbrt::cartpole::SensorSample s = read_one(port, {sensor.sample(1)});
   EXPECT_FALSE(s.present);
@@ -54,7 +56,7 @@ TEST(LinkSensorPort, NoSampleBeforeTheSessionIsOpened) {
 }
 
 TEST(LinkSensorPort, EverySingleBitFlipIsDroppedAndCountedBad) {
-  LinkSensorPort port;
+  LinkSensorPort<Cart> port;
   Sensor sensor(kSensorSession);
   ASSERT_TRUE(port.connect(sensor.hello()));
   std::uint32_t stamp = 10;
@@ -74,7 +76,7 @@ TEST(LinkSensorPort, EverySingleBitFlipIsDroppedAndCountedBad) {
 }
 
 TEST(LinkSensorPort, DuplicatesAndOlderFramesAreDroppedAsOutOfOrder) {
-  LinkSensorPort port;
+  LinkSensorPort<Cart> port;
   Sensor sensor(kSensorSession);
   ASSERT_TRUE(port.connect(sensor.hello()));
   const WireFrame a = sensor.sample(1), b = sensor.sample(2);
@@ -86,7 +88,7 @@ TEST(LinkSensorPort, DuplicatesAndOlderFramesAreDroppedAsOutOfOrder) {
 }
 
 TEST(LinkSensorPort, ARestartedSenderIsAcceptedAtOnceAndItsOldSessionNeverAgain) {
-  LinkSensorPort port;
+  LinkSensorPort<Cart> port;
   Sensor old_sensor(kSensorSession);
   ASSERT_TRUE(port.connect(old_sensor.hello()));
   std::vector<WireFrame> old_frames;

@@ -7,7 +7,9 @@
 #include <fstream>
 #include <string>
 
+#include "core/plants/cartpole/runtime.hpp"
 #include "tools/campaign/campaign.hpp"
+#include "tools/campaign/runtime_overrides.hpp"
 
 namespace imb::campaign {
 namespace {
@@ -28,7 +30,7 @@ std::string write_overrides(const std::string& tag, const std::string& text) {
 // The error for `text`, or "" if it was accepted.
 std::string refusal(const std::string& tag, const std::string& text) {
   try {
-    load_runtime_overrides(write_overrides(tag, text), imbrt::cartpole::ControlConfig{});
+    load_runtime_overrides<imbrt::cartpole::Profile>(write_overrides(tag, text), imbrt::cartpole::ControlConfig{});
   } catch (const std::runtime_error& e) {
     return e.what();
   }
@@ -62,14 +64,14 @@ TEST(RuntimeOverrides, HugeArrayValueIsRefused) {
 TEST(RuntimeOverrides, RaisingTheBridgingHorizonAloneMovesTheStopHorizon) {
   const imbrt::cartpole::ControlConfig base{};
   const std::uint32_t gap = base.failsafe.stop_horizon_ticks - base.failsafe.bridge_horizon_ticks;
-  const imbrt::cartpole::ControlConfig c = load_runtime_overrides(write_overrides("bridge_only", "bridge_horizon_steps = 400\n"), base);
+  const imbrt::cartpole::ControlConfig c = load_runtime_overrides<imbrt::cartpole::Profile>(write_overrides("bridge_only", "bridge_horizon_steps = 400\n"), base);
   EXPECT_EQ(c.failsafe.bridge_horizon_ticks, 400u * c.period_ticks);
   EXPECT_EQ(c.failsafe.stop_horizon_ticks, c.failsafe.bridge_horizon_ticks + gap);
 }
 
 TEST(RuntimeOverrides, StopAfterAloneKeepsTheBridgingHorizon) {
   const imbrt::cartpole::ControlConfig base{};
-  const imbrt::cartpole::ControlConfig c = load_runtime_overrides(write_overrides("stop_only", "stop_after_steps = 7\n"), base);
+  const imbrt::cartpole::ControlConfig c = load_runtime_overrides<imbrt::cartpole::Profile>(write_overrides("stop_only", "stop_after_steps = 7\n"), base);
   EXPECT_EQ(c.failsafe.bridge_horizon_ticks, base.failsafe.bridge_horizon_ticks);
   EXPECT_EQ(c.failsafe.stop_horizon_ticks, base.failsafe.bridge_horizon_ticks + 7u * c.period_ticks);
 }
@@ -80,7 +82,7 @@ TEST(RuntimeOverrides, SyntaxErrorNamesTheLine) {
 }
 
 TEST(RuntimeOverrides, IntegersInRangeAreAccepted) {
-  const imbrt::cartpole::ControlConfig c = load_runtime_overrides(
+  const imbrt::cartpole::ControlConfig c = load_runtime_overrides<imbrt::cartpole::Profile>(
       write_overrides("ints", "frozen_samples = 6\nmax_age_us = 40000\nbrake_gain = 1\n"), imbrt::cartpole::ControlConfig{});
   EXPECT_EQ(c.validator.frozen_samples, 6);
   EXPECT_EQ(c.validator.max_age_ticks, 40000u);

@@ -4,13 +4,22 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
+#include "core/plants/cartpole/profile.hpp"
+#include "core/plants/pendulum/profile.hpp"
+#include "targets/fault_host/fault_flags.hpp"
 #include "targets/fault_host/scenario.hpp"
+#include "targets/fault_host/scenario_keys.hpp"
 
 namespace imb::fault {
 namespace {
 
 const std::string kDir = IMBRT_SCENARIO_DIR;
+const ChannelNames kCartpole = channel_names_of<imbrt::cartpole::Profile>();
+const ChannelNames kPendulum = channel_names_of<imbrt::pendulum::Profile>();
+
+Scenario load_cartpole(const std::string& path) { return load_scenario(path, kCartpole); }
 
 std::string write_temp(const std::string& name, const std::string& text) {
   const auto path = std::filesystem::temp_directory_path() / ("imbrt_test_" + name + ".toml");
@@ -22,21 +31,21 @@ TEST(Scenarios, TheDefaultSetLoadsCompletely) {
   const auto files = load_scenario_set(kDir + "/default_set.toml");
   EXPECT_GE(files.size(), 20u);
   for (const auto& f : files) {
-    const Scenario s = load_scenario(f);
+    const Scenario s = load_cartpole(f);
     EXPECT_FALSE(s.name.empty()) << f;
     EXPECT_FALSE(s.description.empty()) << f;
   }
 }
 
 TEST(Scenarios, FieldsArriveWhereTheyBelong) {
-  const Scenario b = load_scenario(kDir + "/blackout_025.toml");
+  const Scenario b = load_cartpole(kDir + "/blackout_025.toml");
   EXPECT_EQ(b.sensor.blackout.first, 100);
   EXPECT_EQ(b.sensor.blackout.length, 25);
   EXPECT_EQ(b.sensor.blackout.every, 200);
-  const Scenario ge = load_scenario(kDir + "/gilbert_elliott.toml");
+  const Scenario ge = load_cartpole(kDir + "/gilbert_elliott.toml");
   EXPECT_TRUE(ge.link.gilbert_elliott);
   EXPECT_DOUBLE_EQ(ge.link.ge_p_bad_to_good, 0.20);
-  const Scenario nan = load_scenario(kDir + "/nan_burst.toml");
+  const Scenario nan = load_cartpole(kDir + "/nan_burst.toml");
   EXPECT_TRUE(nan.sensor.non_finite_channels[2]);
   EXPECT_FALSE(nan.sensor.non_finite_channels[0]);
 }
@@ -44,7 +53,7 @@ TEST(Scenarios, FieldsArriveWhereTheyBelong) {
 TEST(Scenarios, UnknownKeyIsRefused) {
   const auto path = write_temp("typo", "name = \"t\"\n[sensor.dropout]\nprobabilty = 0.1\n");
   try {
-    load_scenario(path);
+    load_cartpole(path);
     FAIL() << "accepted a typo";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("probabilty"), std::string::npos) << e.what();
@@ -54,7 +63,7 @@ TEST(Scenarios, UnknownKeyIsRefused) {
 // The error load_scenario raises for the file at `path`, or "" if it accepted it.
 std::string refusal_of_file(const std::string& path) {
   try {
-    load_scenario(path);
+    load_cartpole(path);
   } catch (const std::runtime_error& e) {
     return e.what();
   }
@@ -73,7 +82,7 @@ TEST(Scenarios, OutOfRangeProbabilityIsRefused) {
 }
 
 TEST(Scenarios, LinkDelayIsReadAndBounded) {
-  EXPECT_EQ(load_scenario(kDir + "/link_delay_1.toml").link.delay_periods, 1);
+  EXPECT_EQ(load_cartpole(kDir + "/link_delay_1.toml").link.delay_periods, 1);
   const std::string what = refusal("delay", "[link.delay]\nperiods = 16\n");
   EXPECT_NE(what.find("periods"), std::string::npos) << what;
   EXPECT_NE(refusal("delay0", "[link.delay]\nperiods = 0\n"), "");
@@ -152,6 +161,107 @@ TEST(Scenarios, FractionalIntegerIsRefusedWithItsKey) {
 TEST(Scenarios, NonAsciiIsRefusedBeforeParsing) {
   expect_refused("non_ascii_key", "name = \"t\"\n[actuator\xD2\x95oss]\nprobability = 0.1\n", "line 2: non-ASCII byte 0xD2");
   expect_refused("non_ascii_text", "name = \"t\"\ndescription = \"\"\"\\\n\xC2\xA7\"\"\"\n", "line 3: non-ASCII byte 0xC2");
+}
+
+}  // namespace
+}  // namespace imb::fault
+
+namespace imb::fault {
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
+// docs/scenarios.md's key tables are the key table's rows, rendered.
+TEST(ScenarioKeys, TheDocsTablesAreTheKeyTable) {
+  const std::string doc = read_text(std::string(IMBRT_SOURCE_DIR) + "/docs/scenarios.md");
+  for (const char* section : {"sensor", "link", "actuator"}) {
+    const std::string open = std::string("<!-- scenario keys: ") + section + " -->\n";
+    const std::size_t from = doc.find(open);
+    ASSERT_NE(from, std::string::npos) << open;
+    const std::size_t to = doc.find("<!-- end of scenario keys -->", from);
+    ASSERT_NE(to, std::string::npos) << section;
+    EXPECT_EQ(doc.substr(from + open.size(), to - from - open.size()), scenario_key_docs(section))
+        << "docs/scenarios.md's [" << section << ".*] table is not the key table's; it should read:\n"
+        << scenario_key_docs(section);
+  }
+}
+
+// The mask of faults a validating runtime can notice is the sensor and link rows' bits;
+// every fault bit has a row.
+TEST(ScenarioKeys, TheFaultMaskFollowsFromTheRows) {
+  EXPECT_EQ(fault_mask("sensor") | fault_mask("link"), kSensorPathFaults);
+  EXPECT_EQ(fault_mask("actuator"), static_cast<std::uint32_t>(kActuatorLost));
+  std::uint32_t all = 0;
+  for (const ScenarioKey& row : scenario_keys()) all |= row.bit;
+  for (std::uint32_t bit = 1; bit <= kActuatorLost; bit <<= 1) EXPECT_TRUE(all & bit) << "no row sets bit " << bit;
+}
+
+// Every row's table parses, and a key of another row's table is refused in it.
+TEST(ScenarioKeys, EveryRowIsParsedAndOnlyItsKeysAreAccepted) {
+  for (const ScenarioKey& row : scenario_keys()) {
+    const std::string table = "[" + std::string(row.section) + "." + std::string(row.name) + "]\n";
+    EXPECT_EQ(refusal("row_" + std::string(row.name), "name = \"t\"\n" + table), "") << table;
+    const std::string err = refusal("row_bad_" + std::string(row.name), "name = \"t\"\n" + table + "no_such_key = 1\n");
+    EXPECT_NE(err.find(std::string(row.section) + "." + std::string(row.name) + ".no_such_key"), std::string::npos)
+        << err;
+  }
+}
+
+TEST(ScenarioChannels, TheNamedFormSetsTheNamedChannels) {
+  const Scenario s = load_scenario(write_temp("named", "name = \"t\"\n[sensor.bias]\nvalue = { theta = 0.05 }\n"
+                                                       "[sensor.noise]\nsigma = { x_dot = 0.1, theta_dot = 0.2 }\n"
+                                                       "[sensor.stuck]\nchannels = [\"theta\", 0]\n"),
+                                   kCartpole);
+  EXPECT_EQ(s.sensor.bias_value, (ChannelValues{0, 0, 0.05, 0}));
+  EXPECT_EQ(s.sensor.noise_sigma, (ChannelValues{0, 0.1, 0, 0.2}));
+  EXPECT_EQ(s.sensor.stuck_channels, (ChannelMask{true, false, true, false}));
+  // The committed positional form still loads, as before.
+  EXPECT_EQ(load_cartpole(kDir + "/bias.toml").sensor.bias_value, (ChannelValues{0.2, 0.0, 0.03, 0.0}));
+}
+
+TEST(ScenarioChannels, VectorsAreSizedAndNamedByThePlant) {
+  const std::string four = write_temp("four_for_three", "name = \"t\"\n[sensor.bias]\nvalue = [0, 0, 0.03, 0]\n");
+  const std::string what = refusal_of_file(four);
+  EXPECT_EQ(what, "") << "four numbers are the cart-pole's four channels";
+  std::string err;
+  try {
+    load_scenario(four, kPendulum);
+  } catch (const std::runtime_error& e) {
+    err = e.what();
+  }
+  EXPECT_NE(err.find("imbrt_test_four_for_three.toml"), std::string::npos) << err;
+  EXPECT_NE(err.find("sensor.bias.value"), std::string::npos) << err;
+  EXPECT_NE(err.find("3 numbers [cos_theta, sin_theta, theta_dot]"), std::string::npos) << err;
+  EXPECT_NE(err.find("it has 4"), std::string::npos) << err;
+  // A channel the plant does not have, by name.
+  const std::string theta = write_temp("no_theta", "name = \"t\"\n[sensor.non_finite]\nchannels = [\"theta\"]\n");
+  try {
+    load_scenario(theta, kPendulum);
+    FAIL() << "the pendulum has no channel theta";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no channel 'theta'; this plant's channels are cos_theta, sin_theta, theta_dot"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(load_scenario(write_temp("pend_ok", "name = \"t\"\n[sensor.noise]\nsigma = [0.01, 0.01, 0.1]\n"), kPendulum)
+                .sensor.noise_sigma.size(),
+            3u);
+}
+
+TEST(ScenarioChannels, ThePendulumsDefaultSetLoadsForItsChannels) {
+  const std::string dir = std::string(IMBRT_SOURCE_DIR) + "/core/plants/pendulum/scenarios";
+  const auto files = load_scenario_set(dir + "/default_set.toml");
+  EXPECT_GE(files.size(), 20u);
+  for (const auto& f : files) {
+    const Scenario s = load_scenario(f, kPendulum);
+    EXPECT_FALSE(s.description.empty()) << f;
+    EXPECT_NO_THROW(require_sized_for(s, kPendulum)) << f;
+  }
+  // … and not for the cart-pole's: the pendulum's three-number vectors are refused there.
+  EXPECT_THROW(load_scenario(dir + "/combined.toml", kCartpole), std::runtime_error);
 }
 
 }  // namespace

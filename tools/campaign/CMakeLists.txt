@@ -2,6 +2,7 @@
 add_library(imb_campaign STATIC
   campaign_command.cpp
   campaign_runner.cpp
+  campaign_cells.cpp
   campaign_report.cpp
   campaign_plot.cpp
   campaign_options.cpp

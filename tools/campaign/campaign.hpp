@@ -1,11 +1,12 @@
 #pragma once
 // `imb campaign`: scenarios × episodes × strategies on the fault-injection
-// host target, plus a blackout-length sweep and one traced blackout.
+// host target, plus a blackout-length sweep and one traced blackout. Generic
+// over the plant: run_campaign<Profile, Sim> (campaign_run.hpp); the results
+// carry what the reports need to know of the plant (PlantReport).
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "core/plants/cartpole/runtime.hpp"
 #include "core/control/strategy.hpp"
 #include "targets/fault_host/episode.hpp"
 #include "targets/fault_host/scenario.hpp"
@@ -25,7 +26,7 @@ inline constexpr int kSweepRecoverySteps = 100;
 struct CampaignOptions {
   std::string blob_path;
   std::string runtime_path;                 // optional TOML overrides of the control config
-  std::vector<std::string> scenario_files;  // empty: the default set
+  std::vector<std::string> scenario_files;  // empty: the plant's default set (PlantReport::default_scenario_set)
   int episodes = 100;
   int steps = 2000;
   std::uint64_t seed = 1;
@@ -44,8 +45,7 @@ struct CellStats {
   int episodes = 0;
   int survived = 0;
   double steps_to_failure_sum = 0;  // over failed episodes
-  double worst_theta = 0;
-  double worst_x = 0;
+  std::vector<double> worst;  // the plant's worst-case values (PlantReport::reported), max over episodes
   std::int64_t injected = 0;
   std::int64_t detected = 0;
   std::int64_t false_alarms = 0;
@@ -75,9 +75,29 @@ struct BlobSummary {
   std::uint32_t control_period_us = 0;
 };
 
+// What the reports say of the plant, from its profile and its simulation's
+// monitor (sim/episode_monitor.hpp): filled by plant_report<P, Sim>().
+struct PlantReport {
+  std::string plant_id;
+  double period_seconds = 0;  // the profile's control period
+  std::vector<std::string> channels;  // the runtime's channel names
+  struct Reported {
+    std::string csv, label, unit;
+    int md_decimals = 3;
+  };
+  std::vector<Reported> reported;  // worst-case values per cell, in order
+  struct Plotted {
+    int index = 0;  // into channels
+    std::string unit;
+  };
+  std::vector<Plotted> plotted;  // the blackout plot's panels
+  std::string survival;          // the survival rule in words
+};
+
 struct CampaignResult {
+  PlantReport plant;
   BlobSummary blob;
-  imbrt::cartpole::ControlConfig base_config{};
+  int configured_bridge_steps = 0;  // the runtime's bridging horizon as configured (blob + overrides)
   std::vector<fault::Scenario> scenarios;
   std::vector<CellStats> cells;
   std::vector<SweepPoint> sweep;
@@ -91,20 +111,35 @@ struct CampaignResult {
 // inconsistent (e.g. --steps too short for the sweep's longest blackout).
 void validate_options(const CampaignOptions& opt);
 
-// Runs everything; throws std::runtime_error with a clear message on bad input.
+// Runs everything for the host's plant (one place says which:
+// campaign_runner.cpp, until the plant registry selects it by the blob's plant_id);
+// throws std::runtime_error with a clear message on bad input. The generic
+// run_campaign<Profile, Sim>(opt) is in campaign_run.hpp.
 CampaignResult run_campaign(const CampaignOptions& opt);
+
+// The channel names of the plant `imb campaign` / `imb hil` run (the scenario
+// files' vectors are sized and named by them), and its default scenario set.
+fault::ChannelNames host_plant_channels();
+std::string host_plant_default_scenarios();
 
 // Episode e of a cell runs with this seed, for every strategy (and `imb hil`).
 inline std::uint64_t episode_seed(std::uint64_t seed, int episode) {
   return seed * 1000003ull + static_cast<std::uint64_t>(episode);
 }
 
-// The scenarios of --scenario files (a *_set.toml lists scenario files; none:
-// the default set); throws std::runtime_error naming the file and key.
-std::vector<fault::Scenario> load_scenarios(const std::vector<std::string>& files);
+// The scenarios of --scenario files for a plant of these channels (a
+// *_set.toml lists scenario files; none: `default_set`); throws
+// std::runtime_error naming the file and key.
+std::vector<fault::Scenario> load_scenarios(const std::vector<std::string>& files, const fault::ChannelNames& channels,
+                                            const std::string& default_set);
 
 // campaign.csv: one row a (scenario, strategy) cell (also `imb hil`'s).
 std::string campaign_csv(const CampaignResult& r);
+
+// The worst-case columns of a markdown table: " | worst <label>" each, and a
+// cell's values (also `imb hil`'s).
+std::string worst_md_header(const CampaignResult& r);
+std::string worst_md_cells(const CampaignResult& r, const CellStats& c);
 
 // Before the run: the output folder can be created and written, and gnuplot
 // runs; throws std::runtime_error otherwise, so a bad --out fails in seconds.
@@ -114,7 +149,11 @@ void check_outputs_possible(const CampaignOptions& opt);
 // written under temporary names and renamed together once all are complete.
 void write_campaign_outputs(const CampaignOptions& opt, const CampaignResult& r);
 
-// Applies a TOML file of runtime overrides (docs/runtime.md) to `cfg`.
-imbrt::cartpole::ControlConfig load_runtime_overrides(const std::string& path, imbrt::cartpole::ControlConfig cfg);
+// The scenario of the sweep: one blackout of `length` steps.
+fault::Scenario single_blackout(int length);
+// The traced blackout's scenario: blackout_025 of the run, else one like it.
+fault::Scenario plot_scenario(const std::vector<fault::Scenario>& scenarios);
+// The longest swept length such that it and every shorter one are bridged at ≥ 95 %.
+int longest_bridged(const std::vector<int>& lengths, const std::vector<SweepPoint>& sweep);
 
 }  // namespace imb::campaign

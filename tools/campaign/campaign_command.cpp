@@ -65,7 +65,9 @@ void register_campaign_commands(CLI::App& app, int& exit_code) {
       line << " --out " << opt->out_dir;
       opt->command_line = line.str();
       (void)app;
-      campaign::load_scenarios(opt->scenario_files);  // a refused scenario fails here, before the folder exists
+      // A refused scenario fails here, before the folder exists.
+      campaign::load_scenarios(opt->scenario_files, campaign::host_plant_channels(),
+                               campaign::host_plant_default_scenarios());
       const FolderLock lock(opt->out_dir);  // one command at a time writes the folder
       campaign::check_outputs_possible(*opt);
       const campaign::CampaignResult r = campaign::run_campaign(*opt);

@@ -28,17 +28,51 @@ const CellStats* find(const CampaignResult& r, const std::string& scenario, cons
   return nullptr;
 }
 
+// The worst-case columns of the plant: ",worst_<csv>" each.
+std::string worst_header(const CampaignResult& r) {
+  std::string h;
+  for (const auto& v : r.plant.reported) h += ",worst_" + v.csv;
+  return h;
+}
+std::string worst_cells(const CampaignResult& r, const CellStats& c, bool markdown) {
+  std::string out;
+  for (std::size_t i = 0; i < r.plant.reported.size(); ++i) {
+    const double v = i < c.worst.size() ? c.worst[i] : 0.0;
+    if (markdown) out += " | " + fmt(("%." + std::to_string(r.plant.reported[i].md_decimals) + "f").c_str(), v);
+    else out += "," + fmt("%.4f", v);
+  }
+  return out;
+}
+double first_worst(const CellStats& c) { return c.worst.empty() ? 0.0 : c.worst[0]; }
+std::string first_label(const CampaignResult& r) { return r.plant.reported.empty() ? "" : r.plant.reported[0].label; }
+// "|θ|" as a markdown table cell: "\|θ\|".
+std::string md_escaped(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 }  // namespace
+
+std::string worst_md_header(const CampaignResult& r) {
+  std::string h;
+  for (const auto& v : r.plant.reported) h += " | worst " + md_escaped(v.label);
+  return h;
+}
+std::string worst_md_cells(const CampaignResult& r, const CellStats& c) { return worst_cells(r, c, true); }
 
 std::string campaign_csv(const CampaignResult& r) {
   std::ostringstream f;
-  f << "scenario,strategy,episodes,survived,survival,mean_steps_to_failure,worst_abs_theta,worst_abs_x,"
-       "faults_injected,faults_detected,false_alarms,fallback_activations,safe_stops,commands_sanitised,"
+  f << "scenario,strategy,episodes,survived,survival,mean_steps_to_failure" << worst_header(r)
+    << ",faults_injected,faults_detected,false_alarms,fallback_activations,safe_stops,commands_sanitised,"
        "nonfinite_commands\n";
   for (const auto& c : r.cells) {
     f << c.scenario << ',' << c.strategy << ',' << c.episodes << ',' << c.survived << ','
       << fmt("%.4f", c.survival()) << ',' << (c.any_failed() ? fmt("%.1f", c.mean_steps_to_failure()) : "")
-      << ',' << fmt("%.4f", c.worst_theta) << ',' << fmt("%.4f", c.worst_x) << ',' << c.injected << ','
+      << worst_cells(r, c, false) << ',' << c.injected << ','
       << c.detected << ',' << c.false_alarms << ',' << c.fallback_activations << ',' << c.safe_stops << ','
       << c.sanitised << ',' << c.nonfinite_commands << '\n';
   }
@@ -49,13 +83,13 @@ namespace {
 
 std::string sweep_csv(const CampaignResult& r) {
   std::ostringstream f;
-  f << "blackout_steps,variant,episodes,survived,survival,mean_steps_to_failure,worst_abs_theta,worst_abs_x,"
-       "fallback_activations,safe_stops\n";
+  f << "blackout_steps,variant,episodes,survived,survival,mean_steps_to_failure" << worst_header(r)
+    << ",fallback_activations,safe_stops\n";
   for (const auto& p : r.sweep) {
     const CellStats& c = p.stats;
     f << p.length << ',' << p.variant << ',' << c.episodes << ',' << c.survived << ','
       << fmt("%.4f", c.survival()) << ',' << (c.any_failed() ? fmt("%.1f", c.mean_steps_to_failure()) : "")
-      << ',' << fmt("%.4f", c.worst_theta) << ',' << fmt("%.4f", c.worst_x) << ',' << c.fallback_activations
+      << worst_cells(r, c, false) << ',' << c.fallback_activations
       << ',' << c.safe_stops << '\n';
   }
   return f.str();
@@ -71,8 +105,8 @@ std::string comparison(const CampaignResult& r, const std::string& scenario) {
   if (o > h && o > z) return "better";
   if (o >= h && o >= z) {
     if (o == 1.0) {
-      const bool smaller = ours->worst_theta < std::min(hold->worst_theta, zero->worst_theta);
-      return smaller ? "tie at 100 %, smaller worst |θ|" : "tie at 100 %";
+      const bool smaller = first_worst(*ours) < std::min(first_worst(*hold), first_worst(*zero));
+      return smaller ? "tie at 100 %, smaller worst " + first_label(r) : "tie at 100 %";
     }
     return "tie";
   }
@@ -98,7 +132,8 @@ void md_header(std::ostream& md, const CampaignOptions& opt, const CampaignResul
   if (!opt.runtime_path.empty()) md << "- runtime overrides: `" << opt.runtime_path << "`\n";
   md << "- " << opt.episodes << " episodes × " << opt.steps << " steps per (scenario, strategy); seeds "
      << opt.seed << "·1000003 + episode, identical for every strategy\n";
-  md << "- survival = the episode reaches " << opt.steps << " steps with |θ| ≤ 0.2095 rad and |x| ≤ 2.4 m\n\n";
+  md << "- plant: `" << r.plant.plant_id << "`; survival = the episode reaches " << opt.steps << " steps with "
+     << r.plant.survival << "\n\n";
 }
 
 void md_goals(std::ostream& md, const CampaignResult& r) {
@@ -112,12 +147,14 @@ void md_goals(std::ostream& md, const CampaignResult& r) {
   md << "- ≥ 99 % survival with 25-step blackouts every 4 s: " << survival_of("blackout_025") << "\n";
   md << "- longest single blackout the VE bridges (bridge-only, ≥ 95 % survival, every shorter swept length too): "
      << (r.longest_bridged > 0
-             ? std::to_string(r.longest_bridged) + " steps (" + fmt("%.2f", r.longest_bridged * 0.02) + " s)"
+             ? std::to_string(r.longest_bridged) + " steps (" +
+                   fmt("%.2f", r.longest_bridged * r.plant.period_seconds) + " s)"
              : std::string("none of the swept lengths"))
      << "\n";
   md << "- NaN/Inf commands reaching the actuator, all runs and strategies: " << nonfinite
      << (nonfinite == 0 ? " (asserted)" : " (**ASSERTION FAILED**)") << "\n";
-  md << "- ours vs hold-last and zero-action, per fault scenario (survival; ties broken by worst |θ|):\n\n";
+  md << "- ours vs hold-last and zero-action, per fault scenario (survival; ties broken by worst " << first_label(r)
+     << "):\n\n";
   md << "| scenario | ve-bridging | hold-last | zero-action | no-detection | verdict |\n|---|---|---|---|---|---|\n";
   for (const auto& sc : r.scenarios) {
     if (sc.name == "nominal") continue;
@@ -137,13 +174,15 @@ void md_all_results(std::ostream& md, const CampaignResult& r) {
         "frame CRC failure, duplicate/reordered frame, unacknowledged command). *False alarms* = clean steps "
         "flagged. Bias and noise are counted as injected on every affected step, though only large deviations are "
         "detectable.\n\n";
-  md << "| scenario | strategy | survival | mean steps to failure | worst \\|θ\\| | worst \\|x\\| | faults injected | "
-        "detected | false alarms | fallback activations | safe stops |\n";
-  md << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| scenario | strategy | survival | mean steps to failure" << worst_md_header(r)
+     << " | faults injected | detected | false alarms | fallback activations | safe stops |\n";
+  md << "|---|---|---|---|";
+  for (std::size_t i = 0; i < r.plant.reported.size(); ++i) md << "---|";
+  md << "---|---|---|---|---|\n";
   for (const auto& c : r.cells) {
     md << "| " << c.scenario << " | " << c.strategy << " | " << pct(c.survival()) << " | "
-       << (c.any_failed() ? fmt("%.0f", c.mean_steps_to_failure()) : "—") << " | " << fmt("%.3f", c.worst_theta)
-       << " | " << fmt("%.2f", c.worst_x) << " | " << c.injected << " | " << c.detected << " | " << c.false_alarms
+       << (c.any_failed() ? fmt("%.0f", c.mean_steps_to_failure()) : "—") << worst_md_cells(r, c) << " | "
+       << c.injected << " | " << c.detected << " | " << c.false_alarms
        << " | " << c.fallback_activations << " | " << c.safe_stops << " |\n";
   }
 }
@@ -152,7 +191,7 @@ void md_sweep_and_plot(std::ostream& md, const CampaignResult& r) {
   md << "\n## Blackout sweep (one blackout per episode, at step " << kSweepBlackoutFirst << ")\n\n";
   md << "*bridge-only*: the VE dead-reckons through the whole blackout (horizon set beyond it). *ve-bridging*: the "
         "runtime as configured (horizon "
-     << r.base_config.failsafe.bridge_horizon_ticks / std::max<std::uint32_t>(1, r.base_config.period_ticks)
+     << r.configured_bridge_steps
      << " steps, then the LQR fallback, then safe stop). *hold-last*: baseline.\n\n";
   md << "| blackout steps | bridge-only | ve-bridging | ve-bridging fallback activations | hold-last |\n|---|---|---|---|---|\n";
   std::map<int, std::map<std::string, const CellStats*>> by_len;
@@ -164,8 +203,11 @@ void md_sweep_and_plot(std::ostream& md, const CampaignResult& r) {
        << get("hold-last") << " |\n";
   }
   md << "\n## One bridged blackout\n\n";
-  md << "Scenario `" << r.plot_scenario << "`, strategy ve-bridging: true θ and x against the runtime's estimate "
-        "(the VE's dead reckoning while the sensor is dark; shaded).\n\n![blackout](blackout.png)\n\n";
+  std::string plotted;
+  for (const auto& c : r.plant.plotted) plotted += (plotted.empty() ? "" : " and ") + r.plant.channels.at(c.index);
+  md << "Scenario `" << r.plot_scenario << "`, strategy ve-bridging: true " << plotted
+     << " against the runtime's estimate (the VE's dead reckoning while the sensor is dark; shaded).\n\n"
+        "![blackout](blackout.png)\n\n";
   md << "Data: `blackout.dat`, script: `blackout.gp`; per-cell numbers: `campaign.csv`, sweep: `sweep.csv`.\n";
 }
 

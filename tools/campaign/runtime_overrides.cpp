@@ -1,5 +1,5 @@
 // TOML overrides of the control configuration, so thresholds can be tuned
-// per blob without recompiling. Unknown keys, non-finite numbers, fractions
+// per blob without recompiling, for any plant (runtime_overrides.hpp). Unknown keys, non-finite numbers, fractions
 // for integer keys and values out of range are errors naming the file and key.
 #include <cstdint>
 #include <initializer_list>
@@ -8,8 +8,9 @@
 #include <type_traits>
 #include <toml++/toml.h>
 
-#include "tools/campaign/campaign.hpp"
+#include "tools/campaign/runtime_overrides.hpp"
 #include "tools/common/number_parse.hpp"
+#include "tools/common/quoted_text.hpp"
 #include "tools/common/toml_file.hpp"
 
 namespace imb::campaign {
@@ -20,6 +21,7 @@ constexpr double kMaxThreshold = 1e6;  // array thresholds: positive, finite, an
 struct OverrideReader {
   const std::string& path;
   const toml::table& root;
+  const fault::ChannelNames& channels;
 
   [[noreturn]] void fail(std::string_view key, const std::string& what) const {
     throw std::runtime_error(path + ": '" + std::string(key) + "' " + what);
@@ -59,16 +61,33 @@ struct OverrideReader {
     });
   }
 
-  void vec(std::string_view key, imbrt::cartpole::StateVector& out) const {
+  // One positive number per channel: an array in the channels' order, or a
+  // table of channel names (a channel left out keeps its value).
+  void vec(std::string_view key, std::span<float> out) const {
     const toml::node* n = root.get(key);
     if (!n) return;
-    const toml::array* a = n->as_array();
-    if (!a || a->size() != 4) fail(key, "must be an array of 4 numbers [x, x_dot, theta, theta_dot]");
-    for (std::size_t i = 0; i < 4; ++i) {
-      const std::optional<double> v = toml_file::finite_number(*a->get(i));
-      if (!v || !(*v > 0 && *v <= kMaxThreshold))
+    std::string names;
+    for (const auto& c : channels) names += (names.empty() ? "" : ", ") + c;
+    const std::string shape = "must be an array of " + std::to_string(out.size()) + " numbers [" + names +
+                              "] or a table of those channel names";
+    const auto take = [&](const toml::node& v, std::size_t i) {
+      const std::optional<double> x = toml_file::finite_number(v);
+      if (!x || !(*x > 0 && *x <= kMaxThreshold))
         fail(key, "must hold finite positive numbers up to " + std::to_string(kMaxThreshold));
-      out[static_cast<int>(i)] = static_cast<float>(*v);
+      out[i] = static_cast<float>(*x);
+    };
+    if (const toml::array* a = n->as_array()) {
+      if (a->size() != out.size()) fail(key, shape);
+      for (std::size_t i = 0; i < out.size(); ++i) take(*a->get(i), i);
+    } else if (const toml::table* t = n->as_table()) {
+      for (const auto& [k, v] : *t) {
+        std::size_t i = 0;
+        while (i < channels.size() && channels[i] != k.str()) ++i;
+        if (i == channels.size()) fail(key, shape + ": no channel " + quoted_text(std::string(k.str())));
+        take(v, i);
+      }
+    } else {
+      fail(key, shape);
     }
   }
 };
@@ -86,7 +105,7 @@ void refuse_unknown_keys(const std::string& path, const toml::table& root) {
 // docs/runtime.md: the stop horizon is the bridging horizon plus
 // stop_after_steps. A key left out keeps its current value, so raising
 // bridge_horizon_steps alone moves the stop horizon with it.
-void read_horizons(const OverrideReader& in, imbrt::cartpole::ControlConfig& cfg) {
+void read_horizons(const OverrideReader& in, const OverrideTargets& cfg) {
   const std::uint64_t period = cfg.period_ticks == 0 ? 1 : cfg.period_ticks;
   const imbrt::FailsafeConfig& f = cfg.failsafe;
   std::uint64_t bridge_steps = f.bridge_horizon_ticks / period;
@@ -109,28 +128,27 @@ void read_horizons(const OverrideReader& in, imbrt::cartpole::ControlConfig& cfg
 
 }  // namespace
 
-imbrt::cartpole::ControlConfig load_runtime_overrides(const std::string& path, imbrt::cartpole::ControlConfig cfg) {
+void apply_runtime_overrides(const std::string& path, const OverrideTargets& cfg) {
   const toml::table root = toml_file::parse_strict(path);
   refuse_unknown_keys(path, root);
-  const OverrideReader in{path, root};
+  const OverrideReader in{path, root, cfg.channels};
   read_horizons(in, cfg);
   in.integer("trust_samples", cfg.failsafe.trust_samples, 1, 1000);
   in.integer("settle_steps", cfg.failsafe.settle_steps, 0, 10000);
   in.integer("envelope_debounce", cfg.failsafe.envelope_debounce, 1, 1000);
   in.integer("bridge_debounce", cfg.failsafe.bridge_debounce, 1, 1000);
-  in.vec("guard_abs", cfg.envelope.guard_abs);
-  in.vec("recovery_abs", cfg.envelope.recovery_abs);
-  in.vec("residual_abs", cfg.validator.residual_abs);
-  in.number("residual_growth", cfg.validator.residual_growth, 0, 100);
-  in.vec("drift_abs", cfg.validator.drift_abs);
-  in.number("drift_decay", cfg.validator.drift_decay, 0, 0.999);
-  in.vec("max_step", cfg.validator.max_step);
-  in.vec("range_abs", cfg.validator.range_abs);
-  in.integer("max_age_us", cfg.validator.max_age_ticks, 0, 1'000'000'000);
-  in.integer("frozen_samples", cfg.validator.frozen_samples, 2, 60000);
-  in.number("actuator_max_delta", cfg.actuator.max_delta, 0.001, 2);
+  in.vec("guard_abs", cfg.guard_abs);
+  in.vec("recovery_abs", cfg.recovery_abs);
+  in.vec("residual_abs", cfg.residual_abs);
+  in.number("residual_growth", cfg.residual_growth, 0, 100);
+  in.vec("drift_abs", cfg.drift_abs);
+  in.number("drift_decay", cfg.drift_decay, 0, 0.999);
+  in.vec("max_step", cfg.max_step);
+  in.vec("range_abs", cfg.range_abs);
+  in.integer("max_age_us", cfg.max_age_ticks, 0, 1'000'000'000);
+  in.integer("frozen_samples", cfg.frozen_samples, 2, 60000);
+  in.number("actuator_max_delta", cfg.actuator_max_delta, 0.001, 2);
   in.number("brake_gain", cfg.brake_gain, 0, 100);
-  return cfg;
 }
 
 }  // namespace imb::campaign

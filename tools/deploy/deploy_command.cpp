@@ -23,6 +23,7 @@
 #include "tools/blob/plant_check.hpp"
 #include "tools/common/number_option.hpp"
 #include "tools/common/cli_error.hpp"
+#include "tools/hil/hil.hpp"
 #include "tools/imb/commands.hpp"
 
 namespace imb {
@@ -125,7 +126,7 @@ int run_deploy(const DeployCliOptions& o) {
     if (k == o.steps - 1) print_running("at the end", sender.query_running());
     return (deployed.error.empty() && rolled.error.empty()) ? std::string() : "the device stopped answering";
   };
-  const hil::HilResult r = hil::run_hil_episode(link, h);
+  const hil::HilResult r = hil_cli::run_host_plant_episode(link, h);
   std::printf("episode on %s: %d of %d periods, %s, %d commands missing, device control steps %u\n", o.target.c_str(),
               r.steps, o.steps, r.survived ? "pole up" : "pole down", r.commands_missing, r.device.steps);
   if (!r.error.empty()) throw std::runtime_error("host-in-the-loop episode: " + r.error);

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "targets/hil/hil_episode.hpp"
+#include "targets/hil/qemu_link.hpp"
 #include "tools/campaign/campaign.hpp"
 
 namespace imb::hil_cli {
@@ -76,6 +78,10 @@ struct HilRunResult {
   std::int64_t device_frames_dropped = 0, host_frames_dropped = 0;
   double wall_seconds = 0;
 };
+
+// One HIL episode of the host's plant (`imb deploy`'s; until the plant
+// registry selects the plant by the blob's plant_id).
+hil::HilResult run_host_plant_episode(hil::QemuLink& link, const hil::HilOptions& o);
 
 void validate_options(const HilRunOptions& opt);  // throws cli::UsageError
 HilRunResult run_hil(const HilRunOptions& opt);

@@ -52,7 +52,8 @@ void register_hil_commands(CLI::App& app, int& exit_code) {
       if (opt->scenario_files.empty())
         opt->scenario_files = {std::string(IMBRT_SCENARIO_DIR) + "/nominal.toml",
                                std::string(IMBRT_SCENARIO_DIR) + "/hil_default.toml"};
-      campaign::load_scenarios(opt->scenario_files);  // a bad scenario file fails here, before QEMU starts
+      // A bad scenario file fails here, before QEMU starts.
+      campaign::load_scenarios(opt->scenario_files, campaign::host_plant_channels(), campaign::host_plant_default_scenarios());
       std::ostringstream line;
       line << "imb hil --target " << opt->target << " --blob " << opt->blob_path
            << (opt->firmware.empty() ? "" : " --firmware " + opt->firmware)

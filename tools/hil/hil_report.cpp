@@ -90,16 +90,18 @@ std::string hil_markdown(const HilRunOptions& opt, const HilRunResult& r) {
   md << "# Host-in-the-loop campaign\n\n";
   md_provenance(md, opt, r);
   md << "## Survival (the firmware's runtime: VE bridging)\n\n";
-  md << "| scenario | survival | 95 % Wilson interval | in-process, same seeds | mean steps to failure | worst \\|θ\\| | "
-        "worst \\|x\\| | link faults (both ways) | fallback activations | safe stops |\n";
-  md << "|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| scenario | survival | 95 % Wilson interval | in-process, same seeds | mean steps to failure"
+     << campaign::worst_md_header(r.table) << " | link faults (both ways) | fallback activations | safe stops |\n";
+  md << "|---|---|---|---|---|";
+  for (std::size_t i = 0; i < r.table.plant.reported.size(); ++i) md << "---|";
+  md << "---|---|---|\n";
   for (std::size_t i = 0; i < r.table.cells.size(); ++i) {
     const campaign::CellStats& c = r.table.cells[i];
     const Comparison& k = r.comparisons[i];
     md << "| " << c.scenario << " | " << pct(c.survival()) << " | " << interval_text(c.survived, c.episodes) << " | "
        << pct(1.0 * k.inprocess_survived / k.episodes) << " | "
-       << (c.any_failed() ? fmt("%.0f", c.mean_steps_to_failure()) : "—") << " | " << fmt("%.3f", c.worst_theta)
-       << " | " << fmt("%.2f", c.worst_x) << " | " << c.injected << " | " << c.fallback_activations << " | "
+       << (c.any_failed() ? fmt("%.0f", c.mean_steps_to_failure()) : "—") << campaign::worst_md_cells(r.table, c)
+       << " | " << c.injected << " | " << c.fallback_activations << " | "
        << c.safe_stops << " |\n";
   }
   md << "\nPer-cell numbers: `campaign.csv` (the columns of `imb campaign`'s; faults_injected = link periods "
@@ -107,7 +109,7 @@ std::string hil_markdown(const HilRunOptions& opt, const HilRunResult& r) {
         "comparison with the in-process campaign: `comparison.md`.\n\n";
   if (!r.table.plot_trace.empty()) {
     md << "## One bridged blackout\n\nScenario `" << r.table.plot_scenario
-       << "`: the true θ and x on the host (the runtime's estimate stays on the device).\n\n![blackout](blackout.png)\n";
+       << "`: the true state on the host (the runtime's estimate stays on the device).\n\n![blackout](blackout.png)\n";
   }
   return md.str();
 }

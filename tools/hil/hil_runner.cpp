@@ -1,5 +1,7 @@
-// The host-in-the-loop campaign: --jobs QEMUs (default one) share the run's
-// episodes, each episode a new session (the device starts a fresh run,
+// The host-in-the-loop campaign, generic over the plant (PlantSide: the
+// plant's HIL and in-process episodes; make_plant_side picks the host's
+// plant until the plant registry selects it by the blob's plant_id):
+// --jobs QEMUs (default one) share the run's episodes, each episode a new session (the device starts a fresh run,
 // docs/link-protocol.md); the episodes of a scenario on the campaign's seeds,
 // and the same episodes in-process for the comparison. The results are the
 // same for any number of QEMUs.
@@ -15,12 +17,15 @@
 #include "core/blob/blob_reader.hpp"
 #include "core/control/strategy.hpp"
 #include "core/nn/fixed16.hpp"
-#include "core/plants/cartpole/runtime.hpp"
+#include "core/plants/cartpole/profile.hpp"
+#include "core/plants/plant_runtime.hpp"
+#include "sim/cartpole.hpp"
 #include "targets/hil/deploy_host.hpp"
 #include "targets/hil/hil_episode.hpp"
 #include "targets/hil/qemu_link.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/plant_check.hpp"
+#include "tools/campaign/campaign_run.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/hil/hil.hpp"
 
@@ -33,8 +38,7 @@ fault::EpisodeResult as_episode(const hil::HilResult& h) {
   fault::EpisodeResult e;
   e.steps = h.steps;
   e.survived = h.survived;
-  e.worst_theta = h.worst_theta;
-  e.worst_x = h.worst_x;
+  e.worst = h.worst;
   e.faults_injected = h.downlink_faulted + h.uplink_faulted + h.commands_lost_at_actuator;
   e.nonfinite_commands = h.nonfinite_commands;
   e.health.fallback_activations = h.device.fallback_activations;
@@ -43,32 +47,51 @@ fault::EpisodeResult as_episode(const hil::HilResult& h) {
   return e;
 }
 
-// The in-process side: the networks the firmware runs (the Fixed16 twin on
-// the M3), configured as fw_link_loop configures them.
-struct InProcess {
-  virtual ~InProcess() = default;
+// The plant's side of the run: its HIL episode, and the in-process one on
+// the networks the firmware runs (the Fixed16 twin on the M3), configured as
+// fw_link_loop configures them.
+struct PlantSide {
+  virtual ~PlantSide() = default;
+  virtual hil::HilResult run_hil(hil::QemuLink& link, const hil::HilOptions& o) const = 0;
   virtual fault::EpisodeResult run(const fault::Scenario& sc, const fault::EpisodeOptions& eo) const = 0;
+  campaign::PlantReport report;
+  PlantIdentity identity;
 };
 
-template <class S>
-struct InProcessOf final : InProcess {
-  imbrt::CartpoleNetworks<S> nets;
-  imbrt::cartpole::ControlConfig cfg{};
+template <imbrt::PlantProfile P, class Sim, class S>
+struct PlantSideOf final : PlantSide {
+  imbrt::PlantNetworks<P, S> nets;
+  imbrt::ControlConfigT<P> cfg{};
+  hil::HilResult run_hil(hil::QemuLink& link, const hil::HilOptions& o) const override {
+    return hil::run_hil_episode<P, Sim>(link, o);
+  }
   fault::EpisodeResult run(const fault::Scenario& sc, const fault::EpisodeOptions& eo) const override {
-    return fault::run_episode(nets, cfg, sc, eo);
+    return fault::run_episode<Sim>(nets, cfg, sc, eo);
   }
 };
 
-template <class S>
-std::unique_ptr<InProcess> load_in_process(const std::filesystem::path& blob) {
-  auto p = std::make_unique<InProcessOf<S>>();
+template <imbrt::PlantProfile P, class Sim, class S>
+std::unique_ptr<PlantSide> load_plant_side(const std::filesystem::path& blob) {
+  auto p = std::make_unique<PlantSideOf<P, Sim, S>>();
+  p->report = campaign::plant_report<P, Sim>();
+  p->identity = identity_of<P>();
   const std::vector<std::uint8_t> bytes = read_file(blob.string());
-  const imbrt::Status st = imbrt::load_cartpole_networks<S>(std::as_bytes(std::span(bytes)), p->nets);
+  const imbrt::Status st = imbrt::load_plant_networks(std::as_bytes(std::span(bytes)), p->nets);
   if (st != imbrt::Status::ok)
     throw std::runtime_error("cannot load actor + VE + fallback from " + blob.string() + ": " + imbrt::to_string(st));
-  p->cfg = imbrt::apply_strategy(imbrt::configure_from_blob(imbrt::cartpole::ControlConfig{}, p->nets.metadata),
+  p->cfg = imbrt::apply_strategy(imbrt::configure_from_blob(imbrt::ControlConfigT<P>{}, p->nets.metadata),
                                  imbrt::Strategy::ve_bridging);
   return p;
+}
+
+template <imbrt::PlantProfile P, class Sim>
+std::unique_ptr<PlantSide> load_plant_side(const std::filesystem::path& blob, bool fixed16) {
+  return fixed16 ? load_plant_side<P, Sim, imbrt::Fixed16>(blob) : load_plant_side<P, Sim, float>(blob);
+}
+
+// The host's plant (until the plant registry selects it by the blob's plant_id).
+std::unique_ptr<PlantSide> make_plant_side(const std::filesystem::path& blob, bool fixed16) {
+  return load_plant_side<imbrt::cartpole::Profile, plant::CartPole>(blob, fixed16);
 }
 
 // Built per blob: a float blob (the M3 build quantises it). Deployed: the board's own number type.
@@ -129,7 +152,7 @@ struct UnitResult {
 struct Pool {
   const HilRunOptions& opt;
   HilRunResult& r;
-  const InProcess& in_process;
+  const PlantSide& plant;
   const hil::QemuOptions& q;
   const std::vector<Unit>& units;
   std::vector<UnitResult>& results;
@@ -171,7 +194,7 @@ struct Pool {
       };
     const bool traced = !traced_one && sc.sensor.blackout.length > 0;
     if (traced) o.trace = &out.trace;
-    out.h = hil::run_hil_episode(link, o);
+    out.h = plant.run_hil(link, o);
     if (!out.h.error.empty())
       return fail("scenario " + sc.name + ", episode " + std::to_string(unit.episode) + ": " + out.h.error +
                   " (QEMU status " + std::to_string(link.exit_status()) + ")");
@@ -184,7 +207,7 @@ struct Pool {
     fault::EpisodeOptions eo;
     eo.seed = o.seed;
     eo.steps = opt.steps;
-    out.in_process = in_process.run(sc, eo);
+    out.in_process = plant.run(sc, eo);
     const std::lock_guard<std::mutex> g(lock);
     std::fprintf(stderr, "imb hil: [%zu/%zu] %-18s episode %d/%d: %s at step %d (in-process: %s)\n",
                  unit.scenario + 1, r.table.scenarios.size(), sc.name.c_str(), unit.episode + 1, opt.episodes,
@@ -199,6 +222,10 @@ struct Pool {
 };
 
 }  // namespace
+
+hil::HilResult run_host_plant_episode(hil::QemuLink& link, const hil::HilOptions& o) {
+  return hil::run_hil_episode<imbrt::cartpole::Profile, plant::CartPole>(link, o);
+}
 
 void validate_options(const HilRunOptions& opt) {
   board_for(opt.target);
@@ -224,13 +251,13 @@ HilRunResult run_hil(const HilRunOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   HilRunResult r;
   r.board = board_for(opt.target);
-  r.table.scenarios = campaign::load_scenarios(opt.scenario_files);
+  r.table.scenarios = campaign::load_scenarios(opt.scenario_files, campaign::host_plant_channels(),
+                                               campaign::host_plant_default_scenarios());
   require_blob_for(opt, r.board);
   r.firmware = prepare_firmware(opt, r.board);
 
-  const std::unique_ptr<InProcess> in_process = r.board.number_type == "fixed16"
-                                                    ? load_in_process<imbrt::Fixed16>(r.firmware.blob_on_target)
-                                                    : load_in_process<float>(r.firmware.blob_on_target);
+  const std::unique_ptr<PlantSide> plant = make_plant_side(r.firmware.blob_on_target, r.board.number_type == "fixed16");
+  r.table.plant = plant->report;
   {
     const std::vector<std::uint8_t> bytes = read_file(r.firmware.blob_on_target.string());
     imbrt::BlobView view;
@@ -253,7 +280,7 @@ HilRunResult run_hil(const HilRunOptions& opt) {
   for (std::size_t si = 0; si < r.table.scenarios.size(); ++si)
     for (int e = 0; e < opt.episodes; ++e) units.push_back({si, e, ++nonce});
   std::vector<UnitResult> results(units.size());
-  Pool pool{opt, r, *in_process, q, units, results};
+  Pool pool{opt, r, *plant, q, units, results};
   std::vector<std::thread> workers;
   for (int j = 1; j < opt.jobs; ++j) workers.emplace_back([&pool, j] { pool.serve(static_cast<std::size_t>(j)); });
   pool.serve(0);
