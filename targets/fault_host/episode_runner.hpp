@@ -34,7 +34,7 @@ class InProcessController {
   bool before_period(int, imbrt::Tick) { return true; }
   WireFrame encode(const imbrt::link::SensorSampleMsg& m) { return encode_wire_frame(sensor_link_, m); }
 
-  std::optional<PeriodOutcome<P>> period(int, SimClock& clock, const SensorEmission<P>& e, LinkDelivery&& d,
+  [[gnu::noinline]] std::optional<PeriodOutcome<P>> period(int, SimClock& clock, const SensorEmission<P>& e, LinkDelivery&& d,
                                          LossyActuatorPort& actuator) {
     port_.deliver(std::move(d.frames));
     const std::uint32_t unacked_before = step_.health().commands_unacknowledged;

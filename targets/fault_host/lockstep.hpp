@@ -15,6 +15,7 @@
 // 2 downlink, 3 actuator (4: HIL's uplink), so a scenario's faults are the
 // same faults in process and under HIL.
 #include <optional>
+#include <span>
 #include <random>
 #include <vector>
 
@@ -86,6 +87,20 @@ struct LockstepRig {
   SimClock clock;
 };
 
+// Appends one step to a trace (out of line: the loop stays small).
+void push_trace(std::vector<TracePoint>& trace, int step, std::span<const double> truth, std::span<const float> estimate,
+                std::uint32_t faults, imbrt::Mode mode, imbrt::Verdict verdict, float command);
+
+// The plant's step as one function with everything it calls inlined: its
+// floating-point contraction (FMA) then does not depend on how much of the
+// loop around it the compiler inlines, so a trajectory is the same bit for bit
+// whichever loop runs it (the committed cart-pole results were made with the
+// dynamics inlined whole; docs/portability.md).
+template <class Sim>
+[[gnu::flatten, gnu::noinline]] plant::StepResult step_plant(Sim& sim, double action) {
+  return sim.step(action);
+}
+
 // Controller:
 //   bool before_period(int k, Tick now)          false ends the episode (an error)
 //   WireFrame encode(const SensorSampleMsg&)     the sample's frame, by the controller's sender
@@ -118,18 +133,11 @@ LockstepOutcome run_lockstep(const Scenario& sc, const LockstepOptions& o, Contr
     const std::optional<PeriodOutcome<P>> p = ctl.period(k, rig.clock, e, std::move(d), rig.actuator);
     if (!p) break;
     if (trace) {
-      TracePoint t;
-      t.step = k;
       const auto observed = Sim::observe(truth);
-      t.truth.assign(observed.begin(), observed.end());
-      t.estimate.assign(p->estimate.begin(), p->estimate.end());
-      t.faults = sample_faults | (p->actuator_lost ? kActuatorLost : 0u);
-      t.mode = p->mode;
-      t.verdict = p->verdict;
-      t.command = p->command;
-      trace->push_back(std::move(t));
+      push_trace(*trace, k, observed, p->estimate, sample_faults | (p->actuator_lost ? kActuatorLost : 0u), p->mode,
+                 p->verdict, p->command);
     }
-    const plant::StepResult sr = rig.sim.step(rig.actuator.applied());
+    const plant::StepResult sr = step_plant(rig.sim, rig.actuator.applied());
     rig.clock.advance(o.period_ticks);
     out.steps = k + 1;
     if (rig.monitor.failed(sr, rig.sim.state())) break;

@@ -400,4 +400,11 @@ void require_sized_for(const Scenario& s, const ChannelNames& channels) {
   check(s.sensor.non_finite_channels.size(), "sensor.non_finite.channels");
 }
 
+void require_sized_for(const SensorFaults& f, std::size_t channels) {
+  Scenario s;
+  s.name = "(sensor faults)";
+  s.sensor = f;
+  require_sized_for(s, ChannelNames(channels, "?"));
+}
+
 }  // namespace imb::fault

@@ -19,7 +19,7 @@ namespace imb::fault {
 using ChannelNames = std::vector<std::string>;
 
 template <imbrt::PlantProfile P>
-ChannelNames channel_names_of() {
+[[gnu::noinline]] ChannelNames channel_names_of() {
   return ChannelNames(P::kStateNames.begin(), P::kStateNames.end());
 }
 
@@ -86,5 +86,7 @@ std::vector<std::string> load_scenario_set(const std::string& path);
 // its per-channel vectors is not sized for `channels` (a scenario built in
 // code, or loaded for another plant).
 void require_sized_for(const Scenario& s, const ChannelNames& channels);
+// The same for sensor faults alone, by the number of channels.
+void require_sized_for(const SensorFaults& f, std::size_t channels);
 
 }  // namespace imb::fault

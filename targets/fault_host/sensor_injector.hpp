@@ -33,10 +33,7 @@ class SensorInjector {
 
   // Throws std::runtime_error when a per-channel vector of `cfg` is not sized for P.
   SensorInjector(const SensorFaults& cfg, std::uint64_t seed) : cfg_(cfg), rng_(seed) {
-    Scenario s;
-    s.name = "(sensor faults)";
-    s.sensor = cfg;
-    require_sized_for(s, channel_names_of<P>());
+    require_sized_for(cfg, static_cast<std::size_t>(kDim));
   }
 
   // `truth` is the plant state at step `k`, sampled at tick `now`.

@@ -190,7 +190,7 @@ TEST_F(Lockstep, HostRestartOpensAFreshRunOnTheRunningDevice) {
   first.steps = 120;
   first.seed = 5;
   first.session_nonce = 0xAAAA0001u;
-  ASSERT_TRUE(imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(host_end, first).error.empty());
+  ASSERT_TRUE((imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(host_end, first).error.empty()));
   // A frame of the old session, sent just before the host died, arrives late.
   imbrt::link::LinkSender old_host;
   old_host.start(first.session_nonce);

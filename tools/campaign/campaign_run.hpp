@@ -32,7 +32,7 @@ namespace imb::campaign {
 // What the reports say of plant P simulated by Sim.
 template <imbrt::PlantProfile P, class Sim>
   requires fault::LockstepPlant<Sim, P>
-PlantReport plant_report() {
+[[gnu::noinline]] PlantReport plant_report() {
   using Monitor = typename Sim::Monitor;
   PlantReport r;
   r.plant_id = P::kPlantId;

@@ -32,7 +32,7 @@ void apply_runtime_overrides(const std::string& path, const OverrideTargets& t);
 
 // Applies a TOML file of runtime overrides (docs/runtime.md) to `cfg`.
 template <imbrt::PlantProfile P>
-imbrt::ControlConfigT<P> load_runtime_overrides(const std::string& path, imbrt::ControlConfigT<P> cfg) {
+[[gnu::noinline]] imbrt::ControlConfigT<P> load_runtime_overrides(const std::string& path, imbrt::ControlConfigT<P> cfg) {
   apply_runtime_overrides(
       path, OverrideTargets{cfg.period_ticks, cfg.failsafe, cfg.validator.max_age_ticks,
                             cfg.validator.frozen_samples, cfg.validator.residual_growth, cfg.validator.drift_decay,
