@@ -85,9 +85,11 @@ TEST(PendulumCampaign, TheGenericCampaignRunsOnThePendulumsOwnScenarios) {
     EXPECT_EQ(c.nonfinite_commands, 0);
   }
   // The scenarios' faults reach the pendulum's channels.
-  for (const CellStats& c : r.cells)
-    if (c.scenario != "nominal" && c.scenario != "latency_1" && c.strategy == "ve-bridging")
+  for (const CellStats& c : r.cells) {
+    if (c.scenario != "nominal" && c.scenario != "latency_1" && c.strategy == "ve-bridging") {
       EXPECT_GT(c.injected, 0) << c.scenario;
+    }
+  }
   const std::string csv = campaign_csv(r);
   EXPECT_NE(csv.find(",mean_steps_to_failure,worst_abs_theta_up,worst_swing_up_steps,faults_injected,"),
             std::string::npos)
