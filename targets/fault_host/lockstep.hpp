@@ -94,7 +94,7 @@ void push_trace(std::vector<TracePoint>& trace, int step, std::span<const double
 // The plant's step as one function with everything it calls inlined: its
 // floating-point contraction (FMA) then does not depend on how much of the
 // loop around it the compiler inlines, so a trajectory is the same bit for bit
-// whichever loop runs it (the committed cart-pole results were made with the
+// whichever loop runs it (the committed campaign results were made with the
 // dynamics inlined whole; docs/portability.md).
 template <class Sim>
 [[gnu::flatten, gnu::noinline]] plant::StepResult step_plant(Sim& sim, double action) {
