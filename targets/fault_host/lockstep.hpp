@@ -91,16 +91,6 @@ struct LockstepRig {
 void push_trace(std::vector<TracePoint>& trace, int step, std::span<const double> truth, std::span<const float> estimate,
                 std::uint32_t faults, imbrt::Mode mode, imbrt::Verdict verdict, float command);
 
-// The plant's step as one function with everything it calls inlined: its
-// floating-point contraction (FMA) then does not depend on how much of the
-// loop around it the compiler inlines, so a trajectory is the same bit for bit
-// whichever loop runs it (the committed campaign results were made with the
-// dynamics inlined whole; docs/portability.md).
-template <class Sim>
-[[gnu::flatten, gnu::noinline]] plant::StepResult step_plant(Sim& sim, double action) {
-  return sim.step(action);
-}
-
 // Controller:
 //   bool before_period(int k, Tick now)          false ends the episode (an error)
 //   WireFrame encode(const SensorSampleMsg&)     the sample's frame, by the controller's sender
@@ -137,7 +127,7 @@ LockstepOutcome run_lockstep(const Scenario& sc, const LockstepOptions& o, Contr
       push_trace(*trace, k, observed, p->estimate, sample_faults | (p->actuator_lost ? kActuatorLost : 0u), p->mode,
                  p->verdict, p->command);
     }
-    const plant::StepResult sr = step_plant(rig.sim, rig.actuator.applied());
+    const plant::StepResult sr = rig.sim.step(rig.actuator.applied());
     rig.clock.advance(o.period_ticks);
     out.steps = k + 1;
     if (rig.monitor.failed(sr, rig.sim.state())) break;
