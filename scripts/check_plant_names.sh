@@ -19,7 +19,10 @@ allowlist=tests/layering/plant_name_allowlist.txt
 plants=$(for d in core/plants/*/; do basename "$d"; done)
 # "abc" -> a[-_ ]?b[-_ ]?c: the name with an optional separator between letters.
 pattern=$(for p in $plants; do echo "$p" | sed 's/./&[-_ ]?/g; s/\[-_ \]?$//'; done | paste -sd'|')
-plant_files=$(for p in $plants; do echo "^core/plants/$p/"; echo "^sim/$p\\.hpp\$"; done | paste -sd'|')
+# The registry (tools/plants/plant_registry.hpp) is the one generic file that
+# lists plants, by design: a plant's one registration line.
+plant_files=$( (for p in $plants; do echo "^core/plants/$p/"; echo "^sim/$p\\.hpp\$"; done;
+                echo "^tools/plants/plant_registry\\.hpp\$") | paste -sd'|')
 found=$(find core hal sim tools targets scripts bench CMakeLists.txt -type f -not -path 'bench/results/*' \
           -not -name '*.pyc' 2>/dev/null | sort | xargs grep -liE "$pattern" 2>/dev/null | grep -vE "$plant_files")
 [ $print -eq 1 ] && { echo "$found"; exit 0; }

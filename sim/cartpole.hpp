@@ -120,4 +120,54 @@ class CartPole {
 
 static_assert(SimulatedPlant<CartPole>);
 
+// The cart-pole as a training task (the contract: PlantTask, sim/plant_sim.hpp).
+struct CartPoleTask {
+  using Sim = CartPole;
+  using Obs = std::array<double, 4>;
+  static constexpr bool kHasFriction = true;
+  static constexpr bool kShapes = true;
+  static CartPoleParams make_params(int max_steps, double friction) {
+    CartPoleParams p;
+    p.max_steps = max_steps;
+    p.friction = friction;
+    return p;
+  }
+  static CartPoleState state_of(const Obs& o) { return {o[0], o[1], o[2], o[3]}; }
+  // The paper's +1 per step, minus the optional shaping (exactly 1 without).
+  static double score(const CartPoleParams& p, const Obs&, double, const Obs& s2, const RewardShaping& w) {
+    if (w.theta_weight == 0 && w.x_weight == 0) return 1.0;  // also for a huge predicted state
+    const double th = s2[2] / p.theta_limit, x = s2[0] / p.x_limit;
+    return 1.0 - w.theta_weight * th * th - w.x_weight * x * x;
+  }
+  static bool failed(const CartPoleParams& p, const Obs& s2) { return cartpole_out_of_bounds(p, state_of(s2)); }
+  static double failure_score(const CartPoleParams& p, const RewardShaping& w) {
+    return score(p, {}, 0, {p.x_limit, 0, p.theta_limit, 0}, w);
+  }
+  // Episode length: what avg40, PT and the gate's arming compare.
+  static double episode_measure(int steps, double) { return steps; }
+  // Survival: the episode reached the time limit without leaving Gym's limits.
+  struct Survival {
+    void on_state(const CartPoleParams&, const CartPoleState&) {}
+    bool survived(const CartPoleParams& p, int steps) const { return steps >= p.max_steps; }
+  };
+  // LQR coordinates: the state itself (the operating point is 0).
+  static constexpr int kLqrDim = 4;
+  static std::array<double, 4> lqr_step(const CartPoleParams& p, const std::array<double, 4>& x, double action) {
+    return as_array(cartpole_dynamics(p, state_of(x), p.force_mag * action));
+  }
+  static Obs fallback_weights(const std::array<double, 4>& k) { return {-k[0], -k[1], -k[2], -k[3]}; }
+  static double action_scale(const CartPoleParams& p) { return p.force_mag; }  // per unit action, N
+  static double angle(const CartPoleState& s) { return s.theta; }
+  static constexpr bool kHasPosition = true;
+  static double position(const CartPoleState& s) { return s.x; }
+  // The trainer's defaults for this plant (docs/trainer.md gives the reasons).
+  static constexpr std::array<float, 4> kDefaultObsScale{2.4f, 3.0f, 0.2095f, 3.5f};
+  static constexpr std::array<float, 4> kDefaultDeltaScale{20.0f, 5.0f, 20.0f, 3.0f};
+  static constexpr std::array<double, 4> kDefaultLqrQ{1.0, 1.0, 10.0, 1.0};
+  static constexpr double kDefaultLqrR = 1.0;
+  static constexpr double kDefaultArmScore = 1000;     // steps
+  static constexpr double kDefaultPtThreshold = 1100;  // avg40 steps
+};
+static_assert(PlantTask<CartPoleTask>);
+
 }  // namespace imb::plant

@@ -7,6 +7,7 @@
 // Accuracy: a few ulp over the ranges the plant, the trainer and the fault
 // injectors use; tests/sim/det_math_test.cpp checks it against libm.
 #include <cmath>
+#include <numbers>
 #include <cstdint>
 #include <limits>
 #include <random>
@@ -99,6 +100,25 @@ inline double cos(double x) {
     case 2: return -detail::cos_kernel(r);
     default: return detail::sin_kernel(r);
   }
+}
+
+// atan2(y, x) in [-pi, pi], from + - * / and sqrt: two argument halvings
+// (atan t = 2 atan(t / (1 + sqrt(1 + t^2)))) bring |t| <= 1 below 0.2, then
+// the Taylor series to t^31 (truncation < 1e-23).
+inline double atan2(double y, double x) {
+  if (!std::isfinite(x) || !std::isfinite(y)) return std::numeric_limits<double>::quiet_NaN();
+  if (x == 0 && y == 0) return 0.0;
+  const double ax = x < 0 ? -x : x, ay = y < 0 ? -y : y;
+  const bool swapped = ay > ax;  // atan(y/x) = pi/2 - atan(x/y)
+  double t = swapped ? ax / ay : ay / ax;
+  for (int i = 0; i < 2; ++i) t = t / (1.0 + std::sqrt(1.0 + t * t));
+  const double t2 = t * t;
+  double series = 0;
+  for (int n = 31; n >= 1; n -= 2) series = 1.0 / n - t2 * series;
+  double a = 4.0 * t * series;  // atan of the first quadrant's ratio
+  if (swapped) a = std::numbers::pi / 2 - a;
+  if (x < 0) a = std::numbers::pi - a;
+  return y < 0 ? -a : a;
 }
 
 inline double exp(double x) {

@@ -125,4 +125,71 @@ class Pendulum {
 
 static_assert(SimulatedPlant<Pendulum>);
 
+// The pendulum as a training task (the contract: PlantTask, sim/plant_sim.hpp).
+struct PendulumTask {
+  using Sim = Pendulum;
+  using Obs = std::array<double, 3>;
+  static constexpr bool kHasFriction = false;
+  static constexpr bool kShapes = false;
+  static PendulumParams make_params(int max_steps, double) {
+    PendulumParams p;
+    p.max_steps = max_steps;
+    return p;
+  }
+  // Gymnasium's reward of the pre-step observation and the applied torque;
+  // the angle from (cos θ, sin θ), so a VE's predicted observation scores too.
+  static double score(const PendulumParams& p, const Obs& s, double action, const Obs&, const RewardShaping&) {
+    const double th = det::atan2(s[1], s[0]);
+    const double u = p.max_torque * clamp_action(action);
+    return -(th * th + 0.1 * (s[2] * s[2]) + 0.001 * (u * u));
+  }
+  static bool failed(const PendulumParams&, const Obs&) { return false; }  // never terminates
+  static double failure_score(const PendulumParams& p, const RewardShaping&) {
+    return -(std::numbers::pi * std::numbers::pi + 0.1 * p.max_speed * p.max_speed +
+             0.001 * p.max_torque * p.max_torque);  // the worst cost of a step
+  }
+  // Every episode lasts max_steps: the return is what avg40, PT and the gate compare.
+  static double episode_measure(int, double score) { return score; }
+
+  // Survival, the one definition (docs/trainer.md, "The pendulum"): the
+  // pendulum gets within kCaptureRad of upright by half the episode and,
+  // once there, never leaves kBandRad of upright until the episode ends.
+  static constexpr double kCaptureRad = 0.2;
+  static constexpr double kBandRad = 0.5;
+  struct Survival {
+    int step = 0, captured_at = -1;
+    bool left_band = false;
+    void on_state(const PendulumParams&, const PendulumState& s) {
+      const double th = std::abs(angle_normalize(s.theta));
+      if (captured_at < 0 && th <= kCaptureRad) captured_at = step;
+      else if (captured_at >= 0 && th > kBandRad) left_band = true;
+      ++step;
+    }
+    bool survived(const PendulumParams& p, int) const {
+      return captured_at >= 0 && captured_at <= p.max_steps / 2 && !left_band;
+    }
+  };
+
+  // LQR coordinates (θ, θ̇), upright = 0; the fallback sees (cos θ, sin θ, θ̇)
+  // and uses sin θ for θ (equal to first order near upright).
+  static constexpr int kLqrDim = 2;
+  static std::array<double, 2> lqr_step(const PendulumParams& p, const std::array<double, 2>& x, double action) {
+    const PendulumState n = pendulum_step(p, {x[0], x[1]}, p.max_torque * action).next;
+    return {n.theta, n.theta_dot};
+  }
+  static Obs fallback_weights(const std::array<double, 2>& k) { return {0.0, -k[0], -k[1]}; }
+  static double action_scale(const PendulumParams& p) { return p.max_torque; }  // N·m per unit action
+  static double angle(const PendulumState& s) { return angle_normalize(s.theta); }
+  static constexpr bool kHasPosition = false;
+  static double position(const PendulumState&) { return 0.0; }
+  // The trainer's defaults for this plant (docs/trainer.md gives the reasons).
+  static constexpr std::array<float, 3> kDefaultObsScale{1.0f, 1.0f, 8.0f};
+  static constexpr std::array<float, 3> kDefaultDeltaScale{10.0f, 10.0f, 3.0f};
+  static constexpr std::array<double, 2> kDefaultLqrQ{10.0, 1.0};
+  static constexpr double kDefaultLqrR = 1.0;
+  static constexpr double kDefaultArmScore = -400;     // return of one episode
+  static constexpr double kDefaultPtThreshold = -200;  // avg40 return
+};
+static_assert(PlantTask<PendulumTask>);
+
 }  // namespace imb::plant

@@ -49,6 +49,62 @@ concept SimulatedPlant = requires(T plant, const T& c, std::mt19937_64& rng, con
   { T::observe(s) } -> std::same_as<std::array<double, static_cast<std::size_t>(T::kObservationDim)>>;
 };
 
+// What the trainer and `imb eval` need of a plant beyond its dynamics: a
+// "task" (one struct a plant, in sim/<plant>.hpp). Observations are the
+// simulator's observe() vectors, in double; a VE predicts them, so every
+// rule here is a function of observations.
+//   Sim                               the SimulatedPlant
+//   make_params(max_steps, friction)  the simulation for a run (kHasFriction:
+//                                     whether the plant has a friction parameter)
+//   score(p, s, a, s2, shaping)       the per-step score the trainer learns and
+//                                     the gate compares (kShapes: whether shaping applies)
+//   failed(p, s2)                     a predicted observation is terminal
+//   failure_score(p, shaping)         the score of a non-finite prediction
+//   episode_measure(steps, score)     what avg40, PT, the gate's arming compare
+//   Survival                          the one definition of "the episode held"
+//   lqr_step(p, x, a), kLqrDim        the dynamics in the LQR's coordinates
+//                                     (deviation from the operating point)
+//   fallback_weights(k)               a = -K x as weights on the observation
+//   defaults (kDefaultObsScale, kDefaultDeltaScale, kDefaultLqrQ, kDefaultLqrR,
+//   kDefaultArmScore, kDefaultPtThreshold): the trainer's per-plant defaults
+//   action_scale(p)                   the actuator's physical units per unit action
+//   angle(s), position(s), kHasPosition: what `imb eval` reports of control quality
+
+// Optional reward shaping on top of a task's score (0 = off): penalties on the
+// squared angle and position, each normalised by its limit.
+struct RewardShaping {
+  double theta_weight = 0;
+  double x_weight = 0;
+};
+
+template <class T>
+concept PlantTask = requires(const typename T::Sim::Params& p, const std::array<double, T::Sim::kObservationDim>& o,
+                             const RewardShaping& w, typename T::Survival survival,
+                             const typename T::Sim::State& state, const std::array<double, T::kLqrDim>& x) {
+  requires SimulatedPlant<typename T::Sim>;
+  { T::kHasFriction } -> std::convertible_to<bool>;
+  { T::kShapes } -> std::convertible_to<bool>;
+  { T::make_params(1, 0.0) } -> std::same_as<typename T::Sim::Params>;
+  { T::score(p, o, 0.0, o, w) } -> std::same_as<double>;
+  { T::failed(p, o) } -> std::same_as<bool>;
+  { T::failure_score(p, w) } -> std::same_as<double>;
+  { T::episode_measure(1, 0.0) } -> std::same_as<double>;
+  survival.on_state(p, state);
+  { survival.survived(p, 1) } -> std::same_as<bool>;
+  { T::lqr_step(p, x, 0.0) } -> std::same_as<std::array<double, T::kLqrDim>>;
+  { T::fallback_weights(x) } -> std::same_as<std::array<double, T::Sim::kObservationDim>>;
+  { T::angle(state) } -> std::same_as<double>;
+  { T::action_scale(p) } -> std::same_as<double>;
+  { T::position(state) } -> std::same_as<double>;
+  { T::kDefaultObsScale } -> std::convertible_to<std::array<float, T::Sim::kObservationDim>>;
+  { T::kDefaultDeltaScale } -> std::convertible_to<std::array<float, T::Sim::kObservationDim>>;
+  { T::kDefaultLqrQ } -> std::convertible_to<std::array<double, T::kLqrDim>>;
+  { T::kDefaultLqrR } -> std::convertible_to<double>;
+  { T::kDefaultArmScore } -> std::convertible_to<double>;
+  { T::kDefaultPtThreshold } -> std::convertible_to<double>;
+  { T::kHasPosition } -> std::convertible_to<bool>;
+};
+
 // A simulation fits a runtime profile when it observes the profile's channels.
 template <class Sim, class Profile>
 concept SimulationOf = SimulatedPlant<Sim> && Sim::kObservationDim == Profile::kStateDim;

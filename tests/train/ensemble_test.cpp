@@ -72,7 +72,9 @@ TEST(Ensemble, HeldOutShareFollowsTheHashOfTheRealStep) {
 VeEnsemble crafted_ensemble(float d) {
   std::mt19937_64 init(1);
   std::vector<std::mt19937_64> more{std::mt19937_64(2)}, batches{std::mt19937_64(3)};
-  VeEnsemble e(VeParams{}, ObsNormaliser{}, init, more, batches);
+  VeParams p;
+  p.delta_scale = {20.0f, 5.0f, 20.0f, 3.0f};
+  VeEnsemble e(p, ObsNormaliser(4), init, more, batches);
   for (int m = 0; m < 2; ++m) {
     Mlp& net = e.member(m).net();
     std::fill(net.params(), net.params() + net.param_count(), 0.0f);
@@ -85,22 +87,23 @@ VeEnsemble crafted_ensemble(float d) {
 TEST(Ensemble, DisagreementIsTheMembersStdOnTheWorstDimension) {
   const VeEnsemble e = crafted_ensemble(0.25f);
   std::mt19937_64 rng(4);
-  const VeEnsemble::Step s = e.step({0.1, 0.0, 0.02, 0.0}, 0.3, rng);
+  const VeEnsemble::Step s = e.step(Obs{0.1, 0.0, 0.02, 0.0}, 0.3, rng);
   EXPECT_DOUBLE_EQ(s.disagreement, 0.25);
 }
 
 TEST(Ensemble, ARolloutIsCutWhereDisagreementExceedsTheBound) {
   const VeEnsemble e = crafted_ensemble(0.25f);
-  const imb::plant::CartPoleParams limits;
+  const TrainConfig config;  // the cart-pole's limits
+  const auto limits = make_train_plant(config);
   std::mt19937_64 rng(5);
   int stored = 0;
-  const auto policy = [](const imb::plant::CartPoleState&) { return 0.0; };
+  const auto policy = [](const Obs&) { return 0.0; };
   const auto store = [&](const auto&, double, const auto&, bool) { ++stored; };
-  const RolloutEnd cut = roll_out(e, limits, {}, 50, 0.2, rng, policy, store);
+  const RolloutEnd cut = roll_out(e, *limits, {}, 50, 0.2, rng, policy, store);
   EXPECT_TRUE(cut.cut);
   EXPECT_EQ(cut.steps, 0);
   EXPECT_EQ(stored, 0);
-  const RolloutEnd kept = roll_out(e, limits, {}, 50, 0.3, rng, policy, store);
+  const RolloutEnd kept = roll_out(e, *limits, {}, 50, 0.3, rng, policy, store);
   EXPECT_FALSE(kept.cut);
   EXPECT_EQ(kept.steps, 50);
   EXPECT_EQ(stored, 50);
@@ -111,7 +114,8 @@ TEST(Ensemble, CalibrationReturnsTheKnownFactor) {
   // transitions have error <= 0.99 c * disagreement, and no smaller factor does.
   const int n = 1000;
   const double c = 3.0;
-  std::vector<std::array<double, kObsDim>> err(n), dis(n);
+  constexpr int kObsDim = 4;
+  std::vector<std::vector<double>> err(n, std::vector<double>(kObsDim)), dis = err;
   std::mt19937_64 rng(6);
   std::uniform_real_distribution<double> d(0.01, 1.0);
   std::vector<int> order(n);
@@ -122,7 +126,7 @@ TEST(Ensemble, CalibrationReturnsTheKnownFactor) {
       dis[i][k] = d(rng);
       err[i][k] = (k + 1) * c * (order[i] + 1) / n * dis[i][k];
     }
-  const float scale[kObsDim] = {1, 2, 4, 8};
+  const std::vector<float> scale = {1, 2, 4, 8};
   const VeCalibration cal = calibrate_disagreement(err, dis, scale, 5);
   EXPECT_EQ(cal.transitions, n);
   for (int k = 0; k < kObsDim; ++k) {

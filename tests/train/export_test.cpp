@@ -35,7 +35,7 @@ TrainConfig short_config() {
 std::vector<std::uint8_t> export_bytes(const Trainer& t) {
   ExportInputs in = current_export_inputs(t);
   in.provenance = "export_test";
-  return imb::encode_blob(make_cartpole_blob(in));
+  return imb::encode_blob(make_plant_blob(in, plant_facts(t.config())));
 }
 
 TEST(Export, CoreActorVeAndFallbackReproduceTheTrainer) {
@@ -54,7 +54,7 @@ TEST(Export, CoreActorVeAndFallbackReproduceTheTrainer) {
   ASSERT_EQ(imbrt::load_network(view, imbrt::Role::ve, ve), imbrt::Status::ok);
   ASSERT_EQ(imbrt::load_network(view, imbrt::Role::fallback, fb), imbrt::Status::ok);
 
-  const auto k = imb::plant::lqr_gains(t.config().plant);
+  const auto k = imb::plant::lqr_gains(imb::plant::CartPoleParams{});
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   double max_action_diff = 0, spread = 0;
@@ -64,7 +64,7 @@ TEST(Export, CoreActorVeAndFallbackReproduceTheTrainer) {
                                   static_cast<float>(s.theta), static_cast<float>(s.theta_dot)};
     std::array<float, 1> a{};
     actor.forward(in, a);
-    const double mine = t.policy(s);
+    const double mine = t.policy(obs_of(s));
     max_action_diff = std::max(max_action_diff, std::abs(a[0] - mine));
     spread = std::max(spread, std::abs(mine - t.policy({})));
 
@@ -72,11 +72,8 @@ TEST(Export, CoreActorVeAndFallbackReproduceTheTrainer) {
     const std::array<float, 5> ve_in{in[0], in[1], in[2], in[3], static_cast<float>(act)};
     std::array<float, 4> next{};
     ve.forward(ve_in, next);
-    const auto pred = t.ve()->predict(s, act);
-    EXPECT_NEAR(next[0], pred.x, 1e-4);
-    EXPECT_NEAR(next[1], pred.x_dot, 1e-4);
-    EXPECT_NEAR(next[2], pred.theta, 1e-4);
-    EXPECT_NEAR(next[3], pred.theta_dot, 1e-4);
+    const auto pred = t.ve()->predict(obs_of(s), act);
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(next[k], pred[k], 1e-4);
 
     std::array<float, 1> f{};
     fb.forward(in, f);
@@ -95,7 +92,7 @@ TEST(Export, RefusesShapesCoreIsNotCompiledFor) {
   ExportInputs in;
   in.actor = &t.agent().actor();
   try {
-    make_cartpole_blob(in);
+    make_plant_blob(in, plant_facts(c));
     FAIL() << "export of a 4-32-32-1 actor must be refused";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("4->64->64->1"), std::string::npos) << e.what();

@@ -135,9 +135,9 @@ TEST(Ddpg, CriticLearnsTerminalAndBootstrappedTargets) {
   DdpgParams p;
   p.gamma = 0.5f;
   p.tau = 0.05f;
-  Ddpg agent(p, rng);
+  Ddpg agent(p, 4, rng);
   Batch b;
-  b.resize(2);
+  b.resize(2, 4);
   b.obs.setZero();
   b.next_obs.setZero();
   b.obs(0, 0) = 1.0f;
@@ -158,9 +158,9 @@ TEST(Ddpg, LearningRateScaleZeroFreezesActorAndCritics) {
   std::mt19937_64 rng(7);
   DdpgParams p;
   p.twin_critics = true;
-  Ddpg agent(p, rng);
+  Ddpg agent(p, 4, rng);
   Batch b;
-  b.resize(4);
+  b.resize(4, 4);
   b.obs.setConstant(0.3f);
   b.next_obs.setConstant(-0.2f);
   b.action.setConstant(0.5f);

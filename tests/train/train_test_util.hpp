@@ -1,6 +1,7 @@
 #pragma once
 // Shared by the train tests: the starting configuration, and the export of a
 // trainer's current networks.
+#include <algorithm>
 #include <cstdint>
 #include <string>
 
@@ -33,8 +34,16 @@ inline ExportInputs current_export_inputs(const Trainer& t) {
   in.ve = &t.ve()->net();
   in.ve_params = t.ve()->params();
   in.obs_norm = t.normaliser();
-  in.lqr_gains = imb::plant::lqr_gains(t.config().plant);
+  in.fallback_weights = fallback_weights(t.config());
   return in;
+}
+
+// The trainer's observation of a cart-pole state (its observation is its state).
+inline Obs obs_of(const imb::plant::CartPoleState& s) {
+  Obs o{};
+  const auto a = imb::plant::as_array(s);
+  std::copy(a.begin(), a.end(), o.begin());
+  return o;
 }
 
 }  // namespace imb::train

@@ -161,9 +161,9 @@ TEST(Trainer, ShortRunsClearlyBeatARandomPolicyOnEverySeed) {
     std::copy(t.best().actor.begin(), t.best().actor.end(), best.params());
     const ObsNormaliser& norm = t.normaliser();
     const double trained = mean_length([&](const imb::plant::CartPoleState& s) {
-      const double p[kObsDim] = {s.x, s.x_dot, s.theta, s.theta_dot};
-      float n[kObsDim], a = 0;
-      for (int k = 0; k < kObsDim; ++k) n[k] = (static_cast<float>(p[k]) - norm.offset[k]) * norm.scale[k];
+      const double p[4] = {s.x, s.x_dot, s.theta, s.theta_dot};
+      float n[4], a = 0;
+      for (int k = 0; k < 4; ++k) n[k] = (static_cast<float>(p[k]) - norm.offset[k]) * norm.scale[k];
       best.forward_one(n, &a);
       return static_cast<double>(a);
     });

@@ -19,6 +19,9 @@
 
 namespace {
 
+constexpr int kObsDim = 4;  // the cart-pole's channels
+
+
 using namespace imb::train;
 namespace fs = std::filesystem;
 
@@ -36,7 +39,7 @@ TrainConfig tiny_config(const std::string& variant) {
 TEST(VeBound, IsTheQuantileOfTheBlobsOwnVeError) {
   Trainer t(tiny_config("imb"));
   const ExportInputs in = current_export_inputs(t);
-  const auto bytes = imb::encode_blob(make_cartpole_blob(in));
+  const auto bytes = imb::encode_blob(make_plant_blob(in, plant_facts(t.config())));
   // 1000 transitions whose next state is the VE's own prediction plus a known
   // error of +-(i + 1) · step[k] on dimension k.
   constexpr int n = 1000;
@@ -44,7 +47,7 @@ TEST(VeBound, IsTheQuantileOfTheBlobsOwnVeError) {
   for (int i = 0; i < n; ++i)
     rows.push_back({0.01f * static_cast<float>(i % 7), 0.0f, -0.001f * static_cast<float>(i % 5), 0.1f, 0.5f});
   const imb::InputRows pred = imb::run_core_network(bytes, imb::Role::ve, rows);
-  ReplayBuffer buf(n);
+  ReplayBuffer buf(n, kObsDim);
   const double step[kObsDim] = {1e-5, 2e-5, 3e-6, 5e-4};
   for (int i = 0; i < n; ++i) {
     Transition tr{};
@@ -64,7 +67,7 @@ TEST(VeBound, IsTheQuantileOfTheBlobsOwnVeError) {
     EXPECT_NEAR(bound[static_cast<std::size_t>(k)], 999 * step[k], 1e-6 + 1e-3 * 999 * step[k]) << k;
     EXPECT_LT(bound[static_cast<std::size_t>(k)], 1000 * step[k]) << k;
   }
-  EXPECT_TRUE(measure_ve_bound(bytes, ReplayBuffer(4)).empty());  // nothing held out: no bound
+  EXPECT_TRUE(measure_ve_bound(bytes, ReplayBuffer(4, kObsDim)).empty());  // nothing held out: no bound
 }
 
 struct RunBlobs {

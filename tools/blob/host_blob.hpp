@@ -5,6 +5,7 @@
 // host and runtime can never disagree about what a valid blob is.
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -63,8 +64,8 @@ struct HostBlob {
 
 // The linear state-feedback fallback (role fallback, state -> 1 identity):
 // action = weights · state, in physical units (no normalisation).
-inline HostNetwork linear_fallback_network(const std::array<float, imbrt::cartpole::Profile::kStateDim>& weights) {
-  constexpr int n = imbrt::cartpole::Profile::kStateDim;
+inline HostNetwork linear_fallback_network(std::span<const float> weights) {
+  const int n = static_cast<int>(weights.size());
   HostNetwork fb;
   fb.role = Role::fallback;
   HostLayer gains;

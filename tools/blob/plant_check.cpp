@@ -4,11 +4,15 @@
 #include <stdexcept>
 
 #include "core/blob/blob_reader.hpp"
-#include "core/plants/cartpole/profile.hpp"
+#include "tools/plants/plant_dispatch.hpp"
 
 namespace imb {
 
-PlantIdentity host_plant() { return identity_of<imbrt::cartpole::Profile>(); }
+PlantIdentity plant_identity(std::string_view plant_id) {
+  return plants::visit_plant(plant_id, []<class Plant>() { return identity_of<typename Plant::Profile>(); });
+}
+
+PlantIdentity host_plant() { return plant_identity(plants::default_plant_id()); }
 
 void require_plant(std::string_view blob_plant_id, std::uint32_t blob_period_us, const std::string& file,
                    const PlantIdentity& expected) {

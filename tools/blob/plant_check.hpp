@@ -26,8 +26,11 @@ constexpr PlantIdentity identity_of() {
   return {P::kPlantId, P::kControlPeriodUs};
 }
 
-// The plant the host commands run (today the cart-pole: the one place that
-// says so until commands select the plant by the blob's plant_id).
+// The identity of a registered plant (tools/plants/plant_registry.hpp);
+// throws plants::UnknownPlant (std::invalid_argument) for another id.
+PlantIdentity plant_identity(std::string_view plant_id);
+
+// The default plant's (what a command runs without --plant).
 PlantIdentity host_plant();
 
 // Throws std::runtime_error "FILE: blob is for plant 'X', this command runs

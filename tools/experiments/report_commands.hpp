@@ -19,8 +19,9 @@ void register_sweep_command(CLI::App& app, int& exit_code);
 void register_report_command(CLI::App& app, int& exit_code);
 
 // ---- imb eval (the evaluation itself: tools/train/blob_eval.hpp) ---------
-// Header "episode,step,x,x_dot,theta,theta_dot,force_n", doubles as %.17g.
-void write_trace_csv(const std::filesystem::path& file, const std::vector<TraceRow>& trace);
+// Header "episode,step,<the plant's channels>,<actuator>_<unit>" (the
+// cart-pole's: episode,step,x,x_dot,theta,theta_dot,force_n), doubles as %.17g.
+void write_trace_csv(const std::filesystem::path& file, const EvalResult& r);
 
 // ---- imb sweep ------------------------------------------------------------
 inline const std::vector<std::string> kAllVariants{"ddpg", "mb-const", "mb-var", "mb-var-seb", "imb"};

@@ -24,6 +24,7 @@
 #include "tools/common/folder_lock.hpp"
 #include "tools/common/number_option.hpp"
 #include "tools/experiments/report_commands.hpp"
+#include "tools/plants/plant_option.hpp"
 #include "tools/experiments/slurm_backend.hpp"
 #include "tools/experiments/sweep_plan.hpp"
 #include "tools/common/run_program.hpp"
@@ -264,6 +265,7 @@ void register_sweep_task_command(CLI::App& app, int& exit_code) {
 void register_sweep_command(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<SweepOptions>();
   auto status_dir = std::make_shared<fs::path>();
+  auto plant = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand("sweep", "Run imb train for variants × seeds in parallel or on Slurm, then imb report");
   cmd->add_option("--variants", o->variants, "Comma-separated variants")->delimiter(',')->capture_default_str();
   cli::add_number_list_option(*cmd, "--seeds", o->seeds, "Comma-separated seeds", 0, train::kMaxSeed, ',')
@@ -272,6 +274,9 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", o->out, "Output folder; runs go to OUT/<variant>-s<seed>")->capture_default_str();
   cli::add_number_option(*cmd, "--jobs,-j", o->jobs, "Local backend: runs at once (default: number of cores)", 1);
   cmd->add_option("--config", o->config_file, "Config file passed to every run");
+  plants::add_plant_option(*cmd, *plant)->description("Plant of every run (passed on as --set plant.id=NAME): " +
+                                                     plants::plant_id_list() + " (default " +
+                                                     plants::default_plant_id() + ")");
   cmd->add_option("--set", o->sets, "Override a config key in every run: --set key=value (repeatable)");
   cmd->add_flag("--resume", o->resume, "Skip runs whose run folder is complete");
   // Reporting is on by default; one flag turns it off (a "--report,!--no-report"
@@ -287,7 +292,8 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
   cli::add_number_option(*cmd, "--poll", o->poll_seconds, "Slurm --wait: seconds between squeue polls", 0.1, 3600.0)
       ->capture_default_str();
   cmd->add_option("--status", *status_dir, "Print the state of every run of sweep folder DIR and exit");
-  cli::report_into(*cmd, "sweep", exit_code, [o, status_dir] {
+  cli::report_into(*cmd, "sweep", exit_code, [o, status_dir, plant] {
+    if (!plant->empty()) o->sets.insert(o->sets.begin(), "plant.id=" + plants::plant_or_default(*plant));
     return status_dir->empty() ? run_sweep(*o, this_executable()) : print_sweep_status(*status_dir);
   });
   register_sweep_task_command(app, exit_code);

@@ -1,4 +1,4 @@
-# imb_train: the cart-pole DDPG / IMB-DDPG trainer, its run folder, and the
+# imb_train: the DDPG / IMB-DDPG trainer for any registered plant (tools/plants/), its run folder, and the
 # `imb train` command.
 add_library(imb_train STATIC
   blob_eval.cpp
@@ -16,6 +16,7 @@ add_library(imb_train STATIC
   train_run.cpp
   trainer.cpp
   trainer_gate.cpp
+  train_plant.cpp
   variants.cpp
   ve_bound.cpp
   ve_ensemble.cpp

@@ -1,6 +1,7 @@
 // What a configuration may hold: every value's range, checked before a run
 // starts, and the variant's switches resolved into the one configuration a trainer runs.
 #include <array>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -17,20 +18,23 @@ namespace {
 // The exported fallback is the LQR of export.lqr_q, export.lqr_r: Q a
 // diagonal >= 0 (positive semidefinite), r > 0, and the gains must exist and
 // stabilise the linearised plant — found out here, not after a whole run.
-void check_lqr(const TrainConfig& c) {
-  for (double q : c.lqr.q)
-    if (!(q >= 0)) throw std::invalid_argument("export.lqr_q entries must be >= 0 (a positive semidefinite diagonal)");
-  if (!(c.lqr.r > 0)) throw std::invalid_argument("export.lqr_r must be > 0");
-  const auto refused = [](const std::string& why) {
-    return std::invalid_argument("export.lqr_q and export.lqr_r: " + why + "; choose other weights");
+void check_lqr(const TrainConfig& c) { (void)fallback_weights(c); }
+
+// The keys sized or defined by the plant: one entry per channel, and the
+// plant-specific keys refused for a plant without them.
+void check_plant_keys(const TrainConfig& c, const PlantFacts& f) {
+  const auto per_channel = [&](std::size_t n, const char* key) {
+    if (n != static_cast<std::size_t>(f.dim))
+      throw std::invalid_argument(std::string(key) + " needs " + std::to_string(f.dim) + " entries (one per channel of plant '" +
+                                  f.id + "'), not " + std::to_string(n));
   };
-  std::array<double, 4> k{};
-  try {
-    k = plant::lqr_gains(c.plant, c.lqr);
-  } catch (const std::runtime_error& e) {
-    throw refused(std::string("no LQR for these weights (") + e.what() + ")");
-  }
-  if (!plant::lqr_stabilises(c.plant, k)) throw refused("their LQR does not stabilise the plant at its operating point");
+  per_channel(c.obs_scale.size(), "obs.scale");
+  per_channel(c.ve.delta_scale.size(), "ve.delta_scale");
+  if (!f.has_friction && c.plant.friction != 0)
+    throw std::invalid_argument("plant.friction: plant '" + f.id + "' has no friction parameter (leave it 0)");
+  if (!f.shapes && (c.reward.theta_weight != 0 || c.reward.x_weight != 0))
+    throw std::invalid_argument("reward.theta_weight, reward.x_weight: plant '" + f.id +
+                                "' takes no reward shaping (leave them 0)");
 }
 
 // Every check of validate_config but the variant's.
@@ -41,6 +45,8 @@ void check_values(const TrainConfig& c) {
   need(c.seed >= 0 && c.seed <= kMaxSeed, "run.seed in 0.." + std::to_string(kMaxSeed));
   need(c.episodes >= 1, "run.episodes must be >= 1");
   need(c.max_minutes >= 0, "run.max_minutes must be >= 0");
+  const PlantFacts facts = plant_facts(c);  // an unknown plant.id throws, naming the known ones
+  check_plant_keys(c, facts);
   need(c.plant.friction >= 0, "plant.friction must be >= 0");
   need(c.plant.max_steps >= 1, "plant.max_steps must be >= 1");
   for (float s : c.obs_scale) need(s > 0, "obs.scale entries must be > 0");
@@ -74,7 +80,7 @@ void check_values(const TrainConfig& c) {
   check_lqr(c);
   need(c.gate.episodes >= 1 && c.gate.episodes <= 100, "gate.episodes in 1..100");
   need(c.gate.horizon >= 0, "gate.horizon must be >= 0 (0 = plant.max_steps)");
-  need(c.gate.arm_score >= 1, "gate.arm_score must be >= 1");
+  need(std::isfinite(c.gate.arm_score), "gate.arm_score must be finite");
   need(c.gate.restore_below >= 0 && c.gate.restore_below <= 1, "gate.restore_below in [0, 1]");
   need(c.rollout.per_real_step >= 0 && c.rollout.per_real_step <= 100, "rollout.per_real_step in [0, 100]");
   need(c.rollout.length >= 1 && c.rollout.length <= 1000, "rollout.length in 1..1000");
@@ -114,8 +120,8 @@ void check_exportable(const TrainConfig& c, const Variant& v) {
                                   ": the exported network must have the shape the plant's profile compiles "
                                   "(core/plants/<plant>/profile.hpp)");
   };
-  need_widths(c.ddpg.actor_hidden, compiled_actor_hidden(), "ddpg.actor_hidden");
-  if (v.ve) need_widths(c.ve.hidden, compiled_ve_hidden(), "ve.hidden");
+  need_widths(c.ddpg.actor_hidden, compiled_actor_hidden(c), "ddpg.actor_hidden");
+  if (v.ve) need_widths(c.ve.hidden, compiled_ve_hidden(c), "ve.hidden");
 }
 
 }  // namespace

@@ -4,10 +4,11 @@
 
 namespace imb::train {
 
-Ddpg::Ddpg(const DdpgParams& p, std::mt19937_64& init_rng)
+Ddpg::Ddpg(const DdpgParams& p, int obs_dim, std::mt19937_64& init_rng)
     : p_(p),
-      actor_(mlp_shape(kObsDim, p.actor_hidden, 1, Activation::tanh)),
-      critic_(mlp_shape(kObsDim + 1, p.critic_hidden, 1, Activation::identity)),
+      obs_dim_(obs_dim),
+      actor_(mlp_shape(obs_dim, p.actor_hidden, 1, Activation::tanh)),
+      critic_(mlp_shape(obs_dim + 1, p.critic_hidden, 1, Activation::identity)),
       actor_t_(actor_),
       critic_t_(critic_),
       critic2_(critic_),
@@ -42,20 +43,20 @@ float Ddpg::act(const float* obs_norm) const {
 
 UpdateStats Ddpg::update(const Batch& b) {
   const int n = b.size();
-  critic_in_.resize(kObsDim + 1, n);
-  target_in_.resize(kObsDim + 1, n);
+  critic_in_.resize(obs_dim_ + 1, n);
+  target_in_.resize(obs_dim_ + 1, n);
 
   // Critic target y = r + gamma * (1 - terminal) * Q'(s', mu'(s') [+ clipped noise]),
   // with Q' the smaller of the two target critics under twin_critics.
-  target_in_.topRows(kObsDim) = b.next_obs;
-  target_in_.row(kObsDim) = actor_t_.forward(b.next_obs);
+  target_in_.topRows(obs_dim_) = b.next_obs;
+  target_in_.row(obs_dim_) = actor_t_.forward(b.next_obs);
   if (p_.target_noise > 0) {
     smoothing_.resize(1, n);
     for (int i = 0; i < n; ++i) {
       const auto e = static_cast<float>(p_.target_noise * smoothing_normal_(smoothing_rng_));
       smoothing_(0, i) = std::clamp(e, -p_.target_noise_clip, p_.target_noise_clip);
     }
-    target_in_.row(kObsDim) = (target_in_.row(kObsDim) + smoothing_).cwiseMax(-1.0f).cwiseMin(1.0f);
+    target_in_.row(obs_dim_) = (target_in_.row(obs_dim_) + smoothing_).cwiseMax(-1.0f).cwiseMin(1.0f);
   }
   if (p_.twin_critics) {
     y_ = critic_t_.forward(target_in_);
@@ -65,8 +66,8 @@ UpdateStats Ddpg::update(const Batch& b) {
   }
   y_ = b.reward + p_.gamma * b.not_done.cwiseProduct(y_);
 
-  critic_in_.topRows(kObsDim) = b.obs;
-  critic_in_.row(kObsDim) = b.action;
+  critic_in_.topRows(obs_dim_) = b.obs;
+  critic_in_.row(obs_dim_) = b.action;
   UpdateStats st;
   critic_step(critic_, critic_opt_, &st);
   if (p_.twin_critics) critic_step(critic2_, critic2_opt_, nullptr);
@@ -101,11 +102,11 @@ void Ddpg::actor_step(const Batch& b) {
   const int n = b.size();
   const float inv_n = 1.0f / static_cast<float>(n);
   const Matrix& a = actor_.forward(b.obs);
-  critic_in_.row(kObsDim) = a;
+  critic_in_.row(obs_dim_) = a;
   critic_.forward(critic_in_);
   d_q_.setConstant(1, n, -inv_n);
   const Matrix& d_in = critic_.backward(d_q_, false, true);
-  d_a_ = d_in.row(kObsDim);
+  d_a_ = d_in.row(obs_dim_);
   actor_.zero_grads();
   actor_.backward(d_a_, true, false);
   actor_opt_.step(actor_.params(), actor_.grads());

@@ -36,7 +36,8 @@ struct UpdateStats {
 
 class Ddpg {
  public:
-  Ddpg(const DdpgParams& p, std::mt19937_64& init_rng);
+  // Networks for obs_dim-channel observations.
+  Ddpg(const DdpgParams& p, int obs_dim, std::mt19937_64& init_rng);
 
   // Deterministic action for one NORMALISED observation, in [-1, 1].
   float act(const float* obs_norm) const;
@@ -64,6 +65,7 @@ class Ddpg {
 
  private:
   DdpgParams p_;
+  int obs_dim_;
   void critic_step(Mlp& critic, Adam& opt, UpdateStats* st);
   void actor_step(const Batch& b);
 

@@ -1,27 +1,13 @@
 #include "tools/train/export_blob.hpp"
 
-#include <array>
 #include <stdexcept>
 #include <utility>
 
-#include "core/plants/cartpole/profile.hpp"
+#include "tools/train/train_config.hpp"
 
 namespace imb::train {
 
 namespace {
-
-using Plant = imbrt::cartpole::Profile;
-
-// The layer shapes a compiled core model has: what the runtime will load.
-template <class Model>
-std::vector<LayerSpec> compiled_shape() {
-  std::vector<LayerSpec> s;
-  [&]<std::size_t... I>(std::index_sequence<I...>) {
-    (s.push_back({Model::template Layer<I>::kIn, Model::template Layer<I>::kOut, Model::template Layer<I>::kActivation}),
-     ...);
-  }(std::make_index_sequence<Model::kLayers>{});
-  return s;
-}
 
 std::string describe(const std::vector<LayerSpec>& l) {
   std::string s = std::to_string(l.front().in);
@@ -29,7 +15,7 @@ std::string describe(const std::vector<LayerSpec>& l) {
   return s;
 }
 
-void require_shape(const Mlp& net, const std::vector<LayerSpec>& want, const char* what) {
+void require_shape(const Mlp& net, const std::vector<LayerSpec>& want, const char* what, const std::string& plant) {
   const auto& got = net.layers();
   bool same = got.size() == want.size();
   for (std::size_t i = 0; same && i < got.size(); ++i)
@@ -37,7 +23,7 @@ void require_shape(const Mlp& net, const std::vector<LayerSpec>& want, const cha
   if (!same)
     throw std::invalid_argument(std::string("cannot export the ") + what + ": trained shape " +
                                 describe(got) + " is not the product shape " + describe(want) +
-                                " that core/plants/cartpole/profile.hpp compiles");
+                                " that core/plants/" + plant + "/profile.hpp compiles");
 }
 
 std::vector<int> hidden_widths(const std::vector<LayerSpec>& layers) {
@@ -48,8 +34,8 @@ std::vector<int> hidden_widths(const std::vector<LayerSpec>& layers) {
 
 }  // namespace
 
-std::vector<int> compiled_actor_hidden() { return hidden_widths(compiled_shape<Plant::Actor<float>>()); }
-std::vector<int> compiled_ve_hidden() { return hidden_widths(compiled_shape<Plant::Ve<float>>()); }
+std::vector<int> compiled_actor_hidden(const TrainConfig& c) { return hidden_widths(plant_facts(c).actor_shape); }
+std::vector<int> compiled_ve_hidden(const TrainConfig& c) { return hidden_widths(plant_facts(c).ve_shape); }
 
 HostNetwork to_host_network(const Mlp& net, Role role) {
   HostNetwork h;
@@ -75,29 +61,30 @@ HostNetwork to_host_network(const Mlp& net, Role role) {
   return h;
 }
 
-HostBlob make_cartpole_blob(const ExportInputs& in) {
+HostBlob make_plant_blob(const ExportInputs& in, const PlantFacts& plant) {
   if (in.actor == nullptr) throw std::invalid_argument("cannot export: no actor");
-  require_shape(*in.actor, compiled_shape<Plant::Actor<float>>(), "actor");
+  require_shape(*in.actor, plant.actor_shape, "actor", plant.id);
+  const int dim = plant.dim;
   HostBlob blob;
   blob.number_type = NumberType::float32;
-  blob.plant_id = Plant::kPlantId;
-  blob.control_period_us = Plant::kControlPeriodUs;
+  blob.plant_id = plant.id;
+  blob.control_period_us = plant.control_period_us;
   blob.bridge_horizon_steps = static_cast<std::uint16_t>(in.bridge_horizon_steps);
   blob.action_scale = in.action_scale;
   blob.provenance = in.provenance.substr(0, 96);
 
   HostNetwork actor = to_host_network(*in.actor, Role::actor);
-  for (int k = 0; k < kObsDim; ++k) {
+  for (std::size_t k = 0; k < static_cast<std::size_t>(dim); ++k) {
     actor.input_offset[k] = in.obs_norm.offset[k];
     actor.input_scale[k] = in.obs_norm.scale[k];
   }
   blob.networks.push_back(std::move(actor));
 
   if (in.ve != nullptr) {
-    require_shape(*in.ve, compiled_shape<Plant::Ve<float>>(), "VE");
+    require_shape(*in.ve, plant.ve_shape, "VE", plant.id);
     HostNetwork ve = to_host_network(*in.ve, Role::ve);
-    ve.residual = Plant::Ve<float>::kResidual;
-    for (int k = 0; k < kObsDim; ++k) {
+    ve.residual = plant.ve_residual;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(dim); ++k) {
       ve.input_offset[k] = in.obs_norm.offset[k];
       ve.input_scale[k] = in.obs_norm.scale[k];
       ve.output_scale[k] = 1.0f / in.ve_params.delta_scale[k];  // network predicts delta * delta_scale
@@ -105,9 +92,11 @@ HostBlob make_cartpole_blob(const ExportInputs& in) {
     blob.networks.push_back(std::move(ve));
   }
 
-  std::array<float, Plant::kStateDim> minus_k{};  // a = -K s
-  for (int k = 0; k < Plant::kStateDim; ++k) minus_k[k] = static_cast<float>(-in.lqr_gains[k]);
-  HostNetwork fb = linear_fallback_network(minus_k);
+  if (in.fallback_weights.size() != static_cast<std::size_t>(dim))
+    throw std::invalid_argument("cannot export: the fallback needs one weight per channel");
+  std::vector<float> weights(in.fallback_weights.size());  // a = -K s
+  for (std::size_t k = 0; k < weights.size(); ++k) weights[k] = static_cast<float>(in.fallback_weights[k]);
+  HostNetwork fb = linear_fallback_network(weights);
   blob.networks.push_back(std::move(fb));
   return blob;
 }

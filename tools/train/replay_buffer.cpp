@@ -4,23 +4,26 @@
 
 namespace imb::train {
 
-ReplayBuffer::ReplayBuffer(std::size_t capacity)
+ReplayBuffer::ReplayBuffer(std::size_t capacity, int dim)
     : capacity_(capacity),
-      obs_(capacity * kObsDim),
-      next_obs_(capacity * kObsDim),
+      dim_(dim),
+      obs_(capacity * static_cast<std::size_t>(dim)),
+      next_obs_(capacity * static_cast<std::size_t>(dim)),
       action_(capacity),
       reward_(capacity),
       terminal_(capacity),
       simulated_(capacity),
       validation_(capacity) {
   if (capacity == 0) throw std::invalid_argument("ReplayBuffer: capacity must be > 0");
+  if (dim < 1 || dim > kMaxObsDim) throw std::invalid_argument("ReplayBuffer: observation dim out of range");
 }
 
 void ReplayBuffer::add(const Transition& t) {
   const std::size_t i = next_;
-  for (int k = 0; k < kObsDim; ++k) {
-    obs_[i * kObsDim + k] = t.obs[k];
-    next_obs_[i * kObsDim + k] = t.next_obs[k];
+  const auto d = static_cast<std::size_t>(dim_);
+  for (std::size_t k = 0; k < d; ++k) {
+    obs_[i * d + k] = t.obs[k];
+    next_obs_[i * d + k] = t.next_obs[k];
   }
   action_[i] = t.action;
   reward_[i] = t.reward;
@@ -39,11 +42,11 @@ std::int64_t ReplayBuffer::simulated_count() const {
   return n;
 }
 
-void Batch::resize(int b) {
-  obs.resize(kObsDim, b);
+void Batch::resize(int b, int dim) {
+  obs.resize(dim, b);
   action.resize(1, b);
   reward.resize(1, b);
-  next_obs.resize(kObsDim, b);
+  next_obs.resize(dim, b);
   not_done.resize(1, b);
 }
 
@@ -51,7 +54,7 @@ namespace {
 void copy_column(const ReplayBuffer& buf, const ObsNormaliser& norm, std::size_t i, int c, Batch& out) {
   const float* s = buf.obs(i);
   const float* s2 = buf.next_obs(i);
-  for (int k = 0; k < kObsDim; ++k) {
+  for (int k = 0; k < buf.dim(); ++k) {
     out.obs(k, c) = (s[k] - norm.offset[k]) * norm.scale[k];
     out.next_obs(k, c) = (s2[k] - norm.offset[k]) * norm.scale[k];
   }
@@ -66,7 +69,7 @@ void copy_column(const ReplayBuffer& buf, const ObsNormaliser& norm, std::size_t
 void recent_into(const ReplayBuffer& buf, const ObsNormaliser& norm, int count, Batch& out) {
   if (count < 1 || static_cast<std::size_t>(count) > buf.size())
     throw std::logic_error("recent_into: count out of range");
-  out.resize(count);
+  out.resize(count, buf.dim());
   out.simulated = 0;
   out.validation = 0;
   for (int c = 0; c < count; ++c) copy_column(buf, norm, buf.recent(static_cast<std::size_t>(count - 1 - c)), c, out);

@@ -7,18 +7,17 @@
 #include <random>
 #include <vector>
 
-#include "core/plants/cartpole/profile.hpp"
 #include "tools/train/mlp.hpp"
+#include "tools/train/train_plant.hpp"
 
 namespace imb::train {
 
-inline constexpr int kObsDim = imbrt::cartpole::Profile::kStateDim;  // the plant profile's state
-
+// The first dim entries of obs and next_obs are the plant's observation.
 struct Transition {
-  float obs[kObsDim];       // physical units
-  float action;             // [-1, 1]
+  float obs[kMaxObsDim];       // physical units
+  float action;                // [-1, 1]
   float reward;
-  float next_obs[kObsDim];  // physical units
+  float next_obs[kMaxObsDim];  // physical units
   bool terminal;            // true terminal state (no bootstrap); never a time limit
   bool simulated;           // produced by the VE
   bool validation = false;  // held out of every VE member's training (ve.validation_share)
@@ -26,13 +25,15 @@ struct Transition {
 
 class ReplayBuffer {
  public:
-  explicit ReplayBuffer(std::size_t capacity);
+  // Transitions of `dim`-channel observations.
+  ReplayBuffer(std::size_t capacity, int dim);
+  int dim() const { return dim_; }
   void add(const Transition& t);
   std::size_t size() const { return size_; }
   std::size_t capacity() const { return capacity_; }
   std::int64_t simulated_count() const;  // simulated transitions currently stored
-  const float* obs(std::size_t i) const { return &obs_[i * kObsDim]; }
-  const float* next_obs(std::size_t i) const { return &next_obs_[i * kObsDim]; }
+  const float* obs(std::size_t i) const { return &obs_[i * static_cast<std::size_t>(dim_)]; }
+  const float* next_obs(std::size_t i) const { return &next_obs_[i * static_cast<std::size_t>(dim_)]; }
   float action(std::size_t i) const { return action_[i]; }
   float reward(std::size_t i) const { return reward_[i]; }
   bool terminal(std::size_t i) const { return terminal_[i] != 0; }
@@ -44,26 +45,31 @@ class ReplayBuffer {
 
  private:
   std::size_t capacity_, size_ = 0, next_ = 0, validation_size_ = 0;
+  int dim_;
   std::vector<float> obs_, next_obs_, action_, reward_;
   std::vector<std::uint8_t> terminal_, simulated_, validation_;
 };
 
-// Observation normalisation with fixed, known ranges: n = (s - offset) * scale.
+// Observation normalisation with fixed, known ranges: n = (s - offset) * scale,
+// for the first dim channels (identity until set).
 struct ObsNormaliser {
-  float offset[kObsDim] = {0, 0, 0, 0};
-  float scale[kObsDim] = {1, 1, 1, 1};
+  ObsNormaliser() { scale.fill(1.0f); }
+  explicit ObsNormaliser(int d) : ObsNormaliser() { dim = d; }
+  int dim = 0;
+  std::array<float, kMaxObsDim> offset{};
+  std::array<float, kMaxObsDim> scale;
 };
 
 // A mini-batch, normalised, as network inputs (features x batch).
 struct Batch {
-  Matrix obs;       // kObsDim x B, normalised
+  Matrix obs;       // dim x B, normalised
   Matrix action;    // 1 x B
   Matrix reward;    // 1 x B
-  Matrix next_obs;  // kObsDim x B, normalised
+  Matrix next_obs;  // dim x B, normalised
   Matrix not_done;  // 1 x B: 0 for terminal transitions, else 1
   int simulated = 0;  // how many of the B columns came from simulated transitions
   int validation = 0;  // ... and from held-out (validation) ones
-  void resize(int b);
+  void resize(int b, int dim);
   int size() const { return static_cast<int>(obs.cols()); }
 };
 

@@ -51,6 +51,7 @@ void to_json(nlohmann::ordered_json& j, const BlobEval& e) {
   j["rms_theta"] = e.rms_theta;
   j["worst_abs_x"] = e.worst_abs_x;
   j["passed"] = e.passed;
+  j["mean_return"] = e.mean_return;
   j["ve_bound"] = e.ve_bound.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(e.ve_bound);
 }
 
@@ -62,6 +63,7 @@ void from_json(const nlohmann::json& j, BlobEval& e) {
   e.rms_theta = number_or_nan(j.at("rms_theta"));
   e.worst_abs_x = number_or_nan(j.at("worst_abs_x"));
   if (j.contains("passed")) e.passed = j.at("passed").get<bool>();
+  if (j.contains("mean_return")) e.mean_return = number_or_nan(j.at("mean_return"));
   e.ve_bound.clear();
   if (j.contains("ve_bound") && !j.at("ve_bound").is_null())
     for (const nlohmann::json& x : j.at("ve_bound")) e.ve_bound.push_back(static_cast<float>(number_or_nan(x)));

@@ -87,8 +87,9 @@ struct ReachPoint {
 // noise-free episodes on the plant.
 struct BlobEval {
   std::string file;  // the key it is stored under, not part of the object
-  int episodes = 0, balanced = 0;
+  int episodes = 0, balanced = 0;  // balanced: episodes that survived (the plant's definition)
   double mean_steps = 0, worst_abs_theta = 0, rms_theta = 0, worst_abs_x = 0;
+  double mean_return = 0;  // the plant's reward summed, mean over the episodes (older runs: 0)
   bool passed = false;
   std::vector<float> ve_bound;  // the blob's calibrated VE bound (empty: none)
 };

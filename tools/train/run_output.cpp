@@ -76,7 +76,7 @@ namespace {
 nlohmann::ordered_json calibration_json(const std::optional<VeCalibration>& c) {
   if (!c) return nullptr;
   auto finite_or_null = [](double x) { return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr); };
-  auto list = [&](const std::array<double, kObsDim>& v) {
+  auto list = [&](const std::vector<double>& v) {
     nlohmann::ordered_json a = nlohmann::ordered_json::array();
     for (double x : v) a.push_back(finite_or_null(x));
     return a;
@@ -103,7 +103,7 @@ std::string summary_json(const Trainer& t, const std::vector<EpisodeRecord>& row
   j[summary_key::kEpisodes] = t.real_episodes();
   j["episodes_requested"] = c.episodes;
   j[summary_key::kFinalAvg40] = t.avg40();
-  j[summary_key::kBestAvg40] = t.best_avg40() < 0 ? 0.0 : t.best_avg40();
+  j[summary_key::kBestAvg40] = std::isfinite(t.best_avg40()) ? t.best_avg40() : 0.0;  // none before a real episode
   j[summary_key::kRealStepsTotal] = t.real_steps();
   j[summary_key::kSimEpisodes] = t.sim_episodes();
   j["sim_steps_total"] = t.sim_steps();

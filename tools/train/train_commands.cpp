@@ -9,6 +9,7 @@
 #include "tools/common/cli_error.hpp"
 #include "tools/common/number_option.hpp"
 #include "tools/imb/commands.hpp"
+#include "tools/plants/plant_option.hpp"
 #include "tools/train/config_request.hpp"
 #include "tools/train/train_config.hpp"
 #include "tools/train/train_run.hpp"
@@ -18,7 +19,7 @@ namespace imb {
 namespace {
 
 struct TrainArgs {
-  std::string variant, out, config;
+  std::string variant, out, config, plant;
   std::int64_t seed = 0;
   int episodes = 0;
   double max_minutes = 0;
@@ -28,7 +29,8 @@ struct TrainArgs {
 };
 
 train::ResolvedConfig resolve_config(CLI::App& cmd, const TrainArgs& a) {
-  train::ConfigRequest r{a.config, a.sets, {}, {}, {}, {}};
+  train::ConfigRequest r{a.config, a.sets, {}, {}, {}, {}, {}};
+  if (cmd.count("--plant")) r.plant = a.plant;
   if (cmd.count("--variant")) r.variant = a.variant;
   if (cmd.count("--seed")) r.seed = a.seed;
   if (cmd.count("--episodes")) r.episodes = a.episodes;
@@ -74,7 +76,8 @@ int run_train(CLI::App& cmd, const TrainArgs& a) {
 
 void register_train_commands(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<TrainArgs>();
-  CLI::App* cmd = app.add_subcommand("train", "Train a cart-pole controller (DDPG / IMB-DDPG variants)");
+  CLI::App* cmd = app.add_subcommand("train", "Train a controller for a plant (DDPG / IMB-DDPG variants)");
+  plants::add_plant_option(*cmd, args->plant);
   std::string variants;
   for (const std::string& name : train::variant_names()) variants += (variants.empty() ? "" : ", ") + name;
   cmd->add_option("--variant", args->variant, "Variant (docs/trainer.md): " + variants + " (default imb, the paper's)");

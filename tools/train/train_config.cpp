@@ -76,6 +76,7 @@ void for_each_key(Config& c, Visit&& key) {
   key("run.episodes", c.episodes);
   key("run.max_minutes", c.max_minutes);
   key("run.record_wall_time", c.record_wall_time);
+  key("plant.id", c.plant.id);
   key("plant.friction", c.plant.friction);
   key("plant.max_steps", c.plant.max_steps);
   key("obs.scale", c.obs_scale);
@@ -206,6 +207,15 @@ template <class T, std::size_t N>
 void from_text(const std::string& key, const std::string& v, std::array<T, N>& out) {
   fixed_list_from_text<T, N>(key, v, out.data());
 }
+// One number per channel: the length is checked against the plant (validate_config).
+template <class T>
+  requires std::is_floating_point_v<T>
+void from_text(const std::string& key, const std::string& v, std::vector<T>& out) {
+  std::vector<T> items;
+  for (const auto& it : split_list(v)) items.push_back(number::parse_real<T>(it, key));
+  if (items.empty()) bad(key, v, "a non-empty list of numbers");
+  out = std::move(items);
+}
 void from_text(const std::string& key, const std::string& v, Widths out) {
   std::vector<int> w;
   for (const auto& it : split_list(v)) w.push_back(number::parse_integer<int>(it, key, 1, kMaxLayerWidth));
@@ -242,6 +252,11 @@ std::string to_text(const T (&v)[N]) {
 }
 template <class T, std::size_t N>
 std::string to_text(const std::array<T, N>& v) {
+  return list_text(v);
+}
+template <class T>
+  requires std::is_floating_point_v<T>
+std::string to_text(const std::vector<T>& v) {
   return list_text(v);
 }
 std::string to_text(ConstWidths w) { return list_text(w.v); }
@@ -327,6 +342,15 @@ struct NodeReader {
   void read(std::array<T, N>& out) const {
     read_fixed(out.data(), N);
   }
+  template <class T>
+    requires std::is_floating_point_v<T>
+  void read(std::vector<T>& out) const {
+    const toml::array* a = node.as_array();
+    if (a == nullptr || a->empty()) fail("a non-empty list of numbers");
+    std::vector<T> items;
+    for (const toml::node& el : *a) items.push_back(real<T>(el));
+    out = std::move(items);
+  }
   void read(Widths out) const {
     const toml::array* a = node.as_array();
     if (a == nullptr || a->empty()) fail("a non-empty list of layer widths in 1..256");
@@ -378,8 +402,21 @@ void set_config_value(TrainConfig& c, const std::string& key, const std::string&
   if (!found) throw std::invalid_argument("unknown config key " + quoted_text(key));
 }
 
+// A file that names another plant starts from that plant's defaults (its
+// obs.scale, ve.delta_scale, ... have that plant's channels).
 void load_config_file(TrainConfig& c, const std::string& path) {
-  read_table(toml_file::parse_strict(path), "", c, path);
+  const toml::table table = toml_file::parse_strict(path);
+  const toml::node* id = table.at_path("plant.id").node();
+  if (id != nullptr && id->is_string() && id->as_string()->get() != c.plant.id) {
+    try {
+      apply_plant_defaults(c, id->as_string()->get());
+    } catch (const std::invalid_argument& e) {
+      const auto line = id->source().begin.line;
+      throw std::invalid_argument(path + ":" + (line ? std::to_string(line) + ":" : std::string()) + " plant.id: " +
+                                  e.what());
+    }
+  }
+  read_table(table, "", c, path);
 }
 
 std::string config_to_toml(const TrainConfig& c) {

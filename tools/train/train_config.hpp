@@ -8,8 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/cartpole.hpp"
-#include "sim/lqr.hpp"
+#include "sim/plant_sim.hpp"
 #include "tools/train/ddpg.hpp"
 #include "tools/train/noise.hpp"
 #include "tools/train/schedule.hpp"
@@ -54,7 +53,9 @@ struct GateParams {
   int episodes = 5;               // K
   int horizon = 0;                // VE episode length; 0 = plant.max_steps
   double restore_below = 0.9;     // a real episode below this x the best score restores the best
-  int arm_score = 1000;           // the gate arms once an actor lasted this long on the plant
+  // The gate arms once an actor's real episode measured this much (the plant's
+  // episode measure, sim/<plant>.hpp: e.g. its length or its return; default: the plant's).
+  double arm_score = 1000;
 };
 
 // [rollout] Branched model rollouts (Janner et al. 2019).
@@ -90,20 +91,34 @@ struct Td3Params {
   int policy_delay = 2;
 };
 
-// [reward] Optional shaping on top of the paper's +1 per step (0 = off):
-// r = 1 - theta_weight (theta / theta_limit)^2 - x_weight (x / x_limit)^2.
-struct RewardParams {
-  double theta_weight = 0.0;
-  double x_weight = 0.0;
+// [reward] Optional shaping on top of the plant's score (0 = off), for a
+// plant whose task shapes (sim/plant_sim.hpp, kShapes; refused for others):
+// r = score - theta_weight (theta / theta_limit)^2 - x_weight (x / x_limit)^2.
+using RewardParams = plant::RewardShaping;
+
+// [plant] Which registered plant (tools/plants/plant_registry.hpp) and its settings.
+struct PlantSettings {
+  std::string id;          // a registered plant_id
+  double friction = 0.0;   // only for a plant with a friction parameter (kHasFriction)
+  int max_steps = 2000;    // episode length limit (truncation, not a terminal state)
+};
+
+// [export] The LQR fallback's weights, in the plant's LQR coordinates
+// (sim/<plant>.hpp, lqr_step): Q = diag(q), action cost r.
+struct LqrSettings {
+  std::vector<double> q;
+  double r = 1.0;
 };
 
 // [eval] The end-of-run test of the exported blobs on the plant, noise-free.
 struct FinalEvalParams {
   int episodes = 100;
-  double pass_fraction = 1.0;     // share of episodes that must reach max_steps
+  double pass_fraction = 1.0;     // share of episodes that must survive (the plant's definition)
 };
 
 struct TrainConfig {
+  TrainConfig();                                  // the default plant's defaults
+  explicit TrainConfig(const std::string& plant);  // this plant's; throws std::invalid_argument if unknown
   // [run]
   std::string variant = "imb";
   std::int64_t seed = 10;
@@ -111,9 +126,9 @@ struct TrainConfig {
   double max_minutes = 0;        // 0 = no guard
   bool record_wall_time = true;  // false writes wall_s = cpu_s = 0 (bit-identical outputs)
   // [plant]
-  plant::CartPoleParams plant;
-  // [obs] fixed normalisation: n = s / scale (the plant's known ranges)
-  float obs_scale[kObsDim] = {2.4f, 3.0f, 0.2095f, 3.5f};
+  PlantSettings plant;
+  // [obs] fixed normalisation: n = s / scale (the plant's known ranges), one per channel
+  std::vector<float> obs_scale;
   // [ddpg]
   DdpgParams ddpg;
   int batch = 256;
@@ -154,8 +169,12 @@ struct TrainConfig {
   FinalEvalParams final_eval;
   // [export]
   int bridge_horizon_steps = 50;
-  plant::LqrWeights lqr;
+  LqrSettings lqr;
 };
+
+// Sets the keys whose default is the plant's (plant.id, plant.max_steps,
+// obs.scale, ve.delta_scale, export.lqr_q/lqr_r, gate.arm_score, pt.threshold).
+void apply_plant_defaults(TrainConfig& c, const std::string& plant);
 
 // Applies one "section.key" = text value; throws std::invalid_argument with
 // a clear message for an unknown key or a bad value.

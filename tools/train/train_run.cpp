@@ -36,13 +36,14 @@ void write_blob(const Trainer& t, const Snapshot& snap, const std::filesystem::p
     in.ve_params = t.ve()->params();
   }
   const auto& c = t.config();
+  const PlantFacts plant = plant_facts(c);
   in.obs_norm = t.normaliser();
-  in.lqr_gains = plant::lqr_gains(c.plant, c.lqr);
+  in.fallback_weights = fallback_weights(c);
   in.bridge_horizon_steps = c.bridge_horizon_steps;
-  in.action_scale = static_cast<float>(c.plant.force_mag);
+  in.action_scale = static_cast<float>(plant.action_scale);
   in.provenance = "imb train variant=" + c.variant + " seed=" + std::to_string(c.seed) +
                   " episodes=" + std::to_string(t.real_episodes()) + " commit=" + build_commit();
-  HostBlob blob = make_cartpole_blob(in);
+  HostBlob blob = make_plant_blob(in, plant);
   auto bytes = encode_blob(blob);
   // With a held-out split (ensemble variants), the exported VE's own error on
   // it is the blob's calibrated bound; without one the blob carries none.
@@ -64,6 +65,7 @@ BlobEval evaluate_exported(const std::filesystem::path& file, const TrainConfig&
   if (decode_blob(bytes, blob) == imbrt::Status::ok) b.ve_bound = blob.ve_bound;
   if (b.episodes == 0) return b;
   EvalOptions o;
+  o.plant = c.plant.id;
   o.episodes = b.episodes;
   o.seed = 1000003ULL + static_cast<std::uint64_t>(c.seed);  // not the training resets
   o.friction = c.plant.friction;
@@ -72,6 +74,7 @@ BlobEval evaluate_exported(const std::filesystem::path& file, const TrainConfig&
   double sum = 0;
   for (int n : r.lengths) sum += n;
   b.mean_steps = sum / static_cast<double>(r.lengths.size());
+  b.mean_return = r.mean_return();
   b.worst_abs_theta = r.worst_abs_theta;
   b.rms_theta = r.rms_theta;
   b.worst_abs_x = r.worst_abs_x;
@@ -84,14 +87,22 @@ void print_progress_header() {
                "avg40", "SR", "PT", "deploy", "steps/s");
 }
 
+std::string numbers(const std::vector<double>& v) {
+  std::string s;
+  char cell[32];
+  for (double x : v) {
+    std::snprintf(cell, sizeof cell, "%s%.3g", s.empty() ? "" : " ", x);
+    s += cell;
+  }
+  return s;
+}
+
 void print_calibration(const VeCalibration& c) {
   std::fprintf(stderr,
                "imb train: VE ensemble (%d members) on %d held-out transitions: error <= c x disagreement for "
-               "%.0f%% with c = %.3g %.3g %.3g %.3g (all dims at once %.3g); one-step error p99 %.3g %.3g %.3g "
-               "%.3g, p99.9 %.3g %.3g %.3g %.3g (x, x_dot, theta, theta_dot per step)\n",
-               c.members, c.transitions, 100 * c.quantile, c.factor[0], c.factor[1], c.factor[2], c.factor[3],
-               c.factor_all, c.error_p99[0], c.error_p99[1], c.error_p99[2], c.error_p99[3], c.error_p999[0],
-               c.error_p999[1], c.error_p999[2], c.error_p999[3]);
+               "%.0f%% with c = %s (all dims at once %.3g); one-step error p99 %s, p99.9 %s (per channel and step)\n",
+               c.members, c.transitions, 100 * c.quantile, numbers(c.factor).c_str(), c.factor_all,
+               numbers(c.error_p99).c_str(), numbers(c.error_p999).c_str());
 }
 
 }  // namespace

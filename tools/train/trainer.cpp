@@ -13,24 +13,27 @@ std::mt19937_64 stream(std::int64_t seed, std::uint32_t id) {
   return std::mt19937_64(seq);
 }
 
-ObsNormaliser make_normaliser(const TrainConfig& c) {
-  ObsNormaliser n;
-  for (int k = 0; k < kObsDim; ++k) n.scale[k] = 1.0f / c.obs_scale[k];
+ObsNormaliser make_normaliser(const TrainConfig& c, int dim) {
+  ObsNormaliser n(dim);
+  for (int k = 0; k < dim; ++k) n.scale[static_cast<std::size_t>(k)] = 1.0f / c.obs_scale[static_cast<std::size_t>(k)];
   return n;
 }
 
-void fill(Transition& t, const plant::CartPoleState& s, double a, double r,
-          const plant::CartPoleState& s2, bool terminal, bool simulated) {
-  const std::array<double, kObsDim> p = plant::as_array(s);
-  const std::array<double, kObsDim> q = plant::as_array(s2);
-  for (int k = 0; k < kObsDim; ++k) {
-    t.obs[k] = static_cast<float>(p[k]);
-    t.next_obs[k] = static_cast<float>(q[k]);
+void fill(Transition& t, int dim, const Obs& s, double a, double r, const Obs& s2, bool terminal, bool simulated) {
+  for (std::size_t k = 0; k < static_cast<std::size_t>(dim); ++k) {
+    t.obs[k] = static_cast<float>(s[k]);
+    t.next_obs[k] = static_cast<float>(s2[k]);
   }
   t.action = static_cast<float>(a);
   t.reward = static_cast<float>(r);
   t.terminal = terminal;
   t.simulated = simulated;
+}
+
+Obs stored_obs(const float* s, int dim) {
+  Obs o{};
+  for (std::size_t k = 0; k < static_cast<std::size_t>(dim); ++k) o[k] = s[k];
+  return o;
 }
 
 // The held-out split keeps the most recent this many validation transitions:
@@ -70,16 +73,17 @@ DdpgParams agent_params(const TrainConfig& c, const Variant& v) {
 Trainer::Trainer(const ResolvedConfig& resolved)
     : cfg_(resolved.config()),
       variant_(resolved.variant()),
-      norm_(make_normaliser(cfg_)),
+      plant_(make_train_plant(cfg_)),
+      dim_(plant_->dim()),
+      norm_(make_normaliser(cfg_, dim_)),
       init_rng_(stream(cfg_.seed, 1)),
       env_rng_(stream(cfg_.seed, 2)),
       noise_rng_(stream(cfg_.seed, 3)),
       sample_rng_(stream(cfg_.seed, 4)),
       kind_rng_(stream(cfg_.seed, 5)),
       sim_rng_(stream(cfg_.seed, 6)),
-      plant_(cfg_.plant),
-      agent_(agent_params(cfg_, variant_), init_rng_),
-      real_buf_(static_cast<std::size_t>(cfg_.buffer_capacity)),
+      agent_(agent_params(cfg_, variant_), dim_, init_rng_),
+      real_buf_(static_cast<std::size_t>(cfg_.buffer_capacity), dim_),
       noise_(cfg_.noise),
       pt_(cfg_.pt),
       rollout_rng_(stream(cfg_.seed, 7)),
@@ -89,32 +93,31 @@ Trainer::Trainer(const ResolvedConfig& resolved)
   member_rng_ = stream(cfg_.seed, 9);
   if (variant_.ensemble && cfg_.ve_validation_share > 0) {
     validation_share_ = cfg_.ve_validation_share;
-    validation_ = std::make_unique<ReplayBuffer>(kValidationKept);
+    validation_ = std::make_unique<ReplayBuffer>(kValidationKept, dim_);
   }
   if (variant_.seb) {
     const auto cap = static_cast<std::size_t>(
         std::max(1.0, std::round(cfg_.seb_capacity_fraction * cfg_.buffer_capacity)));
-    seb_ = std::make_unique<ReplayBuffer>(cap);
+    seb_ = std::make_unique<ReplayBuffer>(cap, dim_);
   }
   if (variant_.rollouts) {
     const double cap = cfg_.rollout.retention_steps * cfg_.rollout.per_real_step * cfg_.rollout.length;
-    pool_ = std::make_unique<ReplayBuffer>(static_cast<std::size_t>(std::max(1.0, std::round(cap))));
+    pool_ = std::make_unique<ReplayBuffer>(static_cast<std::size_t>(std::max(1.0, std::round(cap))), dim_);
   }
-  batch_.resize(cfg_.batch);
+  batch_.resize(cfg_.batch, dim_);
   best_ = snapshot();
   deployed_weights_ = agent_.weights();
   best_weights_ = deployed_weights_;
   start_ = std::chrono::steady_clock::now();
 }
 
-void Trainer::normalise(const plant::CartPoleState& s, float* out) const {
-  const std::array<double, kObsDim> p = plant::as_array(s);
-  for (int k = 0; k < kObsDim; ++k)
-    out[k] = (static_cast<float>(p[k]) - norm_.offset[k]) * norm_.scale[k];
+void Trainer::normalise(const Obs& s, float* out) const {
+  for (std::size_t k = 0; k < static_cast<std::size_t>(dim_); ++k)
+    out[k] = (static_cast<float>(s[k]) - norm_.offset[k]) * norm_.scale[k];
 }
 
-double Trainer::policy(const plant::CartPoleState& s) const {
-  float n[kObsDim];
+double Trainer::policy(const Obs& s) const {
+  float n[kMaxObsDim];
   normalise(s, n);
   return agent_.act(n);
 }
@@ -131,13 +134,13 @@ Snapshot Trainer::snapshot() const {
   return s;
 }
 
-// The per-step reward before reward_scale: exactly 1 without reward shaping.
-double Trainer::step_score(const plant::CartPoleState& s2) const {
-  const double th = s2.theta / cfg_.plant.theta_limit, x = s2.x / cfg_.plant.x_limit;
-  return 1.0 - cfg_.reward.theta_weight * th * th - cfg_.reward.x_weight * x * x;
-}
+// The per-step reward before reward_scale: the plant's score with the run's
+// shaping (sim/<plant>.hpp: score).
+double Trainer::step_score(const Obs& s, double a, const Obs& s2) const { return plant_->score(s, a, s2); }
 
-double Trainer::reward_of(const plant::CartPoleState& s2) const { return step_score(s2) * cfg_.reward_scale; }
+double Trainer::reward_of(const Obs& s, double a, const Obs& s2) const {
+  return step_score(s, a, s2) * cfg_.reward_scale;
+}
 
 int Trainer::update_budget(int steps, bool real) const {
   if (!variant_.per_real_step) {
@@ -210,23 +213,16 @@ std::optional<VeCalibration> Trainer::ve_calibration() {
   return ve_->calibrate(b);
 }
 
-plant::CartPoleState Trainer::sim_start_state() {
+Obs Trainer::sim_start_state() {
   if (cfg_.sim_start == "buffer" && real_buf_.size() > 0) {
     std::uniform_int_distribution<std::size_t> pick(0, real_buf_.size() - 1);
     for (int tries = 0; tries < 32; ++tries) {
       const std::size_t i = pick(sim_rng_);
       if (real_buf_.simulated(i)) continue;  // start only from states the plant visited
-      const float* s = real_buf_.obs(i);
-      return {s[0], s[1], s[2], s[3]};
+      return stored_obs(real_buf_.obs(i), dim_);
     }
   }
-  std::uniform_real_distribution<double> u(-cfg_.plant.reset_range, cfg_.plant.reset_range);
-  plant::CartPoleState s;
-  s.x = u(sim_rng_);
-  s.x_dot = u(sim_rng_);
-  s.theta = u(sim_rng_);
-  s.theta_dot = u(sim_rng_);
-  return s;
+  return plant_->draw_start(sim_rng_);
 }
 
 // Model rollouts branched from real states (MBPO): round(per_real_step x
@@ -238,20 +234,20 @@ void Trainer::branch_rollouts(int real_steps) {
   std::uniform_int_distribution<std::size_t> pick(0, real_buf_.size() - 1);
   ExplorationNoise noise(cfg_.noise);
   Transition t{};
-  float obs_n[kObsDim];
-  const auto act = [&](const plant::CartPoleState& x) {
+  float obs_n[kMaxObsDim];
+  const auto act = [&](const Obs& x) {
     normalise(x, obs_n);
     return plant::clamp_action(agent_.act(obs_n) + noise.sample(rollout_rng_));
   };
-  const auto store = [&](const plant::CartPoleState& x, double a, const plant::CartPoleState& x2, bool failed) {
-    fill(t, x, a, reward_of(x2), x2, failed, true);
+  const auto store = [&](const Obs& x, double a, const Obs& x2, bool failed) {
+    fill(t, dim_, x, a, reward_of(x, a, x2), x2, failed, true);
     pool_->add(t);
     ++sim_steps_;
   };
   for (int i = 0; i < n; ++i) {
-    const float* start = real_buf_.obs(pick(rollout_rng_));
+    const Obs start = stored_obs(real_buf_.obs(pick(rollout_rng_)), dim_);
     noise.reset();
-    const RolloutEnd end = roll_out(*ve_, cfg_.plant, {start[0], start[1], start[2], start[3]}, cfg_.rollout.length,
+    const RolloutEnd end = roll_out(*ve_, *plant_, start, cfg_.rollout.length,
                                     cfg_.rollout.max_disagreement, member_rng_, act, store);
     disagreement_cuts_ += end.cut ? 1 : 0;
   }
@@ -269,32 +265,33 @@ EpisodeRecord Trainer::play_real_episode() {
   }
   noise_.reset();
   Transition t{};
-  float obs_n[kObsDim];
+  float obs_n[kMaxObsDim];
   std::uniform_real_distribution<double> uniform_action(-1.0, 1.0);
-  plant::CartPoleState s = plant_.reset(env_rng_);
+  Obs s = plant_->reset(env_rng_);
+  Obs s2{};
   for (;;) {
     normalise(s, obs_n);
     float mu = 0;
     acting_.forward_one(obs_n, &mu);
     double a = real_steps_ < cfg_.warmup_steps ? uniform_action(noise_rng_) : mu + noise_.sample(noise_rng_);
     a = plant::clamp_action(a);
-    const auto r = plant_.step(a);
-    const plant::CartPoleState s2 = plant_.state();
-    fill(t, s, a, reward_of(s2), s2, r.terminated, false);
+    const auto r = plant_->step(a, s2);
+    fill(t, dim_, s, a, reward_of(s, a, s2), s2, r.terminated, false);
     t.validation = held_out(real_steps_);
     real_buf_.add(t);
     if (t.validation) validation_->add(t);
     ++rec.steps;
     ++real_steps_;
     rec.reward += r.reward;
-    rec.score += step_score(s2);
+    rec.score += step_score(s, a, s2);
     s = s2;
     if (r.terminated || r.truncated) break;
   }
   ++real_episodes_;
-  last40_.push_back(rec.steps);
+  rec.survived = plant_->survived();
+  last40_.push_back(plant_->episode_measure(rec.steps, rec.score));
   if (last40_.size() > 40) last40_.pop_front();
-  held_streak_ = rec.steps >= cfg_.plant.max_steps ? held_streak_ + 1 : 0;
+  held_streak_ = rec.survived ? held_streak_ + 1 : 0;
   agent_.set_lr_scale(holding() ? static_cast<float>(cfg_.budget.hold_lr_fraction) : 1.0f);
   score_acting_actor(rec);
   if (ve_ && static_cast<int>(real_buf_.size()) >= cfg_.ve_batch + rec.steps) {
@@ -325,22 +322,23 @@ EpisodeRecord Trainer::play_sim_episode() {
   rec.real = false;
   noise_.reset();
   Transition t{};
-  float obs_n[kObsDim];
+  float obs_n[kMaxObsDim];
   ReplayBuffer& dest = seb_ ? *seb_ : real_buf_;
-  const auto act = [&](const plant::CartPoleState& x) {
+  const auto act = [&](const Obs& x) {
     normalise(x, obs_n);
     return plant::clamp_action(agent_.act(obs_n) + noise_.sample(noise_rng_));
   };
   // Reward and termination from the predicted state, by the plant's rules.
-  const auto store = [&](const plant::CartPoleState& x, double a, const plant::CartPoleState& x2, bool failed) {
-    fill(t, x, a, reward_of(x2), x2, failed, true);
+  const auto store = [&](const Obs& x, double a, const Obs& x2, bool failed) {
+    const double score = step_score(x, a, x2);
+    fill(t, dim_, x, a, score * cfg_.reward_scale, x2, failed, true);
     dest.add(t);
     ++rec.steps;
     ++sim_steps_;
-    rec.reward += 1.0;
+    rec.reward += plant_->reward(x, a, x2);
   };
   const RolloutEnd end =
-      roll_out(*ve_, cfg_.plant, sim_start_state(), cfg_.sim_horizon, cfg_.rollout.max_disagreement, member_rng_, act, store);
+      roll_out(*ve_, *plant_, sim_start_state(), cfg_.sim_horizon, cfg_.rollout.max_disagreement, member_rng_, act, store);
   disagreement_cuts_ += end.cut ? 1 : 0;  // beyond what the data support: a truncation
   ++sim_episodes_;
   rec.reached_horizon = !end.failed && rec.steps == cfg_.sim_horizon;

@@ -23,17 +23,18 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <random>
 #include <vector>
 
-#include "sim/cartpole.hpp"
 #include "tools/train/ddpg.hpp"
 #include "tools/train/noise.hpp"
 #include "tools/train/replay_buffer.hpp"
 #include "tools/train/schedule.hpp"
 #include "tools/train/train_config.hpp"
+#include "tools/train/train_plant.hpp"
 #include "tools/train/ve_ensemble.hpp"
 #include "tools/train/virtual_env.hpp"
 
@@ -45,15 +46,17 @@ struct EpisodeRecord {
   int real_index = 0;  // real episodes so far, this one included
   int steps = 0;
   double reward = 0;
-  // Real episodes: the sum of step_score, what the gate compares (= steps without reward shaping).
+  // Real episodes: the sum of the plant's step score, what the gate compares
+  // (sim/<plant>.hpp: e.g. the steps survived, or the plant's own return).
   double score = 0;
-  double avg40_real = 0;
+  double avg40_real = 0;  // mean episode measure (the plant's: length, return) of the last 40 real ones
   double sr = 0;
   PtMode pt_mode = PtMode::off;
   double ve_loss = std::numeric_limits<double>::quiet_NaN();
   std::int64_t real_steps_total = 0;
   double wall_s = 0;
   bool reached_horizon = false;  // sim: ran sim.horizon steps without a predicted failure
+  bool survived = false;         // real: the plant's survival rule held (sim/<plant>.hpp)
   // Gate and rollouts (gate.csv), real episodes only.
   int deployed_generation = 0;        // which deployed actor played this episode
   double gate_learner = std::numeric_limits<double>::quiet_NaN();   // VE score of the learner
@@ -108,7 +111,7 @@ class Trainer {
   int deployments() const { return generation_; }
   bool gate_armed() const { return gate_armed_; }
   int restores() const { return restores_; }
-  // The plant held plant.max_steps for budget.hold_episodes real episodes in a row.
+  // The plant survived budget.hold_episodes real episodes in a row.
   bool holding() const { return held_streak_ >= cfg_.budget.hold_episodes; }
   const ReplayBuffer* model_pool() const { return pool_.get(); }
   double avg40() const;
@@ -121,15 +124,16 @@ class Trainer {
   std::int64_t agent_simulated_samples() const { return agent_simulated_samples_; }
   bool stopped_by_time() const { return stopped_by_time_; }
   Snapshot snapshot() const;
-  // Deterministic action of the current actor for a physical state.
-  double policy(const plant::CartPoleState& s) const;
+  // Deterministic action of the current actor for a physical observation.
+  double policy(const Obs& s) const;
+  const TrainPlant& plant() const { return *plant_; }
 
  private:
-  void normalise(const plant::CartPoleState& s, float* out) const;
+  void normalise(const Obs& s, float* out) const;
   EpisodeRecord play_real_episode();
   EpisodeRecord play_sim_episode();
-  double reward_of(const plant::CartPoleState& s2) const;
-  double step_score(const plant::CartPoleState& s2) const;
+  double reward_of(const Obs& s, double a, const Obs& s2) const;
+  double step_score(const Obs& s, double a, const Obs& s2) const;
   int update_budget(int steps, bool real) const;
   void train_agent(int updates);
   void branch_rollouts(int real_steps);
@@ -138,14 +142,15 @@ class Trainer {
   void gate_after_updates(EpisodeRecord& rec);
   void score_acting_actor(EpisodeRecord& rec);
   double train_ve();
-  plant::CartPoleState sim_start_state();
+  Obs sim_start_state();
   bool next_is_simulated();
 
   TrainConfig cfg_;
   Variant variant_;
+  std::unique_ptr<TrainPlant> plant_;
+  int dim_;
   ObsNormaliser norm_;
   std::mt19937_64 init_rng_, env_rng_, noise_rng_, sample_rng_, kind_rng_, sim_rng_;
-  plant::CartPole plant_;
   Ddpg agent_;
   std::unique_ptr<VeEnsemble> ve_;
   std::unique_ptr<ReplayBuffer> validation_;  // copies of the held-out real transitions
@@ -157,11 +162,11 @@ class Trainer {
   ExplorationNoise noise_;
   PerformanceThreshold pt_;
   Batch batch_;
-  std::deque<int> last40_;
+  std::deque<double> last40_;  // episode measures
   int episodes_ = 0, real_episodes_ = 0, sim_episodes_ = 0;
   std::int64_t real_steps_ = 0, sim_steps_ = 0, updates_ = 0, agent_simulated_samples_ = 0;
   double last_ve_loss_ = std::numeric_limits<double>::quiet_NaN();
-  double best_avg40_ = -1;
+  double best_avg40_ = -std::numeric_limits<double>::infinity();
   Snapshot best_;
   bool stopped_by_time_ = false;
   std::unique_ptr<ReplayBuffer> pool_;  // rollout model pool
@@ -175,7 +180,7 @@ class Trainer {
   int gen_real_count_ = 0;
   double model_share_ = 0;
   double ve_error_level_ = 0;  // error_level of the newest held-out VE error (schedule.hpp)
-  double best_score_ = -1;
+  double best_score_ = -std::numeric_limits<double>::infinity();
   std::chrono::steady_clock::time_point start_;
 };
 

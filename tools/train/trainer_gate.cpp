@@ -8,25 +8,29 @@
 
 namespace imb::train {
 
-// Mean score (step_score summed: the length without reward shaping) of
-// gate.episodes VE episodes of `actor` in ensemble member `member`, with the
-// training noise, from the plant's reset distribution; the seed fixes starts
-// and noise so that two actors are compared on the same episodes. A
-// non-finite prediction ends the episode and scores as a step at the limits.
+namespace {
+// restore_below x best for a score >= 0 (e.g. steps survived); for a
+// negative one (a return of costs) as far below it: best x (2 - restore_below).
+double restore_threshold(double best, double restore_below) {
+  return best >= 0 ? restore_below * best : best * (2.0 - restore_below);
+}
+}  // namespace
+
+// Mean score (step_score summed: sim/<plant>.hpp, e.g. the steps survived or
+// the plant's return) of gate.episodes VE episodes of `actor` in
+// ensemble member `member`, with the training noise, from the plant's reset
+// distribution; the seed fixes starts and noise so that two actors are
+// compared on the same episodes. A non-finite prediction ends the episode
+// and scores as the plant's failure_score.
 double Trainer::ve_score(const Mlp& actor, std::uint64_t seed, int member) const {
   const VirtualEnv& ve = ve_->member(member);
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-cfg_.plant.reset_range, cfg_.plant.reset_range);
   ExplorationNoise noise(cfg_.noise);
   const int horizon = cfg_.gate.horizon > 0 ? cfg_.gate.horizon : cfg_.plant.max_steps;
-  float obs_n[kObsDim];
+  float obs_n[kMaxObsDim];
   double total = 0;
   for (int e = 0; e < cfg_.gate.episodes; ++e) {
-    plant::CartPoleState s;
-    s.x = u(rng);
-    s.x_dot = u(rng);
-    s.theta = u(rng);
-    s.theta_dot = u(rng);
+    Obs s = plant_->draw_start(rng);
     noise.reset();
     int steps = 0;
     double score = 0;
@@ -34,14 +38,15 @@ double Trainer::ve_score(const Mlp& actor, std::uint64_t seed, int member) const
       normalise(s, obs_n);
       float a = 0;
       actor.forward_one(obs_n, &a);
-      const plant::CartPoleState s2 = ve.predict(s, plant::clamp_action(a + noise.sample(rng)));
+      const double action = plant::clamp_action(a + noise.sample(rng));
+      const Obs s2 = ve.predict(s, action);
       ++steps;
-      if (!finite_state(s2)) {
-        score += step_score({cfg_.plant.x_limit, 0, cfg_.plant.theta_limit, 0});
+      if (!finite_state(s2, dim_)) {
+        score += plant_->failure_score();
         break;
       }
-      score += step_score(s2);
-      if (plant::cartpole_out_of_bounds(cfg_.plant, s2)) break;
+      score += step_score(s, action, s2);
+      if (plant_->failed(s2)) break;
       s = s2;
     }
     total += score;
@@ -63,7 +68,7 @@ void Trainer::score_acting_actor(EpisodeRecord& rec) {
       if (ve_) best_.ve.assign(ve()->net().params(), ve()->net().params() + ve()->net().param_count());
       best_weights_ = deployed_weights_;
     }
-    if (variant_.gate && rec.steps >= cfg_.gate.arm_score) {
+    if (variant_.gate && plant_->episode_measure(rec.steps, rec.score) >= cfg_.gate.arm_score) {
       // This actor becomes the first deployed generation; from now on only a
       // VE-validated learner replaces it.
       gate_armed_ = true;
@@ -87,7 +92,7 @@ void Trainer::score_acting_actor(EpisodeRecord& rec) {
     best_.actor = deployed_weights_.actor;
     if (ve_) best_.ve.assign(ve()->net().params(), ve()->net().params() + ve()->net().param_count());
   }
-  if (best_generation_ != generation_ && rec.score < cfg_.gate.restore_below * best_score_) {
+  if (best_generation_ != generation_ && rec.score < restore_threshold(best_score_, cfg_.gate.restore_below)) {
     agent_.set_weights(best_weights_);
     deployed_weights_ = best_weights_;
     std::copy(best_weights_.actor.begin(), best_weights_.actor.end(), acting_.params());

@@ -16,13 +16,13 @@ std::vector<float> measure_ve_bound(const std::vector<std::uint8_t>& blob, const
     return {};
   InputRows rows(heldout.size());
   for (std::size_t i = 0; i < heldout.size(); ++i) {
-    rows[i].assign(heldout.obs(i), heldout.obs(i) + kObsDim);
+    rows[i].assign(heldout.obs(i), heldout.obs(i) + heldout.dim());
     rows[i].push_back(heldout.action(i));  // the runtime's VE input: the applied action in [-1, 1]
   }
   const InputRows predicted = run_core_network(blob, Role::ve, rows);
-  std::vector<float> bound(kObsDim);
+  std::vector<float> bound(static_cast<std::size_t>(heldout.dim()));
   std::vector<double> error(heldout.size());
-  for (int k = 0; k < kObsDim; ++k) {
+  for (int k = 0; k < heldout.dim(); ++k) {
     for (std::size_t i = 0; i < heldout.size(); ++i) {
       error[i] = std::fabs(static_cast<double>(predicted[i][k]) - heldout.next_obs(i)[k]);
       if (!std::isfinite(error[i])) throw std::runtime_error("the exported VE predicts a non-finite state");

@@ -24,18 +24,22 @@ double quantile_at_least(std::vector<double>& values, double q) {
   return values[rank];
 }
 
-VeCalibration calibrate_disagreement(const std::vector<std::array<double, kObsDim>>& error,
-                                     const std::vector<std::array<double, kObsDim>>& disagreement,
-                                     const float (&delta_scale)[kObsDim], int members) {
+VeCalibration calibrate_disagreement(const std::vector<std::vector<double>>& error,
+                                     const std::vector<std::vector<double>>& disagreement,
+                                     const std::vector<float>& delta_scale, int members) {
   if (error.size() != disagreement.size()) throw std::logic_error("calibrate_disagreement: sizes differ");
   VeCalibration c;
   c.members = members;
   c.transitions = static_cast<int>(error.size());
+  const std::size_t dim = delta_scale.size();
+  c.factor.assign(dim, 0.0);
+  c.error_p99.assign(dim, 0.0);
+  c.error_p999.assign(dim, 0.0);
   if (error.empty()) return c;
   const double inf = std::numeric_limits<double>::infinity();
   auto ratio = [&](double e, double d) { return d > 0 ? e / d : (e > 0 ? inf : 0.0); };
   std::vector<double> r(error.size()), all(error.size(), 0.0), e(error.size());
-  for (int k = 0; k < kObsDim; ++k) {
+  for (std::size_t k = 0; k < dim; ++k) {
     for (std::size_t i = 0; i < error.size(); ++i) {
       r[i] = ratio(error[i][k], disagreement[i][k]);
       all[i] = std::max(all[i], r[i]);
@@ -59,7 +63,7 @@ VeEnsemble::VeEnsemble(const VeParams& p, const ObsNormaliser& norm, std::mt1993
 
 double VeEnsemble::train(const ReplayBuffer& buf, const ObsNormaliser& norm, std::mt19937_64& rng0, int batch,
                          int steps) {
-  batch_.resize(batch);
+  batch_.resize(batch, buf.dim());
   double sum = 0;
   for (int m = 0; m < size(); ++m) {
     std::mt19937_64& rng = m == 0 ? rng0 : batch_rng_[static_cast<std::size_t>(m - 1)];
@@ -75,12 +79,12 @@ double VeEnsemble::train(const ReplayBuffer& buf, const ObsNormaliser& norm, std
   return sum / size();
 }
 
-VeEnsemble::Step VeEnsemble::step(const plant::CartPoleState& s, double action, std::mt19937_64& rng) const {
+VeEnsemble::Step VeEnsemble::step(const Obs& s, double action, std::mt19937_64& rng) const {
   if (size() == 1) return {members_[0]->predict(s, action), 0.0};
-  std::vector<std::array<float, kObsDim>> d(members_.size());
+  std::vector<std::array<float, kMaxObsDim>> d(members_.size());
   for (std::size_t m = 0; m < members_.size(); ++m) members_[m]->predict_delta(s, action, d[m].data());
   double worst = 0;
-  for (int k = 0; k < kObsDim; ++k) {
+  for (std::size_t k = 0; k < static_cast<std::size_t>(dim()); ++k) {
     double mean = 0, sq = 0;
     for (const auto& x : d) mean += x[k];
     mean /= static_cast<double>(d.size());
@@ -100,18 +104,20 @@ std::vector<double> VeEnsemble::validation_errors(const Batch& b) {
 
 VeCalibration VeEnsemble::calibrate(const Batch& b) {
   const int n = b.size();
+  const int dim = this->dim();
   Matrix truth;
   members_[0]->true_delta(b, truth);
-  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(kObsDim, n), sq = Eigen::MatrixXd::Zero(kObsDim, n);
+  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(dim, n), sq = Eigen::MatrixXd::Zero(dim, n);
   for (auto& m : members_) {
     const Eigen::MatrixXd p = m->predict_delta(b).cast<double>();
     sum += p;
     sq += p.cwiseProduct(p);
   }
   const double k_inv = 1.0 / size();
-  std::vector<std::array<double, kObsDim>> err(static_cast<std::size_t>(n)), dis(static_cast<std::size_t>(n));
+  std::vector<std::vector<double>> err(static_cast<std::size_t>(n), std::vector<double>(static_cast<std::size_t>(dim))),
+      dis = err;
   for (int i = 0; i < n; ++i)
-    for (int k = 0; k < kObsDim; ++k) {
+    for (int k = 0; k < dim; ++k) {
       const double mean = sum(k, i) * k_inv;
       err[static_cast<std::size_t>(i)][k] = std::abs(mean - static_cast<double>(truth(k, i)));
       dis[static_cast<std::size_t>(i)][k] = std::sqrt(std::max(0.0, sq(k, i) * k_inv - mean * mean));

@@ -28,16 +28,17 @@ struct VeCalibration {
   int members = 0;
   int transitions = 0;
   double quantile = 0.99;
-  std::array<double, kObsDim> factor{}, error_p99{}, error_p999{};
+  std::vector<double> factor, error_p99, error_p999;  // one per observation channel
   double factor_all = 0;  // inf where some error came with zero disagreement (K = 1)
 };
 
 // The calibration from per-transition errors |mean prediction - truth| and
 // disagreements, both in normalised delta units (the factor is a ratio; the
 // percentiles are converted to physical units with delta_scale).
-VeCalibration calibrate_disagreement(const std::vector<std::array<double, kObsDim>>& error,
-                                     const std::vector<std::array<double, kObsDim>>& disagreement,
-                                     const float (&delta_scale)[kObsDim], int members);
+// One row of `error` and `disagreement` per transition, delta_scale.size() entries each.
+VeCalibration calibrate_disagreement(const std::vector<std::vector<double>>& error,
+                                     const std::vector<std::vector<double>>& disagreement,
+                                     const std::vector<float>& delta_scale, int members);
 
 // Is the real step with this 0-based index in the held-out split of this
 // share? splitmix64 of the index below share x 2^64: a hash, no rng, so no other stream shifts.
@@ -64,12 +65,13 @@ class VeEnsemble {
                int steps);
 
   struct Step {
-    plant::CartPoleState next;
+    Obs next;
     double disagreement = 0;  // 0 with one member
   };
   // One simulated step: every member predicts, a member drawn from rng
   // (no draw with one member) gives the next state.
-  Step step(const plant::CartPoleState& s, double action, std::mt19937_64& rng) const;
+  Step step(const Obs& s, double action, std::mt19937_64& rng) const;
+  int dim() const { return members_.front()->dim(); }
 
   // Each member's loss (7) on a held-out batch, normalised delta units.
   std::vector<double> validation_errors(const Batch& b);
@@ -85,8 +87,10 @@ class VeEnsemble {
   Batch batch_;
 };
 
-inline bool finite_state(const plant::CartPoleState& s) {
-  return std::isfinite(s.x) && std::isfinite(s.x_dot) && std::isfinite(s.theta) && std::isfinite(s.theta_dot);
+inline bool finite_state(const Obs& s, int dim) {
+  for (int k = 0; k < dim; ++k)
+    if (!std::isfinite(s[static_cast<std::size_t>(k)])) return false;
+  return true;
 }
 
 // How a simulated rollout ended.
@@ -99,10 +103,10 @@ struct RolloutEnd {
 // Plays up to max_steps simulated steps from s: action = policy(s), the next
 // state from one member (TS1). Stops before a step whose disagreement exceeds
 // max_disagreement (a truncation, nothing stored) or whose prediction is not
-// finite; after a stored step outside `limits` (terminal). store(s, a, s2, failed)
+// finite; after a stored step the plant's task calls failed (terminal). store(s, a, s2, failed)
 // receives every step kept. Simulated episodes and branched rollouts both run here.
 template <class Policy, class Store>
-RolloutEnd roll_out(const VeEnsemble& ve, const plant::CartPoleParams& limits, plant::CartPoleState s,
+RolloutEnd roll_out(const VeEnsemble& ve, const TrainPlant& rules, Obs s,
                     int max_steps, double max_disagreement, std::mt19937_64& member_rng, Policy&& policy,
                     Store&& store) {
   RolloutEnd end;
@@ -113,8 +117,8 @@ RolloutEnd roll_out(const VeEnsemble& ve, const plant::CartPoleParams& limits, p
       end.cut = true;
       break;
     }
-    if (!finite_state(step.next)) break;
-    end.failed = plant::cartpole_out_of_bounds(limits, step.next);
+    if (!finite_state(step.next, ve.dim())) break;
+    end.failed = rules.failed(step.next);
     store(s, a, step.next, end.failed);
     ++end.steps;
     if (end.failed) break;

@@ -1,29 +1,34 @@
 #include "tools/train/virtual_env.hpp"
 
+#include <stdexcept>
+
 namespace imb::train {
 
 VirtualEnv::VirtualEnv(const VeParams& p, const ObsNormaliser& norm, std::mt19937_64& init_rng)
     : p_(p),
       norm_(norm),
-      net_(mlp_shape(kObsDim + 1, p.hidden, kObsDim, Activation::identity)),
+      dim_(norm.dim),
+      net_(mlp_shape(dim_ + 1, p.hidden, dim_, Activation::identity)),
       opt_(net_.param_count(), AdamParams{p.lr}) {
   // Full fan-in range for the output too: the VE is a regression net, not a policy.
-  net_.init(init_rng, 1.0f / std::sqrt(static_cast<float>(p.hidden.empty() ? 5 : p.hidden.back())));
+  net_.init(init_rng, 1.0f / std::sqrt(static_cast<float>(p.hidden.empty() ? dim_ + 1 : p.hidden.back())));
+  if (static_cast<int>(p_.delta_scale.size()) != dim_)
+    throw std::invalid_argument("VirtualEnv: ve.delta_scale needs one entry per observation channel");
 }
 
 float VirtualEnv::residual(const Batch& b) {
   const int n = b.size();
-  in_.resize(kObsDim + 1, n);
-  in_.topRows(kObsDim) = b.obs;
-  in_.row(kObsDim) = b.action;
+  in_.resize(dim_ + 1, n);
+  in_.topRows(dim_) = b.obs;
+  in_.row(dim_) = b.action;
   const Matrix& out = net_.forward(in_);
-  d_out_.resize(kObsDim, n);
-  for (int k = 0; k < kObsDim; ++k) {
+  d_out_.resize(dim_, n);
+  for (int k = 0; k < dim_; ++k) {
     // Normalised obs differ by (s' - s) * obs_scale; convert to delta units.
     const float to_delta = p_.delta_scale[k] / norm_.scale[k];
     d_out_.row(k) = out.row(k) - (b.next_obs.row(k) - b.obs.row(k)) * to_delta;
   }
-  return d_out_.squaredNorm() / static_cast<float>(n * kObsDim);
+  return d_out_.squaredNorm() / static_cast<float>(n * dim_);
 }
 
 float VirtualEnv::loss(const Batch& b) { return residual(b); }
@@ -31,7 +36,7 @@ float VirtualEnv::loss(const Batch& b) { return residual(b); }
 float VirtualEnv::train_step(const Batch& b) {
   const int n = b.size();
   const float loss = residual(b);
-  d_out_ *= 2.0f / static_cast<float>(n * kObsDim);
+  d_out_ *= 2.0f / static_cast<float>(n * dim_);
   net_.zero_grads();
   net_.backward(d_out_, true, false);
   opt_.step(net_.params(), net_.grads());
@@ -41,38 +46,37 @@ float VirtualEnv::train_step(const Batch& b) {
   return loss;
 }
 
-void VirtualEnv::predict_delta(const plant::CartPoleState& s, double action, float* delta) const {
-  const std::array<double, kObsDim> phys = plant::as_array(s);
-  float in[kObsDim + 1];
-  for (int k = 0; k < kObsDim; ++k)
-    in[k] = (static_cast<float>(phys[k]) - norm_.offset[k]) * norm_.scale[k];
-  in[kObsDim] = static_cast<float>(plant::clamp_action(action));
+void VirtualEnv::predict_delta(const Obs& s, double action, float* delta) const {
+  float in[kMaxObsDim + 1];
+  for (int k = 0; k < dim_; ++k)
+    in[k] = (static_cast<float>(s[static_cast<std::size_t>(k)]) - norm_.offset[k]) * norm_.scale[k];
+  in[dim_] = static_cast<float>(plant::clamp_action(action));
   net_.forward_one(in, delta);
 }
 
-plant::CartPoleState VirtualEnv::advance(const plant::CartPoleState& s, const float* delta) const {
-  const std::array<double, kObsDim> phys = plant::as_array(s);
-  double next[kObsDim];
-  for (int k = 0; k < kObsDim; ++k) next[k] = phys[k] + delta[k] / p_.delta_scale[k];
-  return {next[0], next[1], next[2], next[3]};
+Obs VirtualEnv::advance(const Obs& s, const float* delta) const {
+  Obs next{};
+  for (int k = 0; k < dim_; ++k)
+    next[static_cast<std::size_t>(k)] = s[static_cast<std::size_t>(k)] + delta[k] / p_.delta_scale[static_cast<std::size_t>(k)];
+  return next;
 }
 
-plant::CartPoleState VirtualEnv::predict(const plant::CartPoleState& s, double action) const {
-  float delta[kObsDim];
+Obs VirtualEnv::predict(const Obs& s, double action) const {
+  float delta[kMaxObsDim];
   predict_delta(s, action, delta);
   return advance(s, delta);
 }
 
 const Matrix& VirtualEnv::predict_delta(const Batch& b) {
-  in_.resize(kObsDim + 1, b.size());
-  in_.topRows(kObsDim) = b.obs;
-  in_.row(kObsDim) = b.action;
+  in_.resize(dim_ + 1, b.size());
+  in_.topRows(dim_) = b.obs;
+  in_.row(dim_) = b.action;
   return net_.forward(in_);
 }
 
 void VirtualEnv::true_delta(const Batch& b, Matrix& out) const {
-  out.resize(kObsDim, b.size());
-  for (int k = 0; k < kObsDim; ++k)
+  out.resize(dim_, b.size());
+  for (int k = 0; k < dim_; ++k)
     out.row(k) = (b.next_obs.row(k) - b.obs.row(k)) * (p_.delta_scale[k] / norm_.scale[k]);
 }
 

@@ -4,14 +4,13 @@
 // drawn from the buffer it is given. Here phi predicts the CHANGE of state in
 // normalised units (residual: s' = s + delta / delta_scale), which is the
 // same loss with per-dimension weights delta_scale^2: the physical state
-// changes of the four dimensions differ by an order of magnitude.
+// changes of the dimensions differ by orders of magnitude.
 // It counts every simulated transition it was trained on: with the SEB that
 // count must stay zero (paper section 3-3).
 #include <cstdint>
 #include <random>
 #include <vector>
 
-#include "sim/cartpole.hpp"
 #include "tools/train/adam.hpp"
 #include "tools/train/mlp.hpp"
 #include "tools/train/replay_buffer.hpp"
@@ -21,8 +20,9 @@ namespace imb::train {
 struct VeParams {
   std::vector<int> hidden{64, 64};
   float lr = 1e-3f;
-  // Normalised target = (s' - s) * delta_scale; defaults ~ 1 / typical |delta|.
-  float delta_scale[kObsDim] = {20.0f, 5.0f, 20.0f, 3.0f};
+  // Normalised target = (s' - s) * delta_scale, one per channel; the
+  // plant's defaults are ~ 1 / typical |delta| (sim/<plant>.hpp).
+  std::vector<float> delta_scale;
 };
 
 class VirtualEnv {
@@ -33,14 +33,15 @@ class VirtualEnv {
   float train_step(const Batch& b);
   // The same loss on a batch without training on it (held-out error).
   float loss(const Batch& b);
-  // s' for one physical state and action.
-  plant::CartPoleState predict(const plant::CartPoleState& s, double action) const;
+  // s' for one physical observation and action.
+  Obs predict(const Obs& s, double action) const;
   // The network's output for one state and action: the predicted change in
   // normalised delta units ((s' - s) * delta_scale), and s' from such a change.
-  void predict_delta(const plant::CartPoleState& s, double action, float* delta) const;
-  plant::CartPoleState advance(const plant::CartPoleState& s, const float* delta) const;
+  void predict_delta(const Obs& s, double action, float* delta) const;
+  Obs advance(const Obs& s, const float* delta) const;
+  int dim() const { return dim_; }
   // Batched: predicted and true changes of a batch, in normalised delta units
-  // (kObsDim x batch); the prediction is valid until the next call.
+  // (dim x batch); the prediction is valid until the next call.
   const Matrix& predict_delta(const Batch& b);
   void true_delta(const Batch& b, Matrix& out) const;
 
@@ -55,6 +56,7 @@ class VirtualEnv {
  private:
   VeParams p_;
   ObsNormaliser norm_;
+  int dim_;
   Mlp net_;
   Adam opt_;
   float residual(const Batch& b);  // fills d_out_, returns the loss

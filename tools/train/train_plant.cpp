@@ -1,0 +1,106 @@
+// The trainer's plant hooks, from the registry (tools/plants/): the one place
+// tools/train visits it.
+#include "tools/train/train_plant.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+#include "sim/lqr.hpp"
+#include "tools/plants/plant_dispatch.hpp"
+#include "tools/train/train_config.hpp"
+
+namespace imb::train {
+
+namespace {
+
+template <class Model>
+std::vector<LayerSpec> compiled_shape() {
+  std::vector<LayerSpec> s;
+  [&]<std::size_t... I>(std::index_sequence<I...>) {
+    (s.push_back({Model::template Layer<I>::kIn, Model::template Layer<I>::kOut, Model::template Layer<I>::kActivation}),
+     ...);
+  }(std::make_index_sequence<Model::kLayers>{});
+  return s;
+}
+
+template <class P>
+typename P::Sim::Params params_of(const TrainConfig& c) {
+  return P::Task::make_params(c.plant.max_steps, c.plant.friction);
+}
+
+}  // namespace
+
+std::unique_ptr<TrainPlant> make_train_plant(const TrainConfig& c) {
+  return plants::visit_plant(c.plant.id, [&]<class P>() -> std::unique_ptr<TrainPlant> {
+    return std::make_unique<TaskPlant<typename P::Task>>(P::kId, params_of<P>(c), c.reward);
+  });
+}
+
+PlantFacts plant_facts(const TrainConfig& c) {
+  return plants::visit_plant(c.plant.id, [&]<class P>() {
+    using Profile = typename P::Profile;
+    using Task = typename P::Task;
+    PlantFacts f;
+    f.id = P::kId;
+    f.control_period_us = Profile::kControlPeriodUs;
+    f.dim = P::kDim;
+    f.lqr_dim = Task::kLqrDim;
+    f.actor_shape = compiled_shape<typename Profile::template Actor<float>>();
+    f.ve_shape = compiled_shape<typename Profile::template Ve<float>>();
+    f.ve_residual = Profile::template Ve<float>::kResidual;
+    f.has_friction = Task::kHasFriction;
+    f.shapes = Task::kShapes;
+    f.action_scale = Task::action_scale(params_of<P>(c));
+    return f;
+  });
+}
+
+std::vector<double> fallback_weights(const TrainConfig& c) {
+  return plants::visit_plant(c.plant.id, [&]<class P>() {
+    using Task = typename P::Task;
+    constexpr int n = Task::kLqrDim;
+    const auto refused = [](const std::string& why) {
+      return std::invalid_argument("export.lqr_q and export.lqr_r: " + why + "; choose other weights");
+    };
+    if (c.lqr.q.size() != static_cast<std::size_t>(n))
+      throw std::invalid_argument("export.lqr_q needs " + std::to_string(n) + " entries for plant '" + P::kId +
+                                  "' (its LQR coordinates, sim/" + P::kId + ".hpp), not " +
+                                  std::to_string(c.lqr.q.size()));
+    for (double q : c.lqr.q)
+      if (!(q >= 0)) throw std::invalid_argument("export.lqr_q entries must be >= 0 (a positive semidefinite diagonal)");
+    if (!(c.lqr.r > 0)) throw std::invalid_argument("export.lqr_r must be > 0");
+    const auto params = params_of<P>(c);
+    const plant::LinearModelN<n> model =
+        plant::linearise<n>([&](const std::array<double, n>& x, double a) { return Task::lqr_step(params, x, a); });
+    std::array<double, n> q{};
+    for (int i = 0; i < n; ++i) q[static_cast<std::size_t>(i)] = c.lqr.q[static_cast<std::size_t>(i)];
+    std::array<double, n> k{};
+    try {
+      k = plant::lqr_gains<n>(model, q, c.lqr.r);
+    } catch (const std::runtime_error& e) {
+      throw refused(std::string("no LQR for these weights (") + e.what() + ")");
+    }
+    if (!plant::lqr_stabilises<n>(model, k)) throw refused("their LQR does not stabilise the plant at its operating point");
+    const auto w = Task::fallback_weights(k);
+    return std::vector<double>(w.begin(), w.end());
+  });
+}
+
+void apply_plant_defaults(TrainConfig& c, const std::string& plant) {
+  plants::visit_plant(plant, [&]<class P>() {
+    using Task = typename P::Task;
+    c.plant.id = P::kId;
+    c.plant.max_steps = typename P::Sim::Params{}.max_steps;
+    c.obs_scale.assign(Task::kDefaultObsScale.begin(), Task::kDefaultObsScale.end());
+    c.ve.delta_scale.assign(Task::kDefaultDeltaScale.begin(), Task::kDefaultDeltaScale.end());
+    c.lqr.q.assign(Task::kDefaultLqrQ.begin(), Task::kDefaultLqrQ.end());
+    c.lqr.r = Task::kDefaultLqrR;
+    c.gate.arm_score = Task::kDefaultArmScore;
+    c.pt.threshold = Task::kDefaultPtThreshold;
+  });
+}
+
+TrainConfig::TrainConfig() : TrainConfig(plants::default_plant_id()) {}
+TrainConfig::TrainConfig(const std::string& plant) { apply_plant_defaults(*this, plant); }
+
+}  // namespace imb::train
