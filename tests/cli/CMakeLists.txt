@@ -30,3 +30,5 @@ imb_cli_test(test_cli_output_policy
 imb_cli_test(test_input_policy)
 # Every command refuses a blob for another plant or control period (issue 21).
 imb_cli_test(test_plant_refusal LIBS imb_blob)
+# Selecting the plant with --plant: unknown names, another plant's keys and blobs (issue 21).
+imb_cli_test(test_plant_select)

@@ -84,6 +84,7 @@ void register_eval_command(CLI::App& app, int& exit_code) {
   cli::report_into(*cmd, "eval", exit_code, [a] {
       a->options.record_trace = !a->trace.empty();
       a->options.plant = plants::plant_or_default(a->plant);
+      check_eval_options(a->options);
       const EvalResult r = cli::naming_file(a->blob, [&] {
         const std::vector<std::uint8_t> bytes = read_file(a->blob);
         require_plant(bytes, a->blob, plant_identity(a->options.plant));

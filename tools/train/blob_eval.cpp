@@ -96,13 +96,19 @@ double EvalResult::mean_return() const {
   return std::accumulate(returns.begin(), returns.end(), 0.0) / static_cast<double>(returns.size());
 }
 
-EvalResult evaluate_blob(const std::vector<std::uint8_t>& blob, const EvalOptions& o) {
+void check_eval_options(const EvalOptions& o) {
   if (o.episodes < 1) throw cli::UsageError("--episodes must be >= 1");
   const std::string id = o.plant.empty() ? plants::default_plant_id() : o.plant;
-  return plants::visit_plant(id, [&]<class Plant>() {
-    using Task = typename Plant::Task;
-    if (!Task::kHasFriction && o.friction != 0)
+  plants::visit_plant(id, [&]<class Plant>() {
+    if (!Plant::Task::kHasFriction && o.friction != 0)
       throw cli::UsageError(std::string("--friction: plant '") + Plant::kId + "' has no friction parameter");
+  });
+}
+
+EvalResult evaluate_blob(const std::vector<std::uint8_t>& blob, const EvalOptions& o) {
+  check_eval_options(o);
+  const std::string id = o.plant.empty() ? plants::default_plant_id() : o.plant;
+  return plants::visit_plant(id, [&]<class Plant>() {
     imbrt::BlobView view;
     const auto bytes = std::as_bytes(std::span<const std::uint8_t>(blob));
     if (const imbrt::Status s = imbrt::parse_blob(bytes, view); s != imbrt::Status::ok)

@@ -49,5 +49,8 @@ struct EvalResult {
 // plants::UnknownPlant (std::invalid_argument) for an unknown plant and
 // cli::UsageError for options the plant does not take.
 EvalResult evaluate_blob(const std::vector<std::uint8_t>& blob, const EvalOptions& options);
+// The options alone (evaluate_blob checks them first too): cli::UsageError
+// for --episodes < 1 or a friction the plant does not have; UnknownPlant.
+void check_eval_options(const EvalOptions& options);
 
 }  // namespace imb

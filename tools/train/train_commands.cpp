@@ -54,10 +54,10 @@ int run_train(CLI::App& cmd, const TrainArgs& a) {
   for (const train::BlobEval* b : {&s.eval.best, &s.eval.final})
     if (b->episodes > 0)
       std::fprintf(stderr,
-                   "imb train: %s on the plant, noise-free: %d/%d episodes balanced (mean %.0f steps, "
-                   "worst |theta| %.3f rad, worst |x| %.2f m)%s\n",
-                   b->file.c_str(), b->balanced, b->episodes, b->mean_steps, b->worst_abs_theta, b->worst_abs_x,
-                   b->passed ? ": passed" : "");
+                   "imb train: %s on the plant (%s), noise-free: %d/%d episodes survived (mean %.0f steps, "
+                   "mean return %.1f, worst |theta| %.3f rad, worst |x| %.2f m)%s\n",
+                   b->file.c_str(), cfg.plant.id.c_str(), b->balanced, b->episodes, b->mean_steps, b->mean_return,
+                   b->worst_abs_theta, b->worst_abs_x, b->passed ? ": passed" : "");
   if (!s.eval.deployed.empty()) {
     std::fprintf(stderr, "imb train: deployed.imb = %s (passed the end-of-run evaluation)\n",
                  s.eval.deployed.c_str());

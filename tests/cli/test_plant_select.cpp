@@ -1,0 +1,91 @@
+// Selecting the plant (`--plant NAME`, tools/plants/): an unknown name is a
+// usage error naming the known plants (exit 2); a blob of one plant is
+// refused by a command run for the other, both ways (exit 1, naming the
+// file and both plants); keys and flags another plant does not have are
+// refused; a pendulum blob trains and evaluates end to end.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tests/cli/imb_process.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kData = IMB_TEST_DATA_DIR;
+const std::string kCartpoleBlob = kData + "/example_actor_float.imb";
+const std::string kKnown = "(known plants: cartpole, pendulum)";
+
+using imb_test::CliRun;
+using imb_test::fresh_dir;
+using imb_test::imb;
+
+void expect_usage_error(const CliRun& r, const std::string& what) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+}
+
+TEST(PlantSelect, AnUnknownPlantIsAUsageErrorNamingTheKnownOnes) {
+  const fs::path dir = fresh_dir("unknown_plant");
+  expect_usage_error(imb({"eval", kCartpoleBlob, "--plant", "acrobot"}, dir),
+                     "imb eval: error: --plant: unknown plant 'acrobot' " + kKnown);
+  expect_usage_error(imb({"train", "--plant", "acrobot", "--out", (dir / "run").string()}, dir),
+                     "imb train: error: --plant: unknown plant 'acrobot' " + kKnown);
+  expect_usage_error(imb({"train", "--set", "plant.id=acrobot", "--out", (dir / "run").string()}, dir),
+                     "--set plant.id: unknown plant 'acrobot' " + kKnown);
+  expect_usage_error(imb({"sweep", "--plant", "acrobot", "--out", (dir / "sweep").string()}, dir),
+                     "imb sweep: error: --plant: unknown plant 'acrobot' " + kKnown);
+  EXPECT_FALSE(fs::exists(dir / "run"));
+}
+
+TEST(PlantSelect, KeysAndFlagsOfAnotherPlantAreRefused) {
+  const fs::path dir = fresh_dir("other_keys");
+  const std::string out = (dir / "run").string();
+  expect_usage_error(imb({"train", "--plant", "pendulum", "--set", "reward.theta_weight=1", "--out", out}, dir),
+                     "reward.theta_weight, reward.x_weight: plant 'pendulum' takes no reward shaping");
+  expect_usage_error(imb({"train", "--plant", "pendulum", "--set", "plant.friction=0.1", "--out", out}, dir),
+                     "plant.friction: plant 'pendulum' has no friction parameter");
+  expect_usage_error(imb({"train", "--plant", "pendulum", "--set", "obs.scale=[1, 1, 1, 1]", "--out", out}, dir),
+                     "obs.scale needs 3 entries (one per channel of plant 'pendulum'), not 4");
+  expect_usage_error(imb({"train", "--plant", "pendulum", "--set", "export.lqr_q=[1, 1, 10, 1]", "--out", out}, dir),
+                     "export.lqr_q needs 2 entries for plant 'pendulum'");
+  expect_usage_error(imb({"eval", kCartpoleBlob, "--plant", "pendulum", "--friction", "0.1"}, dir),
+                     "--friction: plant 'pendulum' has no friction parameter");
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// One tiny pendulum run (one episode, no updates yet): its blob is the
+// pendulum's, evaluates on the pendulum and is refused on the cart-pole;
+// the cart-pole's blob is refused on the pendulum.
+TEST(PlantSelect, PendulumBlobsTrainEvaluateAndAreRefusedByTheOtherPlant) {
+  const fs::path dir = fresh_dir("pendulum_blob");
+  const std::string run = (dir / "run").string();
+  const CliRun t = imb({"train", "--plant", "pendulum", "--variant", "ddpg", "--episodes", "1", "--quiet", "--set",
+                        "eval.episodes=2", "--out", run},
+                       dir);
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.err.find("on the plant (pendulum)"), std::string::npos) << t.err;
+  const std::string blob = run + "/final.imb";
+
+  const CliRun e = imb({"eval", blob, "--plant", "pendulum", "--episodes", "2"}, dir);
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  EXPECT_NE(e.out.find("2/2 reached the 200-step limit"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("plant pendulum: "), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("episodes survived"), std::string::npos) << e.out;
+
+  const CliRun on_cartpole = imb({"eval", blob, "--episodes", "1"}, dir);
+  EXPECT_EQ(on_cartpole.exit_code, 1) << on_cartpole.err;
+  EXPECT_NE(on_cartpole.err.find(blob + ": blob is for plant 'pendulum', this command runs 'cartpole'"),
+            std::string::npos)
+      << on_cartpole.err;
+
+  const CliRun on_pendulum = imb({"eval", kCartpoleBlob, "--plant", "pendulum", "--episodes", "1"}, dir);
+  EXPECT_EQ(on_pendulum.exit_code, 1) << on_pendulum.err;
+  EXPECT_NE(on_pendulum.err.find(kCartpoleBlob + ": blob is for plant 'cartpole', this command runs 'pendulum'"),
+            std::string::npos)
+      << on_pendulum.err;
+}
+
+}  // namespace
