@@ -1,3 +1,4 @@
+#pragma once
 // Discrete-time LQR of a plant's linearisation at its operating point,
 // generic over the dimension: the linear model is the Jacobian of the plant's
 // own step (central differences on the double-precision dynamics, in

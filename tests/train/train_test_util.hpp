@@ -38,6 +38,15 @@ inline ExportInputs current_export_inputs(const Trainer& t) {
   return in;
 }
 
+// The trainer's current actor and fallback only (ddpg runs have no VE).
+inline ExportInputs current_export_inputs_without_ve(const Trainer& t) {
+  ExportInputs in;
+  in.actor = &t.agent().actor();
+  in.obs_norm = t.normaliser();
+  in.fallback_weights = fallback_weights(t.config());
+  return in;
+}
+
 // The trainer's observation of a cart-pole state (its observation is its state).
 inline Obs obs_of(const imb::plant::CartPoleState& s) {
   Obs o{};

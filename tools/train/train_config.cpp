@@ -13,6 +13,7 @@
 
 #include "tools/common/number_parse.hpp"
 #include "tools/common/toml_file.hpp"
+#include "tools/plants/plant_dispatch.hpp"
 
 namespace imb::train {
 
@@ -66,6 +67,35 @@ struct ConstWidths {
 Widths widths(std::vector<int>& v) { return {v}; }
 ConstWidths widths(const std::vector<int>& v) { return {v}; }
 
+// Lists sized by the plant: one number per observation channel, or per LQR
+// coordinate (sim/<plant>.hpp); the length is checked when a value is read.
+enum class Sized { per_channel, per_lqr_coordinate };
+template <class Vec>
+struct Channels {
+  Vec& v;
+  const std::string& plant;
+  Sized sized;
+};
+template <class T>
+Channels<std::vector<T>> channels(std::vector<T>& v, const TrainConfig& c, Sized s) {
+  return {v, c.plant.id, s};
+}
+template <class T>
+Channels<const std::vector<T>> channels(const std::vector<T>& v, const TrainConfig& c, Sized s) {
+  return {v, c.plant.id, s};
+}
+// The length the plant wants, and its words; 0 for an unknown plant (refused by validate_config).
+std::pair<std::size_t, std::string> wanted_length(const std::string& plant, Sized s) {
+  if (!plants::is_plant(plant)) return {0, ""};
+  return plants::visit_plant(plant, [&]<class P>() {
+    const bool lqr = s == Sized::per_lqr_coordinate;
+    const std::size_t n = static_cast<std::size_t>(lqr ? P::Task::kLqrDim : P::kDim);
+    return std::pair<std::size_t, std::string>(
+        n, "a list of " + std::to_string(n) + " numbers (one per " + (lqr ? "LQR coordinate" : "channel") +
+               " of plant '" + P::kId + "')");
+  });
+}
+
 // The one table of configuration keys: each key with the member it sets, in
 // the order config.toml lists them. The member's type picks the parser and
 // the writer below; `Config` is TrainConfig or const TrainConfig.
@@ -79,7 +109,7 @@ void for_each_key(Config& c, Visit&& key) {
   key("plant.id", c.plant.id);
   key("plant.friction", c.plant.friction);
   key("plant.max_steps", c.plant.max_steps);
-  key("obs.scale", c.obs_scale);
+  key("obs.scale", channels(c.obs_scale, c, Sized::per_channel));
   key("ddpg.actor_hidden", widths(c.ddpg.actor_hidden));
   key("ddpg.critic_hidden", widths(c.ddpg.critic_hidden));
   key("ddpg.actor_lr", c.ddpg.actor_lr);
@@ -101,7 +131,7 @@ void for_each_key(Config& c, Visit&& key) {
   key("noise.ou_dt", c.noise.ou_dt);
   key("ve.hidden", widths(c.ve.hidden));
   key("ve.lr", c.ve.lr);
-  key("ve.delta_scale", c.ve.delta_scale);
+  key("ve.delta_scale", channels(c.ve.delta_scale, c, Sized::per_channel));
   key("ve.batch", c.ve_batch);
   key("ve.train_steps", c.ve_train_steps);
   key("ve.min_transitions", c.ve_min_transitions);
@@ -146,7 +176,7 @@ void for_each_key(Config& c, Visit&& key) {
   key("eval.episodes", c.final_eval.episodes);
   key("eval.pass_fraction", c.final_eval.pass_fraction);
   key("export.bridge_horizon_steps", c.bridge_horizon_steps);
-  key("export.lqr_q", c.lqr.q);
+  key("export.lqr_q", channels(c.lqr.q, c, Sized::per_lqr_coordinate));
   key("export.lqr_r", c.lqr.r);
 }
 
@@ -216,6 +246,14 @@ void from_text(const std::string& key, const std::string& v, std::vector<T>& out
   if (items.empty()) bad(key, v, "a non-empty list of numbers");
   out = std::move(items);
 }
+template <class T>
+void from_text(const std::string& key, const std::string& v, Channels<std::vector<T>> out) {
+  std::vector<T> items;
+  from_text(key, v, items);
+  const auto [n, words] = wanted_length(out.plant, out.sized);
+  if (n != 0 && items.size() != n) bad(key, v, words);
+  out.v = std::move(items);
+}
 void from_text(const std::string& key, const std::string& v, Widths out) {
   std::vector<int> w;
   for (const auto& it : split_list(v)) w.push_back(number::parse_integer<int>(it, key, 1, kMaxLayerWidth));
@@ -260,6 +298,10 @@ std::string to_text(const std::vector<T>& v) {
   return list_text(v);
 }
 std::string to_text(ConstWidths w) { return list_text(w.v); }
+template <class T>
+std::string to_text(Channels<const std::vector<T>> c) {
+  return list_text(c.v);
+}
 
 // ---- values from a TOML file: typed, no detour through text ---------------
 
@@ -350,6 +392,14 @@ struct NodeReader {
     std::vector<T> items;
     for (const toml::node& el : *a) items.push_back(real<T>(el));
     out = std::move(items);
+  }
+  template <class T>
+  void read(Channels<std::vector<T>> out) const {
+    std::vector<T> items;
+    read(items);
+    const auto [n, words] = wanted_length(out.plant, out.sized);
+    if (n != 0 && items.size() != n) fail(words);
+    out.v = std::move(items);
   }
   void read(Widths out) const {
     const toml::array* a = node.as_array();
