@@ -31,7 +31,8 @@ std::vector<TraceRow> parse_trace(const fs::path& file) {
     char* p = line.data();
     r.episode = static_cast<int>(std::strtol(p, &p, 10));
     r.step = static_cast<int>(std::strtol(p + 1, &p, 10));
-    double* fields[] = {&r.x, &r.x_dot, &r.theta, &r.theta_dot, &r.force_n};
+    r.state.resize(4);
+    double* fields[] = {&r.state[0], &r.state[1], &r.state[2], &r.state[3], &r.actuator};
     for (double* f : fields) {
       EXPECT_EQ(*p, ',');
       *f = std::strtod(p + 1, &p);
@@ -55,18 +56,15 @@ TEST(Eval, TraceRoundTripsEveryDoubleExactly) {
   ASSERT_EQ(r.trace.size(), total);
 
   const fs::path file = test::fresh_dir("trace") / "trace.csv";
-  write_trace_csv(file, r.trace);
+  write_trace_csv(file, r);
   const auto back = parse_trace(file);
   ASSERT_EQ(back.size(), r.trace.size());
   for (std::size_t i = 0; i < back.size(); ++i) {
     SCOPED_TRACE("row " + std::to_string(i));
     EXPECT_EQ(back[i].episode, r.trace[i].episode);
     EXPECT_EQ(back[i].step, r.trace[i].step);
-    EXPECT_TRUE(same_bits(back[i].x, r.trace[i].x));
-    EXPECT_TRUE(same_bits(back[i].x_dot, r.trace[i].x_dot));
-    EXPECT_TRUE(same_bits(back[i].theta, r.trace[i].theta));
-    EXPECT_TRUE(same_bits(back[i].theta_dot, r.trace[i].theta_dot));
-    EXPECT_TRUE(same_bits(back[i].force_n, r.trace[i].force_n));
+    for (std::size_t k = 0; k < 4; ++k) EXPECT_TRUE(same_bits(back[i].state[k], r.trace[i].state[k]));
+    EXPECT_TRUE(same_bits(back[i].actuator, r.trace[i].actuator));
   }
 }
 
@@ -78,7 +76,7 @@ TEST(Eval, TraceIsTheTrajectoryOfThePlantUnderTheLoggedForces) {
   o.friction = 0.1;
   const EvalResult r = evaluate_blob(blob, o);
   const fs::path file = test::fresh_dir("replay") / "trace.csv";
-  write_trace_csv(file, r.trace);
+  write_trace_csv(file, r);
   const auto rows = parse_trace(file);  // replay from what a user would read back
   plant::CartPoleParams params;
   params.friction = 0.1;
@@ -86,15 +84,15 @@ TEST(Eval, TraceIsTheTrajectoryOfThePlantUnderTheLoggedForces) {
   for (std::size_t i = 0; i + 1 < rows.size(); ++i) {
     if (rows[i + 1].episode != rows[i].episode) continue;
     const plant::CartPoleState next = plant::cartpole_dynamics(
-        params, {rows[i].x, rows[i].x_dot, rows[i].theta, rows[i].theta_dot}, rows[i].force_n);
+        params, {rows[i].state[0], rows[i].state[1], rows[i].state[2], rows[i].state[3]}, rows[i].actuator);
     // Not bit-exact: with -march=native GCC contracts a*b+c into FMAs
     // differently depending on where the plant is inlined, so replaying in
     // another translation unit may differ in the last bit. Exactness of the
     // file itself is the round-trip test's job.
-    ASSERT_NEAR(next.x, rows[i + 1].x, 1e-12) << "row " << i;
-    ASSERT_NEAR(next.x_dot, rows[i + 1].x_dot, 1e-12) << "row " << i;
-    ASSERT_NEAR(next.theta, rows[i + 1].theta, 1e-12) << "row " << i;
-    ASSERT_NEAR(next.theta_dot, rows[i + 1].theta_dot, 1e-12) << "row " << i;
+    ASSERT_NEAR(next.x, rows[i + 1].state[0], 1e-12) << "row " << i;
+    ASSERT_NEAR(next.x_dot, rows[i + 1].state[1], 1e-12) << "row " << i;
+    ASSERT_NEAR(next.theta, rows[i + 1].state[2], 1e-12) << "row " << i;
+    ASSERT_NEAR(next.theta_dot, rows[i + 1].state[3], 1e-12) << "row " << i;
     ++checked;
   }
   EXPECT_EQ(checked, static_cast<int>(rows.size()) - o.episodes);
@@ -123,7 +121,7 @@ TEST(Eval, ForceIsActionScaleTimesActionAndLengthsMatchAnIndependentRollout) {
   o.seed = 99;
   o.record_trace = true;
   const EvalResult r = evaluate_blob(encode_blob(constant_actor_blob(8.0f)), o);
-  for (const TraceRow& row : r.trace) ASSERT_EQ(row.force_n, 2.0);  // 8 N · 0.25
+  for (const TraceRow& row : r.trace) ASSERT_EQ(row.actuator, 2.0);  // 8 N · 0.25
 
   // Same resets (same generator, same draw order), constant 2 N, Gym's limits.
   std::mt19937_64 rng(99);
@@ -149,7 +147,7 @@ TEST(Eval, SameSeedSameLengthsOtherSeedOtherStarts) {
   EXPECT_EQ(a.lengths, b.lengths);
   o.seed = 1;
   const EvalResult c = evaluate_blob(blob, o);
-  EXPECT_FALSE(same_bits(a.trace.front().x, c.trace.front().x));
+  EXPECT_FALSE(same_bits(a.trace.front().state[0], c.trace.front().state[0]));
 }
 
 TEST(Eval, FixedPointTwinRunsTheFixed16ActorCloseToTheFloatOne) {
@@ -169,8 +167,8 @@ TEST(Eval, FixedPointTwinRunsTheFixed16ActorCloseToTheFloatOne) {
   for (const TraceRow& a : f.trace)
     for (const TraceRow& b : q.trace)
       if (a.step == 0 && b.step == 0 && a.episode == b.episode) {
-        EXPECT_EQ(a.x, b.x);
-        EXPECT_NEAR(a.force_n, b.force_n, 0.2) << "episode " << a.episode;
+        EXPECT_EQ(a.state[0], b.state[0]);
+        EXPECT_NEAR(a.actuator, b.actuator, 0.2) << "episode " << a.episode;
         ++compared;
       }
   EXPECT_EQ(compared, 5);
