@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
+#include <algorithm>
 #include <random>
 
 #include "sim/det_math.hpp"
@@ -45,6 +47,23 @@ TEST(DetMath, ExpLogTanhWithinFourUlp) {
   EXPECT_LE(worst_ulps(det::tanh, [](double x) { return std::tanh(x); }, -25, 25), 4.0);
   EXPECT_LE(worst_ulps(det::tanh, [](double x) { return std::tanh(x); }, -1e-3, 1e-3), 4.0);
   EXPECT_LE(worst_ulps(det::expm1, [](double x) { return std::expm1(x); }, -0.5, 0.5), 4.0);
+}
+
+// The pendulum's angle from (cos θ, sin θ) (sim/pendulum.hpp, PendulumTask::score).
+TEST(DetMath, Atan2WithinAFewUlpInEveryQuadrant) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(-10.0, 10.0);
+  for (int i = 0; i < 100000; ++i) {
+    const double y = u(rng), x = u(rng);
+    const double want = std::atan2(y, x);
+    ASSERT_NEAR(imb::det::atan2(y, x), want, 4 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(want)))
+        << y << ", " << x;
+  }
+  EXPECT_EQ(imb::det::atan2(0.0, 1.0), 0.0);
+  EXPECT_NEAR(imb::det::atan2(0.0, -1.0), std::numbers::pi, 1e-15);
+  EXPECT_NEAR(imb::det::atan2(1.0, 0.0), std::numbers::pi / 2, 1e-15);
+  EXPECT_NEAR(imb::det::atan2(-1.0, 0.0), -std::numbers::pi / 2, 1e-15);
+  EXPECT_TRUE(std::isnan(imb::det::atan2(std::numeric_limits<double>::quiet_NaN(), 1.0)));
 }
 
 TEST(DetMath, SpecialValues) {
