@@ -4,28 +4,30 @@
 #include <stdexcept>
 
 #include "core/blob/blob_reader.hpp"
-#include "core/plants/cartpole/profile.hpp"
-#include "core/plants/pendulum/profile.hpp"
-#include "sim/lqr.hpp"
-#include "tools/blob/plant_shapes.hpp"
 #include "tools/common/cli_error.hpp"
+#include "tools/blob/plant_shapes.hpp"
+#include "tools/plants/lqr_fallback.hpp"
+#include "tools/plants/plant_dispatch.hpp"
 
 namespace imb {
 
-PlantIdentity host_plant() { return identity_of<imbrt::cartpole::Profile>(); }
+PlantIdentity plant_identity(std::string_view plant_id) {
+  return plants::visit_plant(plant_id, []<class Plant>() { return identity_of<typename Plant::Profile>(); });
+}
+
+PlantIdentity host_plant() { return plant_identity(plants::default_plant_id()); }
 
 PlantShapes plant_shapes_named(std::string_view name) {
-  if (name == imbrt::cartpole::Profile::kPlantId) {
-    PlantShapes s = plant_shapes_of<imbrt::cartpole::Profile>();
-    // The trainer's fallback (tools/train/train_run.cpp): the LQR of the
-    // default plant and weights, a = -K s.
-    for (double k : plant::lqr_gains(plant::CartPoleParams{}, plant::LqrWeights{}))
-      s.linear_fallback_gains.push_back(static_cast<float>(-k));
-    return s;
+  try {
+    return plants::visit_plant(name, []<class P>() {
+      PlantShapes s = plant_shapes_of<typename P::Profile>();
+      // The trainer's default fallback (tools/plants/lqr_fallback.hpp), a = w · s.
+      for (double w : plants::default_lqr_fallback_weights<P>()) s.linear_fallback_gains.push_back(static_cast<float>(w));
+      return s;
+    });
+  } catch (const plants::UnknownPlant& e) {
+    throw cli::UsageError(e.what());
   }
-  if (name == imbrt::pendulum::Profile::kPlantId) return plant_shapes_of<imbrt::pendulum::Profile>();
-  throw cli::UsageError("unknown plant " + quoted_text(name) + " (known: " + imbrt::cartpole::Profile::kPlantId +
-                        ", " + imbrt::pendulum::Profile::kPlantId + ")");
 }
 
 void require_plant(std::string_view blob_plant_id, std::uint32_t blob_period_us, const std::string& file,
