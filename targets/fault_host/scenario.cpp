@@ -171,6 +171,11 @@ void read_sensor_windows(const Reader& r, const toml::table& s, SensorFaults& f)
     f.bias = r.window(*t, "sensor.bias");
     f.bias_value = r.vec4(*t, "sensor.bias", "value", f.bias_value, -kMaxBias, kMaxBias);
   }
+  if (auto* t = r.table(s, "sensor", "drift")) {
+    r.only(*t, "sensor.drift", {"first", "length", "every", "rate"});
+    f.drift = r.window(*t, "sensor.drift");
+    f.drift_rate = r.vec4(*t, "sensor.drift", "rate", f.drift_rate, -kMaxBias, kMaxBias);
+  }
   if (auto* t = r.table(s, "sensor", "noise")) {
     r.only(*t, "sensor.noise", {"first", "length", "every", "sigma"});
     f.noise = r.window(*t, "sensor.noise");
@@ -192,7 +197,7 @@ void read_sensor_windows(const Reader& r, const toml::table& s, SensorFaults& f)
 }
 
 void read_sensor(const Reader& r, const toml::table& s, SensorFaults& f) {
-  r.only(s, "sensor", {"dropout", "burst", "blackout", "stuck", "bias", "noise", "non_finite", "late"});
+  r.only(s, "sensor", {"dropout", "burst", "blackout", "stuck", "bias", "drift", "noise", "non_finite", "late"});
   if (auto* t = r.table(s, "sensor", "dropout")) {
     r.only(*t, "sensor.dropout", {"probability"});
     f.dropout_probability = r.number(*t, "sensor.dropout", "probability", 0, 0, 1);

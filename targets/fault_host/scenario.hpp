@@ -22,6 +22,8 @@ struct SensorFaults {
   ChannelMask stuck_channels{true, true, true, true};
   FaultWindow bias;
   Vec4 bias_value{0, 0, 0, 0};
+  FaultWindow drift;               // a bias growing by `drift_rate` per step since the window opened
+  Vec4 drift_rate{0, 0, 0, 0};
   FaultWindow noise;
   Vec4 noise_sigma{0, 0, 0, 0};
   FaultWindow non_finite;          // masked channels become NaN (or +Inf)
