@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "core/control/actuator_stage.hpp"
+#include "core/control/channel_isolation.hpp"
 #include "core/control/failsafe.hpp"
 #include "core/control/sample.hpp"
 #include "core/control/validator.hpp"
@@ -31,6 +32,7 @@ template <class Plant>
 struct ControlConfigT {
   std::uint32_t period_ticks = Plant::kControlPeriodUs;  // microsecond ticks
   ValidatorConfigT<Plant> validator{};
+  IsolationConfigT<Plant> isolation{};  // per-channel fault isolation (channel_isolation.hpp)
   MissingPolicy missing = MissingPolicy::predict;
   bool failsafe_enabled = true;
   // Latency: a sample stamped whole periods ago is propagated to now through
