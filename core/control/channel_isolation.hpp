@@ -9,11 +9,12 @@
 //   n_i = (c_i − p_i) / bound_i               the innovation, in residual bounds
 //   S⁺_i, S⁻_i                                a two-sided CUSUM of n_i with slack κ
 //   suspect_i = S⁺_i > h or S⁻_i > h or |n_i| > 1
-// A suspect channel is predicted (its fused value is p_i) while its offset
-// learns the residual: offset_i += λ (c_i − p_i). Noise is zero-mean, so its
-// CUSUM stays near 0 and the channel is measured; a bias keeps the CUSUM up
-// until the offset has absorbed it, after which the channel is re-admitted
-// with the offset subtracted (a constant offset is estimated and subtracted,
+// A suspect channel is predicted (its fused value is p_i); once its CUSUM
+// shows persistence (S > learn_level) its offset learns the residual:
+// offset_i += λ (c_i − p_i). A noise spike is bridged over for a step or two
+// and leaves the offset alone; a bias keeps the CUSUM up until the offset
+// has absorbed it, after which the channel is re-admitted with the offset
+// subtracted (a constant offset is estimated and subtracted,
 // never a reason to leave nominal). When the bias goes away, the corrected
 // channel jumps by −offset and the same mechanism learns the offset back.
 //
@@ -36,12 +37,21 @@ template <class Plant>
 struct IsolationConfigT {
   using StateVector = typename Plant::State;
   bool enabled = true;
-  // κ and h in residual bounds. Measured on the trained cart-pole blob
-  // (bench/results/campaign-faults/): 0.5 keeps the `noise` scenario's
-  // channels measured (x's innovation has σ ≈ 0.7 bound there), and still
-  // catches a 2° step on θ at its first sample (n = 1.75 > 1).
-  float cusum_slack = 0.5f;
-  float suspect_level = 0.5f;
+  // κ, h and the learning level in residual bounds (docs/failsafe.md has the
+  // measurements). κ = 1: only the part of an innovation beyond the bound is
+  // evidence. With κ < 1 the sustained sub-bound residuals that a wrong θ
+  // leaves in θ̇ (the dynamics carry it there) were blamed on θ̇: 0.5 cost
+  // the `noise` scenario 14 % of its episodes and a 3° bias with noise 68 %.
+  float cusum_slack = 1.0f;
+  // Suspect (predicted) while any evidence is left: a channel beyond its
+  // bound stays out until its CUSUM has decayed (hysteresis).
+  float suspect_level = 0.0f;
+  // Persistence: the offset learns only once the evidence exceeds this, so a
+  // noise spike (one sample a little beyond the bound) is bridged over but
+  // leaves the offset alone, while a bias (beyond the bound step after step)
+  // is learned: 1 = one bound of excess, e.g. a 2° step on θ (1.75 bounds)
+  // after its second sample, a 3° step (2.6 bounds) at its first.
+  float learn_level = 1.0f;
   // S ≤ cap bounds the re-admission delay once consistent: ≤ cap / κ steps.
   float cusum_cap = 4.0f;
   // λ: the offset's step towards the residual per suspect sample; 0.1 learns
@@ -63,6 +73,7 @@ class ChannelIsolatorT {
     StateVector fused{};       // what the validator judges and the estimate takes if good
     StateVector corrected{};   // z − offset
     StateVector cusum_pos{}, cusum_neg{};
+    StateVector innovation{};  // n_i, in bounds
     std::array<bool, kStateDim> predicted{};  // channel replaced by its prediction
     int predicted_count = 0;
     bool applied = false;      // isolation ran (consecutive sample, a healthy channel left)
@@ -82,7 +93,8 @@ class ChannelIsolatorT {
       // A non-finite innovation (bad prediction or sample) is no evidence:
       // the validator's own checks handle those samples.
       const bool usable = std::isfinite(n_raw);
-      const float n = choose(usable, n_raw, 0.0f);
+      d.innovation[i] = choose(usable, n_raw, 0.0f);
+      const float n = d.innovation[i];
       d.cusum_pos[i] = clamp_cusum(cfg, cusum_pos_[i] + n - cfg.cusum_slack);
       d.cusum_neg[i] = clamp_cusum(cfg, cusum_neg_[i] - n - cfg.cusum_slack);
       suspect[i] = (d.cusum_pos[i] > cfg.suspect_level) | (d.cusum_neg[i] > cfg.suspect_level) |
@@ -106,11 +118,12 @@ class ChannelIsolatorT {
     for (int i = 0; i < kStateDim; ++i) {
       cusum_pos_[i] = choose(learn, d.cusum_pos[i], 0.0f);
       cusum_neg_[i] = choose(learn, d.cusum_neg[i], 0.0f);
+      const bool persistent = (d.cusum_pos[i] > cfg.learn_level) | (d.cusum_neg[i] > cfg.learn_level);
       const float step = cfg.offset_gain * (d.corrected[i] - prediction[i]);
       const float moved = offset_[i] + choose(std::isfinite(step), step, 0.0f);
       const float bounded = choose(moved > cfg.offset_abs[i], cfg.offset_abs[i],
                                    choose(moved < -cfg.offset_abs[i], -cfg.offset_abs[i], moved));
-      offset_[i] = choose(learn & d.predicted[i], bounded, offset_[i]);
+      offset_[i] = choose(learn & d.predicted[i] & persistent, bounded, offset_[i]);
       isolations_started_ += static_cast<std::uint32_t>(learn & d.predicted[i] & !predicted_[i]);
       predicted_[i] = learn & d.predicted[i];
     }
