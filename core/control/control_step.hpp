@@ -136,11 +136,14 @@ class ControlStepT {
     out.estimate = estimate_;
 
     const Mode before = failsafe_.mode;
+    const bool held_before = failsafe_.holding;
     failsafe_ = failsafe_update(cfg_.failsafe, failsafe_, envelope_inputs(good), now);
     out.mode = cfg_.failsafe_enabled ? failsafe_.mode : Mode::nominal;
     const bool changed = cfg_.failsafe_enabled & (out.mode != before);
     count_if(health_.fallback_activations, changed & (out.mode == Mode::fallback));
     count_if(health_.safe_stop_activations, changed & (out.mode == Mode::safe_stop));
+    count_if(health_.holds, cfg_.failsafe_enabled & failsafe_.holding & !held_before);
+    count_if(health_.steps_holding, cfg_.failsafe_enabled & failsafe_.holding);
 
     const float request = select_request(out.mode, good);
     const ActuatorOutput shaped = shape_command(cfg_.actuator, request, applied_);
@@ -264,6 +267,9 @@ class ControlStepT {
     in.outside_envelope = have_estimate_ & outside;
     in.beyond_limits = have_estimate_ & beyond;
     in.inside_recovery = have_estimate_ & inside;
+    bool rest = have_estimate_ & (std::fabs(applied_) <= e.rest_command);
+    for (int i = 0; i < kStateDim; ++i) rest = rest & (std::fabs(estimate_[i] - Plant::kEquilibrium[i]) <= e.rest_abs[i]);
+    in.at_rest = rest;
     return in;
   }
 
@@ -279,7 +285,9 @@ class ControlStepT {
     const float down = choose(blend_ - rate > target, blend_ - rate, target);
     blend_ = choose(target > blend_, up, down);
     const float blended = (1.0f - blend_) * actor_out[0] + blend_ * fallback_out[0];
-    const float request = choose(mode == Mode::safe_stop, brake, blended);
+    const float controlled = choose(mode == Mode::safe_stop, brake, blended);
+    // A hold (failsafe.hpp) keeps the last applied command.
+    const float request = choose(failsafe_.holding & cfg_.failsafe_enabled, applied_, controlled);
     // Before the first good sample the estimate is a placeholder, not a state:
     // nothing may act on it, whatever the strategy.
     const bool no_state = !have_estimate_;

@@ -24,6 +24,8 @@ struct HealthRecord {
   std::uint32_t commands_sanitised = 0;  // non-finite requests stopped at the actuator stage
   std::uint32_t commands_unacknowledged = 0;
   std::uint32_t predictions_invalid = 0; // the VE produced a non-finite state
+  std::uint32_t holds = 0;          // outages that began at rest and held the last command
+  std::uint32_t steps_holding = 0;
   std::uint32_t channel_isolations = 0;  // steps on which a channel began to be predicted instead of measured
   std::uint32_t channel_steps_predicted = 0;  // channel-steps of accepted samples with the channel predicted
 };

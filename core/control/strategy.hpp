@@ -37,6 +37,7 @@ constexpr ControlConfigT<Plant> apply_strategy(ControlConfigT<Plant> base, Strat
       base.isolation.enabled = true;
       base.missing = MissingPolicy::predict;
       base.failsafe_enabled = true;
+      base.failsafe.hold_at_rest = true;
       base.compensate_latency = true;
       break;
     case Strategy::hold_last:
