@@ -50,8 +50,9 @@ struct FailsafeConfig {
   // Escalate only when it helps (docs/failsafe.md): data lost with the plant
   // at rest and a small last command → hold that command for the outage
   // instead of acting on the dead reckoning; the bridging horizon and the
-  // envelope (both judged on that dead reckoning) do not escalate a hold,
-  // the stop horizon and the plant's limits still do.
+  // envelope and the plant's limits (all judged on that dead reckoning) do
+  // not escalate a hold; the stop horizon still does. The first good sample
+  // ends it.
   bool hold_at_rest = false;
 };
 
@@ -115,7 +116,8 @@ constexpr FailsafeState failsafe_update(const FailsafeConfig& cfg, const Failsaf
   s.good_streak = bump(prev.good_streak, in.sample_good);
   s.bad_streak = bump(prev.bad_streak, !in.sample_good);
   s.envelope_streak = bump(prev.envelope_streak, in.outside_envelope);
-  s.limit_streak = bump(prev.limit_streak, in.beyond_limits);
+  // A hold does not judge the limits on its dead reckoning (see below).
+  s.limit_streak = bump(prev.limit_streak, in.beyond_limits & !(prev.holding & !in.sample_good));
   s.settle_streak = bump(prev.settle_streak, in.inside_recovery & in.sample_good);
   s.last_good_tick = choose_bits(in.sample_good, now, prev.last_good_tick);
   s.had_good = prev.had_good | in.sample_good;
@@ -128,7 +130,9 @@ constexpr FailsafeState failsafe_update(const FailsafeConfig& cfg, const Failsaf
   // A hold begins where nominal would enter bridging at rest and lasts while
   // no mode beyond bridging is reached.
   const bool entering = (prev.mode == Mode::nominal) & (s.bad_streak >= cfg.bridge_debounce);
-  const bool holding = cfg.hold_at_rest & ((entering & in.at_rest) | (prev.holding & (prev.mode == Mode::bridging)));
+  // It ends with the first good sample: the actor acts on measurements again.
+  const bool holding = cfg.hold_at_rest & !in.sample_good &
+                       ((entering & in.at_rest) | (prev.holding & (prev.mode == Mode::bridging)));
   const Mode target = more_severe(
       more_severe(mode_if(s.bad_streak >= cfg.bridge_debounce, Mode::bridging),
                   mode_if((!holding) & ((since_good > cfg.bridge_horizon_ticks) |

@@ -112,6 +112,7 @@ TEST(Failsafe, AnOutageAtRestHoldsPastTheBridgingHorizonUntilTheStopHorizon) {
   }
   for (int k = 0; k < 10 && s.state.mode != Mode::safe_stop; ++k) step_at_rest(s, false);
   EXPECT_EQ(s.state.mode, Mode::safe_stop) << "the stop horizon still applies";
+  EXPECT_FALSE(s.state.stop_latched) << "the limits are not judged on a hold's dead reckoning";
   EXPECT_FALSE(s.state.holding);
 }
 
@@ -122,9 +123,10 @@ TEST(Failsafe, AHoldEndsWithTheOutageAndNeedsRestToBegin) {
   step_at_rest(s, false);
   step_at_rest(s, false);
   ASSERT_TRUE(s.state.holding);
-  s.steps(5, true);
+  s.step(true);
+  EXPECT_FALSE(s.state.holding) << "the first good sample ends the hold";
+  s.steps(4, true);
   EXPECT_EQ(s.state.mode, Mode::nominal);
-  EXPECT_FALSE(s.state.holding);
   // Not at rest: the same outage bridges and falls back on the horizon.
   EXPECT_EQ(s.steps(12, false), Mode::fallback);
   EXPECT_FALSE(s.state.holding);
