@@ -106,20 +106,25 @@ class ControlStepT {
     // (No reference before the first estimate: the first sample is taken whole.)
     const bool consecutive = (gap <= 1) & have_estimate_;
     const StateVector& bound = cfg_.validator.residual_abs;
+    // The sample that ends a hold is not judged against the hold's dead
+    // reckoning (failsafe.hpp: nothing acted on it; measured: at 100 steps
+    // from rest the returning samples were refused and the stop horizon
+    // dropped the pole, 0 % against hold-last's 82 %).
+    ValidatorConfigT<Plant> judge = cfg_.validator;
+    judge.check_residual = judge.check_residual & !(failsafe_.holding & cfg_.failsafe_enabled);
     const StateVector before_now = bring_to_previous_period(sample, lag);
     const auto late_iso = isolator_.evaluate(cfg_.isolation, before_now, estimate_, bound, consecutive);
-    const auto late_check =
-        validator_.evaluate(cfg_.validator, sample, late_iso.fused, beyond, estimate_, gap, now);
+    const auto late_check = validator_.evaluate(judge, sample, late_iso.fused, beyond, estimate_, gap, now);
     const bool from_sample = late & (late_check.result.verdict == Verdict::good);
     out.prediction = ve_pass(choose(from_sample, late_iso.fused, estimate_));
     const auto current_iso = isolator_.evaluate(cfg_.isolation, sample.value, out.prediction, bound, consecutive);
     const auto current_check =
-        validator_.evaluate(cfg_.validator, sample, current_iso.fused, beyond, out.prediction, gap, now);
+        validator_.evaluate(judge, sample, current_iso.fused, beyond, out.prediction, gap, now);
     const auto& judged = late ? late_check : current_check;
     const auto& judged_iso = late ? late_iso : current_iso;
     const StateVector& judged_value = judged_iso.fused;
     const StateVector judged_reference = choose(late, estimate_, out.prediction);
-    const auto checked = validator_.commit(cfg_.validator, sample, judged_value, judged);
+    const auto checked = validator_.commit(judge, sample, judged_value, judged);
     out.verdict = checked.verdict;
     const bool good = checked.verdict == Verdict::good;
     isolator_.commit(cfg_.isolation, judged_iso, judged_reference, good);

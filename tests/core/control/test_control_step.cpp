@@ -150,6 +150,7 @@ TEST(ControlStep, LongBlackoutAtRestHoldsTheLastCommand) {
   base.failsafe.bridge_horizon_ticks = 10 * 20000;
   base.envelope.rest_abs = {1e6f, 1e6f, 1e6f, 1e6f};
   base.envelope.rest_command = 1.0f;
+  base.failsafe.hold_at_rest = true;  // off by default (docs/failsafe.md)
   Loop loop(Strategy::ve_bridging, base);
   ASSERT_TRUE(loop.run(50, always));
   const float last = loop.step.applied_action();
