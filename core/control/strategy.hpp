@@ -39,8 +39,8 @@ constexpr ControlConfigT<Plant> apply_strategy(ControlConfigT<Plant> base, Strat
       base.failsafe_enabled = true;
       // failsafe.hold_at_rest stays as `base` has it (off by default):
       // measured on the default set, the hold cost the Fixed16 blob
-      // blackout_050 (100 → 21 %) and stuck (99 → 1 %), the float blob 7 and
-      // 4 points (docs/failsafe.md, "Hold at rest").
+      // blackout_050 (100 → 21 %), stuck (99 → 1 %) and combined (100 → 72 %)
+      // (docs/failsafe.md, "Hold at rest").
       base.compensate_latency = true;
       break;
     case Strategy::hold_last:
