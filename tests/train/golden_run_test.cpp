@@ -48,6 +48,7 @@ std::string slurp(const fs::path& p) {
 TrainConfig golden_config(const std::string& variant) {
   TrainConfig c = small_test_run(variant, 10, 20);
   c.record_wall_time = false;
+  c.threads = 2;  // the pool's path, on any machine (threads_test.cpp: one thread gives the same bits)
   c.ve_train_steps = 20;
   c.batch = 64;
   c.sr.ep_min = -100;

@@ -19,9 +19,11 @@ add_library(imb_train STATIC
   variants.cpp
   ve_bound.cpp
   ve_ensemble.cpp
-  virtual_env.cpp)
+  virtual_env.cpp
+  worker_pool.cpp)
 target_compile_options(imb_train PRIVATE ${IMBRT_WARNINGS})
 # The trainer's kernels are the hot path of every run: optimise them fully.
 target_compile_options(imb_train PRIVATE $<$<CONFIG:Release>:-O3>)
-target_link_libraries(imb_train PUBLIC imbrt_core imb_blob imb_common CLI11::CLI11 nlohmann_json::nlohmann_json
+find_package(Threads REQUIRED)
+target_link_libraries(imb_train PUBLIC Threads::Threads imbrt_core imb_blob imb_common CLI11::CLI11 nlohmann_json::nlohmann_json
                       PkgConfig::TOMLPP)

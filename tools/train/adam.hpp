@@ -24,17 +24,28 @@ class Adam {
   Adam(std::size_t n, AdamParams p) : p_(p), m_(n, 0.0f), v_(n, 0.0f) {}
 
   void step(float* params, const float* grads) {
+    begin_step();
+    step_range(params, grads, 0, m_.size());
+  }
+
+  // step() in parts (worker_pool.hpp): begin_step() once, then step_range
+  // over ranges that cover the parameters; any split on 16-float boundaries
+  // gives step()'s bits (each element's update is its own, and the SIMD loops
+  // see the same alignment).
+  void begin_step() {
     ++t_;
     beta1_t_ *= p_.beta1;  // running beta^t: libm's pow differs between CPUs
     beta2_t_ *= p_.beta2;
+  }
+  void step_range(float* params, const float* grads, std::size_t begin, std::size_t end) {
     const float c1 = 1.0f - static_cast<float>(beta1_t_);
     const float c2 = 1.0f - static_cast<float>(beta2_t_);
-    const auto n = static_cast<Eigen::Index>(m_.size());
-    Eigen::Map<Eigen::ArrayXf> m(m_.data(), n), v(v_.data(), n);
-    Eigen::Map<const Eigen::ArrayXf> g(grads, n);
+    const auto n = static_cast<Eigen::Index>(end - begin);
+    Eigen::Map<Eigen::ArrayXf> m(m_.data() + begin, n), v(v_.data() + begin, n);
+    Eigen::Map<const Eigen::ArrayXf> g(grads + begin, n);
     m = p_.beta1 * m + (1.0f - p_.beta1) * g;
     v = p_.beta2 * v + (1.0f - p_.beta2) * g.square();
-    apply(params, p_.lr / c1, c2, n);
+    apply(params, p_.lr / c1, c2, begin, end);
   }
 
   long steps() const { return t_; }
@@ -48,10 +59,11 @@ class Adam {
   // one). Not Eigen's packet sqrt: under EIGEN_FAST_MATH that is rsqrtps plus
   // a Newton step, whose result differs between CPU vendors (and emulators),
   // which made training CPU-dependent.
-  void apply(float* params, float step, float c2, Eigen::Index n) const {
+  void apply(float* params, float step, float c2, std::size_t begin, std::size_t end) const {
     const float* m = m_.data();
     const float* v = v_.data();
-    Eigen::Index i = 0;
+    const auto n = static_cast<Eigen::Index>(end);
+    auto i = static_cast<Eigen::Index>(begin);
 #if defined(__AVX__)
     const __m256 step8 = _mm256_set1_ps(step), c2_8 = _mm256_set1_ps(c2), eps8 = _mm256_set1_ps(p_.eps);
     for (; i + 8 <= n; i += 8) {

@@ -41,6 +41,8 @@ void check_values(const TrainConfig& c) {
   need(c.seed >= 0 && c.seed <= kMaxSeed, "run.seed in 0.." + std::to_string(kMaxSeed));
   need(c.episodes >= 1, "run.episodes must be >= 1");
   need(c.max_minutes >= 0, "run.max_minutes must be >= 0");
+  need(c.threads >= 0 && c.threads <= kMaxThreads,
+       "run.threads must be 0 (automatic) .. " + std::to_string(kMaxThreads));
   need(c.plant.friction >= 0, "plant.friction must be >= 0");
   need(c.plant.max_steps >= 1, "plant.max_steps must be >= 1");
   for (float s : c.obs_scale) need(s > 0, "obs.scale entries must be > 0");

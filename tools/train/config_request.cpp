@@ -22,6 +22,7 @@ ResolvedConfig resolve_request(const ConfigRequest& r) {
     if (r.seed) cfg.seed = *r.seed;
     if (r.episodes) cfg.episodes = *r.episodes;
     if (r.max_minutes) cfg.max_minutes = *r.max_minutes;
+    if (r.threads) cfg.threads = *r.threads;
     validate_config(cfg);  // also what only the export at the end of the run would find
     return ResolvedConfig(std::move(cfg));
   } catch (const std::invalid_argument& e) {

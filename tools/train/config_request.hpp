@@ -19,6 +19,7 @@ struct ConfigRequest {
   std::optional<std::int64_t> seed;
   std::optional<int> episodes;
   std::optional<double> max_minutes;
+  std::optional<int> threads;
 };
 
 // The file's values first (a bad file is a refused input naming it, exit 1),

@@ -40,75 +40,136 @@ float Ddpg::act(const float* obs_norm) const {
   return a;
 }
 
+// The update in phases, each run in parts by the pool (one part without
+// one): a part owns batch columns [c0, c0 + nc) in the column phases and one
+// grad_plan() part of each network's parameters in the parameter phases, so
+// every value is computed by one thread in the order one thread would
+// (worker_pool.hpp); the phases are the points where a part needs another's
+// results (a weight gradient sums over every column).
 UpdateStats Ddpg::update(const Batch& b) {
   const int n = b.size();
+  const int parts = pool_ ? pool_->size() : 1;
   critic_in_.resize(kObsDim + 1, n);
   target_in_.resize(kObsDim + 1, n);
-
-  // Critic target y = r + gamma * (1 - terminal) * Q'(s', mu'(s') [+ clipped noise]),
-  // with Q' the smaller of the two target critics under twin_critics.
-  target_in_.topRows(kObsDim) = b.next_obs;
-  target_in_.row(kObsDim) = actor_t_.forward(b.next_obs);
+  y_.resize(1, n);
   if (p_.target_noise > 0) {
     smoothing_.resize(1, n);
     for (int i = 0; i < n; ++i) {
       const auto e = static_cast<float>(p_.target_noise * smoothing_normal_(smoothing_rng_));
       smoothing_(0, i) = std::clamp(e, -p_.target_noise_clip, p_.target_noise_clip);
     }
-    target_in_.row(kObsDim) = (target_in_.row(kObsDim) + smoothing_).cwiseMax(-1.0f).cwiseMin(1.0f);
   }
-  if (p_.twin_critics) {
-    y_ = critic_t_.forward(target_in_);
-    y_ = y_.cwiseMin(critic2_t_.forward(target_in_));
-  } else {
-    y_ = critic_t_.forward(target_in_);
-  }
-  y_ = b.reward + p_.gamma * b.not_done.cwiseProduct(y_);
-
-  critic_in_.topRows(kObsDim) = b.obs;
-  critic_in_.row(kObsDim) = b.action;
+  actor_t_.begin_forward(b.next_obs);
+  critic_t_.begin_forward(target_in_);
+  if (p_.twin_critics) critic2_t_.begin_forward(target_in_);
+  begin_critic_step(critic_, d_q_, resid_);
+  if (p_.twin_critics) begin_critic_step(critic2_, d_q2_, resid2_);
+  run_parts([&](int part) {
+    const Range c = share_of(n, parts, part, Mlp::kColumnGrain, Mlp::kMinColumnShare);
+    if (c.size() > 0) target_and_critic_deltas(b, c.begin, c.size());
+  });
+  // Critic target y = r + gamma * (1 - terminal) * Q'(s', mu'(s') [+ clipped noise]),
+  // the critics' TD errors and deltas: done. The statistics sum over the batch.
   UpdateStats st;
-  critic_step(critic_, critic_opt_, &st);
-  if (p_.twin_critics) critic_step(critic2_, critic2_opt_, nullptr);
+  const float inv_n = 1.0f / static_cast<float>(n);
+  st.mean_q = critic_.output().mean();
+  st.critic_loss = resid_.squaredNorm() * inv_n;
 
   ++updates_;
-  if (updates_ % p_.policy_delay == 0) {
-    actor_step(b);
-    soft_update(actor_t_, actor_, p_.tau);
-    soft_update(critic_t_, critic_, p_.tau);
-    if (p_.twin_critics) soft_update(critic2_t_, critic2_, p_.tau);
-  }
+  const bool actor_turn = updates_ % p_.policy_delay == 0;
+  const auto& critic_plan = critic_.grad_plan(parts);
+  const auto& critic2_plan = critic2_.grad_plan(parts);
+  critic_opt_.begin_step();
+  if (p_.twin_critics) critic2_opt_.begin_step();
+  run_parts([&](int part) {
+    const Mlp::GradPart& g = critic_plan[static_cast<std::size_t>(part)];
+    critic_.param_grads(g);
+    critic_opt_.step_range(critic_.params(), critic_.grads(), g.begin, g.end);
+    if (p_.twin_critics) {
+      const Mlp::GradPart& g2 = critic2_plan[static_cast<std::size_t>(part)];
+      critic2_.param_grads(g2);
+      critic2_opt_.step_range(critic2_.params(), critic2_.grads(), g2.begin, g2.end);
+    }
+  });
+  if (actor_turn) actor_step(b, parts);
   return st;
 }
 
-// One step on the mean squared TD error against y_ (critic_in_ holds s, a).
-void Ddpg::critic_step(Mlp& critic, Adam& opt, UpdateStats* st) {
-  const float inv_n = 1.0f / static_cast<float>(critic_in_.cols());
-  const Matrix& q = critic.forward(critic_in_);
-  d_q_ = q - y_;
-  if (st != nullptr) {
-    st->mean_q = q.mean();
-    st->critic_loss = d_q_.squaredNorm() * inv_n;
-  }
-  d_q_ *= 2.0f * inv_n;
-  critic.zero_grads();
-  critic.backward(d_q_, true, false);
-  opt.step(critic.params(), critic.grads());
+void Ddpg::begin_critic_step(Mlp& critic, Matrix& d_q, Matrix& resid) {
+  critic.begin_forward(critic_in_);
+  d_q.resize(1, critic_in_.cols());
+  resid.resize(1, critic_in_.cols());
+  critic.begin_backward(d_q, false);
 }
 
-// Ascend Q1(s, mu(s)) through the (just updated) first critic.
-void Ddpg::actor_step(const Batch& b) {
+// Columns [c0, c0 + nc): the target y, then each critic's forward pass on
+// (s, a), its TD error q - y (kept for the loss) and its deltas for the mean
+// squared TD error.
+void Ddpg::target_and_critic_deltas(const Batch& b, long c0, long nc) {
+  target_in_.topRows(kObsDim).middleCols(c0, nc) = b.next_obs.middleCols(c0, nc);
+  actor_t_.forward_cols(c0, nc);
+  auto action_t = target_in_.row(kObsDim).segment(c0, nc);
+  action_t = actor_t_.output().middleCols(c0, nc);
+  if (p_.target_noise > 0)
+    action_t = (action_t + smoothing_.middleCols(c0, nc)).cwiseMax(-1.0f).cwiseMin(1.0f);
+  auto y = y_.middleCols(c0, nc);
+  critic_t_.forward_cols(c0, nc);
+  y = critic_t_.output().middleCols(c0, nc);
+  if (p_.twin_critics) {
+    critic2_t_.forward_cols(c0, nc);
+    y = y.cwiseMin(critic2_t_.output().middleCols(c0, nc));
+  }
+  y = b.reward.middleCols(c0, nc) + p_.gamma * b.not_done.middleCols(c0, nc).cwiseProduct(y);
+
+  critic_in_.topRows(kObsDim).middleCols(c0, nc) = b.obs.middleCols(c0, nc);
+  critic_in_.row(kObsDim).segment(c0, nc) = b.action.middleCols(c0, nc);
+  critic_deltas(critic_, d_q_, resid_, c0, nc);
+  if (p_.twin_critics) critic_deltas(critic2_, d_q2_, resid2_, c0, nc);
+}
+
+void Ddpg::critic_deltas(Mlp& critic, Matrix& d_q, Matrix& resid, long c0, long nc) {
+  const float inv_n = 1.0f / static_cast<float>(critic_in_.cols());
+  critic.forward_cols(c0, nc);
+  resid.middleCols(c0, nc) = critic.output().middleCols(c0, nc) - y_.middleCols(c0, nc);
+  d_q.middleCols(c0, nc) = resid.middleCols(c0, nc) * (2.0f * inv_n);
+  critic.backward_cols(c0, nc);
+}
+
+// Ascend Q1(s, mu(s)) through the (just updated) first critic, then the soft
+// updates of every target on the same parameter parts.
+void Ddpg::actor_step(const Batch& b, int parts) {
   const int n = b.size();
   const float inv_n = 1.0f / static_cast<float>(n);
-  const Matrix& a = actor_.forward(b.obs);
-  critic_in_.row(kObsDim) = a;
-  critic_.forward(critic_in_);
-  d_q_.setConstant(1, n, -inv_n);
-  const Matrix& d_in = critic_.backward(d_q_, false, true);
-  d_a_ = d_in.row(kObsDim);
-  actor_.zero_grads();
-  actor_.backward(d_a_, true, false);
-  actor_opt_.step(actor_.params(), actor_.grads());
+  actor_.begin_forward(b.obs);
+  critic_.begin_forward(critic_in_);
+  d_q_.resize(1, n);
+  critic_.begin_backward(d_q_, true);
+  d_a_.resize(1, n);
+  actor_.begin_backward(d_a_, false);
+  run_parts([&](int part) {
+    const Range c = share_of(n, parts, part, Mlp::kColumnGrain, Mlp::kMinColumnShare);
+    if (c.size() == 0) return;
+    actor_.forward_cols(c.begin, c.size());
+    critic_in_.row(kObsDim).segment(c.begin, c.size()) = actor_.output().middleCols(c.begin, c.size());
+    critic_.forward_cols(c.begin, c.size());
+    d_q_.middleCols(c.begin, c.size()).setConstant(-inv_n);
+    critic_.backward_cols(c.begin, c.size());
+    d_a_.middleCols(c.begin, c.size()) = critic_.input_grad().row(kObsDim).segment(c.begin, c.size());
+    actor_.backward_cols(c.begin, c.size());
+  });
+  const auto& actor_plan = actor_.grad_plan(parts);
+  const auto& critic_plan = critic_.grad_plan(parts);
+  const auto& critic2_plan = critic2_.grad_plan(parts);
+  actor_opt_.begin_step();
+  run_parts([&](int part) {
+    const auto i = static_cast<std::size_t>(part);
+    const Mlp::GradPart& g = actor_plan[i];
+    actor_.param_grads(g);
+    actor_opt_.step_range(actor_.params(), actor_.grads(), g.begin, g.end);
+    soft_update(actor_t_, actor_, p_.tau, g.begin, g.end);
+    soft_update(critic_t_, critic_, p_.tau, critic_plan[i].begin, critic_plan[i].end);
+    if (p_.twin_critics) soft_update(critic2_t_, critic2_, p_.tau, critic2_plan[i].begin, critic2_plan[i].end);
+  });
 }
 
 namespace {

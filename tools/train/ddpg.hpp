@@ -11,6 +11,7 @@
 #include "tools/train/adam.hpp"
 #include "tools/train/mlp.hpp"
 #include "tools/train/replay_buffer.hpp"
+#include "tools/train/worker_pool.hpp"
 
 namespace imb::train {
 
@@ -41,6 +42,9 @@ class Ddpg {
   // Deterministic action for one NORMALISED observation, in [-1, 1].
   float act(const float* obs_norm) const;
   UpdateStats update(const Batch& b);
+  // Runs update() on the pool's threads (nullptr: on the calling one); the
+  // results are the same bits for any pool size. The pool must outlive its use.
+  void set_pool(WorkerPool* pool) { pool_ = pool; }
 
   Mlp& actor() { return actor_; }
   const Mlp& actor() const { return actor_; }
@@ -64,13 +68,22 @@ class Ddpg {
 
  private:
   DdpgParams p_;
-  void critic_step(Mlp& critic, Adam& opt, UpdateStats* st);
-  void actor_step(const Batch& b);
+  void begin_critic_step(Mlp& critic, Matrix& d_q, Matrix& resid);
+  void target_and_critic_deltas(const Batch& b, long c0, long nc);
+  void critic_deltas(Mlp& critic, Matrix& d_q, Matrix& resid, long c0, long nc);
+  void actor_step(const Batch& b, int parts);
+  template <class Job>
+  void run_parts(Job&& job) {
+    if (pool_) pool_->run(job);
+    else job(0);
+  }
 
   Mlp actor_, critic_, actor_t_, critic_t_;
   Mlp critic2_, critic2_t_;  // used only with twin_critics
   Adam actor_opt_, critic_opt_, critic2_opt_;
   Matrix critic_in_, target_in_, y_, d_q_, d_a_, smoothing_;
+  Matrix resid_, d_q2_, resid2_;  // TD errors (critic 1, 2), critic 2's deltas
+  WorkerPool* pool_ = nullptr;
   std::mt19937_64 smoothing_rng_;
   det::StandardNormal smoothing_normal_;
   std::int64_t updates_ = 0;

@@ -1,5 +1,6 @@
 #include "tools/train/mlp.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -106,51 +107,133 @@ Eigen::Map<const Vector> Mlp::bias(int l) const {
 }
 
 const Matrix& Mlp::forward(const Matrix& x) {
+  begin_forward(x);
+  forward_cols(0, x.cols());
+  return act_.back();
+}
+
+void Mlp::begin_forward(const Matrix& x) {
   if (x.rows() != in_dim()) throw std::invalid_argument("Mlp::forward: input rows");
   input_ = &x;
-  const Matrix* prev = &x;
+  for (std::size_t l = 0; l < layers_.size(); ++l)
+    act_[l].resize(layers_[l].out, x.cols());  // no-op when the batch size is unchanged
+}
+
+void Mlp::forward_cols(long c0, long n) {
   for (std::size_t l = 0; l < layers_.size(); ++l) {
-    Matrix& a = act_[l];
-    a.resize(layers_[l].out, x.cols());  // no-op when the batch size is unchanged
+    auto a = act_[l].middleCols(c0, n);
+    const Matrix& prev = layer_input(static_cast<int>(l));
     // The GEMM accumulates onto the bias instead of onto zeros: one pass fewer,
     // and the same bits (its kernel adds the finished dot product to dst once).
     a.colwise() = bias(static_cast<int>(l));
-    a.noalias() += weight(static_cast<int>(l)) * (*prev);
+    a.noalias() += weight(static_cast<int>(l)) * prev.middleCols(c0, n);
     switch (layers_[l].act) {
       case Activation::identity: break;
       case Activation::relu: a = a.cwiseMax(0.0f); break;
       case Activation::tanh: a = a.array().tanh().matrix(); break;
     }
-    prev = &a;
   }
-  return act_.back();
 }
 
 const Matrix& Mlp::backward(Matrix& d_out, bool want_param_grads, bool want_input_grad) {
-  if (input_ == nullptr) throw std::logic_error("Mlp::backward before forward");
-  Matrix* d = &d_out;  // d(loss)/d(post-activation output) of layer l
-  for (int l = static_cast<int>(layers_.size()) - 1; l >= 0; --l) {
-    const Matrix& a = act_[l];
-    switch (layers_[l].act) {  // in place: d becomes d(loss)/d(pre-activation)
-      case Activation::identity: break;
-      case Activation::relu: *d = (a.array() > 0.0f).select(d->array(), 0.0f).matrix(); break;
-      case Activation::tanh: d->array() *= 1.0f - a.array().square(); break;
-    }
-    const Matrix& x = l == 0 ? *input_ : act_[l - 1];
-    if (want_param_grads) {
-      MatrixMap gw(grads_.data() + offsets_[l], layers_[l].out, layers_[l].in);
-      VectorMap gb(grads_.data() + bias_offsets_[l], layers_[l].out);
-      gw.noalias() += (*d) * x.transpose();
-      gb.noalias() += d->rowwise().sum();
-    }
-    if (l == 0 && !want_input_grad) break;
-    Matrix& next = delta_[l];
-    next.resize(layers_[l].in, d->cols());
-    next.noalias() = weight(l).transpose() * (*d);
-    d = &next;
+  begin_backward(d_out, want_input_grad);
+  backward_cols(0, d_out.cols());
+  if (want_param_grads) {
+    // Accumulates, as documented: param_grads sets its range, so add to a copy.
+    const std::vector<float, Eigen::aligned_allocator<float>> before = grads_;
+    for (const GradPart& part : grad_plan(1)) param_grads(part);
+    for (std::size_t i = 0; i < grads_.size(); ++i) grads_[i] += before[i];
   }
   static const Matrix kEmpty;
   return want_input_grad ? delta_[0] : kEmpty;
+}
+
+void Mlp::begin_backward(Matrix& d_out, bool want_input_grad) {
+  if (input_ == nullptr) throw std::logic_error("Mlp::backward before forward");
+  d_out_ = &d_out;
+  want_input_grad_ = want_input_grad;
+  for (std::size_t l = want_input_grad ? 0 : 1; l < layers_.size(); ++l)
+    delta_[l].resize(layers_[l].in, d_out.cols());
+}
+
+const Matrix& Mlp::layer_delta(int l) const {
+  return l + 1 == static_cast<int>(layers_.size()) ? *d_out_ : delta_[static_cast<std::size_t>(l) + 1];
+}
+
+void Mlp::backward_cols(long c0, long n) {
+  Matrix* d = d_out_;  // d(loss)/d(post-activation output) of layer l
+  for (int l = static_cast<int>(layers_.size()) - 1; l >= 0; --l) {
+    auto dl = d->middleCols(c0, n);
+    const auto a = act_[l].middleCols(c0, n);
+    switch (layers_[l].act) {  // in place: d becomes d(loss)/d(pre-activation)
+      case Activation::identity: break;
+      case Activation::relu: dl = (a.array() > 0.0f).select(dl.array(), 0.0f).matrix(); break;
+      case Activation::tanh: dl.array() *= 1.0f - a.array().square(); break;
+    }
+    if (l == 0 && !want_input_grad_) break;
+    Matrix& next = delta_[l];
+    next.middleCols(c0, n).noalias() = weight(l).transpose() * dl;
+    d = &next;
+  }
+}
+
+const std::vector<Mlp::GradPart>& Mlp::grad_plan(int parts) {
+  if (plan_parts_ == parts) return plan_;
+  // Pieces in flat order; a weight piece is a run of whole columns whose
+  // start is a multiple of 8 columns (the GEMM's register blocks) and of 16
+  // floats (Adam's and the soft update's SIMD loops); its cost is its MACs.
+  std::vector<GradPiece> pieces;
+  std::vector<std::size_t> starts;
+  std::vector<double> cost;
+  for (std::size_t l = 0; l < layers_.size(); ++l) {
+    const int in = layers_[l].in, out = layers_[l].out;
+    const int grain = out % 2 == 0 ? 8 : 16;
+    for (int c = 0; c < in; c += grain) {
+      const int c1 = in - c < 2 * grain ? in : c + grain;  // no piece narrower than a grain
+      pieces.push_back({static_cast<int>(l), false, c, c1});
+      starts.push_back(offsets_[l] + static_cast<std::size_t>(c) * out);
+      cost.push_back(static_cast<double>(c1 - c) * out);
+      if (c1 == in) break;
+    }
+    pieces.push_back({static_cast<int>(l), true, 0, 0});
+    starts.push_back(bias_offsets_[l]);
+    cost.push_back(out);
+  }
+  double total = 0;
+  for (double c : cost) total += c;
+  plan_.assign(static_cast<std::size_t>(parts), GradPart{});
+  std::size_t next = 0;
+  double done = 0;
+  for (int p = 0; p < parts; ++p) {
+    GradPart& part = plan_[static_cast<std::size_t>(p)];
+    part.begin = next < pieces.size() ? starts[next] : params_.size();
+    const double target = total * (p + 1) / parts;
+    // Take pieces while that brings the running cost closer to this part's share.
+    while (next < pieces.size() && (p + 1 == parts || done + cost[next] / 2 <= target)) {
+      part.pieces.push_back(pieces[next]);
+      done += cost[next];
+      ++next;
+    }
+    part.end = next < pieces.size() ? starts[next] : params_.size();
+  }
+  plan_parts_ = parts;
+  return plan_;
+}
+
+void Mlp::param_grads(const GradPart& part) {
+  std::fill(grads_.begin() + static_cast<std::ptrdiff_t>(part.begin),
+            grads_.begin() + static_cast<std::ptrdiff_t>(part.end), 0.0f);
+  for (const GradPiece& p : part.pieces) {
+    const int l = p.layer;
+    const Matrix& d = layer_delta(l);
+    if (p.bias) {
+      VectorMap gb(grads_.data() + bias_offsets_[l], layers_[l].out);
+      gb.noalias() += d.rowwise().sum();
+    } else {
+      MatrixMap gw(grads_.data() + offsets_[l], layers_[l].out, layers_[l].in);
+      gw.middleCols(p.c0, p.c1 - p.c0).noalias() += d * layer_input(l).middleRows(p.c0, p.c1 - p.c0).transpose();
+    }
+  }
 }
 
 void Mlp::forward_one(const float* in, float* out) const {
@@ -182,9 +265,15 @@ std::int64_t Mlp::macs_per_sample() const {
 void soft_update(Mlp& target, const Mlp& source, float tau) {
   if (target.param_count() != source.param_count())
     throw std::invalid_argument("soft_update: shape mismatch");
-  const auto n = static_cast<Eigen::Index>(target.param_count());
-  Eigen::Map<Eigen::ArrayXf> t(target.params(), n);
-  Eigen::Map<const Eigen::ArrayXf> s(source.params(), n);
+  soft_update(target, source, tau, 0, target.param_count());
+}
+
+void soft_update(Mlp& target, const Mlp& source, float tau, std::size_t begin, std::size_t end) {
+  if (target.param_count() != source.param_count() || end > target.param_count() || begin > end)
+    throw std::invalid_argument("soft_update: shape mismatch");
+  const auto n = static_cast<Eigen::Index>(end - begin);
+  Eigen::Map<Eigen::ArrayXf> t(target.params() + begin, n);
+  Eigen::Map<const Eigen::ArrayXf> s(source.params() + begin, n);
   t = (1.0f - tau) * t + tau * s;
 }
 

@@ -68,6 +68,41 @@ class Mlp {
   // d_out is consumed (used as scratch).
   const Matrix& backward(Matrix& d_out, bool want_param_grads, bool want_input_grad);
 
+  // The same passes in parts for a WorkerPool (worker_pool.hpp): forward()
+  // is begin_forward(x) then forward_cols over every column, and backward()
+  // is begin_backward, backward_cols over every column, then param_grads for
+  // every part of grad_plan(). Each part owns its output elements and computes
+  // each of them in the order one thread would: column shares on boundaries of
+  // kColumnGrain (a batch column is independent of the others in forward and
+  // delta passes), and parameter gradients split by weight columns (each one a
+  // full sum over the batch). begin_* size the work matrices: call them first,
+  // on one thread.
+  static constexpr long kColumnGrain = 16;   // 64 bytes of a one-row matrix
+  static constexpr long kMinColumnShare = 32;  // smaller shares would take another Eigen path
+  void begin_forward(const Matrix& x);
+  void forward_cols(long c0, long n);
+  const Matrix& output() const { return act_.back(); }
+  void begin_backward(Matrix& d_out, bool want_input_grad);
+  void backward_cols(long c0, long n);
+  const Matrix& input_grad() const { return delta_[0]; }  // after backward_cols with want_input_grad
+
+  // One part's parameters: the flat range [begin, end) (64-byte boundaries,
+  // padding included) and the gradient pieces that fill it.
+  struct GradPiece {
+    int layer = 0;
+    bool bias = false;
+    int c0 = 0, c1 = 0;  // weight columns (bias: unused)
+  };
+  struct GradPart {
+    std::size_t begin = 0, end = 0;
+    std::vector<GradPiece> pieces;
+  };
+  // The parameters split into `parts` contiguous parts of about equal
+  // gradient work; cached per part count (call on one thread before use).
+  const std::vector<GradPart>& grad_plan(int parts);
+  // Sets grads() on the part's range: zero, then the sums of the last backward.
+  void param_grads(const GradPart& part);
+
   // One sample, no state kept (acting, simulated rollouts).
   void forward_one(const float* in, float* out) const;
 
@@ -83,10 +118,18 @@ class Mlp {
   const Matrix* input_ = nullptr;     // input of the last forward()
   std::vector<Matrix> act_;           // post-activation output of each layer
   std::vector<Matrix> delta_;         // d(loss)/d(pre-activation input) of each layer
+  Matrix* d_out_ = nullptr;           // d(loss)/d(output) of the current backward
+  bool want_input_grad_ = false;
+  std::vector<GradPart> plan_;        // grad_plan's cache
+  int plan_parts_ = 0;
+  const Matrix& layer_input(int l) const { return l == 0 ? *input_ : act_[l - 1]; }
+  const Matrix& layer_delta(int l) const;  // d(loss)/d(pre-activation) of layer l
   mutable Vector one_a_, one_b_;      // single-sample scratch
 };
 
 // target <- (1 - tau) target + tau source  (Polyak averaging), same shapes.
 void soft_update(Mlp& target, const Mlp& source, float tau);
+// The same on the flat parameter range [begin, end) only (16-float boundaries: same bits).
+void soft_update(Mlp& target, const Mlp& source, float tau, std::size_t begin, std::size_t end);
 
 }  // namespace imb::train

@@ -72,26 +72,59 @@ void recent_into(const ReplayBuffer& buf, const ObsNormaliser& norm, int count, 
   for (int c = 0; c < count; ++c) copy_column(buf, norm, buf.recent(static_cast<std::size_t>(count - 1 - c)), c, out);
 }
 
+namespace {
+// Copies the transitions drawn into out.drawn to columns [first, first + count).
+void copy_drawn(const ReplayBuffer& buf, const ObsNormaliser& norm, int first, int count, Batch& out,
+                WorkerPool* pool) {
+  const int parts = pool ? pool->size() : 1;
+  const auto copy_share = [&](int part) {
+    // 16 columns: whole cache lines of the one-row matrices per part.
+    const Range r = share_of(count, parts, part, 16, 32);
+    for (long c = r.begin; c < r.end; ++c) {
+      const std::size_t i = out.drawn[static_cast<std::size_t>(c)];
+      const int col = first + static_cast<int>(c);
+      const float* s = buf.obs(i);
+      const float* s2 = buf.next_obs(i);
+      for (int k = 0; k < kObsDim; ++k) {
+        out.obs(k, col) = (s[k] - norm.offset[k]) * norm.scale[k];
+        out.next_obs(k, col) = (s2[k] - norm.offset[k]) * norm.scale[k];
+      }
+      out.action(0, col) = buf.action(i);
+      out.reward(0, col) = buf.reward(i);
+      out.not_done(0, col) = buf.terminal(i) ? 0.0f : 1.0f;
+    }
+  };
+  if (pool) pool->run(copy_share);
+  else copy_share(0);
+  for (int c = 0; c < count; ++c) {
+    const std::size_t i = out.drawn[static_cast<std::size_t>(c)];
+    out.simulated += buf.simulated(i) ? 1 : 0;
+    out.validation += buf.validation(i) ? 1 : 0;
+  }
+}
+}  // namespace
+
 void sample_into(const ReplayBuffer& buf, const ObsNormaliser& norm, std::mt19937_64& rng,
-                 int first, int count, Batch& out) {
+                 int first, int count, Batch& out, WorkerPool* pool) {
   if (count <= 0) return;
   if (buf.size() == 0) throw std::logic_error("sample_into: empty buffer");
   std::uniform_int_distribution<std::size_t> pick(0, buf.size() - 1);
-  for (int c = first; c < first + count; ++c) {
-    copy_column(buf, norm, pick(rng), c, out);
-  }
+  out.drawn.resize(static_cast<std::size_t>(count));
+  for (auto& i : out.drawn) i = pick(rng);
+  copy_drawn(buf, norm, first, count, out, pool);
 }
 
 void sample_training_into(const ReplayBuffer& buf, const ObsNormaliser& norm, std::mt19937_64& rng,
-                          int first, int count, Batch& out) {
+                          int first, int count, Batch& out, WorkerPool* pool) {
   if (count <= 0) return;
   if (buf.size() <= buf.validation_size()) throw std::logic_error("sample_training_into: no training transition");
   std::uniform_int_distribution<std::size_t> pick(0, buf.size() - 1);
-  for (int c = first; c < first + count; ++c) {
-    std::size_t i = pick(rng);
+  out.drawn.resize(static_cast<std::size_t>(count));
+  for (auto& i : out.drawn) {
+    i = pick(rng);
     while (buf.validation(i)) i = pick(rng);
-    copy_column(buf, norm, i, c, out);
   }
+  copy_drawn(buf, norm, first, count, out, pool);
 }
 
 }  // namespace imb::train

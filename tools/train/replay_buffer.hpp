@@ -9,6 +9,7 @@
 
 #include "core/plants/cartpole/profile.hpp"
 #include "tools/train/mlp.hpp"
+#include "tools/train/worker_pool.hpp"
 
 namespace imb::train {
 
@@ -63,6 +64,7 @@ struct Batch {
   Matrix not_done;  // 1 x B: 0 for terminal transitions, else 1
   int simulated = 0;  // how many of the B columns came from simulated transitions
   int validation = 0;  // ... and from held-out (validation) ones
+  std::vector<std::size_t> drawn;  // sample_into's scratch: the drawn storage indices
   void resize(int b);
   int size() const { return static_cast<int>(obs.cols()); }
 };
@@ -72,12 +74,14 @@ struct Batch {
 void recent_into(const ReplayBuffer& buf, const ObsNormaliser& norm, int count, Batch& out);
 
 // Fills columns [first, first + count) of `out` with uniform draws (with
-// replacement) from `buf`. `buf` must be non-empty when count > 0.
+// replacement) from `buf`. `buf` must be non-empty when count > 0. With a
+// pool, the draws are the same (one thread, in order) and the pool's threads
+// copy the drawn transitions' columns.
 void sample_into(const ReplayBuffer& buf, const ObsNormaliser& norm, std::mt19937_64& rng,
-                 int first, int count, Batch& out);
+                 int first, int count, Batch& out, WorkerPool* pool = nullptr);
 // The same, skipping held-out (validation) transitions by drawing again: with
 // none stored it draws exactly as sample_into. `buf` must hold a training one.
 void sample_training_into(const ReplayBuffer& buf, const ObsNormaliser& norm, std::mt19937_64& rng,
-                          int first, int count, Batch& out);
+                          int first, int count, Batch& out, WorkerPool* pool = nullptr);
 
 }  // namespace imb::train

@@ -22,17 +22,19 @@ struct TrainArgs {
   std::int64_t seed = 0;
   int episodes = 0;
   double max_minutes = 0;
+  int threads = 0;
   std::vector<std::string> sets;
   bool quiet = false;
   bool require_pass = false;
 };
 
 train::ResolvedConfig resolve_config(CLI::App& cmd, const TrainArgs& a) {
-  train::ConfigRequest r{a.config, a.sets, {}, {}, {}, {}};
+  train::ConfigRequest r{a.config, a.sets, {}, {}, {}, {}, {}};
   if (cmd.count("--variant")) r.variant = a.variant;
   if (cmd.count("--seed")) r.seed = a.seed;
   if (cmd.count("--episodes")) r.episodes = a.episodes;
   if (cmd.count("--max-minutes")) r.max_minutes = a.max_minutes;
+  if (cmd.count("--threads")) r.threads = a.threads;
   return train::resolve_request(r);
 }
 
@@ -87,6 +89,10 @@ void register_train_commands(CLI::App& app, int& exit_code) {
   cmd->add_flag("--require-pass", args->require_pass,
                 "Exit 1 when no exported blob passes the end-of-run evaluation");
   cli::add_number_option(*cmd, "--max-minutes", args->max_minutes, "Stop after this many minutes of training", 0.0);
+  cli::add_number_option(*cmd, "--threads", args->threads,
+                         "Threads that train (run.threads; 0 = automatic: one per CPU, at most 2). "
+                         "The results are the same bits for every count",
+                         0, train::kMaxThreads);
   cli::report_into(*cmd, "train", exit_code, [cmd, args] { return run_train(*cmd, *args); });
 }
 

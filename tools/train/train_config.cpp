@@ -153,6 +153,13 @@ const char* noise_kind_name(NoiseKind k) {
   return k == NoiseKind::none ? "none" : k == NoiseKind::gaussian ? "gaussian" : "ou";
 }
 
+// Keys that set how a run executes, not what it computes (results are the
+// same bits for any value): accepted in files and --set, not in config.toml.
+template <class Config, class Visit>
+void for_each_execution_key(Config& c, Visit&& key) {
+  key("run.threads", c.threads);
+}
+
 // ---- values as text (--set key=value; the writer of config.toml) ----------
 
 void from_text(const std::string&, const std::string& v, std::string& out) { out = trim(v); }
@@ -343,11 +350,13 @@ struct NodeReader {
 // Sets `name` from a TOML node; false when there is no such key.
 bool set_from_node(TrainConfig& c, const std::string& name, const toml::node& node, const std::string& path) {
   bool found = false;
-  for_each_key(c, [&](const char* key, auto&& member) {
+  const auto visit = [&](const char* key, auto&& member) {
     if (found || name != key) return;
     found = true;
     NodeReader{path, name, node}.read(member);
-  });
+  };
+  for_each_key(c, visit);
+  for_each_execution_key(c, visit);
   return found;
 }
 
@@ -370,11 +379,13 @@ void read_table(const toml::table& t, const std::string& prefix, TrainConfig& c,
 
 void set_config_value(TrainConfig& c, const std::string& key, const std::string& value) {
   bool found = false;
-  for_each_key(c, [&](const char* name, auto&& member) {
+  const auto visit = [&](const char* name, auto&& member) {
     if (found || key != name) return;
     found = true;
     from_text(key, value, member);
-  });
+  };
+  for_each_key(c, visit);
+  for_each_execution_key(c, visit);
   if (!found) throw std::invalid_argument("unknown config key " + quoted_text(key));
 }
 

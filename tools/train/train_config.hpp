@@ -103,6 +103,8 @@ struct FinalEvalParams {
   double pass_fraction = 1.0;     // share of episodes that must reach max_steps
 };
 
+inline constexpr int kMaxThreads = 64;  // run.threads' bound
+
 struct TrainConfig {
   // [run]
   std::string variant = "imb";
@@ -110,6 +112,10 @@ struct TrainConfig {
   int episodes = 500;  // real episodes
   double max_minutes = 0;        // 0 = no guard
   bool record_wall_time = true;  // false writes wall_s = cpu_s = 0 (bit-identical outputs)
+  // run.threads: how many threads train (0 = automatic, WorkerPool::automatic_threads).
+  // How fast, never what: every count gives the same bits, so it is not part of
+  // the run's configuration and config.toml does not record it.
+  int threads = 0;
   // [plant]
   plant::CartPoleParams plant;
   // [obs] fixed normalisation: n = s / scale (the plant's known ranges)

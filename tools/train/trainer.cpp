@@ -105,6 +105,9 @@ Trainer::Trainer(const ResolvedConfig& resolved)
   deployed_weights_ = agent_.weights();
   best_weights_ = deployed_weights_;
   start_ = std::chrono::steady_clock::now();
+  workers_ = std::make_unique<WorkerPool>(cfg_.threads > 0 ? cfg_.threads : WorkerPool::automatic_threads());
+  agent_.set_pool(workers_.get());
+  if (ve_) ve_->set_pool(workers_.get());
 }
 
 void Trainer::normalise(const plant::CartPoleState& s, float* out) const {
@@ -171,8 +174,8 @@ void Trainer::train_agent(int updates) {
   }
   for (int u = 0; u < updates; ++u) {
     batch_.simulated = 0;
-    sample_into(real_buf_, norm_, sample_rng_, 0, b - n_sim, batch_);
-    if (n_sim > 0) sample_into(*sim, norm_, sample_rng_, b - n_sim, n_sim, batch_);
+    sample_into(real_buf_, norm_, sample_rng_, 0, b - n_sim, batch_, workers_.get());
+    if (n_sim > 0) sample_into(*sim, norm_, sample_rng_, b - n_sim, n_sim, batch_, workers_.get());
     agent_.update(batch_);
     agent_simulated_samples_ += batch_.simulated;
     ++updates_;

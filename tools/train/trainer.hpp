@@ -36,6 +36,7 @@
 #include "tools/train/train_config.hpp"
 #include "tools/train/ve_ensemble.hpp"
 #include "tools/train/virtual_env.hpp"
+#include "tools/train/worker_pool.hpp"
 
 namespace imb::train {
 
@@ -177,6 +178,7 @@ class Trainer {
   double ve_error_level_ = 0;  // error_level of the newest held-out VE error (schedule.hpp)
   double best_score_ = -1;
   std::chrono::steady_clock::time_point start_;
+  std::unique_ptr<WorkerPool> workers_;  // run.threads; the results do not depend on its size
 };
 
 }  // namespace imb::train

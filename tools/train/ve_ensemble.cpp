@@ -67,12 +67,17 @@ double VeEnsemble::train(const ReplayBuffer& buf, const ObsNormaliser& norm, std
     for (int i = 0; i < steps; ++i) {
       batch_.simulated = 0;
       batch_.validation = 0;
-      sample_training_into(buf, norm, rng, 0, batch, batch_);
+      sample_training_into(buf, norm, rng, 0, batch, batch_, pool_);
       loss = members_[static_cast<std::size_t>(m)]->train_step(batch_);
     }
     sum += loss;
   }
   return sum / size();
+}
+
+void VeEnsemble::set_pool(WorkerPool* pool) {
+  pool_ = pool;
+  for (auto& m : members_) m->set_pool(pool);
 }
 
 VeEnsemble::Step VeEnsemble::step(const plant::CartPoleState& s, double action, std::mt19937_64& rng) const {

@@ -54,6 +54,8 @@ class VeEnsemble {
              std::vector<std::mt19937_64> member_init, std::vector<std::mt19937_64> member_batch);
 
   int size() const { return static_cast<int>(members_.size()); }
+  // Trains every member on the pool's threads (nullptr: the calling one), same bits.
+  void set_pool(WorkerPool* pool);
   const VirtualEnv& member(int m) const { return *members_[static_cast<std::size_t>(m)]; }
   VirtualEnv& member(int m) { return *members_[static_cast<std::size_t>(m)]; }
 
@@ -83,6 +85,7 @@ class VeEnsemble {
   std::vector<std::unique_ptr<VirtualEnv>> members_;
   std::vector<std::mt19937_64> batch_rng_;  // members 1..K-1
   Batch batch_;
+  WorkerPool* pool_ = nullptr;
 };
 
 inline bool finite_state(const plant::CartPoleState& s) {

@@ -28,13 +28,45 @@ float VirtualEnv::residual(const Batch& b) {
 
 float VirtualEnv::loss(const Batch& b) { return residual(b); }
 
+// residual(), the backward pass and Adam in parts: batch columns, then
+// parameter parts (as Ddpg::update).
 float VirtualEnv::train_step(const Batch& b) {
   const int n = b.size();
-  const float loss = residual(b);
-  d_out_ *= 2.0f / static_cast<float>(n * kObsDim);
-  net_.zero_grads();
-  net_.backward(d_out_, true, false);
-  opt_.step(net_.params(), net_.grads());
+  const int parts = pool_ ? pool_->size() : 1;
+  in_.resize(kObsDim + 1, n);
+  resid_.resize(kObsDim, n);
+  d_out_.resize(kObsDim, n);
+  net_.begin_forward(in_);
+  net_.begin_backward(d_out_, false);
+  const float scale = 2.0f / static_cast<float>(n * kObsDim);
+  const auto columns = [&](int part) {
+    const Range c = share_of(n, parts, part, Mlp::kColumnGrain, Mlp::kMinColumnShare);
+    if (c.size() == 0) return;
+    in_.topRows(kObsDim).middleCols(c.begin, c.size()) = b.obs.middleCols(c.begin, c.size());
+    in_.row(kObsDim).segment(c.begin, c.size()) = b.action.middleCols(c.begin, c.size());
+    net_.forward_cols(c.begin, c.size());
+    const Matrix& out = net_.output();
+    for (int k = 0; k < kObsDim; ++k) {
+      const float to_delta = p_.delta_scale[k] / norm_.scale[k];  // as residual()
+      resid_.row(k).segment(c.begin, c.size()) =
+          out.row(k).segment(c.begin, c.size()) -
+          (b.next_obs.row(k).segment(c.begin, c.size()) - b.obs.row(k).segment(c.begin, c.size())) * to_delta;
+    }
+    d_out_.middleCols(c.begin, c.size()) = resid_.middleCols(c.begin, c.size()) * scale;
+    net_.backward_cols(c.begin, c.size());
+  };
+  const auto& plan = net_.grad_plan(parts);
+  const auto params = [&](int part) {
+    const Mlp::GradPart& g = plan[static_cast<std::size_t>(part)];
+    net_.param_grads(g);
+    opt_.step_range(net_.params(), net_.grads(), g.begin, g.end);
+  };
+  if (pool_) pool_->run(columns);
+  else columns(0);
+  const float loss = resid_.squaredNorm() / static_cast<float>(n * kObsDim);
+  opt_.begin_step();
+  if (pool_) pool_->run(params);
+  else params(0);
   trained_samples_ += n;
   trained_simulated_ += b.simulated;
   trained_validation_ += b.validation;

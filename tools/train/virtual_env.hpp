@@ -15,6 +15,7 @@
 #include "tools/train/adam.hpp"
 #include "tools/train/mlp.hpp"
 #include "tools/train/replay_buffer.hpp"
+#include "tools/train/worker_pool.hpp"
 
 namespace imb::train {
 
@@ -30,7 +31,9 @@ class VirtualEnv {
   VirtualEnv(const VeParams& p, const ObsNormaliser& norm, std::mt19937_64& init_rng);
 
   // One Adam step on a batch; returns the loss (mean over batch and dims).
+  // On the pool's threads when one is set (the same bits: worker_pool.hpp).
   float train_step(const Batch& b);
+  void set_pool(WorkerPool* pool) { pool_ = pool; }
   // The same loss on a batch without training on it (held-out error).
   float loss(const Batch& b);
   // s' for one physical state and action.
@@ -59,7 +62,8 @@ class VirtualEnv {
   Adam opt_;
   float residual(const Batch& b);  // fills d_out_, returns the loss
 
-  Matrix in_, d_out_;
+  Matrix in_, d_out_, resid_;
+  WorkerPool* pool_ = nullptr;
   std::int64_t trained_samples_ = 0, trained_simulated_ = 0, trained_validation_ = 0;
 };
 
