@@ -4,6 +4,8 @@
 //     updates) on a batch sampled from the buffer -- the unit the paper's
 //     "one update per step" DDPG costs.
 //   BM_DdpgUpdate: the update alone, on a fixed pre-sampled batch.
+//   BM_TrainStepThreads/B/H/T: BM_TrainStep on a WorkerPool of T threads (the
+//     same bits for every T), timed in wall seconds: its rate is per wall second.
 // Effective FLOP/s counts 2 FLOPs per multiply-accumulate of every matmul
 // of forward and backward passes (Ddpg::update_macs_per_sample() x batch);
 // bias, activation, Adam and sampling work are not counted.
@@ -64,7 +66,7 @@ void set_counters(benchmark::State& state, const Ddpg& agent, int batch) {
   state.counters["MFLOP_per_update"] = flops * 1e-6;
 }
 
-void BM_TrainStep(benchmark::State& state) {
+void train_step_loop(benchmark::State& state, WorkerPool* pool) {
   const int batch = static_cast<int>(state.range(0));
   const int hidden = static_cast<int>(state.range(1));
   std::mt19937_64 rng(1);
@@ -72,6 +74,7 @@ void BM_TrainStep(benchmark::State& state) {
   p.actor_hidden = {hidden, hidden};
   p.critic_hidden = {hidden, hidden};
   Ddpg agent(p, rng);
+  agent.set_pool(pool);
   ReplayBuffer buf(200000);
   fill_buffer(buf, rng, 10000);
   const ObsNormaliser norm = normaliser();
@@ -87,12 +90,20 @@ void BM_TrainStep(benchmark::State& state) {
     for (int k = 0; k < 4; ++k) n[k] = static_cast<float>(ph[k]) * norm.scale[k];
     step_and_store(plant, buf, rng, imb::plant::clamp_action(agent.act(n) + noise.sample(rng)));
     b.simulated = 0;
-    sample_into(buf, norm, rng, 0, batch, b);
+    sample_into(buf, norm, rng, 0, batch, b, pool);
     benchmark::DoNotOptimize(agent.update(b));
   }
   set_counters(state, agent, batch);
 }
+
+void BM_TrainStep(benchmark::State& state) { train_step_loop(state, nullptr); }
 BENCHMARK(BM_TrainStep)->Args({256, 64})->Args({128, 64})->Unit(benchmark::kMicrosecond);
+
+void BM_TrainStepThreads(benchmark::State& state) {
+  WorkerPool pool(static_cast<int>(state.range(2)));
+  train_step_loop(state, &pool);
+}
+BENCHMARK(BM_TrainStepThreads)->Args({256, 64, 1})->Args({256, 64, 2})->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 void BM_DdpgUpdate(benchmark::State& state) {
   const int batch = static_cast<int>(state.range(0));

@@ -77,9 +77,10 @@ namespace {
 void copy_drawn(const ReplayBuffer& buf, const ObsNormaliser& norm, int first, int count, Batch& out,
                 WorkerPool* pool) {
   const int parts = pool ? pool->size() : 1;
+  if (parts == 1) pool = nullptr;
   const auto copy_share = [&](int part) {
     // 16 columns: whole cache lines of the one-row matrices per part.
-    const Range r = share_of(count, parts, part, 16, 32);
+    const Range r = share_of(count, parts, part, 16, 64);  // a smaller copy is not worth a dispatch
     for (long c = r.begin; c < r.end; ++c) {
       const std::size_t i = out.drawn[static_cast<std::size_t>(c)];
       const int col = first + static_cast<int>(c);
@@ -94,7 +95,7 @@ void copy_drawn(const ReplayBuffer& buf, const ObsNormaliser& norm, int first, i
       out.not_done(0, col) = buf.terminal(i) ? 0.0f : 1.0f;
     }
   };
-  if (pool) pool->run(copy_share);
+  if (pool && share_of(count, parts, 1, 16, 64).size() > 0) pool->run(copy_share);
   else copy_share(0);
   for (int c = 0; c < count; ++c) {
     const std::size_t i = out.drawn[static_cast<std::size_t>(c)];

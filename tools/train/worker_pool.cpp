@@ -26,16 +26,22 @@ void cpu_relax() {
 // plant episode between two rounds of updates.
 constexpr auto kSpin = std::chrono::microseconds(200);
 
-// Spins until pred() or kSpin has passed; true when pred() held.
+constexpr auto kPureSpin = std::chrono::microseconds(20);
+
+// Spins until pred() or kSpin has passed; true when pred() held. After
+// kPureSpin it yields between checks: on a busy CPU the thread it waits for
+// may be queued behind it.
 template <class Pred>
 bool spin_until(Pred&& pred) {
-  const auto deadline = std::chrono::steady_clock::now() + kSpin;
+  const auto start = std::chrono::steady_clock::now();
   for (;;) {
     for (int i = 0; i < 64; ++i) {
       if (pred()) return true;
       cpu_relax();
     }
-    if (std::chrono::steady_clock::now() > deadline) return pred();
+    const auto waited = std::chrono::steady_clock::now() - start;
+    if (waited > kSpin) return pred();
+    if (waited > kPureSpin) std::this_thread::yield();
   }
 }
 
@@ -62,29 +68,40 @@ int WorkerPool::automatic_threads() {
 }
 
 void WorkerPool::dispatch(void* job, Invoke invoke) {
+  done_parts_.store(0);
   job_ = job;
   invoke_ = invoke;
-  pending_.store(static_cast<std::uint32_t>(workers_.size()));
+  next_part_.store(0);       // from here a spinning worker may claim parts
   generation_.fetch_add(1);  // seq_cst: a worker that counted itself asleep sees it
   if (sleepers_.load() > 0) generation_.notify_all();
-  try {
-    invoke(job, 0);
-  } catch (...) {
-    wait_for_workers();  // their parts use the caller's data
-    throw;
-  }
+  run_claimed_parts();
   wait_for_workers();
   if (failed_.exchange(false)) std::rethrow_exception(std::exchange(error_, nullptr));
 }
 
+// Runs parts of the current job until none is left unclaimed. A part that
+// throws still counts as done (its exception goes to the caller).
+void WorkerPool::run_claimed_parts() {
+  const auto parts = static_cast<std::uint32_t>(size());
+  for (std::uint32_t part = next_part_.fetch_add(1); part < parts; part = next_part_.fetch_add(1)) {
+    try {
+      invoke_(job_, static_cast<int>(part));
+    } catch (...) {
+      if (!failed_.exchange(true)) error_ = std::current_exception();
+    }
+    if (done_parts_.fetch_add(1) + 1 == parts && caller_asleep_.load()) done_parts_.notify_one();
+  }
+}
+
 void WorkerPool::wait_for_workers() {
-  if (spin_until([this] { return pending_.load(std::memory_order_acquire) == 0; })) return;
-  caller_asleep_.store(true);  // seq_cst: the last worker either sees it or we see pending_ == 0
-  for (std::uint32_t left = pending_.load(); left != 0; left = pending_.load()) pending_.wait(left);
+  const auto parts = static_cast<std::uint32_t>(size());
+  if (spin_until([&] { return done_parts_.load(std::memory_order_acquire) == parts; })) return;
+  caller_asleep_.store(true);  // seq_cst: the last part either sees it or we see it done
+  for (std::uint32_t done = done_parts_.load(); done != parts; done = done_parts_.load()) done_parts_.wait(done);
   caller_asleep_.store(false);
 }
 
-void WorkerPool::worker_loop(int part) {
+void WorkerPool::worker_loop(int) {
   std::uint32_t seen = 0;
   for (;;) {
     if (!spin_until([&] { return generation_.load(std::memory_order_acquire) != seen; })) {
@@ -94,12 +111,7 @@ void WorkerPool::worker_loop(int part) {
     }
     seen = generation_.load(std::memory_order_acquire);
     if (stop_.load()) return;
-    try {
-      invoke_(job_, part);
-    } catch (...) {
-      if (!failed_.exchange(true)) error_ = std::current_exception();
-    }
-    if (pending_.fetch_sub(1) == 1 && caller_asleep_.load()) pending_.notify_one();
+    run_claimed_parts();
   }
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 // A small persistent pool for the trainer's data-parallel phases: run(job)
-// calls job(part) for part = 0 .. size()-1, part 0 on the calling thread and
-// every other part on its own worker, and returns when all have finished.
+// calls job(part) once for each part = 0 .. size()-1 and returns when all have
+// finished. The caller and the workers claim parts in turn, so a part waits
+// for no particular thread: on a busy machine, where a worker may not get a
+// CPU for milliseconds, the caller runs the parts nobody has claimed.
 // Determinism is the callers' part: each part writes its own fixed share of
 // the outputs (a column range, a parameter range), computed in the same order
 // as one thread would, so the bits do not depend on size() (docs/trainer.md,
@@ -47,14 +49,16 @@ class WorkerPool {
   void dispatch(void* job, Invoke invoke);
   void worker_loop(int part);
   void wait_for_workers();
+  void run_claimed_parts();
 
   std::vector<std::thread> workers_;
   void* job_ = nullptr;
   Invoke invoke_ = nullptr;
   std::atomic<std::uint32_t> generation_{0};  // bumped once per job; workers wait on it
-  std::atomic<std::uint32_t> pending_{0};     // workers still running the current job
+  std::atomic<std::uint32_t> next_part_{0};   // the next unclaimed part of the current job
+  std::atomic<std::uint32_t> done_parts_{0};  // parts of the current job finished
   std::atomic<std::uint32_t> sleepers_{0};    // workers asleep in generation_.wait()
-  std::atomic<bool> caller_asleep_{false};    // the caller sleeps in pending_.wait()
+  std::atomic<bool> caller_asleep_{false};    // the caller sleeps in done_parts_.wait()
   std::atomic<bool> stop_{false};
   std::exception_ptr error_;                  // the first exception a worker's part threw
   std::atomic<bool> failed_{false};
