@@ -47,6 +47,8 @@ void check_values(const TrainConfig& c) {
   need(c.max_minutes >= 0, "run.max_minutes must be >= 0");
   const PlantFacts facts = plant_facts(c);  // an unknown plant.id throws, naming the known ones
   check_plant_keys(c, facts);
+  need(c.threads >= 0 && c.threads <= kMaxThreads,
+       "run.threads must be 0 (automatic) .. " + std::to_string(kMaxThreads));
   need(c.plant.friction >= 0, "plant.friction must be >= 0");
   need(c.plant.max_steps >= 1, "plant.max_steps must be >= 1");
   for (float s : c.obs_scale) need(s > 0, "obs.scale entries must be > 0");

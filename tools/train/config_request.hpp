@@ -20,6 +20,7 @@ struct ConfigRequest {
   std::optional<int> episodes;
   std::optional<double> max_minutes;
   std::optional<std::string> plant;  // --plant: the plant whose defaults the run starts from
+  std::optional<int> threads;
 };
 
 // The file's values first (a bad file is a refused input naming it, exit 1),

@@ -116,6 +116,8 @@ struct FinalEvalParams {
   double pass_fraction = 1.0;     // share of episodes that must survive (the plant's definition)
 };
 
+inline constexpr int kMaxThreads = 64;  // run.threads' bound
+
 struct TrainConfig {
   TrainConfig();                                  // the default plant's defaults
   explicit TrainConfig(const std::string& plant);  // this plant's; throws std::invalid_argument if unknown
@@ -125,6 +127,10 @@ struct TrainConfig {
   int episodes = 500;  // real episodes
   double max_minutes = 0;        // 0 = no guard
   bool record_wall_time = true;  // false writes wall_s = cpu_s = 0 (bit-identical outputs)
+  // run.threads: how many threads train (0 = automatic, WorkerPool::automatic_threads).
+  // How fast, never what: every count gives the same bits, so it is not part of
+  // the run's configuration and config.toml does not record it.
+  int threads = 0;
   // [plant]
   PlantSettings plant;
   // [obs] fixed normalisation: n = s / scale (the plant's known ranges), one per channel
