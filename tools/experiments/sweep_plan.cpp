@@ -154,7 +154,7 @@ SweepPlan plan_sweep(const SweepOptions& o, const fs::path& imb_exe) {
     }
     // Every run's configuration as `imb train` will resolve it: a bad variant,
     // --config or --set fails here, before any run starts.
-    train::resolve_request({o.config_file, o.sets, v, o.seeds.front(), o.episodes, {}, {}});
+    train::resolve_request({o.config_file, o.sets, v, o.seeds.front(), o.episodes, {}, {}, {}});
   }
   SweepPlan plan;
   plan.out = fs::absolute(o.out).lexically_normal();

@@ -30,7 +30,7 @@ struct TrainArgs {
 };
 
 train::ResolvedConfig resolve_config(CLI::App& cmd, const TrainArgs& a) {
-  train::ConfigRequest r{a.config, a.sets, {}, {}, {}, {}, {}};
+  train::ConfigRequest r{a.config, a.sets, {}, {}, {}, {}, {}, {}};
   if (cmd.count("--plant")) r.plant = a.plant;
   if (cmd.count("--variant")) r.variant = a.variant;
   if (cmd.count("--seed")) r.seed = a.seed;
