@@ -22,8 +22,10 @@ namespace {
 
 using namespace imb::train;
 
+constexpr int kDim = 4;  // the cart-pole's observation
+
 ObsNormaliser normaliser() {
-  ObsNormaliser n;
+  ObsNormaliser n(kDim);
   const float s[4] = {2.4f, 3.0f, 0.2095f, 3.5f};
   for (int k = 0; k < 4; ++k) n.scale[k] = 1.0f / s[k];
   return n;
@@ -73,16 +75,16 @@ void train_step_loop(benchmark::State& state, WorkerPool* pool) {
   DdpgParams p;
   p.actor_hidden = {hidden, hidden};
   p.critic_hidden = {hidden, hidden};
-  Ddpg agent(p, rng);
+  Ddpg agent(p, kDim, rng);
   agent.set_pool(pool);
-  ReplayBuffer buf(200000);
+  ReplayBuffer buf(200000, kDim);
   fill_buffer(buf, rng, 10000);
   const ObsNormaliser norm = normaliser();
   ExplorationNoise noise({});
   imb::plant::CartPole plant;
   plant.reset(rng);
   Batch b;
-  b.resize(batch);
+  b.resize(batch, kDim);
   for (auto _ : state) {
     const auto s = plant.state();
     float n[4];
@@ -108,11 +110,11 @@ BENCHMARK(BM_TrainStepThreads)->Args({256, 64, 1})->Args({256, 64, 2})->UseRealT
 void BM_DdpgUpdate(benchmark::State& state) {
   const int batch = static_cast<int>(state.range(0));
   std::mt19937_64 rng(2);
-  Ddpg agent(DdpgParams{}, rng);
-  ReplayBuffer buf(20000);
+  Ddpg agent(DdpgParams{}, kDim, rng);
+  ReplayBuffer buf(20000, kDim);
   fill_buffer(buf, rng, 10000);
   Batch b;
-  b.resize(batch);
+  b.resize(batch, kDim);
   sample_into(buf, normaliser(), rng, 0, batch, b);
   for (auto _ : state) benchmark::DoNotOptimize(agent.update(b));
   set_counters(state, agent, batch);

@@ -171,7 +171,7 @@ class DeployQemuFlash : public ::testing::Test {
       link.kill_now();
       return "power cut";
     };
-    EXPECT_EQ(imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(link, o).error, "power cut");
+    EXPECT_EQ((imb::hil::run_hil_episode<imbrt::cartpole::Profile, imb::plant::CartPole>(link, o).error), "power cut");
     EXPECT_EQ(link.exit_status(), 128 + SIGKILL);
   }
 

@@ -293,7 +293,7 @@ TEST(SensorInjector, DriftGrowsByItsRateEveryStepOfItsWindowAndRestarts) {
   SensorFaults f;
   f.drift = {10, 5, 20};  // steps 10..14, 30..34, ...
   f.drift_rate = {0.0, 0.0, 0.001, 0.0};
-  SensorInjector inj(f, 3);
+  SensorInjector<Cart> inj(f, 3);
   for (int k = 0; k < 40; ++k) {
     const SensorEmission e = inj.emit(k, kTruth, 0);
     const std::int64_t into = k >= 30 ? k - 30 + 1 : k - 10 + 1;

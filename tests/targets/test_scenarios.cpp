@@ -129,7 +129,7 @@ TEST(Scenarios, NoiseSigmaAndBiasMustBeFiniteAndSane) {
 }
 
 TEST(Scenarios, DriftIsReadWithItsWindowAndRateAndCheckedLikeABias) {
-  const Scenario s = load_scenario(
+  const Scenario s = load_cartpole(
       write_temp("drift", "name = \"d\"\n[sensor.drift]\nfirst = 200\nlength = 250\nrate = [0, 0, 2e-4, 0]\n"));
   EXPECT_EQ(s.sensor.drift.first, 200);
   EXPECT_EQ(s.sensor.drift.length, 250);
