@@ -52,6 +52,7 @@ const std::vector<NumericFlag>& numeric_flags() {
       {"train", "--seed", "--episodes 1 --quiet --set eval.episodes=0 --out DIR/run", false},
       {"train", "--episodes", "--quiet --set eval.episodes=0 --out DIR/run", false},
       {"train", "--max-minutes", "--episodes 1 --quiet --set eval.episodes=0 --out DIR/run", true},
+      {"train", "--threads", "--episodes 1 --quiet --set eval.episodes=0 --out DIR/run", false},
       {"eval", "--episodes", "BLOB", false},
       {"eval", "--seed", "--episodes 1 BLOB", false},
       {"eval", "--friction", "--episodes 1 BLOB", true},

@@ -48,9 +48,9 @@ TEST(PlantSelect, KeysAndFlagsOfAnotherPlantAreRefused) {
   expect_usage_error(imb({"train", "--plant", "pendulum", "--set", "plant.friction=0.1", "--out", out}, dir),
                      "plant.friction: plant 'pendulum' has no friction parameter");
   expect_usage_error(imb({"train", "--plant", "pendulum", "--set", "obs.scale=[1, 1, 1, 1]", "--out", out}, dir),
-                     "obs.scale needs 3 entries (one per channel of plant 'pendulum'), not 4");
+                     "for obs.scale: expected a list of 3 numbers (one per channel of plant 'pendulum')");
   expect_usage_error(imb({"train", "--plant", "pendulum", "--set", "export.lqr_q=[1, 1, 10, 1]", "--out", out}, dir),
-                     "export.lqr_q needs 2 entries for plant 'pendulum'");
+                     "for export.lqr_q: expected a list of 2 numbers (one per LQR coordinate of plant 'pendulum')");
   expect_usage_error(imb({"eval", kCartpoleBlob, "--plant", "pendulum", "--friction", "0.1"}, dir),
                      "--friction: plant 'pendulum' has no friction parameter");
   EXPECT_FALSE(fs::exists(out));
