@@ -20,16 +20,18 @@
 #include "tools/common/input_file.hpp"
 #include "tools/common/sha256.hpp"
 #include "tools/train/export_blob.hpp"
+#include "tools/train/train_config.hpp"
+#include "tools/train/train_plant.hpp"
 #include "tools/train/ve_bound.hpp"
 #include "tools/train/ve_ensemble.hpp"
 
 namespace imb::train {
 namespace {
 
-using State = std::array<float, kObsDim>;
+using State = std::vector<float>;
 
 struct LoggedStep {
-  State s{}, next{};
+  State s, next;
   float action = 0;
   bool continues = false;  // s is the previous row's next state
   bool held_out = false;
@@ -48,12 +50,11 @@ std::vector<LoggedStep> read_log(const std::string& path, const std::string& tex
   std::vector<LoggedStep> steps;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const std::vector<float>& v = t.rows[r];
+    const std::size_t dim = plant.state_names.size();
     LoggedStep s;
-    for (int k = 0; k < kObsDim; ++k) {
-      s.s[k] = v[static_cast<std::size_t>(k)];
-      s.next[k] = v[static_cast<std::size_t>(kObsDim + 1 + k)];
-    }
-    s.action = v[kObsDim];
+    s.s.assign(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(dim));
+    s.next.assign(v.begin() + static_cast<std::ptrdiff_t>(dim + 1), v.begin() + static_cast<std::ptrdiff_t>(2 * dim + 1));
+    s.action = v[dim];
     if (!(s.action >= -1.0f && s.action <= 1.0f))
       throw std::runtime_error(path + " line " + std::to_string(t.row_lines[r]) + ": action " + std::to_string(s.action) +
                                " outside [-1, 1] (the normalised action the actuator applied)");
@@ -66,7 +67,7 @@ std::vector<LoggedStep> read_log(const std::string& path, const std::string& tex
 
 Transition transition_of(const LoggedStep& s) {
   Transition t{};
-  for (int k = 0; k < kObsDim; ++k) {
+  for (std::size_t k = 0; k < s.s.size(); ++k) {
     t.obs[k] = s.s[k];
     t.next_obs[k] = s.next[k];
   }
@@ -79,12 +80,14 @@ Transition transition_of(const LoggedStep& s) {
 // the training rows; delta_scale the same for the change of state.
 void measure_normalisation(const std::vector<LoggedStep>& steps, const PlantShapes& plant, ObsNormaliser& norm,
                            VeParams& ve) {
-  std::array<double, kObsDim> sum{}, sq{}, dsum{}, dsq{};
+  const std::size_t dim = plant.state_names.size();
+  std::vector<double> sum(dim), sq(dim), dsum(dim), dsq(dim);
+  ve.delta_scale.assign(dim, 1.0f);
   double n = 0;
   for (const LoggedStep& s : steps) {
     if (s.held_out) continue;
     n += 1;
-    for (int k = 0; k < kObsDim; ++k) {
+    for (std::size_t k = 0; k < dim; ++k) {
       const double d = static_cast<double>(s.next[k]) - s.s[k];
       sum[k] += s.s[k];
       sq[k] += static_cast<double>(s.s[k]) * s.s[k];
@@ -92,11 +95,11 @@ void measure_normalisation(const std::vector<LoggedStep>& steps, const PlantShap
       dsq[k] += d * d;
     }
   }
-  for (int k = 0; k < kObsDim; ++k) {
+  for (std::size_t k = 0; k < dim; ++k) {
     const double mean = sum[k] / n, sd = std::sqrt(std::max(0.0, sq[k] / n - mean * mean));
     const double dmean = dsum[k] / n, dsd = std::sqrt(std::max(0.0, dsq[k] / n - dmean * dmean));
     if (!(sd > 0) || !(dsd > 0))
-      throw std::runtime_error("the log's " + plant.state_names[static_cast<std::size_t>(k)] +
+      throw std::runtime_error("the log's " + plant.state_names[k] +
                                " never changes: nothing to fit its dynamics from");
     norm.offset[k] = static_cast<float>(mean);
     norm.scale[k] = static_cast<float>(1.0 / sd);
@@ -112,7 +115,7 @@ double rms(const std::vector<double>& e) {
 
 // Per channel, the held-out error of the blob's VE run `horizon` steps from
 // each logged state with the logged actions, against the log (RMS).
-std::array<double, kObsDim> k_step_rms(const std::vector<std::uint8_t>& blob, const std::vector<LoggedStep>& steps,
+std::vector<double> k_step_rms(const std::vector<std::uint8_t>& blob, const std::vector<LoggedStep>& steps,
                                        int horizon, std::size_t& windows) {
   std::vector<std::size_t> starts;
   for (std::size_t j = 0; j + static_cast<std::size_t>(horizon) <= steps.size(); ++j) {
@@ -122,7 +125,8 @@ std::array<double, kObsDim> k_step_rms(const std::vector<std::uint8_t>& blob, co
     if (ok) starts.push_back(j);
   }
   windows = starts.size();
-  std::array<double, kObsDim> out{};
+  const std::size_t dim = steps.empty() ? 0 : steps.front().s.size();
+  std::vector<double> out(dim);
   if (starts.empty()) return out;
   InputRows state(starts.size());
   for (std::size_t w = 0; w < starts.size(); ++w) state[w].assign(steps[starts[w]].s.begin(), steps[starts[w]].s.end());
@@ -131,7 +135,7 @@ std::array<double, kObsDim> k_step_rms(const std::vector<std::uint8_t>& blob, co
     for (std::size_t w = 0; w < starts.size(); ++w) rows[w].push_back(steps[starts[w] + i].action);
     state = run_core_network(blob, Role::ve, rows);
   }
-  for (int k = 0; k < kObsDim; ++k) {
+  for (std::size_t k = 0; k < dim; ++k) {
     std::vector<double> e;
     for (std::size_t w = 0; w < starts.size(); ++w)
       e.push_back(state[w][k] - steps[starts[w] + horizon - 1].next[k]);
@@ -149,12 +153,11 @@ int run_ve_fit(const VeFitOptions& opt) {
   HostBlob blob = decode_named_blob(read_file(opt.base), opt.base);
   if (blob.number_type != NumberType::float32) throw std::runtime_error(opt.base + ": not a float32 blob");
   const PlantShapes plant = plant_shapes_named(blob.plant_id);
-  if (plant.ve.output_dim() != kObsDim || static_cast<int>(plant.state_names.size()) != kObsDim)
-    throw std::runtime_error(opt.base + ": plant '" + blob.plant_id + "' has " + std::to_string(plant.state_names.size()) +
-                             " state channels; the trainer's VE has " + std::to_string(kObsDim));
+  const int dim = static_cast<int>(plant.state_names.size());
+  const PlantFacts facts = plant_facts(TrainConfig(blob.plant_id));
   const std::string log_text = read_input_file(opt.log, input_kind::kCsv);
   const std::vector<LoggedStep> steps = read_log(opt.log, log_text, plant, opt);
-  ReplayBuffer train(steps.size()), heldout(steps.size());
+  ReplayBuffer train(steps.size(), dim), heldout(steps.size(), dim);
   std::size_t runs = 0;
   for (const LoggedStep& s : steps) {
     (s.held_out ? heldout : train).add(transition_of(s));
@@ -163,7 +166,7 @@ int run_ve_fit(const VeFitOptions& opt) {
   if (train.size() < static_cast<std::size_t>(opt.batch) || heldout.size() == 0)
     throw std::runtime_error(opt.log + ": " + std::to_string(train.size()) + " training and " +
                              std::to_string(heldout.size()) + " held-out rows: too few to fit and calibrate a VE");
-  ObsNormaliser norm;
+  ObsNormaliser norm(dim);
   VeParams params;
   measure_normalisation(steps, plant, norm, params);
 
@@ -184,7 +187,7 @@ int run_ve_fit(const VeFitOptions& opt) {
   for (HostNetwork& n : blob.networks) {
     if (n.role == Role::ve) continue;
     networks.push_back(std::move(n));
-    if (networks.back().role == Role::actor) networks.push_back(ve_host_network(ensemble.member(0).net(), norm, params));
+    if (networks.back().role == Role::actor) networks.push_back(ve_host_network(ensemble.member(0).net(), norm, params, facts));
   }
   blob.networks = std::move(networks);
   const std::string log_hash =
@@ -207,23 +210,23 @@ int run_ve_fit(const VeFitOptions& opt) {
               opt.members, opt.steps, loss, cal.quantile, cal.factor_all);
   InputRows rows(heldout.size());
   for (std::size_t i = 0; i < heldout.size(); ++i) {
-    rows[i].assign(heldout.obs(i), heldout.obs(i) + kObsDim);
+    rows[i].assign(heldout.obs(i), heldout.obs(i) + dim);
     rows[i].push_back(heldout.action(i));
   }
   const InputRows predicted = run_core_network(bytes, Role::ve, rows);
   std::size_t windows = 0;
-  const std::array<double, kObsDim> k_rms = k_step_rms(bytes, steps, opt.horizon, windows);
+  const std::vector<double> k_rms = k_step_rms(bytes, steps, opt.horizon, windows);
   std::printf("held-out error (the blob's VE through core), physical units:\n");
   std::printf("%-12s %14s %14s %14s %14s\n", "channel", "one-step RMS", "no-change RMS", "bound (p99.9)",
               ("k=" + std::to_string(opt.horizon) + " RMS").c_str());
-  for (int k = 0; k < kObsDim; ++k) {
+  for (int k = 0; k < dim; ++k) {
     std::vector<double> e, still;
     for (std::size_t i = 0; i < heldout.size(); ++i) {
       e.push_back(predicted[i][k] - heldout.next_obs(i)[k]);
       still.push_back(static_cast<double>(heldout.obs(i)[k]) - heldout.next_obs(i)[k]);
     }
     std::printf("%-12s %14.6g %14.6g %14.6g %14.6g\n", plant.state_names[static_cast<std::size_t>(k)].c_str(), rms(e),
-                rms(still), blob.ve_bound[static_cast<std::size_t>(k)], k_rms[k]);
+                rms(still), blob.ve_bound[static_cast<std::size_t>(k)], k_rms[static_cast<std::size_t>(k)]);
   }
   std::printf("k-step: %zu held-out windows of %d contiguous steps\n", windows, opt.horizon);
   write_file(opt.out, bytes);
