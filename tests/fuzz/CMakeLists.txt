@@ -45,7 +45,8 @@ imbrt_fuzz_target(fuzz_csv_reader fuzz_csv_reader.cpp ${SRC}/tools/blob/csv_inpu
 imbrt_fuzz_target(fuzz_scenario fuzz_scenario.cpp ${SRC}/targets/fault_host/scenario.cpp $<TARGET_OBJECTS:fuzz_toml>)
 imbrt_fuzz_target(fuzz_runtime_overrides fuzz_runtime_overrides.cpp ${SRC}/tools/campaign/runtime_overrides.cpp
                   $<TARGET_OBJECTS:fuzz_toml>)
-imbrt_fuzz_target(fuzz_train_config fuzz_train_config.cpp ${SRC}/tools/train/train_config.cpp $<TARGET_OBJECTS:fuzz_toml>)
+imbrt_fuzz_target(fuzz_train_config fuzz_train_config.cpp ${SRC}/tools/train/train_config.cpp
+                  ${SRC}/tools/train/train_plant.cpp $<TARGET_OBJECTS:fuzz_toml>)
 imbrt_fuzz_target(fuzz_deploy_receiver fuzz_deploy_receiver.cpp)
 target_link_libraries(fuzz_deploy_receiver PRIVATE imbrt_sodium)
 find_package(nlohmann_json REQUIRED)
