@@ -19,6 +19,7 @@
 #include "targets/mps2/blob_slots.hpp"
 #include "targets/mps2/deploy_receiver.hpp"
 #include "targets/mps2/semihosting.hpp"
+#include "targets/mps2/systick.hpp"
 
 extern const unsigned char bench_signed[];
 extern const unsigned int bench_signed_len;
@@ -28,27 +29,6 @@ extern "C" std::byte __imbrt_blob_slots_start[];  // mps2.ld
 extern "C" const char __imbrt_blob_slots_size[];
 
 namespace {
-
-volatile std::uint32_t* const kSystCsr = reinterpret_cast<volatile std::uint32_t*>(0xE000E010);
-volatile std::uint32_t* const kSystRvr = reinterpret_cast<volatile std::uint32_t*>(0xE000E014);
-volatile std::uint32_t* const kSystCvr = reinterpret_cast<volatile std::uint32_t*>(0xE000E018);
-
-template <class F>
-std::uint32_t ticks_for(F&& f) {
-  *kSystRvr = 0x00FFFFFF;
-  *kSystCvr = 0;
-  *kSystCsr = 0x5;  // enable, processor clock, no interrupt
-  const std::uint32_t start = *kSystCvr;
-  f();
-  return (start - *kSystCvr) & 0x00FFFFFF;
-}
-
-void report(const char* name, std::uint32_t ticks) {
-  mps2::write(name);
-  mps2::write(",");
-  mps2::write_int(ticks);
-  mps2::write("\n");
-}
 
 int hex_digit(unsigned char c) { return c <= '9' ? c - '0' : c - 'a' + 10; }
 
@@ -94,19 +74,19 @@ int main() {
   const imbrt::signature::ImageParts parts = imbrt::signature::split_image(image);
   const imbrt::signature::Manifest m = imbrt::signature::read_manifest(parts.manifest);
   volatile int sink = 0;
-  report("baseline", ticks_for([&] { sink = sink + 1; }));
-  report("sha512_blob", ticks_for([&] {
+  mps2::report_ticks("baseline", mps2::ticks_for([&] { sink = sink + 1; }));
+  mps2::report_ticks("sha512_blob", mps2::ticks_for([&] {
            unsigned char h[64];
            crypto_hash_sha512(h, reinterpret_cast<const unsigned char*>(parts.blob.data()), parts.blob.size());
            sink = sink + h[0];
          }));
-  report("ed25519_verify_manifest", ticks_for([&] {
+  mps2::report_ticks("ed25519_verify_manifest", mps2::ticks_for([&] {
            sink = sink + crypto_sign_ed25519_verify_detached(m.signature.data(),
                                                              reinterpret_cast<const unsigned char*>(parts.manifest.data()),
                                                              imbrt::signature::kSignedBytes, key.data());
          }));
   imbrt::signature::Verdict verdict{};
-  report("check_image", ticks_for([&] {
+  mps2::report_ticks("check_image", mps2::ticks_for([&] {
            verdict = imbrt::signature::check_image(image, imbrt::signature::TrustPolicy{&key, false, 0}).verdict;
          }));
   if (verdict != imbrt::signature::Verdict::ok) {
@@ -124,7 +104,7 @@ int main() {
   // Twice: the second deploy also finds a committed slot to verify (rollback target, staging choice).
   for (const char* name : {"deploy_first", "deploy_second"}) {
     imbrt::link::NackReason last = imbrt::link::NackReason::none;
-    const std::uint32_t ticks = ticks_for([&] {
+    const std::uint32_t ticks = mps2::ticks_for([&] {
       last = send(receiver, imbrt::link::BlobBeginMsg{static_cast<std::uint32_t>(image.size()), crc}, sequence);
       for (std::size_t at = 0; at < image.size() && last == imbrt::link::NackReason::none;
            at += imbrt::link::kMaxChunkData) {
@@ -143,7 +123,7 @@ int main() {
       mps2::write("\n");
       return 1;
     }
-    report(name, ticks);
+    mps2::report_ticks(name, ticks);
   }
   return sink == 12345 ? 3 : 0;
 }

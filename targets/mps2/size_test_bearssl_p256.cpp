@@ -15,29 +15,9 @@ extern "C" {
 }
 #include "p256_vector.h"  // kPublicKey (65 B, uncompressed), kSignature (r||s), kMessage
 #include "targets/mps2/semihosting.hpp"
+#include "targets/mps2/systick.hpp"
 
 namespace {
-
-volatile std::uint32_t* const kSystCsr = reinterpret_cast<volatile std::uint32_t*>(0xE000E010);
-volatile std::uint32_t* const kSystRvr = reinterpret_cast<volatile std::uint32_t*>(0xE000E014);
-volatile std::uint32_t* const kSystCvr = reinterpret_cast<volatile std::uint32_t*>(0xE000E018);
-
-template <class F>
-std::uint32_t ticks_for(F&& f) {
-  *kSystRvr = 0x00FFFFFF;
-  *kSystCvr = 0;
-  *kSystCsr = 0x5;  // enable, processor clock, no interrupt
-  const std::uint32_t start = *kSystCvr;
-  f();
-  return (start - *kSystCvr) & 0x00FFFFFF;
-}
-
-void report(const char* name, std::uint32_t ticks) {
-  mps2::write(name);
-  mps2::write(",");
-  mps2::write_int(ticks);
-  mps2::write("\n");
-}
 
 void sha256(const void* data, std::size_t size, unsigned char out[32]) {
   br_sha256_context c;
@@ -60,11 +40,11 @@ const unsigned char* const kRegion = reinterpret_cast<const unsigned char*>(0x40
 }  // namespace
 
 int main() {
-  report("baseline", ticks_for([] {}));
+  mps2::report_ticks("baseline", mps2::ticks_for([] {}));
   unsigned char hash[32];
-  report("sha256_blob", ticks_for([&] { sha256(kRegion, kBlobBytes, hash); }));
+  mps2::report_ticks("sha256_blob", mps2::ticks_for([&] { sha256(kRegion, kBlobBytes, hash); }));
   bool good = false;
-  report("ecdsa_p256_verify_manifest", ticks_for([&] { good = verify(kMessage, sizeof kMessage, kSignature); }));
+  mps2::report_ticks("ecdsa_p256_verify_manifest", mps2::ticks_for([&] { good = verify(kMessage, sizeof kMessage, kSignature); }));
   unsigned char forged[64];
   for (int i = 0; i < 64; ++i) forged[i] = kSignature[i];
   forged[10] ^= 1;
