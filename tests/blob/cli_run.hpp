@@ -14,8 +14,11 @@
 #include "blob_test_util.hpp"
 #include "core/base/crc32.hpp"
 #include "tools/blob/blob_codec.hpp"
+#include "tests/support/test_files.hpp"
 
 namespace clitest {
+
+using imb_test::slurp;
 
 inline const std::string kData = IMB_TEST_DATA_DIR;
 inline const std::string kFloatBlob = kData + "/example_actor_float.imb";
@@ -26,13 +29,6 @@ struct CliRun {
   std::string out;  // stdout
   std::string err;  // stderr
 };
-
-inline std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 inline CliRun imb(const std::string& args, const std::string& dir, const std::string& stdin_text = "") {
   const std::string in = dir + "/stdin.txt", out = dir + "/stdout.txt", err = dir + "/stderr.txt";

@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include "tests/support/test_files.hpp"
 
 extern char** environ;
 
@@ -31,21 +32,6 @@ struct RunOptions {
   bool in_dir = false;    // run with `dir` as the working folder (relative paths resolve there)
   double timeout_s = 300;  // then SIGKILL: a command that blocks fails its test instead of hanging CI
 };
-
-inline std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// An empty folder IMB_TEST_TMP_DIR/name ("area/name" keeps one binary's folders apart).
-inline fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(IMB_TEST_TMP_DIR) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 // Runs `imb args…`; its stdout and stderr are dir/stdout.txt and dir/stderr.txt.
 inline CliRun imb(const std::vector<std::string>& args, const fs::path& dir, RunOptions options = {}) {

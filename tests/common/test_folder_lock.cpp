@@ -13,19 +13,15 @@
 
 #include "tools/common/folder_lock.hpp"
 #include "tools/common/run_program.hpp"
+#include "tests/support/test_files.hpp"
+
+using imb_test::fresh_dir;
 
 namespace {
 
 namespace fs = std::filesystem;
 using imb::FolderBusy;
 using imb::FolderLock;
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(IMB_TEST_TMP_DIR) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 TEST(FolderLock, ASecondLockFailsNamingTheFolderAndTheHolder) {
   const fs::path dir = fresh_dir("lock_twice") / "out";

@@ -15,24 +15,14 @@
 
 #include "tools/common/atomic_file.hpp"
 #include "tools/common/gnuplot.hpp"
+#include "tests/support/test_files.hpp"
+
+using imb_test::slurp;
+using imb_test::fresh_dir;
 
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::path(IMB_TEST_TMP_DIR) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 template <typename Action>
 std::string error_of(Action&& action) {

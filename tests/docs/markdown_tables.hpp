@@ -3,17 +3,13 @@
 // numbers as written (with their decimals), CSV rows by column name. Shared by
 // the tests that check README.md and docs/*.md against bench/results/.
 #include "tests/common/quiet_system_headers.hpp"
+#include "tests/support/test_files.hpp"
 
 namespace imb::doc_test {
 
-inline const std::string kRoot = IMBRT_SOURCE_DIR;
+using imb_test::slurp;
 
-inline std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+inline const std::string kRoot = IMBRT_SOURCE_DIR;
 
 inline std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;

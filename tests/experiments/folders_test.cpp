@@ -18,16 +18,14 @@
 #include "tests/experiments/run_imb.hpp"
 #include "tests/experiments/synthetic_run.hpp"
 #include "tools/experiments/run_folder.hpp"
+#include "tests/support/test_files.hpp"
+
+using imb_test::slurp;
 
 namespace imb {
 namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 // Starts `imb ARGS...` in the background, output to `log`; returns its pid.
 pid_t start_imb(const std::vector<std::string>& args, const fs::path& log) {

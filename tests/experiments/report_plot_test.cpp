@@ -9,17 +9,13 @@
 
 #include "tests/experiments/synthetic_run.hpp"
 #include "tools/experiments/report_commands.hpp"
+#include "tests/support/test_files.hpp"
+
+using imb_test::slurp;
 
 namespace imb {
 namespace {
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 const char* const kPngs[] = {"learning_curves.png", "real_steps.png", "learning_curves_by_variant.png"};
 

@@ -16,6 +16,9 @@
 #include "tools/experiments/run_folder.hpp"
 #include "tools/experiments/slurm_backend.hpp"
 #include "tools/experiments/sweep_plan.hpp"
+#include "tests/support/test_files.hpp"
+
+using imb_test::slurp;
 
 namespace imb {
 namespace {
@@ -32,11 +35,6 @@ SweepOptions two_by_two(const fs::path& out) {
   o.out = out;
   o.sets = {"run.record_wall_time=false"};
   return o;
-}
-
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 // What `imb train` leaves in a folder it finished.

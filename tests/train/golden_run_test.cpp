@@ -19,6 +19,9 @@
 #include "tools/blob/blob_codec.hpp"
 #include "tests/train/train_test_util.hpp"
 #include "tools/train/train_run.hpp"
+#include "tests/support/test_files.hpp"
+
+using imb_test::slurp;
 
 namespace {
 
@@ -35,13 +38,6 @@ std::uint64_t fnv1a(const std::string& bytes, std::uint64_t h = 1469598103934665
     h *= 1099511628211ULL;
   }
   return h;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
 }
 
 // 20 real episodes, small budgets: every component of the variant runs.
