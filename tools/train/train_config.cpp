@@ -13,7 +13,7 @@
 
 #include "tools/common/number_parse.hpp"
 #include "tools/common/toml_file.hpp"
-#include "tools/plants/plant_dispatch.hpp"
+#include "tools/train/trainer_plants.hpp"
 
 namespace imb::train {
 
@@ -86,14 +86,12 @@ Channels<const std::vector<T>> channels(const std::vector<T>& v, const TrainConf
 }
 // The length the plant wants, and its words; 0 for an unknown plant (refused by validate_config).
 std::pair<std::size_t, std::string> wanted_length(const std::string& plant, Sized s) {
-  if (!plants::is_plant(plant)) return {0, ""};
-  return plants::visit_plant(plant, [&]<class P>() {
-    const bool lqr = s == Sized::per_lqr_coordinate;
-    const std::size_t n = static_cast<std::size_t>(lqr ? P::Task::kLqrDim : P::kDim);
-    return std::pair<std::size_t, std::string>(
-        n, "a list of " + std::to_string(n) + " numbers (one per " + (lqr ? "LQR coordinate" : "channel") +
-               " of plant '" + P::kId + "')");
-  });
+  if (!is_trainer_plant(plant)) return {0, ""};
+  const TrainerPlant& p = trainer_plant(plant);
+  const bool lqr = s == Sized::per_lqr_coordinate;
+  const std::size_t n = static_cast<std::size_t>(lqr ? p.lqr_dim : p.dim);
+  return {n, "a list of " + std::to_string(n) + " numbers (one per " + (lqr ? "LQR coordinate" : "channel") +
+                 " of plant '" + p.id + "')"};
 }
 
 // The one table of configuration keys: each key with the member it sets, in

@@ -1,78 +1,66 @@
-// The trainer's plant hooks, from the registry (tools/plants/): the one place
-// tools/train visits it.
+// The trainer's plant table (tools/train/trainer_plants.hpp): the registry's
+// plants (tools/plants/) and those a program adds; the one place tools/train
+// visits the registry.
 #include "tools/train/train_plant.hpp"
 
 #include <stdexcept>
 #include <utility>
 
-#include "tools/plants/lqr_fallback.hpp"
+#include "tools/common/quoted_text.hpp"
 #include "tools/plants/plant_dispatch.hpp"
 #include "tools/train/train_config.hpp"
+#include "tools/train/trainer_plant_of.hpp"
+#include "tools/train/trainer_plants.hpp"
 
 namespace imb::train {
 
 namespace {
 
-template <class Model>
-std::vector<LayerSpec> compiled_shape() {
-  std::vector<LayerSpec> s;
-  [&]<std::size_t... I>(std::index_sequence<I...>) {
-    (s.push_back({Model::template Layer<I>::kIn, Model::template Layer<I>::kOut, Model::template Layer<I>::kActivation}),
-     ...);
-  }(std::make_index_sequence<Model::kLayers>{});
-  return s;
+template <class... Ps>
+std::vector<TrainerPlant> entries(plants::PlantList<Ps...>) {
+  return {trainer_plant_of<Ps>()...};
 }
 
-template <class P>
-typename P::Sim::Params params_of(const TrainConfig& c) {
-  return P::Task::make_params(c.plant.max_steps, c.plant.friction);
+std::vector<TrainerPlant>& table() {
+  static std::vector<TrainerPlant> t = entries(plants::Registered{});
+  return t;
+}
+
+const TrainerPlant* find(std::string_view id) {
+  for (const TrainerPlant& p : table())
+    if (p.id == id) return &p;
+  return nullptr;
 }
 
 }  // namespace
 
-std::unique_ptr<TrainPlant> make_train_plant(const TrainConfig& c) {
-  return plants::visit_plant(c.plant.id, [&]<class P>() -> std::unique_ptr<TrainPlant> {
-    return std::make_unique<TaskPlant<typename P::Task>>(P::kId, params_of<P>(c), c.reward);
-  });
+std::vector<std::string> trainer_plant_ids() {
+  std::vector<std::string> ids;
+  for (const TrainerPlant& p : table()) ids.push_back(p.id);
+  return ids;
 }
 
-PlantFacts plant_facts(const TrainConfig& c) {
-  return plants::visit_plant(c.plant.id, [&]<class P>() {
-    using Profile = typename P::Profile;
-    using Task = typename P::Task;
-    PlantFacts f;
-    f.id = P::kId;
-    f.control_period_us = Profile::kControlPeriodUs;
-    f.dim = P::kDim;
-    f.lqr_dim = Task::kLqrDim;
-    f.actor_shape = compiled_shape<typename Profile::template Actor<float>>();
-    f.ve_shape = compiled_shape<typename Profile::template Ve<float>>();
-    f.ve_residual = Profile::template Ve<float>::kResidual;
-    f.has_friction = Task::kHasFriction;
-    f.shapes = Task::kShapes;
-    f.action_scale = Task::action_scale(params_of<P>(c));
-    return f;
-  });
+bool is_trainer_plant(std::string_view id) { return find(id) != nullptr; }
+
+const TrainerPlant& trainer_plant(std::string_view id) {
+  if (const TrainerPlant* p = find(id)) return *p;
+  std::string known;
+  for (const std::string& k : trainer_plant_ids()) known += (known.empty() ? "" : ", ") + k;
+  throw plants::UnknownPlant("unknown plant " + quoted_text(std::string(id)) + " (known plants: " + known + ")");
 }
 
-std::vector<double> fallback_weights(const TrainConfig& c) {
-  return plants::visit_plant(c.plant.id,
-                             [&]<class P>() { return plants::lqr_fallback_weights<P>(params_of<P>(c), c.lqr.q, c.lqr.r); });
+void add_trainer_plant(TrainerPlant plant) {
+  if (find(plant.id) != nullptr) throw std::invalid_argument("plant " + quoted_text(plant.id) + " is already known");
+  table().push_back(std::move(plant));
 }
 
-void apply_plant_defaults(TrainConfig& c, const std::string& plant) {
-  plants::visit_plant(plant, [&]<class P>() {
-    using Task = typename P::Task;
-    c.plant.id = P::kId;
-    c.plant.max_steps = typename P::Sim::Params{}.max_steps;
-    c.obs_scale.assign(Task::kDefaultObsScale.begin(), Task::kDefaultObsScale.end());
-    c.ve.delta_scale.assign(Task::kDefaultDeltaScale.begin(), Task::kDefaultDeltaScale.end());
-    c.lqr.q.assign(Task::kDefaultLqrQ.begin(), Task::kDefaultLqrQ.end());
-    c.lqr.r = Task::kDefaultLqrR;
-    c.gate.arm_score = Task::kDefaultArmScore;
-    c.pt.threshold = Task::kDefaultPtThreshold;
-  });
-}
+std::unique_ptr<TrainPlant> make_train_plant(const TrainConfig& c) { return trainer_plant(c.plant.id).make(c); }
+
+PlantFacts plant_facts(const TrainConfig& c) { return trainer_plant(c.plant.id).facts(c); }
+
+std::vector<double> fallback_weights(const TrainConfig& c) { return trainer_plant(c.plant.id).fallback(c); }
+
+void apply_plant_defaults(TrainConfig& c, const std::string& plant) { trainer_plant(plant).defaults(c); }
 
 TrainConfig::TrainConfig() : TrainConfig(plants::default_plant_id()) {}
 TrainConfig::TrainConfig(const std::string& plant) { apply_plant_defaults(*this, plant); }
