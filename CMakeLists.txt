@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 project(imbrt VERSION 0.1.0 LANGUAGES C CXX)
+include(GNUInstallDirs)  # install layout (cmake/install.cmake), named by the install interface of targets
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -26,7 +27,8 @@ endif()
 # core/ is header-only templates; the include root is the repository root so
 # that every include names its layer: "core/...", "hal/...".
 add_library(imbrt_core INTERFACE)
-target_include_directories(imbrt_core INTERFACE ${PROJECT_SOURCE_DIR})
+target_include_directories(imbrt_core INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(imbrt_core INTERFACE Eigen3::Eigen)
 target_compile_definitions(imbrt_core INTERFACE EIGEN_NO_IO)
 
@@ -103,6 +105,7 @@ if(IMBRT_BUILD_HOST)
   find_package(ONNX CONFIG REQUIRED)
   add_subdirectory(tools)
   add_subdirectory(targets)
+  include(cmake/install.cmake)  # cmake --install: the package a project with its own plant uses
   if(IMBRT_BUILD_TESTS)
     enable_testing()
     find_package(GTest REQUIRED)

@@ -12,7 +12,7 @@ add_custom_target(imb_build_commit
 add_library(imb_common STATIC atomic_file.cpp output_target.cpp cleanup_on_signal.cpp run_program.cpp provenance.cpp
                               gnuplot.cpp folder_lock.cpp sha256.cpp)
 add_dependencies(imb_common imb_build_commit)
-target_include_directories(imb_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(imb_common PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(imb_common PRIVATE ${IMB_GENERATED})
 target_compile_options(imb_common PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(imb_common PUBLIC PkgConfig::TOMLPP)
