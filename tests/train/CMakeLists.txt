@@ -10,3 +10,9 @@ if(IMBRT_SANITIZED)
   target_compile_definitions(train_tests PRIVATE IMBRT_SANITIZED=1)
 endif()
 gtest_discover_tests(train_tests DISCOVERY_TIMEOUT 60)
+
+# A plant added at run time changes the process-wide plant table: its own binary.
+add_executable(external_plant_tests external_plant_tests.cpp)
+target_compile_options(external_plant_tests PRIVATE ${IMBRT_WARNINGS})
+target_link_libraries(external_plant_tests PRIVATE imb_train GTest::gtest_main)
+gtest_discover_tests(external_plant_tests DISCOVERY_TIMEOUT 60)

@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "tools/plants/plant_dispatch.hpp"  // plants::UnknownPlant
 #include "tools/plants/plant_entry.hpp"
 #include "tools/train/blob_eval.hpp"
 #include "tools/train/train_plant.hpp"
