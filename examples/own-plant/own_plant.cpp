@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
     const auto& e = t.eval.deployed == t.eval.best.file ? t.eval.best : t.eval.final;
     std::printf("train: %d real + %d simulated episodes, best avg40 %.1f, %.1f s\n", t.real_episodes, t.sim_episodes,
                 t.best_avg40, t.wall_s);
-    std::printf("test (%s, %d noise-free episodes): survived %d, mean return %.1f, worst |x| %.3f m\n",
+    std::printf("test (%s, %d noise-free episodes): survived %d, mean return %.1f, worst |x| %.3f m (from resets within 0.5 m)\n",
                 e.file.c_str(), e.episodes, e.balanced, e.mean_return, e.worst_abs_x);
     if (t.eval.deployed.empty()) {
       std::fprintf(stderr, "own_plant: error: neither best.imb nor final.imb survived every test episode\n");
