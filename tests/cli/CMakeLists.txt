@@ -36,5 +36,7 @@ imb_cli_test(test_cli_sign)
 imb_cli_test(test_onnx_cli LIBS imb_blob)
 # imb ve fit (docs/onnx.md): a VE from a noisy, gappy log of the simulated plant.
 imb_cli_test(test_ve_fit_cli LIBS imb_blob imbrt_core)
+# imb ve log: the simulated plant under a blob's actor with exploration and sensor noise, gaps.
+imb_cli_test(test_ve_log_cli LIBS imb_blob imbrt_core)
 # Selecting the plant with --plant: unknown names, another plant's keys and blobs (issue 21).
 imb_cli_test(test_plant_select)

@@ -22,6 +22,8 @@ add_library(imb_train STATIC
   ve_commands.cpp
   ve_ensemble.cpp
   ve_fit.cpp
+  ve_fit_data.cpp
+  ve_log.cpp
   virtual_env.cpp
   worker_pool.cpp)
 target_compile_options(imb_train PRIVATE ${IMBRT_WARNINGS})

@@ -1,10 +1,11 @@
-// Registers `imb ve fit` (tools/train/ve_fit.hpp).
+// Registers `imb ve fit` (tools/train/ve_fit.hpp) and `imb ve log` (ve_log.hpp).
 #include <memory>
 
 #include "tools/common/cli_error.hpp"
 #include "tools/common/number_option.hpp"
 #include "tools/imb/commands.hpp"
 #include "tools/train/ve_fit.hpp"
+#include "tools/train/ve_log.hpp"
 
 namespace imb {
 
@@ -19,13 +20,43 @@ void register_ve_commands(CLI::App& app, int& exit_code) {
   cli::add_number_option(*f, "--members", fit->members, "Ensemble members", 1, 32)->capture_default_str();
   cli::add_number_option(*f, "--steps", fit->steps, "Adam steps per member", 1)->capture_default_str();
   cli::add_number_option(*f, "--batch", fit->batch, "Transitions per Adam step", 1)->capture_default_str();
-  cli::add_number_option(*f, "--heldout", fit->heldout_share, "Share of rows held out", 0.001, 0.999)
+  cli::add_number_option(*f, "--heldout", fit->heldout_share, "Share of rows held out (half validation, half calibration)", 0.001, 0.999)
       ->capture_default_str();
   cli::add_number_option(*f, "--block-rows", fit->block_rows, "Rows held out together", 1)->capture_default_str();
-  cli::add_number_option(*f, "--horizon", fit->horizon, "Steps of the reported k-step error (k)", 1, 10000)
+  f->add_option("--compare", fit->compare, "Blob whose VE is also reported on the held-out rows (e.g. one trained in the loop)");
+  cli::add_number_option(*f, "--lr-min", fit->lr_min, "Final Adam step size (cosine from 1e-3)", 1e-9, 1e-3)
+      ->capture_default_str();
+  cli::add_number_option(*f, "--check-every", fit->check_every, "Adam steps between validation checks", 1)
+      ->capture_default_str();
+  cli::add_number_option(*f, "--select-horizon", fit->select_horizon,
+                         "k of the validation k-step error that picks the checkpoint and member", 1, 10000)
+      ->capture_default_str();
+  cli::add_number_list_option(*f, "--horizon", fit->horizons, "Steps of the reported k-step errors (k, one or more)", 1,
+                              10000)
       ->capture_default_str();
   cli::add_number_option(*f, "--seed", fit->seed, "Seed of the initialisation and batches")->capture_default_str();
   cli::report_into(*f, "ve fit", exit_code, [fit] { return train::run_ve_fit(*fit); });
+
+  auto log = std::make_shared<train::VeLogOptions>();
+  auto* l = ve->add_subcommand("log", "Log the simulated plant under a blob's controller plus exploration noise, for ve fit");
+  l->add_option("BLOB", log->blob, "Blob whose controller acts (the one you will deploy)")->required();
+  l->add_option("OUT", log->out, "Output CSV log: state, action, next state per row")->required();
+  l->add_option("--policy", log->policy, "The blob's network that acts: actor or fallback")->capture_default_str();
+  cli::add_number_option(*l, "--rows", log->rows, "Transitions logged", 1)->capture_default_str();
+  cli::add_number_option(*l, "--action-noise", log->action_noise, "σ of the noise added to each action", 0.0, 10.0)
+      ->capture_default_str();
+  cli::add_number_option(*l, "--noise-steps", log->noise_steps,
+                         "Time constant of the action noise in steps (Ornstein-Uhlenbeck; 0: white)", 0.0, 1e6)
+      ->capture_default_str();
+  cli::add_number_option(*l, "--sensor-noise", log->sensor_noise, "σ of the Gaussian on each logged state channel", 0.0,
+                         1e6)
+      ->capture_default_str();
+  cli::add_number_option(*l, "--drop", log->drop_share, "Share of samples dropped (gaps)", 0.0, 0.99)
+      ->capture_default_str();
+  cli::add_number_option(*l, "--episode-steps", log->episode_steps, "Restart after this many steps", 1)
+      ->capture_default_str();
+  cli::add_number_option(*l, "--seed", log->seed, "Seed of the plant's resets and the noise")->capture_default_str();
+  cli::report_into(*l, "ve log", exit_code, [log] { return train::run_ve_log(*log); });
 }
 
 }  // namespace imb

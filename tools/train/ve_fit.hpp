@@ -14,18 +14,23 @@
 // normalisation measured on the training rows.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace imb::train {
 
 struct VeFitOptions {
   std::string log, out;
-  std::string base;  // the blob whose actor and fallback the VE joins (imported or trained)
+  std::string base;     // the blob whose actor and fallback the VE joins (imported or trained)
+  std::string compare;  // a blob whose VE is reported on the same held-out rows ("": none)
   int members = 5;
-  int steps = 4000;  // Adam steps per member
+  int steps = 20000;  // Adam steps per member
   int batch = 256;
-  double heldout_share = 0.1;
+  double lr_min = 1e-5;  // the step size anneals (cosine) from the VE's 1e-3 to this
+  int check_every = 1000;  // Adam steps between validation checks (the best check is kept)
+  int select_horizon = 25;  // k of the validation k-step error that stops and chooses
+  double heldout_share = 0.2;  // half validation, half calibration
   int block_rows = 200;  // rows held out together, so k-step windows fit inside
-  int horizon = 10;      // k of the k-step error
+  std::vector<int> horizons{10, 25, 50};  // k of the reported k-step errors
   std::uint64_t seed = 1;
 };
 

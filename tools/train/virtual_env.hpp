@@ -34,6 +34,8 @@ class VirtualEnv {
   // On the pool's threads when one is set (the same bits: worker_pool.hpp).
   float train_step(const Batch& b);
   void set_pool(WorkerPool* pool) { pool_ = pool; }
+  // The Adam step size from now on (imb ve fit anneals it; the trainer never changes it).
+  void set_lr(float lr) { opt_.set_lr(lr); }
   // The same loss on a batch without training on it (held-out error).
   float loss(const Batch& b);
   // s' for one physical observation and action.
