@@ -220,7 +220,8 @@ def export_onnx(o):
         with open(o.states_csv, "w") as f:
             f.write("x,x_dot,theta,theta_dot,action\n")
             for row, act in zip(s, a):
-                f.write(",".join(repr(float(v)) for v in row) + f",{float(act)!r}\n")
+                # %.9g: every float32 written so that it reads back bit for bit
+                f.write(",".join(f"{float(v):.9g}" for v in row) + f",{float(act):.9g}\n")
     print(f"wrote {o.export_onnx} (torch {torch.__version__})")
     return 0
 
@@ -237,7 +238,7 @@ def main():
                     help="torch.set_num_threads (0: PyTorch's own default, every core)")
     ap.add_argument("--export-onnx", metavar="OUT", help="train a balancing actor (imitation) and export it as ONNX")
     ap.add_argument("--states-csv", metavar="CSV", help="with --export-onnx: states and PyTorch's actions on them")
-    ap.add_argument("--states-rows", type=int, default=1000)
+    ap.add_argument("--states-rows", type=int, default=10000)
     ap.add_argument("--dagger-rounds", type=int, default=6)
     ap.add_argument("--epochs", type=int, default=10)
     o = ap.parse_args()

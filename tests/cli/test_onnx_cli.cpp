@@ -156,7 +156,7 @@ TEST(PytorchActor, ImportedItActsAsInPytorchAndBalances) {
   CliRun r = imb({"blob", "import", blob, "--actor", data + "/pytorch_actor.onnx"}, dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto expected = csv_rows(slurp(data + "/pytorch_actor_actions.csv"));
-  ASSERT_EQ(expected.size(), 1000u);
+  ASSERT_EQ(expected.size(), 10000u);  // the 10,000 states
   std::string states = "x,x_dot,theta,theta_dot\n";
   for (const auto& e : expected) {
     char row[256];
