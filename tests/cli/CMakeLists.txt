@@ -34,6 +34,8 @@ imb_cli_test(test_plant_refusal LIBS imb_blob)
 imb_cli_test(test_cli_sign)
 # imb blob import / export-onnx (docs/onnx.md): round trip bit for bit, provenance, refusals.
 imb_cli_test(test_onnx_cli LIBS imb_blob)
+# imb blob import --normalisation N.toml: offsets and scales from a TOML, refusals naming line and key.
+imb_cli_test(test_import_normalisation_cli LIBS imb_blob)
 # imb ve fit (docs/onnx.md): a VE from a noisy, gappy log of the simulated plant.
 imb_cli_test(test_ve_fit_cli LIBS imb_blob imbrt_core)
 # imb ve log: the simulated plant under a blob's actor with exploration and sensor noise, gaps.

@@ -24,6 +24,7 @@ add_library(imb_blob STATIC
   onnx_read_ops.cpp
   onnx_write.cpp
   cmd_import.cpp
+  import_normalisation.cpp
   cmd_export_onnx.cpp
   blob_commands.cpp
 )

@@ -74,6 +74,7 @@ struct ImportOptions {
   std::string ve;        // optional
   std::string fallback;  // optional when the plant's linear fallback can be computed
   std::string plant;     // a plant_id; the registration defaults it to the host plant
+  std::string normalisation;  // optional TOML of the networks' normalisation (import_normalisation.hpp)
   int bridge_horizon_steps = 50;  // the trainer's default (tools/train/train_config.hpp)
 };
 int run_import(const ImportOptions& opt);

@@ -77,6 +77,8 @@ void register_blob_commands(CLI::App& app, int& exit_code) {
   im->add_option("--ve", import->ve, "ONNX model of the VE (predicts the change of state)");
   im->add_option("--fallback", import->fallback, "ONNX model of the fallback (default: the plant's linear feedback)");
   im->add_option("--plant", import->plant, "Plant the blob is for (its plant_id)")->capture_default_str();
+  im->add_option("--normalisation", import->normalisation,
+                 "TOML of input/output offsets and scales per network, when the models do not carry them");
   cli::add_number_option(*im, "--bridge-horizon", import->bridge_horizon_steps,
                          "Most control periods the VE may bridge", 0, 65535)
       ->capture_default_str();

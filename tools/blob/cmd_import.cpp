@@ -1,5 +1,5 @@
 // imb blob import OUT --actor A.onnx [--ve V.onnx] [--fallback F.onnx]
-// [--plant P]: a float blob from models trained elsewhere. Each model must
+// [--plant P] [--normalisation N.toml]: a float blob from models trained elsewhere. Each model must
 // have the plant's compiled shape; the fallback, when not given, is the one
 // the trainer computes (the plant's linear feedback). The provenance records
 // each model's SHA-256 (prefix; the full hashes are printed). The blob is
@@ -11,6 +11,7 @@
 
 #include "tools/blob/blob_cli.hpp"
 #include "tools/blob/blob_codec.hpp"
+#include "tools/blob/import_normalisation.hpp"
 #include "tools/blob/onnx_network.hpp"
 #include "tools/blob/plant_shapes.hpp"
 #include "tools/common/input_file.hpp"
@@ -31,10 +32,10 @@ ImportedModel import_model(const std::string& path, Role role, const PlantShapes
 }
 
 // "import actor=3f2a… ve=… fallback=linear commit=…", within the blob's field.
-std::string provenance_text(const std::vector<std::pair<Role, std::string>>& hashes, bool computed_fallback) {
+std::string provenance_text(const std::vector<std::pair<std::string, std::string>>& hashes, bool computed_fallback) {
   constexpr std::size_t kHashChars = 16;  // 64 bits: names a file, fits three of them
   std::string s = "imb blob import sha256";
-  for (const auto& [role, hash] : hashes) s += std::string(" ") + imbrt::to_string(role) + "=" + hash.substr(0, kHashChars);
+  for (const auto& [what, hash] : hashes) s += " " + what + "=" + hash.substr(0, kHashChars);
   if (computed_fallback) s += " fallback=linear";
   s += std::string(" commit=") + build_commit();
   return s.substr(0, imbrt::blob::metadata::kProvenanceSize);
@@ -50,14 +51,20 @@ int run_import(const ImportOptions& opt) {
   blob.control_period_us = plant.identity.control_period_us;
   blob.bridge_horizon_steps = static_cast<std::uint16_t>(opt.bridge_horizon_steps);
   blob.action_scale = plant.action_scale;
-  std::vector<std::pair<Role, std::string>> hashes;
+  std::vector<std::pair<std::string, std::string>> hashes;  // actor, ve, fallback, norm
   std::vector<std::pair<Role, std::string>> files{{Role::actor, opt.actor}, {Role::ve, opt.ve}, {Role::fallback, opt.fallback}};
   for (const auto& [role, path] : files) {
     if (path.empty()) continue;
     ImportedModel m = import_model(path, role, plant);
     std::printf("%s: %s, sha256 %s\n", path.c_str(), imbrt::to_string(role), m.sha256.c_str());
-    hashes.emplace_back(role, m.sha256);
+    hashes.emplace_back(imbrt::to_string(role), m.sha256);
     blob.networks.push_back(std::move(m.network));
+  }
+  if (!opt.normalisation.empty()) {  // before the computed fallback: the file names imported models only
+    apply_normalisation_toml(opt.normalisation, blob.networks);
+    const std::string hash = sha256_hex(read_input_bytes(opt.normalisation, input_kind::kToml));
+    std::printf("%s: normalisation, sha256 %s\n", opt.normalisation.c_str(), hash.c_str());
+    hashes.emplace_back(std::string("norm"), hash);
   }
   const bool computed_fallback = opt.fallback.empty();
   if (computed_fallback) {
