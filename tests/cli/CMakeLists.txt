@@ -40,5 +40,7 @@ imb_cli_test(test_import_normalisation_cli LIBS imb_blob)
 imb_cli_test(test_ve_fit_cli LIBS imb_blob imbrt_core)
 # imb ve log: the simulated plant under a blob's actor with exploration and sensor noise, gaps.
 imb_cli_test(test_ve_log_cli LIBS imb_blob imbrt_core)
+# The PyTorch actor end to end on the host: a fitted VE, Fixed16 within the bound, a short campaign.
+imb_cli_test(test_pytorch_client_cli)
 # Selecting the plant with --plant: unknown names, another plant's keys and blobs (issue 21).
 imb_cli_test(test_plant_select)

@@ -46,7 +46,7 @@ void register_ve_commands(CLI::App& app, int& exit_code) {
   cli::add_number_option(*l, "--action-noise", log->action_noise, "σ of the noise added to each action", 0.0, 10.0)
       ->capture_default_str();
   cli::add_number_option(*l, "--noise-steps", log->noise_steps,
-                         "Time constant of the action noise in steps (Ornstein-Uhlenbeck; 0: white)", 0.0, 1e6)
+                         "Time constant of the action noise in steps (Ornstein-Uhlenbeck, 0: white)", 0.0, 1e6)
       ->capture_default_str();
   cli::add_number_option(*l, "--sensor-noise", log->sensor_noise, "σ of the Gaussian on each logged state channel", 0.0,
                          1e6)

@@ -15,11 +15,11 @@ struct VeLogOptions {
   std::string blob, out;
   std::string policy = "actor";  // actor | fallback: the blob's network that acts
   int rows = 20000;
-  double action_noise = 0.1;   // σ of the noise added to the action (then clipped to [-1, 1])
+  double action_noise = 0.2;   // σ of the noise added to the action (then clipped to [-1, 1])
   // Time constant of the action noise in steps (Ornstein-Uhlenbeck, as DDPG
   // explores): slow pushes make the plant wander over its states (the cart
   // along its track) where white noise only jitters it; 0 = white noise.
-  double noise_steps = 0;
+  double noise_steps = 25;
   double sensor_noise = 1e-4;  // σ of the Gaussian on every logged state channel, physical units
   double drop_share = 0.02;    // samples that never reach the log
   int episode_steps = 400;     // an operator's restart after this many steps
