@@ -70,6 +70,7 @@ const std::vector<CommandCase>& command_cases() {
       {"blob import", "DIR/i.imb --actor BLOB", "--bridge-horizon -1 DIR/i.imb --actor BLOB", "DIR/i.imb --actor MISSING"},
       {"blob export-onnx", "BLOB DIR/e.onnx", "--network critic BLOB DIR/e.onnx", "MISSING DIR/e.onnx"},
       {"ve fit", "BLOB DIR/v.imb --base BLOB", "--members 0 BLOB DIR/v.imb --base BLOB", "MISSING DIR/v.imb --base BLOB"},
+      {"ve log", "BLOB DIR/l.csv --rows 10", "--rows 0 BLOB DIR/l.csv", "MISSING DIR/l.csv"},
       {"infer", "BLOB", "--network critic BLOB", "MISSING"},
       {"train", "--out DIR/run", "--episodes some --out DIR/run", "--config MISSING --out DIR/run"},
       {"eval", "BLOB", "--episodes some BLOB", "MISSING"},

@@ -81,6 +81,16 @@ const std::vector<NumericFlag>& numeric_flags() {
       {"ve fit", "--horizon", "DIR/none.csv DIR/v.imb --base BLOB", false},
       {"ve fit", "--seed", "DIR/none.csv DIR/v.imb --base BLOB", false},
       {"ve fit", "--heldout", "DIR/none.csv DIR/v.imb --base BLOB", true},
+      {"ve fit", "--lr-min", "DIR/none.csv DIR/v.imb --base BLOB", true},
+      {"ve fit", "--check-every", "DIR/none.csv DIR/v.imb --base BLOB", false},
+      {"ve fit", "--select-horizon", "DIR/none.csv DIR/v.imb --base BLOB", false},
+      {"ve log", "--rows", "DIR/none.imb DIR/l.csv", false},
+      {"ve log", "--action-noise", "DIR/none.imb DIR/l.csv", true},
+      {"ve log", "--noise-steps", "DIR/none.imb DIR/l.csv", true},
+      {"ve log", "--sensor-noise", "DIR/none.imb DIR/l.csv", true},
+      {"ve log", "--drop", "DIR/none.imb DIR/l.csv", true},
+      {"ve log", "--episode-steps", "DIR/none.imb DIR/l.csv", false},
+      {"ve log", "--seed", "DIR/none.imb DIR/l.csv", false},
   };
   return flags;
 }
@@ -125,7 +135,7 @@ TEST(CliNumbers, EveryNumericFlagHasARow) {
   // The flags of `imb CMD --help` typed INT, UINT or FLOAT: each needs a row above.
   const fs::path dir = fresh_dir("numbers_listed");
   const std::vector<std::string> commands{"blob quantize", "blob upgrade", "blob example", "blob to-c", "blob replace",
-                                          "blob inspect", "blob import", "blob export-onnx", "ve fit", "infer", "train", "eval", "sweep", "report", "campaign",
+                                          "blob inspect", "blob import", "blob export-onnx", "ve fit", "ve log", "infer", "train", "eval", "sweep", "report", "campaign",
                                           "hil", "deploy"};
   std::set<std::string> covered;
   for (const NumericFlag& f : numeric_flags()) covered.insert(f.command + " " + label_of(f.flag));

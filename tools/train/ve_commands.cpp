@@ -29,7 +29,7 @@ void register_ve_commands(CLI::App& app, int& exit_code) {
   cli::add_number_option(*f, "--check-every", fit->check_every, "Adam steps between validation checks", 1)
       ->capture_default_str();
   cli::add_number_option(*f, "--select-horizon", fit->select_horizon,
-                         "k of the validation k-step error that picks the checkpoint and member", 1, 10000)
+                         "Steps (k) of the validation k-step error that picks the checkpoint and member", 1, 10000)
       ->capture_default_str();
   cli::add_number_list_option(*f, "--horizon", fit->horizons, "Steps of the reported k-step errors (k, one or more)", 1,
                               10000)
