@@ -114,6 +114,31 @@ TEST(VeFitCli, FitsAVeFromANoisyGappyLogIntoTheBlob) {
   for (int c = 0; c < 4; ++c) EXPECT_LT(err[c], 0.25 * still[c]) << "channel " << c;
 }
 
+TEST(VeFitCli, ReportsTheSplitsTheChosenMemberAndTheComparedVeOnTheSameRows) {
+  const fs::path dir = imb_test::fresh_dir("ve_fit/compare");
+  write(dir / "log.csv", make_log(6000, 5).csv);
+  const auto r = imb_test::imb({"ve", "fit", (dir / "log.csv").string(), (dir / "out.imb").string(), "--base", kBase,
+                                "--members", "2", "--steps", "600", "--check-every", "200", "--horizon", "5", "10",
+                                "--compare", kBase},
+                               dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* want : {" validation, ", " calibration\n", "(the blob's VE)", "k=5 RMS", "k=10 RMS",
+                           "step size 0.001 -> 1e-05"})
+    EXPECT_NE(r.out.find(want), std::string::npos) << want << "\n" << r.out;
+  EXPECT_NE(r.out.find(kBase + "'s VE on the same rows:"), std::string::npos) << r.out;
+  // A blob without a VE has nothing to compare: refused before anything is fitted or written.
+  const std::string no_ve = (dir / "no_ve.imb").string();
+  ASSERT_EQ(imb_test::imb({"blob", "import", no_ve, "--actor", std::string(IMB_TEST_DATA_DIR) + "/pytorch_actor.onnx"}, dir)
+                .exit_code,
+            0);
+  const auto bad = imb_test::imb({"ve", "fit", (dir / "log.csv").string(), (dir / "bad.imb").string(), "--base", kBase,
+                                  "--compare", no_ve},
+                                 dir);
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find(no_ve + ": no VE to compare with"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "bad.imb"));
+}
+
 TEST(VeFitCli, AnActionOutsideTheRangeIsRefusedNamingTheLine) {
   const fs::path dir = imb_test::fresh_dir("ve_fit/bad_action");
   write(dir / "log.csv", make_log(1000, 4, 500).csv);

@@ -7,11 +7,13 @@
 // next_x,…). A row continues the previous one when its state is the previous
 // row's next state; a dropped sample is a missing row, which starts a new
 // run. Blocks of rows are held out by a hash of their index (the trainer's
-// held_out_step), never trained on: they calibrate the ensemble's
-// disagreement, give the blob's VE error bound (ve_bound.hpp) and the
-// reported one-step and k-step errors, all through core's compiled model.
-// Training is tools/train's own VE ensemble (ve_ensemble.hpp) with the
-// normalisation measured on the training rows.
+// held_out_step), never trained on, and split again into validation (when to
+// stop, which member) and calibration (the ensemble's disagreement, the blob's
+// VE error bound (ve_bound.hpp), the reported one-step and k-step errors, all
+// through core's compiled model). Each member is the trainer's VE network
+// (virtual_env.hpp) with the normalisation measured on the training rows,
+// its Adam step size annealed, kept at its best validation k-step error; the
+// best member goes into the blob (ve_fit_data.hpp has the data side).
 #include <cstdint>
 #include <string>
 #include <vector>
