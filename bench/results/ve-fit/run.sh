@@ -44,4 +44,14 @@ if [ -n "$OLD" ]; then
   campaign old-fit-lqr-log "$WORK/old_fit_lqr_log.imb"
   campaign old-fit-actor-log "$WORK/old_fit_actor_log.imb"
 fi
+# k = 100 needs windows without dropped samples: an independent log, imb ve fit --compare as the evaluator.
+{
+  run "$IMB" ve log "$BASE" "$WORK/eval_log.csv" --rows 20000 --action-noise 0.2 --noise-steps 25 --sensor-noise 1e-4 \
+    --drop 0 --seed 2
+  for c in "$OUT/fitted.imb" "$BASE"; do
+    run "$IMB" ve fit "$WORK/eval_log.csv" "$WORK/unused.imb" --base "$BASE" --members 1 --steps 1 \
+      --horizon 25 50 100 --compare "$c" | sed -n "/$(basename "$c")'s VE on the same rows/,/k-step windows/p"
+  done
+} > "$OUT/eval-k100.txt" 2>&1
 python3 "$OUT/compare.py" "$OUT"
+/usr/bin/python3 "$OUT/kstep.py" "$WORK/actor_log.csv" "$OUT"
