@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "core/control/actuator_stage.hpp"
+#include "core/control/channel_isolation.hpp"
 #include "core/control/failsafe.hpp"
 #include "core/control/sample.hpp"
 #include "core/control/validator.hpp"
@@ -18,6 +19,23 @@ enum class MissingPolicy : std::uint8_t {
   zero_action,  // command 0 until a good sample arrives
 };
 
+template <class Plant>
+constexpr typename Plant::State rest_box() {
+  if constexpr (requires { Plant::kRestAbs; }) {
+    return Plant::kRestAbs;
+  } else {
+    return typename Plant::State{};  // |s − eq| ≤ 0 never holds in practice
+  }
+}
+template <class Plant>
+constexpr float rest_command_of() {
+  if constexpr (requires { Plant::kRestCommandAbs; }) {
+    return Plant::kRestCommandAbs;
+  } else {
+    return -1.0f;  // |command| ≤ −1 never holds
+  }
+}
+
 // Boxes around the plant's equilibrium, |component| ≤ bound; the defaults
 // are the plant profile's.
 template <class Plant>
@@ -25,12 +43,17 @@ struct EnvelopeConfigT {
   typename Plant::State guard_abs = Plant::kGuardAbs;        // leave it → fallback (performance guard)
   typename Plant::State recovery_abs = Plant::kRecoveryAbs;  // back inside → the actor may resume
   typename Plant::State limit_abs = Plant::kLimitAbs;        // the plant's own limits → safe stop
+  // At rest (a hold may begin, failsafe.hpp): inside this box and |last
+  // command| ≤ rest_command. A plant without `kRestAbs` is never at rest.
+  typename Plant::State rest_abs = rest_box<Plant>();
+  float rest_command = rest_command_of<Plant>();
 };
 
 template <class Plant>
 struct ControlConfigT {
   std::uint32_t period_ticks = Plant::kControlPeriodUs;  // microsecond ticks
   ValidatorConfigT<Plant> validator{};
+  IsolationConfigT<Plant> isolation{};  // per-channel fault isolation (channel_isolation.hpp)
   MissingPolicy missing = MissingPolicy::predict;
   bool failsafe_enabled = true;
   // Latency: a sample stamped whole periods ago is propagated to now through

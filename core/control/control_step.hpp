@@ -24,6 +24,7 @@
 
 #include "core/base/choose.hpp"
 #include "core/control/actuator_stage.hpp"
+#include "core/control/channel_isolation.hpp"
 #include "core/control/control_config.hpp"
 #include "core/control/failsafe.hpp"
 #include "core/control/health.hpp"
@@ -72,6 +73,7 @@ class ControlStepT {
   void reset(Tick now) {
     started_ = true;
     validator_.reset();
+    isolator_.reset();
     failsafe_ = failsafe_initial(now);
     estimate_ = {};
     have_estimate_ = false;
@@ -98,31 +100,55 @@ class ControlStepT {
     // for that period (the previous step's); the one pass then starts from
     // it if it was accepted. A current sample is judged against the pass
     // from the estimate. Both judgements run every cycle.
+    // Each judgement first isolates channels against its reference
+    // (channel_isolation.hpp): the validator then judges the fused sample,
+    // faulty channels replaced by their prediction, offsets subtracted.
+    // (No reference before the first estimate: the first sample is taken whole.)
+    const bool consecutive = (gap <= 1) & have_estimate_;
+    const StateVector& bound = cfg_.validator.residual_abs;
+    // The sample that ends a hold is not judged against the hold's dead
+    // reckoning (failsafe.hpp: nothing acted on it; measured: at 100 steps
+    // from rest the returning samples were refused and the stop horizon
+    // dropped the pole, 0 % against hold-last's 82 %).
+    ValidatorConfigT<Plant> judge = cfg_.validator;
+    judge.check_residual = judge.check_residual & !(failsafe_.holding & cfg_.failsafe_enabled);
     const StateVector before_now = bring_to_previous_period(sample, lag);
-    const auto late_check = validator_.evaluate(cfg_.validator, sample, before_now, beyond, estimate_, gap, now);
+    const auto late_iso = isolator_.evaluate(cfg_.isolation, before_now, estimate_, bound, consecutive);
+    const auto late_check = validator_.evaluate(judge, sample, late_iso.fused, beyond, estimate_, gap, now);
     const bool from_sample = late & (late_check.result.verdict == Verdict::good);
-    out.prediction = ve_pass(choose(from_sample, before_now, estimate_));
+    out.prediction = ve_pass(choose(from_sample, late_iso.fused, estimate_));
+    const auto current_iso = isolator_.evaluate(cfg_.isolation, sample.value, out.prediction, bound, consecutive);
     const auto current_check =
-        validator_.evaluate(cfg_.validator, sample, sample.value, beyond, out.prediction, gap, now);
+        validator_.evaluate(judge, sample, current_iso.fused, beyond, out.prediction, gap, now);
     const auto& judged = late ? late_check : current_check;
-    const StateVector& judged_value = late ? before_now : sample.value;
-    const auto checked = validator_.commit(cfg_.validator, sample, judged_value, judged);
+    const auto& judged_iso = late ? late_iso : current_iso;
+    const StateVector& judged_value = judged_iso.fused;
+    const StateVector judged_reference = choose(late, estimate_, out.prediction);
+    const auto checked = validator_.commit(judge, sample, judged_value, judged);
     out.verdict = checked.verdict;
     const bool good = checked.verdict == Verdict::good;
+    isolator_.commit(cfg_.isolation, judged_iso, judged_reference, good);
+    count_if(health_.channel_isolations, isolator_.isolations_started() != isolations_seen_);
+    isolations_seen_ = isolator_.isolations_started();
+    add_saturating(health_.channel_steps_predicted,
+                   static_cast<std::uint32_t>(good) * static_cast<std::uint32_t>(judged_iso.predicted_count));
     health_.last_residual = choose(sample.present, checked.residual_max, health_.last_residual);
 
     // A late sample enters the estimate brought to now (the pass); should
     // the VE fail on it, as reported.
     const bool pass_finite = all_finite(out.prediction);
-    update_estimate(good, choose(late & pass_finite, out.prediction, sample.value), out.prediction);
+    update_estimate(good, choose(late & pass_finite, out.prediction, current_iso.fused), out.prediction);
     out.estimate = estimate_;
 
     const Mode before = failsafe_.mode;
+    const bool held_before = failsafe_.holding;
     failsafe_ = failsafe_update(cfg_.failsafe, failsafe_, envelope_inputs(good), now);
     out.mode = cfg_.failsafe_enabled ? failsafe_.mode : Mode::nominal;
     const bool changed = cfg_.failsafe_enabled & (out.mode != before);
     count_if(health_.fallback_activations, changed & (out.mode == Mode::fallback));
     count_if(health_.safe_stop_activations, changed & (out.mode == Mode::safe_stop));
+    count_if(health_.holds, cfg_.failsafe_enabled & failsafe_.holding & !held_before);
+    count_if(health_.steps_holding, cfg_.failsafe_enabled & failsafe_.holding);
 
     const float request = select_request(out.mode, good);
     const ActuatorOutput shaped = shape_command(cfg_.actuator, request, applied_);
@@ -151,6 +177,7 @@ class ControlStepT {
   const HealthRecord& health() const { return health_; }
   const FailsafeState& failsafe_state() const { return failsafe_; }
   const StateVector& estimate() const { return estimate_; }
+  const ChannelIsolatorT<Plant>& isolator() const { return isolator_; }
   float applied_action() const { return applied_; }
   const ControlConfig& config() const { return cfg_; }
 
@@ -245,6 +272,9 @@ class ControlStepT {
     in.outside_envelope = have_estimate_ & outside;
     in.beyond_limits = have_estimate_ & beyond;
     in.inside_recovery = have_estimate_ & inside;
+    bool rest = have_estimate_ & (std::fabs(applied_) <= e.rest_command);
+    for (int i = 0; i < kStateDim; ++i) rest = rest & (std::fabs(estimate_[i] - Plant::kEquilibrium[i]) <= e.rest_abs[i]);
+    in.at_rest = rest;
     return in;
   }
 
@@ -260,7 +290,9 @@ class ControlStepT {
     const float down = choose(blend_ - rate > target, blend_ - rate, target);
     blend_ = choose(target > blend_, up, down);
     const float blended = (1.0f - blend_) * actor_out[0] + blend_ * fallback_out[0];
-    const float request = choose(mode == Mode::safe_stop, brake, blended);
+    const float controlled = choose(mode == Mode::safe_stop, brake, blended);
+    // A hold (failsafe.hpp) keeps the last applied command.
+    const float request = choose(failsafe_.holding & cfg_.failsafe_enabled, applied_, controlled);
     // Before the first good sample the estimate is a placeholder, not a state:
     // nothing may act on it, whatever the strategy.
     const bool no_state = !have_estimate_;
@@ -280,6 +312,8 @@ class ControlStepT {
   const Fallback& fallback_;
   ControlConfig cfg_;
   SampleValidatorT<Plant> validator_{};
+  ChannelIsolatorT<Plant> isolator_{};
+  std::uint32_t isolations_seen_ = 0;
   FailsafeState failsafe_{};
   StateVector estimate_{};
   bool have_estimate_ = false;

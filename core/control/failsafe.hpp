@@ -47,6 +47,13 @@ struct FailsafeConfig {
   std::uint16_t limit_debounce = 1;     // consecutive steps beyond the plant's limits
   std::uint16_t trust_samples = 5;      // consecutive good samples to restore trust
   std::uint16_t settle_steps = 25;      // steps inside the recovery envelope before fallback → nominal
+  // Escalate only when it helps (docs/failsafe.md): data lost with the plant
+  // at rest and a small last command → hold that command for the outage
+  // instead of acting on the dead reckoning; the bridging horizon and the
+  // envelope and the plant's limits (all judged on that dead reckoning) do
+  // not escalate a hold; the stop horizon still does. The first good sample
+  // ends it.
+  bool hold_at_rest = false;
 };
 
 constexpr FailsafeConfig failsafe_defaults(std::uint32_t period_ticks) {
@@ -61,6 +68,7 @@ struct FailsafeInputs {
   bool outside_envelope = false;   // the estimate left the safety envelope
   bool inside_recovery = false;    // the estimate is well inside (tighter recovery envelope)
   bool beyond_limits = false;      // the estimate is beyond the plant's hard limits
+  bool at_rest = false;            // the estimate inside the rest box and the last command small
 };
 
 struct FailsafeState {
@@ -73,6 +81,7 @@ struct FailsafeState {
   std::uint16_t limit_streak = 0;
   std::uint16_t settle_streak = 0;
   bool stop_latched = false;        // safe stop entered because of the plant's limits
+  bool holding = false;             // this outage began at rest: the last command is held
 };
 
 namespace failsafe_detail {
@@ -107,7 +116,8 @@ constexpr FailsafeState failsafe_update(const FailsafeConfig& cfg, const Failsaf
   s.good_streak = bump(prev.good_streak, in.sample_good);
   s.bad_streak = bump(prev.bad_streak, !in.sample_good);
   s.envelope_streak = bump(prev.envelope_streak, in.outside_envelope);
-  s.limit_streak = bump(prev.limit_streak, in.beyond_limits);
+  // A hold does not judge the limits on its dead reckoning (see below).
+  s.limit_streak = bump(prev.limit_streak, in.beyond_limits & !(prev.holding & !in.sample_good));
   s.settle_streak = bump(prev.settle_streak, in.inside_recovery & in.sample_good);
   s.last_good_tick = choose_bits(in.sample_good, now, prev.last_good_tick);
   s.had_good = prev.had_good | in.sample_good;
@@ -117,9 +127,16 @@ constexpr FailsafeState failsafe_update(const FailsafeConfig& cfg, const Failsaf
   // Escalation: the most severe condition that holds wins; a mode is never
   // lowered by escalation, only by the explicit recovery rules below.
   s.stop_latched = prev.stop_latched | (s.limit_streak >= cfg.limit_debounce);
+  // A hold begins where nominal would enter bridging at rest and lasts while
+  // no mode beyond bridging is reached.
+  const bool entering = (prev.mode == Mode::nominal) & (s.bad_streak >= cfg.bridge_debounce);
+  // It ends with the first good sample: the actor acts on measurements again.
+  const bool holding = cfg.hold_at_rest & !in.sample_good &
+                       ((entering & in.at_rest) | (prev.holding & (prev.mode == Mode::bridging)));
   const Mode target = more_severe(
       more_severe(mode_if(s.bad_streak >= cfg.bridge_debounce, Mode::bridging),
-                  mode_if((since_good > cfg.bridge_horizon_ticks) | (s.envelope_streak >= cfg.envelope_debounce),
+                  mode_if((!holding) & ((since_good > cfg.bridge_horizon_ticks) |
+                                      (s.envelope_streak >= cfg.envelope_debounce)),
                           Mode::fallback)),
       mode_if((since_good > cfg.stop_horizon_ticks) | s.stop_latched, Mode::safe_stop));
   Mode next = more_severe(prev.mode, target);
@@ -136,6 +153,7 @@ constexpr FailsafeState failsafe_update(const FailsafeConfig& cfg, const Failsaf
   next = static_cast<Mode>(choose_bits(recovering, static_cast<std::uint8_t>(lowered_to[from]),
                                        static_cast<std::uint8_t>(next)));
   s.mode = next;
+  s.holding = holding & (next == Mode::bridging);
   return s;
 }
 

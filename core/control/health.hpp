@@ -24,6 +24,10 @@ struct HealthRecord {
   std::uint32_t commands_sanitised = 0;  // non-finite requests stopped at the actuator stage
   std::uint32_t commands_unacknowledged = 0;
   std::uint32_t predictions_invalid = 0; // the VE produced a non-finite state
+  std::uint32_t holds = 0;          // outages that began at rest and held the last command
+  std::uint32_t steps_holding = 0;
+  std::uint32_t channel_isolations = 0;  // steps on which a channel began to be predicted instead of measured
+  std::uint32_t channel_steps_predicted = 0;  // channel-steps of accepted samples with the channel predicted
 };
 
 constexpr void count_up(std::uint32_t& c) {
@@ -33,6 +37,12 @@ constexpr void count_up(std::uint32_t& c) {
 // does the same work whatever happened: docs/embedded-cost.md).
 constexpr void count_if(std::uint32_t& c, bool condition) {
   c += static_cast<std::uint32_t>(condition & (c != 0xFFFFFFFFu));
+}
+
+// c += v, saturating at the counter's maximum, without a branch.
+constexpr void add_saturating(std::uint32_t& c, std::uint32_t v) {
+  const std::uint32_t sum = c + v;
+  c = sum < c ? 0xFFFFFFFFu : sum;
 }
 
 }  // namespace imbrt

@@ -34,13 +34,19 @@ constexpr ControlConfigT<Plant> apply_strategy(ControlConfigT<Plant> base, Strat
     case Strategy::ve_bridging:
       base.validator.enabled = true;
       base.validator.check_residual = true;
+      base.isolation.enabled = true;
       base.missing = MissingPolicy::predict;
       base.failsafe_enabled = true;
+      // failsafe.hold_at_rest stays as `base` has it (off by default):
+      // measured on the default set, the hold cost the Fixed16 blob
+      // blackout_050 (100 → 21 %), stuck (99 → 1 %) and combined (100 → 72 %)
+      // (docs/failsafe.md, "Hold at rest").
       base.compensate_latency = true;
       break;
     case Strategy::hold_last:
       base.validator.enabled = true;
-      base.validator.check_residual = false;  // no model to compare against
+      base.validator.check_residual = false;
+      base.isolation.enabled = false;  // no model to compare against
       base.missing = MissingPolicy::hold_last;
       base.failsafe_enabled = false;
       base.compensate_latency = false;  // no model to propagate with
@@ -48,6 +54,7 @@ constexpr ControlConfigT<Plant> apply_strategy(ControlConfigT<Plant> base, Strat
     case Strategy::zero_action:
       base.validator.enabled = true;
       base.validator.check_residual = false;
+      base.isolation.enabled = false;
       base.missing = MissingPolicy::zero_action;
       base.failsafe_enabled = false;
       base.compensate_latency = false;  // no model to propagate with
@@ -55,6 +62,7 @@ constexpr ControlConfigT<Plant> apply_strategy(ControlConfigT<Plant> base, Strat
     case Strategy::no_detection:
       base.validator.enabled = false;
       base.validator.check_residual = false;
+      base.isolation.enabled = false;
       base.missing = MissingPolicy::hold_last;
       base.failsafe_enabled = false;
       base.compensate_latency = false;  // no model to propagate with

@@ -226,6 +226,12 @@ const std::vector<ScenarioKey>& key_table() {
          s.sensor.bias = k.window();
          s.sensor.bias_value = k.per_channel("value", -kMaxBias, kMaxBias);
        }},
+      {"sensor", "drift", true, {"rate"}, "window, `rate`: per channel and step, each in [−1000, 1000]",
+       "a bias growing by `rate` each step since the window (this repetition of it) opened", kBias,
+       [](K k, S s) {
+         s.sensor.drift = k.window();
+         s.sensor.drift_rate = k.per_channel("rate", -kMaxBias, kMaxBias);
+       }},
       {"sensor", "noise", true, {"sigma"}, "window, `sigma`: per channel, each in [0, 1000]",
        "zero-mean Gaussian noise added", kNoise,
        [](K k, S s) {

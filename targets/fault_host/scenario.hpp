@@ -40,6 +40,8 @@ struct SensorFaults {
   ChannelMask stuck_channels;
   FaultWindow bias;
   ChannelValues bias_value;
+  FaultWindow drift;               // a bias growing by `drift_rate` per step since the window opened
+  ChannelValues drift_rate;
   FaultWindow noise;
   ChannelValues noise_sigma;
   FaultWindow non_finite;          // masked channels become NaN (or +Inf)

@@ -69,6 +69,14 @@ class SensorInjector {
       for (int i = 0; i < kDim; ++i) e.value[i] += static_cast<float>(value_at(cfg_.bias_value, i));
       e.faults |= kBias;
     }
+    if (cfg_.drift.active(k)) {
+      // Steps since the window (this repetition of it) opened, the first one counting 1.
+      const std::int64_t since = k - cfg_.drift.first;
+      const std::int64_t into = (cfg_.drift.every > 0 ? since % cfg_.drift.every : since) + 1;
+      for (int i = 0; i < kDim; ++i)
+        e.value[i] += static_cast<float>(value_at(cfg_.drift_rate, i) * static_cast<double>(into));
+      e.faults |= kBias;
+    }
     if (cfg_.noise.active(k)) {
       for (int i = 0; i < kDim; ++i) e.value[i] += static_cast<float>(value_at(cfg_.noise_sigma, i) * noise[i]);
       e.faults |= kNoise;

@@ -289,5 +289,21 @@ TEST(LossyActuatorPort, LossRateMatchesAndHoldsThePreviousCommand) {
   EXPECT_NEAR(static_cast<double>(lost) / kSteps, 0.1, 0.005);
 }
 
+TEST(SensorInjector, DriftGrowsByItsRateEveryStepOfItsWindowAndRestarts) {
+  SensorFaults f;
+  f.drift = {10, 5, 20};  // steps 10..14, 30..34, ...
+  f.drift_rate = {0.0, 0.0, 0.001, 0.0};
+  SensorInjector<Cart> inj(f, 3);
+  for (int k = 0; k < 40; ++k) {
+    const SensorEmission e = inj.emit(k, kTruth, 0);
+    const std::int64_t into = k >= 30 ? k - 30 + 1 : k - 10 + 1;
+    const bool active = (k >= 10 && k < 15) || (k >= 30 && k < 35);
+    const float expected = active ? static_cast<float>(kTruth[2] + static_cast<float>(0.001 * into)) : kTruth[2];
+    EXPECT_FLOAT_EQ(e.value[2], expected) << k;
+    EXPECT_EQ(e.value[0], kTruth[0]) << k;
+    EXPECT_EQ((e.faults & kBias) != 0, active) << k;
+  }
+}
+
 }  // namespace
 }  // namespace imb::fault

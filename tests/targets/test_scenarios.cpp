@@ -128,6 +128,18 @@ TEST(Scenarios, NoiseSigmaAndBiasMustBeFiniteAndSane) {
   EXPECT_EQ(refusal("bias_neg", "name = \"t\"\n[sensor.bias]\nvalue = [-0.2, 0, -0.03, 0]\n"), "");
 }
 
+TEST(Scenarios, DriftIsReadWithItsWindowAndRateAndCheckedLikeABias) {
+  const Scenario s = load_cartpole(
+      write_temp("drift", "name = \"d\"\n[sensor.drift]\nfirst = 200\nlength = 250\nrate = [0, 0, 2e-4, 0]\n"));
+  EXPECT_EQ(s.sensor.drift.first, 200);
+  EXPECT_EQ(s.sensor.drift.length, 250);
+  EXPECT_DOUBLE_EQ(s.sensor.drift_rate[2], 2e-4);
+  EXPECT_NE(refusal("drift_nan", "name = \"t\"\n[sensor.drift]\nrate = [0, 0, nan, 0]\n").find("sensor.drift.rate"),
+            std::string::npos);
+  EXPECT_NE(refusal("drift_typo", "name = \"t\"\n[sensor.drift]\nrat = [0, 0, 1, 0]\n").find("rat"),
+            std::string::npos);
+}
+
 TEST(Scenarios, NameAndDescriptionMustBeStrings) {
   expect_refused("name_int", "name = 5\n", "'name'");
   expect_refused("name_comma", "name = \"a,b|c\"\n", "'name'");

@@ -97,7 +97,7 @@ void refuse_unknown_keys(const std::string& path, const toml::table& root) {
       "bridge_horizon_steps", "stop_after_steps", "trust_samples", "settle_steps", "envelope_debounce",
       "bridge_debounce", "guard_abs", "recovery_abs", "residual_abs", "residual_growth", "drift_abs",
       "drift_decay", "max_step", "range_abs", "max_age_us", "frozen_samples", "actuator_max_delta",
-      "brake_gain"};
+      "brake_gain", "isolation_slack", "isolation_level", "isolation_cap", "isolation_offset_gain", "isolation_learn_level"};
   if (const auto key = toml_file::unknown_key(root, kKeys))
     throw std::runtime_error(path + ": unknown key " + quoted_text(*key));
 }
@@ -149,6 +149,11 @@ void apply_runtime_overrides(const std::string& path, const OverrideTargets& cfg
   in.integer("frozen_samples", cfg.frozen_samples, 2, 60000);
   in.number("actuator_max_delta", cfg.actuator_max_delta, 0.001, 2);
   in.number("brake_gain", cfg.brake_gain, 0, 100);
+  in.number("isolation_slack", cfg.isolation_slack, 0, 100);
+  in.number("isolation_level", cfg.isolation_level, 0, 100);
+  in.number("isolation_cap", cfg.isolation_cap, 0, 1000);
+  in.number("isolation_offset_gain", cfg.isolation_offset_gain, 0, 1);
+  in.number("isolation_learn_level", cfg.isolation_learn_level, 0, 1000);
 }
 
 }  // namespace imb::campaign

@@ -23,6 +23,7 @@ struct OverrideTargets {
   float& drift_decay;
   float& actuator_max_delta;
   float& brake_gain;
+  float &isolation_slack, &isolation_level, &isolation_cap, &isolation_offset_gain, &isolation_learn_level;
   std::span<float> guard_abs, recovery_abs, residual_abs, drift_abs, max_step, range_abs;
   fault::ChannelNames channels;
 };
@@ -36,7 +37,9 @@ template <imbrt::PlantProfile P>
   apply_runtime_overrides(
       path, OverrideTargets{cfg.period_ticks, cfg.failsafe, cfg.validator.max_age_ticks,
                             cfg.validator.frozen_samples, cfg.validator.residual_growth, cfg.validator.drift_decay,
-                            cfg.actuator.max_delta, cfg.brake_gain, cfg.envelope.guard_abs,
+                            cfg.actuator.max_delta, cfg.brake_gain, cfg.isolation.cusum_slack,
+                            cfg.isolation.suspect_level, cfg.isolation.cusum_cap, cfg.isolation.offset_gain,
+                            cfg.isolation.learn_level, cfg.envelope.guard_abs,
                             cfg.envelope.recovery_abs, cfg.validator.residual_abs, cfg.validator.drift_abs,
                             cfg.validator.max_step, cfg.validator.range_abs, fault::channel_names_of<P>()});
   return cfg;

@@ -61,6 +61,12 @@ struct Profile {
   static constexpr State kGuardAbs{1.8f, 1e6f, 0.15f, 1e6f};     // leave it → fallback (performance guard)
   static constexpr State kRecoveryAbs{1.0f, 1.0f, 0.05f, 0.5f};  // back inside → the actor may resume
   static constexpr State kLimitAbs{2.4f, 1e6f, 0.2095f, 1e6f};   // the plant's own limits → safe stop
+  // At rest (docs/failsafe.md, "Hold at rest"): the pole still and upright,
+  // the cart slow (anywhere on the track), and |last command| ≤ 0.1. Data
+  // lost then: the last command is held, which the measured sweep shows
+  // survives longer than acting on the dead reckoning.
+  static constexpr State kRestAbs{1e6f, 0.1f, 0.01f, 0.1f};
+  static constexpr float kRestCommandAbs = 0.1f;
   // Safe stop brakes the cart; the pole then falls: stopping is not safe,
   // only the least harm once the limits are reached or the data is gone.
   static constexpr bool kStoppingIsSafe = false;

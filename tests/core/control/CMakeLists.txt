@@ -6,7 +6,8 @@ add_executable(test_control
   test_failsafe.cpp
   test_actuator_stage.cpp
   test_control_step.cpp
-  test_latency.cpp)
+  test_latency.cpp
+  test_channel_isolation.cpp)
 target_compile_options(test_control PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(test_control PRIVATE imbrt_hal GTest::gtest_main)
 gtest_discover_tests(test_control)

@@ -136,11 +136,30 @@ TEST(ControlStep, NothingIsCommandedBeforeTheFirstGoodSample) {
 TEST(ControlStep, LongBlackoutHandsOverToTheFallback) {
   ControlConfig base;
   base.failsafe.bridge_horizon_ticks = 10 * 20000;
+  base.envelope.rest_command = -1.0f;  // never at rest: no hold (docs/failsafe.md)
   Loop loop(Strategy::ve_bridging, base);
   ASSERT_TRUE(loop.run(50, always));
   loop.run(12, [](int, SensorSample&) { return false; });
   EXPECT_EQ(loop.last.mode, Mode::fallback);
   EXPECT_EQ(loop.step.health().fallback_activations, 1u);
+}
+
+// The same blackout at rest: the last command is held, no fallback.
+TEST(ControlStep, LongBlackoutAtRestHoldsTheLastCommand) {
+  ControlConfig base;
+  base.failsafe.bridge_horizon_ticks = 10 * 20000;
+  base.envelope.rest_abs = {1e6f, 1e6f, 1e6f, 1e6f};
+  base.envelope.rest_command = 1.0f;
+  base.failsafe.hold_at_rest = true;  // off by default (docs/failsafe.md)
+  Loop loop(Strategy::ve_bridging, base);
+  ASSERT_TRUE(loop.run(50, always));
+  const float last = loop.step.applied_action();
+  loop.run(12, [](int, SensorSample&) { return false; });
+  EXPECT_EQ(loop.last.mode, Mode::bridging);
+  EXPECT_EQ(loop.last.command, last);
+  EXPECT_EQ(loop.step.health().fallback_activations, 0u);
+  EXPECT_EQ(loop.step.health().holds, 1u);
+  EXPECT_GE(loop.step.health().steps_holding, 11u);
 }
 
 TEST(ControlStep, NanSensorNeverProducesANanCommand) {

@@ -88,6 +88,56 @@ TEST(Failsafe, BridgingBeyondTheHorizonFallsBack) {
   EXPECT_EQ(sim.step(false), Mode::fallback);
 }
 
+// Escalate only when it helps: an outage that begins at rest holds the last
+// command; neither the bridging horizon nor the (dead-reckoned) envelope
+// escalates it, the stop horizon still does.
+Mode step_at_rest(Sim& s, bool good, bool outside = false) {
+  s.now += kPeriod;
+  FailsafeInputs in;
+  in.sample_good = good;
+  in.outside_envelope = outside;
+  in.inside_recovery = true;
+  in.at_rest = true;
+  s.state = failsafe_update(s.cfg, s.state, in, s.now);
+  return s.state.mode;
+}
+
+TEST(Failsafe, AnOutageAtRestHoldsPastTheBridgingHorizonUntilTheStopHorizon) {
+  Sim s;
+  s.cfg.hold_at_rest = true;
+  s.steps(10, true);
+  for (int k = 0; k < 25; ++k) {
+    EXPECT_EQ(step_at_rest(s, false, /*outside=*/k > 5), k < 1 ? Mode::nominal : Mode::bridging) << k;
+    EXPECT_EQ(s.state.holding, k >= 1) << k;
+  }
+  for (int k = 0; k < 10 && s.state.mode != Mode::safe_stop; ++k) step_at_rest(s, false);
+  EXPECT_EQ(s.state.mode, Mode::safe_stop) << "the stop horizon still applies";
+  EXPECT_FALSE(s.state.stop_latched) << "the limits are not judged on a hold's dead reckoning";
+  EXPECT_FALSE(s.state.holding);
+}
+
+TEST(Failsafe, AHoldEndsWithTheOutageAndNeedsRestToBegin) {
+  Sim s;
+  s.cfg.hold_at_rest = true;
+  s.steps(10, true);
+  step_at_rest(s, false);
+  step_at_rest(s, false);
+  ASSERT_TRUE(s.state.holding);
+  s.step(true);
+  EXPECT_FALSE(s.state.holding) << "the first good sample ends the hold";
+  s.steps(4, true);
+  EXPECT_EQ(s.state.mode, Mode::nominal);
+  // Not at rest: the same outage bridges and falls back on the horizon.
+  EXPECT_EQ(s.steps(12, false), Mode::fallback);
+  EXPECT_FALSE(s.state.holding);
+  // Switched off: never a hold.
+  Sim off;
+  off.steps(10, true);
+  step_at_rest(off, false);
+  step_at_rest(off, false);
+  EXPECT_FALSE(off.state.holding);
+}
+
 TEST(Failsafe, LeavingTheEnvelopeFallsBackAfterTheDebounce) {
   Sim sim;
   sim.steps(5, true);
