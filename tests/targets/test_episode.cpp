@@ -195,14 +195,18 @@ TEST_F(TrainedBlob, NanSensorNeverProducesANanCommand) {
   EXPECT_GT(r.health.verdicts[static_cast<int>(Verdict::non_finite)], 0u);
 }
 
-TEST_F(TrainedBlob, StuckSensorIsDetectedByTheVeResidual) {
+TEST_F(TrainedBlob, StuckSensorIsIsolatedOnItsChannel) {
   // theta only, stuck while the pole still moves after the reset (stuck at
-  // rest, a sensor is indistinguishable from a good one).
+  // rest, a sensor is indistinguishable from a good one). The per-channel
+  // isolation (channel_isolation.hpp) blames theta and predicts it, so the
+  // other channels keep being measured instead of the sample being refused.
   Scenario s;
   s.sensor.stuck = {5, 60, 0};
   s.sensor.stuck_channels = {false, false, true, false};
   const EpisodeResult r = run(s, 14);
-  EXPECT_GT(r.health.verdicts[static_cast<int>(Verdict::residual)], 0u);
+  EXPECT_GT(r.health.channel_isolations, 0u);
+  EXPECT_GT(r.health.channel_steps_predicted, 0u);
+  EXPECT_TRUE(r.survived) << "fell at step " << r.steps;
 }
 
 }  // namespace
