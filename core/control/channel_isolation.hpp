@@ -56,15 +56,16 @@ struct IsolationConfigT {
   float cusum_cap = 4.0f;
   // λ: the offset's step towards the residual per suspect sample; 0.1 learns
   // a 3° bias to within half a bound in ~16 steps (0.9^16 · 2.6 < 0.5).
+  // |offset_i| is bounded by the sensor's range (the validator's range_abs:
+  // an offset is never larger than what the sensor can report).
   float offset_gain = 0.1f;
-  // |offset_i| ≤ this (the sensor's range: an offset is never larger than
-  // what the sensor can report).
-  StateVector offset_abs = Plant::kSensorRangeAbs;
 };
 
 template <class Plant>
 class ChannelIsolatorT {
   static constexpr int kStateDim = Plant::kStateDim;
+  static_assert(kStateDim <= 32, "one bit per channel");
+  static constexpr std::uint32_t kAllChannels = kStateDim == 32 ? ~0u : (1u << kStateDim) - 1u;
   using StateVector = typename Plant::State;
   using Config = IsolationConfigT<Plant>;
 
@@ -73,10 +74,10 @@ class ChannelIsolatorT {
     StateVector fused{};       // what the validator judges and the estimate takes if good
     StateVector corrected{};   // z − offset
     StateVector cusum_pos{}, cusum_neg{};
-    StateVector innovation{};  // n_i, in bounds
-    std::array<bool, kStateDim> predicted{};  // channel replaced by its prediction
+    std::uint32_t predicted = 0;  // bit i: channel i replaced by its prediction
     int predicted_count = 0;
     bool applied = false;      // isolation ran (consecutive sample, a healthy channel left)
+    bool is_predicted(int i) const { return ((predicted >> i) & 1u) != 0; }
   };
 
   // `value`: the sample (brought to the prediction's period); `bound`: the
@@ -85,53 +86,55 @@ class ChannelIsolatorT {
   Decision evaluate(const Config& cfg, const StateVector& value, const StateVector& prediction,
                     const StateVector& bound, bool consecutive) const {
     Decision d;
-    int suspects = 0;
-    std::array<bool, kStateDim> suspect{};
+    std::uint32_t suspect = 0;
     for (int i = 0; i < kStateDim; ++i) {
       d.corrected[i] = value[i] - offset_[i];
       const float n_raw = (d.corrected[i] - prediction[i]) / bound[i];
       // A non-finite innovation (bad prediction or sample) is no evidence:
       // the validator's own checks handle those samples.
-      const bool usable = std::isfinite(n_raw);
-      d.innovation[i] = choose(usable, n_raw, 0.0f);
-      const float n = d.innovation[i];
+      const float n = choose(std::isfinite(n_raw), n_raw, 0.0f);
       d.cusum_pos[i] = clamp_cusum(cfg, cusum_pos_[i] + n - cfg.cusum_slack);
       d.cusum_neg[i] = clamp_cusum(cfg, cusum_neg_[i] - n - cfg.cusum_slack);
-      suspect[i] = (d.cusum_pos[i] > cfg.suspect_level) | (d.cusum_neg[i] > cfg.suspect_level) |
-                   (std::fabs(n) > 1.0f);
-      suspects += static_cast<int>(suspect[i]);
+      const bool s = (d.cusum_pos[i] > cfg.suspect_level) | (d.cusum_neg[i] > cfg.suspect_level) |
+                     (std::fabs(n) > 1.0f);
+      suspect |= static_cast<std::uint32_t>(s) << i;
     }
-    d.applied = cfg.enabled & consecutive & (suspects < kStateDim);
+    d.applied = cfg.enabled & consecutive & (suspect != kAllChannels);
+    d.predicted = suspect & (0u - static_cast<std::uint32_t>(d.applied));
     for (int i = 0; i < kStateDim; ++i) {
-      d.predicted[i] = d.applied & suspect[i];
-      d.predicted_count += static_cast<int>(d.predicted[i]);
-      d.fused[i] = choose(d.predicted[i], prediction[i], d.corrected[i]);
+      const bool p = d.is_predicted(i);
+      d.predicted_count += static_cast<int>(p);
+      d.fused[i] = choose(p, prediction[i], d.corrected[i]);
     }
     return d;
   }
 
   // `accepted`: the validator found the fused sample good. Only then does the
   // evidence count; any other outcome (missing, rejected, a gap) restarts the
-  // CUSUMs and keeps the offsets (a bias outlives a dropout).
-  void commit(const Config& cfg, const Decision& d, const StateVector& prediction, bool accepted) {
+  // CUSUMs and keeps the offsets (a bias outlives a dropout). `offset_abs`
+  // bounds the offsets (the sensor's range). Returns whether a channel began
+  // to be predicted on this sample.
+  bool commit(const Config& cfg, const Decision& d, const StateVector& prediction, const StateVector& offset_abs,
+              bool accepted) {
     const bool learn = accepted & d.applied;
+    const std::uint32_t predicted = d.predicted & (0u - static_cast<std::uint32_t>(learn));
     for (int i = 0; i < kStateDim; ++i) {
       cusum_pos_[i] = choose(learn, d.cusum_pos[i], 0.0f);
       cusum_neg_[i] = choose(learn, d.cusum_neg[i], 0.0f);
       const bool persistent = (d.cusum_pos[i] > cfg.learn_level) | (d.cusum_neg[i] > cfg.learn_level);
       const float step = cfg.offset_gain * (d.corrected[i] - prediction[i]);
       const float moved = offset_[i] + choose(std::isfinite(step), step, 0.0f);
-      const float bounded = choose(moved > cfg.offset_abs[i], cfg.offset_abs[i],
-                                   choose(moved < -cfg.offset_abs[i], -cfg.offset_abs[i], moved));
-      offset_[i] = choose(learn & d.predicted[i] & persistent, bounded, offset_[i]);
-      isolations_started_ += static_cast<std::uint32_t>(learn & d.predicted[i] & !predicted_[i]);
-      predicted_[i] = learn & d.predicted[i];
+      const float bounded = choose(moved > offset_abs[i], offset_abs[i],
+                                   choose(moved < -offset_abs[i], -offset_abs[i], moved));
+      offset_[i] = choose((((predicted >> i) & 1u) != 0) & persistent, bounded, offset_[i]);
     }
+    const bool began = (predicted & ~predicted_) != 0;
+    predicted_ = predicted;
+    return began;
   }
 
   const StateVector& offset() const { return offset_; }
-  const std::array<bool, kStateDim>& predicted() const { return predicted_; }
-  std::uint32_t isolations_started() const { return isolations_started_; }
+  bool is_predicted(int i) const { return ((predicted_ >> i) & 1u) != 0; }
   void reset() { *this = ChannelIsolatorT{}; }
 
  private:
@@ -141,8 +144,7 @@ class ChannelIsolatorT {
 
   StateVector offset_{};
   StateVector cusum_pos_{}, cusum_neg_{};
-  std::array<bool, kStateDim> predicted_{};
-  std::uint32_t isolations_started_ = 0;
+  std::uint32_t predicted_ = 0;  // bit i: channel i predicted on the last accepted sample
 };
 
 }  // namespace imbrt

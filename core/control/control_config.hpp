@@ -19,6 +19,10 @@ enum class MissingPolicy : std::uint8_t {
   zero_action,  // command 0 until a good sample arrives
 };
 
+// At rest (a hold may begin, failsafe.hpp): the estimate inside the plant's
+// rest box and |last command| ≤ its rest command; plant facts, not tuning, so
+// they stay out of the (copied) configuration. A plant without `kRestAbs` is
+// never at rest.
 template <class Plant>
 constexpr typename Plant::State rest_box() {
   if constexpr (requires { Plant::kRestAbs; }) {
@@ -43,10 +47,6 @@ struct EnvelopeConfigT {
   typename Plant::State guard_abs = Plant::kGuardAbs;        // leave it → fallback (performance guard)
   typename Plant::State recovery_abs = Plant::kRecoveryAbs;  // back inside → the actor may resume
   typename Plant::State limit_abs = Plant::kLimitAbs;        // the plant's own limits → safe stop
-  // At rest (a hold may begin, failsafe.hpp): inside this box and |last
-  // command| ≤ rest_command. A plant without `kRestAbs` is never at rest.
-  typename Plant::State rest_abs = rest_box<Plant>();
-  float rest_command = rest_command_of<Plant>();
 };
 
 template <class Plant>

@@ -94,63 +94,59 @@ class ControlStepT {
     const std::uint32_t since_good = elapsed_ticks(now, failsafe_.last_good_tick);
     const std::uint32_t periods =
         (since_good + cfg_.period_ticks / 2) / (cfg_.period_ticks == 0 ? 1 : cfg_.period_ticks);
-    const std::uint32_t gap = periods < 1 ? 1 : periods;
+    const std::uint32_t gap = choose_bits(periods < 1, 1u, periods);
 
     // A late sample is judged one period before now, against the estimate
     // for that period (the previous step's); the one pass then starts from
     // it if it was accepted. A current sample is judged against the pass
-    // from the estimate. Both judgements run every cycle.
+    // from the estimate. Both judgements run every cycle; the one that
+    // applies is picked by index, not by a branch.
     // Each judgement first isolates channels against its reference
     // (channel_isolation.hpp): the validator then judges the fused sample,
     // faulty channels replaced by their prediction, offsets subtracted.
     // (No reference before the first estimate: the first sample is taken whole.)
     const bool consecutive = (gap <= 1) & have_estimate_;
-    const StateVector& bound = cfg_.validator.residual_abs;
     // The sample that ends a hold is not judged against the hold's dead
     // reckoning (failsafe.hpp: nothing acted on it; measured: at 100 steps
     // from rest the returning samples were refused and the stop horizon
     // dropped the pole, 0 % against hold-last's 82 %).
-    ValidatorConfigT<Plant> judge = cfg_.validator;
-    judge.check_residual = judge.check_residual & !(failsafe_.holding & cfg_.failsafe_enabled);
+    const bool holding = failsafe_.holding & cfg_.failsafe_enabled;
+    const JudgeContext ctx{&sample, gap, now, beyond, consecutive, holding};
+    std::array<Judgement, 2> judgements;  // [0] the current sample, [1] the late one (picked by choose_ref)
     const StateVector before_now = bring_to_previous_period(sample, lag);
-    const auto late_iso = isolator_.evaluate(cfg_.isolation, before_now, estimate_, bound, consecutive);
-    const auto late_check = validator_.evaluate(judge, sample, late_iso.fused, beyond, estimate_, gap, now);
-    const bool from_sample = late & (late_check.result.verdict == Verdict::good);
-    out.prediction = ve_pass(choose(from_sample, late_iso.fused, estimate_));
-    const auto current_iso = isolator_.evaluate(cfg_.isolation, sample.value, out.prediction, bound, consecutive);
-    const auto current_check =
-        validator_.evaluate(judge, sample, current_iso.fused, beyond, out.prediction, gap, now);
-    const auto& judged = late ? late_check : current_check;
-    const auto& judged_iso = late ? late_iso : current_iso;
-    const StateVector& judged_value = judged_iso.fused;
-    const StateVector judged_reference = choose(late, estimate_, out.prediction);
-    const auto checked = validator_.commit(judge, sample, judged_value, judged);
+    judge_sample(judgements[1], ctx, before_now, estimate_);
+    const bool from_sample = late & (judgements[1].check.result.verdict == Verdict::good);
+    out.prediction = ve_pass(choose_ref(from_sample, judgements[1].iso.fused, estimate_));
+    judge_sample(judgements[0], ctx, sample.value, out.prediction);
+    const Judgement& judged = choose_ref(late, judgements[1], judgements[0]);
+    const StateVector& judged_reference = choose_ref(late, estimate_, out.prediction);
+    const auto checked = validator_.commit(cfg_.validator, sample, judged.iso.fused, judged.check);
     out.verdict = checked.verdict;
     const bool good = checked.verdict == Verdict::good;
-    isolator_.commit(cfg_.isolation, judged_iso, judged_reference, good);
-    count_if(health_.channel_isolations, isolator_.isolations_started() != isolations_seen_);
-    isolations_seen_ = isolator_.isolations_started();
+    const bool began =
+        isolator_.commit(cfg_.isolation, judged.iso, judged_reference, cfg_.validator.range_abs, good);
+    count_if(health_.channel_isolations, began);
     add_saturating(health_.channel_steps_predicted,
-                   static_cast<std::uint32_t>(good) * static_cast<std::uint32_t>(judged_iso.predicted_count));
+                   static_cast<std::uint32_t>(good) * static_cast<std::uint32_t>(judged.iso.predicted_count));
     health_.last_residual = choose(sample.present, checked.residual_max, health_.last_residual);
 
     // A late sample enters the estimate brought to now (the pass); should
     // the VE fail on it, as reported.
     const bool pass_finite = all_finite(out.prediction);
-    update_estimate(good, choose(late & pass_finite, out.prediction, current_iso.fused), out.prediction);
+    update_estimate(good, choose_ref(late & pass_finite, out.prediction, judgements[0].iso.fused), out.prediction);
     out.estimate = estimate_;
 
     const Mode before = failsafe_.mode;
-    const bool held_before = failsafe_.holding;
     failsafe_ = failsafe_update(cfg_.failsafe, failsafe_, envelope_inputs(good), now);
     out.mode = cfg_.failsafe_enabled ? failsafe_.mode : Mode::nominal;
     const bool changed = cfg_.failsafe_enabled & (out.mode != before);
     count_if(health_.fallback_activations, changed & (out.mode == Mode::fallback));
     count_if(health_.safe_stop_activations, changed & (out.mode == Mode::safe_stop));
-    count_if(health_.holds, cfg_.failsafe_enabled & failsafe_.holding & !held_before);
-    count_if(health_.steps_holding, cfg_.failsafe_enabled & failsafe_.holding);
+    const bool holds_now = failsafe_.holding & cfg_.failsafe_enabled;
+    count_if(health_.holds, holds_now & !holding);
+    count_if(health_.steps_holding, holds_now);
 
-    const float request = select_request(out.mode, good);
+    const float request = select_request(out.mode, good, holds_now);
     const ActuatorOutput shaped = shape_command(cfg_.actuator, request, applied_);
     count_if(health_.commands_sanitised, shaped.sanitised);
     out.command = shaped.command;
@@ -182,6 +178,28 @@ class ControlStepT {
   const ControlConfig& config() const { return cfg_; }
 
  private:
+  // One sample judged against one reference: channels isolated, then the
+  // fused sample validated. Nothing is committed.
+  struct Judgement {
+    typename ChannelIsolatorT<Plant>::Decision iso;
+    typename SampleValidatorT<Plant>::Evaluation check;
+  };
+  // What both judgements of a step share.
+  struct JudgeContext {
+    const SensorSample* sample;
+    std::uint32_t gap;  // periods since the last good sample, ≥ 1
+    Tick now;
+    bool beyond;          // too old to be brought to now
+    bool consecutive;     // the last good sample was one period ago: isolation has a reference
+    bool ends_hold;       // not judged against the hold's dead reckoning
+  };
+  void judge_sample(Judgement& j, const JudgeContext& ctx, const StateVector& value,
+                    const StateVector& reference) const {
+    j.iso = isolator_.evaluate(cfg_.isolation, value, reference, cfg_.validator.residual_abs, ctx.consecutive);
+    j.check = validator_.evaluate(cfg_.validator, *ctx.sample, j.iso.fused, ctx.beyond, reference, ctx.gap,
+                                  ctx.now, ctx.ends_hold);
+  }
+
   // The VE one period ahead from `state` with the last applied action.
   StateVector ve_pass(const StateVector& state) const {
     std::array<float, kStateDim + 1> in{};
@@ -259,7 +277,8 @@ class ControlStepT {
     const EnvelopeConfig& e = cfg_.envelope;
     FailsafeInputs in;
     in.sample_good = good;
-    bool outside = false, beyond = false, inside = true;
+    bool outside = false, beyond = false, inside = true, rest = true;
+    constexpr StateVector kRest = rest_box<Plant>();
     for (int i = 0; i < kStateDim; ++i) {
       // Boxes around the plant's operating point (for one at the origin,
       // x − 0.0f is x bit for bit).
@@ -268,17 +287,16 @@ class ControlStepT {
       outside = outside | !(a <= e.guard_abs[i]);  // NaN counts as outside
       beyond = beyond | !(a <= e.limit_abs[i]);
       inside = inside & (a < e.recovery_abs[i]);
+      rest = rest & (a <= kRest[i]);
     }
     in.outside_envelope = have_estimate_ & outside;
     in.beyond_limits = have_estimate_ & beyond;
     in.inside_recovery = have_estimate_ & inside;
-    bool rest = have_estimate_ & (std::fabs(applied_) <= e.rest_command);
-    for (int i = 0; i < kStateDim; ++i) rest = rest & (std::fabs(estimate_[i] - Plant::kEquilibrium[i]) <= e.rest_abs[i]);
-    in.at_rest = rest;
+    in.at_rest = have_estimate_ & rest & (std::fabs(applied_) <= rest_command_of<Plant>());
     return in;
   }
 
-  float select_request(Mode mode, bool good) {
+  float select_request(Mode mode, bool good, bool holding) {
     std::array<float, 1> actor_out{}, fallback_out{};
     actor_.forward(estimate_, actor_out);
     fallback_.forward(estimate_, fallback_out);
@@ -292,7 +310,7 @@ class ControlStepT {
     const float blended = (1.0f - blend_) * actor_out[0] + blend_ * fallback_out[0];
     const float controlled = choose(mode == Mode::safe_stop, brake, blended);
     // A hold (failsafe.hpp) keeps the last applied command.
-    const float request = choose(failsafe_.holding & cfg_.failsafe_enabled, applied_, controlled);
+    const float request = choose(holding, applied_, controlled);
     // Before the first good sample the estimate is a placeholder, not a state:
     // nothing may act on it, whatever the strategy.
     const bool no_state = !have_estimate_;
@@ -313,7 +331,6 @@ class ControlStepT {
   ControlConfig cfg_;
   SampleValidatorT<Plant> validator_{};
   ChannelIsolatorT<Plant> isolator_{};
-  std::uint32_t isolations_seen_ = 0;
   FailsafeState failsafe_{};
   StateVector estimate_{};
   bool have_estimate_ = false;

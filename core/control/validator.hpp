@@ -96,6 +96,8 @@ class SampleValidatorT {
   // check() in two halves: what it would decide, without touching the memory,
   // and the memory update for one such decision. The control step evaluates
   // a sample against two references and commits the one that applies.
+  // `residual_exempt`: this sample is not judged against `prediction` (the
+  // control step's hold, failsafe.hpp), as if check_residual were off.
   struct Evaluation {
     Result result;
     StateVector drift{};
@@ -103,7 +105,7 @@ class SampleValidatorT {
   };
   Evaluation evaluate(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& value,
                       bool beyond_history, const StateVector& prediction, std::uint32_t periods_since_good,
-                      Tick now) const {
+                      Tick now, bool residual_exempt = false) const {
     const bool present = s.present;
     Evaluation e;
     const bool same_as_previous = have_previous_ & bit_equal(s.value, previous_);
@@ -111,8 +113,8 @@ class SampleValidatorT {
     e.identical_run = static_cast<std::uint16_t>(choose_bits(present, run, identical_run_));
     e.drift = drift_;
     float residual_max = 0;
-    const std::uint32_t checks =
-        classify(cfg, s, value, prediction, periods_since_good, now, e.identical_run, residual_max, e.drift);
+    const std::uint32_t checks = classify(cfg, s, value, prediction, periods_since_good, now, e.identical_run,
+                                          cfg.check_residual & !residual_exempt, residual_max, e.drift);
     // One bit per failed check at the bit of its verdict; the lowest set bit
     // names the verdict (the enumerators are in check order), none = good.
     const std::uint32_t failed = static_cast<std::uint32_t>(!present) << bit(Verdict::missing) |
@@ -165,7 +167,8 @@ class SampleValidatorT {
   // short-circuit to branch on). Returns bit(v) set for each failed check v.
   std::uint32_t classify(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& value,
                          const StateVector& prediction, std::uint32_t periods_since_good, Tick now,
-                         std::uint16_t identical_run, float& residual_max, StateVector& drift) const {
+                         std::uint16_t identical_run, bool check_residual, float& residual_max,
+                         StateVector& drift) const {
     const bool fresh = elapsed_ticks(now, s.stamp) <= cfg.max_age_ticks;
     bool finite = true, in_range = true, rate_ok = true, residual_ok = true;
     // Clamp the gap so that the widening factor stays bounded.
@@ -192,7 +195,7 @@ class SampleValidatorT {
            static_cast<std::uint32_t>(!finite) << bit(Verdict::non_finite) |
            static_cast<std::uint32_t>(!in_range) << bit(Verdict::out_of_range) |
            static_cast<std::uint32_t>(!rate_ok) << bit(Verdict::rate) |
-           static_cast<std::uint32_t>(cfg.check_residual & have_good_ & !residual_ok) << bit(Verdict::residual) |
+           static_cast<std::uint32_t>(check_residual & have_good_ & !residual_ok) << bit(Verdict::residual) |
            static_cast<std::uint32_t>(identical_run >= cfg.frozen_samples) << bit(Verdict::frozen);
   }
 

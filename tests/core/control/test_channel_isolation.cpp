@@ -21,10 +21,13 @@ constexpr State kBound{0.02f, 0.08f, 0.02f, 0.08f};
 constexpr State kTruth{0.1f, 0.2f, 0.01f, -0.3f};
 
 // One consecutive sample `z` against a perfect prediction of the truth; the
-// decision is committed as accepted.
-Isolator::Decision feed(Isolator& iso, const Config& cfg, const State& z, bool consecutive = true) {
+// decision is committed as accepted. `began` counts the samples on which a
+// channel began to be predicted.
+Isolator::Decision feed(Isolator& iso, const Config& cfg, const State& z, bool consecutive = true,
+                        int* began = nullptr) {
   const Isolator::Decision d = iso.evaluate(cfg, z, kTruth, kBound, consecutive);
-  iso.commit(cfg, d, kTruth, true);
+  const bool b = iso.commit(cfg, d, kTruth, Plant::kSensorRangeAbs, true);
+  if (began != nullptr) *began += b ? 1 : 0;
   return d;
 }
 
@@ -45,21 +48,22 @@ TEST(ChannelIsolation, AStepBiasIsPinnedOnItsChannelLearnedAndSubtracted) {
   const Config cfg;
   const float bias = 0.05236f;  // 3° on θ: 2.6 bounds
   const State z = with(kTruth, Plant::kTheta, bias);
-  const auto first = feed(iso, cfg, z);
-  ASSERT_TRUE(first.predicted[Plant::kTheta]);
+  int began = 0;
+  const auto first = feed(iso, cfg, z, true, &began);
+  ASSERT_TRUE(first.is_predicted(Plant::kTheta));
   EXPECT_EQ(first.predicted_count, 1) << "only θ is blamed";
   EXPECT_FLOAT_EQ(first.fused[Plant::kTheta], kTruth[Plant::kTheta]) << "θ predicted, not measured";
   EXPECT_FLOAT_EQ(first.fused[Plant::kX], kTruth[Plant::kX]) << "the healthy channels are measured";
   int readmitted_at = -1;
   for (int k = 1; k < 200 && readmitted_at < 0; ++k)
-    if (!feed(iso, cfg, z).predicted[Plant::kTheta]) readmitted_at = k;
+    if (!feed(iso, cfg, z, true, &began).is_predicted(Plant::kTheta)) readmitted_at = k;
   ASSERT_GT(readmitted_at, 0) << "a constant offset must be re-admitted";
   EXPECT_LT(readmitted_at, 60);
   EXPECT_NEAR(iso.offset()[Plant::kTheta], bias, 0.5f * kBound[Plant::kTheta]);
-  const auto after = feed(iso, cfg, z);
+  const auto after = feed(iso, cfg, z, true, &began);
   EXPECT_NEAR(after.fused[Plant::kTheta], kTruth[Plant::kTheta], 0.5f * kBound[Plant::kTheta])
       << "re-admitted with the offset subtracted";
-  EXPECT_EQ(iso.isolations_started(), 1u);
+  EXPECT_EQ(began, 1) << "one isolation, from the first biased sample to re-admission";
 }
 
 TEST(ChannelIsolation, TheOffsetIsLearnedBackWhenTheBiasGoesAway) {
@@ -70,7 +74,7 @@ TEST(ChannelIsolation, TheOffsetIsLearnedBackWhenTheBiasGoesAway) {
   ASSERT_NEAR(iso.offset()[Plant::kX], 0.3f, 0.01f);
   for (int k = 0; k < 200; ++k) feed(iso, cfg, kTruth);
   EXPECT_NEAR(iso.offset()[Plant::kX], 0.0f, 0.01f);
-  EXPECT_FALSE(feed(iso, cfg, kTruth).predicted[Plant::kX]);
+  EXPECT_FALSE(feed(iso, cfg, kTruth).is_predicted(Plant::kX));
 }
 
 TEST(ChannelIsolation, ANoiseSpikeIsBridgedOverWithoutLearningAnOffset) {
@@ -78,7 +82,7 @@ TEST(ChannelIsolation, ANoiseSpikeIsBridgedOverWithoutLearningAnOffset) {
   const Config cfg;
   // 1.5 bounds once: beyond the bound (predicted), not persistent (not learned).
   const auto spike = feed(iso, cfg, with(kTruth, Plant::kThetaDot, 1.5f * kBound[Plant::kThetaDot]));
-  EXPECT_TRUE(spike.predicted[Plant::kThetaDot]);
+  EXPECT_TRUE(spike.is_predicted(Plant::kThetaDot));
   EXPECT_EQ(iso.offset()[Plant::kThetaDot], 0.0f);
   int predicted_after = 0;
   for (int k = 0; k < 5; ++k) predicted_after += feed(iso, cfg, kTruth).predicted_count;
@@ -100,6 +104,14 @@ TEST(ChannelIsolation, NoReferenceNoIsolation) {
   Config off;
   off.enabled = false;
   EXPECT_FALSE(feed(iso, off, z).applied);
+}
+
+TEST(ChannelIsolation, TheOffsetNeverExceedsTheSensorRange) {
+  Isolator iso;
+  const Config cfg;
+  // 10 m on x, twice what the sensor can report (4.8 m): learned up to the range, not beyond.
+  for (int k = 0; k < 300; ++k) feed(iso, cfg, with(kTruth, Plant::kX, 10.0f));
+  EXPECT_EQ(iso.offset()[Plant::kX], Plant::kSensorRangeAbs[Plant::kX]);
 }
 
 TEST(ChannelIsolation, ANonFiniteChannelIsNoEvidence) {

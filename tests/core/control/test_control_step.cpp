@@ -136,7 +136,6 @@ TEST(ControlStep, NothingIsCommandedBeforeTheFirstGoodSample) {
 TEST(ControlStep, LongBlackoutHandsOverToTheFallback) {
   ControlConfig base;
   base.failsafe.bridge_horizon_ticks = 10 * 20000;
-  base.envelope.rest_command = -1.0f;  // never at rest: no hold (docs/failsafe.md)
   Loop loop(Strategy::ve_bridging, base);
   ASSERT_TRUE(loop.run(50, always));
   loop.run(12, [](int, SensorSample&) { return false; });
@@ -144,16 +143,18 @@ TEST(ControlStep, LongBlackoutHandsOverToTheFallback) {
   EXPECT_EQ(loop.step.health().fallback_activations, 1u);
 }
 
-// The same blackout at rest: the last command is held, no fallback.
+// The same blackout at rest (the plant's rest box, Profile::kRestAbs): the
+// last command is held, no fallback.
 TEST(ControlStep, LongBlackoutAtRestHoldsTheLastCommand) {
   ControlConfig base;
   base.failsafe.bridge_horizon_ticks = 10 * 20000;
-  base.envelope.rest_abs = {1e6f, 1e6f, 1e6f, 1e6f};
-  base.envelope.rest_command = 1.0f;
   base.failsafe.hold_at_rest = true;  // off by default (docs/failsafe.md)
   Loop loop(Strategy::ve_bridging, base);
-  ASSERT_TRUE(loop.run(50, always));
+  ASSERT_TRUE(loop.run(400, always));  // the LQR settles the pole
   const float last = loop.step.applied_action();
+  ASSERT_LE(std::fabs(last), Profile::kRestCommandAbs);
+  for (int i = 0; i < kStateDim; ++i)
+    ASSERT_LE(std::fabs(loop.step.estimate()[i] - Profile::kEquilibrium[i]), Profile::kRestAbs[i]) << i;
   loop.run(12, [](int, SensorSample&) { return false; });
   EXPECT_EQ(loop.last.mode, Mode::bridging);
   EXPECT_EQ(loop.last.command, last);
