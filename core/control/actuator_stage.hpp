@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "core/base/choose.hpp"
+#include "core/base/finite.hpp"
 
 namespace imbrt {
 
@@ -32,8 +33,8 @@ inline float clamp_to(float v, float lo, float hi) { return choose(v < lo, lo, c
 inline ActuatorOutput shape_command(const ActuatorConfig& cfg, float request, float previous) {
   // Selects, not branches: the same work for a finite request and a NaN.
   ActuatorOutput out;
-  const float prev = choose(std::isfinite(previous), previous, 0.0f);
-  out.sanitised = !std::isfinite(request);
+  const float prev = choose(is_finite(previous), previous, 0.0f);
+  out.sanitised = !is_finite(request);
   const float v = choose(out.sanitised, prev, request);
   const float ranged = clamp_to(v, -cfg.limit, cfg.limit);
   out.clamped = ranged != v;

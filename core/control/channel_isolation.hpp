@@ -30,6 +30,7 @@
 #include <cstdint>
 
 #include "core/base/choose.hpp"
+#include "core/base/finite.hpp"
 
 namespace imbrt {
 
@@ -92,11 +93,10 @@ class ChannelIsolatorT {
       const float n_raw = (d.corrected[i] - prediction[i]) / bound[i];
       // A non-finite innovation (bad prediction or sample) is no evidence:
       // the validator's own checks handle those samples.
-      const float n = choose(std::isfinite(n_raw), n_raw, 0.0f);
+      const float n = choose(is_finite(n_raw), n_raw, 0.0f);
       d.cusum_pos[i] = clamp_cusum(cfg, cusum_pos_[i] + n - cfg.cusum_slack);
       d.cusum_neg[i] = clamp_cusum(cfg, cusum_neg_[i] - n - cfg.cusum_slack);
-      const bool s = (d.cusum_pos[i] > cfg.suspect_level) | (d.cusum_neg[i] > cfg.suspect_level) |
-                     (std::fabs(n) > 1.0f);
+      const bool s = (std::fabs(n) > 1.0f) | (d.cusum_pos[i] > cfg.suspect_level) | (d.cusum_neg[i] > cfg.suspect_level);
       suspect |= static_cast<std::uint32_t>(s) << i;
     }
     d.applied = cfg.enabled & consecutive & (suspect != kAllChannels);
@@ -123,7 +123,7 @@ class ChannelIsolatorT {
       cusum_neg_[i] = choose(learn, d.cusum_neg[i], 0.0f);
       const bool persistent = (d.cusum_pos[i] > cfg.learn_level) | (d.cusum_neg[i] > cfg.learn_level);
       const float step = cfg.offset_gain * (d.corrected[i] - prediction[i]);
-      const float moved = offset_[i] + choose(std::isfinite(step), step, 0.0f);
+      const float moved = offset_[i] + choose(is_finite(step), step, 0.0f);
       const float bounded = choose(moved > offset_abs[i], offset_abs[i],
                                    choose(moved < -offset_abs[i], -offset_abs[i], moved));
       offset_[i] = choose((((predicted >> i) & 1u) != 0) & persistent, bounded, offset_[i]);
@@ -138,7 +138,8 @@ class ChannelIsolatorT {
   void reset() { *this = ChannelIsolatorT{}; }
 
  private:
-  static float clamp_cusum(const Config& cfg, float s) {
+  // One copy for both sides (flash: on the Cortex-M3 each comparison is a libgcc call).
+  [[gnu::noinline]] static float clamp_cusum(const Config& cfg, float s) {
     return choose(s < 0.0f, 0.0f, choose(s > cfg.cusum_cap, cfg.cusum_cap, s));
   }
 

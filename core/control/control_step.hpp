@@ -23,6 +23,7 @@
 #include <cstdint>
 
 #include "core/base/choose.hpp"
+#include "core/base/finite.hpp"
 #include "core/control/actuator_stage.hpp"
 #include "core/control/channel_isolation.hpp"
 #include "core/control/control_config.hpp"
@@ -251,7 +252,7 @@ class ControlStepT {
   // `&`, not `&&`: no early exit on the first non-finite component.
   static bool all_finite(const StateVector& v) {
     bool finite = true;
-    for (float c : v) finite = finite & std::isfinite(c);
+    for (float c : v) finite = finite & is_finite(c);
     return finite;
   }
 

@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "core/base/choose.hpp"
+#include "core/base/finite.hpp"
 #include "core/control/sample.hpp"
 #include "core/base/tick.hpp"
 
@@ -176,7 +177,7 @@ class SampleValidatorT {
     const float widen = 1.0f + cfg.residual_growth * (gap > 1.0f ? gap - 1.0f : 0.0f);
     const bool consecutive = periods_since_good <= 1;
     for (int i = 0; i < kStateDim; ++i) {
-      finite = finite & std::isfinite(s.value[i]);
+      finite = finite & is_finite(s.value[i]);
       in_range = in_range & (std::fabs(s.value[i]) <= cfg.range_abs[i]);
       const float z = value[i];
       rate_ok = rate_ok & (!have_good_ | (std::fabs(z - last_good_[i]) <= cfg.max_step[i] * gap));
@@ -188,7 +189,7 @@ class SampleValidatorT {
       // The sum only runs over consecutive samples: after a gap the
       // prediction has been dead-reckoned and its error is not the sensor's.
       const float d = choose(have_good_ & consecutive, cfg.drift_decay * drift[i] + (z - prediction[i]), 0.0f);
-      drift[i] = choose(std::isfinite(d), d, 0.0f);
+      drift[i] = choose(is_finite(d), d, 0.0f);
       residual_ok = residual_ok & !(std::fabs(drift[i]) > cfg.drift_abs[i]);
     }
     return static_cast<std::uint32_t>(!fresh) << bit(Verdict::stale) |

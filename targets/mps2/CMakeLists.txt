@@ -148,10 +148,13 @@ if(IMBRT_HOST_IMB)
   # depends on the operands (the whole step for float, the Q16 entry and the
   # control logic for Fixed16), so there the bound is the measured spread plus
   # ~15 %. Measured values: bench/results/embedded-cost.md; docs/embedded-cost.md.
+  # Issue 22's channel isolation (two innovation tests and a CUSUM update a
+  # step, ~40 float operations) took the M3 Fixed16 spread from 2,244 to 3,544
+  # (the first step's operands are zeros, libgcc's fast path); M3 float 33,897.
   set(step_spread_cortex-m4_float 5)
   set(step_spread_cortex-m4_fixed 0)
   set(step_spread_cortex-m3_float 41000)
-  set(step_spread_cortex-m3_fixed 2600)
+  set(step_spread_cortex-m3_fixed 4100)
   foreach(kind float fixed)
     imbrt_firmware(fw_cost_${kind} fw_cost.cpp ${gen}/blob_trained_${kind}.c)
     target_include_directories(fw_cost_${kind} PRIVATE ${gen})

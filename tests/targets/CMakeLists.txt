@@ -7,6 +7,7 @@ add_executable(test_targets
   test_scenarios.cpp
   test_episode.cpp
   test_campaign.cpp
+  test_bias_campaign.cpp
   test_campaign_duplicates.cpp
   test_campaign_pendulum.cpp
   test_runtime_overrides.cpp

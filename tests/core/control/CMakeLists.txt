@@ -1,7 +1,8 @@
-# Control-step tests (and core/base's ticks): validator, failsafe state machine, actuator
+# Control-step tests (and core/base's ticks and branch-free helpers): validator, failsafe state machine, actuator
 # stage, estimator/step, and a separate executable counting heap allocations.
 add_executable(test_control
   ${PROJECT_SOURCE_DIR}/tests/core/base/test_tick.cpp
+  ${PROJECT_SOURCE_DIR}/tests/core/base/test_branch_free.cpp
   test_validator.cpp
   test_failsafe.cpp
   test_actuator_stage.cpp
