@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "core/control/actuator_stage.hpp"
+#include "core/control/channel_isolation.hpp"
 #include "core/control/failsafe.hpp"
 #include "core/control/sample.hpp"
 #include "core/control/validator.hpp"
@@ -17,6 +18,27 @@ enum class MissingPolicy : std::uint8_t {
   hold_last,    // keep the last good measurement as the state
   zero_action,  // command 0 until a good sample arrives
 };
+
+// At rest (a hold may begin, failsafe.hpp): the estimate inside the plant's
+// rest box and |last command| ≤ its rest command; plant facts, not tuning, so
+// they stay out of the (copied) configuration. A plant without `kRestAbs` is
+// never at rest.
+template <class Plant>
+constexpr typename Plant::State rest_box() {
+  if constexpr (requires { Plant::kRestAbs; }) {
+    return Plant::kRestAbs;
+  } else {
+    return typename Plant::State{};  // |s − eq| ≤ 0 never holds in practice
+  }
+}
+template <class Plant>
+constexpr float rest_command_of() {
+  if constexpr (requires { Plant::kRestCommandAbs; }) {
+    return Plant::kRestCommandAbs;
+  } else {
+    return -1.0f;  // |command| ≤ −1 never holds
+  }
+}
 
 // Boxes around the plant's equilibrium, |component| ≤ bound; the defaults
 // are the plant profile's.
@@ -31,6 +53,7 @@ template <class Plant>
 struct ControlConfigT {
   std::uint32_t period_ticks = Plant::kControlPeriodUs;  // microsecond ticks
   ValidatorConfigT<Plant> validator{};
+  IsolationConfigT<Plant> isolation{};  // per-channel fault isolation (channel_isolation.hpp)
   MissingPolicy missing = MissingPolicy::predict;
   bool failsafe_enabled = true;
   // Latency: a sample stamped whole periods ago is propagated to now through

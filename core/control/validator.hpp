@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "core/base/choose.hpp"
+#include "core/base/finite.hpp"
 #include "core/control/sample.hpp"
 #include "core/base/tick.hpp"
 
@@ -96,6 +97,8 @@ class SampleValidatorT {
   // check() in two halves: what it would decide, without touching the memory,
   // and the memory update for one such decision. The control step evaluates
   // a sample against two references and commits the one that applies.
+  // `residual_exempt`: this sample is not judged against `prediction` (the
+  // control step's hold, failsafe.hpp), as if check_residual were off.
   struct Evaluation {
     Result result;
     StateVector drift{};
@@ -103,7 +106,7 @@ class SampleValidatorT {
   };
   Evaluation evaluate(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& value,
                       bool beyond_history, const StateVector& prediction, std::uint32_t periods_since_good,
-                      Tick now) const {
+                      Tick now, bool residual_exempt = false) const {
     const bool present = s.present;
     Evaluation e;
     const bool same_as_previous = have_previous_ & bit_equal(s.value, previous_);
@@ -111,8 +114,8 @@ class SampleValidatorT {
     e.identical_run = static_cast<std::uint16_t>(choose_bits(present, run, identical_run_));
     e.drift = drift_;
     float residual_max = 0;
-    const std::uint32_t checks =
-        classify(cfg, s, value, prediction, periods_since_good, now, e.identical_run, residual_max, e.drift);
+    const std::uint32_t checks = classify(cfg, s, value, prediction, periods_since_good, now, e.identical_run,
+                                          cfg.check_residual & !residual_exempt, residual_max, e.drift);
     // One bit per failed check at the bit of its verdict; the lowest set bit
     // names the verdict (the enumerators are in check order), none = good.
     const std::uint32_t failed = static_cast<std::uint32_t>(!present) << bit(Verdict::missing) |
@@ -165,7 +168,8 @@ class SampleValidatorT {
   // short-circuit to branch on). Returns bit(v) set for each failed check v.
   std::uint32_t classify(const ValidatorConfig& cfg, const SensorSample& s, const StateVector& value,
                          const StateVector& prediction, std::uint32_t periods_since_good, Tick now,
-                         std::uint16_t identical_run, float& residual_max, StateVector& drift) const {
+                         std::uint16_t identical_run, bool check_residual, float& residual_max,
+                         StateVector& drift) const {
     const bool fresh = elapsed_ticks(now, s.stamp) <= cfg.max_age_ticks;
     bool finite = true, in_range = true, rate_ok = true, residual_ok = true;
     // Clamp the gap so that the widening factor stays bounded.
@@ -173,7 +177,7 @@ class SampleValidatorT {
     const float widen = 1.0f + cfg.residual_growth * (gap > 1.0f ? gap - 1.0f : 0.0f);
     const bool consecutive = periods_since_good <= 1;
     for (int i = 0; i < kStateDim; ++i) {
-      finite = finite & std::isfinite(s.value[i]);
+      finite = finite & is_finite(s.value[i]);
       in_range = in_range & (std::fabs(s.value[i]) <= cfg.range_abs[i]);
       const float z = value[i];
       rate_ok = rate_ok & (!have_good_ | (std::fabs(z - last_good_[i]) <= cfg.max_step[i] * gap));
@@ -185,14 +189,14 @@ class SampleValidatorT {
       // The sum only runs over consecutive samples: after a gap the
       // prediction has been dead-reckoned and its error is not the sensor's.
       const float d = choose(have_good_ & consecutive, cfg.drift_decay * drift[i] + (z - prediction[i]), 0.0f);
-      drift[i] = choose(std::isfinite(d), d, 0.0f);
+      drift[i] = choose(is_finite(d), d, 0.0f);
       residual_ok = residual_ok & !(std::fabs(drift[i]) > cfg.drift_abs[i]);
     }
     return static_cast<std::uint32_t>(!fresh) << bit(Verdict::stale) |
            static_cast<std::uint32_t>(!finite) << bit(Verdict::non_finite) |
            static_cast<std::uint32_t>(!in_range) << bit(Verdict::out_of_range) |
            static_cast<std::uint32_t>(!rate_ok) << bit(Verdict::rate) |
-           static_cast<std::uint32_t>(cfg.check_residual & have_good_ & !residual_ok) << bit(Verdict::residual) |
+           static_cast<std::uint32_t>(check_residual & have_good_ & !residual_ok) << bit(Verdict::residual) |
            static_cast<std::uint32_t>(identical_run >= cfg.frozen_samples) << bit(Verdict::frozen);
   }
 

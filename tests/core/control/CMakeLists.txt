@@ -1,12 +1,14 @@
-# Control-step tests (and core/base's ticks): validator, failsafe state machine, actuator
+# Control-step tests (and core/base's ticks and branch-free helpers): validator, failsafe state machine, actuator
 # stage, estimator/step, and a separate executable counting heap allocations.
 add_executable(test_control
   ${PROJECT_SOURCE_DIR}/tests/core/base/test_tick.cpp
+  ${PROJECT_SOURCE_DIR}/tests/core/base/test_branch_free.cpp
   test_validator.cpp
   test_failsafe.cpp
   test_actuator_stage.cpp
   test_control_step.cpp
-  test_latency.cpp)
+  test_latency.cpp
+  test_channel_isolation.cpp)
 target_compile_options(test_control PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(test_control PRIVATE imbrt_hal GTest::gtest_main)
 gtest_discover_tests(test_control)
