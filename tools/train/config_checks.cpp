@@ -101,6 +101,8 @@ void check_values(const TrainConfig& c) {
   need(c.reward.theta_weight >= 0 && c.reward.x_weight >= 0, "reward weights must be >= 0");
   need(c.final_eval.episodes >= 0 && c.final_eval.episodes <= 100000, "eval.episodes in 0..100000");
   need(c.final_eval.pass_fraction >= 0 && c.final_eval.pass_fraction <= 1, "eval.pass_fraction in [0, 1]");
+  need(c.final_eval.every >= 0, "eval.every >= 0");
+  need(c.final_eval.every == 0 || c.final_eval.episodes > 0, "eval.every needs eval.episodes > 0");
 }
 
 }  // namespace

@@ -24,13 +24,15 @@ inline constexpr const char kFinalBlob[] = "final.imb";
 inline constexpr const char kBestBlob[] = "best.imb";
 inline constexpr const char kDeployedBlob[] = "deployed.imb";  // a copy of the one that passed, if any
 inline constexpr const char kSummaryJson[] = "summary.json";
+// The checkpoint tests (eval.every > 0), one row per checkpoint; absent without them.
+inline constexpr const char kCheckpointsCsv[] = "checkpoints.csv";
 
 // The files every finished run has; deployed.imb is the one file that may be absent.
 inline constexpr std::array<const char*, 6> kFinishedRunFiles{kConfigToml, kEpisodesCsv, kGateCsv,
                                                               kFinalBlob,  kBestBlob,   kSummaryJson};
 // Every file of a run, summary.json last: what a re-run into the folder replaces.
-inline constexpr std::array<const char*, 7> kRunFiles{kConfigToml, kEpisodesCsv, kGateCsv,   kFinalBlob,
-                                                      kBestBlob,   kDeployedBlob, kSummaryJson};
+inline constexpr std::array<const char*, 8> kRunFiles{kConfigToml, kEpisodesCsv,  kGateCsv,       kFinalBlob,
+                                                      kBestBlob,   kDeployedBlob, kCheckpointsCsv, kSummaryJson};
 // Where a run in progress writes them, inside its run folder (".staging-<pid>").
 inline constexpr const char kStagingPrefix[] = ".staging-";
 
@@ -42,6 +44,12 @@ std::optional<std::string> missing_run_file(const std::filesystem::path& dir);
 // The header episodes.csv starts with, exactly.
 inline constexpr const char* kEpisodesHeader =
     "episode,kind,real_index,steps,reward,avg40_real,sr,pt_mode,ve_loss,real_steps_total,wall_s";
+
+// checkpoints.csv: after real episode real_index, best() (what best.imb would
+// be) and the learner (final.imb), each exported and run `episodes`
+// noise-free episodes as the end-of-run test runs them (same plant seed).
+inline constexpr const char* kCheckpointsHeader =
+    "real_index,real_steps_total,episodes,best_survived,best_mean_return,learner_survived,learner_mean_return";
 
 inline constexpr const char* kGateHeader =
     "real_index,deployed_generation,gate_learner,gate_deployed,deployed_learner,restored_best,"

@@ -175,6 +175,7 @@ void for_each_key(Config& c, Visit&& key) {
   key("reward.x_weight", c.reward.x_weight);
   key("eval.episodes", c.final_eval.episodes);
   key("eval.pass_fraction", c.final_eval.pass_fraction);
+  key("eval.every", c.final_eval.every);
   key("export.bridge_horizon_steps", c.bridge_horizon_steps);
   key("export.lqr_q", channels(c.lqr.q, c, Sized::per_lqr_coordinate));
   key("export.lqr_r", c.lqr.r);

@@ -114,6 +114,10 @@ struct LqrSettings {
 struct FinalEvalParams {
   int episodes = 100;
   double pass_fraction = 1.0;     // share of episodes that must survive (the plant's definition)
+  // Checkpoint tests during the run: every `every` real episodes (0: none),
+  // best() and the learner as exported blobs, `episodes` noise-free episodes
+  // each (checkpoints.csv). Only reads the trainer: the run is the same bits.
+  int every = 0;
 };
 
 inline constexpr int kMaxThreads = 64;  // run.threads' bound

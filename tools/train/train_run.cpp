@@ -23,7 +23,9 @@ namespace {
 // User + system time of this process: std::clock is process CPU time on Linux.
 double process_cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
-void write_blob(const Trainer& t, const Snapshot& snap, const std::filesystem::path& file) {
+// The blob of a snapshot as `imb train` exports it; `calibrate`: with the
+// VE bound measured on the held-out split (when the run keeps one).
+std::vector<std::uint8_t> blob_bytes(const Trainer& t, const Snapshot& snap, bool calibrate) {
   Mlp actor = t.agent().actor();
   std::copy(snap.actor.begin(), snap.actor.end(), actor.params());
   ExportInputs in;
@@ -47,11 +49,37 @@ void write_blob(const Trainer& t, const Snapshot& snap, const std::filesystem::p
   auto bytes = encode_blob(blob);
   // With a held-out split (ensemble variants), the exported VE's own error on
   // it is the blob's calibrated bound; without one the blob carries none.
-  if (in.ve != nullptr && t.ve_validation() != nullptr) {
+  if (calibrate && in.ve != nullptr && t.ve_validation() != nullptr) {
     blob.ve_bound = measure_ve_bound(bytes, *t.ve_validation());
     if (!blob.ve_bound.empty()) bytes = encode_blob(blob);
   }
-  write_file(file.string(), bytes);
+  return bytes;
+}
+
+void write_blob(const Trainer& t, const Snapshot& snap, const std::filesystem::path& file) {
+  write_file(file.string(), blob_bytes(t, snap, /*calibrate=*/true));
+}
+
+// The end-of-run test's episodes (same count and plant seed) of one blob.
+EvalResult evaluate_noise_free(const std::vector<std::uint8_t>& bytes, const TrainConfig& c) {
+  EvalOptions o;
+  o.plant = c.plant.id;
+  o.episodes = c.final_eval.episodes;
+  o.seed = 1000003ULL + static_cast<std::uint64_t>(c.seed);  // not the training resets
+  o.friction = c.plant.friction;
+  return evaluate_blob(bytes, o);
+}
+
+// One checkpoints.csv row (kCheckpointsHeader): best() and the learner now.
+std::string checkpoint_row(const Trainer& t, const EpisodeRecord& r) {
+  const TrainConfig& c = t.config();
+  const EvalResult best = evaluate_noise_free(blob_bytes(t, t.best(), false), c);
+  const EvalResult learner = evaluate_noise_free(blob_bytes(t, t.snapshot(), false), c);
+  char row[256];
+  std::snprintf(row, sizeof row, "%d,%lld,%d,%d,%.17g,%d,%.17g", r.real_index,
+                static_cast<long long>(r.real_steps_total), c.final_eval.episodes, best.balanced(),
+                best.mean_return(), learner.balanced(), learner.mean_return());
+  return row;
 }
 
 // Runs the exported blob on the plant, noise-free, through core's loader and
@@ -64,12 +92,7 @@ BlobEval evaluate_exported(const std::filesystem::path& file, const TrainConfig&
   const auto bytes = read_file(file.string());
   if (decode_blob(bytes, blob) == imbrt::Status::ok) b.ve_bound = blob.ve_bound;
   if (b.episodes == 0) return b;
-  EvalOptions o;
-  o.plant = c.plant.id;
-  o.episodes = b.episodes;
-  o.seed = 1000003ULL + static_cast<std::uint64_t>(c.seed);  // not the training resets
-  o.friction = c.plant.friction;
-  const EvalResult r = evaluate_blob(bytes, o);
+  const EvalResult r = evaluate_noise_free(bytes, c);
   b.balanced = r.balanced();
   double sum = 0;
   for (int n : r.lengths) sum += n;
@@ -123,6 +146,9 @@ TrainingResult run_training(const ResolvedConfig& resolved, const RunOptions& op
   const bool with_validation = trainer.ve_validation() != nullptr;
   const std::string gate_header = std::string(kGateHeader) + (with_validation ? kGateValidationColumns : "");
   auto gate_csv = std::make_unique<EpisodeCsv>(dir / kGateCsv, gate_header.c_str());
+  const int every = cfg.final_eval.every;
+  std::unique_ptr<EpisodeCsv> checkpoints;
+  if (every > 0) checkpoints = std::make_unique<EpisodeCsv>(dir / kCheckpointsCsv, kCheckpointsHeader);
   std::vector<EpisodeRecord> rows;
   const auto start = std::chrono::steady_clock::now();
   auto last_print = start;
@@ -131,6 +157,7 @@ TrainingResult run_training(const ResolvedConfig& resolved, const RunOptions& op
   trainer.run([&](const EpisodeRecord& r) {
     csv->write(r);
     if (r.real) gate_csv->write_row(gate_csv_row(r, with_validation));
+    if (checkpoints && r.real && r.real_index % every == 0) checkpoints->write_row(checkpoint_row(trainer, r));
     rows.push_back(r);
     if (!opt.progress) return;
     const auto now = std::chrono::steady_clock::now();
@@ -150,6 +177,7 @@ TrainingResult run_training(const ResolvedConfig& resolved, const RunOptions& op
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   csv.reset();
   gate_csv.reset();
+  checkpoints.reset();
 
   write_blob(trainer, trainer.snapshot(), dir / kFinalBlob);
   write_blob(trainer, trainer.best(), dir / kBestBlob);
