@@ -196,6 +196,19 @@ struct CartPoleTask {
   static constexpr double kDefaultLqrR = 1.0;
   static constexpr double kDefaultArmScore = 1000;     // steps
   static constexpr double kDefaultPtThreshold = 1100;  // avg40 steps
+  // `imb report` (sim/plant_sim.hpp, ReportMark): the paper's Fig. 8 levels and 1900 ≈ solved.
+  struct Report {
+    static constexpr const char* kName = "Cart-pole";
+    static constexpr const char* kMeasure = "steps";
+    static constexpr std::array<int, 4> kLevels{500, 1000, 1500, 1900};
+    static constexpr const char* kSurvived = "balanced";
+    static constexpr const char* kReference =
+        "Paper's reference (IMB-DDPG paper, cart-pole, Fig. 8): IMB-DDPG reaches a last-40 average of 1500 at ~310 "
+        "real episodes; plain DDPG stays below 1000 after 500 episodes.";
+    static constexpr std::array<ReportMark, 2> kMarks{{{310, 1500, "paper: IMB-DDPG 1500 at ~310", true},
+                                                       {500, 1000, "paper: DDPG < 1000 at 500", false}}};
+    static constexpr double kPlotMin = 0, kPlotMax = 2100;
+  };
 };
 static_assert(PlantTask<CartPoleTask>);
 

@@ -233,6 +233,19 @@ struct PendulumTask {
   static constexpr double kDefaultLqrR = 1.0;
   static constexpr double kDefaultArmScore = -400;     // return of one episode
   static constexpr double kDefaultPtThreshold = -200;  // avg40 return
+  // `imb report` (sim/plant_sim.hpp): training returns carry exploration
+  // noise; the goal is the checkpoint tests' noise-free mean return.
+  struct Report {
+    static constexpr const char* kName = "Pendulum";
+    static constexpr const char* kMeasure = "return";
+    static constexpr std::array<int, 3> kLevels{-800, -400, -200};
+    static constexpr std::array<int, 1> kTestLevels{-200};
+    static constexpr const char* kSurvived = "survived";
+    static constexpr const char* kReference =
+        "Issue 21's goal: an IMB variant reaches a mean return of at least -200 over 100 noise-free test episodes "
+        "(Gymnasium's reset distribution) on 6/6 seeds with at most a third of the real steps `ddpg` needs for "
+        "the same level (the checkpoint tests below).";
+  };
 };
 static_assert(PlantTask<PendulumTask>);
 

@@ -77,6 +77,22 @@ struct RewardShaping {
   double x_weight = 0;
 };
 
+// How `imb report` presents a plant's runs: an optional `struct Report` in
+// its task (tools/experiments/report_plant.hpp reads it; every member optional):
+//   kName        display name, for titles
+//   kMeasure     what avg40 averages: "steps" (episode length) or "return"
+//   kLevels      std::array<int, N>: avg40 levels the reach tables track
+//   kTestLevels  std::array<int, N>: levels of the checkpoint tests' mean return
+//   kSurvived    the word for a test episode that survived ("balanced")
+//   kReference   a sentence of reference results for report.md
+//   kMarks       std::array<ReportMark, N>: reference points on the episode plot
+//   kPlotMin, kPlotMax  the y range of the learning curves (else automatic)
+struct ReportMark {
+  double episode, level;
+  const char* label;
+  bool filled;  // filled point, label right of it; else open, label left
+};
+
 template <class T>
 concept PlantTask = requires(const typename T::Sim::Params& p, const std::array<double, T::Sim::kObservationDim>& o,
                              const RewardShaping& w, typename T::Survival survival,

@@ -1,6 +1,6 @@
 # Tests of imb eval / sweep / report and the run-folder reader (the experiment
 # harness, tools/experiments). The CLI tests run the built imb binary.
-add_executable(experiments_tests run_folder_test.cpp report_test.cpp report_plot_test.cpp head_to_head_test.cpp eval_test.cpp sweep_plan_test.cpp run_set_test.cpp)
+add_executable(experiments_tests run_folder_test.cpp report_test.cpp report_plant_test.cpp report_plot_test.cpp head_to_head_test.cpp eval_test.cpp sweep_plan_test.cpp run_set_test.cpp)
 target_compile_options(experiments_tests PRIVATE ${IMBRT_WARNINGS})
 target_link_libraries(experiments_tests PRIVATE imb_experiments GTest::gtest_main)
 target_compile_definitions(experiments_tests PRIVATE IMB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

@@ -41,18 +41,19 @@ TEST(HeadToHead, CountsSeedsWithFewerRealStepsPerLevelAgainstEachBaseline) {
   EXPECT_EQ(rows[0].variant, "gated");
   EXPECT_EQ(rows[0].baseline, "ddpg");
   EXPECT_EQ(rows[0].seeds, (std::vector<int>{1, 2, 3}));
-  EXPECT_EQ(rows[0].fewer, (std::array<int, 4>{1, 2, 2, 2}));
+  EXPECT_EQ(rows[0].fewer, (std::vector<int>{1, 2, 2, 2}));
   EXPECT_EQ(rows[0].fewer_at_every_level, 1);
   EXPECT_EQ(rows[1].baseline, "ddpg-matched");
   EXPECT_EQ(rows[1].seeds, (std::vector<int>{1, 2}));
-  EXPECT_EQ(rows[1].fewer, (std::array<int, 4>{1, 1, 1, 1}));
+  EXPECT_EQ(rows[1].fewer, (std::vector<int>{1, 1, 1, 1}));
   EXPECT_EQ(rows[1].fewer_at_every_level, 1);
 
+  const std::vector<int> levels(imb::kReachLevels.begin(), imb::kReachLevels.end());
   std::ostringstream md;
-  write_head_to_head_markdown(md, rows);
+  write_head_to_head_markdown(md, rows, levels);
   EXPECT_NE(md.str().find("| gated | ddpg | 1/3 | 2/3 | 2/3 | 2/3 | 1/3 |"), std::string::npos) << md.str();
   std::stringstream in;
-  write_head_to_head_csv(in, rows);
+  write_head_to_head_csv(in, rows, levels);
   std::string header, first;
   std::getline(in, header);
   std::getline(in, first);
@@ -65,7 +66,7 @@ TEST(HeadToHead, NothingWithoutABaseline) {
   const auto runs = write_and_read_runs(test::fresh_dir("h2h_none"), {{"imb", 1, capped_ramp(50, 60, 2000)}});
   EXPECT_TRUE(head_to_head(runs).empty());
   std::ostringstream md;
-  write_head_to_head_markdown(md, {});
+  write_head_to_head_markdown(md, {}, {});
   EXPECT_TRUE(md.str().empty());
 }
 

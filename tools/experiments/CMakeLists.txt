@@ -5,7 +5,9 @@ add_library(imb_experiments STATIC
   eval_command.cpp
   report_command.cpp
   report_head_to_head.cpp
+  report_checkpoints.cpp
   report_per_seed.cpp
+  report_plant.cpp
   report_plots.cpp
   run_folder.cpp
   run_set.cpp

@@ -15,6 +15,7 @@
 #include "tools/common/provenance.hpp"
 #include "tools/common/text_format.hpp"
 #include "tools/common/cli_error.hpp"
+#include "tools/experiments/report_checkpoints.hpp"
 #include "tools/experiments/report_commands.hpp"
 #include "tools/experiments/report_head_to_head.hpp"
 #include "tools/experiments/report_per_seed.hpp"
@@ -117,7 +118,8 @@ void add_window_and_eval_stats(const std::vector<const RunFolder*>& members, Var
   std::int64_t updates = 0, real_steps = 0;
   double balanced = 0;
   for (const RunFolder* r : members) {
-    const double m = window_mean(r->episodes, 101, 500), l = window_mean(r->episodes, 301, 500);
+    const double m = window_mean(r->episodes, v.mid_first, v.window_last);
+    const double l = window_mean(r->episodes, v.late_first, v.window_last);
     mid += m;
     late += l;
     v.mid_min = std::min(v.mid_min, m);
@@ -133,6 +135,7 @@ void add_window_and_eval_stats(const std::vector<const RunFolder*>& members, Var
       v.eval_worst_theta = std::max(v.eval_worst_theta, e->worst_abs_theta);
       v.eval_worst_x = std::max(v.eval_worst_x, e->worst_abs_x);
       v.eval_rms_theta += e->rms_theta;
+      v.eval_mean_return += e->mean_return;
     }
   }
   const double n = static_cast<double>(members.size());
@@ -142,6 +145,7 @@ void add_window_and_eval_stats(const std::vector<const RunFolder*>& members, Var
   if (v.eval_seeds) {
     v.eval_balanced_mean = balanced / v.eval_seeds;
     v.eval_rms_theta /= v.eval_seeds;
+    v.eval_mean_return /= v.eval_seeds;
   }
   for (const RunFolder* r : members) {
     std::vector<CurvePoint> c;
@@ -161,15 +165,20 @@ std::string shell_quote(const std::string& s) {
   return q + "'";
 }
 
-void write_csv(std::ostream& out, const std::vector<VariantStats>& stats) {
+std::string window_name(int first, int last) { return std::to_string(first) + "_" + std::to_string(last); }
+
+void write_csv(std::ostream& out, const ReportPlant& plant, const std::vector<VariantStats>& stats) {
   out << "variant,seeds,final_avg40_mean,final_avg40_std";
-  for (int level : kReachLevels)
+  for (int level : plant.levels)
     out << ",reach" << level << "_seeds,reach" << level << "_median_episodes,reach" << level
         << "_median_real_steps,reach" << level << "_median_episodes_all,reach" << level
         << "_median_real_steps_all,reach" << level << "_episode_share";
-  out << ",avg40_101_500_mean,avg40_101_500_min,avg40_301_500_mean,avg40_301_500_min,updates_per_real_step,"
-         "eval_seeds,eval_all_balanced_seeds,eval_balanced_mean,eval_worst_abs_theta,eval_rms_theta_mean,"
-         "eval_worst_abs_x,deployed_seeds\n";
+  const std::string mid = stats.empty() ? "" : window_name(stats[0].mid_first, stats[0].window_last);
+  const std::string late = stats.empty() ? "" : window_name(stats[0].late_first, stats[0].window_last);
+  out << ",avg40_" << mid << "_mean,avg40_" << mid << "_min,avg40_" << late << "_mean,avg40_" << late
+      << "_min,updates_per_real_step,eval_seeds,eval_all_" << plant.survived << "_seeds,eval_" << plant.survived
+      << "_mean,eval_worst_abs_theta,eval_rms_theta_mean,eval_worst_abs_x,deployed_seeds"
+      << (plant.measures_return ? ",eval_mean_return" : "") << '\n';
   for (const VariantStats& v : stats) {
     out << v.variant << ',' << v.seeds.size() << ',' << fmt("%.6g", v.final_mean) << ','
         << fmt("%.6g", v.final_std);
@@ -181,23 +190,27 @@ void write_csv(std::ostream& out, const std::vector<VariantStats>& stats) {
         << ',' << fmt("%.6g", v.late_min) << ',' << fmt("%.4f", v.updates_per_real_step) << ',' << v.eval_seeds
         << ',' << v.eval_passed << ',' << fmt("%.6g", v.eval_balanced_mean) << ','
         << fmt("%.6g", v.eval_worst_theta) << ',' << fmt("%.6g", v.eval_rms_theta) << ','
-        << fmt("%.6g", v.eval_worst_x) << ',' << v.deployed_seeds << '\n';
+        << fmt("%.6g", v.eval_worst_x) << ',' << v.deployed_seeds;
+    if (plant.measures_return) out << ',' << fmt("%.6g", v.eval_mean_return);
+    out << '\n';
   }
 }
 
-void write_markdown(std::ostream& out, const ReportOptions& o, const std::vector<VariantStats>& stats,
-                    const std::vector<RunFolder>& runs) {
+void write_markdown(std::ostream& out, const ReportOptions& o, const ReportPlant& plant,
+                    const std::vector<VariantStats>& stats, const std::vector<RunFolder>& runs) {
   out << "# " << o.title << "\n\n";
   std::int64_t most_steps = 0;
   for (const RunFolder& r : runs) most_steps = std::max(most_steps, r.summary.real_steps_total);
-  out << runs.size() << " runs. Reach columns, per level of the last-40 average of real episodes: seeds "
-         "reaching it / median real episodes and median real environment steps to get there over ALL "
+  out << runs.size() << " runs. Reach columns, per level of the last-40 average of real episodes"
+      << (plant.measures_return ? " (their return)" : "")
+      << ": seeds reaching it / median real episodes and median real environment steps to get there over ALL "
          "seeds, a seed that never reached it counting as not reached (\"> N\" when the median seed did "
-         "not) / share of all real episodes that lasted at least that many steps.\n\n";
+         "not) / share of all real episodes that "
+      << (plant.measures_return ? "returned at least that much" : "lasted at least that many steps") << ".\n\n";
   out << "| variant | seeds | final avg40 (mean ± std) |";
-  for (int level : kReachLevels) out << " ≥" << level << " seeds | episodes | real steps | share |";
+  for (int level : plant.levels) out << " ≥" << level << " seeds | episodes | real steps | share |";
   out << "\n|---|---|---|";
-  for (std::size_t i = 0; i < kReachLevels.size(); ++i) out << "---|---|---|---|";
+  for (std::size_t i = 0; i < plant.levels.size(); ++i) out << "---|---|---|---|";
   out << '\n';
   for (const VariantStats& v : stats) {
     out << "| " << v.variant << " | " << v.seeds.size() << " | " << fmt("%.1f", v.final_mean) << " ± "
@@ -210,37 +223,47 @@ void write_markdown(std::ostream& out, const ReportOptions& o, const std::vector
           << " | " << fmt("%.0f", 100.0 * l.episode_fraction) << " % |";
     out << '\n';
   }
-  out << "\nStability, budget and the end-of-run test. Mean last-40 average over real episodes 101–500 and "
-         "301–500 (mean over seeds / the worst seed); gradient updates per real step; `best.imb` of each "
+  const std::string mid = stats.empty() ? "" : std::to_string(stats[0].mid_first) + "–" + std::to_string(stats[0].window_last);
+  const std::string late = stats.empty() ? "" : std::to_string(stats[0].late_first) + "–" + std::to_string(stats[0].window_last);
+  const std::string& word = plant.survived;
+  out << "\nStability, budget and the end-of-run test. Mean last-40 average over real episodes " << mid << " and "
+      << late << " (mean over seeds / the worst seed); gradient updates per real step; `best.imb` of each "
          "seed run on the plant without noise after training (these test episodes are not training "
-         "episodes): seeds whose blob balanced every test episode, mean balanced episodes, worst |θ| and "
-         "|x| over all seeds, mean RMS θ; seeds with a deployed blob.\n\n"
-         "| variant | avg40 101–500 | worst seed | avg40 301–500 | worst seed | updates / real step | "
-         "test: seeds all balanced | balanced (mean) | worst \\|θ\\| rad | RMS θ rad | worst \\|x\\| m | deployed |\n"
-         "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "episodes): seeds whose blob " << word << " every test episode, mean " << word << " episodes, worst |θ|"
+      << (plant.has_position ? " and |x|" : "") << " over all seeds, mean RMS θ"
+      << (plant.measures_return ? ", mean test return (mean over seeds)" : "") << "; seeds with a deployed blob.\n\n"
+      << "| variant | avg40 " << mid << " | worst seed | avg40 " << late << " | worst seed | updates / real step | "
+      << "test: seeds all " << word << " | " << word << " (mean) | worst \\|θ\\| rad | RMS θ rad | "
+      << (plant.has_position ? "worst \\|x\\| m | " : "") << (plant.measures_return ? "mean return | " : "")
+      << "deployed |\n|---|---|---|---|---|---|---|---|---|---|" << (plant.has_position ? "---|" : "")
+      << (plant.measures_return ? "---|" : "") << "---|\n";
   for (const VariantStats& v : stats) {
     out << "| " << v.variant << " | " << fmt("%.0f", v.mid_mean) << " | " << fmt("%.0f", v.mid_min) << " | "
         << fmt("%.0f", v.late_mean) << " | " << fmt("%.0f", v.late_min) << " | "
         << fmt("%.2f", v.updates_per_real_step) << " | ";
-    if (v.eval_seeds)
+    if (v.eval_seeds) {
       out << v.eval_passed << '/' << v.eval_seeds << " | " << fmt("%.1f", v.eval_balanced_mean) << " | "
-          << fmt("%.3f", v.eval_worst_theta) << " | " << fmt("%.4f", v.eval_rms_theta) << " | "
-          << fmt("%.2f", v.eval_worst_x) << " | " << v.deployed_seeds << '/' << v.seeds.size() << " |\n";
-    else
-      out << "— | — | — | — | — | — |\n";
+          << fmt("%.3f", v.eval_worst_theta) << " | " << fmt("%.4f", v.eval_rms_theta) << " | ";
+      if (plant.has_position) out << fmt("%.2f", v.eval_worst_x) << " | ";
+      if (plant.measures_return) out << fmt("%.1f", v.eval_mean_return) << " | ";
+      out << v.deployed_seeds << '/' << v.seeds.size() << " |\n";
+    } else {
+      out << "— | — | — | — | " << (plant.has_position ? "— | " : "") << (plant.measures_return ? "— | " : "")
+          << "— |\n";
+    }
   }
   out << '\n';
-  write_head_to_head_markdown(out, head_to_head(runs));
-  out << "Paper's reference (IMB-DDPG paper, cart-pole, Fig. 8): IMB-DDPG reaches a last-40 "
-         "average of 1500 at ~310 real episodes; plain DDPG stays below 1000 after 500 episodes.\n\n";
+  write_head_to_head_markdown(out, head_to_head(runs, kHeadToHeadBaselines, plant.levels), plant.levels);
+  if (!plant.reference.empty()) out << plant.reference << "\n\n";
+  write_checkpoint_markdown(out, plant, runs);
   out << "Against real steps, each variant's curve ends where its shortest run ends, so every point "
          "averages all of its seeds.\n\n";
   out << "![learning curves](learning_curves.png)\n\n![one panel per variant](learning_curves_by_variant.png)\n\n"
          "![against real steps](real_steps.png)\n\n";
   out << "## Runs\n\n| run | variant | seed | real episodes | final avg40 | best avg40 |";
-  for (int level : kReachLevels) out << " ep. to " << level << " |";
+  for (int level : plant.levels) out << " ep. to " << level << " |";
   out << " sim episodes | wall s | CPU s |\n|---|---|---|---|---|---|";
-  for (std::size_t i = 0; i < kReachLevels.size(); ++i) out << "---|";
+  for (std::size_t i = 0; i < plant.levels.size(); ++i) out << "---|";
   out << "---|---|---|\n";
   double cpu_total = 0;
   int cpu_runs = 0;
@@ -249,7 +272,7 @@ void write_markdown(std::ostream& out, const ReportOptions& o, const std::vector
     out << "| " << r.dir.filename().string() << " | " << r.summary.variant << " | " << r.summary.seed
         << " | " << (reals.empty() ? 0 : reals.back()->real_index) << " | "
         << fmt("%.1f", final_avg40(r.episodes)) << " | " << fmt("%.1f", r.summary.best_avg40) << " |";
-    for (int level : kReachLevels) {
+    for (int level : plant.levels) {
       const ReachPoint p = first_reach(r.episodes, level);
       out << ' ' << (p.episode ? std::to_string(*p.episode) : "—") << " |";
     }
@@ -290,6 +313,14 @@ void warn_if_reach_disagrees(const RunFolder& r) {
 }  // namespace
 
 std::vector<VariantStats> aggregate_runs(const std::vector<RunFolder>& runs, int step_grid) {
+  return aggregate_runs(runs, report_plant(plant_of_runs(runs)), step_grid);
+}
+
+std::vector<VariantStats> aggregate_runs(const std::vector<RunFolder>& runs, const ReportPlant& plant,
+                                         int step_grid) {
+  int budget = 0;  // the longest run's real episodes: the stability windows' end
+  for (const RunFolder& r : runs)
+    for (const EpisodeRow& e : r.episodes) budget = std::max(budget, e.real_index);
   std::map<std::string, std::vector<const RunFolder*>> groups;
   for (const RunFolder& r : runs) groups[r.summary.variant].push_back(&r);
   std::vector<std::string> order;
@@ -301,13 +332,16 @@ std::vector<VariantStats> aggregate_runs(const std::vector<RunFolder>& runs, int
     const auto& members = groups[name];
     VariantStats v;
     v.variant = name;
+    v.window_last = budget;
+    v.mid_first = budget / 5 + 1;
+    v.late_first = 3 * budget / 5 + 1;
     std::vector<double> finals;
     for (const RunFolder* r : members) {
       v.seeds.push_back(r->summary.seed);
       finals.push_back(final_avg40(r->episodes));
     }
     std::tie(v.final_mean, v.final_std) = mean_std(finals);
-    for (int level : kReachLevels) {
+    for (int level : plant.levels) {
       LevelStats l;
       l.level = level;
       std::vector<double> episodes, steps;
@@ -328,7 +362,7 @@ std::vector<VariantStats> aggregate_runs(const std::vector<RunFolder>& runs, int
       for (const RunFolder* r : members)
         for (const EpisodeRow* e : real_rows(*r)) {
           ++total;
-          at_level += e->steps >= level ? 1 : 0;
+          at_level += plant.measure(*e) >= level ? 1 : 0;
         }
       l.episode_fraction = total ? static_cast<double>(at_level) / static_cast<double>(total) : 0;
       v.levels.push_back(l);
@@ -341,18 +375,21 @@ std::vector<VariantStats> aggregate_runs(const std::vector<RunFolder>& runs, int
   return out;
 }
 
-void write_report(const ReportOptions& o) {
-  if (o.dirs.empty()) throw std::runtime_error("no run folders given");
+void write_report(const ReportOptions& options) {
+  if (options.dirs.empty()) throw std::runtime_error("no run folders given");
   std::vector<fs::path> skipped;
-  const std::vector<fs::path> folders = find_run_folders(o.dirs, skipped);
+  const std::vector<fs::path> folders = find_run_folders(options.dirs, skipped);
   for (const fs::path& s : skipped)
     std::fprintf(stderr, "imb report: skipping %s (no summary.json: unfinished or failed run)\n", s.c_str());
   std::vector<RunFolder> runs;
   for (const fs::path& f : folders) runs.push_back(read_run_folder(f));
   for (const RunFolder& r : runs) warn_if_reach_disagrees(r);
+  const ReportPlant plant = report_plant(plant_of_runs(runs));
+  ReportOptions o = options;
+  if (o.title.empty()) o.title = plant.name + ": last-40 average of real episodes (mean ± std over seeds)";
   const RunSetCheck run_set = check_run_set(o.dirs, runs, skipped, o.allow_mixed);  // run_set.hpp
   print_run_set_check(run_set);
-  const std::vector<VariantStats> stats = aggregate_runs(runs);
+  const std::vector<VariantStats> stats = aggregate_runs(runs, plant);
   const fs::path out = o.out.empty() ? o.dirs.front() : o.out;
   std::optional<FolderLock> lock;  // one command at a time writes `out`
   try {
@@ -361,17 +398,25 @@ void write_report(const ReportOptions& o) {
     throw FolderBusy(std::string(e.what()) + "; write this report elsewhere with --out");
   }
   StagedFiles files(out);  // the tables, report.md and the plot inputs appear together
-  files.write("report.csv", text_of([&](std::ostream& os) { write_csv(os, stats); }));
-  files.write("head_to_head.csv", text_of([&](std::ostream& os) { write_head_to_head_csv(os, head_to_head(runs)); }));
-  files.write("per_seed.csv", text_of([&](std::ostream& os) { write_per_seed_csv(os, runs); }));
+  const auto h2h = head_to_head(runs, kHeadToHeadBaselines, plant.levels);
+  files.write("report.csv", text_of([&](std::ostream& os) { write_csv(os, plant, stats); }));
+  files.write("head_to_head.csv", text_of([&](std::ostream& os) { write_head_to_head_csv(os, h2h, plant.levels); }));
+  files.write("per_seed.csv", text_of([&](std::ostream& os) {
+                write_per_seed_csv(os, runs, plant, stats.empty() ? 0 : stats[0].mid_first,
+                                   stats.empty() ? 0 : stats[0].late_first, stats.empty() ? 0 : stats[0].window_last);
+              }));
+  if (has_checkpoints(plant, runs)) {
+    files.write("checkpoint_reach.csv", text_of([&](std::ostream& os) { write_checkpoint_csv(os, plant, runs); }));
+    stage_checkpoint_plot(files, o.title, plant, runs);
+  }
   files.write("report.md", text_of([&](std::ostream& os) {
-                write_markdown(os, o, stats, runs);
+                write_markdown(os, o, plant, stats, runs);
                 write_run_set_section(os, run_set);
               }));
-  stage_learning_curves(files, o, stats);
+  stage_learning_curves(files, o, plant, stats);
   files.commit();
   if (o.render) {
-    render_learning_curves(out, o, stats, "; data and learning_curves.gp are in " + out.string());
+    render_learning_curves(out, o, plant, stats, runs, "; data and learning_curves.gp are in " + out.string());
   }
   std::fprintf(stderr, "imb report: %zu runs, %zu variants -> %s/report.md\n", runs.size(), stats.size(),
                out.c_str());

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tools/experiments/report_plant.hpp"
 #include "tools/experiments/run_folder.hpp"
 #include "tools/train/blob_eval.hpp"
 
@@ -19,8 +20,8 @@ void register_sweep_command(CLI::App& app, int& exit_code);
 void register_report_command(CLI::App& app, int& exit_code);
 
 // ---- imb eval (the evaluation itself: tools/train/blob_eval.hpp) ---------
-// Header "episode,step,<the plant's channels>,<actuator>_<unit>" (the
-// cart-pole's: episode,step,x,x_dot,theta,theta_dot,force_n), doubles as %.17g.
+// Header "episode,step,<the plant's channels>,<actuator>_<unit>" (e.g.
+// episode,step,x,x_dot,theta,theta_dot,force_n), doubles as %.17g.
 void write_trace_csv(const std::filesystem::path& file, const EvalResult& r);
 
 // ---- imb sweep ------------------------------------------------------------
@@ -71,26 +72,33 @@ struct VariantStats {
   std::string variant;
   std::vector<int> seeds;
   double final_mean = 0, final_std = 0;  // avg40 of the last real episode
-  std::vector<LevelStats> levels;        // one per kReachLevels entry, same order
+  std::vector<LevelStats> levels;        // one per level of the plant (ReportPlant::levels), same order
   std::vector<CurvePoint> by_episode;
   std::vector<CurvePoint> by_real_steps;  // up to the end of the shortest run
   std::vector<std::vector<CurvePoint>> per_seed;  // avg40 by real episode, one per seed
   int max_real_episodes = 0;
-  // Mean over episodes 101-500 (301-500) of each seed's avg40: mean and min over seeds.
+  // Mean over real episodes mid_first..window_last (late_first..window_last)
+  // of each seed's avg40: mean and min over seeds. The windows are the last
+  // four and two fifths of the longest run in the report (101-500, 301-500 of 500).
+  int mid_first = 0, late_first = 0, window_last = 0;
   double mid_mean = 0, mid_min = 0, late_mean = 0, late_min = 0;
   double updates_per_real_step = 0;  // over all seeds
   // End-of-run noise-free test of best.imb (seeds that have one).
   int eval_seeds = 0, eval_passed = 0, deployed_seeds = 0;
   double eval_balanced_mean = 0, eval_worst_theta = 0, eval_rms_theta = 0, eval_worst_x = 0;
+  double eval_mean_return = 0;  // mean over those seeds of the test's mean return
 };
-// Groups runs by variant in the order ddpg, mb-const, mb-var, mb-var-seb, imb,
-// then any others alphabetically; `step_grid` points on the real-steps axis.
+// Groups runs by variant in the trainer's order of variants, then any others
+// alphabetically; `step_grid` points on the real-steps axis; the levels and
+// the measure are the plant's (the runs' own, in the first form).
 std::vector<VariantStats> aggregate_runs(const std::vector<RunFolder>& runs, int step_grid = 200);
+std::vector<VariantStats> aggregate_runs(const std::vector<RunFolder>& runs, const ReportPlant& plant,
+                                         int step_grid = 200);
 
 struct ReportOptions {
   std::vector<std::filesystem::path> dirs;
   std::filesystem::path out;  // empty: the first of dirs
-  std::string title = "Cart-pole: last-40 average of real episodes (mean ± std over seeds)";
+  std::string title;           // empty: "<the plant's name>: last-40 average of real episodes (mean ± std over seeds)"
   std::string command;        // recorded in report.md
   bool render = true;         // run gnuplot for the PNGs
   bool allow_mixed = false;   // report runs of different commits or configs together

@@ -17,17 +17,17 @@ bool fewer_steps(const ReachPoint& variant, const ReachPoint& baseline) {
 }
 
 HeadToHead compare(const std::string& variant, const std::string& baseline,
-                   const std::map<std::pair<std::string, int>, const RunFolder*>& by_key) {
-  HeadToHead h{variant, baseline, {}, {}, 0};
+                   const std::map<std::pair<std::string, int>, const RunFolder*>& by_key, const std::vector<int>& levels) {
+  HeadToHead h{variant, baseline, {}, std::vector<int>(levels.size(), 0), 0};
   for (const auto& [key, run] : by_key) {
     if (key.first != variant) continue;
     const auto other = by_key.find({baseline, key.second});
     if (other == by_key.end()) continue;
     h.seeds.push_back(key.second);
     bool every = true;
-    for (std::size_t i = 0; i < kReachLevels.size(); ++i) {
-      const bool fewer = fewer_steps(first_reach(run->episodes, kReachLevels[i]),
-                                     first_reach(other->second->episodes, kReachLevels[i]));
+    for (std::size_t i = 0; i < levels.size(); ++i) {
+      const bool fewer = fewer_steps(first_reach(run->episodes, levels[i]),
+                                     first_reach(other->second->episodes, levels[i]));
       h.fewer[i] += fewer ? 1 : 0;
       every = every && fewer;
     }
@@ -38,7 +38,8 @@ HeadToHead compare(const std::string& variant, const std::string& baseline,
 
 }  // namespace
 
-std::vector<HeadToHead> head_to_head(const std::vector<RunFolder>& runs, const std::vector<std::string>& baselines) {
+std::vector<HeadToHead> head_to_head(const std::vector<RunFolder>& runs, const std::vector<std::string>& baselines,
+                                     const std::vector<int>& levels) {
   std::map<std::pair<std::string, int>, const RunFolder*> by_key;
   std::vector<std::string> variants;
   for (const RunFolder& r : runs) {
@@ -50,22 +51,23 @@ std::vector<HeadToHead> head_to_head(const std::vector<RunFolder>& runs, const s
   for (const std::string& v : variants) {
     if (is_baseline(v, baselines)) continue;
     for (const std::string& b : baselines) {
-      HeadToHead h = compare(v, b, by_key);
+      HeadToHead h = compare(v, b, by_key, levels);
       if (!h.seeds.empty()) rows.push_back(std::move(h));
     }
   }
   return rows;
 }
 
-void write_head_to_head_markdown(std::ostream& out, const std::vector<HeadToHead>& rows) {
+void write_head_to_head_markdown(std::ostream& out, const std::vector<HeadToHead>& rows,
+                                 const std::vector<int>& levels) {
   if (rows.empty()) return;
   out << "Against the baselines, seed by seed: seeds on which the variant needed fewer real environment "
          "steps than the baseline's run on the same seed to reach each level (a baseline that never "
          "reached it counts as more, a variant that never reached it as not fewer), of the seeds both "
          "ran.\n\n| variant | baseline |";
-  for (int level : kReachLevels) out << " ≥" << level << " |";
+  for (int level : levels) out << " ≥" << level << " |";
   out << " every level |\n|---|---|";
-  for (std::size_t i = 0; i < kReachLevels.size(); ++i) out << "---|";
+  for (std::size_t i = 0; i < levels.size(); ++i) out << "---|";
   out << "---|\n";
   for (const HeadToHead& h : rows) {
     const std::string of = "/" + std::to_string(h.seeds.size());
@@ -76,9 +78,9 @@ void write_head_to_head_markdown(std::ostream& out, const std::vector<HeadToHead
   out << '\n';
 }
 
-void write_head_to_head_csv(std::ostream& out, const std::vector<HeadToHead>& rows) {
+void write_head_to_head_csv(std::ostream& out, const std::vector<HeadToHead>& rows, const std::vector<int>& levels) {
   out << "variant,baseline,seeds";
-  for (int level : kReachLevels) out << ",fewer_real_steps_to_" << level;
+  for (int level : levels) out << ",fewer_real_steps_to_" << level;
   out << ",fewer_at_every_level\n";
   for (const HeadToHead& h : rows) {
     out << h.variant << ',' << h.baseline << ',' << h.seeds.size();

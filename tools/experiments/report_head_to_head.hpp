@@ -20,20 +20,24 @@ inline const std::vector<std::string> kHeadToHeadBaselines{"ddpg", "ddpg-matched
 struct HeadToHead {
   std::string variant, baseline;
   std::vector<int> seeds;  // seeds both have a run for
-  // Per kReachLevels entry: seeds where the variant reached the level with fewer
-  // real steps (a baseline that never reached it counts as more; a variant that
+  // Per level: seeds where the variant reached the level with fewer real
+  // steps (a baseline that never reached it counts as more; a variant that
   // never reached it, as not fewer).
-  std::array<int, kReachLevels.size()> fewer{};
+  std::vector<int> fewer;
   int fewer_at_every_level = 0;  // seeds where it was fewer at all levels
 };
 
 // One entry per (variant, baseline) pair with a common seed, variants in the
 // order they first appear in `runs`; baselines are not compared with each other.
+// `levels`: of the last-40 average (the plant's: ReportPlant::levels).
 std::vector<HeadToHead> head_to_head(const std::vector<RunFolder>& runs,
-                                     const std::vector<std::string>& baselines = kHeadToHeadBaselines);
+                                     const std::vector<std::string>& baselines = kHeadToHeadBaselines,
+                                     const std::vector<int>& levels = {kReachLevels.begin(), kReachLevels.end()});
 
-// The markdown section (nothing when `rows` is empty) and head_to_head.csv's text.
-void write_head_to_head_markdown(std::ostream& out, const std::vector<HeadToHead>& rows);
-void write_head_to_head_csv(std::ostream& out, const std::vector<HeadToHead>& rows);
+// The markdown section (nothing when `rows` is empty) and head_to_head.csv's
+// text, for the levels the rows were made with.
+void write_head_to_head_markdown(std::ostream& out, const std::vector<HeadToHead>& rows,
+                                 const std::vector<int>& levels);
+void write_head_to_head_csv(std::ostream& out, const std::vector<HeadToHead>& rows, const std::vector<int>& levels);
 
 }  // namespace imb

@@ -11,6 +11,7 @@
 #include "tools/blob/blob_codec.hpp"
 #include "tools/common/input_file.hpp"
 #include "tools/common/number_parse.hpp"
+#include "tools/plants/plant_dispatch.hpp"
 
 namespace imb {
 namespace fs = std::filesystem;
@@ -199,11 +200,59 @@ RunSummary read_summary_json(const fs::path& file) {
   return s;
 }
 
+std::vector<CheckpointRow> read_checkpoints_csv(const fs::path& file) {
+  std::istringstream in(read_run_file(file, input_kind::kCsv));
+  std::vector<CheckpointRow> rows;
+  std::string text;
+  std::size_t line = 0;
+  while (std::getline(in, text)) {
+    ++line;
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    if (line == 1) {
+      if (text != train::kCheckpointsHeader)
+        fail(file, 1, "unexpected header '" + text + "' (expected '" + train::kCheckpointsHeader + "')");
+      continue;
+    }
+    if (text.empty()) continue;
+    const auto f = split_commas(text);
+    if (f.size() != 7) fail(file, line, "expected 7 fields, got " + std::to_string(f.size()));
+    CheckpointRow r;
+    r.real_index = parse_int<int>(f[0], "real_index", file, line);
+    r.real_steps_total = parse_int<std::int64_t>(f[1], "real_steps_total", file, line);
+    r.episodes = parse_int<int>(f[2], "episodes", file, line);
+    r.best_survived = parse_int<int>(f[3], "best_survived", file, line);
+    r.best_mean_return = parse_double(f[4], "best_mean_return", file, line);
+    r.learner_survived = parse_int<int>(f[5], "learner_survived", file, line);
+    r.learner_mean_return = parse_double(f[6], "learner_mean_return", file, line);
+    if (!rows.empty() && r.real_index <= rows.back().real_index)
+      fail(file, line, "real_index " + std::to_string(r.real_index) + " does not follow " +
+                           std::to_string(rows.back().real_index));
+    rows.push_back(r);
+  }
+  if (line == 0) fail(file, 0, "empty file (no header)");
+  return rows;
+}
+
+std::string read_plant_id(const fs::path& config_toml) {
+  const auto text = read_input_file_if_present(config_toml.string(), input_kind::kToml);
+  std::istringstream in(text.value_or(""));
+  std::string section;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line[0] == '[') section = line.substr(1, line.find(']') - 1);
+    const std::string key = "id = \"";
+    if (section != "plant" || line.rfind(key, 0) != 0 || line.size() < key.size() + 1 || line.back() != '"') continue;
+    return line.substr(key.size(), line.size() - key.size() - 1);
+  }
+  return plants::default_plant_id();
+}
+
 RunFolder read_run_folder(const fs::path& dir) {
   RunFolder run;
   run.dir = dir;
   run.episodes = read_episodes_csv(dir / train::kEpisodesCsv);
   run.summary = read_summary_json(dir / train::kSummaryJson);
+  if (fs::exists(dir / train::kCheckpointsCsv)) run.checkpoints = read_checkpoints_csv(dir / train::kCheckpointsCsv);
+  run.plant_id = read_plant_id(dir / train::kConfigToml);
   return run;
 }
 

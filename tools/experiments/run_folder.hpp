@@ -65,15 +65,31 @@ struct RunSummary {
   std::int64_t updates = 0;
 };
 
+// One row of checkpoints.csv (train::kCheckpointsHeader): the noise-free
+// test of best() and of the learner after real episode real_index.
+struct CheckpointRow {
+  int real_index = 0;
+  std::int64_t real_steps_total = 0;
+  int episodes = 0;
+  int best_survived = 0, learner_survived = 0;
+  double best_mean_return = 0, learner_mean_return = 0;
+};
+
 struct RunFolder {
   std::filesystem::path dir;
+  std::string plant_id;  // config.toml's plant.id; the default plant when it has none
   RunSummary summary;
   std::vector<EpisodeRow> episodes;
+  std::vector<CheckpointRow> checkpoints;  // empty: the run made no checkpoint tests
 };
 
 std::vector<EpisodeRow> read_episodes_csv(const std::filesystem::path& file);
 RunSummary read_summary_json(const std::filesystem::path& file);
-// Reads episodes.csv and summary.json of `dir`.
+std::vector<CheckpointRow> read_checkpoints_csv(const std::filesystem::path& file);
+// config.toml's plant.id (`[plant]` section, key `id`), or the default plant
+// when the file or the key is absent (runs from before plants were selectable).
+std::string read_plant_id(const std::filesystem::path& config_toml);
+// Reads episodes.csv, summary.json, checkpoints.csv (if any) and the plant of `dir`.
 RunFolder read_run_folder(const std::filesystem::path& dir);
 
 // What makes `dir` not a finished run of `imb train`, or nullopt when it is
