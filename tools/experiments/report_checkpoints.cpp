@@ -35,8 +35,7 @@ std::vector<std::pair<std::string, BySeed>> group(const std::vector<RunFolder>& 
   return groups;
 }
 
-std::vector<std::string> variant_order(const std::vector<RunFolder>& runs) {
-  std::vector<std::string> order;
+std::vector<std::string> variant_order(const std::vector<RunFolder>& runs, std::vector<std::string> order = {}) {
   for (const RunFolder& r : runs)
     if (std::find(order.begin(), order.end(), r.summary.variant) == order.end()) order.push_back(r.summary.variant);
   return order;
@@ -190,9 +189,9 @@ bool has_checkpoints(const ReportPlant& plant, const std::vector<RunFolder>& run
 }
 
 void write_checkpoint_markdown(std::ostream& out, const ReportPlant& plant, const std::vector<RunFolder>& runs,
-                               const std::string& baseline) {
+                               const std::string& baseline, const std::vector<std::string>& order) {
   if (!has_checkpoints(plant, runs)) return;
-  const auto groups = group(runs, variant_order(runs));
+  const auto groups = group(runs, variant_order(runs, order));
   int episodes = 0;
   for (const RunFolder& r : runs)
     if (!r.checkpoints.empty()) episodes = r.checkpoints.front().episodes;
@@ -211,10 +210,10 @@ void write_checkpoint_markdown(std::ostream& out, const ReportPlant& plant, cons
 }
 
 void write_checkpoint_csv(std::ostream& out, const ReportPlant& plant, const std::vector<RunFolder>& runs,
-                          const std::string& baseline) {
+                          const std::string& baseline, const std::vector<std::string>& order) {
   out << "variant,seed,level,blob,reach_episode,reach_real_steps,last_real_steps,last_mean_return,"
       << "baseline_reach_real_steps,ratio_to_baseline,ratio_is_upper_bound\n";
-  const auto groups = group(runs, variant_order(runs));
+  const auto groups = group(runs, variant_order(runs, order));
   const auto base = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == baseline; });
   for (int level : plant.test_levels)
     for (const auto& [variant, seeds] : groups)
@@ -280,17 +279,18 @@ std::string mean_file(const std::string& variant) { return "curve_test_" + repor
 }  // namespace
 
 void stage_checkpoint_plot(StagedFiles& files, const std::string& title, const ReportPlant& plant,
-                           const std::vector<RunFolder>& runs) {
-  for (const auto& [variant, seeds] : group(runs, variant_order(runs))) {
+                           const std::vector<RunFolder>& runs, const std::vector<std::string>& order) {
+  for (const auto& [variant, seeds] : group(runs, variant_order(runs, order))) {
     files.write(mean_file(variant), mean_data(seeds));
     for (const auto& [seed, run] : seeds) files.write(seed_file(variant, seed), seed_data(*run));
   }
-  files.write("test_returns.gp", checkpoint_plot_script(title, plant, runs, kTestReturnsPng));
+  files.write("test_returns.gp", checkpoint_plot_script(title, plant, runs, kTestReturnsPng, order));
 }
 
 std::string checkpoint_plot_script(const std::string& title, const ReportPlant& plant,
-                                   const std::vector<RunFolder>& runs, const std::string& png_name) {
-  const auto groups = group(runs, variant_order(runs));
+                                   const std::vector<RunFolder>& runs, const std::string& png_name,
+                                   const std::vector<std::string>& order) {
+  const auto groups = group(runs, variant_order(runs, order));
   std::ostringstream gp;
   gp << "# Re-render in this folder with: gnuplot test_returns.gp\n"
      << "set terminal pngcairo size 1300,560 noenhanced font 'DejaVu Sans,10'\n"

@@ -26,17 +26,19 @@ TestReach first_test_reach(const std::vector<CheckpointRow>& rows, TestedBlob bl
 
 // The section (nothing when no run has checkpoints or the plant has no test
 // levels), its CSV (checkpoint_reach.csv) and the plot data and script
-// (curve_test_*.dat, test_returns.gp → test_returns.png).
+// (curve_test_*.dat, test_returns.gp → test_returns.png). Variants in the
+// order of `order` (the report's), then any others as they first appear in runs.
 void write_checkpoint_markdown(std::ostream& out, const ReportPlant& plant, const std::vector<RunFolder>& runs,
-                               const std::string& baseline = "ddpg");
+                               const std::string& baseline = "ddpg", const std::vector<std::string>& order = {});
 void write_checkpoint_csv(std::ostream& out, const ReportPlant& plant, const std::vector<RunFolder>& runs,
-                          const std::string& baseline = "ddpg");
+                          const std::string& baseline = "ddpg", const std::vector<std::string>& order = {});
 bool has_checkpoints(const ReportPlant& plant, const std::vector<RunFolder>& runs);
 // Stages the data and test_returns.gp; the PNG's name as the script writes it is png_name.
 void stage_checkpoint_plot(StagedFiles& files, const std::string& title, const ReportPlant& plant,
-                           const std::vector<RunFolder>& runs);
+                           const std::vector<RunFolder>& runs, const std::vector<std::string>& order = {});
 std::string checkpoint_plot_script(const std::string& title, const ReportPlant& plant,
-                                   const std::vector<RunFolder>& runs, const std::string& png_name);
+                                   const std::vector<RunFolder>& runs, const std::string& png_name,
+                                   const std::vector<std::string>& order = {});
 inline const char kTestReturnsPng[] = "test_returns.png";
 
 }  // namespace imb

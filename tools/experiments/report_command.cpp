@@ -255,7 +255,7 @@ void write_markdown(std::ostream& out, const ReportOptions& o, const ReportPlant
   out << '\n';
   write_head_to_head_markdown(out, head_to_head(runs, kHeadToHeadBaselines, plant.levels), plant.levels);
   if (!plant.reference.empty()) out << plant.reference << "\n\n";
-  write_checkpoint_markdown(out, plant, runs);
+  write_checkpoint_markdown(out, plant, runs, "ddpg", variant_names_of(stats));
   out << "Against real steps, each variant's curve ends where its shortest run ends, so every point "
          "averages all of its seeds.\n\n";
   out << "![learning curves](learning_curves.png)\n\n![one panel per variant](learning_curves_by_variant.png)\n\n"
@@ -311,6 +311,12 @@ void warn_if_reach_disagrees(const RunFolder& r) {
 }
 
 }  // namespace
+
+std::vector<std::string> variant_names_of(const std::vector<VariantStats>& stats) {
+  std::vector<std::string> names;
+  for (const VariantStats& v : stats) names.push_back(v.variant);
+  return names;
+}
 
 std::vector<VariantStats> aggregate_runs(const std::vector<RunFolder>& runs, int step_grid) {
   return aggregate_runs(runs, report_plant(plant_of_runs(runs)), step_grid);
@@ -406,8 +412,10 @@ void write_report(const ReportOptions& options) {
                                    stats.empty() ? 0 : stats[0].late_first, stats.empty() ? 0 : stats[0].window_last);
               }));
   if (has_checkpoints(plant, runs)) {
-    files.write("checkpoint_reach.csv", text_of([&](std::ostream& os) { write_checkpoint_csv(os, plant, runs); }));
-    stage_checkpoint_plot(files, o.title, plant, runs);
+    const auto order = variant_names_of(stats);
+    files.write("checkpoint_reach.csv",
+                text_of([&](std::ostream& os) { write_checkpoint_csv(os, plant, runs, "ddpg", order); }));
+    stage_checkpoint_plot(files, o.title, plant, runs, order);
   }
   files.write("report.md", text_of([&](std::ostream& os) {
                 write_markdown(os, o, plant, stats, runs);

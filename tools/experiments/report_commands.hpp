@@ -95,6 +95,9 @@ std::vector<VariantStats> aggregate_runs(const std::vector<RunFolder>& runs, int
 std::vector<VariantStats> aggregate_runs(const std::vector<RunFolder>& runs, const ReportPlant& plant,
                                          int step_grid = 200);
 
+// The variants of `stats`, in its order.
+std::vector<std::string> variant_names_of(const std::vector<VariantStats>& stats);
+
 struct ReportOptions {
   std::vector<std::filesystem::path> dirs;
   std::filesystem::path out;  // empty: the first of dirs

@@ -178,7 +178,8 @@ void render_learning_curves(const fs::path& dir, const ReportOptions& o, const R
   StagedFiles pngs(dir);
   gnuplot::render_into(pngs, dir, learning_curves_script(o, plant, stats, staged_name), kPngs, context);
   if (has_checkpoints(plant, runs))
-    gnuplot::render_into(pngs, dir, checkpoint_plot_script(o.title, plant, runs, staged_name(kTestReturnsPng)),
+    gnuplot::render_into(pngs, dir, checkpoint_plot_script(o.title, plant, runs, staged_name(kTestReturnsPng),
+                                                            variant_names_of(stats)),
                          {kTestReturnsPng}, context);
   pngs.commit();
 }
