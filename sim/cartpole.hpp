@@ -196,6 +196,13 @@ struct CartPoleTask {
   static constexpr double kDefaultLqrR = 1.0;
   static constexpr double kDefaultArmScore = 1000;     // steps
   static constexpr double kDefaultPtThreshold = 1100;  // avg40 steps
+  // `imb blob example` (tools/blob/example_blob.hpp): the termination box and
+  // typical velocity magnitudes as normalisation ranges, hand-picked LQR-like
+  // fallback gains (action per state unit) and a typical |Δs| over one 20 ms
+  // step as the VE's output scale.
+  static constexpr std::array<float, 4> kExampleStateRange{2.4f, 3.0f, 0.2095f, 3.0f};
+  static constexpr std::array<float, 4> kExampleFallbackGains{1.0f, 1.5f, 18.0f, 3.0f};
+  static constexpr std::array<float, 4> kExampleVeOutputScale{0.06f, 0.2f, 0.06f, 0.3f};
 };
 static_assert(PlantTask<CartPoleTask>);
 

@@ -11,7 +11,11 @@
 
 namespace {
 
-const std::vector<std::string>& names() { return imb::cartpole_input_columns(); }
+// The cart-pole's network inputs.
+const std::vector<std::string>& names() {
+  static const std::vector<std::string> n = imb::network_input_columns({"x", "x_dot", "theta", "theta_dot"});
+  return n;
+}
 
 imb::CsvTable read(const std::string& text, int min_columns = 4) {
   std::istringstream in(text);

@@ -8,6 +8,7 @@
 
 #include "blob_test_util.hpp"
 #include "tools/blob/blob_codec.hpp"
+#include "sim/cartpole.hpp"
 #include "tools/blob/example_blob.hpp"
 #include "tools/blob/quantize_error.hpp"
 #include "tools/blob/quantizer.hpp"
@@ -44,7 +45,7 @@ TEST(CalibrationInputs, UniformInTheNormalisationRangeAndSeeded) {
     for (int i = 0; i < 4; ++i) EXPECT_LE(std::fabs(r[i] * actor.input_scale[i]), 1.0f + 1e-6f);
     max_theta = std::max(max_theta, std::fabs(r[2]));
   }
-  EXPECT_GT(max_theta, 0.9f * imb::kExampleStateRange[2]);  // the range is actually covered
+  EXPECT_GT(max_theta, 0.9f * imb::plant::CartPoleTask::kExampleStateRange[2]);  // the range is actually covered
   EXPECT_EQ(rows, imb::calibration_inputs(actor, nullptr, 2000, 7));
   EXPECT_NE(rows, imb::calibration_inputs(actor, nullptr, 2000, 8));
 }

@@ -1,12 +1,13 @@
 // Every host command that runs, converts or sends a blob for a plant refuses
 // a blob for another plant, or for another control period (issue 21, item 2):
-// exit 1, the error names the file, the blob's plant and the command's, and
-// no output is written. The refused blobs are the example blob with only its
-// plant_id or its control period changed (re-encoded with a valid CRC).
-#include <fcntl.h>
+// exit 1, the error names the file, the blob's plant and the expected one,
+// and no output is written. A command that runs any plant (campaign, infer,
+// blob quantize / replace / to-c) selects the plant by the blob's plant_id,
+// and `--plant NAME` says which it must be; eval takes --plant (default the
+// first registered); hil and deploy run the default plant. The blobs are the
+// example blobs of each plant (tools/blob/example_blob.hpp), one with only
+// its plant_id or its control period changed (re-encoded with a valid CRC).
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <filesystem>
 #include <fstream>
@@ -16,7 +17,7 @@
 
 #include "tests/cli/imb_process.hpp"
 #include "tools/blob/blob_codec.hpp"
-
+#include "tools/blob/example_blob.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -29,16 +30,31 @@ using imb_test::fresh_dir;
 using imb_test::imb;
 using imb_test::slurp;
 
+std::string write_blob(const fs::path& dir, const std::string& name, const imb::HostBlob& blob) {
+  const std::string path = (dir / name).string();
+  imb::write_file(path, imb::encode_blob(blob));
+  return path;
+}
 
-// The example blob with one metadata field changed, re-encoded.
+// The pendulum's example blob (its shapes, plant_id and period).
+std::string pendulum_blob(const fs::path& dir) {
+  return write_blob(dir, "pendulum.imb", imb::make_example_blob(1, "pendulum"));
+}
+
+// A pendulum CSV of network inputs, for infer.
+std::string pendulum_states(const fs::path& dir) {
+  const fs::path p = dir / "pendulum_states.csv";
+  std::ofstream(p) << "cos_theta,sin_theta,theta_dot\n1,0,0\n0.8,0.6,-1.5\n";
+  return p.string();
+}
+
+// The cart-pole's example blob with one metadata field changed, re-encoded.
 template <class Change>
 std::string changed_blob(const fs::path& dir, const std::string& name, Change change) {
   imb::HostBlob blob;
   EXPECT_EQ(imb::decode_blob(imb::read_file(kCartpoleBlob), blob), imbrt::Status::ok);
   change(blob);
-  const std::string path = (dir / name).string();
-  imb::write_file(path, imb::encode_blob(blob));
-  return path;
+  return write_blob(dir, name, blob);
 }
 
 // Each command's arguments with BLOB for the refused blob, OTHER for the
@@ -58,6 +74,23 @@ const std::vector<Command> kCommands = {
     {"blob replace (donor)", {"blob", "replace", "OTHER", "DIR/OUT", "--from", "BLOB"}},
     {"blob to-c", {"blob", "to-c", "BLOB", "--out", "DIR/OUT"}},
 };
+// The commands that take --plant NAME (the plant the blob must be for).
+const std::vector<Command> kPlantCommands = {
+    {"eval", {"eval", "BLOB", "--episodes", "1"}},
+    {"campaign", {"campaign", "--blob", "BLOB", "--out", "DIR/OUT", "--episodes", "1"}},
+    {"infer", {"infer", "BLOB", "--input", kData + "/example_states.csv"}},
+    {"blob quantize", {"blob", "quantize", "BLOB", "DIR/OUT"}},
+    {"blob replace", {"blob", "replace", "BLOB", "DIR/OUT", "--from", "BLOB"}},
+    {"blob to-c", {"blob", "to-c", "BLOB", "--out", "DIR/OUT"}},
+};
+
+std::vector<Command> with_plant(std::vector<Command> commands, const std::string& plant) {
+  for (Command& c : commands) {
+    c.args.push_back("--plant");
+    c.args.push_back(plant);
+  }
+  return commands;
+}
 
 std::vector<std::string> bind(std::vector<std::string> args, const std::string& blob, const fs::path& dir) {
   for (std::string& a : args) {
@@ -68,40 +101,102 @@ std::vector<std::string> bind(std::vector<std::string> args, const std::string& 
   return args;
 }
 
-void expect_every_command_refuses(const std::string& blob, const std::string& why, const fs::path& dir) {
-  for (const Command& c : kCommands) {
-    const fs::path run_dir = dir / ("run-" + std::to_string(&c - kCommands.data()));
+void expect_every_command_refuses(const std::string& blob, const std::string& why, const fs::path& dir,
+                                  const std::vector<Command>& commands = kCommands) {
+  for (const Command& c : commands) {
+    const fs::path run_dir = dir / ("run-" + std::to_string(&c - commands.data()));
     fs::create_directories(run_dir);
     const CliRun r = imb(bind(c.args, blob, run_dir), run_dir);
     EXPECT_EQ(r.exit_code, 1) << c.name << ": " << r.err;
     EXPECT_NE(r.err.find(blob + ": " + why), std::string::npos) << c.name << ": " << r.err;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << c.name << ": one error line, got " << r.err;
-    // campaign and hil make their --out folder before they read the blob; nothing goes in it.
+    // hil makes its --out folder before it reads the blob; nothing goes in it.
     const fs::path out = run_dir / "OUT";
     EXPECT_TRUE(!fs::exists(out) || (fs::is_directory(out) && fs::is_empty(out))) << c.name << " wrote its output";
   }
 }
 
-TEST(PlantRefusal, EveryCommandRefusesABlobForAnotherPlant) {
-  const fs::path dir = fresh_dir("another_plant");
-  const std::string blob = changed_blob(dir, "pendulum.imb", [](imb::HostBlob& b) { b.plant_id = "pendulum"; });
-  expect_every_command_refuses(blob, "blob is for plant 'pendulum', this command runs 'cartpole'", dir);
+// A pendulum blob where a cart-pole one is expected: --plant cartpole, or a
+// command that runs the default plant (eval without --plant, hil, deploy).
+TEST(PlantRefusal, EveryCommandRefusesAPendulumBlobWhereACartpoleOneIsExpected) {
+  const fs::path dir = fresh_dir("pendulum_for_cartpole");
+  const std::string blob = pendulum_blob(dir);
+  const std::string why = "blob is for plant 'pendulum', this command runs 'cartpole'";
+  expect_every_command_refuses(blob, why, dir / "explicit", with_plant(kPlantCommands, "cartpole"));
+  expect_every_command_refuses(
+      blob, why, dir / "default",
+      {kCommands[0], kCommands[2], kCommands[3], kCommands[7]});  // eval, hil, deploy; a donor for a cart-pole base
+}
+
+// And the other way: a cart-pole blob where a pendulum one is expected.
+TEST(PlantRefusal, EveryCommandRefusesACartpoleBlobWhereAPendulumOneIsExpected) {
+  const fs::path dir = fresh_dir("cartpole_for_pendulum");
+  const std::string why = "blob is for plant 'cartpole', this command runs 'pendulum'";
+  expect_every_command_refuses(kCartpoleBlob, why, dir / "explicit", with_plant(kPlantCommands, "pendulum"));
+  // A cart-pole donor for a pendulum base.
+  const std::string base = pendulum_blob(dir);
+  const CliRun r = imb({"blob", "replace", base, (dir / "OUT").string(), "--from", kCartpoleBlob}, dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find(kCartpoleBlob + ": " + why), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "OUT"));
 }
 
 TEST(PlantRefusal, EveryCommandRefusesABlobForAnotherControlPeriod) {
   const fs::path dir = fresh_dir("another_period");
   const std::string blob = changed_blob(dir, "fast.imb", [](imb::HostBlob& b) { b.control_period_us = 10000; });
   expect_every_command_refuses(blob, "blob's control period is 10000 us, plant 'cartpole' runs at 20000 us", dir);
+  const std::string pendulum = write_blob(dir, "slow.imb", [] {
+    imb::HostBlob b = imb::make_example_blob(1, "pendulum");
+    b.control_period_us = 20000;
+    return b;
+  }());
+  expect_every_command_refuses(pendulum, "blob's control period is 20000 us, plant 'pendulum' runs at 50000 us",
+                               dir / "pendulum", with_plant(kPlantCommands, "pendulum"));
 }
 
-// The check refuses only what is another plant: the cart-pole's own blob
-// passes, and inspect still reads any plant's blob.
-TEST(PlantRefusal, TheCommandsOwnPlantPassesAndInspectReadsAnyPlant) {
+// A plant_id no plant is registered for: refused naming the file and the known plants.
+TEST(PlantRefusal, ABlobForAnUnregisteredPlantIsRefused) {
+  const fs::path dir = fresh_dir("unregistered");
+  const std::string blob = changed_blob(dir, "boat.imb", [](imb::HostBlob& b) { b.plant_id = "boat"; });
+  expect_every_command_refuses(blob, "blob is for plant 'boat', which is not registered (known plants: cartpole, pendulum)",
+                               dir, {kPlantCommands[1], kPlantCommands[2], kPlantCommands[3], kPlantCommands[4],
+                                     kPlantCommands[5]});
+  // --plant with an unknown name is the command line's mistake: exit 2, before the blob is read.
+  const CliRun r = imb({"infer", (dir / "missing.imb").string(), "--plant", "boat"}, dir);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--plant: unknown plant 'boat' (known plants: cartpole, pendulum)"), std::string::npos) << r.err;
+}
+
+// The check refuses only what is another plant: each plant's own blob passes
+// the commands that select the plant by the blob, and inspect reads any plant's.
+TEST(PlantRefusal, EachPlantsOwnBlobPassesAndInspectReadsAnyPlant) {
   const fs::path dir = fresh_dir("own_plant");
   EXPECT_EQ(imb({"infer", kCartpoleBlob, "--input", kData + "/example_states.csv"}, dir).exit_code, 0);
   EXPECT_EQ(imb({"blob", "to-c", kCartpoleBlob, "--out", (dir / "c.c").string()}, dir).exit_code, 0);
-  const std::string blob = changed_blob(dir, "pendulum.imb", [](imb::HostBlob& b) { b.plant_id = "pendulum"; });
-  EXPECT_EQ(imb({"blob", "inspect", blob}, dir).exit_code, 0);
+  const std::string blob = pendulum_blob(dir);
+  const CliRun infer = imb({"infer", blob, "--input", pendulum_states(dir), "--plant", "pendulum"}, dir);
+  EXPECT_EQ(infer.exit_code, 0) << infer.err;
+  EXPECT_EQ(infer.out.rfind("action\n", 0), 0u) << infer.out;
+  const CliRun ve = imb({"infer", blob, "--network", "ve", "--input", pendulum_states(dir)}, dir);
+  EXPECT_EQ(ve.exit_code, 1) << "the VE takes the action too: " << ve.err;
+  const CliRun quantize = imb({"blob", "quantize", blob, (dir / "q.imb").string()}, dir);
+  EXPECT_EQ(quantize.exit_code, 0) << quantize.err;
+  const CliRun fixed = imb({"eval", (dir / "q.imb").string(), "--plant", "pendulum", "--fixed", "--episodes", "1"}, dir);
+  EXPECT_EQ(fixed.exit_code, 0) << fixed.err;
+  EXPECT_EQ(imb({"blob", "replace", blob, (dir / "r.imb").string(), "--from", (dir / "q.imb").string()}, dir).exit_code,
+            1) << "another number type";
+  EXPECT_EQ(imb({"blob", "replace", blob, (dir / "r.imb").string(), "--from", blob}, dir).exit_code, 0);
+  EXPECT_EQ(imb({"blob", "to-c", blob, "--out", (dir / "p.c").string()}, dir).exit_code, 0);
+  const CliRun campaign = imb({"campaign", "--blob", blob, "--episodes", "1", "--steps", "320", "--sweep-lengths", "5",
+                               "--strategy", "ve-bridging", "--out", (dir / "campaign").string()},
+                              dir);
+  EXPECT_EQ(campaign.exit_code, 0) << campaign.err;
+  EXPECT_NE(slurp(dir / "campaign" / "campaign.md").find("- plant: `pendulum`"), std::string::npos);
+  EXPECT_NE(slurp(dir / "campaign" / "campaign.csv").find("\nblackout_020,ve-bridging,"), std::string::npos)
+      << "the pendulum's default set (core/plants/pendulum/scenarios)";
+  EXPECT_EQ(imb({"blob", "inspect", changed_blob(dir, "boat.imb", [](imb::HostBlob& b) { b.plant_id = "boat"; })}, dir)
+                .exit_code,
+            0);
 }
 
 }  // namespace

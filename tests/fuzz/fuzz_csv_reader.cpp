@@ -13,9 +13,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 1) return 0;
   const int min_columns = data[0] % 6;
   std::istringstream text(std::string(reinterpret_cast<const char*>(data + 1), size - 1));
+  static const std::vector<std::string> names = imb::network_input_columns({"x", "x_dot", "theta", "theta_dot"});
   imb::CsvTable t;
   try {
-    t = imb::read_csv(text, "fuzz", imb::cartpole_input_columns(), min_columns);
+    t = imb::read_csv(text, "fuzz", names, min_columns);
   } catch (const std::runtime_error&) {
     return 0;
   }

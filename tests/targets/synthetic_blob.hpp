@@ -39,6 +39,8 @@ inline imb::HostBlob synthetic_cartpole_blob(int bridge_horizon_steps = 50) {
   using A = imbrt::Activation;
 
   imb::HostBlob blob;
+  blob.plant_id = "cartpole";
+  blob.control_period_us = 20000;
   blob.bridge_horizon_steps = static_cast<std::uint16_t>(bridge_horizon_steps);
   blob.provenance = "synthetic: LQR actor as ReLU MLP, linearised VE (tests/targets/synthetic_blob.hpp)";
 

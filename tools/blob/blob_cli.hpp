@@ -24,6 +24,7 @@ struct QuantizeOptions {
   int samples = 10000;
   std::uint64_t seed = 1;
   int headroom_bits = 1;
+  std::string plant;  // --plant: the plant IN must be for; empty: IN's plant_id
 };
 int run_quantize(const QuantizeOptions& opt);
 
@@ -31,6 +32,7 @@ struct ToCOptions {
   std::string file;
   std::string name;      // empty: derived from the file name
   std::string out_path;  // empty: stdout (source only)
+  std::string plant;     // --plant: the plant FILE must be for; empty: its plant_id
 };
 int run_to_c(const ToCOptions& opt);
 
@@ -51,6 +53,7 @@ inline imbrt::Role network_role(const std::string& name, const std::string& opti
 struct ReplaceOptions {
   std::string base, donor, out;
   std::string network = "ve";
+  std::string plant;  // --plant: the plant both blobs must be for; empty: BASE's plant_id
 };
 int run_replace(const ReplaceOptions& opt);
 
@@ -58,12 +61,14 @@ struct InferOptions {
   std::string blob;
   std::string input = "-";  // CSV path or "-" for stdin
   std::string network = "actor";
+  std::string plant;  // --plant: the plant BLOB must be for; empty: its plant_id
 };
 int run_infer(const InferOptions& opt);
 
 struct ExampleOptions {
   std::string out;
   std::uint64_t seed = 1;
+  std::string plant;  // a registered plant_id; empty: the default plant
 };
 int run_example(const ExampleOptions& opt);
 

@@ -11,6 +11,7 @@
 #include "tools/common/cli_error.hpp"
 #include "tools/common/number_option.hpp"
 #include "tools/imb/commands.hpp"
+#include "tools/plants/plant_option.hpp"
 
 namespace imb {
 void register_blob_commands(CLI::App& app, int& exit_code) {
@@ -35,6 +36,7 @@ void register_blob_commands(CLI::App& app, int& exit_code) {
   cli::add_number_option(*q, "--headroom-bits", quant->headroom_bits,
                          "Bits of range kept above the largest calibration value (inputs, activations)", 0, 15)
       ->capture_default_str();
+  plants::add_blob_plant_option(*q, quant->plant);
   cli::report_into(*q, "blob quantize", exit_code, [quant] { return run_quantize(*quant); });
 
   auto to_c = std::make_shared<ToCOptions>();
@@ -42,6 +44,7 @@ void register_blob_commands(CLI::App& app, int& exit_code) {
   tc->add_option("FILE", to_c->file, "Blob file")->required();
   tc->add_option("--name", to_c->name, "Array name (default: from the file name)");
   tc->add_option("--out", to_c->out_path, "Source file to write (header: same name, .h); default stdout");
+  plants::add_blob_plant_option(*tc, to_c->plant);
   cli::report_into(*tc, "blob to-c", exit_code, [to_c] { return run_to_c(*to_c); });
 
   auto upgrade = std::make_shared<UpgradeOptions>();
@@ -61,16 +64,19 @@ void register_blob_commands(CLI::App& app, int& exit_code) {
   rp->add_option("OUT", replace->out, "Output blob path")->required();
   rp->add_option("--from", replace->donor, "Blob the network comes from")->required();
   rp->add_option("--network", replace->network, "Network: actor, ve or fallback")->capture_default_str();
+  plants::add_blob_plant_option(*rp, replace->plant)->description(
+      "Plant both blobs must be for: " + plants::plant_id_list() + " (default: BASE's plant_id)");
   cli::report_into(*rp, "blob replace", exit_code, [replace] { return run_replace(*replace); });
 
   auto example = std::make_shared<ExampleOptions>();
-  auto* ex = blob->add_subcommand("example", "Write a seeded, untrained example blob (cart-pole shapes)");
+  auto* ex = blob->add_subcommand("example", "Write a seeded, untrained example blob in a plant's shapes");
   ex->add_option("OUT", example->out, "Output blob path")->required();
+  plants::add_plant_option(*ex, example->plant);
   cli::add_number_option(*ex, "--seed", example->seed, "Random seed for the weights")->capture_default_str();
   cli::report_into(*ex, "blob example", exit_code, [example] { return run_example(*example); });
 
   auto import = std::make_shared<ImportOptions>();
-  import->plant = std::string(host_plant().plant_id);
+  import->plant = plants::default_plant_id();
   auto* im = blob->add_subcommand("import", "Build a float blob from ONNX models trained elsewhere (docs/onnx.md)");
   im->add_option("OUT", import->out, "Output blob path")->required();
   im->add_option("--actor", import->actor, "ONNX model of the actor")->required();
@@ -94,6 +100,7 @@ void register_blob_commands(CLI::App& app, int& exit_code) {
   inf->add_option("BLOB", infer->blob, "Blob file")->required();
   inf->add_option("--input", infer->input, "CSV file of inputs, or - for stdin")->capture_default_str();
   inf->add_option("--network", infer->network, "Network: actor, ve or fallback")->capture_default_str();
+  plants::add_blob_plant_option(*inf, infer->plant);
   cli::report_into(*inf, "infer", exit_code, [infer] { return run_infer(*infer); });
 }
 

@@ -5,43 +5,40 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "core/plants/cartpole/profile.hpp"
 #include "tools/blob/blob_cli.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/core_inference.hpp"
 #include "tools/blob/csv_input.hpp"
 #include "tools/blob/plant_check.hpp"
+#include "tools/blob/plant_shapes.hpp"
 
 namespace imb {
 namespace {
 
-struct RoleInfo {
-  Role role;
-  int inputs;
-  const char* columns;
-};
-
-RoleInfo role_info(const std::string& name) {
-  using Plant = imbrt::cartpole::Profile;
-  const Role role = network_role(name, "--network");
-  if (role == Role::actor) return {role, Plant::Actor<float>::kIn, "action"};
-  if (role == Role::ve) return {role, Plant::Ve<float>::kIn, "x_next,x_dot_next,theta_next,theta_dot_next"};
-  return {role, Plant::Fallback<float>::kIn, "action"};
+// The output columns of a plant's network: the action, or (VE) the next
+// state, channel by channel ("theta_next").
+std::string output_columns(Role role, const PlantShapes& plant) {
+  if (role != Role::ve) return "action";
+  std::string s;
+  for (const std::string& name : plant.state_names) s += (s.empty() ? "" : ",") + name + "_next";
+  return s;
 }
 
 }  // namespace
 
 int run_infer(const InferOptions& opt) {
-  const RoleInfo info = role_info(opt.network);
+  const Role role = network_role(opt.network, "--network");
+  check_requested_plant(opt.plant);
   const auto bytes = read_file(opt.blob);
-  require_plant(bytes, opt.blob);
-  const CsvTable table = read_csv_file(opt.input, cartpole_input_columns(), info.inputs);
+  const PlantShapes plant = plant_runtime_shapes(blob_plant(bytes, opt.blob, opt.plant).plant_id);
+  const int inputs = plant.of(role).input_dim();
+  const CsvTable table = read_csv_file(opt.input, network_input_columns(plant.state_names), inputs);
   const std::string source = opt.input == "-" ? "<stdin>" : opt.input;
-  if (table.columns > info.inputs)
+  if (table.columns > inputs)
     throw std::runtime_error(source + ": rows have " + std::to_string(table.columns) + " values, the " +
-                             opt.network + " network takes " + std::to_string(info.inputs));
+                             opt.network + " network takes " + std::to_string(inputs));
   // core_inference knows bytes, not paths: its refusals name the blob here.
-  const InputRows outputs = cli::naming_file(opt.blob, [&] { return run_core_network(bytes, info.role, table.rows); });
+  const InputRows outputs = cli::naming_file(opt.blob, [&] { return run_core_network(bytes, role, table.rows); });
   // Inputs far outside the training range (e.g. 3.4e38) can overflow a float
   // network; say so instead of printing inf or nan.
   for (std::size_t r = 0; r < outputs.size(); ++r)
@@ -49,7 +46,7 @@ int run_infer(const InferOptions& opt) {
       if (!std::isfinite(v))
         throw std::runtime_error(source + " line " + std::to_string(table.row_lines[r]) + ": the " + opt.network +
                                  " network's output is not finite (input beyond its numeric range)");
-  std::printf("%s\n", info.columns);
+  std::printf("%s\n", output_columns(role, plant).c_str());
   for (const auto& row : outputs) {
     for (std::size_t j = 0; j < row.size(); ++j) std::printf("%s%.9g", j ? "," : "", row[j]);
     std::printf("\n");

@@ -9,8 +9,10 @@
 
 #include "tools/blob/blob_cli.hpp"
 #include "tools/blob/blob_codec.hpp"
+#include "tools/blob/csv_input.hpp"
 #include "tools/blob/host_forward.hpp"
 #include "tools/blob/plant_check.hpp"
+#include "tools/blob/plant_shapes.hpp"
 #include "tools/blob/quantize_error.hpp"
 #include "tools/blob/quantizer.hpp"
 
@@ -92,18 +94,19 @@ bool widen_ve_bound(HostBlob& fixed, const std::vector<NetworkReport>& reports) 
 }  // namespace
 
 int run_quantize(const QuantizeOptions& opt) {
+  check_requested_plant(opt.plant);
   const auto in_bytes = read_file(opt.in);
   HostBlob src;
   if (const imbrt::Status st = decode_blob(in_bytes, src); st != imbrt::Status::ok)
     throw std::runtime_error(opt.in + ": invalid blob: check failed: " + imbrt::to_string(st));
-  require_plant(src, opt.in);
+  const PlantShapes plant = plant_runtime_shapes(blob_plant(src, opt.in, opt.plant).plant_id);
   if (src.number_type != NumberType::float32)
     throw std::runtime_error(opt.in + " is already fixed point (fixed16); quantize needs a float32 blob");
   if (opt.calibration_csv.empty() && opt.samples < 1) throw cli::UsageError("--samples must be >= 1");
 
   std::unique_ptr<CsvTable> csv;
   if (!opt.calibration_csv.empty())
-    csv = std::make_unique<CsvTable>(read_csv_file(opt.calibration_csv, cartpole_input_columns()));
+    csv = std::make_unique<CsvTable>(read_csv_file(opt.calibration_csv, network_input_columns(plant.state_names)));
   std::vector<InputRows> calibration;
   for (std::size_t i = 0; i < src.networks.size(); ++i) {
     calibration.push_back(calibration_inputs(src.networks[i], csv.get(), opt.samples, opt.seed + i));

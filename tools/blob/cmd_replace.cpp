@@ -38,12 +38,13 @@ void require_same_shape(const HostNetwork& a, const HostNetwork& b, const std::s
 
 int run_replace(const ReplaceOptions& opt) {
   const Role role = network_role(opt.network, "--network");
+  check_requested_plant(opt.plant);
   const auto base_bytes = read_file(opt.base);
   const auto donor_bytes = read_file(opt.donor);
   HostBlob out = decode_named_blob(base_bytes, opt.base);
   HostBlob donor = decode_named_blob(donor_bytes, opt.donor);
-  require_plant(out, opt.base);
-  require_plant(donor, opt.donor);
+  // The donor must be for the base's plant (or both for --plant's).
+  require_plant(donor, opt.donor, blob_plant(out, opt.base, opt.plant));
   const std::uint32_t donor_crc = blob_crc_trailer(donor_bytes);
   if (donor.number_type != out.number_type || donor.plant_id != out.plant_id)
     throw std::runtime_error(opt.donor + ": another number type or plant than " + opt.base);

@@ -23,13 +23,14 @@ int run_to_c(const ToCOptions& opt) {
   header_path.replace_extension(".h");
   if (!opt.out_path.empty() && header_path == std::filesystem::path(opt.out_path))
     throw cli::UsageError("--out must not end in .h (the header is written next to it)");
+  check_requested_plant(opt.plant);
   const auto file_bytes = read_file(opt.file);
   HostBlob parsed;
   const imbrt::Status st = decode_blob(file_bytes, parsed);
   if (st != imbrt::Status::ok)
     throw std::runtime_error(opt.file + ": invalid blob (" + imbrt::to_string(st) +
                              "); refusing to embed it");
-  require_plant(parsed, opt.file);
+  blob_plant(parsed, opt.file, opt.plant);
   // The firmware reads the weights in place, which needs the current (v2)
   // layout: an older blob is upgraded here, its values unchanged.
   const auto bytes = upgrade_blob(file_bytes, opt.file);

@@ -132,8 +132,9 @@ CsvTable read_csv_file(const std::string& path, const std::vector<std::string>& 
   return read_csv(in, path, column_names, min_columns);
 }
 
-const std::vector<std::string>& cartpole_input_columns() {
-  static const std::vector<std::string> names = {"x", "x_dot", "theta", "theta_dot", "action"};
+std::vector<std::string> network_input_columns(const std::vector<std::string>& state_names) {
+  std::vector<std::string> names = state_names;
+  names.emplace_back("action");
   return names;
 }
 

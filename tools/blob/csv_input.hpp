@@ -2,7 +2,7 @@
 // Reads rows of numbers from CSV text: one row a line, comma-separated, blank
 // lines and '#' comments skipped, a leading UTF-8 byte order mark ignored.
 // The first line may be a header, but only one that names the columns as the
-// caller expects (e.g. x,x_dot,theta,theta_dot): anything else that is not
+// caller expects (a plant's channel names): anything else that is not
 // numbers is refused, so a bad first data row can never pass for a header.
 // Every value must be a finite float32. A bad row is an error that names its
 // line number; an input without data rows is an error too.
@@ -28,7 +28,8 @@ CsvTable read_csv(std::istream& in, const std::string& source, const std::vector
 CsvTable read_csv_file(const std::string& path, const std::vector<std::string>& column_names,
                        int min_columns = 0);  // "-" = stdin
 
-// The cart-pole networks' input columns: the state, then the action (VE only).
-const std::vector<std::string>& cartpole_input_columns();
+// A plant's network input columns: its state channels (the profile's names),
+// then the action (VE only).
+std::vector<std::string> network_input_columns(const std::vector<std::string>& state_names);
 
 }  // namespace imb

@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "core/blob/format.hpp"
-#include "core/plants/cartpole/profile.hpp"
 
 namespace imb {
 
@@ -46,8 +45,8 @@ struct HostNetwork {
 
 struct HostBlob {
   NumberType number_type = NumberType::float32;
-  std::string plant_id = imbrt::cartpole::Profile::kPlantId;
-  std::uint32_t control_period_us = imbrt::cartpole::Profile::kControlPeriodUs;
+  std::string plant_id;                // a registered plant's (tools/plants/); the encoder refuses none
+  std::uint32_t control_period_us = 0;  // the plant's; 0 = not carried
   std::uint16_t bridge_horizon_steps = 0;
   float action_scale = 10.0f;
   std::string provenance;
@@ -80,9 +79,6 @@ inline HostNetwork linear_fallback_network(std::span<const float> weights) {
   fb.output_scale = {1.0f};
   fb.output_offset = {0.0f};
   return fb;
-}
-inline HostNetwork linear_fallback_network(const std::array<float, imbrt::cartpole::Profile::kStateDim>& weights) {
-  return linear_fallback_network(std::span<const float>(weights));
 }
 
 }  // namespace imb

@@ -4,9 +4,6 @@
 #include <stdexcept>
 
 #include "core/blob/blob_reader.hpp"
-#include "tools/common/cli_error.hpp"
-#include "tools/blob/plant_shapes.hpp"
-#include "tools/plants/lqr_fallback.hpp"
 #include "tools/plants/plant_dispatch.hpp"
 
 namespace imb {
@@ -16,19 +13,6 @@ PlantIdentity plant_identity(std::string_view plant_id) {
 }
 
 PlantIdentity host_plant() { return plant_identity(plants::default_plant_id()); }
-
-PlantShapes plant_shapes_named(std::string_view name) {
-  try {
-    return plants::visit_plant(name, []<class P>() {
-      PlantShapes s = plant_shapes_of<typename P::Profile>();
-      // The trainer's default fallback (tools/plants/lqr_fallback.hpp), a = w · s.
-      for (double w : plants::default_lqr_fallback_weights<P>()) s.linear_fallback_gains.push_back(static_cast<float>(w));
-      return s;
-    });
-  } catch (const plants::UnknownPlant& e) {
-    throw cli::UsageError(e.what());
-  }
-}
 
 void require_plant(std::string_view blob_plant_id, std::uint32_t blob_period_us, const std::string& file,
                    const PlantIdentity& expected) {
@@ -55,6 +39,34 @@ void require_plant(std::span<const std::uint8_t> bytes, const std::string& file,
   imbrt::BlobSummary summary;
   if (imbrt::validate_blob(std::as_bytes(bytes), summary) != imbrt::Status::ok) return;
   require_plant(summary.metadata, file, expected);
+}
+
+PlantIdentity blob_plant(std::string_view blob_plant_id, std::uint32_t blob_period_us, const std::string& file,
+                         const std::string& requested) {
+  if (requested.empty() && !plants::is_plant(blob_plant_id))
+    throw std::runtime_error(file + ": blob is for plant " + quoted_text(std::string(blob_plant_id)) +
+                             ", which is not registered (known plants: " + plants::plant_id_list() + ")");
+  const PlantIdentity expected =
+      plant_identity(requested.empty() ? blob_plant_id : std::string_view(plants::known_plant(requested, "--plant")));
+  require_plant(blob_plant_id, blob_period_us, file, expected);
+  return expected;
+}
+
+void check_requested_plant(const std::string& requested) {
+  if (!requested.empty()) plants::known_plant(requested, "--plant");
+}
+
+PlantIdentity blob_plant(const HostBlob& blob, const std::string& file, const std::string& requested) {
+  return blob_plant(blob.plant_id, blob.control_period_us, file, requested);
+}
+
+PlantIdentity blob_plant(std::span<const std::uint8_t> bytes, const std::string& file, const std::string& requested) {
+  imbrt::BlobSummary summary;
+  if (imbrt::validate_blob(std::as_bytes(bytes), summary) != imbrt::Status::ok)
+    return plant_identity(requested.empty() ? plants::default_plant_id() : plants::known_plant(requested, "--plant"));
+  const imbrt::BlobMetadata& m = summary.metadata;
+  const std::string_view id(m.plant_id.data(), strnlen(m.plant_id.data(), m.plant_id.size()));
+  return blob_plant(id, m.control_period_us, file, requested);
 }
 
 }  // namespace imb

@@ -3,8 +3,9 @@
 // and, when it carries one, its control period must be the plant's. Every
 // host command that runs, converts or sends a blob for a plant calls it
 // (eval, campaign, hil, deploy, infer, blob quantize / replace / to-c); the
-// firmware has its own (targets/mps2/cartpole_blob_target.hpp). inspect and
-// upgrade read any blob.
+// firmware has its own. inspect and upgrade read any blob. A command that
+// runs any plant selects it by the blob's plant_id (blob_plant), or checks
+// the blob against the plant its --plant names.
 #include <cstdint>
 #include <span>
 #include <string>
@@ -44,5 +45,21 @@ void require_plant(const HostBlob& blob, const std::string& file, const PlantIde
 // command's own loader to report.
 void require_plant(std::span<const std::uint8_t> bytes, const std::string& file,
                    const PlantIdentity& expected = host_plant());
+
+// The registered plant a blob is for: `requested` (a --plant value, the
+// blob must be for it) or, when empty, the blob's own plant_id. Throws
+// std::runtime_error naming the file, the blob's plant and the expected one
+// for a blob of another plant than requested, of an unregistered plant or
+// of another control period than its plant's; plants::UnknownPlant for an
+// unknown `requested`.
+PlantIdentity blob_plant(std::string_view blob_plant_id, std::uint32_t blob_period_us, const std::string& file,
+                         const std::string& requested);
+PlantIdentity blob_plant(const HostBlob& blob, const std::string& file, const std::string& requested);
+// From a file's bytes: for a blob the reader refuses, the requested (or the
+// default) plant, for the command's own loader to report the blob.
+PlantIdentity blob_plant(std::span<const std::uint8_t> bytes, const std::string& file, const std::string& requested);
+// A command line's own mistake first: UnknownPlant (exit 2) for a
+// non-empty `requested` that names no plant, before any file is read.
+void check_requested_plant(const std::string& requested);
 
 }  // namespace imb

@@ -69,9 +69,12 @@ PlantShapes plant_shapes_of() {
 // "4->64 relu->64 relu->1 tanh".
 std::string describe(const NetworkShape& shape);
 
-// The plant called `name` (a blob's plant_id), or cli::UsageError naming the
-// known ones. The one lookup `imb blob import` and `imb ve fit` use; it moves
-// to the plant registry when there is one.
+// The registered plant called `name`, read off its profile through the
+// registry (tools/plants/), or plants::UnknownPlant (a usage error) naming
+// the known ones: the one owner of a plant's shapes, for the blob tools and
+// the trainer (tools/train/train_plant.hpp). plant_shapes_named also
+// computes the default linear fallback's gains (an LQR: `imb blob import`, `imb ve fit`).
 PlantShapes plant_shapes_named(std::string_view name);
+PlantShapes plant_runtime_shapes(std::string_view name);  // without linear_fallback_gains
 
 }  // namespace imb

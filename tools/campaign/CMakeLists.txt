@@ -8,4 +8,6 @@ add_library(imb_campaign STATIC
   campaign_options.cpp
   runtime_overrides.cpp)
 target_compile_options(imb_campaign PRIVATE ${IMBRT_WARNINGS})
+# A plant's scenario folder is relative to the source tree (campaign_runner.cpp).
+target_compile_definitions(imb_campaign PRIVATE IMBRT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(imb_campaign PUBLIC imbrt_fault_host imb_blob imb_common CLI11::CLI11 PkgConfig::TOMLPP)

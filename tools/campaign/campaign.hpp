@@ -25,8 +25,9 @@ inline constexpr int kSweepRecoverySteps = 100;
 
 struct CampaignOptions {
   std::string blob_path;
+  std::string plant;                        // --plant: the plant the blob must be for; empty: its plant_id
   std::string runtime_path;                 // optional TOML overrides of the control config
-  std::vector<std::string> scenario_files;  // empty: the plant's default set (PlantReport::default_scenario_set)
+  std::vector<std::string> scenario_files;  // empty: the plant's default set (default_scenario_set)
   int episodes = 100;
   int steps = 2000;
   std::uint64_t seed = 1;
@@ -111,14 +112,26 @@ struct CampaignResult {
 // inconsistent (e.g. --steps too short for the sweep's longest blackout).
 void validate_options(const CampaignOptions& opt);
 
-// Runs everything for the host's plant (one place says which:
-// campaign_runner.cpp, until the plant registry selects it by the blob's plant_id);
-// throws std::runtime_error with a clear message on bad input. The generic
-// run_campaign<Profile, Sim>(opt) is in campaign_run.hpp.
+// Runs everything for the blob's plant (opt.plant, else the blob's
+// plant_id, through the registry: tools/plants/); throws std::runtime_error
+// with a clear message on bad input. The generic
+// run_campaign<Profile, Sim>(opt, default_set) is in campaign_run.hpp.
 CampaignResult run_campaign(const CampaignOptions& opt);
 
-// The channel names of the plant `imb campaign` / `imb hil` run (the scenario
-// files' vectors are sized and named by them), and its default scenario set.
+// The registered plant opt's blob is for (campaign_plant reads it): opt.plant,
+// else the blob's plant_id; throws std::runtime_error naming the file, the
+// blob's plant and the expected one (tools/blob/plant_check.hpp, blob_plant).
+std::string campaign_plant(const CampaignOptions& opt);
+
+// A registered plant's channel names (a scenario file's vectors are sized
+// and named by them), its scenario folder (the registry's entry:
+// tools/plants/plant_entry.hpp, the one owner) and its default set there.
+fault::ChannelNames plant_channels(const std::string& plant_id);
+std::string plant_scenario_dir(const std::string& plant_id);
+std::string default_scenario_set(const std::string& plant_id);
+
+// The same for the default plant (the first registered), for `imb hil`
+// until it selects its plant by the blob's plant_id.
 fault::ChannelNames host_plant_channels();
 std::string host_plant_default_scenarios();
 

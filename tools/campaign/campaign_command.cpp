@@ -9,6 +9,7 @@
 #include "tools/common/folder_lock.hpp"
 #include "tools/common/number_option.hpp"
 #include "tools/imb/commands.hpp"
+#include "tools/plants/plant_option.hpp"
 
 namespace imb {
 
@@ -18,8 +19,10 @@ void register_campaign_commands(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "campaign", "Fault-injection campaign: scenarios x episodes x strategies on the host target");
   cmd->add_option("--blob", opt->blob_path, "Blob with actor, VE and fallback networks")->required();
+  plants::add_blob_plant_option(*cmd, opt->plant);
   cmd->add_option("--scenario", opt->scenario_files,
-                  "Scenario TOML file(s), or a *_set.toml listing them (default: the default set)");
+                  "Scenario TOML file(s) for the plant's channels, or a *_set.toml listing them (default: the "
+                  "plant's default set)");
   cli::add_number_option(*cmd, "--episodes", opt->episodes, "Episodes per scenario and strategy", 1,
                          campaign::kMaxEpisodes)
       ->capture_default_str();
@@ -53,6 +56,7 @@ void register_campaign_commands(CLI::App& app, int& exit_code) {
       }
       std::ostringstream line;
       line << "imb campaign --blob " << opt->blob_path;
+      if (!opt->plant.empty()) line << " --plant " << opt->plant;
       for (const auto& s : opt->scenario_files) line << " --scenario " << s;
       line << " --episodes " << opt->episodes << " --steps " << opt->steps << " --seed " << opt->seed;
       if (!opt->runtime_path.empty()) line << " --runtime " << opt->runtime_path;
@@ -65,9 +69,10 @@ void register_campaign_commands(CLI::App& app, int& exit_code) {
       line << " --out " << opt->out_dir;
       opt->command_line = line.str();
       (void)app;
-      // A refused scenario fails here, before the folder exists.
-      campaign::load_scenarios(opt->scenario_files, campaign::host_plant_channels(),
-                               campaign::host_plant_default_scenarios());
+      // A blob for another plant and a refused scenario fail here, before the folder exists.
+      const std::string plant = campaign::campaign_plant(*opt);
+      campaign::load_scenarios(opt->scenario_files, campaign::plant_channels(plant),
+                               campaign::default_scenario_set(plant));
       const FolderLock lock(opt->out_dir);  // one command at a time writes the folder
       campaign::check_outputs_possible(*opt);
       const campaign::CampaignResult r = campaign::run_campaign(*opt);

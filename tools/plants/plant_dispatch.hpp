@@ -5,6 +5,7 @@
 //   visit_plant(id, f)  calls f.template operator()<Plant>() for the plant
 //                       with this id; an unknown id throws UnknownPlant
 //                       naming the known ones
+//   known_plant(id, src) the id, checked (UnknownPlant "SRC: unknown plant ...")
 //   plant_ids()         the registered ids, registration order
 //   default_plant_id()  the first registered (every command's default)
 #include <stdexcept>
@@ -13,13 +14,18 @@
 #include <utility>
 #include <vector>
 
+#include "tools/common/cli_error.hpp"
 #include "tools/common/quoted_text.hpp"
 #include "tools/plants/plant_registry.hpp"
 
 namespace imb::plants {
 
-struct UnknownPlant : std::invalid_argument {
-  using std::invalid_argument::invalid_argument;
+// An id that names no registered plant is a usage error (exit 2) by its
+// type, so no command converts it: such an id comes from the command line
+// (--plant, --set plant.id). An id read from a file (a blob's plant_id, a
+// config's plant.id) is checked with is_plant first and refused naming the file.
+struct UnknownPlant : cli::UsageError {
+  using cli::UsageError::UsageError;
 };
 
 namespace detail {
@@ -48,8 +54,15 @@ inline bool is_plant(std::string_view id) {
   return false;
 }
 
-[[noreturn]] inline void unknown_plant(std::string_view id) {
-  throw UnknownPlant("unknown plant " + quoted_text(std::string(id)) + " (known plants: " + plant_id_list() + ")");
+// `source`: what named the id (e.g. "--plant"), the message's prefix.
+[[noreturn]] inline void unknown_plant(std::string_view id, std::string_view source = {}) {
+  throw UnknownPlant((source.empty() ? std::string() : std::string(source) + ": ") + "unknown plant " +
+                     quoted_text(std::string(id)) + " (known plants: " + plant_id_list() + ")");
+}
+
+inline const std::string& known_plant(const std::string& id, std::string_view source) {
+  if (!is_plant(id)) unknown_plant(id, source);
+  return id;
 }
 
 namespace detail {

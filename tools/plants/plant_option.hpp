@@ -5,7 +5,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include "tools/common/cli_error.hpp"
 #include "tools/plants/plant_dispatch.hpp"
 
 namespace imb::plants {
@@ -18,14 +17,14 @@ inline CLI::Option* add_plant_option(CLI::App& cmd, std::string& plant) {
 // The plant a command runs: `name` (from --plant) or the default plant.
 inline std::string plant_or_default(const std::string& name) {
   if (name.empty()) return default_plant_id();
-  if (!is_plant(name)) {
-    try {
-      unknown_plant(name);
-    } catch (const UnknownPlant& e) {
-      throw cli::UsageError(std::string("--plant: ") + e.what());
-    }
-  }
-  return name;
+  return known_plant(name, "--plant");
+}
+
+// `--plant NAME` of a command that reads a blob: the plant the blob must be
+// for; not given, the blob's own plant_id selects it (tools/blob/plant_check.hpp).
+inline CLI::Option* add_blob_plant_option(CLI::App& cmd, std::string& plant) {
+  return cmd.add_option("--plant", plant,
+                        "Plant the blob must be for: " + plant_id_list() + " (default: the blob's plant_id)");
 }
 
 }  // namespace imb::plants

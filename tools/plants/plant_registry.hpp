@@ -12,9 +12,10 @@
 
 namespace imb::plants {
 
-// The first is the default plant (`--plant` not given).
-using Registered = PlantList<                               //
-    Plant<imbrt::cartpole::Profile, plant::CartPoleTask>,   //
-    Plant<imbrt::pendulum::Profile, plant::PendulumTask>>;  //
+// The first is the default plant (`--plant` not given). The third argument
+// is the plant's scenario folder when it is not core/plants/<plant_id>/scenarios.
+using Registered = PlantList<                                                              //
+    Plant<imbrt::cartpole::Profile, plant::CartPoleTask, "targets/fault_host/scenarios">,  //
+    Plant<imbrt::pendulum::Profile, plant::PendulumTask>>;                                 //
 
 }  // namespace imb::plants

@@ -35,7 +35,7 @@ struct EvalResult {
   bool fixed_point = false;
   float action_scale = 0;
   // Control quality over every step of every episode: the plant's angle
-  // (the cart-pole's pole, the pendulum's wrapped angle) and position (if any).
+  // (its task's angle(), e.g. wrapped to [-pi, pi]) and position (if it has one).
   double worst_abs_theta = 0;  // rad
   double rms_theta = 0;        // rad
   double worst_abs_x = 0;      // m; 0 without a position

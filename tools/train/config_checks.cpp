@@ -24,16 +24,16 @@ void check_lqr(const TrainConfig& c) { (void)fallback_weights(c); }
 // plant-specific keys refused for a plant without them.
 void check_plant_keys(const TrainConfig& c, const PlantFacts& f) {
   const auto per_channel = [&](std::size_t n, const char* key) {
-    if (n != static_cast<std::size_t>(f.dim))
-      throw std::invalid_argument(std::string(key) + " needs " + std::to_string(f.dim) + " entries (one per channel of plant '" +
-                                  f.id + "'), not " + std::to_string(n));
+    if (n != static_cast<std::size_t>(f.dim()))
+      throw std::invalid_argument(std::string(key) + " needs " + std::to_string(f.dim()) + " entries (one per channel of plant '" +
+                                  f.id() + "'), not " + std::to_string(n));
   };
   per_channel(c.obs_scale.size(), "obs.scale");
   per_channel(c.ve.delta_scale.size(), "ve.delta_scale");
   if (!f.has_friction && c.plant.friction != 0)
-    throw std::invalid_argument("plant.friction: plant '" + f.id + "' has no friction parameter (leave it 0)");
+    throw std::invalid_argument("plant.friction: plant '" + f.id() + "' has no friction parameter (leave it 0)");
   if (!f.shapes && (c.reward.theta_weight != 0 || c.reward.x_weight != 0))
-    throw std::invalid_argument("reward.theta_weight, reward.x_weight: plant '" + f.id +
+    throw std::invalid_argument("reward.theta_weight, reward.x_weight: plant '" + f.id() +
                                 "' takes no reward shaping (leave them 0)");
 }
 

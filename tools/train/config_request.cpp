@@ -37,13 +37,7 @@ std::optional<std::string> requested_plant(const ConfigRequest& r) {
 // command line names is refused.
 ResolvedConfig resolve_request(const ConfigRequest& r) {
   const std::optional<std::string> plant = requested_plant(r);
-  if (plant && !plants::is_plant(*plant)) {
-    try {
-      plants::unknown_plant(*plant);
-    } catch (const plants::UnknownPlant& e) {
-      throw cli::UsageError(std::string(r.plant ? "--plant: " : "--set plant.id: ") + e.what());
-    }
-  }
+  if (plant) plants::known_plant(*plant, r.plant ? "--plant" : "--set plant.id");
   TrainConfig cfg = plant ? TrainConfig(*plant) : TrainConfig();
   if (!r.config_file.empty()) cli::naming_file(r.config_file, [&] { load_config_file(cfg, r.config_file); });
   if (plant && cfg.plant.id != *plant)

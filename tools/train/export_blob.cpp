@@ -15,27 +15,31 @@ std::string describe(const std::vector<LayerSpec>& l) {
   return s;
 }
 
-void require_shape(const Mlp& net, const std::vector<LayerSpec>& want, const char* what, const std::string& plant) {
+void require_shape(const Mlp& net, const NetworkShape& want, const char* what, const std::string& plant) {
   const auto& got = net.layers();
-  bool same = got.size() == want.size();
+  const auto& layers = want.layers;
+  bool same = got.size() == layers.size();
   for (std::size_t i = 0; same && i < got.size(); ++i)
-    same = got[i].in == want[i].in && got[i].out == want[i].out && got[i].act == want[i].act;
-  if (!same)
+    same = got[i].in == layers[i].in && got[i].out == layers[i].out && got[i].act == layers[i].activation;
+  if (!same) {
+    std::vector<LayerSpec> product;
+    for (const LayerShape& l : layers) product.push_back({l.in, l.out, l.activation});
     throw std::invalid_argument(std::string("cannot export the ") + what + ": trained shape " +
-                                describe(got) + " is not the product shape " + describe(want) +
+                                describe(got) + " is not the product shape " + describe(product) +
                                 " that core/plants/" + plant + "/profile.hpp compiles");
+  }
 }
 
-std::vector<int> hidden_widths(const std::vector<LayerSpec>& layers) {
+std::vector<int> hidden_widths(const NetworkShape& shape) {
   std::vector<int> w;
-  for (std::size_t i = 0; i + 1 < layers.size(); ++i) w.push_back(layers[i].out);
+  for (std::size_t i = 0; i + 1 < shape.layers.size(); ++i) w.push_back(shape.layers[i].out);
   return w;
 }
 
 }  // namespace
 
-std::vector<int> compiled_actor_hidden(const TrainConfig& c) { return hidden_widths(plant_facts(c).actor_shape); }
-std::vector<int> compiled_ve_hidden(const TrainConfig& c) { return hidden_widths(plant_facts(c).ve_shape); }
+std::vector<int> compiled_actor_hidden(const TrainConfig& c) { return hidden_widths(plant_facts(c).runtime.actor); }
+std::vector<int> compiled_ve_hidden(const TrainConfig& c) { return hidden_widths(plant_facts(c).runtime.ve); }
 
 HostNetwork to_host_network(const Mlp& net, Role role) {
   HostNetwork h;
@@ -62,10 +66,10 @@ HostNetwork to_host_network(const Mlp& net, Role role) {
 }
 
 HostNetwork ve_host_network(const Mlp& net, const ObsNormaliser& norm, const VeParams& params, const PlantFacts& plant) {
-  require_shape(net, plant.ve_shape, "VE", plant.id);
+  require_shape(net, plant.runtime.ve, "VE", plant.id());
   HostNetwork ve = to_host_network(net, Role::ve);
-  ve.residual = plant.ve_residual;
-  for (std::size_t k = 0; k < static_cast<std::size_t>(plant.dim); ++k) {
+  ve.residual = plant.runtime.ve.residual;
+  for (std::size_t k = 0; k < static_cast<std::size_t>(plant.dim()); ++k) {
     ve.input_offset[k] = norm.offset[k];
     ve.input_scale[k] = norm.scale[k];
     ve.output_scale[k] = 1.0f / params.delta_scale[k];  // network predicts delta * delta_scale
@@ -75,12 +79,12 @@ HostNetwork ve_host_network(const Mlp& net, const ObsNormaliser& norm, const VeP
 
 HostBlob make_plant_blob(const ExportInputs& in, const PlantFacts& plant) {
   if (in.actor == nullptr) throw std::invalid_argument("cannot export: no actor");
-  require_shape(*in.actor, plant.actor_shape, "actor", plant.id);
-  const int dim = plant.dim;
+  require_shape(*in.actor, plant.runtime.actor, "actor", plant.id());
+  const int dim = plant.dim();
   HostBlob blob;
   blob.number_type = NumberType::float32;
-  blob.plant_id = plant.id;
-  blob.control_period_us = plant.control_period_us;
+  blob.plant_id = plant.id();
+  blob.control_period_us = plant.runtime.identity.control_period_us;
   blob.bridge_horizon_steps = static_cast<std::uint16_t>(in.bridge_horizon_steps);
   blob.action_scale = in.action_scale;
   blob.provenance = in.provenance.substr(0, 96);

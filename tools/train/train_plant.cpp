@@ -13,16 +13,6 @@ namespace imb::train {
 
 namespace {
 
-template <class Model>
-std::vector<LayerSpec> compiled_shape() {
-  std::vector<LayerSpec> s;
-  [&]<std::size_t... I>(std::index_sequence<I...>) {
-    (s.push_back({Model::template Layer<I>::kIn, Model::template Layer<I>::kOut, Model::template Layer<I>::kActivation}),
-     ...);
-  }(std::make_index_sequence<Model::kLayers>{});
-  return s;
-}
-
 template <class P>
 typename P::Sim::Params params_of(const TrainConfig& c) {
   return P::Task::make_params(c.plant.max_steps, c.plant.friction);
@@ -38,16 +28,10 @@ std::unique_ptr<TrainPlant> make_train_plant(const TrainConfig& c) {
 
 PlantFacts plant_facts(const TrainConfig& c) {
   return plants::visit_plant(c.plant.id, [&]<class P>() {
-    using Profile = typename P::Profile;
     using Task = typename P::Task;
     PlantFacts f;
-    f.id = P::kId;
-    f.control_period_us = Profile::kControlPeriodUs;
-    f.dim = P::kDim;
+    f.runtime = plant_shapes_of<typename P::Profile>();
     f.lqr_dim = Task::kLqrDim;
-    f.actor_shape = compiled_shape<typename Profile::template Actor<float>>();
-    f.ve_shape = compiled_shape<typename Profile::template Ve<float>>();
-    f.ve_residual = Profile::template Ve<float>::kResidual;
     f.has_friction = Task::kHasFriction;
     f.shapes = Task::kShapes;
     f.action_scale = Task::action_scale(params_of<P>(c));

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "sim/plant_sim.hpp"
+#include "tools/blob/plant_shapes.hpp"
 #include "tools/train/mlp.hpp"
 
 namespace imb::train {
@@ -49,18 +50,16 @@ class TrainPlant {
 // for an unknown plant.
 std::unique_ptr<TrainPlant> make_train_plant(const TrainConfig& cfg);
 
-// What the trainer's config checks and export need of a registered plant's
-// profile and task (tools/train/train_plant.cpp reads them from the registry).
+// What the trainer's config checks and export need of a registered plant:
+// its runtime shapes, read off the profile by their one owner
+// (tools/blob/plant_shapes.hpp), and its task's facts for cfg's simulation.
 struct PlantFacts {
-  std::string id;
-  std::uint32_t control_period_us = 0;
-  int dim = 0;                          // observation channels
+  PlantShapes runtime;                  // identity, channels, the networks the runtime compiles
   int lqr_dim = 0;                      // export.lqr_q entries
-  std::vector<LayerSpec> actor_shape;   // what the runtime compiles
-  std::vector<LayerSpec> ve_shape;
-  bool ve_residual = false;
   bool has_friction = false, shapes = false;
   double action_scale = 0;              // physical units per unit action, of cfg's simulation
+  std::string id() const { return std::string(runtime.identity.plant_id); }
+  int dim() const { return static_cast<int>(runtime.state_names.size()); }  // observation channels
 };
 PlantFacts plant_facts(const TrainConfig& cfg);  // throws std::invalid_argument for an unknown plant
 
