@@ -1,5 +1,6 @@
 // imb campaign --blob FILE [--scenario FILE]... --episodes N --out DIR
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
@@ -69,10 +70,14 @@ void register_campaign_commands(CLI::App& app, int& exit_code) {
       line << " --out " << opt->out_dir;
       opt->command_line = line.str();
       (void)app;
-      // A blob for another plant and a refused scenario fail here, before the folder exists.
-      const std::string plant = campaign::campaign_plant(*opt);
-      campaign::load_scenarios(opt->scenario_files, campaign::plant_channels(plant),
-                               campaign::default_scenario_set(plant));
+      // A blob for another plant and a refused scenario fail here, before the
+      // folder exists; a blob path that is no file is the run's to report,
+      // after the output checks (a bad --out is found first).
+      if (std::filesystem::is_regular_file(opt->blob_path)) {
+        const std::string plant = campaign::campaign_plant(*opt);
+        campaign::load_scenarios(opt->scenario_files, campaign::plant_channels(plant),
+                                 campaign::default_scenario_set(plant));
+      }
       const FolderLock lock(opt->out_dir);  // one command at a time writes the folder
       campaign::check_outputs_possible(*opt);
       const campaign::CampaignResult r = campaign::run_campaign(*opt);
