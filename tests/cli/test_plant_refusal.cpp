@@ -13,11 +13,13 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "tests/cli/imb_process.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/example_blob.hpp"
+#include "tools/plants/plant_dispatch.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -165,6 +167,20 @@ TEST(PlantRefusal, ABlobForAnUnregisteredPlantIsRefused) {
   const CliRun r = imb({"infer", (dir / "missing.imb").string(), "--plant", "boat"}, dir);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("--plant: unknown plant 'boat' (known plants: cartpole, pendulum)"), std::string::npos) << r.err;
+}
+
+// An unknown plant id is a usage error by its type, reported once where it is
+// found (tools/plants/plant_dispatch.hpp): no command catches and converts it.
+static_assert(std::is_base_of_v<imb::cli::UsageError, imb::plants::UnknownPlant>);
+
+TEST(PlantRefusal, AnUnknownPlantNamesWhatNamedIt) {
+  try {
+    imb::plants::known_plant("boat", "--plant");
+    FAIL() << "an unknown plant passed";
+  } catch (const imb::cli::UsageError& e) {
+    EXPECT_STREQ(e.what(), "--plant: unknown plant 'boat' (known plants: cartpole, pendulum)");
+  }
+  EXPECT_EQ(imb::plants::known_plant("pendulum", "--plant"), "pendulum");
 }
 
 // The check refuses only what is another plant: each plant's own blob passes
