@@ -209,6 +209,13 @@ struct CartPoleTask {
                                                        {500, 1000, "paper: DDPG < 1000 at 500", false}}};
     static constexpr double kPlotMin = 0, kPlotMax = 2100;
   };
+  // `imb blob example` (tools/blob/example_blob.hpp): the termination box and
+  // typical velocity magnitudes as normalisation ranges, hand-picked LQR-like
+  // fallback gains (action per state unit) and a typical |Δs| over one 20 ms
+  // step as the VE's output scale.
+  static constexpr std::array<float, 4> kExampleStateRange{2.4f, 3.0f, 0.2095f, 3.0f};
+  static constexpr std::array<float, 4> kExampleFallbackGains{1.0f, 1.5f, 18.0f, 3.0f};
+  static constexpr std::array<float, 4> kExampleVeOutputScale{0.06f, 0.2f, 0.06f, 0.3f};
 };
 static_assert(PlantTask<CartPoleTask>);
 
