@@ -11,6 +11,7 @@
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
 #include "core/control/control_config.hpp"
+#include "core/control/control_step.hpp"
 #include "core/plants/plant_profile.hpp"
 
 namespace imbrt {
@@ -25,6 +26,11 @@ struct PlantNetworks {
   typename P::template Fallback<S, L> fallback;
   BlobMetadata metadata{};
 };
+
+// The control step over these networks (what a plant's firmware runs).
+template <PlantProfile P, class S, template <class, int, int, Activation> class L = DenseT>
+using PlantControlStep = ControlStepT<P, typename P::template Actor<S, L>, typename P::template Ve<S, L>,
+                                      typename P::template Fallback<S, L>>;
 
 // Parses and loads actor, VE and fallback all-or-nothing: on any failure
 // `out` is unchanged. In place (L = DenseViewT), `blob` must be a v2 blob at

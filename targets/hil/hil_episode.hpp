@@ -62,6 +62,13 @@ struct HilOptions {
 
 using fault::WireFrame;  // one encoded frame, both delimiters included
 
+// The plant a HELLO names (its NUL-padded plant_id field).
+inline std::string hello_plant_id(const imbrt::link::HelloMsg& h) {
+  std::size_t n = 0;
+  while (n < h.plant_id.size() && h.plant_id[n] != '\0') ++n;
+  return std::string(h.plant_id.data(), n);
+}
+
 struct HilResult {
   std::string error;  // empty: the episode ran to its end (or the pole fell)
   int steps = 0;
@@ -72,6 +79,7 @@ struct HilResult {
   int commands_lost_at_actuator = 0;  // arrived, but the scenario's actuator lost them
   int nonfinite_commands = 0;
   imbrt::link::HelloMsg device_hello{};
+  bool other_plant = false;  // the device's HELLO names another plant than P: no period ran (error says which)
   bool announced = false;  // the device's boot announcement was seen
   imbrt::link::TelemetryMsg device{};  // the last telemetry
   imbrt::link::LinkCounters host{};    // the host receiver's counters
@@ -91,6 +99,11 @@ class HilHost {
     HilResult r;
     r_ = &r;
     if (!handshake(r)) return r;
+    if (const std::string theirs = hello_plant_id(r.device_hello); theirs != P::kPlantId) {
+      r.other_plant = true;
+      r.error = "the firmware runs plant '" + theirs + "', not '" + P::kPlantId + "'";
+      return r;
+    }
     const std::uint32_t period =
         r.device_hello.control_period_us != 0 ? r.device_hello.control_period_us : P::kControlPeriodUs;
     uplink_.emplace(o_.uplink, fault::derive_seed(o_.seed, 4));

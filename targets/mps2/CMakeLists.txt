@@ -24,6 +24,15 @@ endfunction()
 
 imbrt_firmware(fw_smoke smoke.cpp)
 
+# The plant the firmware applications (fw_link_loop, fw_cost) control: the one
+# place a firmware build names it, as a folder under core/plants/; the
+# sources see it through the generated firmware_plant.hpp (imbrt::firmware::Plant).
+set(IMBRT_FIRMWARE_PLANT cartpole CACHE STRING "plant the firmware controls (a folder under core/plants/)")
+if(NOT EXISTS ${PROJECT_SOURCE_DIR}/core/plants/${IMBRT_FIRMWARE_PLANT}/profile.hpp)
+  message(FATAL_ERROR "IMBRT_FIRMWARE_PLANT=${IMBRT_FIRMWARE_PLANT}: no core/plants/${IMBRT_FIRMWARE_PLANT}/profile.hpp")
+endif()
+configure_file(firmware_plant.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/firmware_plant.hpp @ONLY)
+
 # Firmware that carries blobs needs the host's `imb blob to-c` (IMBRT_HOST_IMB).
 set(IMBRT_HOST_IMB "" CACHE FILEPATH "host imb executable, for imb blob to-c")
 if(IMBRT_HOST_IMB)
@@ -65,10 +74,11 @@ if(IMBRT_HOST_IMB)
 
   imbrt_firmware(fw_core_selftest fw_core_selftest.cpp ${gen}/blob_float.c ${gen}/blob_fixed.c)
   target_include_directories(fw_core_selftest PRIVATE ${gen})
-  # The trained blob and its fixed-point twin (quantised here by the host imb).
-  # `imb hil --blob B` builds with B, in a folder of its own.
-  set(IMBRT_TRAINED_BLOB ${PROJECT_SOURCE_DIR}/tests/data/trained_cartpole.imb CACHE FILEPATH
-      "float blob the blob-carrying control firmware embeds")
+  # The trained blob and its fixed-point twin (quantised here by the host imb),
+  # by default the firmware plant's committed one. `imb hil --blob B` builds
+  # with B, in a folder of its own.
+  set(IMBRT_TRAINED_BLOB ${PROJECT_SOURCE_DIR}/tests/data/trained_${IMBRT_FIRMWARE_PLANT}.imb CACHE FILEPATH
+      "float blob the blob-carrying control firmware embeds (for IMBRT_FIRMWARE_PLANT)")
   set(trained ${IMBRT_TRAINED_BLOB})
   add_custom_command(OUTPUT ${gen}/trained_fixed.imb
     COMMAND ${IMBRT_HOST_IMB} blob quantize ${trained} ${gen}/trained_fixed.imb
@@ -79,8 +89,11 @@ if(IMBRT_HOST_IMB)
   add_custom_command(OUTPUT ${gen}/blob_trained_fixed.c ${gen}/blob_trained_fixed.h
     COMMAND ${IMBRT_HOST_IMB} blob to-c ${gen}/trained_fixed.imb --name blob_trained_fixed --out ${gen}/blob_trained_fixed.c
     DEPENDS ${gen}/trained_fixed.imb ${IMBRT_HOST_IMB} VERBATIM)
-  imbrt_firmware(fw_control_loop fw_control_loop.cpp ${gen}/blob_trained_float.c ${gen}/blob_trained_fixed.c)
-  target_include_directories(fw_control_loop PRIVATE ${gen})
+  # The closed loop on the chip runs the cart-pole's simulation (sim/cartpole.hpp).
+  if(IMBRT_FIRMWARE_PLANT STREQUAL "cartpole")
+    imbrt_firmware(fw_control_loop fw_control_loop.cpp ${gen}/blob_trained_float.c ${gen}/blob_trained_fixed.c)
+    target_include_directories(fw_control_loop PRIVATE ${gen})
+  endif()
   # Lockstep over UART0 with the plant on the host: run by tests/hil (targets/hil).
   # Deploys are verified with the public key built in (deploy_key.h, from
   # IMBRT_DEPLOY_PUBLIC_KEY: a file of `imb key new`); docs/security.md.

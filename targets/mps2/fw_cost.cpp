@@ -1,5 +1,5 @@
 // What one firmware image costs on the chip, for scripts/cost_report.sh:
-// the runtime with ONE number type (IMBRT_COST_FIXED selects Fixed16), its
+// the runtime for the firmware's plant (firmware_plant.hpp) with ONE number type (IMBRT_COST_FIXED selects Fixed16), its
 // trained blob in flash, driven through every mode by a scripted sensor
 // sequence. The plant is the VE itself (each good sample is the last step's
 // prediction), so the image holds what a product would and no simulator.
@@ -13,7 +13,8 @@
 #include <limits>
 #include <span>
 
-#include "core/plants/cartpole/runtime.hpp"
+#include "firmware_plant.hpp"
+#include "core/plants/plant_runtime.hpp"
 #include "core/control/strategy.hpp"
 #include "targets/mps2/semihosting.hpp"
 #include "targets/mps2/stack_paint.hpp"
@@ -31,6 +32,10 @@ using Scalar = float;
 #endif
 
 namespace {
+
+using Plant = imbrt::firmware::Plant;
+using State = Plant::State;
+using Config = imbrt::ControlConfigT<Plant>;
 
 volatile std::uint32_t* const kSystCsr = reinterpret_cast<volatile std::uint32_t*>(0xE000E010);
 volatile std::uint32_t* const kSystRvr = reinterpret_cast<volatile std::uint32_t*>(0xE000E014);
@@ -72,7 +77,21 @@ std::array<std::array<Span, imbrt::kVerdictCount>, imbrt::kModeCount> spans;
 
 // Bound to the blob in flash: the weights are read in place, only pointers,
 // Q-formats and the normalisation are in RAM.
-imbrt::CartpoleNetworksInPlace<Scalar> nets;
+imbrt::PlantNetworks<Plant, Scalar, imbrt::DenseViewT> nets;
+
+// The refused samples: a NaN in the third channel (the last of a smaller
+// plant), an out-of-range value in the first.
+constexpr int kNonFiniteChannel = Plant::kStateDim > 2 ? 2 : Plant::kStateDim - 1;
+
+// The first state: a small displacement from the operating point, inwards
+// on the first channel (+0.02) and on the third (+0.01), so inside the
+// recovery box.
+constexpr State start_state() {
+  State s = Plant::kEquilibrium;
+  s[0] += s[0] > 0.0f ? -0.02f : 0.02f;
+  if (Plant::kStateDim > 2) s[2] += 0.01f;
+  return s;
+}
 
 void write_kv(const char* key, long long value) {
   mps2::write(key);
@@ -81,14 +100,13 @@ void write_kv(const char* key, long long value) {
   mps2::write(" ");
 }
 
-imbrt::cartpole::SensorSample make_sample(Feed feed, const imbrt::cartpole::StateVector& state, int k, imbrt::Tick now,
-                                const imbrt::cartpole::ControlConfig& cfg) {
-  imbrt::cartpole::SensorSample sample;
+imbrt::SensorSampleT<Plant> make_sample(Feed feed, const State& state, int k, imbrt::Tick now, const Config& cfg) {
+  imbrt::SensorSampleT<Plant> sample;
   sample.present = feed != Feed::missing;
   sample.sequence = static_cast<std::uint32_t>(k);
   sample.stamp = feed == Feed::stale ? now - 2 * cfg.validator.max_age_ticks : now;
   sample.value = state;
-  if (feed == Feed::non_finite) sample.value[2] = std::numeric_limits<float>::quiet_NaN();
+  if (feed == Feed::non_finite) sample.value[kNonFiniteChannel] = std::numeric_limits<float>::quiet_NaN();
   if (feed == Feed::out_of_range) sample.value[0] = 2 * cfg.validator.range_abs[0];
   return sample;
 }
@@ -97,10 +115,10 @@ imbrt::cartpole::SensorSample make_sample(Feed feed, const imbrt::cartpole::Stat
 // (scripts/cost_report.py) can tell the loader and the runtime's set-up from
 // the measurement harness by symbol.
 [[gnu::noinline]] imbrt::Status load_networks(std::span<const std::byte> bytes) {
-  return imbrt::load_cartpole_networks(bytes, nets);
+  return imbrt::load_plant_networks(bytes, nets);
 }
-[[gnu::noinline]] imbrt::cartpole::ControlConfig configure_runtime() {
-  return imbrt::apply_strategy(imbrt::configure_from_blob(imbrt::cartpole::ControlConfig{}, nets.metadata),
+[[gnu::noinline]] Config configure_runtime() {
+  return imbrt::apply_strategy(imbrt::configure_from_blob(Config{}, nets.metadata),
                                imbrt::Strategy::ve_bridging);
 }
 
@@ -110,18 +128,18 @@ std::uint32_t measure_baseline() {
   return (before - after) & 0x00FFFFFFu;
 }
 
-int run(const imbrt::cartpole::ControlConfig& cfg) {
-  imbrt::CartpoleControlStep<Scalar, imbrt::DenseViewT> control(nets.actor, nets.ve, nets.fallback, cfg);
-  imbrt::cartpole::StateVector plant{0.02f, 0.0f, 0.01f, 0.0f};
+int run(const Config& cfg) {
+  imbrt::PlantControlStep<Plant, Scalar, imbrt::DenseViewT> control(nets.actor, nets.ve, nets.fallback, cfg);
+  State plant = start_state();
   imbrt::Tick now = 1000;
   control.reset(now);
   int k = 0;
   for (const Phase& phase : kScript) {
     int remaining = phase.steps;
     for (int n = 0; n < kMaxBlackout && remaining > 0; ++n, ++k) {
-      const imbrt::cartpole::SensorSample sample = make_sample(phase.feed, plant, k, now, cfg);
+      const imbrt::SensorSampleT<Plant> sample = make_sample(phase.feed, plant, k, now, cfg);
       const std::uint32_t before = *kSystCvr;
-      const imbrt::cartpole::StepOutput out = control.step(sample, now);
+      const imbrt::StepOutputT<Plant> out = control.step(sample, now);
       const std::uint32_t ticks = (before - *kSystCvr) & 0x00FFFFFFu;
       spans[static_cast<int>(out.mode)][static_cast<int>(out.verdict)].add(ticks);
       plant = out.prediction;  // the VE's prediction from the previous estimate and action
@@ -144,7 +162,7 @@ int main() {
     return 1;
   }
   const std::uint32_t stack_load = mps2::stack_high_water();  // painted at reset
-  const imbrt::cartpole::ControlConfig cfg = configure_runtime();
+  const Config cfg = configure_runtime();
 
   mps2::paint_stack();
   const int steps = run(cfg);

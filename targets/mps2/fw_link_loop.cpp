@@ -1,5 +1,6 @@
 // The control loop as a separate device: the trained blob's networks inside
-// core/'s control step, fed over UART0 by the link protocol in lockstep
+// core/'s control step for the firmware's plant (firmware_plant.hpp, from
+// IMBRT_FIRMWARE_PLANT; it refuses blobs for another plant), fed over UART0 by the link protocol in lockstep
 // (targets/mps2/link_device.hpp); the plant runs on the host
 // (targets/hil/). Float networks on the Cortex-M4F, fixed point on the
 // FPU-less Cortex-M3. At boot it runs the newest fully valid deploy slot
@@ -17,10 +18,11 @@
 #include "blob_trained_fixed.h"
 #include "blob_trained_float.h"
 #include "deploy_key.h"
-#include "core/plants/cartpole/runtime.hpp"
+#include "firmware_plant.hpp"
+#include "core/plants/plant_runtime.hpp"
 #include "core/control/strategy.hpp"
 #include "targets/mps2/blob_slots.hpp"
-#include "targets/mps2/cartpole_blob_target.hpp"
+#include "targets/mps2/plant_blob_target.hpp"
 #include "targets/mps2/deploy_receiver.hpp"
 #include "targets/mps2/link_device.hpp"
 #include "targets/mps2/semihosting.hpp"
@@ -28,6 +30,7 @@
 
 namespace {
 
+using Plant = imbrt::firmware::Plant;
 #if defined(__ARM_FP)
 using Scalar = float;
 constexpr std::uint8_t kNumberType = 0;  // blob format: float32
@@ -46,7 +49,8 @@ constexpr std::uint32_t kDeployFlags = (kDevelopmentFirmware ? imbrt::link::Hell
                                        (kDeployHasKey ? imbrt::link::HelloMsg::kVerifiesSignatures : 0u);
 
 // Read in place from the built-in blob or the running deploy slot.
-imbrt::CartpoleNetworksInPlace<Scalar> nets;
+using Nets = imbrt::PlantNetworks<Plant, Scalar, imbrt::DenseViewT>;
+Nets nets;
 
 }  // namespace
 
@@ -55,25 +59,28 @@ extern "C" const char __imbrt_blob_slots_size[];   // an absolute symbol: its ad
 
 int main() {
   const std::span<const std::byte> bytes{reinterpret_cast<const std::byte*>(kBlob), kBlobLen};
-  if (imbrt::load_cartpole_networks(bytes, nets) != imbrt::Status::ok) {
+  if (imbrt::load_plant_networks(bytes, nets) != imbrt::Status::ok) {
     mps2::write("fw_link_loop: blob failed to load\n");
+    return 2;
+  }
+  if (!imbrt::deploy::blob_is_for_plant<Plant>(nets.metadata)) {  // its HELLO says the blob's plant
+    mps2::write("fw_link_loop: the built-in blob is for another plant than the firmware's\n");
     return 2;
   }
   imbrt::deploy::BlobSlots slots(
       std::span<std::byte>(__imbrt_blob_slots_start, reinterpret_cast<std::size_t>(__imbrt_blob_slots_size)));
-  using Target = imbrt::deploy::CartpoleBlobTarget<Scalar>;
+  using Target = imbrt::deploy::PlantBlobTarget<Plant, Scalar>;
   Target target(nets, bytes);
   const imbrt::deploy::DeployTrust trust{kDeployHasKey ? &kDeployPublicKey : nullptr, kDevelopmentFirmware};
   imbrt::deploy::DeployReceiver<Target> deploy(slots, target, trust);  // boots the newest slot that counts
-  const imbrt::cartpole::ControlConfig cfg = imbrt::apply_strategy(
-      imbrt::configure_from_blob(imbrt::cartpole::ControlConfig{}, nets.metadata), imbrt::Strategy::ve_bridging);
-  using ControlStep = imbrt::CartpoleControlStep<Scalar, imbrt::DenseViewT>;
+  const imbrt::ControlConfigT<Plant> cfg = imbrt::apply_strategy(
+      imbrt::configure_from_blob(imbrt::ControlConfigT<Plant>{}, nets.metadata), imbrt::Strategy::ve_bridging);
+  using ControlStep = imbrt::PlantControlStep<Plant, Scalar, imbrt::DenseViewT>;
   ControlStep step(nets.actor, nets.ve, nets.fallback, cfg);
 
   mps2::CmsdkUart uart;
   uart.init(kBaud);
-  using Nets = imbrt::CartpoleNetworksInPlace<Scalar>;
-  imbrt::link::LinkDevice<imbrt::cartpole::Profile, mps2::CmsdkUart, ControlStep, imbrt::deploy::DeployReceiver<Target>>
+  imbrt::link::LinkDevice<Plant, mps2::CmsdkUart, ControlStep, imbrt::deploy::DeployReceiver<Target>>
       device(
       uart, step,
       imbrt::link::device_hello<decltype(Nets::actor), decltype(Nets::ve), decltype(Nets::fallback)>(

@@ -21,7 +21,7 @@
 #include "core/link/link_receiver.hpp"
 #include "core/link/link_sender.hpp"
 #include "core/link/messages.hpp"
-#include "core/plants/cartpole/profile.hpp"
+#include "core/plants/plant_profile.hpp"
 #include "hal/byte_link.hpp"
 #include "targets/run_cycle.hpp"
 
@@ -62,11 +62,15 @@ struct LastHealthTelemetry {
 // A device that takes no deploys: BLOB_* frames are NACKed `unsupported`.
 struct NoDeploy {};
 
-// Plant is the step's plant profile; its sample is the wire's (checked here).
+// Plant is the step's plant profile: a SENSOR_SAMPLE carries kWireStateDim
+// floats, the plant's channels the first kStateDim of them (the rest 0, as
+// the host sends them: targets/fault_host/host_ports.hpp).
 // Deploy (targets/mps2/deploy_receiver.hpp) answers the BLOB_* frames.
-template <class Plant, hal::ByteLink Link, class Step, class Deploy = NoDeploy>
+template <PlantProfile Plant, hal::ByteLink Link, class Step, class Deploy = NoDeploy>
 class LinkDevice {
-  static_assert(Plant::kStateDim == kWireStateDim, "the link protocol v1 carries 4 states");
+  static_assert(Plant::kStateDim <= kWireStateDim, "a plant with more channels than a SENSOR_SAMPLE carries");
+  static_assert(hal::SensorPort<StagedSensorPort<Plant>, SensorSampleT<Plant>>);
+  static_assert(hal::Telemetry<LastHealthTelemetry<Plant>, StepOutputT<Plant>>);
 
  public:
   LinkDevice(Link& link, Step& step, const HelloMsg& hello) : link_(link), step_(step), hello_(hello) {
@@ -127,7 +131,11 @@ class LinkDevice {
     sensor_.staged.present = true;
     sensor_.staged.sequence = f.header.sequence;
     sensor_.staged.stamp = m.stamp;
-    sensor_.staged.value = m.value;
+    if constexpr (Plant::kStateDim == kWireStateDim) {
+      sensor_.staged.value = m.value;
+    } else {
+      for (int i = 0; i < Plant::kStateDim; ++i) sensor_.staged.value[i] = m.value[i];
+    }
   }
 
   void take_ack(const RawFrame& f) {
@@ -215,7 +223,7 @@ class LinkDevice {
   Deploy* deploy_ = nullptr;
 };
 
-// HELLO for a cart-pole firmware running networks of scalar S loaded from a blob.
+// HELLO for a firmware running these networks, loaded from a blob (its plant id and period).
 template <class Actor, class Ve, class Fallback>
 HelloMsg device_hello(std::uint8_t number_type, const BlobMetadata& meta, std::uint32_t firmware_version,
                       std::uint32_t deploy_flags = HelloMsg::kDevelopmentFirmware) {
@@ -233,8 +241,6 @@ HelloMsg device_hello(std::uint8_t number_type, const BlobMetadata& meta, std::u
 }
 
 static_assert(hal::MonotonicClock<HeartbeatClock>);
-static_assert(hal::SensorPort<StagedSensorPort<cartpole::Profile>, SensorSampleT<cartpole::Profile>>);
 static_assert(hal::ActuatorPort<LinkActuatorPort>);
-static_assert(hal::Telemetry<LastHealthTelemetry<cartpole::Profile>, StepOutputT<cartpole::Profile>>);
 
 }  // namespace imbrt::link

@@ -16,7 +16,8 @@
 #include "sim/cartpole.hpp"
 #include "targets/hil/hil_episode.hpp"
 #include "targets/mps2/blob_slots.hpp"
-#include "targets/mps2/cartpole_blob_target.hpp"
+#include "core/plants/cartpole/runtime.hpp"
+#include "targets/mps2/plant_blob_target.hpp"
 #include "targets/mps2/deploy_receiver.hpp"
 #include "targets/mps2/link_device.hpp"
 #include "tests/hil/hil_test_util.hpp"
@@ -27,7 +28,7 @@ namespace deploy_fixture {
 using imbrt::link::NackReason;
 using hil_test::Queue;
 using Step = imbrt::CartpoleControlStep<float, imbrt::DenseViewT>;  // the firmware's: weights read in place
-using Target = imbrt::deploy::CartpoleBlobTarget<float>;
+using Target = imbrt::deploy::PlantBlobTarget<imbrt::cartpole::Profile, float>;
 using Networks = Target::Networks;
 using Receiver = imbrt::deploy::DeployReceiver<Target>;
 

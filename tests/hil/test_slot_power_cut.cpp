@@ -8,7 +8,7 @@
 // release firmware: the booted slot must pass the signature check, and a
 // deploy that raises the security version leaves the stored minimum (held in
 // the slot headers) either before or after, never lower. Over the device code itself (blob_slots.hpp,
-// deploy_receiver.hpp, cartpole_blob_target.hpp) on a simulated flash that
+// deploy_receiver.hpp, plant_blob_target.hpp) on a simulated flash that
 // counts the operations; frames go straight to the receiver.
 #include <gtest/gtest.h>
 
@@ -24,7 +24,8 @@
 #include "core/link/messages.hpp"
 #include "core/nn/fixed16.hpp"
 #include "targets/mps2/blob_slots.hpp"
-#include "targets/mps2/cartpole_blob_target.hpp"
+#include "core/plants/cartpole/runtime.hpp"
+#include "targets/mps2/plant_blob_target.hpp"
 #include "targets/mps2/deploy_receiver.hpp"
 #include "tests/hil/deploy_test_util.hpp"
 
@@ -69,7 +70,7 @@ using Slots = imbrt::deploy::BlobSlotsT<CountingFlash>;
 // One power-on of the device on `region`: the firmware's boot (fw_link_loop.cpp).
 template <class S>
 struct Device {
-  using Target = imbrt::deploy::CartpoleBlobTarget<S>;
+  using Target = imbrt::deploy::PlantBlobTarget<imbrt::cartpole::Profile, S>;
   std::unique_ptr<typename Target::Networks> nets = std::make_unique<typename Target::Networks>();
   Target target;
   Slots slots;

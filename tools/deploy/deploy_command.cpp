@@ -6,7 +6,9 @@
 // starts from the firmware's built-in blob; with --flash FILE they are that
 // file (targets/hil/qemu_link.hpp), the target boots from it, and a deploy or
 // a rollback lasts to the next run. The blob running at boot and at the end
-// is asked of the device and printed.
+// is asked of the device and printed. The plant is the blob's (its plant_id,
+// through the plant registry; --plant without a blob), and the firmware's
+// HELLO must name it.
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -25,6 +27,7 @@
 #include "tools/common/cli_error.hpp"
 #include "tools/hil/hil.hpp"
 #include "tools/imb/commands.hpp"
+#include "tools/plants/plant_option.hpp"
 #include "tools/sign/host_image.hpp"
 
 namespace imb {
@@ -38,16 +41,19 @@ struct DeployCliOptions {
   std::string firmware;  // default: next to the imb binary's build (scripts/hil_firmware.sh)
   std::string flash;     // empty: slots in QEMU's memory only
   std::string key;       // public key a signed BLOB is checked with (default: the default key folder's)
+  std::string plant;     // the episode's plant without a BLOB (--rollback alone); default: the default plant
   bool rollback = false;
   int steps = 300;
   int at = -1;  // the period before which the blob goes over; default steps / 3
 };
 
-fs::path default_firmware(const std::string& machine) {
+// BUILD/hil-firmware/CPU for the default plant, BUILD/hil-firmware-PLANT/CPU for another.
+fs::path default_firmware(const std::string& machine, const std::string& plant) {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   const std::string cpu = machine == "mps2-an385" ? "m3" : "m4";
-  return exe.parent_path().parent_path() / "hil-firmware" / cpu / "bin" / "fw_link_loop.elf";
+  const std::string folder = plant == plants::default_plant_id() ? "hil-firmware" : "hil-firmware-" + plant;
+  return exe.parent_path().parent_path() / folder / cpu / "bin" / "fw_link_loop.elf";
 }
 
 void print_outcome(const char* what, int period, const hil::DeployOutcome& d, double wall_s) {
@@ -88,6 +94,9 @@ int run_deploy(const DeployCliOptions& o) {
   if (o.at >= o.steps)
     throw cli::UsageError("--at " + std::to_string(o.at) + " is not before --steps " + std::to_string(o.steps) +
                           ": the episode ends before period " + std::to_string(o.at) + ", nothing would be sent");
+  if (!o.blob.empty() && !o.plant.empty())
+    throw cli::UsageError("--plant is for --rollback without a BLOB (the plant is the blob's)");
+  std::string plant = plants::plant_or_default(o.plant);
   std::vector<std::byte> blob;  // the image sent: the blob, then its manifest if signed
   if (!o.blob.empty()) {
     // The device's signature check, made here first (core/signature/verify_image.hpp).
@@ -95,7 +104,7 @@ int run_deploy(const DeployCliOptions& o) {
     HostBlob check;
     if (const imbrt::Status s = decode_blob(image.blob, check); s != imbrt::Status::ok)
       throw std::runtime_error(o.blob + ": not a valid blob (" + imbrt::to_string(s) + ")");
-    require_plant(check, o.blob);
+    plant = hil_cli::hil_plant_of(o.blob).id;  // the blob's plant, at its control period
     std::printf("blob %s: %s\n", o.blob.c_str(), sign::describe(image).c_str());
     blob.resize(image.bytes.size());
     std::memcpy(blob.data(), image.bytes.data(), image.bytes.size());
@@ -103,9 +112,10 @@ int run_deploy(const DeployCliOptions& o) {
   hil::QemuOptions q;
   q.machine = o.target;
   q.cpu = hil::cpu_for_machine(o.target);
-  q.firmware = o.firmware.empty() ? default_firmware(o.target) : fs::path(o.firmware);
+  q.firmware = o.firmware.empty() ? default_firmware(o.target, plant) : fs::path(o.firmware);
   if (!fs::exists(q.firmware))
-    throw std::runtime_error(q.firmware.string() + ": no firmware (build it: scripts/hil_firmware.sh m4|m3 DIR imb)");
+    throw std::runtime_error(q.firmware.string() + ": no firmware (build it: scripts/hil_firmware.sh m4|m3 DIR imb" +
+                             (plant == plants::default_plant_id() ? "" : " '' development " + plant) + ")");
   q.flash = o.flash;
   hil::QemuLink link(q);
 
@@ -142,7 +152,10 @@ int run_deploy(const DeployCliOptions& o) {
     if (k == o.steps - 1) print_running("at the end", sender.query_running());
     return (deployed.error.empty() && rolled.error.empty()) ? std::string() : "the device stopped answering";
   };
-  const hil::HilResult r = hil_cli::run_host_plant_episode(link, h);
+  const hil::HilResult r = hil_cli::run_plant_episode(plant, link, h);
+  if (r.other_plant)
+    throw std::runtime_error(o.blob.empty() ? q.firmware.string() + ": " + r.error
+                                            : hil_cli::firmware_plant_problem(r.device_hello, plant, o.blob));
   std::printf("episode on %s: %d of %d periods, %s, %d commands missing, device control steps %u\n", o.target.c_str(),
               r.steps, o.steps, r.survived ? "pole up" : "pole down", r.commands_missing, r.device.steps);
   if (!r.error.empty()) throw std::runtime_error("host-in-the-loop episode: " + r.error);
@@ -172,6 +185,9 @@ void register_deploy_commands(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"mps2-an386", "mps2-an385"}));
   cmd->add_flag("--rollback", o->rollback, "Return to the previous blob (after BLOB, later in the same episode)");
   cmd->add_option("--firmware", o->firmware, "Firmware image fw_link_loop.elf (default: BUILD/hil-firmware/m4|m3/bin/)");
+  plants::add_plant_option(*cmd, o->plant)->description(
+      "Plant of the episode with --rollback and no BLOB: " + plants::plant_id_list() + " (default " +
+      plants::default_plant_id() + "; with a BLOB it is the blob's)");
   cmd->add_option("--key", o->key, "Public key a signed BLOB is checked with before sending (default: deploy.pub "
                                    "in $IMB_KEY_DIR or ~/.config/imbrt)");
   cmd->add_option("--flash", o->flash,

@@ -54,10 +54,10 @@ struct Firmware {
   bool built_now = false;
 };
 
-// Finds the firmware built for this blob and board, or builds it (cmake
-// through run_program, never a shell); throws std::runtime_error naming the
-// command to run when it cannot.
-Firmware prepare_firmware(const HilRunOptions& opt, const Board& board);
+// Finds the firmware built for this blob and board, or builds it for the
+// blob's plant (IMBRT_FIRMWARE_PLANT; cmake through run_program, never a
+// shell); throws std::runtime_error naming the command to run when it cannot.
+Firmware prepare_firmware(const HilRunOptions& opt, const Board& board, const std::string& plant_id);
 
 // One scenario on both sides, paired by seed.
 struct Comparison {
@@ -79,9 +79,26 @@ struct HilRunResult {
   double wall_seconds = 0;
 };
 
-// One HIL episode of the host's plant (`imb deploy`'s; until the plant
-// registry selects the plant by the blob's plant_id).
-hil::HilResult run_host_plant_episode(hil::QemuLink& link, const hil::HilOptions& o);
+// The plant a run is for, selected by plant_id through the plant registry
+// (tools/plants/plant_dispatch.hpp): its channels (the scenario files' vectors)
+// and its scenario folder (nominal.toml, hil_default.toml, ...: the plant's
+// own core/plants/<plant>/scenarios/, else the fault host's).
+struct HilPlant {
+  std::string id;
+  fault::ChannelNames channels;
+  std::filesystem::path scenario_dir;
+};
+// Throws plants::UnknownPlant for an id that is not registered.
+HilPlant hil_plant_named(const std::string& id);
+// The blob's plant; throws std::runtime_error naming the file when it is not
+// a blob, its plant is not registered, or its control period is not the plant's.
+HilPlant hil_plant_of(const std::string& blob_path);
+// "" when the firmware's HELLO names `plant_id`; else
+// "FILE: blob is for plant 'X', the firmware runs 'Y'".
+std::string firmware_plant_problem(const imbrt::link::HelloMsg& hello, const std::string& plant_id,
+                                   const std::string& file);
+// One HIL episode of that plant (`imb deploy`'s).
+hil::HilResult run_plant_episode(const std::string& plant_id, hil::QemuLink& link, const hil::HilOptions& o);
 
 void validate_options(const HilRunOptions& opt);  // throws cli::UsageError
 HilRunResult run_hil(const HilRunOptions& opt);

@@ -49,11 +49,13 @@ void register_hil_commands(CLI::App& app, int& exit_code) {
         for (const auto& f : opt->scenario_files) s += " --scenario " + f;
         return s;
       }();
+      // The blob's plant (its scenario set, its channels), refused here if not registered.
+      const hil_cli::HilPlant plant = hil_cli::hil_plant_of(opt->blob_path);
       if (opt->scenario_files.empty())
-        opt->scenario_files = {std::string(IMBRT_SCENARIO_DIR) + "/nominal.toml",
-                               std::string(IMBRT_SCENARIO_DIR) + "/hil_default.toml"};
+        opt->scenario_files = {(plant.scenario_dir / "nominal.toml").string(),
+                               (plant.scenario_dir / "hil_default.toml").string()};
       // A bad scenario file fails here, before QEMU starts.
-      campaign::load_scenarios(opt->scenario_files, campaign::host_plant_channels(), campaign::host_plant_default_scenarios());
+      campaign::load_scenarios(opt->scenario_files, plant.channels, (plant.scenario_dir / "default_set.toml").string());
       std::ostringstream line;
       line << "imb hil --target " << opt->target << " --blob " << opt->blob_path
            << (opt->firmware.empty() ? "" : " --firmware " + opt->firmware)

@@ -10,6 +10,7 @@
 #include "tools/common/cli_error.hpp"
 #include "tools/common/run_program.hpp"
 #include "tools/hil/hil.hpp"
+#include "tools/plants/plant_dispatch.hpp"
 
 namespace imb::hil_cli {
 namespace {
@@ -48,7 +49,7 @@ Board board_for(const std::string& machine) {
                         " is not a board the firmware is built for (mps2-an386, mps2-an385)");
 }
 
-Firmware prepare_firmware(const HilRunOptions& opt, const Board& board) {
+Firmware prepare_firmware(const HilRunOptions& opt, const Board& board, const std::string& plant_id) {
   Firmware fw;
   const fs::path blob = fs::absolute(opt.blob_path);
   fw.blob_crc = blob_identity_of(blob);
@@ -56,7 +57,8 @@ Firmware prepare_firmware(const HilRunOptions& opt, const Board& board) {
     fw.elf = fs::absolute(opt.firmware);
     if (!fs::is_regular_file(fw.elf))
       throw std::runtime_error(opt.firmware + ": no firmware (--firmware; build it: scripts/hil_firmware.sh " +
-                               board.cpu + " DIR imb)");
+                               board.cpu + " DIR imb" +
+                               (plant_id == plants::default_plant_id() ? "" : " '' development " + plant_id) + ")");
     fw.deployed = true;
     fw.blob_on_target = blob;
     fw.target_blob_crc = fw.blob_crc;
@@ -73,7 +75,7 @@ Firmware prepare_firmware(const HilRunOptions& opt, const Board& board) {
       "cmake", "-S", source.string(), "-B", build.string(), "-G", "Ninja",
       "-DCMAKE_TOOLCHAIN_FILE=" + (source / "toolchains" / ("arm-none-eabi-cortex-" + board.cpu + ".cmake")).string(),
       "-DEigen3_DIR=/usr/share/eigen3/cmake", "-DIMBRT_HOST_IMB=" + fs::read_symlink("/proc/self/exe").string(),
-      "-DIMBRT_TRAINED_BLOB=" + blob.string()};
+      "-DIMBRT_TRAINED_BLOB=" + blob.string(), "-DIMBRT_FIRMWARE_PLANT=" + plant_id};
   const std::vector<std::string> compile = {"cmake", "--build", build.string(), "--target", "fw_link_loop"};
   if (!opt.build_firmware) {
     if (!fs::exists(fw.elf) || !fs::exists(fw.blob_on_target))

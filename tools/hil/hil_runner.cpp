@@ -1,6 +1,6 @@
 // The host-in-the-loop campaign, generic over the plant (PlantSide: the
-// plant's HIL and in-process episodes; make_plant_side picks the host's
-// plant until the plant registry selects it by the blob's plant_id):
+// plant's HIL and in-process episodes; make_plant_side selects it by the
+// blob's plant_id through the plant registry):
 // --jobs QEMUs (default one) share the run's episodes, each episode a new session (the device starts a fresh run,
 // docs/link-protocol.md); the episodes of a scenario on the campaign's seeds,
 // and the same episodes in-process for the comparison. The results are the
@@ -17,9 +17,7 @@
 #include "core/blob/blob_reader.hpp"
 #include "core/control/strategy.hpp"
 #include "core/nn/fixed16.hpp"
-#include "core/plants/cartpole/profile.hpp"
 #include "core/plants/plant_runtime.hpp"
-#include "sim/cartpole.hpp"
 #include "targets/hil/deploy_host.hpp"
 #include "targets/hil/hil_episode.hpp"
 #include "targets/hil/qemu_link.hpp"
@@ -29,6 +27,7 @@
 #include "tools/campaign/campaign_run.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/hil/hil.hpp"
+#include "tools/plants/plant_dispatch.hpp"
 
 namespace imb::hil_cli {
 namespace {
@@ -90,9 +89,12 @@ std::unique_ptr<PlantSide> load_plant_side(const std::filesystem::path& blob, bo
   return fixed16 ? load_plant_side<P, Sim, imbrt::Fixed16>(blob) : load_plant_side<P, Sim, float>(blob);
 }
 
-// The host's plant (until the plant registry selects it by the blob's plant_id).
-std::unique_ptr<PlantSide> make_plant_side(const std::filesystem::path& blob, bool fixed16) {
-  return load_plant_side<imbrt::cartpole::Profile, plant::CartPole>(blob, fixed16);
+// The blob's plant (hil_plant_of checked that it is registered).
+std::unique_ptr<PlantSide> make_plant_side(const std::string& plant_id, const std::filesystem::path& blob,
+                                           bool fixed16) {
+  return plants::visit_plant(plant_id, [&]<class Plant>() {
+    return load_plant_side<typename Plant::Profile, typename Plant::Sim>(blob, fixed16);
+  });
 }
 
 // Built per blob: a float blob (the M3 build quantises it). Deployed: the board's own number type.
@@ -102,7 +104,7 @@ void require_blob_for(const HilRunOptions& opt, const Board& board) {
   imbrt::BlobView view;
   const imbrt::Status st = imbrt::parse_blob(std::as_bytes(std::span(bytes)), view);
   if (st != imbrt::Status::ok) throw std::runtime_error(opt.blob_path + ": invalid blob: " + imbrt::to_string(st));
-  require_plant(view.metadata, opt.blob_path);
+  hil_plant_of(opt.blob_path);  // a registered plant, at its control period
   const bool fixed = view.number_type == imbrt::NumberType::fixed16;
   if (opt.firmware.empty() && fixed)
     throw std::runtime_error(opt.blob_path + ": a float32 blob is needed (the M3 firmware build quantises it itself)");
@@ -197,6 +199,8 @@ struct Pool {
     const bool traced = !traced_one && sc.sensor.blackout.length > 0;
     if (traced) o.trace = &out.trace;
     out.h = plant.run_hil(link, o);
+    if (out.h.other_plant)
+      return fail(firmware_plant_problem(out.h.device_hello, std::string(plant.identity.plant_id), opt.blob_path));
     if (!out.h.error.empty())
       return fail("scenario " + sc.name + ", episode " + std::to_string(unit.episode) + ": " + out.h.error +
                   " (QEMU status " + std::to_string(link.exit_status()) + ")");
@@ -225,10 +229,6 @@ struct Pool {
 
 }  // namespace
 
-hil::HilResult run_host_plant_episode(hil::QemuLink& link, const hil::HilOptions& o) {
-  return hil::run_hil_episode<imbrt::cartpole::Profile, plant::CartPole>(link, o);
-}
-
 void validate_options(const HilRunOptions& opt) {
   board_for(opt.target);
   if (opt.episodes < 1 || opt.episodes > kMaxEpisodes)
@@ -253,12 +253,14 @@ HilRunResult run_hil(const HilRunOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   HilRunResult r;
   r.board = board_for(opt.target);
-  r.table.scenarios = campaign::load_scenarios(opt.scenario_files, campaign::host_plant_channels(),
-                                               campaign::host_plant_default_scenarios());
   require_blob_for(opt, r.board);
-  r.firmware = prepare_firmware(opt, r.board);
+  const HilPlant hp = hil_plant_of(opt.blob_path);
+  r.table.scenarios = campaign::load_scenarios(opt.scenario_files, hp.channels,
+                                               (hp.scenario_dir / "default_set.toml").string());
+  r.firmware = prepare_firmware(opt, r.board, hp.id);
 
-  const std::unique_ptr<PlantSide> plant = make_plant_side(r.firmware.blob_on_target, r.board.number_type == "fixed16");
+  const std::unique_ptr<PlantSide> plant =
+      make_plant_side(hp.id, r.firmware.blob_on_target, r.board.number_type == "fixed16");
   r.table.plant = plant->report;
   {
     const std::vector<std::uint8_t> bytes = sign::read_deployable_blob(r.firmware.blob_on_target.string());

@@ -1,5 +1,5 @@
 #pragma once
-// What a deploy may switch the cart-pole firmware to (DeployReceiver's
+// What a deploy may switch a plant's firmware to (DeployReceiver's
 // Target): a blob that parses, whose three networks fit the compiled shapes
 // and number type and can be read in place (format v2, aligned), whose plant
 // id is the firmware's, and whose control configuration (period, bridging
@@ -7,7 +7,7 @@
 // and state across a switch; only the networks' weight pointers change, in
 // place, between two periods.
 // The networks read their weights from the blob they were activated with
-// (CartpoleNetworksInPlace): that blob (the built-in array, or a committed
+// (PlantNetworks<P, S, DenseViewT>): that blob (the built-in array, or a committed
 // slot) must stay unchanged while it runs. DeployReceiver guarantees it for
 // slots: it only ever writes the slot that is not running, and a rollback
 // activates another blob before the revoked slot can be reused.
@@ -18,17 +18,29 @@
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
 #include "core/link/messages.hpp"
-#include "core/plants/cartpole/runtime.hpp"
+#include "core/plants/plant_runtime.hpp"
 
 namespace imbrt::deploy {
 
-template <class S>
-class CartpoleBlobTarget {
+// Whether a blob's metadata names plant P (its NUL-padded plant_id field).
+template <PlantProfile P>
+constexpr bool blob_is_for_plant(const BlobMetadata& m) {
+  bool ended = false;
+  for (std::size_t i = 0; i < m.plant_id.size(); ++i) {
+    ended = ended || P::kPlantId[i] == '\0';
+    if (m.plant_id[i] != (ended ? '\0' : P::kPlantId[i])) return false;
+  }
+  return true;
+}
+
+// P: the firmware's plant profile; S: float or Fixed16, its networks' scalar.
+template <PlantProfile P, class S>
+class PlantBlobTarget {
  public:
-  using Networks = CartpoleNetworksInPlace<S>;
+  using Networks = PlantNetworks<P, S, DenseViewT>;
 
   // `nets` are the networks the control step runs; `builtin` the blob compiled in.
-  CartpoleBlobTarget(Networks& nets, std::span<const std::byte> builtin) : nets_(nets), builtin_(builtin) {}
+  PlantBlobTarget(Networks& nets, std::span<const std::byte> builtin) : nets_(nets), builtin_(builtin) {}
 
   // Validates with one network view of stack (validate_blob, find_network).
   link::NackReason check(std::span<const std::byte> blob) const {
@@ -57,7 +69,7 @@ class CartpoleBlobTarget {
 
   // Checked by check(): binds all-or-nothing, so it cannot fail here. From
   // now on the networks read `blob`.
-  void activate(std::span<const std::byte> blob) { load_cartpole_networks(blob, nets_); }
+  void activate(std::span<const std::byte> blob) { load_plant_networks(blob, nets_); }
 
   std::span<const std::byte> builtin() const { return builtin_; }
 
