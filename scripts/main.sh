@@ -25,6 +25,10 @@
 # the firmware is built with the blob embedded instead (`imb hil --blob`, one build a blob).
 # Each phase prints its wall and CPU time, and a summary at the end.
 # Options (environment variables):
+#   IMB_PLANT=NAME         the plant (default cartpole, as above; pendulum: Gymnasium's Pendulum-v1,
+#                          40 real episodes, no reward.theta_weight, its own firmware build
+#                          build/host/hil-firmware-pendulum, its scenarios core/plants/pendulum/scenarios,
+#                          host-in-the-loop episodes of 400 steps)
 #   IMB_OUT=DIR            results (default runs/main)
 #   IMB_BLOB=FILE          your own float blob: skips training (step 2)
 #   IMB_EPISODES=N         real training episodes (default 150); IMB_VARIANT=NAME (default imb-gated-early)
@@ -44,17 +48,30 @@ bash scripts/setup.sh
 cmake --preset host >/dev/null
 cmake --build --preset host --target imb  # all the job runs; the tests are scripts/test.sh's
 imb=build/host/bin/imb
+plant=${IMB_PLANT:-cartpole}
+# What differs by plant: the flags naming it, its firmware folder, scenarios, episode lengths.
+if [ "$plant" = cartpole ]; then
+  plant_flag=() fw_folder=hil-firmware scenario_dir=targets/fault_host/scenarios
+  default_episodes=150 hil_steps=2000
+else
+  plant_flag=(--plant "$plant") fw_folder=hil-firmware-$plant
+  scenario_dir=core/plants/$plant/scenarios default_episodes=40 hil_steps=400
+  [ -d "$scenario_dir" ] || { echo "main: IMB_PLANT=$plant: no $scenario_dir" >&2; exit 2; }
+fi
 out=${IMB_OUT:-runs/main}
-episodes=${IMB_EPISODES:-150}
+episodes=${IMB_EPISODES:-$default_episodes}
 variant=${IMB_VARIANT:-imb-gated-early}
 theta_weight=${IMB_THETA_WEIGHT:-1}
+# reward.theta_weight is the cart-pole's reward (refused for another plant).
+if [ "$plant" = cartpole ]; then reward_set=(--set "reward.theta_weight=$theta_weight") reward_text=", reward.theta_weight=$theta_weight"
+else reward_set=() reward_text=" on the $plant"; fi
 target=${IMB_TARGET:-mps2-an386}
-scenario=${IMB_SCENARIO:-targets/fault_host/scenarios/hil_default.toml}
+scenario=${IMB_SCENARIO:-$scenario_dir/hil_default.toml}
 hil_episodes=${IMB_HIL_EPISODES:-5}
 hil_jobs=${IMB_HIL_JOBS:-2}
 case "$target" in mps2-an385) cpu=m3 ;; *) cpu=m4 ;; esac
 # The firmware's folder next to imb's build: imb deploy's default, and the ctest fixture's.
-fw_build=build/host/hil-firmware/$cpu
+fw_build=build/host/$fw_folder/$cpu
 mkdir -p "$out"
 
 step() { phase "$@"; }
@@ -74,16 +91,17 @@ fi
 security_version=${IMB_SECURITY_VERSION:-1}
 
 # Cross-built while the next phase runs (an up-to-date build is a no-op).
+if [ "$plant" = cartpole ]; then fw_kind=(release); else fw_kind=(release "$plant"); fi
 background firmware "$out/firmware-build.log" bash scripts/hil_firmware.sh "$cpu" "$fw_build" "$PWD/$imb" \
-  "$IMB_KEY_DIR/deploy.pub" release
+  "$IMB_KEY_DIR/deploy.pub" "${fw_kind[@]}"
 
 if [ -n "${IMB_BLOB:-}" ]; then
   step "your blob $IMB_BLOB (IMB_BLOB set: no training)"
   mkdir -p "$out/train"
   cp "$IMB_BLOB" "$out/train/deployed.imb"
 else
-  step "train: $variant, reward.theta_weight=$theta_weight, seed 10, $episodes real episodes -> $out/train (the firmware builds meanwhile)"
-  if ! "$imb" train --variant "$variant" --seed 10 --episodes "$episodes" --set "reward.theta_weight=$theta_weight" \
+  step "train: $variant$reward_text, seed 10, $episodes real episodes -> $out/train (the firmware builds meanwhile)"
+  if ! "$imb" train "${plant_flag[@]}" --variant "$variant" --seed 10 --episodes "$episodes" "${reward_set[@]}" \
       --out "$out/train" --require-pass; then
     cat >&2 <<FAILED
 
@@ -98,11 +116,11 @@ FAILED
 fi
 
 step "evaluate the deployed blob on the plant (no exploration noise)"
-"$imb" eval "$out/train/deployed.imb" --episodes 20
+"$imb" eval "${plant_flag[@]}" "$out/train/deployed.imb" --episodes 20
 
 step "quantise to fixed point (int16, Q-formats from calibration) and evaluate"
 "$imb" blob quantize "$out/train/deployed.imb" "$out/deployed_fixed.imb"
-"$imb" eval "$out/deployed_fixed.imb" --episodes 20
+"$imb" eval "${plant_flag[@]}" "$out/deployed_fixed.imb" --episodes 20
 
 if [ "${IMB_CAMPAIGN:-1}" != 0 ]; then
   step "in-process fault-injection campaign (sensor loss, blackouts, stuck, NaN, packet loss, ...)"
@@ -138,10 +156,10 @@ if [ $deployed = 0 ]; then
   hil_source=(--blob "$out/train/deployed.imb")
 fi
 
-step "host-in-the-loop under QEMU on $target: $hil_episodes episodes x 2000 steps, fault-free and" \
+step "host-in-the-loop under QEMU on $target: $hil_episodes episodes x $hil_steps steps, fault-free and" \
      "$(basename "$scenario"), $hil_jobs QEMUs"
-"$imb" hil --target "$target" "${hil_source[@]}" --scenario targets/fault_host/scenarios/nominal.toml \
-  --scenario "$scenario" --episodes "$hil_episodes" --steps 2000 --jobs "$hil_jobs" --out "$out/hil"
+"$imb" hil --target "$target" "${hil_source[@]}" --scenario "$scenario_dir/nominal.toml" \
+  --scenario "$scenario" --episodes "$hil_episodes" --steps "$hil_steps" --jobs "$hil_jobs" --out "$out/hil"
 sed -n '/^## Survival/,/^Per-cell/p' "$out/hil/hil.md" | head -n -1
 
 nominal=$(survival_of "$out/hil/campaign.csv" nominal)

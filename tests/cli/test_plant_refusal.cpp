@@ -68,8 +68,15 @@ std::vector<std::string> bind(std::vector<std::string> args, const std::string& 
   return args;
 }
 
-void expect_every_command_refuses(const std::string& blob, const std::string& why, const fs::path& dir) {
+// hil and deploy select the plant by the blob's plant_id (tests/hil/
+// hil_plant_test.sh): this blob, "pendulum" at the cart-pole's period, is
+// refused for its period there, not for another plant.
+bool selects_plant_by_blob(const Command& c) { return c.name == "hil" || c.name == "deploy"; }
+
+void expect_every_command_refuses(const std::string& blob, const std::string& why, const fs::path& dir,
+                                  bool another_plant = false) {
   for (const Command& c : kCommands) {
+    if (another_plant && selects_plant_by_blob(c)) continue;
     const fs::path run_dir = dir / ("run-" + std::to_string(&c - kCommands.data()));
     fs::create_directories(run_dir);
     const CliRun r = imb(bind(c.args, blob, run_dir), run_dir);
@@ -85,7 +92,7 @@ void expect_every_command_refuses(const std::string& blob, const std::string& wh
 TEST(PlantRefusal, EveryCommandRefusesABlobForAnotherPlant) {
   const fs::path dir = fresh_dir("another_plant");
   const std::string blob = changed_blob(dir, "pendulum.imb", [](imb::HostBlob& b) { b.plant_id = "pendulum"; });
-  expect_every_command_refuses(blob, "blob is for plant 'pendulum', this command runs 'cartpole'", dir);
+  expect_every_command_refuses(blob, "blob is for plant 'pendulum', this command runs 'cartpole'", dir, true);
 }
 
 TEST(PlantRefusal, EveryCommandRefusesABlobForAnotherControlPeriod) {

@@ -51,6 +51,19 @@ if(ARM_GXX AND QEMU_ARM AND TARGET imb)
     add_test(NAME hil_firmware_${cpu}
              COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/hil_firmware.sh ${cpu} ${fw_build} $<TARGET_FILE:imb>)
     set_tests_properties(hil_firmware_${cpu} PROPERTIES FIXTURES_SETUP hil_fw_${cpu} LABELS embedded TIMEOUT 600)
+    # The second plant's firmware (IMBRT_FIRMWARE_PLANT), imb's default for it
+    # (BUILD/hil-firmware-PLANT/CPU), and a pendulum episode and the refusals across plants.
+    set(pendulum_fw_build ${CMAKE_BINARY_DIR}/hil-firmware-pendulum/${cpu})
+    add_test(NAME hil_firmware_pendulum_${cpu}
+             COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/hil_firmware.sh ${cpu} ${pendulum_fw_build}
+                     $<TARGET_FILE:imb> "" development pendulum)
+    set_tests_properties(hil_firmware_pendulum_${cpu} PROPERTIES FIXTURES_SETUP hil_fw_pendulum_${cpu}
+                         LABELS embedded TIMEOUT 600)
+    add_test(NAME hil_plant_${machine}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hil_plant_test.sh $<TARGET_FILE:imb> ${machine} ${fw_build}
+                     ${pendulum_fw_build})
+    set_tests_properties(hil_plant_${machine} PROPERTIES FIXTURES_REQUIRED "hil_fw_${cpu};hil_fw_pendulum_${cpu}"
+                         LABELS embedded TIMEOUT 300)
     add_test(NAME hil_episode_${machine} COMMAND test_hil_qemu)
     set_tests_properties(hil_episode_${machine} PROPERTIES
       FIXTURES_REQUIRED hil_fw_${cpu} LABELS embedded TIMEOUT 300
