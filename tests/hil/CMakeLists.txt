@@ -40,6 +40,9 @@ if(ARM_GXX AND QEMU_ARM AND TARGET imb)
   add_executable(test_hil_qemu test_hil_qemu.cpp)
   target_compile_options(test_hil_qemu PRIVATE ${IMBRT_WARNINGS})
   target_link_libraries(test_hil_qemu PRIVATE imbrt_hil GTest::gtest_main)
+  add_executable(test_hil_plant_lockstep test_hil_plant_lockstep.cpp)
+  target_compile_options(test_hil_plant_lockstep PRIVATE ${IMBRT_WARNINGS})
+  target_link_libraries(test_hil_plant_lockstep PRIVATE imbrt_hil GTest::gtest_main)
   add_executable(test_deploy_qemu test_deploy_qemu.cpp)
   target_compile_options(test_deploy_qemu PRIVATE ${IMBRT_WARNINGS})
   target_link_libraries(test_deploy_qemu PRIVATE imbrt_hil imb_blob imb_sign GTest::gtest_main)
@@ -64,6 +67,15 @@ if(ARM_GXX AND QEMU_ARM AND TARGET imb)
                      ${pendulum_fw_build})
     set_tests_properties(hil_plant_${machine} PROPERTIES FIXTURES_REQUIRED "hil_fw_${cpu};hil_fw_pendulum_${cpu}"
                          LABELS embedded TIMEOUT 300)
+    if(cpu STREQUAL "m4")
+      set(pendulum_blob ${PROJECT_SOURCE_DIR}/tests/data/trained_pendulum.imb)
+    else()
+      set(pendulum_blob ${pendulum_fw_build}/targets/mps2/generated/trained_fixed.imb)
+    endif()
+    add_test(NAME hil_plant_lockstep_${machine} COMMAND test_hil_plant_lockstep)
+    set_tests_properties(hil_plant_lockstep_${machine} PROPERTIES FIXTURES_REQUIRED hil_fw_pendulum_${cpu}
+      LABELS embedded TIMEOUT 300
+      ENVIRONMENT "IMBRT_HIL_FIRMWARE=${pendulum_fw_build}/bin/fw_link_loop.elf;IMBRT_HIL_MACHINE=${machine};IMBRT_HIL_BLOB=${pendulum_blob}")
     add_test(NAME hil_episode_${machine} COMMAND test_hil_qemu)
     set_tests_properties(hil_episode_${machine} PROPERTIES
       FIXTURES_REQUIRED hil_fw_${cpu} LABELS embedded TIMEOUT 300

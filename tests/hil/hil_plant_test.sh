@@ -42,7 +42,7 @@ refused hil "$cartpole: blob is for plant 'cartpole', the firmware runs 'pendulu
 rc=$?
 [ $rc -eq 0 ] || fail "imb hil (pendulum) exited $rc: $(cat "$tmp/err")"
 grep -q '^hil_default,ve-bridging,1,1,1.0000,' "$tmp/run/campaign.csv" || fail "campaign.csv: $(cat "$tmp/run/campaign.csv")"
-grep -q "worst |θ| once up" "$tmp/run/hil.md" || fail "hil.md reports no pendulum channel: $(cat "$tmp/run/hil.md")"
+grep -qF 'worst \|θ\| once up' "$tmp/run/hil.md" || fail "hil.md reports no pendulum channel: $(cat "$tmp/run/hil.md")"
 # A deploy of the pendulum's own blob to its firmware (then back).
 "$imb" deploy --target "$machine" --firmware "$pendulum_fw" --steps 60 --rollback "$pendulum" >"$tmp/out" 2>"$tmp/err" ||
   fail "imb deploy (pendulum) failed: $(cat "$tmp/out" "$tmp/err")"
