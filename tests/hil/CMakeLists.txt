@@ -56,6 +56,8 @@ if(ARM_GXX AND QEMU_ARM AND TARGET imb)
     set_tests_properties(hil_firmware_${cpu} PROPERTIES FIXTURES_SETUP hil_fw_${cpu} LABELS embedded TIMEOUT 600)
     # The second plant's firmware (IMBRT_FIRMWARE_PLANT), imb's default for it
     # (BUILD/hil-firmware-PLANT/CPU), and a pendulum episode and the refusals across plants.
+    # Its build runs `imb blob to-c` and `imb blob quantize` on the pendulum's blob: they
+    # select the plant by the blob's plant_id (issue 21, the blob tools' part).
     set(pendulum_fw_build ${CMAKE_BINARY_DIR}/hil-firmware-pendulum/${cpu})
     add_test(NAME hil_firmware_pendulum_${cpu}
              COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/hil_firmware.sh ${cpu} ${pendulum_fw_build}
