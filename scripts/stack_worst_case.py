@@ -8,7 +8,8 @@ call edges per function), adds the functions the compiler did not see
 (newlib, libgcc) from the ELF's disassembly (push/stmdb/vpush/sub sp in the
 prologue, bl/b.w targets as calls), and prints, for the first function whose
 name matches each REGEX, the deepest path as `regex,bytes,path` (bytes is
-`inlined` when no function matches: the compiler folded it into its caller).
+`inlined` when no function matches: the compiler folded it into its caller;
+with --max that fails, since the budget would be checked on nothing).
 Fails (exit 1) on recursion, an indirect call, or a dynamic frame:
 then no static bound exists and the report must not claim one.
 """
@@ -174,6 +175,12 @@ def main():
         print(f"{root},{'inlined' if depth is None else depth},{path}")
         if args.max is not None and depth is not None and depth > args.max:
             print(f"stack: {root} needs {depth} B, over the budget of {args.max} B", file=sys.stderr)
+            over = True
+        # A budget checked on nothing is no check: e.g. the .ci files missing
+        # (ccache restores the object, not -fcallgraph-info's output).
+        if args.max is not None and depth is None:
+            print(f"stack: no function matches {root} in the .ci files of {', '.join(args.ci)}: no bound to check"
+                  " (rebuild without ccache's cached objects for them)", file=sys.stderr)
             over = True
     sys.exit(1 if over else 0)
 

@@ -4,6 +4,9 @@
 add_library(mps2_startup OBJECT startup.cpp)
 target_link_libraries(mps2_startup PUBLIC imbrt_core)
 target_compile_options(mps2_startup PRIVATE -O2 -fstack-usage -fcallgraph-info=su)
+# No compiler cache for these objects: a cache hit restores the object but not
+# -fcallgraph-info's .ci file, and the static stack check needs it.
+set_target_properties(mps2_startup PROPERTIES CXX_COMPILER_LAUNCHER "" C_COMPILER_LAUNCHER "")
 
 # imbrt_firmware(name [NO_TEST] sources...): NO_TEST for firmware that needs a
 # host on its UART (run by tests/hil instead).
@@ -14,6 +17,7 @@ function(imbrt_firmware name)
   target_link_libraries(${name} PRIVATE imbrt_core)
   # .su/.ci files (frame sizes and call graph) for scripts/stack_worst_case.py.
   target_compile_options(${name} PRIVATE -O2 ${IMBRT_WARNINGS} -fstack-usage -fcallgraph-info=su)
+  set_target_properties(${name} PROPERTIES CXX_COMPILER_LAUNCHER "" C_COMPILER_LAUNCHER "")  # as mps2_startup
   target_link_options(${name} PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld -Wl,-Map=${name}.map)
   add_custom_command(TARGET ${name} POST_BUILD COMMAND arm-none-eabi-size $<TARGET_FILE:${name}>)
   if(NOT fw_NO_TEST)
