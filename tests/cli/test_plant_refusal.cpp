@@ -119,7 +119,9 @@ void expect_every_command_refuses(const std::string& blob, const std::string& wh
 }
 
 // A pendulum blob where a cart-pole one is expected: --plant cartpole, or a
-// command that runs the default plant (eval without --plant, hil, deploy).
+// command that runs the default plant (eval without --plant). hil and deploy
+// select the plant by the blob's plant_id and refuse another plant's firmware
+// (tests/hil/hil_plant_test.sh).
 TEST(PlantRefusal, EveryCommandRefusesAPendulumBlobWhereACartpoleOneIsExpected) {
   const fs::path dir = fresh_dir("pendulum_for_cartpole");
   const std::string blob = pendulum_blob(dir);
@@ -127,7 +129,7 @@ TEST(PlantRefusal, EveryCommandRefusesAPendulumBlobWhereACartpoleOneIsExpected) 
   expect_every_command_refuses(blob, why, dir / "explicit", with_plant(kPlantCommands, "cartpole"));
   expect_every_command_refuses(
       blob, why, dir / "default",
-      {kCommands[0], kCommands[2], kCommands[3], kCommands[7]});  // eval, hil, deploy; a donor for a cart-pole base
+      {kCommands[0], kCommands[7]});  // eval; a donor for a cart-pole base
 }
 
 // And the other way: a cart-pole blob where a pendulum one is expected.
