@@ -19,6 +19,7 @@
 #include <memory>
 
 #include "targets/hil/deploy_host.hpp"
+#include "core/plants/cartpole/profile.hpp"
 #include "sim/cartpole.hpp"
 #include "targets/hil/hil_episode.hpp"
 #include "targets/hil/qemu_link.hpp"

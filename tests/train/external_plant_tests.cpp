@@ -46,7 +46,7 @@ TEST(ExternalPlant, TrainsExportsAndIsTestedAsItself) {
   EXPECT_EQ(c.plant.id, "pendulum-copy");
   EXPECT_EQ(c.obs_scale.size(), 3u);  // the task's defaults
   EXPECT_EQ(c.lqr.q.size(), 2u);
-  EXPECT_EQ(plant_facts(c).control_period_us, CopyProfile::kControlPeriodUs);
+  EXPECT_EQ(plant_facts(c).runtime.identity.control_period_us, CopyProfile::kControlPeriodUs);
   EXPECT_EQ(fallback_weights(c).size(), 3u);
   c.variant = "ddpg";
   c.episodes = 2;
