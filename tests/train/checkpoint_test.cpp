@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/train/train_test_util.hpp"
 #include "tools/train/run_folder_format.hpp"
 #include "tools/train/train_run.hpp"
 
@@ -21,21 +22,8 @@ using namespace imb::train;
 namespace fs = std::filesystem;
 
 TrainConfig tiny_run(const std::string& plant, const std::string& variant) {
-  TrainConfig c(plant);
-  c.variant = variant;
-  c.seed = 20;
-  c.episodes = 4;
-  c.record_wall_time = false;
-  c.learning_starts = 64;
-  c.ve_min_transitions = 64;
-  c.ve_batch = 64;
-  c.ve_train_steps = 20;
-  c.batch = 64;
-  c.sim_horizon = 30;
+  TrainConfig c = tiny_test_run(plant, variant, 20, 4);
   c.plant.max_steps = std::min(c.plant.max_steps, 200);
-  c.max_updates_per_episode = 30;
-  c.min_updates_per_episode = 10;
-  c.gate.episodes = 2;
   c.final_eval.episodes = 3;
   return c;
 }

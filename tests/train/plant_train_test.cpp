@@ -67,20 +67,7 @@ TEST(PendulumSurvival, HeldOnceUpSurvivesAFallOrALateSwingUpDoesNot) {
 }
 
 TrainConfig tiny_pendulum(const std::string& variant) {
-  TrainConfig c("pendulum");
-  c.variant = variant;
-  c.seed = 10;
-  c.episodes = 6;
-  c.record_wall_time = false;
-  c.learning_starts = 64;
-  c.ve_min_transitions = 64;
-  c.ve_batch = 64;
-  c.ve_train_steps = 20;
-  c.batch = 64;
-  c.sim_horizon = 30;
-  c.max_updates_per_episode = 30;
-  c.min_updates_per_episode = 10;
-  c.gate.episodes = 2;
+  TrainConfig c = tiny_test_run("pendulum", variant, 10, 6);
   c.gate.arm_score = -2000;  // arm within so short a run: the gate's paths run too
   c.final_eval.episodes = 2;
   return c;

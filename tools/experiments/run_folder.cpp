@@ -111,30 +111,41 @@ void check_sequence(const EpisodeRow& r, const EpisodeRow* prev, const fs::path&
     fail(file, line, "avg40_real of a real episode is not finite");
 }
 
-}  // namespace
-
-std::vector<EpisodeRow> read_episodes_csv(const fs::path& file) {
+// The framing both run CSVs share: the file read by the input policy, CR-LF
+// tolerated, the header checked, blank lines skipped, each row's fields (the
+// expected count checked) handed to `row` with its line. Returns the line count.
+template <class Row>
+std::size_t for_each_csv_row(const fs::path& file, const std::string& header, std::size_t fields_per_row, Row&& row) {
   std::istringstream in(read_run_file(file, input_kind::kCsv));
-  std::vector<EpisodeRow> rows;
   std::string text;
   std::size_t line = 0;
   while (std::getline(in, text)) {
     ++line;
     if (!text.empty() && text.back() == '\r') text.pop_back();
     if (line == 1) {
-      if (text != train::kEpisodesHeader)
-        fail(file, 1, std::string("unexpected header '") + text + "' (expected '" + train::kEpisodesHeader + "')");
+      if (text != header) fail(file, 1, "unexpected header '" + text + "' (expected '" + header + "')");
       continue;
     }
     if (text.empty()) continue;
     const auto fields = split_commas(text);
-    if (fields.size() != 11)
-      fail(file, line, "expected 11 fields, got " + std::to_string(fields.size()));
+    if (fields.size() != fields_per_row)
+      fail(file, line,
+           "expected " + std::to_string(fields_per_row) + " fields, got " + std::to_string(fields.size()));
+    row(fields, line);
+  }
+  if (line == 0) fail(file, 0, "empty file (no header)");
+  return line;
+}
+
+}  // namespace
+
+std::vector<EpisodeRow> read_episodes_csv(const fs::path& file) {
+  std::vector<EpisodeRow> rows;
+  for_each_csv_row(file, train::kEpisodesHeader, 11, [&](const auto& fields, std::size_t line) {
     EpisodeRow row = parse_row(fields, file, line);
     check_sequence(row, rows.empty() ? nullptr : &rows.back(), file, line);
     rows.push_back(row);
-  }
-  if (line == 0) fail(file, 0, "empty file (no header)");
+  });
   if (rows.empty()) fail(file, 0, "no episodes (only the header)");
   return rows;
 }
@@ -201,21 +212,8 @@ RunSummary read_summary_json(const fs::path& file) {
 }
 
 std::vector<CheckpointRow> read_checkpoints_csv(const fs::path& file) {
-  std::istringstream in(read_run_file(file, input_kind::kCsv));
   std::vector<CheckpointRow> rows;
-  std::string text;
-  std::size_t line = 0;
-  while (std::getline(in, text)) {
-    ++line;
-    if (!text.empty() && text.back() == '\r') text.pop_back();
-    if (line == 1) {
-      if (text != train::kCheckpointsHeader)
-        fail(file, 1, "unexpected header '" + text + "' (expected '" + train::kCheckpointsHeader + "')");
-      continue;
-    }
-    if (text.empty()) continue;
-    const auto f = split_commas(text);
-    if (f.size() != 7) fail(file, line, "expected 7 fields, got " + std::to_string(f.size()));
+  for_each_csv_row(file, train::kCheckpointsHeader, 7, [&](const auto& f, std::size_t line) {
     CheckpointRow r;
     r.real_index = parse_int<int>(f[0], "real_index", file, line);
     r.real_steps_total = parse_int<std::int64_t>(f[1], "real_steps_total", file, line);
@@ -228,8 +226,7 @@ std::vector<CheckpointRow> read_checkpoints_csv(const fs::path& file) {
       fail(file, line, "real_index " + std::to_string(r.real_index) + " does not follow " +
                            std::to_string(rows.back().real_index));
     rows.push_back(r);
-  }
-  if (line == 0) fail(file, 0, "empty file (no header)");
+  });
   return rows;
 }
 
