@@ -104,7 +104,7 @@ int run_deploy(const DeployCliOptions& o) {
     HostBlob check;
     if (const imbrt::Status s = decode_blob(image.blob, check); s != imbrt::Status::ok)
       throw std::runtime_error(o.blob + ": not a valid blob (" + imbrt::to_string(s) + ")");
-    plant = hil_cli::hil_plant_of(o.blob).id;  // the blob's plant, at its control period
+    plant = hil_cli::hil_plant_of_blob(image.blob, o.blob).id;  // the blob's plant, at its control period
     std::printf("blob %s: %s\n", o.blob.c_str(), sign::describe(image).c_str());
     blob.resize(image.bytes.size());
     std::memcpy(blob.data(), image.bytes.data(), image.bytes.size());

@@ -24,7 +24,10 @@ HilPlant hil_plant_named(const std::string& id) {
 }
 
 HilPlant hil_plant_of(const std::string& blob_path) {
-  const std::vector<std::uint8_t> bytes = sign::read_deployable_blob(blob_path);
+  return hil_plant_of_blob(sign::read_deployable_blob(blob_path), blob_path);
+}
+
+HilPlant hil_plant_of_blob(const std::vector<std::uint8_t>& bytes, const std::string& blob_path) {
   imbrt::BlobSummary summary;
   const imbrt::Status st = imbrt::validate_blob(std::as_bytes(std::span(bytes)), summary);
   if (st != imbrt::Status::ok) throw std::runtime_error(blob_path + ": invalid blob: " + imbrt::to_string(st));
