@@ -34,10 +34,24 @@
 
 namespace imbrt {
 
+// Whether VE bridging isolates faulty channels (the isolator below) or
+// refuses the whole sample on a residual: a plant opts in with
+// `kIsolatesChannels = true` once its campaign shows isolation helps (the
+// cart-pole's bias sweep: docs/failsafe.md). Off by default: on the pendulum
+// it cost the nominal scenario 5 % of its episodes (bench/results/campaign-pendulum).
+template <class Plant>
+constexpr bool isolates_channels() {
+  if constexpr (requires { Plant::kIsolatesChannels; }) {
+    return Plant::kIsolatesChannels;
+  } else {
+    return false;
+  }
+}
+
 template <class Plant>
 struct IsolationConfigT {
   using StateVector = typename Plant::State;
-  bool enabled = true;
+  bool enabled = isolates_channels<Plant>();
   // κ, h and the learning level in residual bounds (docs/failsafe.md has the
   // measurements). κ = 1: only the part of an innovation beyond the bound is
   // evidence. With κ < 1 the sustained sub-bound residuals that a wrong θ

@@ -34,7 +34,7 @@ constexpr ControlConfigT<Plant> apply_strategy(ControlConfigT<Plant> base, Strat
     case Strategy::ve_bridging:
       base.validator.enabled = true;
       base.validator.check_residual = true;
-      base.isolation.enabled = true;
+      base.isolation.enabled = isolates_channels<Plant>();  // the plant's choice (channel_isolation.hpp)
       base.missing = MissingPolicy::predict;
       base.failsafe_enabled = true;
       // failsafe.hold_at_rest stays as `base` has it (off by default):

@@ -67,6 +67,9 @@ struct Profile {
   // survives longer than acting on the dead reckoning.
   static constexpr State kRestAbs{1e6f, 0.1f, 0.01f, 0.1f};
   static constexpr float kRestCommandAbs = 0.1f;
+  // VE bridging isolates a faulty channel instead of refusing the sample:
+  // a 3° θ bias for 5 s went from 0 to 100 % survival (docs/failsafe.md).
+  static constexpr bool kIsolatesChannels = true;
   // Safe stop brakes the cart; the pole then falls: stopping is not safe,
   // only the least harm once the limits are reached or the data is gone.
   static constexpr bool kStoppingIsSafe = false;
