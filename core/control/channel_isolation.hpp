@@ -36,9 +36,8 @@ namespace imbrt {
 
 // Whether VE bridging isolates faulty channels (the isolator below) or
 // refuses the whole sample on a residual: a plant opts in with
-// `kIsolatesChannels = true` once its campaign shows isolation helps (the
-// cart-pole's bias sweep: docs/failsafe.md). Off by default: on the pendulum
-// it cost the nominal scenario 5 % of its episodes (bench/results/campaign-pendulum).
+// `kIsolatesChannels = true` once its campaign shows isolation helps. Off by
+// default (docs/failsafe.md has each plant's measured reason).
 template <class Plant>
 constexpr bool isolates_channels() {
   if constexpr (requires { Plant::kIsolatesChannels; }) {

@@ -8,6 +8,7 @@
 
 #include "core/control/channel_isolation.hpp"
 #include "core/plants/cartpole/profile.hpp"
+#include "core/plants/pendulum/profile.hpp"
 
 namespace imbrt {
 namespace {
@@ -122,6 +123,16 @@ TEST(ChannelIsolation, ANonFiniteChannelIsNoEvidence) {
   const auto d = feed(iso, cfg, z);
   EXPECT_EQ(d.predicted_count, 0);
   EXPECT_EQ(iso.offset()[Plant::kTheta], 0.0f) << "the offset never becomes NaN";
+}
+
+// Isolation is each plant's choice: the cart-pole opts in, a plant that says
+// nothing (the pendulum) refuses whole samples as before, and the config's
+// default follows the plant.
+TEST(ChannelIsolation, IsAPlantsOptIn) {
+  static_assert(isolates_channels<cartpole::Profile>());
+  static_assert(!isolates_channels<pendulum::Profile>());
+  EXPECT_TRUE(IsolationConfigT<cartpole::Profile>{}.enabled);
+  EXPECT_FALSE(IsolationConfigT<pendulum::Profile>{}.enabled);
 }
 
 }  // namespace
