@@ -15,6 +15,7 @@
 #include "tests/train/train_test_util.hpp"
 #include "tools/train/run_folder_format.hpp"
 #include "tools/train/train_run.hpp"
+#include "tests/support/test_files.hpp"
 
 namespace {
 
@@ -28,12 +29,7 @@ TrainConfig tiny_run(const std::string& plant, const std::string& variant) {
   return c;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using imb_test::slurp;
 
 std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
   std::vector<std::vector<std::string>> rows;

@@ -18,6 +18,7 @@
 #include "tools/plants/plant_dispatch.hpp"
 #include "tools/train/blob_eval.hpp"
 #include "tools/train/train_run.hpp"
+#include "tests/support/test_files.hpp"
 
 namespace {
 
@@ -73,12 +74,7 @@ TrainConfig tiny_pendulum(const std::string& variant) {
   return c;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using imb_test::slurp;
 
 struct PendulumRun {
   std::string episodes, gate, final_blob;

@@ -18,6 +18,7 @@
 #include "tools/train/run_folder_format.hpp"
 #include "tools/train/train_run.hpp"
 #include "tools/train/worker_pool.hpp"
+#include "tests/support/test_files.hpp"
 
 namespace {
 
@@ -166,12 +167,7 @@ TEST(DdpgOnAPool, PlainDdpgAndTd3GiveTheOneThreadBits) {
   expect_ddpg_pool_matches_serial(td3);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using imb_test::slurp;
 
 fs::path run_with_threads(TrainConfig c, int threads) {
   c.threads = threads;
