@@ -46,6 +46,12 @@ set(IMBRT_WARNINGS -Wall -Wextra -Wpedantic)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   list(APPEND IMBRT_WARNINGS -Wno-restrict)
 endif()
+# Under the sanitizers GCC 12 raises false -Wmaybe-uninitialized inside
+# libstdc++'s std::function/std::regex (the instrumentation hides the
+# initialisation from the optimiser); the Release build keeps the warning.
+if(IMBRT_SANITIZED AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  list(APPEND IMBRT_WARNINGS -Wno-maybe-uninitialized)
+endif()
 if(IMBRT_WERROR)
   list(APPEND IMBRT_WARNINGS -Werror)
 endif()

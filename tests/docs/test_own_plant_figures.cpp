@@ -1,10 +1,7 @@
 // The README's "Your own plant" figures are examples/own-plant/results/'s:
 // the real episodes and the test of the deployed blob (train_summary.json),
 // the campaign claims (campaign.csv) and the firmware's worst |x| (run.md).
-#include <regex>
-#include <string>
-
-#include "tests/docs/markdown_tables.hpp"
+#include "tests/docs/markdown_tables.hpp"  // gtest and <regex>, quiet under the sanitizer build
 
 namespace {
 
