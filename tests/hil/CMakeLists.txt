@@ -108,6 +108,11 @@ if(ARM_GXX AND QEMU_ARM AND TARGET imb)
                        ${CMAKE_BINARY_DIR}/hil-firmware-release/${cpu})
       set_tests_properties(signed_deploy_${machine} PROPERTIES LABELS embedded TIMEOUT 600)
     endif()
+    # The PyTorch-trained actor with a log-fitted VE, deployed and run host-in-the-loop (issue 25).
+    add_test(NAME pytorch_client_hil_${machine}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pytorch_client_hil_test.sh $<TARGET_FILE:imb> ${machine} ${fw_build})
+    set_tests_properties(pytorch_client_hil_${machine} PROPERTIES FIXTURES_REQUIRED hil_fw_${cpu}
+                         LABELS embedded TIMEOUT 300)
     add_test(NAME deploy_${machine} COMMAND test_deploy_qemu)
     set_tests_properties(deploy_${machine} PROPERTIES
       FIXTURES_REQUIRED hil_fw_${cpu} LABELS embedded TIMEOUT 600
