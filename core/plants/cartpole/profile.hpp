@@ -86,9 +86,11 @@ struct Profile {
   // With a blob that carries the VE's calibrated one-step error bound (its
   // held-out 99.9th percentile), the residual bound is kVeBoundSafety × that,
   // at least kResidualFloorAbs (configure_from_blob, docs/runtime.md): the
-  // calibration saw noise-free simulated steps, not sensor noise.
+  // calibration saw noise-free simulated steps, not sensor noise. The floor is
+  // the default itself: with channel isolation a tighter bound isolates
+  // channels for ordinary sensor noise (bench/results/ve-fit, "The floor").
   static constexpr float kVeBoundSafety = 4.0f;
-  static constexpr State kResidualFloorAbs{0.005f, 0.02f, 0.005f, 0.02f};
+  static constexpr State kResidualFloorAbs = kResidualAbs;
   static constexpr State kDriftAbs{0.06f, 0.25f, 0.03f, 0.25f};          // bound on the leaky residual sum
 
   template <class S, template <class, int, int, Activation> class L = DenseT>

@@ -123,16 +123,16 @@ TEST(VeBound, ValidateBlobAndFindNetworkUseTheMovedRecords) {
 }
 
 TEST(VeBoundRuntime, ABoundSetsTheResidualBound) {
-  const Bytes bytes = test::encode(bound_blob({1e-4f, 1e-2f, 0.0f, 3e-3f}));
+  const Bytes bytes = test::encode(bound_blob({1e-4f, 3e-2f, 0.0f, 3e-3f}));
   CartpoleNetworks<float> nets;
   ASSERT_EQ(load_cartpole_networks(test::as_span(bytes), nets), Status::ok);
   const ControlConfig cfg = configure_from_blob(ControlConfig{}, nets.metadata);
   const StateVector& got = cfg.validator.residual_abs;
   EXPECT_EQ(got[0], Profile::kResidualFloorAbs[0]);        // 4e-4 below the floor
-  EXPECT_EQ(got[1], Profile::kVeBoundSafety * 1e-2f);       // above it
+  EXPECT_EQ(got[1], Profile::kVeBoundSafety * 3e-2f);       // above it
   EXPECT_EQ(got[2], Profile::kResidualAbs[2]);              // 0: not calibrated, the default
   EXPECT_EQ(got[3], Profile::kResidualFloorAbs[3]);
-  EXPECT_GT(Profile::kVeBoundSafety * 1e-2f, Profile::kResidualFloorAbs[1]);
+  EXPECT_GT(Profile::kVeBoundSafety * 3e-2f, Profile::kResidualFloorAbs[1]);
 }
 
 TEST(VeBoundRuntime, NoBoundKeepsTheConfiguredBound) {
