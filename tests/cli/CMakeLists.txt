@@ -40,6 +40,8 @@ imb_cli_test(test_import_normalisation_cli LIBS imb_blob)
 imb_cli_test(test_ve_fit_cli LIBS imb_blob imbrt_core)
 # imb ve log: the simulated plant under a blob's actor with exploration and sensor noise, gaps.
 imb_cli_test(test_ve_log_cli LIBS imb_blob imbrt_core)
+# imb ve linearise: the linearised plant as a VE of the blob's shape, through core; refusals.
+imb_cli_test(test_ve_linearise_cli LIBS imb_blob imbrt_core)
 # The PyTorch actor end to end on the host: a fitted VE, Fixed16 within the bound, a short campaign.
 imb_cli_test(test_pytorch_client_cli)
 # Selecting the plant with --plant: unknown names, another plant's keys and blobs (issue 21).

@@ -71,6 +71,8 @@ const std::vector<CommandCase>& command_cases() {
       {"blob export-onnx", "BLOB DIR/e.onnx", "--network critic BLOB DIR/e.onnx", "MISSING DIR/e.onnx"},
       {"ve fit", "BLOB DIR/v.imb --base BLOB", "--members 0 BLOB DIR/v.imb --base BLOB", "MISSING DIR/v.imb --base BLOB"},
       {"ve log", "BLOB DIR/l.csv --rows 10", "--rows 0 BLOB DIR/l.csv", "MISSING DIR/l.csv"},
+      {"ve linearise", "BLOB --out DIR/z.imb", "--plant no-such-plant BLOB --out DIR/z.imb", "MISSING --out DIR/z.imb"},
+      {"ve choose", "BLOB --out DIR/c.imb", "--rows 0 BLOB --out DIR/c.imb", "MISSING --out DIR/c.imb"},
       {"infer", "BLOB", "--network critic BLOB", "MISSING"},
       {"train", "--out DIR/run", "--episodes some --out DIR/run", "--config MISSING --out DIR/run"},
       {"eval", "BLOB", "--episodes some BLOB", "MISSING"},

@@ -91,6 +91,9 @@ const std::vector<NumericFlag>& numeric_flags() {
       {"ve log", "--drop", "DIR/none.imb DIR/l.csv", true},
       {"ve log", "--episode-steps", "DIR/none.imb DIR/l.csv", false},
       {"ve log", "--seed", "DIR/none.imb DIR/l.csv", false},
+      {"ve choose", "--horizon", "DIR/none.imb --out DIR/c.imb", false},
+      {"ve choose", "--rows", "DIR/none.imb --out DIR/c.imb", false},
+      {"ve choose", "--seed", "DIR/none.imb --out DIR/c.imb", false},
   };
   return flags;
 }
@@ -135,7 +138,7 @@ TEST(CliNumbers, EveryNumericFlagHasARow) {
   // The flags of `imb CMD --help` typed INT, UINT or FLOAT: each needs a row above.
   const fs::path dir = fresh_dir("numbers_listed");
   const std::vector<std::string> commands{"blob quantize", "blob upgrade", "blob example", "blob to-c", "blob replace",
-                                          "blob inspect", "blob import", "blob export-onnx", "ve fit", "ve log", "infer", "train", "eval", "sweep", "report", "campaign",
+                                          "blob inspect", "blob import", "blob export-onnx", "ve fit", "ve log", "ve choose", "infer", "train", "eval", "sweep", "report", "campaign",
                                           "hil", "deploy"};
   std::set<std::string> covered;
   for (const NumericFlag& f : numeric_flags()) covered.insert(f.command + " " + label_of(f.flag));

@@ -75,6 +75,7 @@ const std::vector<Command> kCommands = {
     {"blob replace (base)", {"blob", "replace", "BLOB", "DIR/OUT", "--from", "OTHER"}},
     {"blob replace (donor)", {"blob", "replace", "OTHER", "DIR/OUT", "--from", "BLOB"}},
     {"blob to-c", {"blob", "to-c", "BLOB", "--out", "DIR/OUT"}},
+    {"ve linearise", {"ve", "linearise", "BLOB", "--out", "DIR/OUT"}},
 };
 // The commands that take --plant NAME (the plant the blob must be for).
 const std::vector<Command> kPlantCommands = {
@@ -84,6 +85,7 @@ const std::vector<Command> kPlantCommands = {
     {"blob quantize", {"blob", "quantize", "BLOB", "DIR/OUT"}},
     {"blob replace", {"blob", "replace", "BLOB", "DIR/OUT", "--from", "BLOB"}},
     {"blob to-c", {"blob", "to-c", "BLOB", "--out", "DIR/OUT"}},
+    {"ve linearise", {"ve", "linearise", "BLOB", "--out", "DIR/OUT"}},
 };
 
 std::vector<Command> with_plant(std::vector<Command> commands, const std::string& plant) {

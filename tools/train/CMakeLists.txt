@@ -19,10 +19,12 @@ add_library(imb_train STATIC
   train_plant.cpp
   variants.cpp
   ve_bound.cpp
+  ve_choose.cpp
   ve_commands.cpp
   ve_ensemble.cpp
   ve_fit.cpp
   ve_fit_data.cpp
+  ve_linearise.cpp
   ve_log.cpp
   virtual_env.cpp
   worker_pool.cpp)

@@ -1,10 +1,14 @@
-// Registers `imb ve fit` (tools/train/ve_fit.hpp) and `imb ve log` (ve_log.hpp).
+// Registers `imb ve fit` (tools/train/ve_fit.hpp), `imb ve log` (ve_log.hpp) and
+// `imb ve linearise` (ve_linearise.hpp), `imb ve choose` (ve_choose.hpp).
 #include <memory>
 
 #include "tools/common/cli_error.hpp"
 #include "tools/common/number_option.hpp"
 #include "tools/imb/commands.hpp"
+#include "tools/plants/plant_option.hpp"
+#include "tools/train/ve_choose.hpp"
 #include "tools/train/ve_fit.hpp"
+#include "tools/train/ve_linearise.hpp"
 #include "tools/train/ve_log.hpp"
 
 namespace imb {
@@ -57,6 +61,30 @@ void register_ve_commands(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cli::add_number_option(*l, "--seed", log->seed, "Seed of the plant's resets and the noise")->capture_default_str();
   cli::report_into(*l, "ve log", exit_code, [log] { return train::run_ve_log(*log); });
+
+  auto lin = std::make_shared<train::VeLineariseOptions>();
+  auto* z = ve->add_subcommand("linearise",
+                               "Write BLOB with its VE replaced by the plant's linearisation (the LQR's model), same "
+                               "shape and format");
+  z->add_option("BLOB", lin->blob, "Float blob with a VE (its actor, fallback and metadata are kept)")->required();
+  z->add_option("--out", lin->out, "Output blob path")->required();
+  plants::add_blob_plant_option(*z, lin->plant);
+  cli::report_into(*z, "ve linearise", exit_code, [lin] { return train::run_ve_linearise(*lin); });
+
+  auto choose = std::make_shared<train::VeChooseOptions>();
+  auto* c = ve->add_subcommand("choose",
+                               "Write BLOB with the better bridging predictor: its VE or the plant's linearisation, "
+                               "by the k-step error at its bridging horizon on held-out rollouts");
+  c->add_option("BLOB", choose->blob, "Float blob with a VE")->required();
+  c->add_option("--out", choose->out, "Output blob path (BLOB's bytes when its VE wins)")->required();
+  plants::add_blob_plant_option(*c, choose->plant);
+  cli::add_number_option(*c, "--horizon", choose->horizon, "k of the compared k-step error (0: the blob's bridging horizon)",
+                         0, 10000)
+      ->capture_default_str();
+  cli::add_number_option(*c, "--rows", choose->rows, "Held-out rollout transitions", 1)->capture_default_str();
+  c->add_flag("--fixed16", choose->fixed16, "Compare the candidates as Fixed16 (each quantised as `imb blob quantize` does)");
+  cli::add_number_option(*c, "--seed", choose->seed, "Seed of the rollouts")->capture_default_str();
+  cli::report_into(*c, "ve choose", exit_code, [choose] { return train::run_ve_choose(*choose); });
 }
 
 }  // namespace imb
