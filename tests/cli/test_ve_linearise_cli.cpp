@@ -42,14 +42,25 @@ imb::plants::ObservationModel model_of(const std::string& plant) {
   return imb::plants::visit_plant(plant, []<class P>() { return imb::plants::default_observation_model<P>(); });
 }
 
-// max |eigenvalue| of A + B w (the model under the LQR fallback a = w · s).
-double closed_loop_radius(const std::string& plant, const imb::plants::ObservationModel& m) {
+// The model under the plant's LQR fallback a = w · s, from s0 moved 1e-3 along
+// each channel the fallback weighs: the worst distance from s0 after 2000 steps.
+double distance_after_fallback(const std::string& plant, const imb::plants::ObservationModel& m) {
   const std::vector<double> w =
       imb::plants::visit_plant(plant, []<class P>() { return imb::plants::default_lqr_fallback_weights<P>(); });
-  Eigen::MatrixXd closed(m.dim, m.dim);
-  for (int i = 0; i < m.dim; ++i)
-    for (int j = 0; j < m.dim; ++j) closed(i, j) = m.at(i, j) + m.b[static_cast<std::size_t>(i)] * w[static_cast<std::size_t>(j)];
-  return Eigen::EigenSolver<Eigen::MatrixXd>(closed, false).eigenvalues().cwiseAbs().maxCoeff();
+  double worst = 0;
+  for (int j = 0; j < m.dim; ++j) {
+    if (w[static_cast<std::size_t>(j)] == 0.0) continue;
+    std::vector<double> s = m.operating_point;
+    s[static_cast<std::size_t>(j)] += 1e-3;
+    for (int step = 0; step < 2000; ++step) {
+      double u = 0;
+      for (int k = 0; k < m.dim; ++k) u += w[static_cast<std::size_t>(k)] * s[static_cast<std::size_t>(k)];
+      s = m.next(s, u);
+    }
+    for (int k = 0; k < m.dim; ++k)
+      worst = std::max(worst, std::fabs(s[static_cast<std::size_t>(k)] - m.operating_point[static_cast<std::size_t>(k)]));
+  }
+  return worst;
 }
 
 TEST(VeLinearise, EveryPlantsVeIsItsLinearModelThroughCore) {
@@ -83,7 +94,7 @@ TEST(VeLinearise, EveryPlantsVeIsItsLinearModelThroughCore) {
 
     const imb::plants::ObservationModel m = model_of(plant);
     ASSERT_EQ(m.dim + 1, ve.input_dim());
-    EXPECT_LT(closed_loop_radius(plant, m), 1.0) << "the LQR fallback does not stabilise the model";
+    EXPECT_LT(distance_after_fallback(plant, m), 1e-9) << "the LQR fallback does not stabilise the model";
     const std::vector<double> rest = m.next(m.operating_point, 0.0);
     for (int k = 0; k < m.dim; ++k) EXPECT_NEAR(rest[static_cast<std::size_t>(k)], m.operating_point[static_cast<std::size_t>(k)], 1e-12);
 

@@ -10,10 +10,12 @@
 //                       operating point (LQR coordinates, deviation from it)
 //   x  = H (s − s0)     the map the fallback uses (Task::fallback_weights is
 //                       a = −K x written on s, so H's row i = −fallback_weights(e_i))
-//   s  = s0 + G x       G = H⁺ (pseudo-inverse): an observation channel the
-//                       fallback does not weigh (e.g. the cosine of an angle) stays
-//                       at its operating value s0 = the profile's kEquilibrium
-// so A = G Ax H, B = G Bx, c = s0 − A s0. A plant without a linear fallback
+//   s  = s0 + G x + R (s − s0)   G = H⁺ (pseudo-inverse), s0 the profile's
+//                       kEquilibrium, R = I − G H the part of s the fallback does
+//                       not weigh (e.g. the cosine of an angle): predicted
+//                       unchanged (its derivative at s0 is 0, so holding it is as
+//                       first-order exact as holding s0, and closer off s0)
+// so A = G Ax H + R, B = G Bx, c = s0 − A s0. A plant without a linear fallback
 // (kHasLinearFallback false) is refused: it has no linearisation to offer.
 #include <cmath>
 #include <cstddef>
@@ -78,7 +80,11 @@ ObservationModel observation_model(const typename P::Sim::Params& params) {
     if ((h * s0).cwiseAbs().maxCoeff() > 1e-9)
       throw NoLinearModel(std::string("plant '") + P::kId +
                           "': its equilibrium (kEquilibrium) is not the LQR's operating point");
-    const Eigen::Matrix<double, dim, dim> a = g * lin.a * h;
+    // Entries of G H within round-off of 0 or 1 are exact: an identity map stays one.
+    const Eigen::Matrix<double, dim, dim> gh = (g * h).unaryExpr([](double v) {
+      return std::fabs(v) < 1e-12 ? 0.0 : std::fabs(v - 1.0) < 1e-12 ? 1.0 : v;
+    });
+    const Eigen::Matrix<double, dim, dim> a = g * lin.a * h + (Eigen::Matrix<double, dim, dim>::Identity() - gh);
     const Eigen::Matrix<double, dim, 1> b = g * lin.b;
     const Eigen::Matrix<double, dim, 1> c = s0 - a * s0;
     ObservationModel m;
