@@ -57,3 +57,11 @@ campaign linear-float "$OUT/linear_cartpole.imb"
 campaign trained-fixed16 "$WORK/trained_cartpole_fixed16.imb"
 campaign linear-fixed16 "$OUT/linear_cartpole_fixed16.imb"
 python3 "$OUT/tables.py" "$OUT"
+(cd "$OUT" && gnuplot survival.gp)
+# The rule: the better of the two predictors at each blob's bridging horizon, float and as Fixed16.
+{
+  for b in "$CP" "$PE"; do
+    run "$IMB" ve choose "$b" --out "$WORK/chosen.imb"
+    run "$IMB" ve choose "$b" --out "$WORK/chosen_fixed16.imb" --fixed16
+  done
+} > "$OUT/choose.txt" 2>&1
