@@ -76,6 +76,7 @@ const std::vector<Command> kCommands = {
     {"blob replace (donor)", {"blob", "replace", "OTHER", "DIR/OUT", "--from", "BLOB"}},
     {"blob to-c", {"blob", "to-c", "BLOB", "--out", "DIR/OUT"}},
     {"ve linearise", {"ve", "linearise", "BLOB", "--out", "DIR/OUT"}},
+    {"ve choose", {"ve", "choose", "BLOB", "--out", "DIR/OUT"}},
 };
 // The commands that take --plant NAME (the plant the blob must be for).
 const std::vector<Command> kPlantCommands = {
@@ -86,6 +87,7 @@ const std::vector<Command> kPlantCommands = {
     {"blob replace", {"blob", "replace", "BLOB", "DIR/OUT", "--from", "BLOB"}},
     {"blob to-c", {"blob", "to-c", "BLOB", "--out", "DIR/OUT"}},
     {"ve linearise", {"ve", "linearise", "BLOB", "--out", "DIR/OUT"}},
+    {"ve choose", {"ve", "choose", "BLOB", "--out", "DIR/OUT"}},
 };
 
 std::vector<Command> with_plant(std::vector<Command> commands, const std::string& plant) {

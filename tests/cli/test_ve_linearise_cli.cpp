@@ -120,7 +120,7 @@ TEST(VeLinearise, EveryPlantsVeIsItsLinearModelThroughCore) {
   }
 }
 
-TEST(VeLinearise, RefusesAFixedPointBlobABlobWithoutAVeAndWritesNothing) {
+TEST(VeLinearise, LineariseAndChooseRefuseAFixedPointBlobABlobWithoutAVeAndWriteNothing) {
   const std::string plant = imb::plants::default_plant_id();
   const fs::path dir = fresh_dir("linearise_refusals");
   const std::string base = write_blob(dir, "base.imb", imb::make_example_blob(1, plant));
@@ -133,13 +133,17 @@ TEST(VeLinearise, RefusesAFixedPointBlobABlobWithoutAVeAndWritesNothing) {
   struct Case {
     std::string blob, says;
   };
-  for (const Case& c : {Case{fixed, "not a float32 blob"}, Case{without, "has no VE network"},
-                        Case{(dir / "missing.imb").string(), "missing.imb"}}) {
-    SCOPED_TRACE(c.blob);
+  std::vector<std::pair<std::string, Case>> cases;
+  for (const std::string command : {"linearise", "choose"})
+    for (const Case& c : {Case{fixed, "not a float32 blob"}, Case{without, "has no VE network"},
+                          Case{(dir / "missing.imb").string(), "missing.imb"}})
+      cases.emplace_back(command, c);
+  for (const auto& [command, c] : cases) {
+    SCOPED_TRACE(command + " " + c.blob);
     std::ofstream(out) << "keep";
-    const CliRun r = imb({"ve", "linearise", c.blob, "--out", out}, dir);
+    const CliRun r = imb({"ve", command, c.blob, "--out", out}, dir);
     EXPECT_EQ(r.exit_code, 1);
-    EXPECT_EQ(r.err.rfind("imb ve linearise: error: ", 0), 0u) << r.err;
+    EXPECT_EQ(r.err.rfind("imb ve " + command + ": error: ", 0), 0u) << r.err;
     EXPECT_NE(r.err.find(c.blob), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
     EXPECT_EQ(slurp(out), "keep");

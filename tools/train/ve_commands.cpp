@@ -78,7 +78,7 @@ void register_ve_commands(CLI::App& app, int& exit_code) {
   c->add_option("BLOB", choose->blob, "Float blob with a VE")->required();
   c->add_option("--out", choose->out, "Output blob path (BLOB's bytes when its VE wins)")->required();
   plants::add_blob_plant_option(*c, choose->plant);
-  cli::add_number_option(*c, "--horizon", choose->horizon, "k of the compared k-step error (0: the blob's bridging horizon)",
+  cli::add_number_option(*c, "--horizon", choose->horizon, "Steps (k) of the compared k-step error (0: the blob's bridging horizon)",
                          0, 10000)
       ->capture_default_str();
   cli::add_number_option(*c, "--rows", choose->rows, "Held-out rollout transitions", 1)->capture_default_str();
