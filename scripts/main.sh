@@ -9,7 +9,10 @@
 #      deployed.imb, or exits non-zero when none did; meanwhile the firmware
 #      (fw_link_loop, Cortex-M4F by default) is cross-built, once: it does not
 #      depend on the trained blob, which reaches it over the link,
-#   3. evaluate the deployed blob on the plant, float and quantised to fixed point,
+#   3. keep the better predictor as the blob's VE: the trained one or the plant's
+#      linearisation written as a VE (`imb ve choose`: the lower open-loop error over
+#      the bridging horizon on held-out rollouts; docs/failsafe.md), then evaluate
+#      the blob on the plant, float and quantised to fixed point,
 #   4. run the in-process fault-injection campaign on it (every scenario x every strategy),
 #   5. deploy the blob to the firmware under QEMU over the emulated UART (`imb deploy
 #      --flash`: the target's deploy slots are a flash image file that outlives QEMU), then
@@ -115,16 +118,20 @@ FAILED
   fi
 fi
 
+step "choose the VE: the trained one or the plant's linearisation, by the error over the bridging horizon"
+"$imb" ve choose "$out/train/deployed.imb" --out "$out/deployed.imb"
+blob=$out/deployed.imb
+
 step "evaluate the deployed blob on the plant (no exploration noise)"
-"$imb" eval "${plant_flag[@]}" "$out/train/deployed.imb" --episodes 20
+"$imb" eval "${plant_flag[@]}" "$blob" --episodes 20
 
 step "quantise to fixed point (int16, Q-formats from calibration) and evaluate"
-"$imb" blob quantize "$out/train/deployed.imb" "$out/deployed_fixed.imb"
+"$imb" blob quantize "$blob" "$out/deployed_fixed.imb"
 "$imb" eval "${plant_flag[@]}" "$out/deployed_fixed.imb" --episodes 20
 
 if [ "${IMB_CAMPAIGN:-1}" != 0 ]; then
   step "in-process fault-injection campaign (sensor loss, blackouts, stuck, NaN, packet loss, ...)"
-  "$imb" campaign --blob "$out/train/deployed.imb" --episodes 20 --out "$out/campaign"
+  "$imb" campaign --blob "$blob" --episodes 20 --out "$out/campaign"
   # A controller that does not survive the fault-free case is no result to hand over.
   nominal=$(survival_of "$out/campaign/campaign.csv" nominal)
   if ! at_least 0.95 "$nominal"; then
@@ -134,7 +141,7 @@ if [ "${IMB_CAMPAIGN:-1}" != 0 ]; then
   fi
 fi
 
-blob_on_target=$out/train/deployed.imb
+blob_on_target=$blob
 if [ "$cpu" = m3 ]; then blob_on_target=$out/deployed_fixed.imb; fi  # the M3 runs Fixed16
 signed_blob=${blob_on_target%.imb}.signed.imb
 step "sign $(basename "$blob_on_target") (security version $security_version) and deploy it over the link to the" \
@@ -153,7 +160,7 @@ if [ $deployed = 0 ]; then
     exit 1
   fi
   echo "(the blob's control configuration is not the firmware's built-in one: building a firmware with it embedded)"
-  hil_source=(--blob "$out/train/deployed.imb")
+  hil_source=(--blob "$blob")
 fi
 
 step "host-in-the-loop under QEMU on $target: $hil_episodes episodes x $hil_steps steps, fault-free and" \
@@ -177,7 +184,8 @@ cat <<DONE
 
 Done. Results in $out/:
   train/episodes.csv, train/summary.json   learning curve and summary
-  train/deployed.imb, deployed_fixed.imb    the tested float blob and its fixed-point twin (actor + VE + LQR fallback)
+  train/deployed.imb                        the tested float blob (actor + trained VE + LQR fallback)
+  deployed.imb, deployed_fixed.imb          it with the chosen VE (deployed), and its fixed-point twin
   *.signed.imb                              the deployed blob signed with your key ($IMB_KEY_DIR, not in $out)
   campaign/campaign.md, campaign/*.png      in-process fault campaign table and the bridged-blackout plot
   flash.img                                 the target's flash image: the deployed blob in its slot
