@@ -1,10 +1,10 @@
 // Every host command that runs, converts or sends a blob for a plant refuses
 // a blob for another plant, or for another control period (issue 21, item 2):
 // exit 1, the error names the file, the blob's plant and the expected one,
-// and no output is written. A command that runs any plant (campaign, infer,
-// blob quantize / replace / to-c) selects the plant by the blob's plant_id,
-// and `--plant NAME` says which it must be; eval takes --plant (default the
-// first registered); hil and deploy run the default plant. The blobs are the
+// and no output is written. Every command that reads a blob (eval, campaign,
+// hil, deploy, infer, blob quantize / replace / to-c, ve fit / log) selects
+// the plant by the blob's plant_id, and `--plant NAME` says which it must be
+// (hil takes no --plant: the firmware's HELLO must name the blob's). The blobs are the
 // example blobs of each plant (tools/blob/example_blob.hpp), one with only
 // its plant_id or its control period changed (re-encoded with a valid CRC).
 #include <gtest/gtest.h>
@@ -75,6 +75,8 @@ const std::vector<Command> kCommands = {
     {"blob replace (base)", {"blob", "replace", "BLOB", "DIR/OUT", "--from", "OTHER"}},
     {"blob replace (donor)", {"blob", "replace", "OTHER", "DIR/OUT", "--from", "BLOB"}},
     {"blob to-c", {"blob", "to-c", "BLOB", "--out", "DIR/OUT"}},
+    {"ve fit", {"ve", "fit", kData + "/example_states.csv", "DIR/OUT", "--base", "BLOB"}},
+    {"ve log", {"ve", "log", "BLOB", "DIR/OUT", "--rows", "10"}},
 };
 // The commands that take --plant NAME (the plant the blob must be for).
 const std::vector<Command> kPlantCommands = {
@@ -84,7 +86,18 @@ const std::vector<Command> kPlantCommands = {
     {"blob quantize", {"blob", "quantize", "BLOB", "DIR/OUT"}},
     {"blob replace", {"blob", "replace", "BLOB", "DIR/OUT", "--from", "BLOB"}},
     {"blob to-c", {"blob", "to-c", "BLOB", "--out", "DIR/OUT"}},
+    {"deploy", {"deploy", "--target", "mps2-an386", "BLOB"}},
+    {"ve fit", {"ve", "fit", kData + "/example_states.csv", "DIR/OUT", "--base", "BLOB"}},
+    {"ve log", {"ve", "log", "BLOB", "DIR/OUT", "--rows", "10"}},
 };
+// Every command that reads a blob, but the donor of blob replace (checked
+// against its base's plant, not by its own).
+std::vector<Command> commands_reading_one_blob() {
+  std::vector<Command> out;
+  for (const Command& c : kCommands)
+    if (c.name != "blob replace (donor)") out.push_back(c);
+  return out;
+}
 
 std::vector<Command> with_plant(std::vector<Command> commands, const std::string& plant) {
   for (Command& c : commands) {
@@ -119,17 +132,34 @@ void expect_every_command_refuses(const std::string& blob, const std::string& wh
 }
 
 // A pendulum blob where a cart-pole one is expected: --plant cartpole, or a
-// command that runs the default plant (eval without --plant). hil and deploy
-// select the plant by the blob's plant_id and refuse another plant's firmware
+// donor for a cart-pole base. hil (and deploy without --plant) select the
+// plant by the blob's plant_id and refuse another plant's firmware
 // (tests/hil/hil_plant_test.sh).
 TEST(PlantRefusal, EveryCommandRefusesAPendulumBlobWhereACartpoleOneIsExpected) {
   const fs::path dir = fresh_dir("pendulum_for_cartpole");
   const std::string blob = pendulum_blob(dir);
   const std::string why = "blob is for plant 'pendulum', this command runs 'cartpole'";
   expect_every_command_refuses(blob, why, dir / "explicit", with_plant(kPlantCommands, "cartpole"));
-  expect_every_command_refuses(
-      blob, why, dir / "default",
-      {kCommands[0], kCommands[7]});  // eval; a donor for a cart-pole base
+  expect_every_command_refuses(blob, why, dir / "default", {kCommands[7]});  // a donor for a cart-pole base
+}
+
+// Without --plant, no command falls back to the default plant: a pendulum
+// blob runs on the pendulum (issue 21: `imb eval` ran the cart-pole).
+TEST(PlantRefusal, WithoutPlantTheBlobsPlantIdSelectsThePlant) {
+  const fs::path dir = fresh_dir("blob_selects");
+  const std::string blob = kData + "/trained_pendulum.imb";
+  const CliRun eval = imb({"eval", blob, "--episodes", "2"}, dir);
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_NE(eval.out.find("plant pendulum: "), std::string::npos) << eval.out;
+  EXPECT_NE(eval.out.find("2/2 reached the 200-step limit"), std::string::npos) << eval.out;
+  // --friction is the cart-pole's: the blob's plant (the pendulum) refuses it.
+  const CliRun friction = imb({"eval", blob, "--episodes", "1", "--friction", "0.1"}, dir);
+  EXPECT_EQ(friction.exit_code, 2) << friction.err;
+  EXPECT_NE(friction.err.find("--friction: plant 'pendulum' has no friction parameter"), std::string::npos)
+      << friction.err;
+  const CliRun log = imb({"ve", "log", blob, (dir / "log.csv").string(), "--rows", "5", "--plant", "pendulum"}, dir);
+  ASSERT_EQ(log.exit_code, 0) << log.err;
+  EXPECT_EQ(slurp(dir / "log.csv").rfind("cos_theta,sin_theta,theta_dot,action,", 0), 0u) << slurp(dir / "log.csv");
 }
 
 // And the other way: a cart-pole blob where a pendulum one is expected.
@@ -163,8 +193,7 @@ TEST(PlantRefusal, ABlobForAnUnregisteredPlantIsRefused) {
   const fs::path dir = fresh_dir("unregistered");
   const std::string blob = changed_blob(dir, "boat.imb", [](imb::HostBlob& b) { b.plant_id = "boat"; });
   expect_every_command_refuses(blob, "blob is for plant 'boat', which is not registered (known plants: cartpole, pendulum)",
-                               dir, {kPlantCommands[1], kPlantCommands[2], kPlantCommands[3], kPlantCommands[4],
-                                     kPlantCommands[5]});
+                               dir, commands_reading_one_blob());
   // --plant with an unknown name is the command line's mistake: exit 2, before the blob is read.
   const CliRun r = imb({"infer", (dir / "missing.imb").string(), "--plant", "boat"}, dir);
   EXPECT_EQ(r.exit_code, 2) << r.err;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,75 @@ TEST(PlantSelect, AnUnknownPlantIsAUsageErrorNamingTheKnownOnes) {
   expect_usage_error(imb({"sweep", "--plant", "acrobot", "--out", (dir / "sweep").string()}, dir),
                      "imb sweep: error: --plant: unknown plant 'acrobot' " + kKnown);
   EXPECT_FALSE(fs::exists(dir / "run"));
+}
+
+// Every command that takes --plant: an unknown name is the command line's
+// mistake, one convention (tools/common/cli_error.hpp): exit 2, one error
+// line naming the option and the known plants, found before any file is read
+// (BLOB does not exist) and with nothing written.
+TEST(PlantSelect, EveryPlantTakingCommandRefusesAnUnknownPlantAlike) {
+  const fs::path dir = fresh_dir("nosuch_plant");
+  const std::string blob = (dir / "missing.imb").string();
+  const std::string states = kData + "/example_states.csv";
+  const std::vector<std::vector<std::string>> commands = {
+      {"eval", blob},
+      {"train", "--out", "OUT"},
+      {"sweep", "--out", "OUT"},
+      {"campaign", "--blob", blob, "--out", "OUT"},
+      {"infer", blob, "--input", states},
+      {"blob", "quantize", blob, "OUT"},
+      {"blob", "to-c", blob, "--out", "OUT"},
+      {"blob", "replace", blob, "OUT", "--from", blob},
+      {"blob", "example", "OUT"},
+      {"blob", "import", "OUT", "--actor", kData + "/pytorch_actor.onnx"},
+      {"deploy", "--target", "mps2-an386", blob},
+      {"deploy", "--target", "mps2-an386", "--rollback"},
+      {"ve", "fit", states, "OUT", "--base", blob},
+      {"ve", "log", blob, "OUT"},
+  };
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    std::vector<std::string> args = commands[i];
+    const fs::path run = dir / std::to_string(i);
+    fs::create_directories(run);
+    for (std::string& a : args)
+      if (a == "OUT") a = (run / "out").string();
+    args.insert(args.end(), {"--plant", "nosuch"});
+    const std::string name = args[0] == "blob" || args[0] == "ve" ? args[0] + " " + args[1] : args[0];
+    const fs::path capture = dir / ("capture-" + std::to_string(i));  // stdout.txt, stderr.txt
+    fs::create_directories(capture);
+    const CliRun r = imb(args, capture);
+    EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
+    EXPECT_EQ(r.err, "imb " + name + ": error: --plant: unknown plant 'nosuch' " + kKnown + "\n") << name;
+    EXPECT_TRUE(fs::is_empty(run)) << name << " wrote something";
+  }
+}
+
+// An existing sweep folder's runs are of its plant (sweep.json): --plant
+// must name it (exit 1 naming the file and both plants), and without --plant
+// the sweep goes on with it instead of the default plant.
+TEST(PlantSelect, AnExistingSweepFolderKeepsItsPlant) {
+  const fs::path dir = fresh_dir("sweep_plant");
+  const fs::path out = dir / "sweep";
+  fs::create_directories(out);
+  std::ofstream(out / "sweep.json") << "{\"format\": 1, \"imb\": \"" << IMB_EXECUTABLE
+                                    << "\", \"episodes\": 1, \"config\": \"\", "
+                                       "\"sets\": [\"plant.id=pendulum\", \"eval.episodes=2\"], \"runs\": [], "
+                                       "\"slurm_jobs\": []}\n";
+  const std::vector<std::string> sweep = {"sweep",     "--out",   out.string(), "--episodes", "1",  "--variants",
+                                          "ddpg",      "--seeds", "1",          "--set",      "eval.episodes=2",
+                                          "--no-report", "-j",    "1"};
+  std::vector<std::string> other = sweep;
+  other.insert(other.end(), {"--plant", "cartpole"});
+  const CliRun refused = imb(other, dir);
+  EXPECT_EQ(refused.exit_code, 1) << refused.err;
+  EXPECT_NE(refused.err.find((out / "sweep.json").string() + ": sweep is for plant 'pendulum', this command runs "
+                                                             "'cartpole'"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(fs::exists(out / "ddpg-s1"));
+  const CliRun resumed = imb(sweep, dir);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(imb_test::slurp(out / "ddpg-s1" / "config.toml").find("[plant]\nid = \"pendulum\""), std::string::npos);
 }
 
 TEST(PlantSelect, KeysAndFlagsOfAnotherPlantAreRefused) {

@@ -43,6 +43,17 @@ TEST(ReportPlant, TheRunsPlantIsConfigTomlsAndOneReportHoldsOnePlant) {
   EXPECT_EQ(read_plant_id(dir / "a" / "config.toml"), "pendulum");
   EXPECT_EQ(read_plant_id(dir / "b" / "config.toml"), "cartpole");  // no plant.id: the default plant
   EXPECT_EQ(read_plant_id(dir / "none" / "config.toml"), "cartpole");
+  // A run of a plant this imb does not have is the file's fact (exit 1,
+  // naming it and the line), not a usage error.
+  test::write_text_file(dir / "c" / "config.toml", "[plant]\nid = \"boat\"\n");
+  try {
+    read_plant_id(dir / "c" / "config.toml");
+    FAIL() << "an unregistered plant passed";
+  } catch (const RunFolderError& e) {
+    EXPECT_STREQ(e.what(), ((dir / "c" / "config.toml").string() +
+                            ":2: run is for plant 'boat', which is not registered (known plants: cartpole, pendulum)")
+                               .c_str());
+  }
   std::vector<RunFolder> runs(2);
   runs[0].dir = dir / "a";
   runs[0].plant_id = "pendulum";
