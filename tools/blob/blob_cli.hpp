@@ -78,7 +78,7 @@ struct ImportOptions {
   std::string actor;     // required
   std::string ve;        // optional
   std::string fallback;  // optional when the plant's linear fallback can be computed
-  std::string plant;     // a plant_id; the registration defaults it to the host plant
+  std::string plant;     // a plant_id (--plant); empty: the default plant
   std::string normalisation;  // optional TOML of the networks' normalisation (import_normalisation.hpp)
   int bridge_horizon_steps = 50;  // the trainer's default (tools/train/train_config.hpp)
 };

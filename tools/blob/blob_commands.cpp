@@ -76,13 +76,14 @@ void register_blob_commands(CLI::App& app, int& exit_code) {
   cli::report_into(*ex, "blob example", exit_code, [example] { return run_example(*example); });
 
   auto import = std::make_shared<ImportOptions>();
-  import->plant = plants::default_plant_id();
   auto* im = blob->add_subcommand("import", "Build a float blob from ONNX models trained elsewhere (docs/onnx.md)");
   im->add_option("OUT", import->out, "Output blob path")->required();
   im->add_option("--actor", import->actor, "ONNX model of the actor")->required();
   im->add_option("--ve", import->ve, "ONNX model of the VE (predicts the change of state)");
   im->add_option("--fallback", import->fallback, "ONNX model of the fallback (default: the plant's linear feedback)");
-  im->add_option("--plant", import->plant, "Plant the blob is for (its plant_id)")->capture_default_str();
+  plants::add_plant_option(*im, import->plant)->description("Plant the blob is for (its plant_id): " +
+                                                           plants::plant_id_list() + " (default " +
+                                                           plants::default_plant_id() + ")");
   im->add_option("--normalisation", import->normalisation,
                  "TOML of input/output offsets and scales per network, when the models do not carry them");
   cli::add_number_option(*im, "--bridge-horizon", import->bridge_horizon_steps,

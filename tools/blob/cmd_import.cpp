@@ -14,6 +14,7 @@
 #include "tools/blob/import_normalisation.hpp"
 #include "tools/blob/onnx_network.hpp"
 #include "tools/blob/plant_shapes.hpp"
+#include "tools/plants/plant_option.hpp"
 #include "tools/common/input_file.hpp"
 #include "tools/common/provenance.hpp"
 #include "tools/common/sha256.hpp"
@@ -44,7 +45,7 @@ std::string provenance_text(const std::vector<std::pair<std::string, std::string
 }  // namespace
 
 int run_import(const ImportOptions& opt) {
-  const PlantShapes plant = plant_shapes_named(opt.plant);
+  const PlantShapes plant = plant_shapes_named(plants::plant_or_default(opt.plant));
   HostBlob blob;
   blob.number_type = NumberType::float32;
   blob.plant_id = std::string(plant.identity.plant_id);

@@ -12,8 +12,6 @@ PlantIdentity plant_identity(std::string_view plant_id) {
   return plants::visit_plant(plant_id, []<class Plant>() { return identity_of<typename Plant::Profile>(); });
 }
 
-PlantIdentity host_plant() { return plant_identity(plants::default_plant_id()); }
-
 void require_plant(std::string_view blob_plant_id, std::uint32_t blob_period_us, const std::string& file,
                    const PlantIdentity& expected) {
   const std::string runs(expected.plant_id);
@@ -41,15 +39,22 @@ void require_plant(std::span<const std::uint8_t> bytes, const std::string& file,
   require_plant(summary.metadata, file, expected);
 }
 
+PlantIdentity input_plant(std::string_view kind, std::string_view input_plant_id, std::uint32_t period_us,
+                          const std::string& file, const std::string& requested) {
+  const std::string what = file + ": " + std::string(kind) + " is for plant " + quoted_text(std::string(input_plant_id));
+  if (requested.empty() && !plants::is_plant(input_plant_id))
+    throw std::runtime_error(what + ", which is not registered (known plants: " + plants::plant_id_list() + ")");
+  const PlantIdentity expected =
+      plant_identity(requested.empty() ? input_plant_id : std::string_view(plants::known_plant(requested, "--plant")));
+  if (input_plant_id != expected.plant_id)
+    throw std::runtime_error(what + ", this command runs '" + std::string(expected.plant_id) + "'");
+  require_plant(input_plant_id, period_us, file, expected);  // the control period
+  return expected;
+}
+
 PlantIdentity blob_plant(std::string_view blob_plant_id, std::uint32_t blob_period_us, const std::string& file,
                          const std::string& requested) {
-  if (requested.empty() && !plants::is_plant(blob_plant_id))
-    throw std::runtime_error(file + ": blob is for plant " + quoted_text(std::string(blob_plant_id)) +
-                             ", which is not registered (known plants: " + plants::plant_id_list() + ")");
-  const PlantIdentity expected =
-      plant_identity(requested.empty() ? blob_plant_id : std::string_view(plants::known_plant(requested, "--plant")));
-  require_plant(blob_plant_id, blob_period_us, file, expected);
-  return expected;
+  return input_plant("blob", blob_plant_id, blob_period_us, file, requested);
 }
 
 void check_requested_plant(const std::string& requested) {

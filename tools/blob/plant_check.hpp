@@ -2,8 +2,8 @@
 // The one check that a blob is for the plant a command runs: its plant_id
 // and, when it carries one, its control period must be the plant's. Every
 // host command that runs, converts or sends a blob for a plant calls it
-// (eval, campaign, hil, deploy, infer, blob quantize / replace / to-c); the
-// firmware has its own. inspect and upgrade read any blob. A command that
+// (eval, campaign, hil, deploy, infer, blob quantize / replace / to-c,
+// ve fit / log); the firmware has its own. inspect and upgrade read any blob. A command that
 // runs any plant selects it by the blob's plant_id (blob_plant), or checks
 // the blob against the plant its --plant names.
 #include <cstdint>
@@ -31,20 +31,18 @@ constexpr PlantIdentity identity_of() {
 // throws plants::UnknownPlant (std::invalid_argument) for another id.
 PlantIdentity plant_identity(std::string_view plant_id);
 
-// The default plant's (what a command runs without --plant).
-PlantIdentity host_plant();
-
 // Throws std::runtime_error "FILE: blob is for plant 'X', this command runs
 // 'Y'" (or names both control periods). A control period of 0 is "not
-// carried" and passes.
+// carried" and passes. `expected` has no default: a command takes its plant
+// from its input (blob_plant below), never from the default plant.
 void require_plant(std::string_view blob_plant_id, std::uint32_t blob_period_us, const std::string& file,
-                   const PlantIdentity& expected = host_plant());
-void require_plant(const imbrt::BlobMetadata& m, const std::string& file, const PlantIdentity& expected = host_plant());
-void require_plant(const HostBlob& blob, const std::string& file, const PlantIdentity& expected = host_plant());
+                   const PlantIdentity& expected);
+void require_plant(const imbrt::BlobMetadata& m, const std::string& file, const PlantIdentity& expected);
+void require_plant(const HostBlob& blob, const std::string& file, const PlantIdentity& expected);
 // From a file's bytes: a blob the reader refuses passes here, for the
 // command's own loader to report.
 void require_plant(std::span<const std::uint8_t> bytes, const std::string& file,
-                   const PlantIdentity& expected = host_plant());
+                   const PlantIdentity& expected);
 
 // The registered plant a blob is for: `requested` (a --plant value, the
 // blob must be for it) or, when empty, the blob's own plant_id. Throws
@@ -54,6 +52,11 @@ void require_plant(std::span<const std::uint8_t> bytes, const std::string& file,
 // unknown `requested`.
 PlantIdentity blob_plant(std::string_view blob_plant_id, std::uint32_t blob_period_us, const std::string& file,
                          const std::string& requested);
+// The same for any input that records its plant (`kind`: "blob", "sweep",
+// "run", the message's word): the one rule by which every command takes the
+// plant from its input and checks it against its --plant.
+PlantIdentity input_plant(std::string_view kind, std::string_view input_plant_id, std::uint32_t period_us,
+                          const std::string& file, const std::string& requested);
 PlantIdentity blob_plant(const HostBlob& blob, const std::string& file, const std::string& requested);
 // From a file's bytes: for a blob the reader refuses, the requested (or the
 // default) plant, for the command's own loader to report the blob.

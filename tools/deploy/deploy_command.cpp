@@ -7,8 +7,8 @@
 // file (targets/hil/qemu_link.hpp), the target boots from it, and a deploy or
 // a rollback lasts to the next run. The blob running at boot and at the end
 // is asked of the device and printed. The plant is the blob's (its plant_id,
-// through the plant registry; --plant without a blob), and the firmware's
-// HELLO must name it.
+// through the plant registry; --plant names the plant it must be for, or the
+// episode's without a blob), and the firmware's HELLO must name it.
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -41,7 +41,7 @@ struct DeployCliOptions {
   std::string firmware;  // default: next to the imb binary's build (scripts/hil_firmware.sh)
   std::string flash;     // empty: slots in QEMU's memory only
   std::string key;       // public key a signed BLOB is checked with (default: the default key folder's)
-  std::string plant;     // the episode's plant without a BLOB (--rollback alone); default: the default plant
+  std::string plant;     // the plant BLOB must be for; without a BLOB (--rollback alone) the episode's, default the default plant
   bool rollback = false;
   int steps = 300;
   int at = -1;  // the period before which the blob goes over; default steps / 3
@@ -94,9 +94,7 @@ int run_deploy(const DeployCliOptions& o) {
   if (o.at >= o.steps)
     throw cli::UsageError("--at " + std::to_string(o.at) + " is not before --steps " + std::to_string(o.steps) +
                           ": the episode ends before period " + std::to_string(o.at) + ", nothing would be sent");
-  if (!o.blob.empty() && !o.plant.empty())
-    throw cli::UsageError("--plant is for --rollback without a BLOB (the plant is the blob's)");
-  std::string plant = plants::plant_or_default(o.plant);
+  std::string plant = plants::plant_or_default(o.plant);  // an unknown --plant: exit 2, before any file
   std::vector<std::byte> blob;  // the image sent: the blob, then its manifest if signed
   if (!o.blob.empty()) {
     // The device's signature check, made here first (core/signature/verify_image.hpp).
@@ -104,7 +102,7 @@ int run_deploy(const DeployCliOptions& o) {
     HostBlob check;
     if (const imbrt::Status s = decode_blob(image.blob, check); s != imbrt::Status::ok)
       throw std::runtime_error(o.blob + ": not a valid blob (" + imbrt::to_string(s) + ")");
-    plant = hil_cli::hil_plant_of_blob(image.blob, o.blob).id;  // the blob's plant, at its control period
+    plant = hil_cli::hil_plant_of_blob(image.blob, o.blob, o.plant).id;  // the blob's plant, at its control period
     std::printf("blob %s: %s\n", o.blob.c_str(), sign::describe(image).c_str());
     blob.resize(image.bytes.size());
     std::memcpy(blob.data(), image.bytes.data(), image.bytes.size());
@@ -186,8 +184,8 @@ void register_deploy_commands(CLI::App& app, int& exit_code) {
   cmd->add_flag("--rollback", o->rollback, "Return to the previous blob (after BLOB, later in the same episode)");
   cmd->add_option("--firmware", o->firmware, "Firmware image fw_link_loop.elf (default: BUILD/hil-firmware/m4|m3/bin/)");
   plants::add_plant_option(*cmd, o->plant)->description(
-      "Plant of the episode with --rollback and no BLOB: " + plants::plant_id_list() + " (default " +
-      plants::default_plant_id() + "; with a BLOB it is the blob's)");
+      "Plant BLOB must be for (default: its plant_id); with --rollback and no BLOB, the episode's: " +
+      plants::plant_id_list() + " (default " + plants::default_plant_id() + ")");
   cmd->add_option("--key", o->key, "Public key a signed BLOB is checked with before sending (default: deploy.pub "
                                    "in $IMB_KEY_DIR or ~/.config/imbrt)");
   cmd->add_option("--flash", o->flash,

@@ -1,6 +1,7 @@
-// `imb eval BLOB`: runs a blob's actor on its plant (`--plant`, default the
-// first registered), without exploration noise (tools/train/blob_eval.hpp),
-// and reports episode lengths, returns and the plant's survival.
+// `imb eval BLOB`: runs a blob's actor on its plant (the blob's plant_id;
+// `--plant` names the plant it must be for: tools/blob/plant_check.hpp),
+// without exploration noise (tools/train/blob_eval.hpp), and reports episode
+// lengths, returns and the plant's survival.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -72,7 +73,7 @@ void register_eval_command(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("eval", "Run a blob's actor on its plant (no exploration noise)");
   cmd->add_option("blob", a->blob, "Blob file (.imb)")->required();
-  plants::add_plant_option(*cmd, a->plant);
+  plants::add_blob_plant_option(*cmd, a->plant);
   cli::add_number_option(*cmd, "--episodes", a->options.episodes, "Episodes to run", 1)
       ->capture_default_str();
   cli::add_number_option(*cmd, "--seed", a->options.seed, "Seed of the reset distribution")->capture_default_str();
@@ -83,11 +84,17 @@ void register_eval_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cli::report_into(*cmd, "eval", exit_code, [a] {
       a->options.record_trace = !a->trace.empty();
-      a->options.plant = plants::plant_or_default(a->plant);
-      check_eval_options(a->options);
+      // The command line's own mistakes first (exit 2): an unknown --plant, a
+      // flag the plant it names does not take.
+      check_requested_plant(a->plant);
+      if (!a->plant.empty()) {
+        EvalOptions named = a->options;
+        named.plant = a->plant;
+        check_eval_options(named);
+      }
       const EvalResult r = cli::naming_file(a->blob, [&] {
         const std::vector<std::uint8_t> bytes = read_file(a->blob);
-        require_plant(bytes, a->blob, plant_identity(a->options.plant));
+        a->options.plant = blob_plant(bytes, a->blob, a->plant).plant_id;
         return evaluate_blob(bytes, a->options);
       });
       if (!a->trace.empty()) write_trace_csv(a->trace, r);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tools/blob/blob_codec.hpp"
+#include "tools/blob/plant_check.hpp"
 #include "tools/common/input_file.hpp"
 #include "tools/common/number_parse.hpp"
 #include "tools/plants/plant_dispatch.hpp"
@@ -234,11 +235,20 @@ std::string read_plant_id(const fs::path& config_toml) {
   const auto text = read_input_file_if_present(config_toml.string(), input_kind::kToml);
   std::istringstream in(text.value_or(""));
   std::string section;
+  std::size_t number = 0;
   for (std::string line; std::getline(in, line);) {
+    ++number;
     if (!line.empty() && line[0] == '[') section = line.substr(1, line.find(']') - 1);
     const std::string key = "id = \"";
     if (section != "plant" || line.rfind(key, 0) != 0 || line.size() < key.size() + 1 || line.back() != '"') continue;
-    return line.substr(key.size(), line.size() - key.size() - 1);
+    std::string id = line.substr(key.size(), line.size() - key.size() - 1);
+    // A run of a plant this imb does not have: the file's fact (exit 1), not the command line's.
+    try {
+      input_plant("run", id, 0, config_toml.string() + ":" + std::to_string(number), {});
+    } catch (const std::runtime_error& e) {
+      throw RunFolderError(e.what());
+    }
+    return id;
   }
   return plants::default_plant_id();
 }

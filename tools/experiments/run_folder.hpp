@@ -87,7 +87,8 @@ std::vector<EpisodeRow> read_episodes_csv(const std::filesystem::path& file);
 RunSummary read_summary_json(const std::filesystem::path& file);
 std::vector<CheckpointRow> read_checkpoints_csv(const std::filesystem::path& file);
 // config.toml's plant.id (`[plant]` section, key `id`), or the default plant
-// when the file or the key is absent (runs from before plants were selectable).
+// when the file or the key is absent (runs from before plants were selectable);
+// RunFolderError naming the file and line for a plant that is not registered.
 std::string read_plant_id(const std::filesystem::path& config_toml);
 // Reads episodes.csv, summary.json, checkpoints.csv (if any) and the plant of `dir`.
 RunFolder read_run_folder(const std::filesystem::path& dir);

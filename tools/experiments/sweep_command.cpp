@@ -28,6 +28,8 @@
 #include "tools/experiments/slurm_backend.hpp"
 #include "tools/experiments/sweep_plan.hpp"
 #include "tools/common/run_program.hpp"
+#include "tools/blob/plant_check.hpp"
+#include "tools/train/config_request.hpp"
 #include "tools/train/train_config.hpp"
 
 namespace imb {
@@ -249,6 +251,25 @@ std::string slurm_attempt_tag() {
   return job && *job ? std::string("slurm") + job : "task" + std::to_string(::getpid());
 }
 
+// An existing sweep folder's runs are for its plant (sweep.json's config and
+// --set values): --plant names the plant it must be for (refused naming the
+// file and both plants, exit 1); without it, the sweep goes on with the
+// folder's plant, as `--plant` recorded it.
+void continue_sweeps_plant(SweepOptions& o, std::string& plant) {
+  const fs::path manifest = o.out / kManifestName;
+  if (!fs::exists(manifest)) return;
+  const SweepPlan old = read_manifest(o.out);
+  const std::string theirs =
+      cli::naming_file(manifest.string(), [&] { return train::resolve_request({old.config_file, old.sets}); })
+          .config()
+          .plant.id;
+  input_plant("sweep", theirs, 0, manifest.string(), plant);
+  const std::string recorded = "plant.id=" + theirs;
+  if (plant.empty() && !old.sets.empty() && old.sets.front() == recorded &&
+      (o.sets.empty() || o.sets.front() != recorded))
+    plant = theirs;
+}
+
 void register_sweep_task_command(CLI::App& app, int& exit_code) {
   auto dir = std::make_shared<fs::path>();
   auto task = std::make_shared<int>(-1);
@@ -293,7 +314,9 @@ void register_sweep_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--status", *status_dir, "Print the state of every run of sweep folder DIR and exit");
   cli::report_into(*cmd, "sweep", exit_code, [o, status_dir, plant] {
-    if (!plant->empty()) o->sets.insert(o->sets.begin(), "plant.id=" + plants::plant_or_default(*plant));
+    check_requested_plant(*plant);
+    if (status_dir->empty()) continue_sweeps_plant(*o, *plant);
+    if (!plant->empty()) o->sets.insert(o->sets.begin(), "plant.id=" + *plant);
     return status_dir->empty() ? run_sweep(*o, this_executable()) : print_sweep_status(*status_dir);
   });
   register_sweep_task_command(app, exit_code);

@@ -93,8 +93,11 @@ HilPlant hil_plant_named(const std::string& id);
 // The blob's plant; throws std::runtime_error naming the file when it is not
 // a blob, its plant is not registered, or its control period is not the plant's.
 HilPlant hil_plant_of(const std::string& blob_path);
-// The same for a blob already read (and its signature checked) from `blob_path`.
-HilPlant hil_plant_of_blob(const std::vector<std::uint8_t>& blob, const std::string& blob_path);
+// The same for a blob already read (and its signature checked) from `blob_path`;
+// `requested` (a --plant value): the plant the blob must be for (blob_plant,
+// tools/blob/plant_check.hpp).
+HilPlant hil_plant_of_blob(const std::vector<std::uint8_t>& blob, const std::string& blob_path,
+                           const std::string& requested = {});
 // "" when the firmware's HELLO names `plant_id`; else
 // "FILE: blob is for plant 'X', the firmware runs 'Y'".
 std::string firmware_plant_problem(const imbrt::link::HelloMsg& hello, const std::string& plant_id,

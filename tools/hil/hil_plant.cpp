@@ -27,19 +27,15 @@ HilPlant hil_plant_of(const std::string& blob_path) {
   return hil_plant_of_blob(sign::read_deployable_blob(blob_path), blob_path);
 }
 
-HilPlant hil_plant_of_blob(const std::vector<std::uint8_t>& bytes, const std::string& blob_path) {
+HilPlant hil_plant_of_blob(const std::vector<std::uint8_t>& bytes, const std::string& blob_path,
+                           const std::string& requested) {
   imbrt::BlobSummary summary;
   const imbrt::Status st = imbrt::validate_blob(std::as_bytes(std::span(bytes)), summary);
   if (st != imbrt::Status::ok) throw std::runtime_error(blob_path + ": invalid blob: " + imbrt::to_string(st));
   const imbrt::BlobMetadata& m = summary.metadata;
   const std::string id(m.plant_id.data(), strnlen(m.plant_id.data(), m.plant_id.size()));
-  try {
-    HilPlant p = hil_plant_named(id);
-    require_plant(m, blob_path, plant_identity(id));  // and the plant's control period
-    return p;
-  } catch (const plants::UnknownPlant& e) {
-    throw std::runtime_error(blob_path + ": blob is for an " + e.what());
-  }
+  // A registered plant at its control period, or refused naming the file.
+  return hil_plant_named(std::string(blob_plant(id, m.control_period_us, blob_path, requested).plant_id));
 }
 
 std::string firmware_plant_problem(const imbrt::link::HelloMsg& hello, const std::string& plant_id,

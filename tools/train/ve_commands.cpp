@@ -4,6 +4,7 @@
 #include "tools/common/cli_error.hpp"
 #include "tools/common/number_option.hpp"
 #include "tools/imb/commands.hpp"
+#include "tools/plants/plant_option.hpp"
 #include "tools/train/ve_fit.hpp"
 #include "tools/train/ve_log.hpp"
 
@@ -23,6 +24,7 @@ void register_ve_commands(CLI::App& app, int& exit_code) {
   cli::add_number_option(*f, "--heldout", fit->heldout_share, "Share of rows held out (half validation, half calibration)", 0.001, 0.999)
       ->capture_default_str();
   cli::add_number_option(*f, "--block-rows", fit->block_rows, "Rows held out together", 1)->capture_default_str();
+  plants::add_blob_plant_option(*f, fit->plant);
   f->add_option("--compare", fit->compare, "Blob whose VE is also reported on the held-out rows (e.g. one trained in the loop)");
   cli::add_number_option(*f, "--lr-min", fit->lr_min, "Final Adam step size (cosine from 1e-3)", 1e-9, 1e-3)
       ->capture_default_str();
@@ -41,6 +43,7 @@ void register_ve_commands(CLI::App& app, int& exit_code) {
   auto* l = ve->add_subcommand("log", "Log the simulated plant under a blob's controller plus exploration noise, for ve fit");
   l->add_option("BLOB", log->blob, "Blob whose controller acts (the one you will deploy)")->required();
   l->add_option("OUT", log->out, "Output CSV log: state, action, next state per row")->required();
+  plants::add_blob_plant_option(*l, log->plant);
   l->add_option("--policy", log->policy, "The blob's network that acts: actor or fallback")->capture_default_str();
   cli::add_number_option(*l, "--rows", log->rows, "Transitions logged", 1)->capture_default_str();
   cli::add_number_option(*l, "--action-noise", log->action_noise, "σ of the noise added to each action", 0.0, 10.0)

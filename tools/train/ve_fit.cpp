@@ -15,6 +15,7 @@
 
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/core_inference.hpp"
+#include "tools/blob/plant_check.hpp"
 #include "tools/common/cli_error.hpp"
 #include "tools/common/input_file.hpp"
 #include "tools/common/sha256.hpp"
@@ -136,7 +137,9 @@ int run_ve_fit(const VeFitOptions& opt) {
       !(opt.lr_min > 0))
     throw cli::UsageError("--members, --steps, --batch, --block-rows, --check-every, --select-horizon must be >= 1, "
                           "--heldout in (0, 1), --lr-min > 0");
+  check_requested_plant(opt.plant);
   HostBlob blob = decode_named_blob(read_file(opt.base), opt.base);
+  blob_plant(blob, opt.base, opt.plant);
   if (blob.number_type != NumberType::float32) throw std::runtime_error(opt.base + ": not a float32 blob");
   std::vector<std::uint8_t> compare_bytes;
   if (!opt.compare.empty()) {

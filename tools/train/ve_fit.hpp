@@ -24,6 +24,7 @@ struct VeFitOptions {
   std::string log, out;
   std::string base;     // the blob whose actor and fallback the VE joins (imported or trained)
   std::string compare;  // a blob whose VE is reported on the same held-out rows ("": none)
+  std::string plant;    // the plant the base must be for ("": the base's plant_id)
   int members = 5;
   int steps = 20000;  // Adam steps per member
   int batch = 256;

@@ -12,6 +12,7 @@
 
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/host_forward.hpp"
+#include "tools/blob/plant_check.hpp"
 #include "tools/blob/plant_shapes.hpp"
 #include "tools/common/atomic_file.hpp"
 #include "tools/common/cli_error.hpp"
@@ -24,7 +25,9 @@ namespace imb::train {
 int run_ve_log(const VeLogOptions& opt) {
   if (opt.policy != "actor" && opt.policy != "fallback")
     throw cli::UsageError("--policy must be actor or fallback, not '" + opt.policy + "'");
+  check_requested_plant(opt.plant);
   const HostBlob blob = decode_named_blob(read_file(opt.blob), opt.blob);
+  blob_plant(blob, opt.blob, opt.plant);
   const HostNetwork* policy = blob.find(opt.policy == "actor" ? Role::actor : Role::fallback);
   if (policy == nullptr) throw std::runtime_error(opt.blob + ": no " + opt.policy + " network");
   const PlantShapes shapes = plant_shapes_named(blob.plant_id);

@@ -14,6 +14,7 @@ namespace imb::train {
 struct VeLogOptions {
   std::string blob, out;
   std::string policy = "actor";  // actor | fallback: the blob's network that acts
+  std::string plant;             // the plant the blob must be for ("": the blob's plant_id)
   int rows = 20000;
   double action_noise = 0.2;   // σ of the noise added to the action (then clipped to [-1, 1])
   // Time constant of the action noise in steps (Ornstein-Uhlenbeck, as DDPG
