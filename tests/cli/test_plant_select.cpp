@@ -145,7 +145,7 @@ TEST(PlantSelect, PendulumBlobsTrainEvaluateAndAreRefusedByTheOtherPlant) {
   EXPECT_NE(e.out.find("plant pendulum: "), std::string::npos) << e.out;
   EXPECT_NE(e.out.find("episodes survived"), std::string::npos) << e.out;
 
-  const CliRun on_cartpole = imb({"eval", blob, "--episodes", "1"}, dir);
+  const CliRun on_cartpole = imb({"eval", blob, "--plant", "cartpole", "--episodes", "1"}, dir);
   EXPECT_EQ(on_cartpole.exit_code, 1) << on_cartpole.err;
   EXPECT_NE(on_cartpole.err.find(blob + ": blob is for plant 'pendulum', this command runs 'cartpole'"),
             std::string::npos)

@@ -259,10 +259,11 @@ void continue_sweeps_plant(SweepOptions& o, std::string& plant) {
   const fs::path manifest = o.out / kManifestName;
   if (!fs::exists(manifest)) return;
   const SweepPlan old = read_manifest(o.out);
+  train::ConfigRequest request;  // what every run of the folder resolves
+  request.config_file = old.config_file;
+  request.sets = old.sets;
   const std::string theirs =
-      cli::naming_file(manifest.string(), [&] { return train::resolve_request({old.config_file, old.sets}); })
-          .config()
-          .plant.id;
+      cli::naming_file(manifest.string(), [&] { return train::resolve_request(request); }).config().plant.id;
   input_plant("sweep", theirs, 0, manifest.string(), plant);
   const std::string recorded = "plant.id=" + theirs;
   if (plant.empty() && !old.sets.empty() && old.sets.front() == recorded &&
