@@ -219,4 +219,12 @@ struct CartPoleTask {
 };
 static_assert(PlantTask<CartPoleTask>);
 
+// The firmware's closed loop on the chip (targets/mps2/fw_control_loop.cpp,
+// through the generated firmware_simulation.hpp): the simulation and the
+// state its one episode starts from, near upright.
+namespace firmware_demo::cartpole {
+using Simulation = CartPole;
+inline constexpr CartPoleState kStart{0.05, 0.0, 0.03, 0.0};
+}  // namespace firmware_demo::cartpole
+
 }  // namespace imb::plant

@@ -249,4 +249,12 @@ struct PendulumTask {
 };
 static_assert(PlantTask<PendulumTask>);
 
+// The firmware's closed loop on the chip (targets/mps2/fw_control_loop.cpp,
+// through the generated firmware_simulation.hpp): the simulation and the
+// state its one episode starts from, hanging nearly still (a swing-up first).
+namespace firmware_demo::pendulum {
+using Simulation = Pendulum;
+inline constexpr PendulumState kStart{3.0, 0.0};
+}  // namespace firmware_demo::pendulum
+
 }  // namespace imb::plant

@@ -28,7 +28,8 @@ endfunction()
 
 imbrt_firmware(fw_smoke smoke.cpp)
 
-# The plant the firmware applications (fw_link_loop, fw_cost) control: the one
+# The plant the firmware applications (fw_link_loop, fw_cost, fw_golden,
+# fw_control_loop) control: the one
 # place a firmware build names it, as a folder under core/plants/; the
 # sources see it through the generated firmware_plant.hpp (imbrt::firmware::Plant).
 set(IMBRT_FIRMWARE_PLANT cartpole CACHE STRING "plant the firmware controls (a folder under core/plants/)")
@@ -57,24 +58,39 @@ if(IMBRT_HOST_IMB)
   endforeach()
   list(LENGTH probe_rows probe_count)
   file(WRITE ${gen}/probe_states.h "// Generated from tests/data/probe_states.csv. Do not edit.\n#pragma once\n#include <array>\ninline constexpr std::array<std::array<float, 4>, ${probe_count}> kProbes{{\n${probe_init}}};\n")
-  # Fixed16 golden vectors, the same file the host and aarch64 tests read.
-  set(golden_csv ${PROJECT_SOURCE_DIR}/tests/data/golden_fixed16.csv)
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${golden_csv})
-  file(STRINGS ${golden_csv} golden_rows REGEX "^(actor|ve),")
-  set(golden_actor "")
-  set(golden_ve "")
-  foreach(row IN LISTS golden_rows)
-    string(REGEX REPLACE "^(actor|ve),[0-9]+," "" outputs "${row}")
-    string(REPLACE "," ", " outputs "${outputs}")
-    if(row MATCHES "^actor,")
-      string(APPEND golden_actor "    {${outputs}},\n")
-    else()
-      string(APPEND golden_ve "    {${outputs}},\n")
-    endif()
-  endforeach()
-  file(WRITE ${gen}/golden_fixed16.h "// Generated from tests/data/golden_fixed16.csv. Do not edit.\n#pragma once\n#include <array>\n#include <cstdint>\ninline constexpr std::array<std::array<std::int32_t, 1>, 32> kGoldenActor{{\n${golden_actor}}};\ninline constexpr std::array<std::array<std::int32_t, 4>, 32> kGoldenVe{{\n${golden_ve}}};\n")
-  imbrt_firmware(fw_golden fw_golden.cpp ${gen}/blob_fixed.c)
-  target_include_directories(fw_golden PRIVATE ${gen})
+  # Fixed16 golden vectors of the firmware plant, the same files the host and
+  # aarch64 tests read (tests/data/golden_fixed16.cmake); no golden set: no fw_golden.
+  include(${PROJECT_SOURCE_DIR}/tests/data/golden_fixed16.cmake)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/data/golden_fixed16.cmake)
+  if(DEFINED imbrt_golden_fixed16_${IMBRT_FIRMWARE_PLANT})
+    list(GET imbrt_golden_fixed16_${IMBRT_FIRMWARE_PLANT} 0 golden_blob)
+    list(GET imbrt_golden_fixed16_${IMBRT_FIRMWARE_PLANT} 1 golden_csv)
+    set(golden_blob ${PROJECT_SOURCE_DIR}/tests/data/${golden_blob})
+    set(golden_csv ${PROJECT_SOURCE_DIR}/tests/data/${golden_csv})
+    add_custom_command(OUTPUT ${gen}/blob_golden_fixed.c ${gen}/blob_golden_fixed.h
+      COMMAND ${IMBRT_HOST_IMB} blob to-c ${golden_blob} --name blob_golden_fixed --out ${gen}/blob_golden_fixed.c
+      DEPENDS ${golden_blob} ${IMBRT_HOST_IMB} VERBATIM)
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${golden_csv})
+    # Rows "network,vector,outputs…": each network's output count from its rows.
+    file(STRINGS ${golden_csv} golden_rows REGEX "^(actor|ve),")
+    foreach(net actor ve)
+      set(golden_${net} "")
+      set(golden_${net}_out 0)
+    endforeach()
+    foreach(row IN LISTS golden_rows)
+      string(REGEX MATCH "^(actor|ve)" net "${row}")
+      string(REGEX REPLACE "^(actor|ve),[0-9]+," "" outputs "${row}")
+      string(REPLACE "," ";" output_list "${outputs}")
+      list(LENGTH output_list golden_${net}_out)
+      string(REPLACE "," ", " outputs "${outputs}")
+      string(APPEND golden_${net} "    {${outputs}},\n")
+    endforeach()
+    file(WRITE ${gen}/golden_fixed16.h "// Generated from ${golden_csv}. Do not edit.\n#pragma once\n#include <array>\n#include <cstdint>\n#include \"targets/mps2/golden_inputs.hpp\"\ninline constexpr std::array<std::array<std::int32_t, ${golden_actor_out}>, imbrt::golden::kVectors> kGoldenActor{{\n${golden_actor}}};\ninline constexpr std::array<std::array<std::int32_t, ${golden_ve_out}>, imbrt::golden::kVectors> kGoldenVe{{\n${golden_ve}}};\n")
+    imbrt_firmware(fw_golden fw_golden.cpp ${gen}/blob_golden_fixed.c)
+    target_include_directories(fw_golden PRIVATE ${gen})
+  else()
+    message(STATUS "no Fixed16 golden set for plant ${IMBRT_FIRMWARE_PLANT} (tests/data/golden_fixed16.cmake): fw_golden skipped")
+  endif()
 
   imbrt_firmware(fw_core_selftest fw_core_selftest.cpp ${gen}/blob_float.c ${gen}/blob_fixed.c)
   target_include_directories(fw_core_selftest PRIVATE ${gen})
@@ -93,10 +109,15 @@ if(IMBRT_HOST_IMB)
   add_custom_command(OUTPUT ${gen}/blob_trained_fixed.c ${gen}/blob_trained_fixed.h
     COMMAND ${IMBRT_HOST_IMB} blob to-c ${gen}/trained_fixed.imb --name blob_trained_fixed --out ${gen}/blob_trained_fixed.c
     DEPENDS ${gen}/trained_fixed.imb ${IMBRT_HOST_IMB} VERBATIM)
-  # The closed loop on the chip runs the cart-pole's simulation (sim/cartpole.hpp).
-  if(IMBRT_FIRMWARE_PLANT STREQUAL "cartpole")
+  # The closed loop on the chip runs the plant's simulation (sim/<plant>.hpp),
+  # from the start state its namespace firmware_demo::<plant> gives.
+  file(STRINGS ${PROJECT_SOURCE_DIR}/sim/${IMBRT_FIRMWARE_PLANT}.hpp demo REGEX "^namespace firmware_demo::")
+  if(demo)
+    configure_file(firmware_simulation.hpp.in ${gen}/firmware_simulation.hpp @ONLY)
     imbrt_firmware(fw_control_loop fw_control_loop.cpp ${gen}/blob_trained_float.c ${gen}/blob_trained_fixed.c)
     target_include_directories(fw_control_loop PRIVATE ${gen})
+  else()
+    message(STATUS "sim/${IMBRT_FIRMWARE_PLANT}.hpp has no firmware_demo::${IMBRT_FIRMWARE_PLANT}: fw_control_loop skipped")
   endif()
   # Lockstep over UART0 with the plant on the host: run by tests/hil (targets/hil).
   # Deploys are verified with the public key built in (deploy_key.h, from

@@ -1,9 +1,11 @@
-// The whole runtime on the microcontroller: the trained blob's actor, VE and
-// LQR fallback inside core/'s control step, closed around a simulated
-// cart-pole for one 2000-step episode with a 25-step (0.5 s) sensor
-// blackout every 4 s, in float and in fixed point. Fails unless the pole
-// stays up, every command is finite and the VE bridged every blackout.
-// Also reports SysTick ticks of one control step (instructions under -icount).
+// The whole runtime on the microcontroller: the firmware plant's trained
+// blob (imbrt::firmware::Plant; its actor, VE and fallback) inside core/'s
+// control step, closed around the plant's simulation (firmware_simulation.hpp)
+// for one 2000-step episode with a 25-period sensor blackout every 200
+// periods, in float and in fixed point.
+// Fails unless the plant survives (its monitor, sim/episode_monitor.hpp),
+// every command is finite and the VE bridged every blackout. Also reports
+// SysTick ticks of one control step (instructions under -icount).
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -12,16 +14,20 @@
 
 #include "blob_trained_fixed.h"
 #include "blob_trained_float.h"
-#include "core/plants/cartpole/runtime.hpp"
 #include "core/control/strategy.hpp"
+#include "core/plants/plant_runtime.hpp"
+#include "firmware_plant.hpp"
+#include "firmware_simulation.hpp"
 #include "targets/mps2/semihosting.hpp"
-#include "sim/cartpole.hpp"
 
 namespace {
 
+using Plant = imbrt::firmware::Plant;
+using Simulation = imbrt::firmware::Simulation;
+
 constexpr int kSteps = 2000;
-constexpr int kBlackoutEvery = 200;  // 4 s at 20 ms
-constexpr int kBlackoutLength = 25;  // 0.5 s
+constexpr int kBlackoutEvery = 200;  // periods (4 s at 20 ms)
+constexpr int kBlackoutLength = 25;  // periods (0.5 s at 20 ms)
 constexpr std::uint32_t kTickStart = 0xFFF00000u;  // wraps during the episode on purpose
 
 volatile std::uint32_t* const kSystCsr = reinterpret_cast<volatile std::uint32_t*>(0xE000E010);
@@ -35,19 +41,31 @@ void write_kv(const char* key, long long value) {
   mps2::write(" ");
 }
 
+// The plant's observation (the profile's channels), as the runtime's state.
+Plant::State runtime_state(const Simulation::State& s) {
+  const auto observed = Simulation::observe(s);
+  Plant::State out{};
+  for (int k = 0; k < Plant::kStateDim; ++k) out[k] = static_cast<float>(observed[k]);
+  return out;
+}
+
 template <class S>
-int run_episode(const char* name, const unsigned char* blob, unsigned int len, imbrt::CartpoleNetworksInPlace<S>& nets) {
+int run_episode(const char* name, const unsigned char* blob, unsigned int len,
+                imbrt::PlantNetworks<Plant, S, imbrt::DenseViewT>& nets) {
   const std::span<const std::byte> bytes{reinterpret_cast<const std::byte*>(blob), len};
-  if (imbrt::load_cartpole_networks(bytes, nets) != imbrt::Status::ok) {
+  if (imbrt::load_plant_networks(bytes, nets) != imbrt::Status::ok) {
     mps2::write("control: blob failed to load\n");
     return 1;
   }
-  const imbrt::cartpole::ControlConfig cfg = imbrt::apply_strategy(
-      imbrt::configure_from_blob(imbrt::cartpole::ControlConfig{}, nets.metadata), imbrt::Strategy::ve_bridging);
-  imbrt::CartpoleControlStep<S, imbrt::DenseViewT> control(nets.actor, nets.ve, nets.fallback, cfg);
+  const imbrt::ControlConfigT<Plant> cfg = imbrt::apply_strategy(
+      imbrt::configure_from_blob(imbrt::ControlConfigT<Plant>{}, nets.metadata), imbrt::Strategy::ve_bridging);
+  imbrt::PlantControlStep<Plant, S, imbrt::DenseViewT> control(nets.actor, nets.ve, nets.fallback, cfg);
 
-  imb::plant::CartPole plant;
-  plant.reset(imb::plant::CartPoleState{0.05, 0.0, 0.03, 0.0});
+  Simulation::Params params;
+  params.max_steps = kSteps;  // one episode of kSteps periods
+  Simulation plant(params);
+  Simulation::Monitor monitor(params);
+  plant.reset(imbrt::firmware::kSimulationStart);
   imbrt::Tick now = kTickStart;
   control.reset(now);
 
@@ -55,21 +73,20 @@ int run_episode(const char* name, const unsigned char* blob, unsigned int len, i
   int non_finite = 0;
   std::uint32_t step_ticks = 0;
   for (int k = 0; k < kSteps; ++k) {
-    const auto& s = plant.state();
-    imbrt::cartpole::SensorSample sample;
+    imbrt::SensorSampleT<Plant> sample;
     sample.present = (k % kBlackoutEvery) >= kBlackoutLength || k < kBlackoutEvery;
     sample.sequence = static_cast<std::uint32_t>(k);
     sample.stamp = now;
-    sample.value = imbrt::cartpole::to_state(s);
+    sample.value = runtime_state(plant.state());
 
     const std::uint32_t before = *kSystCvr;
-    const imbrt::cartpole::StepOutput out = control.step(sample, now);
+    const imbrt::StepOutputT<Plant> out = control.step(sample, now);
     if (k == kBlackoutEvery) step_ticks = (before - *kSystCvr) & 0x00FFFFFFu;  // a bridging step
     if (!std::isfinite(out.command)) ++non_finite;
 
     const imb::plant::StepResult r = plant.step(out.command);
     now += cfg.period_ticks;
-    if (r.terminated) break;
+    if (monitor.failed(r, plant.state())) break;
     ++survived;
   }
 
@@ -84,13 +101,14 @@ int run_episode(const char* name, const unsigned char* blob, unsigned int len, i
   write_kv("step_ticks", step_ticks);
   mps2::write("\n");
   const int blackouts = (kSteps - 1) / kBlackoutEvery;  // the first window is skipped
-  const bool ok = survived == kSteps && non_finite == 0 && bridging >= static_cast<unsigned>(blackouts * kBlackoutLength);
+  const bool ok = survived == kSteps && monitor.survived() && non_finite == 0 &&
+                  bridging >= static_cast<unsigned>(blackouts * kBlackoutLength);
   return ok ? 0 : 1;
 }
 
 // Read in place from the blobs in flash.
-imbrt::CartpoleNetworksInPlace<float> nets_float;
-imbrt::CartpoleNetworksInPlace<imbrt::Fixed16> nets_fixed;
+imbrt::PlantNetworks<Plant, float, imbrt::DenseViewT> nets_float;
+imbrt::PlantNetworks<Plant, imbrt::Fixed16, imbrt::DenseViewT> nets_fixed;
 
 }  // namespace
 

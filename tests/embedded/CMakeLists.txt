@@ -8,6 +8,18 @@ foreach(name test_golden_vectors test_closed_loop)
   target_link_libraries(${name} PRIVATE imbrt_core GTest::gtest_main)
   gtest_discover_tests(${name})
 endforeach()
+# Each plant's Fixed16 golden set (tests/data/golden_fixed16.cmake) as
+# IMBRT_GOLDEN_BLOB_<plant> / IMBRT_GOLDEN_CSV_<plant>, the firmware's table.
+include(${PROJECT_SOURCE_DIR}/tests/data/golden_fixed16.cmake)
+get_cmake_property(golden_vars VARIABLES)
+list(FILTER golden_vars INCLUDE REGEX "^imbrt_golden_fixed16_")
+foreach(var IN LISTS golden_vars)
+  string(REGEX REPLACE "^imbrt_golden_fixed16_" "" plant "${var}")
+  list(GET ${var} 0 golden_blob)
+  list(GET ${var} 1 golden_csv)
+  target_compile_definitions(test_golden_vectors PRIVATE IMBRT_GOLDEN_BLOB_${plant}="${golden_blob}"
+                             IMBRT_GOLDEN_CSV_${plant}="${golden_csv}")
+endforeach()
 if(CMAKE_CROSSCOMPILING)
   return()
 endif()

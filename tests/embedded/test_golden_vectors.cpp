@@ -1,9 +1,10 @@
 // Fixed16 outputs must be bit-identical on every architecture, float outputs
 // within kFloatTolerance (summation order and FMA contraction differ between
 // kernels and compilers; test_nn_forward bounds float against double at 1e-5
-// relative too). The example
-// blob's actor and VE on the golden inputs (golden_inputs.hpp) against the
-// committed tests/data/golden_fixed16.csv. The same file is compiled into
+// relative too). Each plant's golden blob's actor and VE on the golden inputs
+// (golden_inputs.hpp) against its committed CSV (tests/data/golden_fixed16.cmake:
+// the cart-pole's example blob and golden_fixed16.csv, the pendulum's trained
+// blob in Fixed16). The firmware plant's file is compiled into
 // targets/mps2/fw_golden.cpp for the Cortex-M4F and M3; this test runs on
 // x86-64 and, through qemu-aarch64, on aarch64.
 // Regenerate (only when the semantics change on purpose):
@@ -22,6 +23,7 @@
 #include "core/blob/blob_reader.hpp"
 #include "core/blob/load_network.hpp"
 #include "core/plants/cartpole/profile.hpp"
+#include "core/plants/pendulum/profile.hpp"
 #include "targets/mps2/golden_inputs.hpp"
 
 namespace imbrt {
@@ -89,13 +91,17 @@ std::string line(const char* name, const Net& net, int v) {
   return s.str();
 }
 
-TEST(GoldenVectors, Fixed16OutputsEqualTheCommittedFile) {
-  const auto blob = read_bytes(std::string(IMBRT_TEST_DATA_DIR) + "/example_actor_fixed.imb");
+// Plant P's golden set (tests/data/golden_fixed16.cmake: its blob and CSV):
+// P's compiled actor and VE in Fixed16 give exactly the committed outputs.
+template <class P>
+void expect_fixed16_equals_committed(const std::string& blob_name, const std::string& csv_name) {
+  const std::string data = IMBRT_TEST_DATA_DIR;
+  const auto blob = read_bytes(data + "/" + blob_name);
   BlobView view;
-  ASSERT_EQ(parse_blob(blob, view), Status::ok);
-  static CartpoleActor<Fixed16> actor;
-  static CartpoleVe<Fixed16> ve;
-  ASSERT_EQ(load_networks(view, LoadTarget{Role::actor, actor}, LoadTarget{Role::ve, ve}), Status::ok);
+  ASSERT_EQ(parse_blob(blob, view), Status::ok) << blob_name;
+  static typename P::template Actor<Fixed16> actor;
+  static typename P::template Ve<Fixed16> ve;
+  ASSERT_EQ(load_networks(view, LoadTarget{Role::actor, actor}, LoadTarget{Role::ve, ve}), Status::ok) << blob_name;
 
   std::vector<std::string> computed;
   for (int v = 0; v < golden::kVectors; ++v) computed.push_back(line("actor", actor, v));
@@ -103,14 +109,23 @@ TEST(GoldenVectors, Fixed16OutputsEqualTheCommittedFile) {
 
   const char* dir = std::getenv("IMBRT_WRITE_GOLDEN");
   if (dir) {
-    write_atomically(std::string(dir) + "/golden_fixed16.csv",
-                     "# network,vector,outputs (Q16.16) of tests/data/example_actor_fixed.imb on "
-                     "targets/mps2/golden_inputs.hpp",
+    write_atomically(std::string(dir) + "/" + csv_name,
+                     "# network,vector,outputs (Q16.16) of tests/data/" + blob_name + " on targets/mps2/golden_inputs.hpp",
                      computed);
   }
-  const auto expected = read_lines(std::string(IMBRT_TEST_DATA_DIR) + "/golden_fixed16.csv");
-  ASSERT_EQ(expected.size(), computed.size()) << "tests/data/golden_fixed16.csv missing or stale";
-  for (std::size_t i = 0; i < computed.size(); ++i) EXPECT_EQ(computed[i], expected[i]) << "line " << i + 2;
+  const auto expected = read_lines(data + "/" + csv_name);
+  ASSERT_EQ(expected.size(), computed.size()) << "tests/data/" << csv_name << " missing or stale";
+  for (std::size_t i = 0; i < computed.size(); ++i) EXPECT_EQ(computed[i], expected[i]) << csv_name << " line " << i + 2;
+}
+
+TEST(GoldenVectors, Fixed16OutputsEqualTheCommittedFile) {
+  expect_fixed16_equals_committed<cartpole::Profile>(IMBRT_GOLDEN_BLOB_cartpole, IMBRT_GOLDEN_CSV_cartpole);
+}
+
+// The pendulum's trained blob in Fixed16, the weights its firmware runs
+// (fw_golden with -DIMBRT_FIRMWARE_PLANT=pendulum checks the same file).
+TEST(GoldenVectors, PendulumFixed16OutputsEqualTheCommittedFile) {
+  expect_fixed16_equals_committed<pendulum::Profile>(IMBRT_GOLDEN_BLOB_pendulum, IMBRT_GOLDEN_CSV_pendulum);
 }
 
 TEST(GoldenVectors, FloatOutputsWithinToleranceOfTheCommittedFile) {
