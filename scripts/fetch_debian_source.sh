@@ -7,6 +7,8 @@
 #   fetch_debian_source NAME POOL_URL UNPACKED_DIR_NAME CACHE_DIR_NAME \
 #       ORIG_FILE ORIG_SHA256 DEBIAN_FILE DEBIAN_SHA256
 # Cache: $IMB_CACHE_DIR, else ${XDG_CACHE_HOME:-$HOME/.cache}/imbrt.
+# Safe to run concurrently (parallel firmware fixtures on a fresh cache): one
+# fetch a package at a time, under a lock file beside its folder.
 fetch_debian_source() {
   local name=$1 pool=$2 unpacked=$3 cache_name=$4
   local -A sha256=([$5]=$6 [$7]=$8)
@@ -18,6 +20,14 @@ fetch_debian_source() {
     return 0
   fi
   mkdir -p "$cache/downloads"
+  local lock_fd
+  exec {lock_fd}>"$cache/$cache_name.lock"
+  flock "$lock_fd"
+  if [ -f "$source_dir/.imbrt-complete" ]; then  # another fetch finished while this one waited
+    exec {lock_fd}>&-
+    echo "$source_dir"
+    return 0
+  fi
   local file target
   for file in "$orig" "$debian"; do
     target="$cache/downloads/$file"
@@ -47,5 +57,6 @@ fetch_debian_source() {
   touch "$work/$unpacked/.imbrt-complete"
   rm -rf "$source_dir"
   mv "$work/$unpacked" "$source_dir"
+  exec {lock_fd}>&-
   echo "$source_dir"
 }
