@@ -2,9 +2,11 @@
 """Before/after table of the issue-22 fault sweeps: python3 compare.py > table.md (stdlib only);
 `python3 compare.py default > default-set.md` for the default set.
 
-Reads {before,after}/{float,fixed16}/campaign.csv (written by `imb campaign`); one row a
-scenario: the best baseline (hold-last, zero-action, no-detection) and ve-bridging before
-and after, and whether ours is >= the best baseline - 1 point (the issue's goal)."""
+Reads {before,after,linear}/{float,fixed16}/campaign.csv (written by `imb campaign`); one row a
+scenario: the best baseline (hold-last, zero-action, no-detection), ve-bridging before and
+after with the trained VE, and after with the linearised plant as the VE (the one
+`imb ve choose` keeps for the cart-pole, scripts/main.sh's), and whether each after column
+is >= the best baseline - 1 point (the issue's goal)."""
 import csv
 import os
 import sys
@@ -46,17 +48,22 @@ def main():
         return
     for number in ("float", "fixed16"):
         before = load(os.path.join(HERE, "before", number, "campaign.csv"))
-        after_path = os.path.join(HERE, "after", number, "campaign.csv")
-        after = load(after_path) if os.path.exists(after_path) else {}
+        afters = []
+        for folder in ("after", "linear"):
+            path = os.path.join(HERE, folder, number, "campaign.csv")
+            afters.append(load(path) if os.path.exists(path) else {})
         print(f"\n### {number}\n")
-        print("| scenario | best baseline | ve-bridging before | ve-bridging after | after >= best baseline - 1 |")
-        print("|---|---:|---:|---:|---|")
+        print("| scenario | best baseline | ve-bridging before | after, trained VE | >= best - 1 "
+              "| after, linear VE | >= best - 1 |")
+        print("|---|---:|---:|---:|---|---:|---|")
         for scenario, cells in before.items():
             best = max(cells[s] for s in BASELINES)
-            new = after.get(scenario, {}).get("ve-bridging")
-            ok = "—" if new is None else ("yes" if new >= best - 1.0 else "**no**")
-            shown = "—" if new is None else f"{new:.0f} %"
-            print(f"| {scenario} | {best:.0f} % | {cells['ve-bridging']:.0f} % | {shown} | {ok} |")
+            shown = []
+            for after in afters:
+                new = after.get(scenario, {}).get("ve-bridging")
+                ok = "—" if new is None else ("yes" if new >= best - 1.0 else "**no**")
+                shown.append(("—" if new is None else f"{new:.0f} %") + f" | {ok}")
+            print(f"| {scenario} | {best:.0f} % | {cells['ve-bridging']:.0f} % | {' | '.join(shown)} |")
 
 
 if __name__ == "__main__":
