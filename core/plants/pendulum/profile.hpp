@@ -19,8 +19,9 @@
 //     cannot hold beyond sin θ = 0.4 (3u ≥ 15 sin θ), let alone swing up;
 //   - stopping is safe: zero torque (or damping) lets it hang down;
 //   - no hard limits (θ̇ is bounded by the plant itself): no limit box.
-// The thresholds are first estimates from the dynamics; the trained VE's
-// calibrated bound replaces kResidualAbs (configure_from_blob).
+// The thresholds are first estimates from the dynamics, but for the residual
+// bound (measured, below); a trained VE's calibrated bound can only widen it
+// (configure_from_blob).
 #include <array>
 #include <cstdint>
 
@@ -54,9 +55,16 @@ struct Profile {
   static constexpr State kSensorRangeAbs{1.05f, 1.05f, 10.0f};
   // Per 0.05 s: |Δcos|, |Δsin| ≤ 8 · 0.05 = 0.4; |Δθ̇| ≤ (15 + 3 · 2) · 0.05 = 1.05.
   static constexpr State kMaxStep{0.45f, 0.45f, 1.2f};
-  static constexpr State kResidualAbs{0.02f, 0.02f, 0.08f};
+  // One-step VE residual bound: above the sensor noise a deployment sees (the
+  // noise scenario's sigma 0.005 on cos/sin, 0.05 rad/s on θ̇: 8 and 6 sigma).
+  // Without isolation a refused sample means dead reckoning, which this plant's
+  // VE holds for under 2 s (bench/results/campaign-pendulum: the measured
+  // reason, 0.02/0.08 and 0.03/0.25 against this bound).
+  static constexpr State kResidualAbs{0.04f, 0.04f, 0.3f};
   static constexpr float kVeBoundSafety = 4.0f;
-  static constexpr State kResidualFloorAbs{0.005f, 0.005f, 0.02f};
+  // A calibrated bound may widen the check, never tighten it below the noise
+  // (the cart-pole's rule, docs/runtime.md).
+  static constexpr State kResidualFloorAbs = kResidualAbs;
   static constexpr State kDriftAbs{0.06f, 0.06f, 0.25f};
 
   // Safe stop damps the swing (command = −brake_gain · θ̇); zero torque
