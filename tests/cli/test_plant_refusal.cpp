@@ -16,6 +16,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "tests/cli/blob_files.hpp"
 #include "tests/cli/imb_process.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/example_blob.hpp"
@@ -31,12 +32,7 @@ using imb_test::CliRun;
 using imb_test::fresh_dir;
 using imb_test::imb;
 using imb_test::slurp;
-
-std::string write_blob(const fs::path& dir, const std::string& name, const imb::HostBlob& blob) {
-  const std::string path = (dir / name).string();
-  imb::write_file(path, imb::encode_blob(blob));
-  return path;
-}
+using imb_test::write_blob;
 
 // The pendulum's example blob (its shapes, plant_id and period).
 std::string pendulum_blob(const fs::path& dir) {

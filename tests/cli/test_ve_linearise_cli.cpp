@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/cli/blob_files.hpp"
 #include "tests/cli/imb_process.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/core_inference.hpp"
@@ -29,12 +30,7 @@ using imb_test::CliRun;
 using imb_test::fresh_dir;
 using imb_test::imb;
 using imb_test::slurp;
-
-std::string write_blob(const fs::path& dir, const std::string& name, const imb::HostBlob& blob) {
-  const std::string path = (dir / name).string();
-  imb::write_file(path, imb::encode_blob(blob));
-  return path;
-}
+using imb_test::write_blob;
 
 imb::HostBlob read_blob(const std::string& path) { return imb::decode_named_blob(imb::read_file(path), path); }
 
