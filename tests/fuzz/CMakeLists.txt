@@ -50,9 +50,10 @@ imbrt_fuzz_target(fuzz_train_config fuzz_train_config.cpp ${SRC}/tools/train/tra
 imbrt_fuzz_target(fuzz_deploy_receiver fuzz_deploy_receiver.cpp)
 target_link_libraries(fuzz_deploy_receiver PRIVATE imbrt_sodium)
 find_package(nlohmann_json REQUIRED)
-# run_folder.cpp also checks a finished run's blobs (finished_run_problem): the blob codec links in.
+# run_folder.cpp also checks a finished run's blobs (finished_run_problem) and a run's plant.id
+# (input_plant): the blob codec and the plant check link in.
 imbrt_fuzz_target(fuzz_run_folder fuzz_run_folder.cpp ${SRC}/tools/experiments/run_folder.cpp
-                  ${SRC}/tools/train/run_folder_format.cpp ${SRC}/tools/blob/file_io.cpp
+                  ${SRC}/tools/train/run_folder_format.cpp ${SRC}/tools/blob/file_io.cpp ${SRC}/tools/blob/plant_check.cpp
                   ${SRC}/tools/blob/blob_decode.cpp ${SRC}/tools/blob/blob_encode.cpp ${SRC}/tools/blob/blob_upgrade.cpp
                   ${SRC}/tools/common/atomic_file.cpp ${SRC}/tools/common/output_target.cpp
                   ${SRC}/tools/common/cleanup_on_signal.cpp)
