@@ -128,4 +128,24 @@ inline std::string unquote(const std::string& cell) {
   return a != std::string::npos && b > a ? cell.substr(a + 1, b - a - 1) : "";
 }
 
+// A README section from its heading ("## Your own plant") to the next "## ",
+// its lines joined by spaces (prose wraps anywhere); empty if there is none.
+inline std::string readme_section(const std::string& heading) {
+  const std::string readme = slurp(kRoot + "/README.md");
+  const auto begin = readme.find(heading);
+  if (begin == std::string::npos) return "";
+  const auto end = readme.find("\n## ", begin + 1);
+  std::string s = readme.substr(begin, end - begin);
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  return s;
+}
+
+// The first capture of `pattern` in `text`, or a text naming the pattern
+// (so an EXPECT_EQ says which figure is missing).
+inline std::string first_match(const std::string& text, const std::string& pattern) {
+  std::smatch m;
+  if (!std::regex_search(text, m, std::regex(pattern))) return "(no match for " + pattern + ")";
+  return m[1];
+}
+
 }  // namespace imb::doc_test

@@ -9,22 +9,7 @@ using namespace imb::doc_test;
 
 const std::string kResults = kRoot + "/examples/own-plant/results/";
 
-// The README section, its lines joined by spaces (prose wraps anywhere).
-std::string own_plant_section() {
-  const std::string readme = slurp(kRoot + "/README.md");
-  const auto begin = readme.find("## Your own plant");
-  const auto end = readme.find("\n## ", begin + 1);
-  std::string s = readme.substr(begin, end - begin);
-  for (char& c : s)
-    if (c == '\n') c = ' ';
-  return s;
-}
-
-std::string first_match(const std::string& text, const std::string& pattern) {
-  std::smatch m;
-  if (!std::regex_search(text, m, std::regex(pattern))) return "(no match for " + pattern + ")";
-  return m[1];
-}
+std::string own_plant_section() { return readme_section("## Your own plant"); }
 
 TEST(OwnPlantFigures, TrainingAndTestAreTheRunFoldersSummary) {
   const std::string readme = own_plant_section();

@@ -3,7 +3,6 @@
 // the campaign against its best baseline (campaign-pendulum/, float and
 // Fixed16), the blackout sweep (sweep.csv) and the host-in-the-loop table
 // (hil-pendulum/hil-pendulum.csv).
-#include <algorithm>
 
 #include "tests/docs/markdown_tables.hpp"  // gtest and <regex>, quiet under the sanitizer build
 
@@ -13,22 +12,7 @@ using namespace imb::doc_test;
 
 const std::string kResults = kRoot + "/bench/results/";
 
-// The README section, its lines joined by spaces (prose wraps anywhere).
-std::string pendulum_section() {
-  const std::string readme = slurp(kRoot + "/README.md");
-  const auto begin = readme.find("## A second plant");
-  if (begin == std::string::npos) return "";
-  const auto end = readme.find("\n## ", begin + 1);
-  std::string s = readme.substr(begin, end - begin);
-  std::replace(s.begin(), s.end(), '\n', ' ');
-  return s;
-}
-
-std::string first_match(const std::string& text, const std::string& pattern) {
-  std::smatch m;
-  if (!std::regex_search(text, m, std::regex(pattern))) return "(no match for " + pattern + ")";
-  return m[1];
-}
+std::string pendulum_section() { return readme_section("## A second plant"); }
 
 // Seeds whose `blob` reached the level, and the median real steps over them.
 struct Reach {
