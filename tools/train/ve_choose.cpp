@@ -2,74 +2,52 @@
 // the held-out rollouts better at the bridging horizon (ve_choose.hpp).
 #include "tools/train/ve_choose.hpp"
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
-#include <memory>
-#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "tools/blob/blob_cli.hpp"
 #include "tools/blob/blob_codec.hpp"
 #include "tools/blob/core_inference.hpp"
-#include "tools/blob/host_forward.hpp"
 #include "tools/blob/plant_check.hpp"
 #include "tools/blob/quantizer.hpp"
 #include "tools/common/cli_error.hpp"
-#include "tools/train/train_config.hpp"
-#include "tools/train/train_plant.hpp"
 #include "tools/train/ve_fit_data.hpp"
 #include "tools/train/ve_linearise.hpp"
+#include "tools/train/ve_log.hpp"
 
 namespace imb::train {
 namespace {
 
-constexpr double kExploreSigma = 0.2;  // `imb ve log`'s exploration: OU noise σ 0.2 over 25 steps
-constexpr double kExploreSteps = 25;
-constexpr int kRestartSteps = 400;
-
-// The plant under the blob's actor plus exploration, noise-free samples, no
-// gaps: every row continues the previous one until a restart.
+// `imb ve log`'s simulation with its exploration (the blob's actor, OU noise),
+// noise-free samples and no gaps: every row continues the previous one until a restart.
 std::vector<LoggedStep> rollouts(const HostBlob& blob, int rows, std::uint64_t seed) {
-  const HostNetwork* actor = blob.find(Role::actor);
-  if (actor == nullptr) throw std::runtime_error("no actor network to roll out");
-  const std::unique_ptr<TrainPlant> plant = make_train_plant(TrainConfig(blob.plant_id));
-  const int dim = plant->dim();
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, kExploreSigma);
-  const auto as_state = [dim](const Obs& o) { return LoggedState(o.begin(), o.begin() + dim); };
+  VeLogOptions explore;
+  explore.rows = rows;
+  explore.seed = seed;
+  explore.sensor_noise = 0;
+  explore.drop_share = 0;
   std::vector<LoggedStep> steps;
-  Obs state = plant->reset(rng);
-  double explore = 0;
-  int since_reset = 0;
-  while (static_cast<int>(steps.size()) < rows) {
+  for (const LoggedTransition& t : simulate_transition_log(blob, explore).rows) {
     LoggedStep s;
-    s.s = as_state(state);
-    explore = explore * (1.0 - 1.0 / kExploreSteps) + std::sqrt(2.0 / kExploreSteps) * noise(rng);
-    const double a = std::clamp(static_cast<double>(host_forward(*actor, s.s).physical_output[0]) + explore, -1.0, 1.0);
-    Obs next{};
-    const plant::StepResult r = plant->step(a, next);
-    s.action = static_cast<float>(a);
-    s.next = as_state(next);
-    s.continues = since_reset > 0;
+    s.s.assign(t.s.begin(), t.s.end());
+    s.next.assign(t.next.begin(), t.next.end());
+    s.action = static_cast<float>(t.action);
+    s.continues = t.continues;
     s.split = Split::calibration;
     steps.push_back(std::move(s));
-    state = next;
-    if (r.terminated || r.truncated || ++since_reset >= kRestartSteps) {
-      state = plant->reset(rng);
-      since_reset = 0;
-    }
   }
   return steps;
 }
 
-// `imb blob quantize`'s defaults: 10,000 uniform samples a network (seed 1 + its index), 1 bit of headroom.
+// `imb blob quantize`'s defaults (QuantizeOptions): uniform samples a network, seed + its index.
 std::vector<std::uint8_t> as_fixed16(const HostBlob& blob, std::uint16_t version) {
+  const QuantizeOptions defaults;
   std::vector<InputRows> calibration;
   for (std::size_t i = 0; i < blob.networks.size(); ++i)
-    calibration.push_back(calibration_inputs(blob.networks[i], nullptr, 10000, 1 + i));
-  return encode_blob(quantize_blob(blob, calibration, 1), version);
+    calibration.push_back(calibration_inputs(blob.networks[i], nullptr, defaults.samples, defaults.seed + i));
+  return encode_blob(quantize_blob(blob, calibration, defaults.headroom_bits), version);
 }
 
 struct Candidate {
@@ -87,7 +65,7 @@ void measure(Candidate& c, const std::vector<std::uint8_t>& run_bytes, const std
   std::size_t windows = 0;
   c.k_rms = k_step_rms(predict, steps, Split::calibration, horizon, windows);
   if (windows == 0) throw cli::UsageError("--rows: no rollout window of " + std::to_string(horizon) + " steps");
-  c.score = k_step_score(predict, steps, Split::calibration, horizon, delta_scale);
+  c.score = k_step_score(c.k_rms, delta_scale);
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 // (docs/failsafe.md, "The linearised plant as the VE"): BLOB's own VE or the
 // plant's linearisation written as a VE (ve_linearise.hpp), whichever has the
 // lower open-loop error at the blob's bridging horizon on held-out rollouts —
-// the plant simulated under BLOB's actor with exploration noise, rows neither
+// `imb ve log`'s simulation under BLOB's actor (noise-free, no gaps), rows neither
 // VE was fitted on — measured through core as the target runs it (with
 // --fixed16, each candidate quantised as `imb blob quantize` does by default).
 // OUT is BLOB itself (byte for byte) when its VE wins; else BLOB with the

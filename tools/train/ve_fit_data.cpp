@@ -132,7 +132,10 @@ std::vector<double> k_step_rms(const PredictRows& predict, const std::vector<Log
 double k_step_score(const PredictRows& predict, const std::vector<LoggedStep>& steps, Split split, int horizon,
                     const std::vector<float>& delta_scale) {
   std::size_t windows = 0;
-  const std::vector<double> e = k_step_rms(predict, steps, split, horizon, windows);
+  return k_step_score(k_step_rms(predict, steps, split, horizon, windows), delta_scale);
+}
+
+double k_step_score(const std::vector<double>& e, const std::vector<float>& delta_scale) {
   double score = 0;
   for (std::size_t k = 0; k < e.size(); ++k) {
     const double v = e[k] * delta_scale[k];

@@ -50,6 +50,8 @@ std::vector<double> k_step_rms(const PredictRows& predict, const std::vector<Log
 // change (delta_scale): what validation compares between checkpoints and members.
 double k_step_score(const PredictRows& predict, const std::vector<LoggedStep>& steps, Split split, int horizon,
                     const std::vector<float>& delta_scale);
+// The same from k_step_rms's result, when the caller has it already.
+double k_step_score(const std::vector<double>& k_rms, const std::vector<float>& delta_scale);
 
 double rms(const std::vector<double>& e);
 

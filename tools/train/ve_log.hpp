@@ -8,6 +8,9 @@
 // you will deploy: a VE only knows the (state, action) pairs it was shown.
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include "tools/blob/host_blob.hpp"
 
 namespace imb::train {
 
@@ -26,6 +29,24 @@ struct VeLogOptions {
   int episode_steps = 400;     // an operator's restart after this many steps
   std::uint64_t seed = 1;
 };
+
+// One logged transition, physical units, as measured (sensor noise on).
+struct LoggedTransition {
+  std::vector<double> s, next;
+  double action = 0;
+  bool continues = false;  // s is the previous logged row's next (no gap, no restart between)
+};
+struct TransitionLog {
+  std::vector<LoggedTransition> rows;
+  int dropped = 0, restarts = 0;
+};
+
+// The simulation behind `imb ve log`: opt.rows logged transitions of the
+// blob's plant under its opt.policy network with opt's exploration, sensor
+// noise, gaps and restarts (opt.blob, opt.out, opt.plant unused: the caller
+// has checked the blob). Throws std::runtime_error when the blob has no such
+// network. Same blob, options and seed: the same rows.
+TransitionLog simulate_transition_log(const HostBlob& blob, const VeLogOptions& opt);
 
 int run_ve_log(const VeLogOptions& opt);
 
